@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(steadyhand VERSION 0.1.0 LANGUAGES CXX)
+
+# Friction-based haptic active constraints (Bowyer & Rodriguez y Baena) as a steady-hand game.
+# Dependency direction: constraints <- engine <- devices <- app.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(STEADYHAND_WERROR "Treat warnings as errors" OFF)
+option(STEADYHAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STEADYHAND_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(STEADYHAND_BUILD_BENCH "Build the Google Benchmark targets" ON)
+
+include(cmake/Warnings.cmake)
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(constraints)
+add_subdirectory(engine)
+add_subdirectory(devices)
+add_subdirectory(app)
+
+if(STEADYHAND_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(STEADYHAND_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

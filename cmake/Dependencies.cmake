@@ -1,0 +1,37 @@
+# Every dependency comes from a Debian 12 package; nothing is vendored.
+# A missing one stops the configure step with the name of the package that provides it.
+find_package(PkgConfig QUIET)
+if(NOT PkgConfig_FOUND)
+  message(FATAL_ERROR "pkg-config not found: install the Debian package 'pkg-config' (or run scripts/install-deps.sh)")
+endif()
+
+macro(steadyhand_require_pkg target module debpkg)
+  pkg_check_modules(${target} QUIET IMPORTED_TARGET ${module})
+  if(NOT ${target}_FOUND)
+    message(FATAL_ERROR "pkg-config module '${module}' not found: install the Debian package '${debpkg}' (or run scripts/install-deps.sh)")
+  endif()
+endmacro()
+
+macro(steadyhand_require_cmake name debpkg)
+  find_package(${name} ${ARGN} QUIET)
+  if(NOT ${name}_FOUND)
+    message(FATAL_ERROR "CMake package '${name}' not found: install the Debian package '${debpkg}' (or run scripts/install-deps.sh)")
+  endif()
+endmacro()
+
+steadyhand_require_cmake(Eigen3 libeigen3-dev NO_MODULE)
+# Debian's BulletConfig.cmake carries relative include paths; its pkg-config file is right.
+# Double precision: every Bullet type is a double (BT_USE_DOUBLE_PRECISION comes with the cflags).
+steadyhand_require_pkg(BULLET bullet-float64 libbullet-dev)
+steadyhand_require_pkg(TOMLPP tomlplusplus libtomlplusplus-dev)
+steadyhand_require_pkg(ZSTD libzstd libzstd-dev)
+steadyhand_require_cmake(CLI11 libcli11-dev CONFIG)
+steadyhand_require_cmake(nlohmann_json nlohmann-json3-dev CONFIG)
+steadyhand_require_cmake(Threads libc6-dev)
+
+if(STEADYHAND_BUILD_TESTS)
+  steadyhand_require_cmake(GTest libgtest-dev)
+endif()
+if(STEADYHAND_BUILD_BENCH)
+  steadyhand_require_cmake(benchmark libbenchmark-dev)
+endif()

@@ -1,0 +1,39 @@
+#pragma once
+/// Parameters of the frictional constraints (Table I of the paper) and their validation.
+#include <string>
+#include <string_view>
+
+namespace sh {
+
+/// Settings of a 6-DOF (dynamic) frictional constraint. Defaults are the paper's Table I.
+struct DfcParams {
+  double f_c = 3.0;          ///< Coulomb force, N (the largest static constraint force).
+  double sigma_t0 = 1.0;     ///< Translational friction stiffness, N/mm.
+  double sigma_t1 = 0.0;     ///< Translational tangential-compliance damping, N·s/mm.
+  double sigma_t2 = 0.0025;  ///< Translational viscous friction, N·s/mm.
+  double tau_c = 20.0;       ///< Coulomb torque, N·mm.
+  double sigma_r0 = 100.0;   ///< Rotational friction stiffness, N·mm/rad.
+  double sigma_r1 = 0.0;     ///< Rotational tangential-compliance damping, N·mm·s/rad.
+  double sigma_r2 = 0.002;   ///< Rotational viscous friction, N·mm·s/rad.
+  double theta = 0.4;        ///< Apex angle of the redirection cone, rad, in [0, π/2].
+  double dt = 0.001;         ///< Haptic time step, s.
+};
+
+/// One named field of DfcParams, for loaders and messages.
+struct DfcParamField {
+  std::string_view key;
+  double DfcParams::*member;
+  std::string_view unit;
+};
+
+/// Every field of DfcParams with its key (as in the parameters file) and unit, in a fixed order.
+const DfcParamField* dfc_param_fields(std::size_t* count) noexcept;
+
+/// Throws std::invalid_argument naming the key and value of the first out-of-range parameter:
+/// a negative or non-finite gain, zero stiffness, θ outside [0, π/2], a non-positive Δt.
+void validate(const DfcParams& p);
+
+/// Like validate, but returns the message instead ("" when valid).
+std::string validation_error(const DfcParams& p);
+
+}  // namespace sh

@@ -1,0 +1,12 @@
+# Input sources and the 1 kHz haptic thread.
+file(GLOB STEADYHAND_DEVICES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(STEADYHAND_DEVICES_SOURCES)
+  add_library(steadyhand_devices STATIC ${STEADYHAND_DEVICES_SOURCES})
+  target_include_directories(steadyhand_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(steadyhand_devices PUBLIC steadyhand::engine Threads::Threads PRIVATE steadyhand_flags)
+else()
+  add_library(steadyhand_devices INTERFACE)
+  target_include_directories(steadyhand_devices INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(steadyhand_devices INTERFACE steadyhand::engine Threads::Threads)
+endif()
+add_library(steadyhand::devices ALIAS steadyhand_devices)

@@ -1,0 +1,8 @@
+# The game's physics and rules: pathway, Bullet collision, metrics, the deterministic session step.
+file(GLOB STEADYHAND_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(steadyhand_engine STATIC ${STEADYHAND_ENGINE_SOURCES})
+add_library(steadyhand::engine ALIAS steadyhand_engine)
+target_include_directories(steadyhand_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(steadyhand_engine
+  PUBLIC steadyhand::constraints PkgConfig::BULLET
+  PRIVATE steadyhand_flags PkgConfig::TOMLPP)

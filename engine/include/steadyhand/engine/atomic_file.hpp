@@ -1,0 +1,33 @@
+#pragma once
+/// Writing a file so that it either appears whole or not at all: a temporary name beside the
+/// target, fsync, then rename. An unfinished AtomicFile removes its temporary on destruction.
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace sh {
+
+class AtomicFile {
+ public:
+  /// Creates "<path>.tmp-XXXXXX" beside path. Throws InputError when it cannot.
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  /// Appends bytes. Throws InputError on a write error (disk full, …).
+  void write(std::string_view bytes);
+  /// Flushes, fsyncs and renames over the target. Throws InputError on failure.
+  void commit();
+
+  const std::string& path() const noexcept { return path_; }
+  const std::string& temp_path() const noexcept { return tmp_; }
+
+ private:
+  std::string path_;
+  std::string tmp_;
+  std::FILE* f_ = nullptr;
+  bool committed_ = false;
+};
+
+}  // namespace sh

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds with the given preset (default: ci) and runs the whole CTest suite.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset="${1:-ci}"
+scripts/install-deps.sh
+cmake --preset "$preset" -G Ninja >/dev/null
+cmake --build --preset "$preset" -j "$(nproc)"
+ctest --preset "$preset" -j "$(nproc)"

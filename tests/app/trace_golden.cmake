@@ -1,0 +1,10 @@
+# Runs `steadyhand trace` on the bundled trajectory and compares the output byte for byte.
+file(REMOVE ${OUT})
+execute_process(COMMAND ${BIN} trace --method ${METHOD} --input ${INPUT} --output ${OUT} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "steadyhand trace --method ${METHOD} exited with ${rc}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT} ${EXPECTED} RESULT_VARIABLE diff)
+if(NOT diff EQUAL 0)
+  message(FATAL_ERROR "${OUT} differs from ${EXPECTED}; if the change is intended, re-bless with scripts/bless-trace.sh")
+endif()
