@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -19,6 +20,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   const int fd = ::mkstemp(name.data());
   if (fd < 0) throw InputError(path_ + ": cannot create the output file: " + std::strerror(errno));
   tmp_ = name.data();
+  // mkstemp creates 0600; a finished output file is an ordinary 0644 file.
+  ::fchmod(fd, 0644);
   f_ = ::fdopen(fd, "wb");
   if (!f_) {
     ::close(fd);
