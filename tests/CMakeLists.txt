@@ -31,3 +31,32 @@ foreach(m UC DFC3T DFC3R FC6 DFC6)
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trace_${m}.csv
       -P ${CMAKE_CURRENT_SOURCE_DIR}/app/trace_golden.cmake)
 endforeach()
+
+# Independent Python reference (tests/constraints/reference_dfc.py, written from dfc-conventions.md
+# alone) against `steadyhand trace`: the bundled demo outputs, and a fresh random trajectory run
+# through the real binary.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(ref ${PROJECT_SOURCE_DIR}/tests/constraints/reference_dfc.py)
+  set(traj ${PROJECT_SOURCE_DIR}/assets/trajectories)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/reference_dfc)
+  file(MAKE_DIRECTORY ${dir})
+  add_test(NAME reference_dfc.make_random
+    COMMAND ${Python3_EXECUTABLE} ${ref} --make-random 5000 12345 ${dir}/poses.csv)
+  set_tests_properties(reference_dfc.make_random PROPERTIES FIXTURES_SETUP ref_poses LABELS constraints)
+  foreach(m UC DFC3T DFC3R FC6 DFC6)
+    add_test(NAME reference_dfc.demo.${m}
+      COMMAND ${Python3_EXECUTABLE} ${ref} --method ${m} --input ${traj}/demo_poses.csv
+              --compare ${traj}/demo_wrench_${m}.csv)
+    set_tests_properties(reference_dfc.demo.${m} PROPERTIES LABELS constraints)
+    add_test(NAME reference_dfc.trace.${m}
+      COMMAND $<TARGET_FILE:steadyhand> trace --method ${m} --input ${dir}/poses.csv --output ${dir}/wrench_${m}.csv)
+    set_tests_properties(reference_dfc.trace.${m} PROPERTIES FIXTURES_REQUIRED ref_poses FIXTURES_SETUP ref_wrench_${m})
+    add_test(NAME reference_dfc.random.${m}
+      COMMAND ${Python3_EXECUTABLE} ${ref} --method ${m} --input ${dir}/poses.csv --compare ${dir}/wrench_${m}.csv)
+    set_tests_properties(reference_dfc.random.${m} PROPERTIES
+      FIXTURES_REQUIRED "ref_poses;ref_wrench_${m}" LABELS constraints)
+  endforeach()
+else()
+  message(WARNING "python3 not found: the independent reference checks of the constraint are skipped")
+endif()

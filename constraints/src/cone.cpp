@@ -16,7 +16,9 @@ double angle_between(const Vec3& a, const Vec3& b) noexcept {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-ConeProjection project_cone(const Vec3& zc, const Vec3& p, double theta, double radius) noexcept {
+ConeAngle ConeAngle::of(double theta) noexcept { return {theta, std::cos(theta), std::sin(theta)}; }
+
+ConeProjection project_cone(const Vec3& zc, const Vec3& p, const ConeAngle& a, double radius) noexcept {
   const double pn = p.norm();
   if (!(pn >= kMinPenetration)) return {Vec3::Zero(), ConeCase::Zero};
   const Vec3 phat = p / pn;
@@ -27,16 +29,21 @@ ConeProjection project_cone(const Vec3& zc, const Vec3& p, double theta, double 
   const double zc_n = zc.norm();
   if (zc_n == 0.0) return {Vec3::Zero(), ConeCase::Inside};
 
-  if (std::atan2(perp_n, along) <= theta) {
+  // Θ(z_c, p) ≤ θ for θ in [0, π/2] is ‖perp‖ cos θ ≤ along · sin θ: no inverse trigonometry.
+  if (perp_n * a.cos_theta <= along * a.sin_theta) {
     if (zc_n <= radius) return {zc, ConeCase::Inside};
     return {zc * (radius / zc_n), ConeCase::Truncated};
   }
   // Outside the apex angle. With no part perpendicular to p, z_c is anti-parallel to p.
   if (perp_n == 0.0) return {Vec3::Zero(), ConeCase::Zero};
-  const Vec3 yhat = std::cos(theta) * phat + std::sin(theta) * (perp / perp_n);
+  const Vec3 yhat = a.cos_theta * phat + a.sin_theta * (perp / perp_n);
   const double s = zc.dot(yhat);
   if (s <= 0.0) return {Vec3::Zero(), ConeCase::Zero};
   return {std::min(s, radius) * yhat, ConeCase::Edge};
+}
+
+ConeProjection project_cone(const Vec3& zc, const Vec3& p, double theta, double radius) noexcept {
+  return project_cone(zc, p, ConeAngle::of(theta), radius);
 }
 
 }  // namespace sh

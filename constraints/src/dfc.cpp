@@ -12,6 +12,7 @@ DfcModel DfcModel::make(Method method, const DfcParams& params) {
   m.translate = method_translates(method);
   m.rotate = method_rotates(method);
   m.theta = method_redirects(method) ? params.theta : 0.0;
+  m.cone = ConeAngle::of(m.theta);
   m.zt_css = params.f_c / params.sigma_t0;
   m.zr_css = params.tau_c / params.sigma_r0;
   return m;
@@ -36,14 +37,14 @@ DfcOutput dfc_step(const DfcModel& m, DfcState& s, const Pose& tool, const Pose&
 
   Vec3 zt = Vec3::Zero();
   if (m.translate) {
-    const ConeProjection pr = project_cone(s.z_t + dx, out.p_t, m.theta, m.zt_css);
+    const ConeProjection pr = project_cone(s.z_t + dx, out.p_t, m.cone, m.zt_css);
     zt = pr.z;
     out.case_t = pr.branch;
     out.wrench.force = -(g.sigma_t0 * zt + g.sigma_t1 * (zt - s.z_t) * inv_dt + g.sigma_t2 * dx * inv_dt);
   }
   Vec3 zr = Vec3::Zero();
   if (m.rotate) {
-    const ConeProjection pr = project_cone(rotation_candidate(dq, s.z_r), out.p_r, m.theta, m.zr_css);
+    const ConeProjection pr = project_cone(rotation_candidate(dq, s.z_r), out.p_r, m.cone, m.zr_css);
     zr = pr.z;
     out.case_r = pr.branch;
     out.wrench.torque = -(g.sigma_r0 * zr + g.sigma_r1 * (zr - s.z_r) * inv_dt + g.sigma_r2 * omega_dt * inv_dt);

@@ -9,8 +9,16 @@ Vec3 log_map(const Quat& q_in) noexcept {
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();
   const Vec3 v = q.vec();
   const double n = v.norm();
-  // 2·atan2(n, w)/n tends to 2/w as n → 0; below 1e-8 the series error is far below 1 ulp.
-  const double scale = n < 1e-8 ? 2.0 / q.w() : 2.0 * std::atan2(n, q.w()) / n;
+  // 2·atan2(n, w)/n = (2/w)·atan(x)/x with x = n/w. Per-tick increments are tiny rotations: for
+  // x < 1e-2 the series 1 − x²/3 + x⁴/5 − x⁶/7 + x⁸/9 is exact to ~1e-22, and much cheaper.
+  double scale;
+  if (n < 1e-2 * q.w()) {
+    const double x = n / q.w();
+    const double x2 = x * x;
+    scale = (2.0 / q.w()) * (1.0 - x2 * (1.0 / 3 - x2 * (1.0 / 5 - x2 * (1.0 / 7 - x2 * (1.0 / 9)))));
+  } else {
+    scale = 2.0 * std::atan2(n, q.w()) / n;
+  }
   return scale * v;
 }
 

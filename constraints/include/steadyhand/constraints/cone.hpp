@@ -26,8 +26,19 @@ Vec3 clamp_ball(const Vec3& zc, double radius) noexcept;
 /// The angle Θ(a, b) between two vectors, in [0, π]; 0 when either is zero.
 double angle_between(const Vec3& a, const Vec3& b) noexcept;
 
+/// The apex angle θ in [0, π/2] rad with its cosine and sine, computed once per model.
+struct ConeAngle {
+  double theta = 0.0;
+  double cos_theta = 1.0;
+  double sin_theta = 0.0;
+  static ConeAngle of(double theta) noexcept;
+};
+
 /// Eqs (13)–(16): the closest point to z_c in C = { w : Θ(w, p) ≤ θ, ‖w‖ ≤ radius }.
 /// θ in [0, π/2] rad; radius > 0; p is the penetration vector (the cone's axis).
+ConeProjection project_cone(const Vec3& zc, const Vec3& p, const ConeAngle& theta, double radius) noexcept;
+
+/// The same, computing cos θ and sin θ on the way.
 ConeProjection project_cone(const Vec3& zc, const Vec3& p, double theta, double radius) noexcept;
 
 }  // namespace sh

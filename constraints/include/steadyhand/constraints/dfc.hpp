@@ -18,6 +18,7 @@ struct DfcModel {
   bool translate = true;   ///< render the translational part
   bool rotate = true;      ///< render the rotational part
   double theta = 0.4;      ///< effective apex angle, rad (0 for FC6)
+  ConeAngle cone;          ///< θ with its cosine and sine
   double zt_css = 3.0;     ///< f_C / σ_t0, mm: radius of the translational cone
   double zr_css = 0.2;     ///< τ_C / σ_r0, rad: radius of the rotational cone
 
