@@ -4,6 +4,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-ci}"
 scripts/install-deps.sh
-cmake --preset "$preset" -G Ninja >/dev/null
+cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$(nproc)"
 ctest --preset "$preset" -j "$(nproc)"

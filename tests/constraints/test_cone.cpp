@@ -32,11 +32,11 @@ Vec3 brute_force_projection(const Vec3& zc, const Vec3& p, double theta, double 
           if (d < best) best = d, bs = s, bphi = f, bpsi = g;
         }
   };
-  search(0, radius, 0, theta, 0, 2 * std::numbers::pi, 48);
-  double hs = radius / 48, hf = theta / 48 + 1e-3, hg = 2 * std::numbers::pi / 48;
+  search(0, radius, 0, theta, 0, 2 * std::numbers::pi, 32);
+  double hs = radius / 32, hf = theta / 32 + 1e-3, hg = 2 * std::numbers::pi / 32;
   for (int round = 0; round < 6; ++round) {
-    search(bs - hs, bs + hs, bphi - hf, bphi + hf, bpsi - hg, bpsi + hg, 16);
-    hs /= 6, hf /= 6, hg /= 6;
+    search(bs - hs, bs + hs, bphi - hf, bphi + hf, bpsi - hg, bpsi + hg, 12);
+    hs /= 5, hf /= 5, hg /= 5;
   }
   return point(bs, bphi, bpsi);
 }
