@@ -1,0 +1,121 @@
+#include "steadyhand/engine/session.hpp"
+
+#include "steadyhand/engine/rng.hpp"
+#include "steadyhand/engine/state_hash.hpp"
+#include "steadyhand/engine/target_pose.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sh {
+
+const char* phase_name(Phase p) noexcept {
+  switch (p) {
+    case Phase::Waiting: return "waiting";
+    case Phase::Running: return "running";
+    case Phase::Completed: return "completed";
+    case Phase::TimedOut: return "timed-out";
+  }
+  return "?";
+}
+
+namespace {
+PathwaySpec seeded(PathwaySpec spec, std::uint64_t seed) {
+  spec.walk.seed = Rng::derive(seed, spec.walk.seed);
+  return spec;
+}
+}  // namespace
+
+Session::Session(SessionConfig config)
+    : config_(std::move(config)),
+      model_(DfcModel::make(config_.method, config_.params)),
+      pathway_(seeded(config_.pathway, config_.seed)),
+      collider_(config_.collision, pathway_.centreline_points()) {
+  const RulesSettings& r = config_.rules;
+  if (!(r.start_zone_mm > 0) || !(r.finish_zone_mm > 0) || !(r.timeout_s > 0) ||
+      !(r.thread_max_tilt_rad > 0 && r.thread_max_tilt_rad <= 1.5707963267948966))
+    throw std::invalid_argument("invalid rules: zones and time-out must be > 0, the tilt in (0, pi/2]");
+}
+
+const TickOutput& Session::step(const TickInput& in) noexcept {
+  const double dt = model_.params.dt;
+  TickOutput& o = out_;
+  o.tick = ticks_;
+
+  // 1. The wire walks.
+  pathway_.step(dt);
+
+  Pose tool = in.tool;
+  o.fault = !all_finite(tool) || tool.q.norm() < 1e-6;
+  if (o.fault) {
+    // A faulted input renders nothing and leaves the constraint and the metrics as they were.
+    o.wrench = Wrench{};
+    o.power_mW = 0.0;
+    ++metrics_.fault_ticks;
+  } else {
+    tool.q.normalize();
+    // 2. Target pose: closest centreline point, ring axis along the nearer tangent.
+    o.closest = pathway_.closest_point(tool.p, o.closest.segment);
+    o.target = target_pose(o.closest, tool.q);
+    // 3. The constraint.
+    const DfcOutput c = dfc_step(model_, dfc_, tool, o.target);
+    o.wrench = c.wrench;
+    o.power_mW = dfc_.energy.power_mW;
+    // 4. Collision against the moved wire.
+    o.contact = collider_.step(pathway_.centreline_points(), tool);
+
+    // 5. Rules.
+    const double len = pathway_.length();
+    o.progress = len > 0 ? std::clamp(o.closest.arc_length / len, 0.0, 1.0) : 0.0;
+    const Vec3 axis = tool.q * Vec3::UnitZ();
+    const double cos_tilt = std::fabs(axis.dot(o.closest.tangent));
+    o.threaded = o.closest.distance < config_.collision.ring_inner_radius &&
+                 cos_tilt >= std::cos(config_.rules.thread_max_tilt_rad);
+    const double t_now = static_cast<double>(ticks_ + 1) * dt;
+    if (o.phase == Phase::Waiting && o.threaded && o.closest.arc_length <= config_.rules.start_zone_mm) {
+      o.phase = Phase::Running;
+      run_start_tick_ = ticks_;
+      last_tool_ = tool.p;
+    }
+    // 6. Metrics over the traversal.
+    if (o.phase == Phase::Running) {
+      Metrics& m = metrics_;
+      ++m.traversal_ticks;
+      if (o.contact.contact) ++m.contact_ticks;
+      m.separation_sum_mm += o.contact.separation;
+      m.power_sum_mW += o.power_mW;
+      m.energy_absorbed_mJ -= o.power_mW * dt;
+      m.path_length_mm += (tool.p - last_tool_).norm();
+      m.peak_force_N = std::max(m.peak_force_N, o.wrench.force.norm());
+      m.peak_torque_Nmm = std::max(m.peak_torque_Nmm, o.wrench.torque.norm());
+      last_tool_ = tool.p;
+      if (o.threaded && o.closest.arc_length >= len - config_.rules.finish_zone_mm) {
+        o.phase = Phase::Completed;
+        m.completion_s = static_cast<double>(ticks_ + 1 - run_start_tick_) * dt;
+      }
+    }
+    if ((o.phase == Phase::Waiting || o.phase == Phase::Running) && t_now >= config_.rules.timeout_s)
+      o.phase = Phase::TimedOut;
+  }
+  ++ticks_;
+  o.state_hash = compute_hash();
+  return o;
+}
+
+std::uint64_t Session::compute_hash() const noexcept {
+  StateHasher h;
+  h.add(ticks_).add(run_start_tick_).add(static_cast<std::uint64_t>(out_.phase));
+  h.add(pathway_.state_hash());
+  h.add(dfc_.x_prev).add(dfc_.q_prev).add(dfc_.z_t).add(dfc_.z_r).add(dfc_.ticks);
+  h.add(dfc_.energy.work_mJ).add(dfc_.energy.stored_mJ);
+  h.add(out_.wrench.force).add(out_.wrench.torque).add(out_.target.p).add(out_.target.q);
+  h.add(out_.closest.segment).add(out_.closest.t);
+  h.add(out_.contact.contact).add(out_.contact.separation).add(out_.contact.penetration).add(out_.contact.segment);
+  const Metrics& m = metrics_;
+  h.add(m.traversal_ticks).add(m.contact_ticks).add(m.fault_ticks).add(m.separation_sum_mm).add(m.power_sum_mW);
+  h.add(m.energy_absorbed_mJ).add(m.path_length_mm).add(m.peak_force_N).add(m.peak_torque_Nmm).add(m.completion_s);
+  h.add(last_tool_);
+  return h.value();
+}
+
+}  // namespace sh
