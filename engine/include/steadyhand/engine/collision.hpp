@@ -1,0 +1,78 @@
+#pragma once
+/// Bullet ring–wire collision: the ring (a torus of capsule chords) against the wire (a tube of
+/// one capsule per centreline segment). Units: mm, rad.
+#include <memory>
+#include <span>
+
+#include <steadyhand/constraints/types.hpp>
+#include <steadyhand/engine/collision_settings.hpp>
+
+namespace sh {
+
+/// Closest approach of ring and wire surfaces, all in the world frame.
+struct ContactResult {
+  /// True when the surfaces touch or overlap (signed distance ≤ 0).
+  bool contact = false;
+  /// True when no point pair is closer than CollisionSettings::max_separation; the points,
+  /// normal and segment are then meaningless (zero, segment −1) and separation = max_separation.
+  bool beyond_range = true;
+  /// Minimum surface distance (mm) ≥ 0; 0 in contact; capped at max_separation.
+  double separation = 0.0;
+  /// Overlap depth (mm) ≥ 0, 0 unless in contact: r_tube + r_wire − (distance between the two
+  /// swept cores: the ring's major circle and the wire centreline). Up to the wire radius this is
+  /// the depth of the ring surface inside the wire tube; it keeps growing when the wire
+  /// centreline enters the ring's tube.
+  double penetration = 0.0;
+  /// Closest point on the ring surface (mm, world). In contact: the ring point deepest in the wire.
+  Vec3 point_on_ring = Vec3::Zero();
+  /// Closest point on the wire surface (mm, world).
+  Vec3 point_on_wire = Vec3::Zero();
+  /// Unit normal from the wire to the ring (world): point_on_ring = point_on_wire + normal × d,
+  /// d = separation − penetration.
+  Vec3 normal = Vec3::Zero();
+  /// Index i of the wire segment [centreline[i], centreline[i+1]] holding point_on_wire; −1 beyond range.
+  int segment = -1;
+  /// Index of the ring chord capsule holding point_on_ring; −1 beyond range.
+  int chord = -1;
+};
+
+/// Ring–wire collider. Per-tick calls are noexcept, allocation-free and deterministic: the answer
+/// depends only on the latest centreline and the ring pose (no history is carried between
+/// queries). Not thread-safe; one instance per session.
+class RingWireCollider {
+ public:
+  /// Builds the Bullet shapes. Throws std::invalid_argument for invalid settings.
+  RingWireCollider(const CollisionSettings& settings, std::span<const Vec3> centreline);
+  ~RingWireCollider();
+  RingWireCollider(const RingWireCollider&) = delete;
+  RingWireCollider& operator=(const RingWireCollider&) = delete;
+  RingWireCollider(RingWireCollider&&) noexcept;
+  RingWireCollider& operator=(RingWireCollider&&) noexcept;
+
+  /// Replaces the wire centreline (N+1 points in mm, world, N segments). Returns false (and keeps
+  /// only the first capacity() segments) when N exceeds capacity(), or when fewer than 2 points
+  /// are given (the wire is then empty and every query is beyond range).
+  bool update_wire(std::span<const Vec3> centreline) noexcept;
+
+  /// Closest approach between the ring at `ring` (tool→world; the quaternion need not be exactly
+  /// unit, it is normalised) and the current wire.
+  ContactResult query(const Pose& ring) noexcept;
+
+  /// update_wire(centreline) then query(ring).
+  ContactResult step(std::span<const Vec3> centreline, const Pose& ring) noexcept;
+
+  /// Settings in use.
+  const CollisionSettings& settings() const noexcept;
+  /// Maximum number of wire segments accepted.
+  int capacity() const noexcept;
+  /// Current number of wire segments.
+  int segment_count() const noexcept;
+  /// Distance bound (mm) between the capsule ring and the true torus surface.
+  double ring_deviation_bound() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sh

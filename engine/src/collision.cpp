@@ -1,0 +1,331 @@
+#include "steadyhand/engine/collision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "steadyhand/engine/ring_geometry.hpp"
+
+// Bullet's headers are not warning-clean under -Wall -Wextra -Wpedantic.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wunused-variable"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Woverloaded-virtual"
+#include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btCapsuleShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#pragma GCC diagnostic pop
+
+namespace sh {
+namespace {
+
+btVector3 to_bt(const Vec3& v) noexcept { return btVector3(v.x(), v.y(), v.z()); }
+Vec3 to_vec(const btVector3& v) noexcept { return Vec3(v.x(), v.y(), v.z()); }
+
+/// Transform placing a Z-capsule's core on segment [a, b]; returns the half length (mm).
+double capsule_transform(const Vec3& a, const Vec3& b, btTransform& tf) noexcept {
+  const Vec3 d = b - a;
+  const double len = d.norm();
+  const Vec3 axis = len > 0.0 ? Vec3(d / len) : Vec3::UnitZ();
+  const Vec3 helper = std::abs(axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 u = helper.cross(axis).normalized();
+  const Vec3 v = axis.cross(u);
+  tf.setBasis(btMatrix3x3(u.x(), v.x(), axis.x(), u.y(), v.y(), axis.y(), u.z(), v.z(), axis.z()));
+  tf.setOrigin(to_bt(0.5 * (a + b)));
+  return 0.5 * len;
+}
+
+// Lower bound (mm) on the distance from segment [a, b] (ring frame) to any point of the chord
+// polygon, which lies in the plane z = 0 within the annulus r_in ≤ ρ ≤ r_out. For y on the
+// segment and x on the polygon, |y − x|² ≥ (ρ(y) − |x|)² + z(y)², and the segment's ρ and z
+// ranges bound each term from below. Tight enough to prune all but the segments nearest the
+// ring plane when the ring is threaded, where every chord is equally near and must be tested.
+double core_lower_bound(const Vec3& a, const Vec3& b, double r_in, double r_out) noexcept {
+  const double za = a.z();
+  const double zb = b.z();
+  const double dz = (za > 0.0) == (zb > 0.0) && za != 0.0 && zb != 0.0 ? std::min(std::abs(za), std::abs(zb)) : 0.0;
+  const Eigen::Vector2d pa(a.x(), a.y());
+  const Eigen::Vector2d pb(b.x(), b.y());
+  const double rho_max = std::max(pa.norm(), pb.norm());
+  double gap = 0.0;
+  if (rho_max < r_in) {
+    gap = r_in - rho_max;
+  } else {
+    // Distance from the ring axis to the projected segment.
+    const Eigen::Vector2d e = pb - pa;
+    const double ee = e.squaredNorm();
+    const double t = ee > 0.0 ? std::clamp(-pa.dot(e) / ee, 0.0, 1.0) : 0.0;
+    const double rho_min = (pa + t * e).norm();
+    if (rho_min > r_out) gap = rho_min - r_out;
+  }
+  return std::sqrt(gap * gap + dz * dz);
+}
+
+/// Keeps the closest point Bullet reports for one chord–segment pair (Bullet gives at most one
+/// for two capsules) instead of storing it in a persistent manifold, so no history is kept.
+class ClosestPointResult final : public btManifoldResult {
+ public:
+  ClosestPointResult(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1, double threshold) noexcept
+      : btManifoldResult(w0, w1) {
+    m_closestPointDistanceThreshold = threshold;
+  }
+  void addContactPoint(const btVector3& normal_on_b, const btVector3& point_on_b, btScalar distance) override {
+    if (!found || distance < this->distance) {
+      found = true;
+      this->distance = distance;
+      normal = normal_on_b;
+      point = point_on_b;
+    }
+  }
+  bool found = false;
+  double distance = 0.0;
+  btVector3 normal{0.0, 0.0, 0.0};
+  btVector3 point{0.0, 0.0, 0.0};
+};
+
+/// Collects the chord indices whose tree leaves overlap a query box, into preallocated storage.
+struct ChordCollector final : btDbvt::ICollide {
+  using btDbvt::ICollide::Process;
+  explicit ChordCollector(int* out) noexcept : hits(out) {}
+  void Process(const btDbvtNode* leaf) override { hits[count++] = leaf->dataAsInt; }
+  int* hits;
+  int count = 0;
+};
+
+struct Candidate {
+  double bound;  // lower bound on the core distance (mm)
+  int segment;
+};
+
+btDefaultCollisionConstructionInfo small_pools() {
+  // One algorithm and no Bullet-owned manifold are ever used: keep Bullet's pools tiny.
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 4;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 4;
+  return info;
+}
+
+void validate(const CollisionSettings& s) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("CollisionSettings: ") + what);
+  };
+  need(std::isfinite(s.ring_inner_radius) && s.ring_inner_radius > 0.0, "ring_inner_radius must be > 0");
+  need(std::isfinite(s.ring_tube_radius) && s.ring_tube_radius > 0.0, "ring_tube_radius must be > 0");
+  need(std::isfinite(s.wire_radius) && s.wire_radius > 0.0, "wire_radius must be > 0");
+  need(std::isfinite(s.max_separation) && s.max_separation > 0.0, "max_separation must be > 0");
+  need(s.chord_count >= 3 && s.chord_count <= 4096, "chord_count must be in [3, 4096]");
+  need(s.max_segments >= 1, "max_segments must be >= 1");
+}
+
+}  // namespace
+
+struct RingWireCollider::Impl {
+  explicit Impl(const CollisionSettings& settings, std::size_t initial_segments)
+      : s(settings), config(small_pools()), dispatcher(&config) {
+    major = s.ring_inner_radius + s.ring_tube_radius;
+    r_out = chord_circle_radius(major, s.chord_count);
+    r_in = r_out * std::cos(std::numbers::pi / static_cast<double>(s.chord_count));
+    deviation = chord_deviation_bound(major, s.chord_count);
+
+    // Ring: one capsule per chord of the polygon inscribed in circle r_out, in a compound whose
+    // dynamic AABB tree (built once; the ring is rigid) serves as the chord midphase.
+    ring_shape = std::make_unique<btCompoundShape>(true, s.chord_count);
+    chord_tf.resize(static_cast<std::size_t>(s.chord_count));
+    for (int k = 0; k < s.chord_count; ++k) {
+      const ChordSegment seg = chord_segment(major, s.chord_count, k);
+      const double half = capsule_transform(seg.a, seg.b, chord_tf[static_cast<std::size_t>(k)]);
+      chord_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.ring_tube_radius, 2.0 * half));
+      ring_shape->addChildShape(chord_tf[static_cast<std::size_t>(k)], chord_shapes.back().get());
+    }
+    ring_shape->recalculateLocalAabb();
+
+    // Wire: one capsule per segment (radius = margin = wire radius). Only the segments near the
+    // ring are re-posed and resized, lazily in query(), because that costs more than the query.
+    capacity = std::max<std::size_t>(static_cast<std::size_t>(s.max_segments), initial_segments);
+    wire_shapes.reserve(capacity);
+    for (std::size_t i = 0; i < capacity; ++i) wire_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.wire_radius, 0.0));
+    points.resize(capacity + 1);
+    candidates.resize(capacity);
+    chord_hits.resize(static_cast<std::size_t>(s.chord_count));
+    stack.reserve(4 * s.chord_count + 64);
+
+    ring_object.setCollisionShape(ring_shape.get());
+    wire_object.setCollisionShape(wire_shapes.front().get());
+    // A manifold of our own with zero breaking threshold: Bullet's capsule–capsule test then
+    // reports a pair exactly when its distance is below the result's closest-point threshold.
+    manifold = std::make_unique<btPersistentManifold>(&ring_object, &wire_object, 0, 0.0, 0.0);
+    const btTransform identity = btTransform::getIdentity();
+    btCollisionObjectWrapper w0(nullptr, chord_shapes.front().get(), &ring_object, identity, -1, 0);
+    btCollisionObjectWrapper w1(nullptr, wire_shapes.front().get(), &wire_object, identity, -1, 0);
+    algorithm = dispatcher.findAlgorithm(&w0, &w1, manifold.get(), BT_CLOSEST_POINT_ALGORITHMS);
+    if (algorithm == nullptr) throw std::runtime_error("Bullet has no capsule-capsule closest-point algorithm");
+  }
+
+  ~Impl() {
+    algorithm->~btCollisionAlgorithm();
+    dispatcher.freeCollisionAlgorithm(algorithm);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  bool update_wire(std::span<const Vec3> centreline) noexcept {
+    if (centreline.size() < 2) {
+      segments = 0;
+      return false;
+    }
+    const std::size_t n = std::min(centreline.size() - 1, capacity);
+    std::copy(centreline.begin(), centreline.begin() + static_cast<std::ptrdiff_t>(n + 1), points.begin());
+    segments = n;
+    return n == centreline.size() - 1;
+  }
+
+  ContactResult query(const Pose& ring) noexcept {
+    ContactResult out;
+    out.separation = s.max_separation;
+    if (segments == 0) return out;
+
+    const Eigen::Matrix3d rot = ring.q.normalized().toRotationMatrix();
+    const Eigen::Matrix3d rot_t = rot.transpose();
+    const Vec3 c = ring.p;
+    const double rsum = s.ring_tube_radius + s.wire_radius;
+    // best: surface distance every new pair must beat (starts at the measuring range).
+    double best = s.max_separation;
+    const double core_cut = best + rsum;
+
+    // Broadphase: one linear pass over the segments against the box around the ring's reach.
+    // It costs about as much as copying the centreline, whereas keeping a tree of all segments
+    // current would mean re-posing every capsule every tick.
+    const double reach = r_out + core_cut;
+    const Vec3 lo = c.array() - reach;
+    const Vec3 hi = c.array() + reach;
+    std::size_t nc = 0;
+    for (std::size_t i = 0; i < segments; ++i) {
+      const Vec3& a = points[i];
+      const Vec3& b = points[i + 1];
+      if (std::min(a.x(), b.x()) > hi.x() || std::max(a.x(), b.x()) < lo.x() || std::min(a.y(), b.y()) > hi.y() ||
+          std::max(a.y(), b.y()) < lo.y() || std::min(a.z(), b.z()) > hi.z() || std::max(a.z(), b.z()) < lo.z())
+        continue;
+      const double bound = core_lower_bound(rot_t * (a - c), rot_t * (b - c), r_in, r_out);
+      if (bound < core_cut) candidates[nc++] = {bound, static_cast<int>(i)};
+    }
+    // Nearest-first so that `best` shrinks early and prunes the rest; (bound, index) is a total
+    // order, so the processing order (and hence tie-breaking) is fixed.
+    std::sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(nc),
+              [](const Candidate& x, const Candidate& y) {
+                return x.bound < y.bound || (x.bound == y.bound && x.segment < y.segment);
+              });
+
+    bool found = false;
+    btVector3 best_normal(0.0, 0.0, 0.0);
+    btVector3 best_point(0.0, 0.0, 0.0);
+    int best_segment = -1;
+    int best_chord = -1;
+    const btDbvt* tree = ring_shape->getDynamicAabbTree();
+    for (std::size_t j = 0; j < nc; ++j) {
+      if (candidates[j].bound - rsum >= best) break;
+      const auto i = static_cast<std::size_t>(candidates[j].segment);
+      // The narrowphase runs in the ring frame: the chord transforms are then constants.
+      btTransform wire_tf;
+      const double half = capsule_transform(rot_t * (points[i] - c), rot_t * (points[i + 1] - c), wire_tf);
+      btCapsuleShapeZ& capsule = *wire_shapes[i];
+      capsule.setImplicitShapeDimensions(btVector3(s.wire_radius, s.wire_radius, half));
+
+      btVector3 box_min;
+      btVector3 box_max;
+      capsule.getAabb(wire_tf, box_min, box_max);
+      const btVector3 grow(best, best, best);
+      ChordCollector collector(chord_hits.data());
+      tree->collideTVNoStackAlloc(tree->m_root, btDbvtVolume::FromMM(box_min - grow, box_max + grow), stack, collector);
+
+      btCollisionObjectWrapper w1(nullptr, &capsule, &wire_object, wire_tf, -1, static_cast<int>(i));
+      for (int h = 0; h < collector.count; ++h) {
+        const int k = chord_hits[static_cast<std::size_t>(h)];
+        btCollisionObjectWrapper w0(nullptr, chord_shapes[static_cast<std::size_t>(k)].get(), &ring_object,
+                                    chord_tf[static_cast<std::size_t>(k)], -1, k);
+        // Only pairs strictly closer than the best so far are reported.
+        ClosestPointResult result(&w0, &w1, best);
+        algorithm->processCollision(&w0, &w1, dispatch_info, &result);
+        if (result.found && result.distance < best) {
+          found = true;
+          best = result.distance;
+          best_normal = result.normal;
+          best_point = result.point;
+          best_segment = static_cast<int>(i);
+          best_chord = k;
+        }
+      }
+    }
+    if (!found) return out;
+
+    out.beyond_range = false;
+    out.contact = best <= 0.0;
+    out.separation = std::max(best, 0.0);
+    out.penetration = std::max(-best, 0.0);
+    out.normal = rot * to_vec(best_normal);
+    out.point_on_wire = rot * to_vec(best_point) + c;
+    out.point_on_ring = out.point_on_wire + best * out.normal;
+    out.segment = best_segment;
+    out.chord = best_chord;
+    return out;
+  }
+
+  CollisionSettings s;
+  double major = 0.0;
+  double r_in = 0.0;
+  double r_out = 0.0;
+  double deviation = 0.0;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher;
+  std::vector<std::unique_ptr<btCapsuleShapeZ>> chord_shapes;
+  std::vector<btTransform> chord_tf;
+  std::unique_ptr<btCompoundShape> ring_shape;
+  std::vector<std::unique_ptr<btCapsuleShapeZ>> wire_shapes;
+  btCollisionObject ring_object;
+  btCollisionObject wire_object;
+  std::unique_ptr<btPersistentManifold> manifold;
+  btCollisionAlgorithm* algorithm = nullptr;
+  btDispatcherInfo dispatch_info;
+  btNodeStack stack;
+  std::size_t capacity = 0;
+  std::size_t segments = 0;
+  std::vector<Vec3> points;
+  std::vector<Candidate> candidates;
+  std::vector<int> chord_hits;
+};
+
+RingWireCollider::RingWireCollider(const CollisionSettings& settings, std::span<const Vec3> centreline) {
+  validate(settings);
+  impl_ = std::make_unique<Impl>(settings, centreline.size() > 1 ? centreline.size() - 1 : 0);
+  impl_->update_wire(centreline);
+}
+
+RingWireCollider::~RingWireCollider() = default;
+RingWireCollider::RingWireCollider(RingWireCollider&&) noexcept = default;
+RingWireCollider& RingWireCollider::operator=(RingWireCollider&&) noexcept = default;
+
+bool RingWireCollider::update_wire(std::span<const Vec3> centreline) noexcept { return impl_->update_wire(centreline); }
+
+ContactResult RingWireCollider::query(const Pose& ring) noexcept { return impl_->query(ring); }
+
+ContactResult RingWireCollider::step(std::span<const Vec3> centreline, const Pose& ring) noexcept {
+  impl_->update_wire(centreline);
+  return impl_->query(ring);
+}
+
+const CollisionSettings& RingWireCollider::settings() const noexcept { return impl_->s; }
+int RingWireCollider::capacity() const noexcept { return static_cast<int>(impl_->capacity); }
+int RingWireCollider::segment_count() const noexcept { return static_cast<int>(impl_->segments); }
+double RingWireCollider::ring_deviation_bound() const noexcept { return impl_->deviation; }
+
+}  // namespace sh
