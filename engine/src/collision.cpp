@@ -46,30 +46,42 @@ double capsule_transform(const Vec3& a, const Vec3& b, btTransform& tf) noexcept
   return 0.5 * len;
 }
 
-// Lower bound (mm) on the distance from segment [a, b] (ring frame) to any point of the chord
-// polygon, which lies in the plane z = 0 within the annulus r_in ≤ ρ ≤ r_out. For y on the
-// segment and x on the polygon, |y − x|² ≥ (ρ(y) − |x|)² + z(y)², and the segment's ρ and z
+// Squared lower bound (mm²) on the distance from segment [a, b] (ring frame) to any point of
+// the chord polygon, which lies in the plane z = 0 within the annulus r_in ≤ ρ ≤ r_out. For y on
+// the segment and x on the polygon, |y − x|² ≥ (ρ(y) − |x|)² + z(y)², and the segment's ρ and z
 // ranges bound each term from below. Tight enough to prune all but the segments nearest the
 // ring plane when the ring is threaded, where every chord is equally near and must be tested.
-double core_lower_bound(const Vec3& a, const Vec3& b, double r_in, double r_out) noexcept {
+// Squared, so that at most one square root is taken per segment: this runs for every segment
+// near the ring.
+double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_out) noexcept {
   const double za = a.z();
   const double zb = b.z();
   const double dz = (za > 0.0) == (zb > 0.0) && za != 0.0 && zb != 0.0 ? std::min(std::abs(za), std::abs(zb)) : 0.0;
-  const Eigen::Vector2d pa(a.x(), a.y());
-  const Eigen::Vector2d pb(b.x(), b.y());
-  const double rho_max = std::max(pa.norm(), pb.norm());
+  const double ra2 = a.x() * a.x() + a.y() * a.y();
+  const double rb2 = b.x() * b.x() + b.y() * b.y();
+  const double rho_max2 = std::max(ra2, rb2);
   double gap = 0.0;
-  if (rho_max < r_in) {
-    gap = r_in - rho_max;
+  if (rho_max2 < r_in * r_in) {
+    gap = r_in - std::sqrt(rho_max2);
   } else {
-    // Distance from the ring axis to the projected segment.
-    const Eigen::Vector2d e = pb - pa;
-    const double ee = e.squaredNorm();
-    const double t = ee > 0.0 ? std::clamp(-pa.dot(e) / ee, 0.0, 1.0) : 0.0;
-    const double rho_min = (pa + t * e).norm();
-    if (rho_min > r_out) gap = rho_min - r_out;
+    // Squared distance from the ring axis to the projected segment.
+    const double ex = b.x() - a.x();
+    const double ey = b.y() - a.y();
+    const double ee = ex * ex + ey * ey;
+    const double t = ee > 0.0 ? std::clamp(-(a.x() * ex + a.y() * ey) / ee, 0.0, 1.0) : 0.0;
+    const double px = a.x() + t * ex;
+    const double py = a.y() + t * ey;
+    const double rho_min2 = px * px + py * py;
+    if (rho_min2 > r_out * r_out) gap = std::sqrt(rho_min2) - r_out;
   }
-  return std::sqrt(gap * gap + dz * dz);
+  return gap * gap + dz * dz;
+}
+
+// Bits saying on which sides of the box [lo, hi] point p lies.
+unsigned outcode(const Vec3& p, const Vec3& lo, const Vec3& hi) noexcept {
+  return static_cast<unsigned>(p.x() < lo.x()) | static_cast<unsigned>(p.x() > hi.x()) << 1 |
+         static_cast<unsigned>(p.y() < lo.y()) << 2 | static_cast<unsigned>(p.y() > hi.y()) << 3 |
+         static_cast<unsigned>(p.z() < lo.z()) << 4 | static_cast<unsigned>(p.z() > hi.z()) << 5;
 }
 
 /// Keeps the closest point Bullet reports for one chord–segment pair (Bullet gives at most one
@@ -104,7 +116,9 @@ struct ChordCollector final : btDbvt::ICollide {
 };
 
 struct Candidate {
-  double bound;  // lower bound on the core distance (mm)
+  Vec3 a;        // segment start, ring frame (mm)
+  Vec3 b;        // segment end, ring frame (mm)
+  double bound_sq;  // squared lower bound on the core distance to the chord polygon (mm²)
   int segment;
 };
 
@@ -193,7 +207,10 @@ struct RingWireCollider::Impl {
   ContactResult query(const Pose& ring) noexcept {
     ContactResult out;
     out.separation = s.max_separation;
-    if (segments == 0) return out;
+    if (segments == 0) {
+      stats = {};
+      return out;
+    }
 
     const Eigen::Matrix3d rot = ring.q.normalized().toRotationMatrix();
     const Eigen::Matrix3d rot_t = rot.transpose();
@@ -210,34 +227,44 @@ struct RingWireCollider::Impl {
     const Vec3 lo = c.array() - reach;
     const Vec3 hi = c.array() + reach;
     std::size_t nc = 0;
+    std::size_t first = 0;
+    const double cut_sq = core_cut * core_cut;
+    // A segment misses the box exactly when both end points are beyond the same face.
+    unsigned code_b = outcode(points[0], lo, hi);
     for (std::size_t i = 0; i < segments; ++i) {
-      const Vec3& a = points[i];
-      const Vec3& b = points[i + 1];
-      if (std::min(a.x(), b.x()) > hi.x() || std::max(a.x(), b.x()) < lo.x() || std::min(a.y(), b.y()) > hi.y() ||
-          std::max(a.y(), b.y()) < lo.y() || std::min(a.z(), b.z()) > hi.z() || std::max(a.z(), b.z()) < lo.z())
-        continue;
-      const double bound = core_lower_bound(rot_t * (a - c), rot_t * (b - c), r_in, r_out);
-      if (bound < core_cut) candidates[nc++] = {bound, static_cast<int>(i)};
+      const unsigned code_a = code_b;
+      code_b = outcode(points[i + 1], lo, hi);
+      if ((code_a & code_b) != 0u) continue;
+      Candidate& cand = candidates[nc];
+      cand.a = rot_t * (points[i] - c);
+      cand.b = rot_t * (points[i + 1] - c);
+      cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out);
+      if (cand.bound_sq >= cut_sq) continue;
+      cand.segment = static_cast<int>(i);
+      if (nc == 0 || cand.bound_sq < candidates[first].bound_sq) first = nc;
+      ++nc;
     }
-    // Nearest-first so that `best` shrinks early and prunes the rest; (bound, index) is a total
-    // order, so the processing order (and hence tie-breaking) is fixed.
-    std::sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(nc),
-              [](const Candidate& x, const Candidate& y) {
-                return x.bound < y.bound || (x.bound == y.bound && x.segment < y.segment);
-              });
 
+    stats = {};
     bool found = false;
     btVector3 best_normal(0.0, 0.0, 0.0);
     btVector3 best_point(0.0, 0.0, 0.0);
     int best_segment = -1;
     int best_chord = -1;
     const btDbvt* tree = ring_shape->getDynamicAabbTree();
-    for (std::size_t j = 0; j < nc; ++j) {
-      if (candidates[j].bound - rsum >= best) break;
-      const auto i = static_cast<std::size_t>(candidates[j].segment);
+    // The candidate with the smallest bound first (lowest index among equals), so that `best`
+    // shrinks at once and prunes the rest; then the others in index order. The order, and hence
+    // the tie-breaking (first pair found wins), is fixed by the inputs alone.
+    for (std::size_t jj = 0; jj <= nc && nc > 0; ++jj) {
+      const std::size_t j = jj == 0 ? first : jj - 1;
+      if (jj > 0 && j == first) continue;
+      const Candidate& cand = candidates[j];
+      if (cand.bound_sq >= (best + rsum) * (best + rsum)) continue;
+      const auto i = static_cast<std::size_t>(cand.segment);
+      ++stats.tested_segments;
       // The narrowphase runs in the ring frame: the chord transforms are then constants.
       btTransform wire_tf;
-      const double half = capsule_transform(rot_t * (points[i] - c), rot_t * (points[i + 1] - c), wire_tf);
+      const double half = capsule_transform(cand.a, cand.b, wire_tf);
       btCapsuleShapeZ& capsule = *wire_shapes[i];
       capsule.setImplicitShapeDimensions(btVector3(s.wire_radius, s.wire_radius, half));
 
@@ -255,6 +282,7 @@ struct RingWireCollider::Impl {
                                     chord_tf[static_cast<std::size_t>(k)], -1, k);
         // Only pairs strictly closer than the best so far are reported.
         ClosestPointResult result(&w0, &w1, best);
+        ++stats.narrowphase_pairs;
         algorithm->processCollision(&w0, &w1, dispatch_info, &result);
         if (result.found && result.distance < best) {
           found = true;
@@ -266,6 +294,7 @@ struct RingWireCollider::Impl {
         }
       }
     }
+    stats.candidate_segments = static_cast<int>(nc);
     if (!found) return out;
 
     out.beyond_range = false;
@@ -302,6 +331,7 @@ struct RingWireCollider::Impl {
   std::vector<Vec3> points;
   std::vector<Candidate> candidates;
   std::vector<int> chord_hits;
+  CollisionQueryStats stats;
 };
 
 RingWireCollider::RingWireCollider(const CollisionSettings& settings, std::span<const Vec3> centreline) {
@@ -323,6 +353,7 @@ ContactResult RingWireCollider::step(std::span<const Vec3> centreline, const Pos
   return impl_->query(ring);
 }
 
+CollisionQueryStats RingWireCollider::last_query_stats() const noexcept { return impl_->stats; }
 const CollisionSettings& RingWireCollider::settings() const noexcept { return impl_->s; }
 int RingWireCollider::capacity() const noexcept { return static_cast<int>(impl_->capacity); }
 int RingWireCollider::segment_count() const noexcept { return static_cast<int>(impl_->segments); }

@@ -36,6 +36,16 @@ struct ContactResult {
   int chord = -1;
 };
 
+/// Work done by the last query, for profiling and tests.
+struct CollisionQueryStats {
+  /// Wire segments whose lower bound put them within range.
+  int candidate_segments = 0;
+  /// Segments whose capsule was re-posed and tested against the ring's chord tree.
+  int tested_segments = 0;
+  /// Chord–segment capsule pairs handed to Bullet's narrowphase.
+  int narrowphase_pairs = 0;
+};
+
 /// Ring–wire collider. Per-tick calls are noexcept, allocation-free and deterministic: the answer
 /// depends only on the latest centreline and the ring pose (no history is carried between
 /// queries). Not thread-safe; one instance per session.
@@ -61,6 +71,8 @@ class RingWireCollider {
   /// update_wire(centreline) then query(ring).
   ContactResult step(std::span<const Vec3> centreline, const Pose& ring) noexcept;
 
+  /// Work done by the last query().
+  CollisionQueryStats last_query_stats() const noexcept;
   /// Settings in use.
   const CollisionSettings& settings() const noexcept;
   /// Maximum number of wire segments accepted.
