@@ -77,13 +77,6 @@ double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_o
   return gap * gap + dz * dz;
 }
 
-// Bits saying on which sides of the box [lo, hi] point p lies.
-unsigned outcode(const Vec3& p, const Vec3& lo, const Vec3& hi) noexcept {
-  return static_cast<unsigned>(p.x() < lo.x()) | static_cast<unsigned>(p.x() > hi.x()) << 1 |
-         static_cast<unsigned>(p.y() < lo.y()) << 2 | static_cast<unsigned>(p.y() > hi.y()) << 3 |
-         static_cast<unsigned>(p.z() < lo.z()) << 4 | static_cast<unsigned>(p.z() > hi.z()) << 5;
-}
-
 /// Keeps the closest point Bullet reports for one chord–segment pair (Bullet gives at most one
 /// for two capsules) instead of storing it in a persistent manifold, so no history is kept.
 class ClosestPointResult final : public btManifoldResult {
@@ -199,7 +192,13 @@ struct RingWireCollider::Impl {
       return false;
     }
     const std::size_t n = std::min(centreline.size() - 1, capacity);
-    std::copy(centreline.begin(), centreline.begin() + static_cast<std::ptrdiff_t>(n + 1), points.begin());
+    double longest_sq = 0.0;
+    points[0] = centreline[0];
+    for (std::size_t i = 1; i <= n; ++i) {
+      points[i] = centreline[i];
+      longest_sq = std::max(longest_sq, (points[i] - points[i - 1]).squaredNorm());
+    }
+    longest = std::sqrt(longest_sq);
     segments = n;
     return n == centreline.size() - 1;
   }
@@ -220,27 +219,32 @@ struct RingWireCollider::Impl {
     double best = s.max_separation;
     const double core_cut = best + rsum;
 
-    // Broadphase: one linear pass over the segments against the box around the ring's reach.
-    // It costs about as much as copying the centreline, whereas keeping a tree of all segments
-    // current would mean re-posing every capsule every tick.
+    // Broadphase: a pass along the centreline that jumps over the far parts. Any point within
+    // core_cut of the chord polygon is within `reach` of the ring centre, so segment i matters
+    // only if |p_i − c| ≤ reach + L (L: the longest segment); and if |p_i − c| = d exceeds that,
+    // the next floor((d − reach − L) / L) points do too, as each step moves at most L. Keeping a
+    // tree of all segments current instead would mean re-posing every capsule every tick.
     const double reach = r_out + core_cut;
-    const Vec3 lo = c.array() - reach;
-    const Vec3 hi = c.array() + reach;
+    const double near = reach + longest + 1e-9 * (1.0 + reach);
+    const double near_sq = near * near;
+    const double inv_step = longest > 0.0 ? 1.0 / longest : 0.0;
     std::size_t nc = 0;
     std::size_t first = 0;
     const double cut_sq = core_cut * core_cut;
-    // A segment misses the box exactly when both end points are beyond the same face.
-    unsigned code_b = outcode(points[0], lo, hi);
-    for (std::size_t i = 0; i < segments; ++i) {
-      const unsigned code_a = code_b;
-      code_b = outcode(points[i + 1], lo, hi);
-      if ((code_a & code_b) != 0u) continue;
+    for (std::size_t i = 0; i < segments;) {
+      const double d_sq = (points[i] - c).squaredNorm();
+      if (d_sq > near_sq) {
+        const double skip = longest > 0.0 ? std::floor((std::sqrt(d_sq) - near) * inv_step) : 1e18;
+        i += 1 + (skip < 1e9 ? static_cast<std::size_t>(std::max(skip, 0.0)) : segments);
+        continue;
+      }
       Candidate& cand = candidates[nc];
       cand.a = rot_t * (points[i] - c);
       cand.b = rot_t * (points[i + 1] - c);
       cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out);
-      if (cand.bound_sq >= cut_sq) continue;
       cand.segment = static_cast<int>(i);
+      ++i;
+      if (cand.bound_sq >= cut_sq) continue;
       if (nc == 0 || cand.bound_sq < candidates[first].bound_sq) first = nc;
       ++nc;
     }
@@ -328,6 +332,7 @@ struct RingWireCollider::Impl {
   btNodeStack stack;
   std::size_t capacity = 0;
   std::size_t segments = 0;
+  double longest = 0.0;  // longest segment of the current centreline (mm)
   std::vector<Vec3> points;
   std::vector<Candidate> candidates;
   std::vector<int> chord_hits;

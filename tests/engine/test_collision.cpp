@@ -381,3 +381,27 @@ TEST(RingWireCollider, DeterministicRepeatIsBitIdentical) {
 }
 
 }  // namespace
+
+namespace {
+
+// Uneven segments: dense far away, one long segment through the ring. The broadphase's jumps
+// (bounded by the longest segment) must not skip it, nor short segments after long ones.
+TEST(RingWireCollider, UnevenSegmentsAreNotSkipped) {
+  std::vector<Vec3> wire;
+  for (int i = 0; i <= 200; ++i) wire.emplace_back(0.0, 0.0, -300.0 + i * 0.5);  // z in [-300, -200]
+  wire.emplace_back(0.0, 0.0, 100.0);                                            // one 300 mm segment
+  for (int i = 1; i <= 200; ++i) wire.emplace_back(0.0, 0.0, 100.0 + i * 0.5);
+  sh::RingWireCollider col(sh::CollisionSettings{}, wire);
+  sh::ContactResult r = col.query(sh::Pose{});
+  ASSERT_FALSE(r.beyond_range);
+  EXPECT_NEAR(r.separation, 3.0, 0.05);
+  EXPECT_EQ(r.segment, 200);
+  sh::Pose at_end;
+  at_end.p = Vec3(2.0, 0.0, 150.0);  // among the short segments after the long one
+  r = col.query(at_end);
+  ASSERT_FALSE(r.beyond_range);
+  EXPECT_NEAR(r.separation, 1.0, 0.05);
+  EXPECT_GT(r.segment, 200);
+}
+
+}  // namespace
