@@ -1,0 +1,367 @@
+#include "steadyhand/engine/collision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "steadyhand/engine/ring_geometry.hpp"
+
+// Bullet's headers are not warning-clean under -Wall -Wextra -Wpedantic.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wunused-variable"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Woverloaded-virtual"
+#include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btCapsuleShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#pragma GCC diagnostic pop
+
+namespace sh {
+namespace {
+
+btVector3 to_bt(const Vec3& v) noexcept { return btVector3(v.x(), v.y(), v.z()); }
+Vec3 to_vec(const btVector3& v) noexcept { return Vec3(v.x(), v.y(), v.z()); }
+
+/// Transform placing a Z-capsule's core on segment [a, b]; returns the half length (mm).
+double capsule_transform(const Vec3& a, const Vec3& b, btTransform& tf) noexcept {
+  const Vec3 d = b - a;
+  const double len = d.norm();
+  const Vec3 axis = len > 0.0 ? Vec3(d / len) : Vec3::UnitZ();
+  const Vec3 helper = std::abs(axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 u = helper.cross(axis).normalized();
+  const Vec3 v = axis.cross(u);
+  tf.setBasis(btMatrix3x3(u.x(), v.x(), axis.x(), u.y(), v.y(), axis.y(), u.z(), v.z(), axis.z()));
+  tf.setOrigin(to_bt(0.5 * (a + b)));
+  return 0.5 * len;
+}
+
+// Squared lower bound (mm²) on the distance from segment [a, b] (ring frame) to any point of
+// the chord polygon, which lies in the plane z = 0 within the annulus r_in ≤ ρ ≤ r_out. For y on
+// the segment and x on the polygon, |y − x|² ≥ (ρ(y) − |x|)² + z(y)², and the segment's ρ and z
+// ranges bound each term from below. Tight enough to prune all but the segments nearest the
+// ring plane when the ring is threaded, where every chord is equally near and must be tested.
+// Squared, so that at most one square root is taken per segment: this runs for every segment
+// near the ring.
+double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_out) noexcept {
+  const double za = a.z();
+  const double zb = b.z();
+  const double dz = (za > 0.0) == (zb > 0.0) && za != 0.0 && zb != 0.0 ? std::min(std::abs(za), std::abs(zb)) : 0.0;
+  const double ra2 = a.x() * a.x() + a.y() * a.y();
+  const double rb2 = b.x() * b.x() + b.y() * b.y();
+  const double rho_max2 = std::max(ra2, rb2);
+  double gap = 0.0;
+  if (rho_max2 < r_in * r_in) {
+    gap = r_in - std::sqrt(rho_max2);
+  } else {
+    // Squared distance from the ring axis to the projected segment.
+    const double ex = b.x() - a.x();
+    const double ey = b.y() - a.y();
+    const double ee = ex * ex + ey * ey;
+    const double t = ee > 0.0 ? std::clamp(-(a.x() * ex + a.y() * ey) / ee, 0.0, 1.0) : 0.0;
+    const double px = a.x() + t * ex;
+    const double py = a.y() + t * ey;
+    const double rho_min2 = px * px + py * py;
+    if (rho_min2 > r_out * r_out) gap = std::sqrt(rho_min2) - r_out;
+  }
+  return gap * gap + dz * dz;
+}
+
+/// Keeps the closest point Bullet reports for one chord–segment pair (Bullet gives at most one
+/// for two capsules) instead of storing it in a persistent manifold, so no history is kept.
+class ClosestPointResult final : public btManifoldResult {
+ public:
+  ClosestPointResult(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1, double threshold) noexcept
+      : btManifoldResult(w0, w1) {
+    m_closestPointDistanceThreshold = threshold;
+  }
+  void addContactPoint(const btVector3& normal_on_b, const btVector3& point_on_b, btScalar distance) override {
+    if (!found || distance < this->distance) {
+      found = true;
+      this->distance = distance;
+      normal = normal_on_b;
+      point = point_on_b;
+    }
+  }
+  bool found = false;
+  double distance = 0.0;
+  btVector3 normal{0.0, 0.0, 0.0};
+  btVector3 point{0.0, 0.0, 0.0};
+};
+
+/// Collects the chord indices whose tree leaves overlap a query box, into preallocated storage.
+struct ChordCollector final : btDbvt::ICollide {
+  using btDbvt::ICollide::Process;
+  explicit ChordCollector(int* out) noexcept : hits(out) {}
+  void Process(const btDbvtNode* leaf) override { hits[count++] = leaf->dataAsInt; }
+  int* hits;
+  int count = 0;
+};
+
+struct Candidate {
+  Vec3 a;        // segment start, ring frame (mm)
+  Vec3 b;        // segment end, ring frame (mm)
+  double bound_sq;  // squared lower bound on the core distance to the chord polygon (mm²)
+  int segment;
+};
+
+btDefaultCollisionConstructionInfo small_pools() {
+  // One algorithm and no Bullet-owned manifold are ever used: keep Bullet's pools tiny.
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 4;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 4;
+  return info;
+}
+
+void validate(const CollisionSettings& s) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("CollisionSettings: ") + what);
+  };
+  need(std::isfinite(s.ring_inner_radius) && s.ring_inner_radius > 0.0, "ring_inner_radius must be > 0");
+  need(std::isfinite(s.ring_tube_radius) && s.ring_tube_radius > 0.0, "ring_tube_radius must be > 0");
+  need(std::isfinite(s.wire_radius) && s.wire_radius > 0.0, "wire_radius must be > 0");
+  need(std::isfinite(s.max_separation) && s.max_separation > 0.0, "max_separation must be > 0");
+  need(s.chord_count >= 3 && s.chord_count <= 4096, "chord_count must be in [3, 4096]");
+  need(s.max_segments >= 1, "max_segments must be >= 1");
+}
+
+}  // namespace
+
+struct RingWireCollider::Impl {
+  explicit Impl(const CollisionSettings& settings, std::size_t initial_segments)
+      : s(settings), config(small_pools()), dispatcher(&config) {
+    major = s.ring_inner_radius + s.ring_tube_radius;
+    r_out = chord_circle_radius(major, s.chord_count);
+    r_in = r_out * std::cos(std::numbers::pi / static_cast<double>(s.chord_count));
+    deviation = chord_deviation_bound(major, s.chord_count);
+
+    // Ring: one capsule per chord of the polygon inscribed in circle r_out, in a compound whose
+    // dynamic AABB tree (built once; the ring is rigid) serves as the chord midphase.
+    ring_shape = std::make_unique<btCompoundShape>(true, s.chord_count);
+    chord_tf.resize(static_cast<std::size_t>(s.chord_count));
+    for (int k = 0; k < s.chord_count; ++k) {
+      const ChordSegment seg = chord_segment(major, s.chord_count, k);
+      const double half = capsule_transform(seg.a, seg.b, chord_tf[static_cast<std::size_t>(k)]);
+      chord_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.ring_tube_radius, 2.0 * half));
+      ring_shape->addChildShape(chord_tf[static_cast<std::size_t>(k)], chord_shapes.back().get());
+    }
+    ring_shape->recalculateLocalAabb();
+
+    // Wire: one capsule per segment (radius = margin = wire radius). Only the segments near the
+    // ring are re-posed and resized, lazily in query(), because that costs more than the query.
+    capacity = std::max<std::size_t>(static_cast<std::size_t>(s.max_segments), initial_segments);
+    wire_shapes.reserve(capacity);
+    for (std::size_t i = 0; i < capacity; ++i) wire_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.wire_radius, 0.0));
+    points.resize(capacity + 1);
+    candidates.resize(capacity);
+    chord_hits.resize(static_cast<std::size_t>(s.chord_count));
+    stack.reserve(4 * s.chord_count + 64);
+
+    ring_object.setCollisionShape(ring_shape.get());
+    wire_object.setCollisionShape(wire_shapes.front().get());
+    // A manifold of our own with zero breaking threshold: Bullet's capsule–capsule test then
+    // reports a pair exactly when its distance is below the result's closest-point threshold.
+    manifold = std::make_unique<btPersistentManifold>(&ring_object, &wire_object, 0, 0.0, 0.0);
+    const btTransform identity = btTransform::getIdentity();
+    btCollisionObjectWrapper w0(nullptr, chord_shapes.front().get(), &ring_object, identity, -1, 0);
+    btCollisionObjectWrapper w1(nullptr, wire_shapes.front().get(), &wire_object, identity, -1, 0);
+    algorithm = dispatcher.findAlgorithm(&w0, &w1, manifold.get(), BT_CLOSEST_POINT_ALGORITHMS);
+    if (algorithm == nullptr) throw std::runtime_error("Bullet has no capsule-capsule closest-point algorithm");
+  }
+
+  ~Impl() {
+    algorithm->~btCollisionAlgorithm();
+    dispatcher.freeCollisionAlgorithm(algorithm);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  bool update_wire(std::span<const Vec3> centreline) noexcept {
+    if (centreline.size() < 2) {
+      segments = 0;
+      return false;
+    }
+    const std::size_t n = std::min(centreline.size() - 1, capacity);
+    double longest_sq = 0.0;
+    points[0] = centreline[0];
+    for (std::size_t i = 1; i <= n; ++i) {
+      points[i] = centreline[i];
+      longest_sq = std::max(longest_sq, (points[i] - points[i - 1]).squaredNorm());
+    }
+    longest = std::sqrt(longest_sq);
+    segments = n;
+    return n == centreline.size() - 1;
+  }
+
+  ContactResult query(const Pose& ring) noexcept {
+    ContactResult out;
+    out.separation = s.max_separation;
+    if (segments == 0) {
+      stats = {};
+      return out;
+    }
+
+    const Eigen::Matrix3d rot = ring.q.normalized().toRotationMatrix();
+    const Eigen::Matrix3d rot_t = rot.transpose();
+    const Vec3 c = ring.p;
+    const double rsum = s.ring_tube_radius + s.wire_radius;
+    // best: surface distance every new pair must beat (starts at the measuring range).
+    double best = s.max_separation;
+    const double core_cut = best + rsum;
+
+    // Broadphase: a pass along the centreline that jumps over the far parts. Any point within
+    // core_cut of the chord polygon is within `reach` of the ring centre, so segment i matters
+    // only if |p_i − c| ≤ reach + L (L: the longest segment); and if |p_i − c| = d exceeds that,
+    // the next floor((d − reach − L) / L) points do too, as each step moves at most L. Keeping a
+    // tree of all segments current instead would mean re-posing every capsule every tick.
+    const double reach = r_out + core_cut;
+    const double near = reach + longest + 1e-9 * (1.0 + reach);
+    const double near_sq = near * near;
+    const double inv_step = longest > 0.0 ? 1.0 / longest : 0.0;
+    std::size_t nc = 0;
+    std::size_t first = 0;
+    const double cut_sq = core_cut * core_cut;
+    for (std::size_t i = 0; i < segments;) {
+      const double d_sq = (points[i] - c).squaredNorm();
+      if (d_sq > near_sq) {
+        const double skip = longest > 0.0 ? std::floor((std::sqrt(d_sq) - near) * inv_step) : 1e18;
+        i += 1 + (skip < 1e9 ? static_cast<std::size_t>(std::max(skip, 0.0)) : segments);
+        continue;
+      }
+      Candidate& cand = candidates[nc];
+      cand.a = rot_t * (points[i] - c);
+      cand.b = rot_t * (points[i + 1] - c);
+      cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out);
+      cand.segment = static_cast<int>(i);
+      ++i;
+      if (cand.bound_sq >= cut_sq) continue;
+      if (nc == 0 || cand.bound_sq < candidates[first].bound_sq) first = nc;
+      ++nc;
+    }
+
+    stats = {};
+    bool found = false;
+    btVector3 best_normal(0.0, 0.0, 0.0);
+    btVector3 best_point(0.0, 0.0, 0.0);
+    int best_segment = -1;
+    int best_chord = -1;
+    const btDbvt* tree = ring_shape->getDynamicAabbTree();
+    // The candidate with the smallest bound first (lowest index among equals), so that `best`
+    // shrinks at once and prunes the rest; then the others in index order. The order, and hence
+    // the tie-breaking (first pair found wins), is fixed by the inputs alone.
+    for (std::size_t jj = 0; jj <= nc && nc > 0; ++jj) {
+      const std::size_t j = jj == 0 ? first : jj - 1;
+      if (jj > 0 && j == first) continue;
+      const Candidate& cand = candidates[j];
+      if (cand.bound_sq >= (best + rsum) * (best + rsum)) continue;
+      const auto i = static_cast<std::size_t>(cand.segment);
+      ++stats.tested_segments;
+      // The narrowphase runs in the ring frame: the chord transforms are then constants.
+      btTransform wire_tf;
+      const double half = capsule_transform(cand.a, cand.b, wire_tf);
+      btCapsuleShapeZ& capsule = *wire_shapes[i];
+      capsule.setImplicitShapeDimensions(btVector3(s.wire_radius, s.wire_radius, half));
+
+      btVector3 box_min;
+      btVector3 box_max;
+      capsule.getAabb(wire_tf, box_min, box_max);
+      const btVector3 grow(best, best, best);
+      ChordCollector collector(chord_hits.data());
+      tree->collideTVNoStackAlloc(tree->m_root, btDbvtVolume::FromMM(box_min - grow, box_max + grow), stack, collector);
+
+      btCollisionObjectWrapper w1(nullptr, &capsule, &wire_object, wire_tf, -1, static_cast<int>(i));
+      for (int h = 0; h < collector.count; ++h) {
+        const int k = chord_hits[static_cast<std::size_t>(h)];
+        btCollisionObjectWrapper w0(nullptr, chord_shapes[static_cast<std::size_t>(k)].get(), &ring_object,
+                                    chord_tf[static_cast<std::size_t>(k)], -1, k);
+        // Only pairs strictly closer than the best so far are reported.
+        ClosestPointResult result(&w0, &w1, best);
+        ++stats.narrowphase_pairs;
+        algorithm->processCollision(&w0, &w1, dispatch_info, &result);
+        if (result.found && result.distance < best) {
+          found = true;
+          best = result.distance;
+          best_normal = result.normal;
+          best_point = result.point;
+          best_segment = static_cast<int>(i);
+          best_chord = k;
+        }
+      }
+    }
+    stats.candidate_segments = static_cast<int>(nc);
+    if (!found) return out;
+
+    out.beyond_range = false;
+    out.contact = best <= 0.0;
+    out.separation = std::max(best, 0.0);
+    out.penetration = std::max(-best, 0.0);
+    out.normal = rot * to_vec(best_normal);
+    out.point_on_wire = rot * to_vec(best_point) + c;
+    out.point_on_ring = out.point_on_wire + best * out.normal;
+    out.segment = best_segment;
+    out.chord = best_chord;
+    return out;
+  }
+
+  CollisionSettings s;
+  double major = 0.0;
+  double r_in = 0.0;
+  double r_out = 0.0;
+  double deviation = 0.0;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher;
+  std::vector<std::unique_ptr<btCapsuleShapeZ>> chord_shapes;
+  std::vector<btTransform> chord_tf;
+  std::unique_ptr<btCompoundShape> ring_shape;
+  std::vector<std::unique_ptr<btCapsuleShapeZ>> wire_shapes;
+  btCollisionObject ring_object;
+  btCollisionObject wire_object;
+  std::unique_ptr<btPersistentManifold> manifold;
+  btCollisionAlgorithm* algorithm = nullptr;
+  btDispatcherInfo dispatch_info;
+  btNodeStack stack;
+  std::size_t capacity = 0;
+  std::size_t segments = 0;
+  double longest = 0.0;  // longest segment of the current centreline (mm)
+  std::vector<Vec3> points;
+  std::vector<Candidate> candidates;
+  std::vector<int> chord_hits;
+  CollisionQueryStats stats;
+};
+
+RingWireCollider::RingWireCollider(const CollisionSettings& settings, std::span<const Vec3> centreline) {
+  validate(settings);
+  impl_ = std::make_unique<Impl>(settings, centreline.size() > 1 ? centreline.size() - 1 : 0);
+  impl_->update_wire(centreline);
+}
+
+RingWireCollider::~RingWireCollider() = default;
+RingWireCollider::RingWireCollider(RingWireCollider&&) noexcept = default;
+RingWireCollider& RingWireCollider::operator=(RingWireCollider&&) noexcept = default;
+
+bool RingWireCollider::update_wire(std::span<const Vec3> centreline) noexcept { return impl_->update_wire(centreline); }
+
+ContactResult RingWireCollider::query(const Pose& ring) noexcept { return impl_->query(ring); }
+
+ContactResult RingWireCollider::step(std::span<const Vec3> centreline, const Pose& ring) noexcept {
+  impl_->update_wire(centreline);
+  return impl_->query(ring);
+}
+
+CollisionQueryStats RingWireCollider::last_query_stats() const noexcept { return impl_->stats; }
+const CollisionSettings& RingWireCollider::settings() const noexcept { return impl_->s; }
+int RingWireCollider::capacity() const noexcept { return static_cast<int>(impl_->capacity); }
+int RingWireCollider::segment_count() const noexcept { return static_cast<int>(impl_->segments); }
+double RingWireCollider::ring_deviation_bound() const noexcept { return impl_->deviation; }
+
+}  // namespace sh
