@@ -1,0 +1,75 @@
+#pragma once
+/// Closest point on a polyline centreline: the paper's exhaustive search over all segments, and
+/// a pruned search (AABB tree over runs of consecutive segments) that returns the identical answer.
+///
+/// Both searches rank segment i by the squared distance d²_i from x to segment_closest(P_i, P_{i+1},
+/// x), computed by the same function, and pick the smallest d²; at equal d² the LOWEST segment
+/// index wins. The tree only skips segments whose distance provably exceeds the best found (with
+/// a safety margin for rounding), so it returns the same segment, t and point bit for bit.
+#include "steadyhand/constraints/types.hpp"
+
+#include <span>
+#include <vector>
+
+namespace sh {
+
+/// The closest point of a centreline to a query point.
+struct ClosestPoint {
+  /// Segment index i: the point lies on P_i P_{i+1}. −1 when the polyline had < 2 points.
+  int segment = -1;
+  /// Position along the segment, in [0, 1].
+  double t = 0.0;
+  /// The closest point, mm (world).
+  Vec3 point = Vec3::Zero();
+  /// Unit direction of the segment P_i → P_{i+1} (+z for a zero-length segment).
+  Vec3 tangent = Vec3::UnitZ();
+  /// Distance from the query point, mm.
+  double distance = 0.0;
+  /// Arc length from P_0 to the point along the polyline, mm.
+  double arc_length = 0.0;
+};
+
+/// Writes the cumulative arc lengths, mm: out[0] = 0, out[j+1] = out[j] + ‖P_{j+1} − P_j‖
+/// (the summation order every function of this header uses). out.size() == pts.size().
+void cumulative_arc_length(std::span<const Vec3> pts, std::span<double> out) noexcept;
+
+/// The paper's search: every segment of the polyline pts (≥ 2 points) in index order.
+ClosestPoint closest_point_exhaustive(std::span<const Vec3> pts, const Vec3& x) noexcept;
+
+/// An AABB tree over a polyline for fast closest-point queries with the exhaustive answer.
+/// Leaves hold kLeafSegments consecutive segments (consecutive segments of a curve are close in
+/// space, so a balanced tree over index ranges is a good hierarchy and rebuilds in O(n)).
+class ClosestPointIndex {
+ public:
+  static constexpr int kLeafSegments = 8;
+
+  /// Preallocates for polylines of up to max_points points (≥ 2).
+  explicit ClosestPointIndex(int max_points);
+
+  /// Copies pts (2 ≤ size ≤ max_points, else the index becomes empty) and rebuilds the boxes and
+  /// arc lengths. No allocation.
+  void rebuild(std::span<const Vec3> pts) noexcept;
+
+  /// The same result as closest_point_exhaustive(points(), x), bit for bit. `hint` (a segment,
+  /// e.g. the previous answer's; ignored when out of range) is searched first so that the bound
+  /// is tight from the start; it never changes the result. No allocation.
+  ClosestPoint query(const Vec3& x, int hint = -1) const noexcept;
+
+  std::span<const Vec3> points() const noexcept { return {pts_.data(), static_cast<std::size_t>(n_points_)}; }
+  /// Cumulative arc lengths of points(), mm (see cumulative_arc_length).
+  std::span<const double> arc_lengths() const noexcept { return {arc_.data(), static_cast<std::size_t>(n_points_)}; }
+
+ private:
+  struct Box {
+    Vec3 lo, hi;
+  };
+  int max_points_;
+  int n_points_ = 0;
+  int n_leaves_ = 0;
+  int leaf_base_ = 1;  // index of the first leaf node in the implicit tree (a power of two)
+  std::vector<Vec3> pts_;
+  std::vector<double> arc_;
+  std::vector<Box> nodes_;  // implicit binary tree: node k has children 2k, 2k+1; root 1
+};
+
+}  // namespace sh

@@ -1,0 +1,74 @@
+#pragma once
+/// The game's moving pathway: a wire whose centreline is a cardinal spline through control points
+/// that random-walk inside boxes around their rest positions.
+///
+/// A pathway is specified by a TOML file (see pathway_spec.hpp for the parser):
+///
+///     name     = "S-curve"          # required, non-empty string
+///     tension  = 0.0                # optional, 0 ≤ tension < 1 (0 = Catmull–Rom), default 0
+///     segments = 400                # optional integer in [1, 100000]: centreline segments
+///     points   = [[x, y, z], ...]   # required: ≥ 4 rest control points, mm, finite
+///     [walk]                        # optional table, every key optional
+///     speed_mm_s = 20.0             # control-point speed, mm/s, ≥ 0
+///     bound_mm   = 15.0             # each point stays in the box ±bound_mm (per axis) around
+///                                   # its rest position, mm, ≥ 0
+///     turn_rate  = 1.0              # direction diffusion, rad/√s, ≥ 0: the walk direction's
+///                                   # autocorrelation decays as exp(−turn_rate²·t)
+///     seed       = 1                # integer ≥ 0
+///
+/// Each tick: step(dt) moves every control point (BoundedWalk), resamples the spline into
+/// `segments` segments (segments + 1 points, evenly spaced in the spline parameter; ends padded by
+/// reflection, see spline.hpp), recomputes cumulative arc lengths and rebuilds the closest-point
+/// index. Nothing in step() or the accessors allocates.
+#include "steadyhand/engine/closest_point.hpp"
+#include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/walk.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sh {
+
+class Pathway {
+ public:
+  /// Validates spec (std::invalid_argument with pathway_spec_error's message when invalid),
+  /// preallocates everything and samples the rest-pose centreline.
+  explicit Pathway(PathwaySpec spec);
+
+  /// Advances the walk by dt seconds and updates the centreline. No allocation.
+  void step(double dt) noexcept;
+
+  const PathwaySpec& spec() const noexcept { return spec_; }
+  /// Current control points, mm.
+  std::span<const Vec3> control_points() const noexcept { return walk_.points(); }
+  /// The walk's state (offsets, directions, generators, time).
+  const WalkState& walk_state() const noexcept { return walk_.state(); }
+  /// Simulated time since construction, s.
+  double time() const noexcept { return walk_.state().time_s; }
+
+  /// The centreline polyline: segments + 1 points, mm.
+  std::span<const Vec3> centreline_points() const noexcept { return centre_; }
+  /// Cumulative arc length at each centreline point, mm (first 0, last == length()).
+  std::span<const double> arc_lengths() const noexcept { return index_.arc_lengths(); }
+  /// Total centreline length, mm.
+  double length() const noexcept { return index_.arc_lengths().back(); }
+
+  /// The closest centreline point to x (mm): identical to closest_point_exhaustive over
+  /// centreline_points(), found through the AABB tree; `hint` as in ClosestPointIndex::query.
+  ClosestPoint closest_point(const Vec3& x, int hint = -1) const noexcept { return index_.query(x, hint); }
+
+  /// A 64-bit digest of the whole mutable state (control-point offsets and directions bit
+  /// patterns, generator states, time), by our own mixing: equal states give equal hashes.
+  std::uint64_t state_hash() const noexcept;
+
+ private:
+  void update_centreline() noexcept;
+
+  PathwaySpec spec_;
+  BoundedWalk walk_;
+  std::vector<Vec3> centre_;
+  ClosestPointIndex index_;
+};
+
+}  // namespace sh

@@ -1,0 +1,48 @@
+#pragma once
+/// The engine's only source of randomness: xoshiro256** seeded through SplitMix64, with our own
+/// uniform and normal transforms, so that a seed gives the same numbers on every machine and
+/// compiler (no std::*_distribution, no libm transcendental functions).
+#include <array>
+#include <cstdint>
+
+namespace sh {
+
+/// Deterministic pseudo-random generator (xoshiro256**, Blackman & Vigna 2018).
+/// Every member is noexcept and allocation-free, so it may be used inside per-tick functions.
+class Rng {
+ public:
+  /// The four state words are the first four outputs of SplitMix64 started at `seed`.
+  explicit Rng(std::uint64_t seed = 0) noexcept;
+
+  /// The next raw 64-bit output.
+  std::uint64_t next_u64() noexcept;
+
+  /// Uniform in [0, 1): the top 53 bits of next_u64() times 2⁻⁵³ (exact, every value a
+  /// multiple of 2⁻⁵³).
+  double uniform() noexcept;
+
+  /// Uniform in [a, b): a + (b − a)·uniform().
+  double uniform(double a, double b) noexcept;
+
+  /// Standard normal (mean 0, variance 1) by Marsaglia's polar method. Only the first of the two
+  /// values the method yields is returned, so the generator's whole state stays in state().
+  /// Uses sqrt (exact in IEEE 754) and our own deterministic logarithm, never std::log.
+  double normal() noexcept;
+
+  /// The four state words, e.g. for hashing a simulation state.
+  const std::array<std::uint64_t, 4>& state() const noexcept { return s_; }
+
+  /// A seed for an independent child stream `stream` of `seed` (SplitMix64 finaliser over both),
+  /// e.g. one generator per control point: Rng(Rng::derive(seed, i)).
+  static std::uint64_t derive(std::uint64_t seed, std::uint64_t stream) noexcept;
+
+ private:
+  std::array<std::uint64_t, 4> s_{};
+};
+
+/// Natural logarithm of a positive finite double from + − × ÷ only (range reduction by the
+/// exponent, then the atanh series), so its result is identical on every IEEE 754 machine.
+/// Absolute error below 1e-15 for x in [2⁻⁵³, 1]. Returns −inf for 0, NaN for x < 0 or NaN.
+double deterministic_log(double x) noexcept;
+
+}  // namespace sh

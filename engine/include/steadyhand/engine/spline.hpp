@@ -1,0 +1,28 @@
+#pragma once
+/// Cardinal splines (Catmull–Rom family) through K ≥ 2 control points, open curve.
+///
+/// The curve parameter u runs over [0, K−1]; the piece i ∈ [0, K−2] joins P_i (u = i) and P_{i+1}
+/// (u = i + 1) as a cubic Hermite curve with end tangents (d/du)
+///   m_i = (1 − tension)/2 · (P_{i+1} − P_{i−1}),
+/// so tension 0 is the Catmull–Rom spline and tension 1 stops at every control point.
+/// Ends are padded by REFLECTION: P_{−1} = 2P_0 − P_1 and P_K = 2P_{K−1} − P_{K−2}, so that
+/// m_0 = (1 − tension)(P_1 − P_0), and collinear evenly spaced points give a straight line
+/// (at uniform speed for tension 0) right to the ends.
+/// Lengths in mm; derivatives in mm per unit of u.
+#include "steadyhand/constraints/types.hpp"
+
+#include <span>
+
+namespace sh {
+
+/// Position at parameter u (clamped to [0, K−1]). Requires ctrl.size() ≥ 2.
+Vec3 spline_position(std::span<const Vec3> ctrl, double tension, double u) noexcept;
+
+/// dP/du at parameter u (clamped to [0, K−1]); at an interior control point the two pieces agree.
+Vec3 spline_derivative(std::span<const Vec3> ctrl, double tension, double u) noexcept;
+
+/// Samples the curve at out.size() parameters evenly spaced in u from 0 to K−1 inclusive
+/// (u_j = j·(K−1)/(n−1)); out.size() ≥ 2. Writes into `out` only: no allocation.
+void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> out) noexcept;
+
+}  // namespace sh

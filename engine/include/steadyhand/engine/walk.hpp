@@ -1,0 +1,63 @@
+#pragma once
+/// The bounded random walk that moves a pathway's control points.
+#include "steadyhand/constraints/types.hpp"
+#include "steadyhand/engine/rng.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sh {
+
+/// Parameters of the walk (the [walk] table of a pathway file).
+struct WalkParams {
+  /// Speed of every control point, mm/s (≥ 0). Constant except on a tick that reflects off a wall.
+  double speed_mm_s = 20.0;
+  /// Half-width of the BOX around each rest position, mm (≥ 0): every coordinate of the offset
+  /// from rest stays in [−bound_mm, +bound_mm]. 0 keeps the point at rest.
+  double bound_mm = 15.0;
+  /// How fast the walk direction turns, rad/√s (≥ 0): rotational diffusion of the unit direction,
+  /// whose autocorrelation decays as exp(−turn_rate²·t). 0 walks in straight lines between walls.
+  double turn_rate = 1.0;
+  /// Seed of the walk; point i draws from Rng(Rng::derive(seed, i)).
+  std::uint64_t seed = 1;
+};
+
+/// State of the walk: everything that changes, apart from the constant rest positions.
+struct WalkState {
+  /// Offset of each control point from its rest position, mm; each coordinate in ±bound_mm.
+  std::vector<Vec3> offset;
+  /// Unit walk direction of each control point.
+  std::vector<Vec3> direction;
+  /// Current control points = rest + offset, mm.
+  std::vector<Vec3> points;
+  /// One generator per control point.
+  std::vector<Rng> rng;
+  /// Simulated time, s.
+  double time_s = 0.0;
+};
+
+/// K control points walking at constant speed in smoothly turning directions, each confined to
+/// a box of half-width bound_mm around its rest position by specular reflection off the walls.
+class BoundedWalk {
+ public:
+  /// Starts every point at rest with a direction uniform on the sphere. Throws
+  /// std::invalid_argument for a negative or non-finite parameter or no points.
+  BoundedWalk(std::span<const Vec3> rest, const WalkParams& params);
+
+  /// Advances every point by dt seconds (dt ≥ 0; ≤ bound_mm/speed_mm_s keeps a reflection within
+  /// one wall crossing, and the box is enforced regardless). No allocation.
+  void step(double dt) noexcept;
+
+  const WalkParams& params() const noexcept { return params_; }
+  std::span<const Vec3> rest_points() const noexcept { return rest_; }
+  std::span<const Vec3> points() const noexcept { return state_.points; }
+  const WalkState& state() const noexcept { return state_; }
+
+ private:
+  WalkParams params_;
+  std::vector<Vec3> rest_;
+  WalkState state_;
+};
+
+}  // namespace sh

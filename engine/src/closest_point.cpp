@@ -1,0 +1,194 @@
+#include "steadyhand/engine/closest_point.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace sh {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct SegHit {
+  double t;
+  double d2;
+};
+
+// The one ranking function both searches use, in explicit scalar arithmetic so that its bits do
+// not depend on how Eigen or the compiler vectorise it in a given context.
+inline SegHit seg_closest(const Vec3& a, const Vec3& b, const Vec3& x) noexcept {
+  const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
+  const double wx = x.x() - a.x(), wy = x.y() - a.y(), wz = x.z() - a.z();
+  const double dd = dx * dx + dy * dy + dz * dz;
+  double t = 0.0;
+  if (dd > 0.0) {
+    t = (wx * dx + wy * dy + wz * dz) / dd;
+    if (!(t > 0.0)) t = 0.0;
+    if (t > 1.0) t = 1.0;
+  }
+  const double ex = x.x() - (a.x() + t * dx);
+  const double ey = x.y() - (a.y() + t * dy);
+  const double ez = x.z() - (a.z() + t * dz);
+  return {t, ex * ex + ey * ey + ez * ez};
+}
+
+inline double seg_length(const Vec3& a, const Vec3& b) noexcept {
+  const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// The full answer for the chosen segment; arc0 is the arc length at its start point.
+ClosestPoint finish(const Vec3& a, const Vec3& b, int seg, double arc0, const Vec3& x) noexcept {
+  const SegHit h = seg_closest(a, b, x);
+  const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
+  const double len = seg_length(a, b);
+  ClosestPoint cp;
+  cp.segment = seg;
+  cp.t = h.t;
+  cp.point = Vec3(a.x() + h.t * dx, a.y() + h.t * dy, a.z() + h.t * dz);
+  cp.tangent = len > 0.0 ? Vec3(dx / len, dy / len, dz / len) : Vec3::UnitZ();
+  cp.distance = std::sqrt(h.d2);
+  cp.arc_length = arc0 + h.t * len;
+  return cp;
+}
+
+// Lower bound of the squared distance from x to anything inside the box.
+inline double box_d2(const Vec3& lo, const Vec3& hi, const Vec3& x) noexcept {
+  double s = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double e = std::max({lo[a] - x[a], x[a] - hi[a], 0.0});
+    s += e * e;
+  }
+  return s;
+}
+
+// A box may be skipped only when its bound exceeds the best d² by more than rounding could
+// explain (relative 1e-9 plus 1e-12 mm²: far above the ~1e-13 mm errors of coordinates below
+// 1e6 mm), so no segment that could equal or beat the best is ever skipped.
+inline double prune_threshold(double best_d2) noexcept { return best_d2 * (1.0 + 1e-9) + 1e-12; }
+
+}  // namespace
+
+void cumulative_arc_length(std::span<const Vec3> pts, std::span<double> out) noexcept {
+  if (pts.empty()) return;
+  out[0] = 0.0;
+  for (std::size_t j = 0; j + 1 < pts.size(); ++j) out[j + 1] = out[j] + seg_length(pts[j], pts[j + 1]);
+}
+
+ClosestPoint closest_point_exhaustive(std::span<const Vec3> pts, const Vec3& x) noexcept {
+  if (pts.size() < 2) return {};
+  const int nseg = static_cast<int>(pts.size()) - 1;
+  int best = 0;
+  double best_d2 = seg_closest(pts[0], pts[1], x).d2;
+  for (int i = 1; i < nseg; ++i) {
+    const double d2 = seg_closest(pts[static_cast<std::size_t>(i)], pts[static_cast<std::size_t>(i) + 1], x).d2;
+    // Strict: at equal distance the lower index stays.
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  double arc0 = 0.0;
+  for (int j = 0; j < best; ++j) arc0 += seg_length(pts[static_cast<std::size_t>(j)], pts[static_cast<std::size_t>(j) + 1]);
+  const auto b = static_cast<std::size_t>(best);
+  return finish(pts[b], pts[b + 1], best, arc0, x);
+}
+
+ClosestPointIndex::ClosestPointIndex(int max_points) : max_points_(std::max(max_points, 2)) {
+  const int max_leaves = (max_points_ - 1 + kLeafSegments - 1) / kLeafSegments;
+  int base = 1;
+  while (base < max_leaves) base *= 2;
+  pts_.resize(static_cast<std::size_t>(max_points_));
+  arc_.resize(static_cast<std::size_t>(max_points_));
+  nodes_.resize(static_cast<std::size_t>(2 * base));
+}
+
+void ClosestPointIndex::rebuild(std::span<const Vec3> pts) noexcept {
+  if (pts.size() < 2 || pts.size() > static_cast<std::size_t>(max_points_)) {
+    n_points_ = 0;
+    n_leaves_ = 0;
+    return;
+  }
+  n_points_ = static_cast<int>(pts.size());
+  std::copy(pts.begin(), pts.end(), pts_.begin());
+  cumulative_arc_length(points(), {arc_.data(), pts.size()});
+  const int nseg = n_points_ - 1;
+  n_leaves_ = (nseg + kLeafSegments - 1) / kLeafSegments;
+  leaf_base_ = 1;
+  while (leaf_base_ < n_leaves_) leaf_base_ *= 2;
+  const Vec3 empty_lo = Vec3::Constant(kInf), empty_hi = Vec3::Constant(-kInf);
+  for (int l = 0; l < leaf_base_; ++l) {
+    Box& box = nodes_[static_cast<std::size_t>(leaf_base_ + l)];
+    box.lo = empty_lo;
+    box.hi = empty_hi;
+    if (l >= n_leaves_) continue;
+    const int first = l * kLeafSegments;
+    const int last_pt = std::min(first + kLeafSegments, nseg);  // the leaf's last point index
+    for (int j = first; j <= last_pt; ++j) {
+      box.lo = box.lo.cwiseMin(pts_[static_cast<std::size_t>(j)]);
+      box.hi = box.hi.cwiseMax(pts_[static_cast<std::size_t>(j)]);
+    }
+  }
+  for (int k = leaf_base_ - 1; k >= 1; --k) {
+    const Box& l = nodes_[static_cast<std::size_t>(2 * k)];
+    const Box& r = nodes_[static_cast<std::size_t>(2 * k + 1)];
+    nodes_[static_cast<std::size_t>(k)] = {l.lo.cwiseMin(r.lo), l.hi.cwiseMax(r.hi)};
+  }
+}
+
+ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
+  if (n_points_ < 2) return {};
+  // The pruning argument needs finite distances; a non-finite query takes the plain path.
+  if (!x.allFinite()) return closest_point_exhaustive(points(), x);
+  const int nseg = n_points_ - 1;
+  int best = std::numeric_limits<int>::max();
+  double best_d2 = kInf;
+  auto consider = [&](int i) noexcept {
+    const auto u = static_cast<std::size_t>(i);
+    const double d2 = seg_closest(pts_[u], pts_[u + 1], x).d2;
+    // (d², index) order: the same winner as the exhaustive scan whatever the visiting order.
+    if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
+      best_d2 = d2;
+      best = i;
+    }
+  };
+  if (hint >= 0 && hint < nseg) {
+    // The hint's neighbours too: the answer usually moves by at most one segment per tick.
+    for (int i = std::max(hint - 1, 0); i <= std::min(hint + 1, nseg - 1); ++i) consider(i);
+  }
+
+  struct Entry {
+    int node;
+    double lb2;
+  };
+  std::array<Entry, 128> stack;
+  int top = 0;
+  stack[top++] = {1, box_d2(nodes_[1].lo, nodes_[1].hi, x)};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.lb2 > prune_threshold(best_d2)) continue;
+    if (e.node >= leaf_base_) {
+      const int first = (e.node - leaf_base_) * kLeafSegments;
+      const int end = std::min(first + kLeafSegments, nseg);
+      for (int i = first; i < end; ++i) consider(i);
+      continue;
+    }
+    const int c0 = 2 * e.node, c1 = c0 + 1;
+    const double b0 = box_d2(nodes_[static_cast<std::size_t>(c0)].lo, nodes_[static_cast<std::size_t>(c0)].hi, x);
+    const double b1 = box_d2(nodes_[static_cast<std::size_t>(c1)].lo, nodes_[static_cast<std::size_t>(c1)].hi, x);
+    // Nearer child on top of the stack, so it is searched first and tightens the bound.
+    if (b0 <= b1) {
+      stack[top++] = {c1, b1};
+      stack[top++] = {c0, b0};
+    } else {
+      stack[top++] = {c0, b0};
+      stack[top++] = {c1, b1};
+    }
+  }
+  const auto b = static_cast<std::size_t>(best);
+  return finish(pts_[b], pts_[b + 1], best, arc_[b], x);
+}
+
+}  // namespace sh

@@ -1,0 +1,61 @@
+#include "steadyhand/engine/pathway.hpp"
+
+#include "steadyhand/engine/spline.hpp"
+
+#include <bit>
+#include <stdexcept>
+
+namespace sh {
+
+namespace {
+
+const PathwaySpec& checked(const PathwaySpec& s) {
+  if (std::string e = pathway_spec_error(s); !e.empty()) throw std::invalid_argument("pathway '" + s.name + "': " + e);
+  return s;
+}
+
+// One SplitMix64-style round folding a word into the running hash.
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) noexcept {
+  std::uint64_t z = h ^ (v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t mix(std::uint64_t h, const Vec3& v) noexcept {
+  for (int a = 0; a < 3; ++a) h = mix(h, std::bit_cast<std::uint64_t>(v[a]));
+  return h;
+}
+
+}  // namespace
+
+Pathway::Pathway(PathwaySpec spec)
+    : spec_(checked(spec)),
+      walk_(spec_.points, spec_.walk),
+      centre_(static_cast<std::size_t>(spec_.segments) + 1),
+      index_(spec_.segments + 1) {
+  update_centreline();
+}
+
+void Pathway::step(double dt) noexcept {
+  walk_.step(dt);
+  update_centreline();
+}
+
+void Pathway::update_centreline() noexcept {
+  spline_sample(walk_.points(), spec_.tension, centre_);
+  index_.rebuild(centre_);
+}
+
+std::uint64_t Pathway::state_hash() const noexcept {
+  const WalkState& s = walk_.state();
+  std::uint64_t h = mix(0, std::bit_cast<std::uint64_t>(s.time_s));
+  for (std::size_t i = 0; i < s.offset.size(); ++i) {
+    h = mix(h, s.offset[i]);
+    h = mix(h, s.direction[i]);
+    for (const std::uint64_t w : s.rng[i].state()) h = mix(h, w);
+  }
+  return h;
+}
+
+}  // namespace sh

@@ -1,0 +1,144 @@
+#include "steadyhand/engine/pathway_spec.hpp"
+
+#include "steadyhand/engine/errors.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace sh {
+
+namespace {
+
+constexpr int kMaxSegments = 100000;
+
+[[noreturn]] void fail(const std::string& file, const toml::source_region& r, const std::string& key,
+                       const std::string& problem) {
+  const auto line = r.begin.line > 0 ? r.begin.line : 1;
+  throw InputError(file + ":" + std::to_string(line) + ": " + key + ": " + problem);
+}
+
+double number(const std::string& file, const std::string& key, const toml::node& v) {
+  if (!(v.is_floating_point() || v.is_integer())) fail(file, v.source(), key, "must be a number");
+  const double d = *v.value<double>();
+  if (!std::isfinite(d)) fail(file, v.source(), key, "must be finite");
+  return d;
+}
+
+std::int64_t integer(const std::string& file, const std::string& key, const toml::node& v) {
+  if (!v.is_integer()) fail(file, v.source(), key, "must be an integer");
+  return *v.value<std::int64_t>();
+}
+
+void parse_walk(const std::string& file, const toml::table& t, WalkParams& w) {
+  for (auto&& [k, v] : t) {
+    const std::string key = "walk." + std::string(k.str());
+    if (k.str() == "speed_mm_s") {
+      w.speed_mm_s = number(file, key, v);
+      if (w.speed_mm_s < 0.0) fail(file, v.source(), key, "must be >= 0 (mm/s)");
+    } else if (k.str() == "bound_mm") {
+      w.bound_mm = number(file, key, v);
+      if (w.bound_mm < 0.0) fail(file, v.source(), key, "must be >= 0 (mm)");
+    } else if (k.str() == "turn_rate") {
+      w.turn_rate = number(file, key, v);
+      if (w.turn_rate < 0.0) fail(file, v.source(), key, "must be >= 0 (rad/sqrt(s))");
+    } else if (k.str() == "seed") {
+      const std::int64_t s = integer(file, key, v);
+      if (s < 0) fail(file, v.source(), key, "must be >= 0");
+      w.seed = static_cast<std::uint64_t>(s);
+    } else {
+      fail(file, v.source(), key, "unknown key (known: speed_mm_s, bound_mm, turn_rate, seed)");
+    }
+  }
+}
+
+void parse_points(const std::string& file, const toml::node& v, std::vector<Vec3>& out) {
+  const toml::array* a = v.as_array();
+  if (!a) fail(file, v.source(), "points", "must be an array of [x, y, z] arrays (mm)");
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& pn = (*a)[i];
+    const std::string key = "points[" + std::to_string(i) + "]";
+    const toml::array* p = pn.as_array();
+    if (!p || p->size() != 3) fail(file, pn.source(), key, "must be an array of 3 numbers [x, y, z] (mm)");
+    Vec3 q;
+    for (std::size_t c = 0; c < 3; ++c) q[static_cast<Eigen::Index>(c)] = number(file, key, (*p)[c]);
+    out.push_back(q);
+  }
+  if (out.size() < 4)
+    fail(file, v.source(), "points", "needs at least 4 control points, got " + std::to_string(out.size()));
+}
+
+}  // namespace
+
+std::string pathway_spec_error(const PathwaySpec& s) {
+  if (s.name.empty()) return "name: must not be empty";
+  if (!std::isfinite(s.tension) || s.tension < 0.0 || s.tension >= 1.0) return "tension: must be in [0, 1)";
+  if (s.segments < 1 || s.segments > kMaxSegments) return "segments: must be in [1, 100000]";
+  if (!std::isfinite(s.walk.speed_mm_s) || s.walk.speed_mm_s < 0.0) return "walk.speed_mm_s: must be finite and >= 0";
+  if (!std::isfinite(s.walk.bound_mm) || s.walk.bound_mm < 0.0) return "walk.bound_mm: must be finite and >= 0";
+  if (!std::isfinite(s.walk.turn_rate) || s.walk.turn_rate < 0.0) return "walk.turn_rate: must be finite and >= 0";
+  if (s.points.size() < 4) return "points: needs at least 4 control points";
+  for (const Vec3& p : s.points)
+    if (!p.allFinite()) return "points: must be finite";
+  return {};
+}
+
+PathwaySpec parse_pathway_spec(const std::string& text, const std::string& file) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    fail(file, e.source(), "syntax", std::string(e.description()));
+  }
+  PathwaySpec s;
+  bool have_name = false, have_points = false;
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (key == "name") {
+      if (!v.is_string()) fail(file, v.source(), key, "must be a string");
+      s.name = *v.value<std::string>();
+      if (s.name.empty()) fail(file, v.source(), key, "must not be empty");
+      have_name = true;
+    } else if (key == "tension") {
+      s.tension = number(file, key, v);
+      if (s.tension < 0.0 || s.tension >= 1.0) fail(file, v.source(), key, "must be in [0, 1)");
+    } else if (key == "segments") {
+      const std::int64_t n = integer(file, key, v);
+      if (n < 1 || n > kMaxSegments) fail(file, v.source(), key, "must be in [1, 100000]");
+      s.segments = static_cast<int>(n);
+    } else if (key == "points") {
+      parse_points(file, v, s.points);
+      have_points = true;
+    } else if (key == "walk") {
+      const toml::table* t = v.as_table();
+      if (!t) fail(file, v.source(), key, "must be a table");
+      parse_walk(file, *t, s.walk);
+    } else {
+      fail(file, v.source(), key, "unknown key (known: name, tension, segments, points, [walk])");
+    }
+  }
+  // A missing key has no line of its own: report line 1, where the top-level table starts.
+  const toml::source_region top{};
+  if (!have_name) fail(file, top, "name", "missing key (a string)");
+  if (!have_points) fail(file, top, "points", "missing key (at least 4 [x, y, z] control points, mm)");
+  return s;
+}
+
+PathwaySpec load_pathway_spec(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ":1: file: cannot open the pathway file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_pathway_spec(ss.str(), path);
+}
+
+std::string builtin_pathway_path(int n, const std::string& assets_dir) {
+  if (n < 1 || n > kBuiltinPathwayCount)
+    throw InputError("pathway " + std::to_string(n) + ": no such built-in pathway (1.." +
+                     std::to_string(kBuiltinPathwayCount) + ")");
+  return assets_dir + "/pathways/0" + std::to_string(n) + ".toml";
+}
+
+}  // namespace sh

@@ -1,0 +1,116 @@
+#include "steadyhand/engine/rng.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+namespace sh {
+namespace {
+
+// Pinned against an independent Python implementation of SplitMix64 + xoshiro256**: any change
+// to the generator (and so to every replay) fails here.
+TEST(Rng, PinnedFirstOutputs) {
+  Rng r0(0);
+  const std::uint64_t e0[] = {0x99ec5f36cb75f2b4ull, 0xbf6e1f784956452aull, 0x1a5f849d4933e6e0ull,
+                              0x6aa594f1262d2d2cull, 0xbba5ad4a1f842e59ull};
+  for (std::uint64_t e : e0) EXPECT_EQ(r0.next_u64(), e);
+  Rng r42(42);
+  const std::uint64_t e42[] = {0x15780b2e0c2ec716ull, 0x6104d9866d113a7eull, 0xae17533239e499a1ull,
+                               0xecb8ad4703b360a1ull, 0xfde6dc7fe2ec5e64ull};
+  for (std::uint64_t e : e42) EXPECT_EQ(r42.next_u64(), e);
+}
+
+TEST(Rng, StateIsSplitMixOfSeed) {
+  // The first SplitMix64 output for seed 0 is the published 0xe220a8397b1dcdaf.
+  EXPECT_EQ(Rng(0).state()[0], 0xe220a8397b1dcdafull);
+}
+
+TEST(Rng, UniformIsTop53Bits) {
+  Rng a(7), b(7);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(a.uniform(), static_cast<double>(b.next_u64() >> 11) * 0x1.0p-53);
+}
+
+TEST(Rng, UniformMeanVarianceRange) {
+  Rng r(123);
+  const int n = 200000;
+  double s = 0, s2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u = r.uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    s += u;
+    s2 += u * u;
+  }
+  const double mean = s / n, var = s2 / n - mean * mean;
+  EXPECT_NEAR(mean, 0.5, 0.003);       // σ/√n ≈ 0.00065
+  EXPECT_NEAR(var, 1.0 / 12.0, 0.001);
+  for (int i = 0; i < 1000; ++i) {
+    const double u = r.uniform(-3.0, 5.0);
+    ASSERT_GE(u, -3.0);
+    ASSERT_LT(u, 5.0);
+  }
+}
+
+TEST(Rng, NormalMomentsAndTails) {
+  Rng r(99);
+  const int n = 200000;
+  double s = 0, s2 = 0, s4 = 0;
+  int beyond1 = 0, beyond2 = 0, beyond3 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double g = r.normal();
+    ASSERT_TRUE(std::isfinite(g));
+    s += g;
+    s2 += g * g;
+    s4 += g * g * g * g;
+    beyond1 += std::abs(g) > 1.0;
+    beyond2 += std::abs(g) > 2.0;
+    beyond3 += std::abs(g) > 3.0;
+  }
+  const double mean = s / n, var = s2 / n - mean * mean;
+  EXPECT_NEAR(mean, 0.0, 0.01);
+  EXPECT_NEAR(var, 1.0, 0.015);
+  EXPECT_NEAR(s4 / n, 3.0, 0.1);  // kurtosis of a normal
+  // Two-sided tail probabilities 0.3173, 0.0455, 0.0027.
+  EXPECT_NEAR(beyond1 / double(n), 0.3173, 0.005);
+  EXPECT_NEAR(beyond2 / double(n), 0.0455, 0.002);
+  EXPECT_NEAR(beyond3 / double(n), 0.0027, 0.0005);
+}
+
+TEST(Rng, SameSeedSameStreamDifferentSeedDifferent) {
+  Rng a(5), b(5), c(6);
+  bool differs = false;
+  for (int i = 0; i < 100; ++i) {
+    const double x = a.normal();
+    EXPECT_EQ(x, b.normal());
+    differs |= x != c.normal();
+  }
+  EXPECT_TRUE(differs);
+  EXPECT_EQ(a.state(), b.state());
+}
+
+TEST(Rng, DeriveGivesDistinctChildren) {
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t seed = 0; seed < 20; ++seed)
+    for (std::uint64_t stream = 0; stream < 50; ++stream) seen.insert(Rng::derive(seed, stream));
+  EXPECT_EQ(seen.size(), 1000u);
+  EXPECT_EQ(Rng::derive(3, 4), Rng::derive(3, 4));
+  EXPECT_NE(Rng(Rng::derive(1, 0)).next_u64(), Rng(Rng::derive(1, 1)).next_u64());
+}
+
+TEST(DeterministicLog, MatchesStdLogClosely) {
+  for (double x : {1e-300, 2.2e-16, 1e-5, 0.1, 0.5, 0.7071, 0.9999, 1.0, 1.5, 2.0, 10.0, 1e10, 1e300}) {
+    EXPECT_NEAR(deterministic_log(x), std::log(x), 4e-16 * std::max(1.0, std::abs(std::log(x)))) << x;
+  }
+  EXPECT_EQ(deterministic_log(1.0), 0.0);
+  EXPECT_TRUE(std::isnan(deterministic_log(-1.0)));
+  EXPECT_TRUE(std::isinf(deterministic_log(0.0)));
+  Rng r(1);
+  for (int i = 0; i < 10000; ++i) {
+    const double u = r.uniform() + 0x1.0p-53;
+    EXPECT_NEAR(deterministic_log(u), std::log(u), 1e-15);
+  }
+}
+
+}  // namespace
+}  // namespace sh

@@ -1,0 +1,94 @@
+#include "steadyhand/engine/walk.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace sh {
+namespace {
+
+std::vector<Vec3> rest_line(int k) {
+  std::vector<Vec3> p;
+  for (int i = 0; i < k; ++i) p.emplace_back(30.0 * i, 5.0 * i, -2.0 * i);
+  return p;
+}
+
+TEST(BoundedWalk, NeverLeavesTheBoxAndKeepsSpeed) {
+  const auto rest = rest_line(8);
+  WalkParams wp;  // 20 mm/s, ±15 mm, turn 1 rad/√s
+  BoundedWalk w(rest, wp);
+  const double dt = 1e-3;
+  const int ticks = 600000;  // 600 s at 1 kHz
+  double path = 0.0;
+  double max_abs = 0.0;
+  std::vector<Vec3> prev(w.points().begin(), w.points().end());
+  for (int n = 0; n < ticks; ++n) {
+    w.step(dt);
+    for (std::size_t i = 0; i < rest.size(); ++i) {
+      const Vec3 o = w.points()[i] - rest[i];
+      max_abs = std::max(max_abs, o.cwiseAbs().maxCoeff());
+      ASSERT_LE(w.state().offset[i].cwiseAbs().maxCoeff(), wp.bound_mm) << "tick " << n << " point " << i;
+      path += (w.points()[i] - prev[i]).norm();
+      prev[i] = w.points()[i];
+    }
+  }
+  EXPECT_LE(max_abs, wp.bound_mm + 1e-12);
+  EXPECT_GT(max_abs, 0.9 * wp.bound_mm);  // it does explore the box
+  const double mean_speed = path / (ticks * dt * rest.size());
+  EXPECT_NEAR(mean_speed, wp.speed_mm_s, 0.1 * wp.speed_mm_s);
+  EXPECT_NEAR(w.state().time_s, 600.0, 1e-6);
+}
+
+TEST(BoundedWalk, DirectionStaysUnitAndTurns) {
+  BoundedWalk w(rest_line(4), WalkParams{});
+  const Vec3 d0 = w.state().direction[0];
+  for (int n = 0; n < 3000; ++n) w.step(1e-3);
+  for (const Vec3& d : w.state().direction) EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+  EXPECT_LT(w.state().direction[0].dot(d0), 0.999);
+}
+
+TEST(BoundedWalk, SameSeedBitIdenticalDifferentSeedDifferent) {
+  WalkParams a;
+  a.seed = 77;
+  WalkParams b = a;
+  b.seed = 78;
+  BoundedWalk w1(rest_line(6), a), w2(rest_line(6), a), w3(rest_line(6), b);
+  for (int n = 0; n < 5000; ++n) {
+    w1.step(1e-3);
+    w2.step(1e-3);
+    w3.step(1e-3);
+  }
+  bool differs = false;
+  for (std::size_t i = 0; i < 6; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(w1.points()[i][c], w2.points()[i][c]);
+      differs |= w1.points()[i][c] != w3.points()[i][c];
+    }
+    EXPECT_EQ(w1.state().rng[i].state(), w2.state().rng[i].state());
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(BoundedWalk, ZeroBoundStaysAtRest) {
+  WalkParams p;
+  p.bound_mm = 0.0;
+  const auto rest = rest_line(4);
+  BoundedWalk w(rest, p);
+  for (int n = 0; n < 100; ++n) w.step(1e-3);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(w.points()[i], rest[i]);
+}
+
+TEST(BoundedWalk, RejectsBadParameters) {
+  WalkParams p;
+  p.bound_mm = -1;
+  EXPECT_THROW(BoundedWalk(rest_line(4), p), std::invalid_argument);
+  p = {};
+  p.speed_mm_s = std::nan("");
+  EXPECT_THROW(BoundedWalk(rest_line(4), p), std::invalid_argument);
+  EXPECT_THROW(BoundedWalk(std::vector<Vec3>{}, WalkParams{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sh
