@@ -34,6 +34,23 @@ inline SegHit seg_closest(const Vec3& a, const Vec3& b, const Vec3& x) noexcept 
   return {t, ex * ex + ey * ey + ez * ez};
 }
 
+// seg_closest's d² from a segment's precomputed start, direction and squared length: the same
+// operations in the same order, so the same bits.
+inline double seg_d2(const double* g, const Vec3& x) noexcept {
+  const double ax = g[0], ay = g[1], az = g[2], dx = g[3], dy = g[4], dz = g[5], dd = g[6];
+  const double wx = x.x() - ax, wy = x.y() - ay, wz = x.z() - az;
+  double t = 0.0;
+  if (dd > 0.0) {
+    t = (wx * dx + wy * dy + wz * dz) / dd;
+    if (!(t > 0.0)) t = 0.0;
+    if (t > 1.0) t = 1.0;
+  }
+  const double ex = x.x() - (ax + t * dx);
+  const double ey = x.y() - (ay + t * dy);
+  const double ez = x.z() - (az + t * dz);
+  return ex * ex + ey * ey + ez * ez;
+}
+
 inline double seg_length(const Vec3& a, const Vec3& b) noexcept {
   const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
   return std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -101,6 +118,7 @@ ClosestPointIndex::ClosestPointIndex(int max_points) : max_points_(std::max(max_
   int base = 1;
   while (base < max_leaves) base *= 2;
   pts_.resize(static_cast<std::size_t>(max_points_));
+  seg_.resize(static_cast<std::size_t>(kSegStride * (max_points_ - 1)));
   arc_.resize(static_cast<std::size_t>(max_points_));
   nodes_.resize(static_cast<std::size_t>(2 * base));
 }
@@ -115,6 +133,19 @@ void ClosestPointIndex::rebuild(std::span<const Vec3> pts) noexcept {
   std::copy(pts.begin(), pts.end(), pts_.begin());
   cumulative_arc_length(points(), {arc_.data(), pts.size()});
   const int nseg = n_points_ - 1;
+  for (int i = 0; i < nseg; ++i) {
+    const Vec3& a = pts_[static_cast<std::size_t>(i)];
+    const Vec3& b = pts_[static_cast<std::size_t>(i) + 1];
+    double* g = &seg_[static_cast<std::size_t>(kSegStride * i)];
+    g[0] = a.x();
+    g[1] = a.y();
+    g[2] = a.z();
+    g[3] = b.x() - a.x();
+    g[4] = b.y() - a.y();
+    g[5] = b.z() - a.z();
+    g[6] = g[3] * g[3] + g[4] * g[4] + g[5] * g[5];
+    g[7] = 0.0;
+  }
   n_leaves_ = (nseg + kLeafSegments - 1) / kLeafSegments;
   leaf_base_ = 1;
   while (leaf_base_ < n_leaves_) leaf_base_ *= 2;
@@ -146,8 +177,7 @@ ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
   int best = std::numeric_limits<int>::max();
   double best_d2 = kInf;
   auto consider = [&](int i) noexcept {
-    const auto u = static_cast<std::size_t>(i);
-    const double d2 = seg_closest(pts_[u], pts_[u + 1], x).d2;
+    const double d2 = seg_d2(&seg_[static_cast<std::size_t>(kSegStride * i)], x);
     // (d², index) order: the same winner as the exhaustive scan whatever the visiting order.
     if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
       best_d2 = d2;

@@ -41,7 +41,7 @@ ClosestPoint closest_point_exhaustive(std::span<const Vec3> pts, const Vec3& x) 
 /// space, so a balanced tree over index ranges is a good hierarchy and rebuilds in O(n)).
 class ClosestPointIndex {
  public:
-  static constexpr int kLeafSegments = 8;
+  static constexpr int kLeafSegments = 16;
 
   /// Preallocates for polylines of up to max_points points (≥ 2).
   explicit ClosestPointIndex(int max_points);
@@ -68,6 +68,9 @@ class ClosestPointIndex {
   int n_leaves_ = 0;
   int leaf_base_ = 1;  // index of the first leaf node in the implicit tree (a power of two)
   std::vector<Vec3> pts_;
+  // Per segment: start (3), direction (3), squared length, padding — what the ranking needs.
+  static constexpr int kSegStride = 8;
+  std::vector<double> seg_;
   std::vector<double> arc_;
   std::vector<Box> nodes_;  // implicit binary tree: node k has children 2k, 2k+1; root 1
 };
