@@ -129,3 +129,22 @@ TEST(Pathway, RejectsInvalidSpec) {
 
 }  // namespace
 }  // namespace sh
+
+namespace sh {
+namespace {
+
+// Replays must be bit-identical on every machine: pin the state after 1 s of built-in pathway 1
+// and a few centreline coordinates. A change here means every recorded replay changes.
+TEST(Pathway, PinnedReplay) {
+  Pathway p(load_pathway_spec(asset(1)));
+  for (int n = 0; n < 1000; ++n) p.step(1e-3);
+  const Vec3 c = p.centreline_points()[200];
+  EXPECT_EQ(p.state_hash(), 0x100a2aa9d8afbfbull);
+  EXPECT_EQ(c.x(), 0x1.7c94f3a32159cp+6);
+  EXPECT_EQ(c.y(), -0x1.d1f8701772dc4p+3);
+  EXPECT_EQ(c.z(), -0x1.13a3458ca8318p+3);
+  EXPECT_EQ(p.length(), 0x1.59123e222e897p+8);
+}
+
+}  // namespace
+}  // namespace sh
