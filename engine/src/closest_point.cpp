@@ -34,21 +34,26 @@ inline SegHit seg_closest(const Vec3& a, const Vec3& b, const Vec3& x) noexcept 
   return {t, ex * ex + ey * ey + ez * ez};
 }
 
-// seg_closest's d² from a segment's precomputed start, direction and squared length: the same
-// operations in the same order, so the same bits.
-inline double seg_d2(const double* g, const Vec3& x) noexcept {
-  const double ax = g[0], ay = g[1], az = g[2], dx = g[3], dy = g[4], dz = g[5], dd = g[6];
-  const double wx = x.x() - ax, wy = x.y() - ay, wz = x.z() - az;
-  double t = 0.0;
-  if (dd > 0.0) {
-    t = (wx * dx + wy * dy + wz * dz) / dd;
-    if (!(t > 0.0)) t = 0.0;
-    if (t > 1.0) t = 1.0;
+// seg_closest's d² for the kLeafSegments segments of one leaf, from their precomputed start,
+// direction and squared length stored component by component. The same operations in the same
+// order as seg_closest (its branches become selects), so the same bits; the fixed-length loop
+// over independent lanes lets the compiler use SIMD without reordering any arithmetic.
+inline void leaf_d2(const double* g, const Vec3& x, double* out) noexcept {
+  constexpr int n = ClosestPointIndex::kLeafSegments;
+  const double x0 = x.x(), x1 = x.y(), x2 = x.z();
+  for (int k = 0; k < n; ++k) {
+    const double ax = g[k], ay = g[n + k], az = g[2 * n + k];
+    const double dx = g[3 * n + k], dy = g[4 * n + k], dz = g[5 * n + k], dd = g[6 * n + k];
+    const double wx = x0 - ax, wy = x1 - ay, wz = x2 - az;
+    double t = (wx * dx + wy * dy + wz * dz) / dd;
+    t = dd > 0.0 ? t : 0.0;
+    t = t > 0.0 ? t : 0.0;
+    t = t > 1.0 ? 1.0 : t;
+    const double ex = x0 - (ax + t * dx);
+    const double ey = x1 - (ay + t * dy);
+    const double ez = x2 - (az + t * dz);
+    out[k] = ex * ex + ey * ey + ez * ez;
   }
-  const double ex = x.x() - (ax + t * dx);
-  const double ey = x.y() - (ay + t * dy);
-  const double ez = x.z() - (az + t * dz);
-  return ex * ex + ey * ey + ez * ez;
 }
 
 inline double seg_length(const Vec3& a, const Vec3& b) noexcept {
@@ -118,7 +123,7 @@ ClosestPointIndex::ClosestPointIndex(int max_points) : max_points_(std::max(max_
   int base = 1;
   while (base < max_leaves) base *= 2;
   pts_.resize(static_cast<std::size_t>(max_points_));
-  seg_.resize(static_cast<std::size_t>(kSegStride * (max_points_ - 1)));
+  seg_.resize(static_cast<std::size_t>(kSegStride * kLeafSegments * max_leaves));
   arc_.resize(static_cast<std::size_t>(max_points_));
   nodes_.resize(static_cast<std::size_t>(2 * base));
 }
@@ -133,20 +138,23 @@ void ClosestPointIndex::rebuild(std::span<const Vec3> pts) noexcept {
   std::copy(pts.begin(), pts.end(), pts_.begin());
   cumulative_arc_length(points(), {arc_.data(), pts.size()});
   const int nseg = n_points_ - 1;
+  n_leaves_ = (nseg + kLeafSegments - 1) / kLeafSegments;
+  // Leaf-major, then component, then segment: 7 runs of kLeafSegments doubles per leaf. The
+  // unused lanes of the last leaf are zeros and are never ranked.
+  constexpr int n = kLeafSegments;
+  std::fill(seg_.begin(), seg_.begin() + static_cast<std::ptrdiff_t>(kSegStride * n * n_leaves_), 0.0);
   for (int i = 0; i < nseg; ++i) {
     const Vec3& a = pts_[static_cast<std::size_t>(i)];
     const Vec3& b = pts_[static_cast<std::size_t>(i) + 1];
-    double* g = &seg_[static_cast<std::size_t>(kSegStride * i)];
+    double* g = &seg_[static_cast<std::size_t>(kSegStride * n * (i / n) + i % n)];
     g[0] = a.x();
-    g[1] = a.y();
-    g[2] = a.z();
-    g[3] = b.x() - a.x();
-    g[4] = b.y() - a.y();
-    g[5] = b.z() - a.z();
-    g[6] = g[3] * g[3] + g[4] * g[4] + g[5] * g[5];
-    g[7] = 0.0;
+    g[n] = a.y();
+    g[2 * n] = a.z();
+    g[3 * n] = b.x() - a.x();
+    g[4 * n] = b.y() - a.y();
+    g[5 * n] = b.z() - a.z();
+    g[6 * n] = g[3 * n] * g[3 * n] + g[4 * n] * g[4 * n] + g[5 * n] * g[5 * n];
   }
-  n_leaves_ = (nseg + kLeafSegments - 1) / kLeafSegments;
   leaf_base_ = 1;
   while (leaf_base_ < n_leaves_) leaf_base_ *= 2;
   const Vec3 empty_lo = Vec3::Constant(kInf), empty_hi = Vec3::Constant(-kInf);
@@ -176,8 +184,7 @@ ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
   const int nseg = n_points_ - 1;
   int best = std::numeric_limits<int>::max();
   double best_d2 = kInf;
-  auto consider = [&](int i) noexcept {
-    const double d2 = seg_d2(&seg_[static_cast<std::size_t>(kSegStride * i)], x);
+  auto take = [&](int i, double d2) noexcept {
     // (d², index) order: the same winner as the exhaustive scan whatever the visiting order.
     if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
       best_d2 = d2;
@@ -186,7 +193,10 @@ ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
   };
   if (hint >= 0 && hint < nseg) {
     // The hint's neighbours too: the answer usually moves by at most one segment per tick.
-    for (int i = std::max(hint - 1, 0); i <= std::min(hint + 1, nseg - 1); ++i) consider(i);
+    for (int i = std::max(hint - 1, 0); i <= std::min(hint + 1, nseg - 1); ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      take(i, seg_closest(pts_[u], pts_[u + 1], x).d2);
+    }
   }
 
   struct Entry {
@@ -200,9 +210,12 @@ ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
     const Entry e = stack[--top];
     if (e.lb2 > prune_threshold(best_d2)) continue;
     if (e.node >= leaf_base_) {
-      const int first = (e.node - leaf_base_) * kLeafSegments;
+      const int leaf = e.node - leaf_base_;
+      const int first = leaf * kLeafSegments;
       const int end = std::min(first + kLeafSegments, nseg);
-      for (int i = first; i < end; ++i) consider(i);
+      std::array<double, kLeafSegments> d2;
+      leaf_d2(&seg_[static_cast<std::size_t>(kSegStride * kLeafSegments * leaf)], x, d2.data());
+      for (int i = first; i < end; ++i) take(i, d2[static_cast<std::size_t>(i - first)]);
       continue;
     }
     const int c0 = 2 * e.node, c1 = c0 + 1;

@@ -68,8 +68,8 @@ class ClosestPointIndex {
   int n_leaves_ = 0;
   int leaf_base_ = 1;  // index of the first leaf node in the implicit tree (a power of two)
   std::vector<Vec3> pts_;
-  // Per segment: start (3), direction (3), squared length, padding — what the ranking needs.
-  static constexpr int kSegStride = 8;
+  // Per leaf, component by component: start (3), direction (3), squared length of each segment.
+  static constexpr int kSegStride = 7;
   std::vector<double> seg_;
   std::vector<double> arc_;
   std::vector<Box> nodes_;  // implicit binary tree: node k has children 2k, 2k+1; root 1
