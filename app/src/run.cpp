@@ -23,7 +23,7 @@ RunResult run_headless(const RunOptions& opt) {
   const auto max_ticks = static_cast<std::uint64_t>(std::llround(opt.duration_s / dt));
   TickInput in;
   while (session.ticks() < max_ticks && !session.finished()) {
-    in.tool = follower.next(session.pathway(), dt);
+    in.pose = follower.next(session.pathway(), dt);
     session.step(in);
   }
   return {session.ticks(), session.phase(), session.metrics(), session.state_hash()};

@@ -19,6 +19,10 @@ const char* phase_name(Phase p) noexcept {
   return "?";
 }
 
+const char* input_kind_name(InputKind k) noexcept {
+  return k == InputKind::HandTarget ? "hand-target" : "tool-pose";
+}
+
 namespace {
 PathwaySpec seeded(PathwaySpec spec, std::uint64_t seed) {
   spec.walk.seed = Rng::derive(seed, spec.walk.seed);
@@ -35,6 +39,7 @@ Session::Session(SessionConfig config)
   if (!(r.start_zone_mm > 0) || !(r.finish_zone_mm > 0) || !(r.timeout_s > 0) ||
       !(r.thread_max_tilt_rad > 0 && r.thread_max_tilt_rad <= 1.5707963267948966))
     throw std::invalid_argument("invalid rules: zones and time-out must be > 0, the tilt in (0, pi/2]");
+  if (config_.input == InputKind::HandTarget) validate(config_.handle, model_.params.dt);
 }
 
 const TickOutput& Session::step(const TickInput& in) noexcept {
@@ -42,24 +47,53 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
   TickOutput& o = out_;
   o.tick = ticks_;
 
+  // Commands apply at the start of the tick that carries them.
+  switch (in.command.kind) {
+    case CommandKind::Pause: paused_ = true; break;
+    case CommandKind::Resume:
+      if (paused_) dfc_.ticks = 0;  // first-tick semantics: no jump from the pose before the pause
+      paused_ = false;
+      break;
+    case CommandKind::SetMethod:
+      // The parameters were validated at construction, so this cannot throw.
+      model_ = DfcModel::make(in.command.method, config_.params);
+      break;
+    case CommandKind::None: break;
+  }
+  o.paused = paused_;
+  if (paused_) {
+    o.wrench = Wrench{};
+    last_wrench_ = Wrench{};
+    o.power_mW = 0.0;
+    ++ticks_;
+    o.state_hash = compute_hash();
+    return o;
+  }
+
   // 1. The wire walks.
   pathway_.step(dt);
 
-  Pose tool = in.tool;
-  o.fault = !all_finite(tool) || tool.q.norm() < 1e-6;
+  Pose input = in.pose;
+  o.fault = !all_finite(input) || input.q.norm() < 1e-6;
   if (o.fault) {
     // A faulted input renders nothing and leaves the constraint and the metrics as they were.
     o.wrench = Wrench{};
+    last_wrench_ = Wrench{};
     o.power_mW = 0.0;
     ++metrics_.fault_ticks;
   } else {
-    tool.q.normalize();
+    input.q.normalize();
+    // The simulated handle moves under the hand coupling and last tick's constraint wrench.
+    const Pose tool = config_.input == InputKind::HandTarget ? handle_step(config_.handle, handle_, input, last_wrench_, dt)
+                                                             : input;
+    o.tool = tool;
     // 2. Target pose: closest centreline point, ring axis along the nearer tangent.
     o.closest = pathway_.closest_point(tool.p, o.closest.segment);
     o.target = target_pose(o.closest, tool.q);
     // 3. The constraint.
     const DfcOutput c = dfc_step(model_, dfc_, tool, o.target);
     o.wrench = c.wrench;
+    last_wrench_ = c.wrench;
     o.power_mW = dfc_.energy.power_mW;
     // 4. Collision against the moved wire.
     o.contact = collider_.step(pathway_.centreline_points(), tool);
@@ -114,7 +148,8 @@ std::uint64_t Session::compute_hash() const noexcept {
   const Metrics& m = metrics_;
   h.add(m.traversal_ticks).add(m.contact_ticks).add(m.fault_ticks).add(m.separation_sum_mm).add(m.power_sum_mW);
   h.add(m.energy_absorbed_mJ).add(m.path_length_mm).add(m.peak_force_N).add(m.peak_torque_Nmm).add(m.completion_s);
-  h.add(last_tool_);
+  h.add(last_tool_).add(paused_).add(static_cast<std::uint64_t>(model_.method));
+  if (config_.input == InputKind::HandTarget) h.add(handle_.tool.p).add(handle_.tool.q).add(handle_.v).add(handle_.w);
   return h.value();
 }
 

@@ -29,8 +29,8 @@ std::vector<std::uint64_t> hashes(const SessionConfig& c, int n, int perturb_tic
   std::vector<std::uint64_t> h;
   for (int k = 0; k < n; ++k) {
     TickInput in;
-    in.tool = f.next(s.pathway(), 0.001);
-    if (k == perturb_tick) in.tool.p.x() += 1e-9;
+    in.pose = f.next(s.pathway(), 0.001);
+    if (k == perturb_tick) in.pose.p.x() += 1e-9;
     h.push_back(s.step(in).state_hash);
   }
   return h;
@@ -67,7 +67,7 @@ TEST(Session, FollowerFromTheStartRunsAndCompletesAtTheFarEnd) {
   PathFollower f(fs, 3);
   TickInput in;
   while (!s.finished() && s.ticks() < 20000) {
-    in.tool = f.next(s.pathway(), 0.001);
+    in.pose = f.next(s.pathway(), 0.001);
     s.step(in);
     if (s.ticks() == 5) {
       EXPECT_EQ(s.phase(), Phase::Running) << "threaded at the start end";
@@ -83,7 +83,7 @@ TEST(Session, FollowerFromTheStartRunsAndCompletesAtTheFarEnd) {
 TEST(Session, ARingAwayFromTheStartKeepsWaitingAndCountsNothing) {
   Session s(config(1, Method::DFC6));
   TickInput in;
-  in.tool.p = Vec3(0, 200, 0);
+  in.pose.p = Vec3(0, 200, 0);
   for (int k = 0; k < 500; ++k) s.step(in);
   EXPECT_EQ(s.phase(), Phase::Waiting);
   EXPECT_EQ(s.metrics().traversal_ticks, 0u);
@@ -107,7 +107,7 @@ TEST(Session, MetricsAreTheAveragesOfWhatEachTickReported) {
   double sep = 0, power = 0, peak_f = 0;
   for (int k = 0; k < 4000; ++k) {
     TickInput in;
-    in.tool = f.next(s.pathway(), 0.001);
+    in.pose = f.next(s.pathway(), 0.001);
     const TickOutput& o = s.step(in);
     if (o.phase != Phase::Running && !(o.phase == Phase::Completed && s.metrics().traversal_ticks > n)) continue;
     ++n;
@@ -135,7 +135,7 @@ TEST(Session, TheConstraintNeverDeliversNetEnergy) {
     PathFollower f(FollowerSettings{}, 5);
     for (int k = 0; k < 5000; ++k) {
       TickInput in;
-      in.tool = f.next(s.pathway(), 0.001);
+      in.pose = f.next(s.pathway(), 0.001);
       s.step(in);
     }
     if (m == Method::UC) {
@@ -152,18 +152,18 @@ TEST(Session, NonFiniteInputZeroesTheWrenchAndIsCounted) {
   PathFollower f(FollowerSettings{}, 1);
   for (int k = 0; k < 100; ++k) {
     TickInput in;
-    in.tool = f.next(s.pathway(), 0.001);
+    in.pose = f.next(s.pathway(), 0.001);
     s.step(in);
   }
   TickInput bad;
-  bad.tool.p = Vec3(std::nan(""), 0, 0);
+  bad.pose.p = Vec3(std::nan(""), 0, 0);
   const TickOutput& o = s.step(bad);
   EXPECT_TRUE(o.fault);
   EXPECT_EQ(o.wrench.force, Vec3::Zero());
   EXPECT_EQ(o.wrench.torque, Vec3::Zero());
   EXPECT_EQ(s.metrics().fault_ticks, 1u);
   TickInput zero_q;
-  zero_q.tool.q.coeffs().setZero();
+  zero_q.pose.q.coeffs().setZero();
   EXPECT_TRUE(s.step(zero_q).fault);
 }
 
@@ -173,11 +173,11 @@ TEST(Session, StepAllocatesNothing) {
   std::vector<Pose> inputs;
   {
     Session probe(config(6, Method::DFC6));
-    for (int k = 0; k < 2000; ++k) inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0});
+    for (int k = 0; k < 2000; ++k) inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0, {}});
   }
-  for (int k = 0; k < 100; ++k) s.step({inputs[static_cast<std::size_t>(k)], 0});  // warm Bullet's pools
+  for (int k = 0; k < 100; ++k) s.step({inputs[static_cast<std::size_t>(k)], 0, {}});  // warm Bullet's pools
   test::start_counting_allocations();
-  for (std::size_t k = 100; k < inputs.size(); ++k) s.step({inputs[k], 0});
+  for (std::size_t k = 100; k < inputs.size(); ++k) s.step({inputs[k], 0, {}});
   const test::AllocationCount n = test::stop_counting_allocations();
   EXPECT_EQ(n.operator_new, 0);
   EXPECT_EQ(n.bullet, 0);

@@ -8,6 +8,7 @@
 #include "steadyhand/engine/metrics.hpp"
 #include "steadyhand/engine/pathway.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/sim_handle.hpp"
 
 #include <cstdint>
 
@@ -26,6 +27,15 @@ struct RulesSettings {
   double timeout_s = 180.0;
 };
 
+/// What the per-tick input pose means.
+enum class InputKind : std::uint8_t {
+  ToolPose = 0,    ///< the tool pose a real device (W5D) measured, or a kinematic follower
+  HandTarget = 1,  ///< the user's hand target driving the simulated handle (mouse, gamepad, scripted)
+};
+
+/// "tool-pose" or "hand-target".
+const char* input_kind_name(InputKind k) noexcept;
+
 /// Everything that defines a session apart from its inputs. Constant while it runs.
 struct SessionConfig {
   PathwaySpec pathway;
@@ -35,13 +45,31 @@ struct SessionConfig {
   DfcParams params;
   CollisionSettings collision;
   RulesSettings rules;
+  InputKind input = InputKind::ToolPose;
+  /// The simulated handle, used when input == HandTarget.
+  HandleSettings handle;
 };
 
-/// The input of one tick: the tool pose the device reports (unit quaternion, normalised on the
-/// way in) and its buttons.
+/// A command from the game loop, applied at the start of the tick that carries it (so that a
+/// recording replays it at the same tick).
+enum class CommandKind : std::uint8_t {
+  None = 0,
+  Pause = 1,      ///< freeze the simulation and render a zero wrench
+  Resume = 2,     ///< continue; the constraint restarts from z = 0
+  SetMethod = 3,  ///< switch the constraint method
+};
+
+struct Command {
+  CommandKind kind = CommandKind::None;
+  Method method = Method::DFC6;  ///< for SetMethod
+};
+
+/// The input of one tick. `pose` is the tool pose (InputKind::ToolPose) or the hand target
+/// (InputKind::HandTarget); its quaternion is normalised on the way in.
 struct TickInput {
-  Pose tool;
+  Pose pose;
   std::uint32_t buttons = 0;
+  Command command;
 };
 
 enum class Phase : std::uint8_t {
@@ -65,7 +93,9 @@ struct TickOutput {
   double progress = 0.0;       ///< arc length of the closest point / pathway length, [0, 1]
   double power_mW = 0.0;       ///< power delivered to the tool this tick
   bool threaded = false;
+  Pose tool;                   ///< the tool (ring) pose this tick: the input, or the simulated handle
   bool fault = false;          ///< the input was not finite: wrench zeroed, tick not counted
+  bool paused = false;
   std::uint64_t state_hash = 0;
 };
 
@@ -85,6 +115,9 @@ class Session {
   const DfcState& constraint_state() const noexcept { return dfc_; }
   const Metrics& metrics() const noexcept { return metrics_; }
   Phase phase() const noexcept { return out_.phase; }
+  bool paused() const noexcept { return paused_; }
+  /// The simulated handle (meaningful when config().input == HandTarget).
+  const HandleState& handle() const noexcept { return handle_; }
   bool finished() const noexcept { return out_.phase == Phase::Completed || out_.phase == Phase::TimedOut; }
   /// Ticks stepped so far.
   std::uint64_t ticks() const noexcept { return ticks_; }
@@ -105,6 +138,9 @@ class Session {
   TickOutput out_;
   std::uint64_t ticks_ = 0;
   std::uint64_t run_start_tick_ = 0;
+  HandleState handle_;
+  Wrench last_wrench_;
+  bool paused_ = false;
   Vec3 last_tool_ = Vec3::Zero();
 };
 
