@@ -7,7 +7,7 @@ target_include_directories(steadyhand_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_compile_definitions(steadyhand_app PUBLIC STEADYHAND_VERSION="${PROJECT_VERSION}"
   PRIVATE STEADYHAND_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(steadyhand_app
-  PUBLIC steadyhand::devices
+  PUBLIC steadyhand::devices CLI11::CLI11
   PRIVATE steadyhand_flags nlohmann_json::nlohmann_json)
 
 add_executable(steadyhand src/main.cpp)

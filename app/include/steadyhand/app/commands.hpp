@@ -1,0 +1,45 @@
+#pragma once
+/// The subcommands of `steadyhand`. Each lives in its own app/src/cmd_<name>.cpp and registers
+/// itself with add_<name>_command(); cli.cpp lists them. A command's run function returns the exit
+/// code and throws InputError for bad input (printed as one line, exit 2).
+#include "steadyhand/constraints/method.hpp"
+#include "steadyhand/engine/session.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sh {
+
+struct CommandEntry {
+  CLI::App* sub = nullptr;
+  std::function<int()> run;
+};
+using CommandList = std::vector<CommandEntry>;
+
+/// Parses a --method value; InputError naming the five methods otherwise.
+Method method_option(const std::string& s);
+
+/// Options shared by every command that builds a session.
+struct SessionOptions {
+  std::string pathway = "1";
+  std::string method = "DFC6";
+  std::uint64_t seed = 1;
+  std::optional<double> theta;
+  std::string params;
+  std::string assets;
+
+  /// Adds --pathway, --method, --seed, --theta, --params, --assets.
+  void add_to(CLI::App* c);
+  /// Loads the files and builds the configuration; InputError on any bad value.
+  SessionConfig build() const;
+};
+
+void add_trace_command(CLI::App& app, CommandList& out);
+void add_run_command(CLI::App& app, CommandList& out);
+
+}  // namespace sh
