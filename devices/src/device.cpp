@@ -8,7 +8,7 @@ const char* device_fault_name(DeviceFault f) noexcept {
     case DeviceFault::Timeout: return "timeout";
     case DeviceFault::Nack: return "nack";
     case DeviceFault::BadPacket: return "bad-packet";
-    case DeviceFault::DeviceFault: return "device-fault";
+    case DeviceFault::FaultVector: return "fault-vector";
     case DeviceFault::Disconnected: return "disconnected";
     case DeviceFault::NonFinite: return "non-finite";
     case DeviceFault::NotReady: return "not-ready";

@@ -15,7 +15,7 @@ enum class DeviceFault : std::uint8_t {
   Timeout,        ///< no reply within the tick budget
   Nack,           ///< the device refused the request
   BadPacket,      ///< wrong command or size in the reply
-  DeviceFault,    ///< the device reported a fault vector (e.g. its safety monitor tripped)
+  FaultVector,    ///< the device reported a fault vector (e.g. its safety monitor tripped)
   Disconnected,   ///< the device is gone (socket error, SDL device removed, daemon gone)
   NonFinite,      ///< a NaN or infinity in the pose
   NotReady,       ///< not homed, not in force-control mode, not started
