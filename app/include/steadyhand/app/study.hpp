@@ -1,0 +1,75 @@
+#pragma once
+/// The paper's experiment (section III-B) re-run headless: participants × pathways × methods, in a
+/// randomised order per participant, in parallel, with the tables of section IV.
+#include "steadyhand/constraints/method.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sh {
+
+struct StudyOptions {
+  int participants = 7;
+  int pathways = 6;
+  std::uint64_t seed = 1;
+  double deformation_speed_mm_s = 20.0;  ///< control-point speed of every pathway's walk
+  std::optional<double> theta;           ///< apex angle for the redirecting methods (default 0.4)
+  int jobs = 0;                          ///< worker threads; 0 = all cores
+  int shard_index = 0;                   ///< run only jobs with index % shard_count == shard_index
+  int shard_count = 1;
+  std::vector<Method> methods{kAllMethods.begin(), kAllMethods.end()};
+};
+
+/// One run of the study.
+struct StudyJob {
+  int participant = 0;  ///< 0-based
+  int pathway = 1;      ///< 1-based built-in pathway
+  Method method = Method::UC;
+  int order = 0;        ///< position in the participant's randomised sequence, 0-based
+  std::size_t index = 0;  ///< position in the canonical job list (participant, pathway, method)
+};
+
+/// What one run measured.
+struct StudyResult {
+  bool completed = false;
+  double mean_separation_mm = 0.0;
+  double contact_percent = 0.0;
+  double mean_power_mW = 0.0;
+  double energy_absorbed_mJ = 0.0;
+  double completion_s = -1.0;
+  std::string replay;  ///< recorded file, relative to the study folder ("" when not recorded)
+  std::uint64_t state_hash = 0;
+};
+
+struct StudyRow {
+  StudyJob job;
+  StudyResult result;
+};
+
+/// Every job of the study, in canonical order (participant, pathway, method), each with its
+/// position in its participant's randomised order (a seeded Fisher–Yates shuffle).
+std::vector<StudyJob> study_jobs(const StudyOptions& o);
+
+/// The jobs of this shard.
+std::vector<StudyJob> shard_jobs(const StudyOptions& o);
+
+/// Runs `run` for every job of this shard over o.jobs threads; the rows come back in canonical
+/// order whatever the number of threads. `progress(done, total)` is called from the caller's thread.
+std::vector<StudyRow> run_study(const StudyOptions& o, const std::function<StudyResult(const StudyJob&)>& run,
+                                const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// runs.csv text (header + one row per run, shortest round-trip numbers).
+std::string runs_csv(const std::vector<StudyRow>& rows);
+/// Parses runs.csv text; InputError naming the file and line on a bad row.
+std::vector<StudyRow> parse_runs_csv(const std::string& text, const std::string& name);
+
+/// summary.json text: per-method mean/stdev of each metric, ANOVA, Tukey HSD.
+std::string summary_json(const StudyOptions& o, const std::vector<StudyRow>& rows);
+/// report.md text: Table II, the ANOVA, Tables III and IV in the paper's layout, the paper's values
+/// beside ours, the mean power per method, and the calibration note.
+std::string report_md(const StudyOptions& o, const std::vector<StudyRow>& rows, const std::string& calibration_note);
+
+}  // namespace sh
