@@ -8,7 +8,7 @@ target_compile_definitions(steadyhand_app PUBLIC STEADYHAND_VERSION="${PROJECT_V
   PRIVATE STEADYHAND_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(steadyhand_app
   PUBLIC steadyhand::devices CLI11::CLI11
-  PRIVATE steadyhand_flags nlohmann_json::nlohmann_json)
+  PRIVATE steadyhand_flags nlohmann_json::nlohmann_json PkgConfig::SDL2 PkgConfig::SDL2_TTF PkgConfig::PNG)
 
 add_executable(steadyhand src/main.cpp)
 target_link_libraries(steadyhand PRIVATE steadyhand::app CLI11::CLI11 steadyhand_flags)

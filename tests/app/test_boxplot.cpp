@@ -1,0 +1,56 @@
+// Box plots: Tukey's box statistics, a drawn image with the boxes where the data says, PNG round trip.
+#include "steadyhand/app/boxplot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace sh {
+namespace {
+
+TEST(BoxPlot, TukeyBoxStatistics) {
+  const BoxStats b = box_stats({1, 2, 3, 4, 5, 6, 7, 8, 100});
+  EXPECT_DOUBLE_EQ(b.q1, 3);
+  EXPECT_DOUBLE_EQ(b.median, 5);
+  EXPECT_DOUBLE_EQ(b.q3, 7);
+  EXPECT_DOUBLE_EQ(b.whisker_lo, 1);
+  EXPECT_DOUBLE_EQ(b.whisker_hi, 8);
+  ASSERT_EQ(b.outliers.size(), 1u);
+  EXPECT_DOUBLE_EQ(b.outliers[0], 100);
+}
+
+// Counts pixels of the box fill colour in a column band.
+int fill_pixels(const Image& im, int x0, int x1) {
+  int n = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const std::uint8_t* p = &im.rgba[(static_cast<std::size_t>(y) * im.width + x) * 4];
+      n += p[0] == 180 && p[1] == 205 && p[2] == 235;
+    }
+  return n;
+}
+
+TEST(BoxPlot, DrawsATallerBoxForTheWiderSpread) {
+  const Image im = box_plot("test", "value", {{"narrow", {4.0, 4.5, 5.0, 5.5, 6.0}, std::nullopt},
+                                              {"wide", {1, 3, 5, 7, 9}, 5.0}});
+  ASSERT_EQ(im.width, 900);
+  ASSERT_EQ(im.height, 520);
+  // Plot area: x in [80, 870], two boxes centred at 1/4 and 3/4.
+  const int narrow = fill_pixels(im, 80, 475), wide = fill_pixels(im, 475, 870);
+  EXPECT_GT(narrow, 0);
+  EXPECT_GT(wide, 3 * narrow);  // interquartile range 4 against 1
+}
+
+TEST(BoxPlot, PngRoundTrip) {
+  const Image im = box_plot("t", "v", {{"a", {1, 2, 3}, std::nullopt}}, 200, 120);
+  const auto path = std::filesystem::temp_directory_path() / ("sh_box_" + std::to_string(::getpid()) + ".png");
+  write_png(path.string(), im);
+  const Image back = read_png(path.string());
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.width, im.width);
+  EXPECT_EQ(back.height, im.height);
+  EXPECT_EQ(back.rgba, im.rgba);
+}
+
+}  // namespace
+}  // namespace sh
