@@ -41,6 +41,7 @@ struct SessionOptions {
 
 void add_trace_command(CLI::App& app, CommandList& out);
 void add_run_command(CLI::App& app, CommandList& out);
+void add_study_command(CLI::App& app, CommandList& out);
 void add_participant_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh
