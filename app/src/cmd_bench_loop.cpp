@@ -1,0 +1,140 @@
+// `steadyhand bench-loop`: runs the 1 kHz haptic thread against a device for a while, optionally
+// beside a busy load, and prints its timing statistics.
+#include "steadyhand/app/busy_load.hpp"
+#include "steadyhand/app/commands.hpp"
+#include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/devices/haptic_thread.hpp"
+#include "steadyhand/engine/errors.hpp"
+#include "steadyhand/engine/number_format.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+namespace sh {
+
+namespace {
+
+struct BenchOpts {
+  SessionOptions session;
+  double seconds = 10.0;
+  std::string device = "follower";
+  bool load = false;
+  int load_threads = 0;
+  double spin_us = 30.0;
+  int priority = 80;
+  bool no_fifo = false;
+  bool no_mlock = false;
+  int cpu = -1;
+};
+
+void print_hist(const char* label, const TimingHistogram& h) {
+  std::printf("bench-loop: %-9s median %8.1f us  p99 %8.1f us  max %8.1f us  (min %.1f us, %llu samples)\n", label,
+              h.quantile_ns(0.5) / 1e3, h.quantile_ns(0.99) / 1e3, static_cast<double>(h.max_ns()) / 1e3,
+              static_cast<double>(h.min_ns()) / 1e3, static_cast<unsigned long long>(h.count()));
+}
+
+int run_bench_loop(const BenchOpts& o) {
+  if (!(o.seconds > 0) || !std::isfinite(o.seconds) || o.seconds > 3600)
+    throw InputError("--seconds " + format_double(o.seconds) + ": must be a number of seconds in (0, 3600]");
+  if (!(o.spin_us >= 0) || !(o.spin_us < 1000)) throw InputError("--spin-us " + format_double(o.spin_us) + ": must be in [0, 1000)");
+  if (o.priority < 1 || o.priority > 99) throw InputError("--priority " + std::to_string(o.priority) + ": must be in 1..99");
+  if (o.load_threads < 0) throw InputError("--load-threads " + std::to_string(o.load_threads) + ": must be >= 0");
+  const DeviceEntry& entry = find_device(o.device);
+
+  SessionConfig cfg = o.session.build();
+  cfg.input = entry.input;
+  // No completion or time-out during a benchmark longer than the rules allow.
+  cfg.rules.timeout_s = std::max(cfg.rules.timeout_s, o.seconds + 10.0);
+  auto session = std::make_unique<Session>(cfg);
+  DeviceOptions dopt;
+  dopt.session = session.get();
+  dopt.seed = cfg.seed;
+  std::unique_ptr<Device> device = make_device(o.device, dopt);
+
+  // The load starts first: only the haptic thread is switched to FIFO, and nothing inherits it.
+  std::unique_ptr<BusyLoad> load;
+  if (o.load) {
+    load = std::make_unique<BusyLoad>(o.load_threads > 0 ? o.load_threads : default_load_threads());
+    const auto t0 = std::chrono::steady_clock::now();
+    while (load->passes() < static_cast<std::uint64_t>(load->threads()) &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5))
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+
+  HapticSettings hs;
+  hs.spin_ns = std::llround(o.spin_us * 1e3);
+  hs.fifo = !o.no_fifo;
+  hs.fifo_priority = o.priority;
+  hs.lock_memory = !o.no_mlock;
+  hs.cpu = o.cpu;
+  HapticThread haptic(std::move(session), *device, hs);
+
+  std::printf("bench-loop: device %s, %s, %s s, %s\n", entry.name, std::string(method_name(cfg.method)).c_str(),
+              format_double(o.seconds).c_str(),
+              load ? ("load: " + std::to_string(load->threads()) + " busy thread(s) (FP chain + 32 MB memory sweep)").c_str()
+                   : "no load");
+  const RealtimeStatus rt = haptic.start();
+  std::printf("bench-loop: scheduling: %s\n", rt.describe().c_str());
+
+  // Stand in for the game loop: read the snapshot at ~60 Hz while the haptic thread runs.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
+  std::uint64_t frames = 0, last_tick = 0;
+  while (std::chrono::steady_clock::now() < end && haptic.running()) {
+    std::this_thread::sleep_for(std::chrono::microseconds(16667));
+    const HapticSnapshot& s = haptic.snapshot();
+    if (s.valid && s.tick >= last_tick) last_tick = s.tick;
+    ++frames;
+  }
+  haptic.stop();
+  if (load) load->stop();
+
+  const LoopTiming& t = haptic.timing();
+  const LoopCounters& c = t.counters;
+  const double period_us = static_cast<double>(haptic.period_ns()) / 1e3;
+  std::printf("bench-loop: %llu ticks (%s s simulated), %llu deadlines skipped (not simulated), %llu snapshots read\n",
+              static_cast<unsigned long long>(c.ticks),
+              format_double(static_cast<double>(c.ticks) * cfg.params.dt).c_str(),
+              static_cast<unsigned long long>(c.skipped_deadlines), static_cast<unsigned long long>(frames));
+  print_hist("period", t.period);
+  std::printf("bench-loop: %-9s p1 %8.1f us  p99 %8.1f us  (target within +-100 us of %.0f us)\n", "period",
+              t.period.quantile_ns(0.01) / 1e3, t.period.quantile_ns(0.99) / 1e3, period_us);
+  print_hist("|jitter|", t.jitter);
+  print_hist("lateness", t.lateness);
+  print_hist("compute", t.compute);
+  const WatchdogStatus& wd = haptic.snapshot().watchdog;  // the last tick's snapshot
+  std::printf("bench-loop: missed deadlines %llu (%.4f %%), overruns %llu, wrench zeroed on %llu ticks\n",
+              static_cast<unsigned long long>(c.missed_deadlines), t.missed_percent(),
+              static_cast<unsigned long long>(c.overruns), static_cast<unsigned long long>(wd.zeroed_ticks));
+  if (wd.message[0]) std::printf("bench-loop: last fault: %s\n", wd.message);
+  const bool period_ok = std::fabs(t.period.quantile_ns(0.99) / 1e3 - period_us) <= 100.0 &&
+                         std::fabs(t.period.quantile_ns(0.01) / 1e3 - period_us) <= 100.0;
+  const bool missed_ok = t.missed_percent() < 0.1;
+  std::printf("bench-loop: targets: period p1/p99 within +-100 us: %s; missed deadlines < 0.1 %%: %s\n",
+              period_ok ? "met" : "NOT met", missed_ok ? "met" : "NOT met");
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_loop_command(CLI::App& app, CommandList& out) {
+  auto o = std::make_shared<BenchOpts>();
+  CLI::App* c = app.add_subcommand(
+      "bench-loop", "Run the 1 kHz haptic thread against a device for a while and print its timing statistics "
+                    "(period, lateness, compute time, missed deadlines, scheduling obtained).");
+  o->session.add_to(c);
+  c->add_option("--seconds,-n", o->seconds, "How long to run, s")->capture_default_str();
+  c->add_option("--device,-D", o->device, "Device: " + device_names())->capture_default_str();
+  c->add_flag("--load", o->load,
+              "Run busy threads beside it: a floating-point chain plus a 32 MB memory sweep each, without sleeping");
+  c->add_option("--load-threads", o->load_threads, "Busy threads with --load (default: hardware threads - 1, at least 1)");
+  c->add_option("--spin-us", o->spin_us, "Busy-wait before each deadline, us")->capture_default_str();
+  c->add_option("--priority", o->priority, "SCHED_FIFO priority 1..99")->capture_default_str();
+  c->add_flag("--no-fifo", o->no_fifo, "Do not ask for SCHED_FIFO");
+  c->add_flag("--no-mlock", o->no_mlock, "Do not lock memory (mlockall)");
+  c->add_option("--cpu", o->cpu, "Pin the haptic thread to this CPU (default: not pinned)");
+  out.push_back({c, [o] { return run_bench_loop(*o); }});
+}
+
+}  // namespace sh

@@ -1,0 +1,44 @@
+#pragma once
+/// Devices by name: `--device NAME` everywhere. Each device registers one line in the table in
+/// device_factory.cpp (name, summary, the input kind the session must use, a constructor).
+#include "steadyhand/devices/device.hpp"
+#include "steadyhand/engine/follower.hpp"
+#include "steadyhand/engine/session.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+namespace sh {
+
+/// Everything any device may need to be built. Devices ignore what they do not use.
+struct DeviceOptions {
+  /// The session the device will be driven against (read-only; e.g. the follower reads its
+  /// pathway). Required by the follower devices; it must outlive the device.
+  const Session* session = nullptr;
+  /// The device's own randomness (follower wobble, scripted participants).
+  std::uint64_t seed = 1;
+  FollowerSettings follower;
+};
+
+struct DeviceEntry {
+  const char* name;
+  const char* summary;
+  InputKind input;  ///< what the session's SessionConfig::input must be
+  std::unique_ptr<Device> (*make)(const DeviceOptions&);
+};
+
+/// All known devices, in a fixed order.
+std::span<const DeviceEntry> device_registry() noexcept;
+
+/// "follower, handle-follower, …".
+std::string device_names();
+
+/// The entry for `name`; InputError "--device 'x': unknown device (expected one of …)" otherwise.
+const DeviceEntry& find_device(const std::string& name);
+
+/// Builds device `name`; InputError for an unknown name or a missing/invalid option.
+std::unique_ptr<Device> make_device(const std::string& name, const DeviceOptions& options);
+
+}  // namespace sh

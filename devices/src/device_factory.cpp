@@ -1,0 +1,64 @@
+#include "steadyhand/devices/device_factory.hpp"
+
+#include "steadyhand/devices/follower_device.hpp"
+#include "steadyhand/engine/errors.hpp"
+#include "steadyhand/engine/rng.hpp"
+
+#include <array>
+#include <stdexcept>
+
+namespace sh {
+
+namespace {
+
+const Session& need_session(const DeviceOptions& o, const char* name) {
+  if (!o.session) throw InputError(std::string("--device ") + name + ": needs a session to follow");
+  return *o.session;
+}
+
+// The follower's randomness is its own stream of the seed (as in `steadyhand run`).
+std::unique_ptr<Device> make_follower(const DeviceOptions& o) {
+  return std::make_unique<FollowerDevice>(need_session(o, "follower"), o.follower, Rng::derive(o.seed, 0xf0110e5ULL));
+}
+std::unique_ptr<Device> make_handle_follower(const DeviceOptions& o) {
+  return std::make_unique<HandleFollowerDevice>(need_session(o, "handle-follower"), o.follower,
+                                                Rng::derive(o.seed, 0xf0110e5ULL));
+}
+
+// One line per device.
+const std::array kDevices{
+    DeviceEntry{"follower", "kinematic path follower as the tool pose (no hardware, wrench ignored)",
+                InputKind::ToolPose, make_follower},
+    DeviceEntry{"handle-follower", "the follower's pose as the hand target of the simulated handle",
+                InputKind::HandTarget, make_handle_follower},
+};
+
+}  // namespace
+
+std::span<const DeviceEntry> device_registry() noexcept { return kDevices; }
+
+std::string device_names() {
+  std::string s;
+  for (const DeviceEntry& e : kDevices) {
+    if (!s.empty()) s += ", ";
+    s += e.name;
+  }
+  return s;
+}
+
+const DeviceEntry& find_device(const std::string& name) {
+  for (const DeviceEntry& e : kDevices)
+    if (name == e.name) return e;
+  throw InputError("--device '" + name + "': unknown device (expected one of " + device_names() + ")");
+}
+
+std::unique_ptr<Device> make_device(const std::string& name, const DeviceOptions& options) {
+  const DeviceEntry& e = find_device(name);
+  try {
+    return e.make(options);
+  } catch (const std::invalid_argument& ex) {
+    throw InputError(std::string("--device ") + e.name + ": " + ex.what());
+  }
+}
+
+}  // namespace sh
