@@ -22,7 +22,7 @@ struct BenchOpts {
   std::string device = "follower";
   bool load = false;
   int load_threads = 0;
-  double spin_us = 30.0;
+  double spin_us = 500.0;
   int priority = 80;
   bool no_fifo = false;
   bool no_mlock = false;
@@ -93,9 +93,8 @@ int run_bench_loop(const BenchOpts& o) {
   const LoopTiming& t = haptic.timing();
   const LoopCounters& c = t.counters;
   const double period_us = static_cast<double>(haptic.period_ns()) / 1e3;
-  std::printf("bench-loop: %llu ticks (%s s simulated), %llu deadlines skipped (not simulated), %llu snapshots read\n",
-              static_cast<unsigned long long>(c.ticks),
-              format_double(static_cast<double>(c.ticks) * cfg.params.dt).c_str(),
+  std::printf("bench-loop: %llu ticks (%.3f s simulated), %llu deadlines skipped (not simulated), %llu snapshots read\n",
+              static_cast<unsigned long long>(c.ticks), static_cast<double>(c.ticks) * cfg.params.dt,
               static_cast<unsigned long long>(c.skipped_deadlines), static_cast<unsigned long long>(frames));
   print_hist("period", t.period);
   std::printf("bench-loop: %-9s p1 %8.1f us  p99 %8.1f us  (target within +-100 us of %.0f us)\n", "period",
@@ -129,7 +128,8 @@ void add_bench_loop_command(CLI::App& app, CommandList& out) {
   c->add_flag("--load", o->load,
               "Run busy threads beside it: a floating-point chain plus a 32 MB memory sweep each, without sleeping");
   c->add_option("--load-threads", o->load_threads, "Busy threads with --load (default: hardware threads - 1, at least 1)");
-  c->add_option("--spin-us", o->spin_us, "Busy-wait before each deadline, us")->capture_default_str();
+  c->add_option("--spin-us", o->spin_us, "Busy-wait before each deadline, us (absorbs the wake-up latency; costs that share of a core)")
+      ->capture_default_str();
   c->add_option("--priority", o->priority, "SCHED_FIFO priority 1..99")->capture_default_str();
   c->add_flag("--no-fifo", o->no_fifo, "Do not ask for SCHED_FIFO");
   c->add_flag("--no-mlock", o->no_mlock, "Do not lock memory (mlockall)");

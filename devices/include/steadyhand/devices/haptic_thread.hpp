@@ -41,8 +41,11 @@ struct HapticSettings {
   /// Tick period, ns; 0: the session's dt (the tick index must stay the simulation clock, so any
   /// other value only makes sense for tests of the timing itself).
   std::int64_t period_ns = 0;
-  /// Busy-wait this long before each deadline (absorbs the timer wake-up latency), ns.
-  std::int64_t spin_ns = 30'000;
+  /// Busy-wait this long before each deadline, ns. It absorbs the wake-up latency of the timer
+  /// and of the scheduler (on the 2-core development VM under load the p99 wake-up latency of a
+  /// FIFO thread was ~500 µs: spin 30 µs gave a period p99 of 1490 µs, spin 500 µs 1006 µs). The
+  /// cost is this fraction of one core.
+  std::int64_t spin_ns = 500'000;
   /// Compute-time budget (wake-up to wrench ready): over it the tick is an overrun, ns.
   std::int64_t compute_budget_ns = 900'000;
   /// Ticks held at zero wrench after an overrun or a missed deadline.
