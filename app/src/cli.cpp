@@ -20,6 +20,7 @@ int run_cli(int argc, char** argv) {
   add_run_command(app, commands);
   add_study_command(app, commands);
   add_participant_command(app, commands);
+  add_bench_loop_command(app, commands);
 
   try {
     app.parse(argc, argv);

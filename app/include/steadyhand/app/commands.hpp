@@ -43,5 +43,6 @@ void add_trace_command(CLI::App& app, CommandList& out);
 void add_run_command(CLI::App& app, CommandList& out);
 void add_study_command(CLI::App& app, CommandList& out);
 void add_participant_command(CLI::App& app, CommandList& out);
+void add_bench_loop_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh
