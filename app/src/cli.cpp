@@ -18,6 +18,8 @@ int run_cli(int argc, char** argv) {
   CommandList commands;
   add_trace_command(app, commands);
   add_run_command(app, commands);
+  add_w5d_emulator_command(app, commands);
+  add_w5d_probe_command(app, commands);
 
   try {
     app.parse(argc, argv);

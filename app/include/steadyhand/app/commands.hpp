@@ -41,5 +41,7 @@ struct SessionOptions {
 
 void add_trace_command(CLI::App& app, CommandList& out);
 void add_run_command(CLI::App& app, CommandList& out);
+void add_w5d_emulator_command(CLI::App& app, CommandList& out);
+void add_w5d_probe_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh
