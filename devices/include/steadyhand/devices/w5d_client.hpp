@@ -18,8 +18,9 @@
 /// network (not on a point-to-point link) is not detected either. A lost reply costs about
 /// late_horizon_ms of flagged ticks (zero force).
 ///
-/// Threads: set-up and stop() on any thread; exchange(), fault_message() and stats() from the one
-/// thread that runs the haptic loop. exchange() never throws, locks or allocates.
+/// Threads: exchange(), fault_message() and stats() from the one thread that runs the haptic
+/// loop; stop() on that thread or once it no longer calls exchange(). exchange() never throws,
+/// locks or allocates (fixed buffers; the fault message is formatted into a member array).
 #include "steadyhand/devices/device.hpp"
 #include "steadyhand/devices/udp_socket.hpp"
 #include "steadyhand/devices/w5d_protocol.hpp"
