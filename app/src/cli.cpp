@@ -21,6 +21,8 @@ int run_cli(int argc, char** argv) {
   add_study_command(app, commands);
   add_participant_command(app, commands);
   add_bench_loop_command(app, commands);
+  add_w5d_emulator_command(app, commands);
+  add_w5d_probe_command(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -27,6 +27,8 @@ struct BenchOpts {
   bool no_fifo = false;
   bool no_mlock = false;
   int cpu = -1;
+  std::string w5d_address;
+  int participant = 0;
 };
 
 void print_hist(const char* label, const TimingHistogram& h) {
@@ -51,6 +53,8 @@ int run_bench_loop(const BenchOpts& o) {
   DeviceOptions dopt;
   dopt.session = session.get();
   dopt.seed = cfg.seed;
+  dopt.participant = o.participant;
+  dopt.w5d.address = o.w5d_address;
   std::unique_ptr<Device> device = make_device(o.device, dopt);
 
   // The load starts first: only the haptic thread is switched to FIFO, and nothing inherits it.
@@ -133,6 +137,9 @@ void add_bench_loop_command(CLI::App& app, CommandList& out) {
   c->add_option("--priority", o->priority, "SCHED_FIFO priority 1..99")->capture_default_str();
   c->add_flag("--no-fifo", o->no_fifo, "Do not ask for SCHED_FIFO");
   c->add_flag("--no-mlock", o->no_mlock, "Do not lock memory (mlockall)");
+  c->add_option("--w5d-address", o->w5d_address, "--device w5d: address a.b.c.d[:port] (default: discover by broadcast)");
+  c->add_option("--participant", o->participant, "--device scripted: participant index in the default population")
+      ->capture_default_str();
   c->add_option("--cpu", o->cpu, "Pin the haptic thread to this CPU (default: not pinned)");
   out.push_back({c, [o] { return run_bench_loop(*o); }});
 }

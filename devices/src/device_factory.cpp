@@ -1,6 +1,10 @@
 #include "steadyhand/devices/device_factory.hpp"
 
 #include "steadyhand/devices/follower_device.hpp"
+#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/scripted_device.hpp"
+#include "steadyhand/devices/w5d_client.hpp"
 #include "steadyhand/engine/errors.hpp"
 #include "steadyhand/engine/rng.hpp"
 
@@ -25,12 +29,24 @@ std::unique_ptr<Device> make_handle_follower(const DeviceOptions& o) {
                                                 Rng::derive(o.seed, 0xf0110e5ULL));
 }
 
+std::unique_ptr<Device> make_scripted(const DeviceOptions& o) {
+  const ParticipantPopulation population;
+  const auto index = static_cast<std::uint64_t>(o.participant);
+  return std::make_unique<ScriptedDevice>(need_session(o, "scripted"), population.sample(o.seed, index),
+                                          participant_seed(o.seed, index));
+}
+std::unique_ptr<Device> make_w5d(const DeviceOptions& o) { return std::make_unique<W5dDevice>(o.w5d); }
+
 // One line per device.
 const std::array kDevices{
     DeviceEntry{"follower", "kinematic path follower as the tool pose (no hardware, wrench ignored)",
                 InputKind::ToolPose, make_follower},
     DeviceEntry{"handle-follower", "the follower's pose as the hand target of the simulated handle",
                 InputKind::HandTarget, make_handle_follower},
+    DeviceEntry{"scripted", "a simulated participant (default population, --participant I) on the simulated handle",
+                InputKind::HandTarget, make_scripted},
+    DeviceEntry{"w5d", "the Entact W5D over UDP (--w5d-address A, else discovery by broadcast)", InputKind::ToolPose,
+                make_w5d},
 };
 
 }  // namespace

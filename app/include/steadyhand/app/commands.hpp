@@ -44,5 +44,7 @@ void add_run_command(CLI::App& app, CommandList& out);
 void add_study_command(CLI::App& app, CommandList& out);
 void add_participant_command(CLI::App& app, CommandList& out);
 void add_bench_loop_command(CLI::App& app, CommandList& out);
+void add_w5d_emulator_command(CLI::App& app, CommandList& out);
+void add_w5d_probe_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh

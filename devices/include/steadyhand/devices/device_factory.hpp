@@ -1,4 +1,5 @@
 #pragma once
+#include "steadyhand/devices/w5d_client.hpp"
 /// Devices by name: `--device NAME` everywhere. Each device registers one line in the table in
 /// device_factory.cpp (name, summary, the input kind the session must use, a constructor).
 #include "steadyhand/devices/device.hpp"
@@ -20,6 +21,10 @@ struct DeviceOptions {
   /// The device's own randomness (follower wobble, scripted participants).
   std::uint64_t seed = 1;
   FollowerSettings follower;
+  /// The scripted participant: index into the default ParticipantPopulation (sampled with `seed`).
+  int participant = 0;
+  /// The W5D: address (empty: discover by broadcast), ports, limits, tick budget.
+  W5dConfig w5d;
 };
 
 struct DeviceEntry {
