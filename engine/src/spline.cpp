@@ -37,14 +37,24 @@ Piece piece_at(std::span<const Vec3> c, double tension, double u) noexcept {
 
 }  // namespace
 
+// The piece as a cubic in s, a + b s + c s² + d s³ (the Hermite form expanded), evaluated by
+// Horner's rule: spline_position and spline_sample share this arithmetic, so they agree bit for bit.
+struct Cubic {
+  Vec3 a, b, c, d;
+};
+
+static Cubic cubic_of(const Vec3& p0, const Vec3& p1, const Vec3& m0, const Vec3& m1) noexcept {
+  return {p0, m0, 3.0 * (p1 - p0) - 2.0 * m0 - m1, 2.0 * (p0 - p1) + m0 + m1};
+}
+
+// At s = 1 the expanded form rounds; the Hermite form is exactly the end point there.
+static Vec3 horner(const Cubic& k, const Vec3& p1, double s) noexcept {
+  return s == 1.0 ? p1 : Vec3(((k.d * s + k.c) * s + k.b) * s + k.a);
+}
+
 Vec3 spline_position(std::span<const Vec3> ctrl, double tension, double u) noexcept {
   const Piece p = piece_at(ctrl, tension, u);
-  const double s = p.s, s2 = s * s, s3 = s2 * s;
-  const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-  const double h10 = s3 - 2.0 * s2 + s;
-  const double h01 = -2.0 * s3 + 3.0 * s2;
-  const double h11 = s3 - s2;
-  return h00 * p.p0 + h10 * p.m0 + h01 * p.p1 + h11 * p.m1;
+  return horner(cubic_of(p.p0, p.p1, p.m0, p.m1), p.p1, p.s);
 }
 
 Vec3 spline_derivative(std::span<const Vec3> ctrl, double tension, double u) noexcept {
@@ -59,9 +69,30 @@ Vec3 spline_derivative(std::span<const Vec3> ctrl, double tension, double u) noe
 
 void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> out) noexcept {
   const std::size_t n = out.size();
-  const double span_u = static_cast<double>(ctrl.size() - 1);
+  const long last = static_cast<long>(ctrl.size()) - 1;
+  const double span_u = static_cast<double>(last);
   const double denom = static_cast<double>(n - 1);
-  for (std::size_t j = 0; j < n; ++j) out[j] = spline_position(ctrl, tension, static_cast<double>(j) * span_u / denom);
+  const double kt = 0.5 * (1.0 - tension);
+  // The samples walk the pieces in order: build each piece's cubic once, not once per sample.
+  // Same parameter, clamping, tangents and arithmetic as piece_at + spline_position.
+  long piece = -1;
+  Cubic k{};
+  Vec3 end = Vec3::Zero();
+  for (std::size_t j = 0; j < n; ++j) {
+    double u = static_cast<double>(j) * span_u / denom;
+    if (!(u > 0.0)) u = 0.0;
+    if (u > span_u) u = span_u;
+    long i = static_cast<long>(std::floor(u));
+    if (i > last - 1) i = last - 1;
+    if (i != piece) {
+      const Vec3& p0 = ctrl[static_cast<std::size_t>(i)];
+      const Vec3& p1 = ctrl[static_cast<std::size_t>(i + 1)];
+      k = cubic_of(p0, p1, kt * (p1 - padded(ctrl, i - 1)), kt * (padded(ctrl, i + 2) - p0));
+      end = p1;
+      piece = i;
+    }
+    out[j] = horner(k, end, u - static_cast<double>(i));
+  }
   // The ends exactly at the end control points, whatever the rounding of u.
   out[0] = ctrl[0];
   out[n - 1] = ctrl[ctrl.size() - 1];
