@@ -115,8 +115,11 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     if (o.phase == Phase::Running) {
       Metrics& m = metrics_;
       ++m.traversal_ticks;
-      if (o.contact.contact) ++m.contact_ticks;
-      m.separation_sum_mm += o.contact.separation;
+      // A ring off the wire (the centreline outside its hole) has had the wire pass through its
+      // body: a real ring cannot get there without touching. It counts as contact, separation 0.
+      o.off_wire = o.closest.distance >= config_.collision.ring_inner_radius;
+      if (o.contact.contact || o.off_wire) ++m.contact_ticks;
+      m.separation_sum_mm += o.off_wire ? 0.0 : o.contact.separation;
       m.power_sum_mW += o.power_mW;
       m.energy_absorbed_mJ -= o.power_mW * dt;
       m.path_length_mm += (tool.p - last_tool_).norm();

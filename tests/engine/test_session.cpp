@@ -111,8 +111,8 @@ TEST(Session, MetricsAreTheAveragesOfWhatEachTickReported) {
     const TickOutput& o = s.step(in);
     if (o.phase != Phase::Running && !(o.phase == Phase::Completed && s.metrics().traversal_ticks > n)) continue;
     ++n;
-    contact += o.contact.contact;
-    sep += o.contact.separation;
+    contact += o.contact.contact || o.off_wire;
+    sep += o.off_wire ? 0.0 : o.contact.separation;
     power += o.power_mW;
     peak_f = std::max(peak_f, o.wrench.force.norm());
     EXPECT_GE(o.contact.separation, 0.0);
@@ -127,6 +127,22 @@ TEST(Session, MetricsAreTheAveragesOfWhatEachTickReported) {
   EXPECT_DOUBLE_EQ(m.mean_power_mW(), power / static_cast<double>(n));
   EXPECT_DOUBLE_EQ(m.peak_force_N, peak_f);
   EXPECT_NEAR(m.energy_absorbed_mJ, -power * 0.001, 1e-9 * std::max(1.0, std::fabs(power)));
+}
+
+TEST(Session, ARingOffTheWireCountsAsContactWithZeroSeparation) {
+  Session s(config(1, Method::UC));
+  PathFollower f(FollowerSettings{}, 1);
+  TickInput in;
+  for (int k = 0; k < 200; ++k) in.pose = f.next(s.pathway(), 0.001), s.step(in);
+  ASSERT_EQ(s.phase(), Phase::Running);
+  const Metrics before = s.metrics();
+  // Jump 30 mm sideways: far from the wire, no geometric contact, but off the wire.
+  in.pose.p += Vec3(0, 0, 30);
+  const TickOutput& o = s.step(in);
+  EXPECT_FALSE(o.contact.contact);
+  EXPECT_TRUE(o.off_wire);
+  EXPECT_EQ(s.metrics().contact_ticks, before.contact_ticks + 1);
+  EXPECT_EQ(s.metrics().separation_sum_mm, before.separation_sum_mm);
 }
 
 TEST(Session, TheConstraintNeverDeliversNetEnergy) {

@@ -5,6 +5,11 @@
 namespace sh {
 
 /// Running totals over the ticks of the traversal (phase Running). Units in the names.
+///
+/// Separation is the minimum ring–wire surface distance (Bullet), capped at the measured range.
+/// A ring that is off the wire — the centreline outside its hole, which a real ring can only reach
+/// by the wire passing through it — counts as in contact with separation 0, as the paper's
+/// "completely pushed through the pathway" runs did (UC: 0.14 mm mean separation at 82 % contact).
 struct Metrics {
   std::uint64_t traversal_ticks = 0;   ///< ticks while running
   std::uint64_t contact_ticks = 0;     ///< of those, ticks with the ring touching the wire

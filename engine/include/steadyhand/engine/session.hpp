@@ -93,6 +93,7 @@ struct TickOutput {
   double progress = 0.0;       ///< arc length of the closest point / pathway length, [0, 1]
   double power_mW = 0.0;       ///< power delivered to the tool this tick
   bool threaded = false;
+  bool off_wire = false;       ///< running, with the centreline outside the ring's hole
   Pose tool;                   ///< the tool (ring) pose this tick: the input, or the simulated handle
   bool fault = false;          ///< the input was not finite: wrench zeroed, tick not counted
   bool paused = false;
