@@ -1,6 +1,7 @@
 #include "steadyhand/app/assets.hpp"
 #include "steadyhand/app/boxplot.hpp"
 #include "steadyhand/app/commands.hpp"
+#include "steadyhand/app/stats.hpp"
 #include "steadyhand/app/study.hpp"
 #include "steadyhand/devices/participant.hpp"
 #include "steadyhand/devices/participant_run.hpp"
@@ -108,6 +109,70 @@ void print_progress(std::size_t done, std::size_t total, std::chrono::steady_clo
   if (done == total) std::fprintf(stderr, "\n");
 }
 
+std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, const fs::path& out_dir) {
+  std::vector<PathwaySpec> specs;
+  for (int w = 1; w <= s.pathways; ++w) specs.push_back(load_pathway_spec(builtin_pathway_path(w, assets)));
+  const ParticipantPopulation population;
+  const auto run = [&](const StudyJob& j) {
+    SessionConfig cfg;
+    cfg.pathway = specs[static_cast<std::size_t>(j.pathway - 1)];
+    cfg.pathway.walk.speed_mm_s = s.deformation_speed_mm_s;
+    cfg.method = j.method;
+    if (s.theta) cfg.params.theta = *s.theta;
+    // The same wire walk for every method of a (participant, pathway): a paired design.
+    cfg.seed = Rng::derive(s.seed, 1000u * static_cast<std::uint64_t>(j.participant) + j.pathway);
+    cfg.rules.timeout_s = 120.0;
+    const ParticipantParams params = population.sample(s.seed, static_cast<std::uint64_t>(j.participant));
+    const ParticipantRunResult r = run_participant(cfg, params, participant_seed(s.seed, j.participant));
+    StudyResult res;
+    res.completed = r.phase == Phase::Completed;
+    res.mean_separation_mm = r.metrics.mean_separation_mm();
+    res.contact_percent = r.metrics.contact_percent();
+    res.mean_power_mW = r.metrics.mean_power_mW();
+    res.energy_absorbed_mJ = r.metrics.energy_absorbed_mJ;
+    res.completion_s = r.metrics.completion_s;
+    res.state_hash = r.final_state_hash;
+    return res;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<StudyRow> rows =
+      run_study(s, run, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
+  write_outputs(s, rows, out_dir);
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("study: %zu runs in %.1f s -> %s/{runs.csv,summary.json,report.md,separation.png,contact.png}\n",
+              rows.size(), el, out_dir.string().c_str());
+  return rows;
+}
+
+// The comparison of a sweep: one row per value, one column pair per method.
+std::string sweep_md(const StudyOptions& base, const std::vector<std::pair<std::string, std::vector<StudyRow>>>& results,
+    bool theta) {
+  std::ostringstream md;
+  md << "# steadyhand study sweep: " << (theta ? "apex angle theta (DFC6)" : "deformation speed") << "\n\n";
+  md << base.participants << " participants x " << base.pathways << " pathways per study; each study's full report is in its folder.\n\n";
+  md << "| " << (theta ? "theta" : "speed") << " |";
+  for (Method m : base.methods) md << " " << method_name(m) << " separation (mm) | " << method_name(m) << " contact (%) |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < base.methods.size(); ++i) md << "---|---|";
+  md << "\n";
+  for (const auto& [label, rows] : results) {
+    md << "| " << label.substr(label.find('-') + 1) << " |";
+    for (Method m : base.methods) {
+      std::vector<double> sep, con;
+      for (const StudyRow& r : rows)
+        if (r.job.method == m) sep.push_back(r.result.mean_separation_mm), con.push_back(r.result.contact_percent);
+      char b[96];
+      std::snprintf(b, sizeof b, " %.2f ± %.2f | %.1f ± %.1f |", stats::mean(sep), stats::stdev(sep), stats::mean(con),
+   stats::stdev(con));
+      md << b;
+    }
+    md << "\n";
+  }
+  if (!theta)
+    md << "\nThe paper predicts that faster deformation widens the gap between FC6 and the methods with redirection (DFC3T, DFC6).\n";
+  return md.str();
+}
+
 }  // namespace
 
 void add_study_command(CLI::App& app, CommandList& out) {
@@ -115,6 +180,7 @@ void add_study_command(CLI::App& app, CommandList& out) {
     StudyOptions study;
     std::string out, shard, assets;
     std::optional<double> theta;
+    std::vector<double> speeds, theta_sweep;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand(
@@ -127,6 +193,10 @@ void add_study_command(CLI::App& app, CommandList& out) {
   c->add_option("--deformation-speed", o->study.deformation_speed_mm_s, "Control-point speed of the wire's walk, mm/s")
       ->capture_default_str()->check(CLI::Range(0.0, 500.0));
   c->add_option("--theta", o->theta, "Apex angle for DFC3T, DFC3R and DFC6, rad in [0, pi/2] (default 0.4)");
+  c->add_option("--speeds", o->speeds, "Sweep: one study per deformation speed (mm/s), e.g. --speeds 10,20,40")
+      ->delimiter(',');
+  c->add_option("--theta-sweep", o->theta_sweep, "Sweep: one DFC6 study per apex angle (rad), e.g. --theta-sweep 0,0.2,0.4,0.8")
+      ->delimiter(',')->excludes("--speeds");
   c->add_option("--jobs,-j", o->study.jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, 256));
   c->add_option("--shard", o->shard, "Run share I of N (I/N, 0-based) for a sweep over several machines");
   c->add_option("--assets", o->assets, "Assets folder");
@@ -148,37 +218,33 @@ void add_study_command(CLI::App& app, CommandList& out) {
                      s.shard_count = n;
                    }
                    const std::string assets = assets_dir(o->assets);
-                   std::vector<PathwaySpec> specs;
-                   for (int w = 1; w <= s.pathways; ++w) specs.push_back(load_pathway_spec(builtin_pathway_path(w, assets)));
-                   const ParticipantPopulation population;
-                   const auto run = [&](const StudyJob& j) {
-                     SessionConfig cfg;
-                     cfg.pathway = specs[static_cast<std::size_t>(j.pathway - 1)];
-                     cfg.pathway.walk.speed_mm_s = s.deformation_speed_mm_s;
-                     cfg.method = j.method;
-                     if (s.theta) cfg.params.theta = *s.theta;
-                     // The same wire walk for every method of a (participant, pathway): a paired design.
-                     cfg.seed = Rng::derive(s.seed, 1000u * static_cast<std::uint64_t>(j.participant) + j.pathway);
-                     cfg.rules.timeout_s = 120.0;
-                     const ParticipantParams params = population.sample(s.seed, static_cast<std::uint64_t>(j.participant));
-                     const ParticipantRunResult r = run_participant(cfg, params, participant_seed(s.seed, j.participant));
-                     StudyResult res;
-                     res.completed = r.phase == Phase::Completed;
-                     res.mean_separation_mm = r.metrics.mean_separation_mm();
-                     res.contact_percent = r.metrics.contact_percent();
-                     res.mean_power_mW = r.metrics.mean_power_mW();
-                     res.energy_absorbed_mJ = r.metrics.energy_absorbed_mJ;
-                     res.completion_s = r.metrics.completion_s;
-                     res.state_hash = r.final_state_hash;
-                     return res;
-                   };
-                   const auto t0 = std::chrono::steady_clock::now();
-                   const std::vector<StudyRow> rows =
-                       run_study(s, run, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
-                   write_outputs(s, rows, o->out);
-                   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                   std::printf("study: %zu runs in %.1f s -> %s/{runs.csv,summary.json,report.md,separation.png,contact.png}\n",
-                               rows.size(), el, o->out.c_str());
+                   if (o->speeds.empty() && o->theta_sweep.empty()) {
+                     execute(s, assets, o->out);
+                     return 0;
+                   }
+                   // A sweep: one study per value in its own folder, and a comparison in sweep.md.
+                   std::vector<std::pair<std::string, std::vector<StudyRow>>> results;
+                   StudyOptions base = s;
+                   if (!o->theta_sweep.empty()) base.methods.assign(1, Method::DFC6);
+                   const std::vector<double>& values = o->speeds.empty() ? o->theta_sweep : o->speeds;
+                   for (double v : values) {
+                     StudyOptions one = base;
+                     std::string label;
+                     if (o->speeds.empty()) {
+                       DfcParams p;
+                       p.theta = v;
+                       if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta-sweep: " + e);
+                       one.theta = v;
+                       label = "theta-" + format_double(v);
+                     } else {
+                       if (!(v >= 0 && v <= 500)) throw InputError("--speeds: " + format_double(v) + " is not in [0, 500] mm/s");
+                       one.deformation_speed_mm_s = v;
+                       label = "speed-" + format_double(v);
+                     }
+                     results.emplace_back(label, execute(one, assets, fs::path(o->out) / label));
+                   }
+                   write_text(fs::path(o->out) / "sweep.md", sweep_md(base, results, o->speeds.empty()));
+                   std::printf("study: sweep of %zu studies -> %s/sweep.md\n", results.size(), o->out.c_str());
                    return 0;
                  }});
 
