@@ -5,4 +5,4 @@ add_library(steadyhand::engine ALIAS steadyhand_engine)
 target_include_directories(steadyhand_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(steadyhand_engine
   PUBLIC steadyhand::constraints PkgConfig::BULLET
-  PRIVATE steadyhand_flags PkgConfig::TOMLPP)
+  PRIVATE steadyhand_flags PkgConfig::TOMLPP PkgConfig::ZSTD nlohmann_json::nlohmann_json Threads::Threads)

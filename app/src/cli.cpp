@@ -18,6 +18,11 @@ int run_cli(int argc, char** argv) {
   CommandList commands;
   add_trace_command(app, commands);
   add_run_command(app, commands);
+  add_record_command(app, commands);
+  add_replay_command(app, commands);
+  add_info_command(app, commands);
+  add_export_command(app, commands);
+  add_repair_command(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -41,5 +41,10 @@ struct SessionOptions {
 
 void add_trace_command(CLI::App& app, CommandList& out);
 void add_run_command(CLI::App& app, CommandList& out);
+void add_record_command(CLI::App& app, CommandList& out);
+void add_replay_command(CLI::App& app, CommandList& out);
+void add_info_command(CLI::App& app, CommandList& out);
+void add_export_command(CLI::App& app, CommandList& out);
+void add_repair_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh

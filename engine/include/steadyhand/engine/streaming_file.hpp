@@ -1,0 +1,37 @@
+#pragma once
+/// A file written progressively under a temporary name and renamed into place at the end: the
+/// crash-safe sibling of AtomicFile. Every append is fsync'ed (fdatasync), so after a crash or a
+/// power loss "<path>.partial" holds everything appended before it; commit() renames it to path.
+#include <string>
+#include <string_view>
+
+namespace sh {
+
+class StreamingFile {
+ public:
+  /// Creates "<path>.partial" (it must not exist: it may be an earlier cut-off recording).
+  /// Throws InputError naming the file when it cannot.
+  explicit StreamingFile(std::string path);
+  /// Closes the file. Without commit() the partial file stays on disk (like after a crash).
+  ~StreamingFile();
+  StreamingFile(const StreamingFile&) = delete;
+  StreamingFile& operator=(const StreamingFile&) = delete;
+
+  /// Appends and syncs the bytes to disk. Throws InputError on a write error.
+  void append(std::string_view bytes);
+  /// Syncs, closes, renames over path and syncs the directory. Throws InputError on failure.
+  void commit();
+
+  const std::string& path() const noexcept { return path_; }
+  const std::string& partial_path() const noexcept { return partial_; }
+  /// Bytes appended so far.
+  unsigned long long size() const noexcept { return size_; }
+
+ private:
+  std::string path_;
+  std::string partial_;
+  int fd_ = -1;
+  unsigned long long size_ = 0;
+};
+
+}  // namespace sh
