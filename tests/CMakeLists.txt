@@ -60,3 +60,22 @@ if(Python3_Interpreter_FOUND)
 else()
   message(WARNING "python3 not found: the independent reference checks of the constraint are skipped")
 endif()
+
+# Golden replays: each recording in replays/ re-simulated by the real binary must match every
+# recorded state hash and give exactly the expected metrics (scripts/bless-replays.sh re-records).
+file(GLOB golden_replays CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/replays/*.shreplay)
+foreach(g ${golden_replays})
+  get_filename_component(name ${g} NAME_WE)
+  add_test(NAME replay.golden.${name}
+    COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:steadyhand> -DREPLAY=${g}
+      -DEXPECTED=${PROJECT_SOURCE_DIR}/replays/expected/${name}.json
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/app/replay_golden.cmake)
+  set_tests_properties(replay.golden.${name} PROPERTIES LABELS app)
+endforeach()
+
+# The libFuzzer target of the replay reader: only in a clang build configured with
+# -DSTEADYHAND_FUZZ=ON (scripts/fuzz-replay.sh does that in its own build folder).
+option(STEADYHAND_FUZZ "Build the libFuzzer target of the replay reader (clang only)" OFF)
+if(STEADYHAND_FUZZ)
+  add_subdirectory(fuzz)
+endif()

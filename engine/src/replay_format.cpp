@@ -121,6 +121,108 @@ bool pose_finite(const Pose& p) noexcept {
          std::isfinite(p.q.x()) && std::isfinite(p.q.y()) && std::isfinite(p.q.z());
 }
 
+// Pose columns. Each coordinate's bit pattern u is stored as the zigzagged integer difference
+// from a prediction (wrapping integer arithmetic, so lossless for any double, NaN included):
+//  - x, y, z, qx, qy, qz: polynomial extrapolation of order 1, 2 or 3 from the ticks before,
+//    the order chosen per column and chunk (one byte) as the one needing the fewest bytes;
+//  - qw: sqrt(1 − qx² − qy² − qz²) with the sign of the previous qw, which is within a few ulps
+//    for the unit quaternions devices deliver.
+// The residuals are then written as 8 byte planes (all least significant bytes first), so that
+// zstd sees long runs of the zero high bytes.
+constexpr int kPoseOrder[7] = {0, 1, 2, 4, 5, 6, 3};  // column order: qw last, after qx, qy, qz
+
+std::uint64_t predict(int order, std::uint64_t u1, std::uint64_t u2, std::uint64_t u3) noexcept {
+  switch (order) {
+    case 1: return u1;
+    case 2: return 2 * u1 - u2;
+    default: return 3 * u1 - 3 * u2 + u3;
+  }
+}
+
+std::uint64_t predict_w(const std::array<std::uint64_t, 7>& b, std::uint64_t prev_w) noexcept {
+  const double x = std::bit_cast<double>(b[4]), y = std::bit_cast<double>(b[5]), z = std::bit_cast<double>(b[6]);
+  const double s = 1.0 - x * x - y * y - z * z;
+  const double w = s > 0 ? std::sqrt(s) : 0.0;
+  const double signed_w = (prev_w >> 63) ? -w : w;
+  return std::bit_cast<std::uint64_t>(signed_w);
+}
+
+void put_planes(std::string& raw, const std::vector<std::uint64_t>& r) {
+  for (int byte = 0; byte < 8; ++byte)
+    for (const std::uint64_t v : r) raw.push_back(static_cast<char>((v >> (8 * byte)) & 0xffU));
+}
+
+int width_bytes(std::uint64_t v) noexcept { return (std::bit_width(v) + 7) / 8; }
+
+void encode_pose_columns(const std::vector<std::array<std::uint64_t, 7>>& bits, std::string& raw) {
+  const std::size_t n = bits.size();
+  std::vector<std::uint64_t> r(n), best(n);
+  for (const int f : kPoseOrder) {
+    const auto col = static_cast<std::size_t>(f);
+    if (f == 3) {
+      std::uint64_t prev = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        best[i] = zigzag(bits[i][3] - predict_w(bits[i], prev));
+        prev = bits[i][3];
+      }
+      put_planes(raw, best);
+      continue;
+    }
+    long best_cost = -1;
+    int best_order = 1;
+    for (int order = 1; order <= 3; ++order) {
+      std::uint64_t u1 = 0, u2 = 0, u3 = 0;
+      long cost = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint64_t u = bits[i][col];
+        r[i] = zigzag(u - predict(order, u1, u2, u3));
+        cost += width_bytes(r[i]);
+        u3 = u2, u2 = u1, u1 = u;
+      }
+      if (best_cost < 0 || cost < best_cost) best_cost = cost, best_order = order, best.swap(r);
+    }
+    put_u8(raw, static_cast<std::uint8_t>(best_order));
+    put_planes(raw, best);
+  }
+}
+
+// Reads one column of byte planes into `col` of bits (as residuals).
+bool get_planes(Cursor& c, std::vector<std::array<std::uint64_t, 7>>& bits, std::size_t col) {
+  const std::size_t n = bits.size();
+  if (static_cast<std::size_t>(c.end - c.p) < 8 * n) return c.ok = false, false;
+  for (std::size_t i = 0; i < n; ++i) bits[i][col] = 0;
+  for (int byte = 0; byte < 8; ++byte)
+    for (std::size_t i = 0; i < n; ++i)
+      bits[i][col] |= static_cast<std::uint64_t>(static_cast<unsigned char>(*c.p++)) << (8 * byte);
+  return true;
+}
+
+bool decode_pose_columns(Cursor& c, std::vector<std::array<std::uint64_t, 7>>& bits) {
+  const std::size_t n = bits.size();
+  for (const int f : kPoseOrder) {
+    const auto col = static_cast<std::size_t>(f);
+    if (f == 3) {
+      if (!get_planes(c, bits, 3)) return false;
+      std::uint64_t prev = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        bits[i][3] = unzigzag(bits[i][3]) + predict_w(bits[i], prev);
+        prev = bits[i][3];
+      }
+      continue;
+    }
+    const int order = c.u8();
+    if (!c.ok || order < 1 || order > 3) return c.ok = false, false;
+    if (!get_planes(c, bits, col)) return false;
+    std::uint64_t u1 = 0, u2 = 0, u3 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t u = unzigzag(bits[i][col]) + predict(order, u1, u2, u3);
+      bits[i][col] = u;
+      u3 = u2, u2 = u1, u1 = u;
+    }
+  }
+  return true;
+}
+
 std::string finish_record_header(std::string s) {
   put_u32(s, crc32c(s));
   return s;
@@ -185,10 +287,8 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
   for (std::size_t i = 0; i < records.size(); ++i)
     if (records[i].tick != first + i) throw std::invalid_argument("encode_chunk: ticks are not consecutive");
 
-  // Columns, one field of every tick after another, so that zstd sees similar bytes together.
-  // Each pose coordinate is stored as the zigzagged difference between its bit pattern and the
-  // linear extrapolation of the two before it (integer arithmetic, so lossless for any double):
-  // a smooth 1 kHz signal leaves only its low mantissa bits.
+  // Columns, one field of every tick after another, so that zstd sees similar bytes together
+  // (the pose columns as described at encode_pose_columns).
   std::string raw;
   raw.reserve(records.size() * 40 + 256);
   const std::size_t n = records.size();
@@ -202,15 +302,7 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
       bits[i].fill(0);
     }
   }
-  for (int f = 0; f < 7; ++f) {
-    std::uint64_t u1 = 0, u2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint64_t u = bits[i][static_cast<std::size_t>(f)];
-      put_varint(raw, zigzag(u - (2 * u1 - u2)));
-      u2 = u1;
-      u1 = u;
-    }
-  }
+  encode_pose_columns(bits, raw);
   for (std::size_t i = 0; i < n; ++i) put_u8(raw, flags[i]);
   std::uint32_t prev_buttons = 0;
   for (const TickRecord& r : records) {
@@ -319,15 +411,7 @@ std::string decode_chunk_payload(const ReplayChunkHeader& h, std::string_view pa
   Cursor c{raw.data(), raw.data() + raw.size()};
   thread_local std::vector<std::array<std::uint64_t, 7>> bits;
   bits.resize(n);
-  for (std::size_t f = 0; f < 7; ++f) {
-    std::uint64_t u1 = 0, u2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint64_t u = unzigzag(c.varint()) + (2 * u1 - u2);
-      bits[i][f] = u;
-      u2 = u1;
-      u1 = u;
-    }
-  }
+  if (!decode_pose_columns(c, bits)) return "payload ends inside the poses or names an unknown predictor";
   if (!c.ok) return "payload ends inside the poses";
   out.inputs.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

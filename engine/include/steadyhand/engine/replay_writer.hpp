@@ -33,7 +33,7 @@ struct RecordingOptions {
   /// How often the writer thread looks at the ring, s.
   double poll_interval_s = 0.02;
   /// zstd compression level.
-  int zstd_level = 9;
+  int zstd_level = 15;
 };
 
 class RecordingWriter {
