@@ -23,6 +23,11 @@ int run_cli(int argc, char** argv) {
   add_bench_loop_command(app, commands);
   add_w5d_emulator_command(app, commands);
   add_w5d_probe_command(app, commands);
+  add_record_command(app, commands);
+  add_replay_command(app, commands);
+  add_info_command(app, commands);
+  add_export_command(app, commands);
+  add_repair_command(app, commands);
 
   try {
     app.parse(argc, argv);

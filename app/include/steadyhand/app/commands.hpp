@@ -46,5 +46,10 @@ void add_participant_command(CLI::App& app, CommandList& out);
 void add_bench_loop_command(CLI::App& app, CommandList& out);
 void add_w5d_emulator_command(CLI::App& app, CommandList& out);
 void add_w5d_probe_command(CLI::App& app, CommandList& out);
+void add_record_command(CLI::App& app, CommandList& out);
+void add_replay_command(CLI::App& app, CommandList& out);
+void add_info_command(CLI::App& app, CommandList& out);
+void add_export_command(CLI::App& app, CommandList& out);
+void add_repair_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh
