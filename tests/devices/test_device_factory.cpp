@@ -1,5 +1,6 @@
 // Devices by name: the follower devices, and a one-line error listing the known names.
 #include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/devices/w5d_emulator.hpp"
 #include "steadyhand/devices/follower_device.hpp"
 #include "steadyhand/devices/realtime.hpp"
 #include "steadyhand/engine/errors.hpp"
@@ -28,10 +29,18 @@ TEST(DeviceFactory, TheFollowerNeedsASession) {
   EXPECT_THROW(make_device("follower", DeviceOptions{}), InputError);
 }
 
-TEST(DeviceFactory, BuildsTheFollowersWithTheirDeclaredInputKinds) {
+TEST(DeviceFactory, BuildsEveryDeviceWithItsDeclaredInputKind) {
   Session s(test::haptic_config());
   DeviceOptions o;
   o.session = &s;
+  // The W5D is built against the emulator on an ephemeral loopback port.
+  W5dEmulatorConfig ec;
+  ec.bind_address = "127.0.0.1";
+  ec.port = 0;
+  W5dEmulator emu(ec);
+  emu.start();
+  o.w5d.address = emu.endpoint().to_string();
+  o.w5d.host_port = 0;
   for (const DeviceEntry& e : device_registry()) {
     auto d = make_device(e.name, o);
     ASSERT_TRUE(d);
