@@ -18,6 +18,7 @@ int run_cli(int argc, char** argv) {
   CommandList commands;
   add_trace_command(app, commands);
   add_run_command(app, commands);
+  add_snapshot_command(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -41,5 +41,6 @@ struct SessionOptions {
 
 void add_trace_command(CLI::App& app, CommandList& out);
 void add_run_command(CLI::App& app, CommandList& out);
+void add_snapshot_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh
