@@ -19,6 +19,8 @@ int run_cli(int argc, char** argv) {
   add_trace_command(app, commands);
   add_run_command(app, commands);
   add_snapshot_command(app, commands);
+  add_play_command(app, commands);
+  add_bench_render_command(app, commands);
 
   try {
     app.parse(argc, argv);

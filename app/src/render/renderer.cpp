@@ -26,6 +26,10 @@ namespace {
 using Mat4 = Eigen::Matrix4f;
 using V3f = Eigen::Vector3f;
 
+// The background gradient, shared by the background pass and the floor's fade.
+#define BACKGROUND_FN \
+  "vec3 background(float y) { return mix(vec3(0.60, 0.63, 0.66), vec3(0.20, 0.25, 0.33), pow(clamp(y, 0.0, 1.0), 0.8)); }\n"
+
 // ---- shaders ----------------------------------------------------------------------------------
 
 const char* kMeshVs = R"(#version 330 core
@@ -101,7 +105,9 @@ void main() {
 })";
 
 const char* kFloorFs = R"(#version 330 core
+)" BACKGROUND_FN R"(
 in vec3 v_pos;
+uniform float u_viewport_h;
 uniform sampler2D u_shadow;
 uniform vec4 u_rect;
 uniform vec2 u_texel;     // one shadow texel in uv
@@ -115,20 +121,21 @@ float grid(vec2 p, float step, float width) {
 }
 void main() {
   vec2 uv = (v_pos.xy - u_rect.xy) / (u_rect.zw - u_rect.xy);
-  // A blurred look-up of the hard shadow mask: a soft penumbra.
-  float s = 0.0;
-  for (int i = -3; i <= 3; ++i)
-    for (int j = -3; j <= 3; ++j)
-      s += texture(u_shadow, uv + vec2(i, j) * u_texel * 1.5).r * exp(-0.18 * float(i * i + j * j));
-  s /= 17.2;  // the sum of the weights
+  // The mask is coarse (≈0.8 mm a texel) and bilinear: four taps around the point give a soft
+  // penumbra for the cost of four texture reads.
+  float s = 0.25 * (texture(u_shadow, uv + vec2(-2.2, -0.9) * u_texel).r +
+                    texture(u_shadow, uv + vec2( 0.9, -2.2) * u_texel).r +
+                    texture(u_shadow, uv + vec2(-0.9,  2.2) * u_texel).r +
+                    texture(u_shadow, uv + vec2( 2.2,  0.9) * u_texel).r);
   vec3 c = u_base;
   c = mix(c, c * 0.80, grid(v_pos.xy, 10.0, 1.0) * 0.6);
   c = mix(c, c * 0.66, grid(v_pos.xy, 50.0, 1.5));
   c *= 1.0 - 0.55 * clamp(s, 0.0, 1.0);
-  // Fade the floor's edge into the background.
+  // Fade the floor's edge into the background, computed here so that the floor is opaque (no
+  // blending, and drawn before the background so that hidden pixels are never shaded twice).
   vec2 e = min(uv, 1.0 - uv);
   float a = smoothstep(0.0, 0.12, min(e.x, e.y));
-  o_color = vec4(c, a);
+  o_color = vec4(mix(background(gl_FragCoord.y / u_viewport_h), c, a), 1.0);
 })";
 
 const char* kBackgroundVs = R"(#version 330 core
@@ -136,15 +143,14 @@ out float v_y;
 void main() {
   vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
   v_y = p.y * 0.5 + 0.5;
-  gl_Position = vec4(p, 0.999, 1.0);
+  gl_Position = vec4(p, 1.0, 1.0);
 })";
 
 const char* kBackgroundFs = R"(#version 330 core
 in float v_y;
 out vec4 o_color;
-void main() {
-  o_color = vec4(mix(vec3(0.60, 0.63, 0.66), vec3(0.20, 0.25, 0.33), pow(v_y, 0.8)), 1.0);
-})";
+)" BACKGROUND_FN R"(
+void main() { o_color = vec4(background(v_y), 1.0); })";
 
 // HUD quads in pixels (origin top-left): plain or textured (glyph alpha), with rounded corners.
 const char* kHudVs = R"(#version 330 core
@@ -331,7 +337,7 @@ Rgba status_colour(const std::string& s) {
   return kTextDim;
 }
 
-constexpr int kShadowW = 1024, kShadowH = 512;
+constexpr int kShadowW = 512, kShadowH = 320;
 
 }  // namespace
 
@@ -492,38 +498,13 @@ struct Renderer::Impl {
     glClearColor(0.2f, 0.25f, 0.3f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glDisable(GL_BLEND);
-    glUseProgram(background.id);
-    glBindVertexArray(empty_vao);
-    glDepthMask(GL_FALSE);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glDepthMask(GL_TRUE);
 
     const Camera& c = s.camera;
     Mat4 proj = perspective(c.fov_y_rad, double(w) / double(h), c.near_mm, c.far_mm);
     proj(0, 2) -= float(c.shift_x);  // x_ndc += shift_x (off-axis)
     const Mat4 vp = proj * look_at(c.eye, c.centre, c.up);
 
-    // Floor: the shadow rectangle, fading out at its edges.
-    floor_data.vertices = {{{float(rect[0]), float(rect[1]), float(fz)}, {0, 0, 1}},
-                           {{float(rect[2]), float(rect[1]), float(fz)}, {0, 0, 1}},
-                           {{float(rect[2]), float(rect[3]), float(fz)}, {0, 0, 1}},
-                           {{float(rect[0]), float(rect[3]), float(fz)}, {0, 0, 1}}};
-    floor_data.indices = {0, 1, 2, 0, 2, 3};
-    floor_quad.upload(floor_data, GL_STREAM_DRAW);
     glEnable(GL_DEPTH_TEST);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glUseProgram(floor.id);
-    floor.set("u_viewproj", vp);
-    floor.set("u_rect", float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
-    floor.set("u_texel", 1.0f / kShadowW, 1.0f / kShadowH);
-    floor.set("u_base", V3f(0.82f, 0.81f, 0.78f));
-    floor.seti("u_shadow", 0);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, shadow_tex);
-    floor_quad.draw();
-    glDisable(GL_BLEND);
-
     glUseProgram(mesh.id);
     mesh.set("u_viewproj", vp);
     mesh.set("u_light", light);
@@ -559,8 +540,35 @@ struct Renderer::Impl {
       post.block<3, 1>(0, 3) = Vec3(s.ring.p.x(), s.ring.p.y(), fz).cast<float>();
       solid(cylinder, post, V3f(0.35f, 0.55f, 0.95f), 1.0f, 0.1f, 10.0f);
     }
+    // Floor: the shadow rectangle, fading out at its edges.
+    floor_data.vertices = {{{float(rect[0]), float(rect[1]), float(fz)}, {0, 0, 1}},
+                           {{float(rect[2]), float(rect[1]), float(fz)}, {0, 0, 1}},
+                           {{float(rect[2]), float(rect[3]), float(fz)}, {0, 0, 1}},
+                           {{float(rect[0]), float(rect[3]), float(fz)}, {0, 0, 1}}};
+    floor_data.indices = {0, 1, 2, 0, 2, 3};
+    floor_quad.upload(floor_data, GL_STREAM_DRAW);
+    glUseProgram(floor.id);
+    floor.set("u_viewport_h", float(h));
+    floor.set("u_viewproj", vp);
+    floor.set("u_rect", float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
+    floor.set("u_texel", 1.0f / kShadowW, 1.0f / kShadowH);
+    floor.set("u_base", V3f(0.82f, 0.81f, 0.78f));
+    floor.seti("u_shadow", 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, shadow_tex);
+    floor_quad.draw();
+    // Background last, at the far plane: only where nothing else was drawn.
+    glUseProgram(background.id);
+    glBindVertexArray(empty_vao);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+
     // Translucent last: the ghost ring at the target pose.
     if (s.show_target) {
+      glUseProgram(mesh.id);
       glEnable(GL_BLEND);
       glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
       glDepthMask(GL_FALSE);

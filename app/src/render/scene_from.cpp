@@ -32,20 +32,34 @@ Camera default_camera(const PathwaySpec& spec, int width, int height) {
   const Vec3 size = box.sizes();
   // Look at the middle of the reachable box, from the front (−y) and above, so that the wire's
   // length runs across the screen and its shadow on the floor is visible below it.
-  c.centre = box.center() - Vec3(0.0, 0.0, 0.18 * size.z());
+  c.centre = box.center() - Vec3(0.0, 0.0, 0.25 * size.z());
   const Vec3 dir = Vec3(0.0, -1.0, 0.62).normalized();
   const double aspect = double(std::max(width, 1)) / double(std::max(height, 1));
   const double t = std::tan(c.fov_y_rad / 2.0);
-  // Fit the box's half-extents (with a margin for the HUD panel) horizontally and vertically.
-  // The HUD panel covers the left ~28 % of a 16:9 view: shift the image right by half of it and
-  // fit the box into the rest.
+  // The HUD panel covers the left ~28 % of a 16:9 view: shift the image right by half of it.
   const double panel = std::clamp(2.0 * 360.0 * (double(height) / 720.0) / double(std::max(width, 1)), 0.0, 0.6);
   c.shift_x = panel / 2.0;
-  const double half_w = 0.5 * std::max(size.x(), size.y()) * 0.98 / (1.0 - panel / 2.0);
-  const double half_h = 0.5 * std::hypot(size.z(), 0.6 * size.y()) * 1.05;
-  const double dist = std::max(half_w / (t * aspect), half_h / t) + 0.3 * size.y();
-  c.eye = c.centre + dir * dist;
-  c.far_mm = dist * 4.0 + 1000.0;
+  // The nearest distance at which every corner of the reachable box projects inside the view
+  // right of the panel (bisection: the projected extent shrinks monotonically with distance).
+  const Vec3 f = -dir, r = f.cross(Vec3::UnitZ()).normalized(), u = r.cross(f);
+  auto fits = [&](double dist) {
+    const Vec3 eye = c.centre + dir * dist;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 p = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)) - eye;
+      const double z = p.dot(f);
+      if (z <= c.near_mm) return false;
+      const double x = p.dot(r) / (z * t * aspect) + c.shift_x, y = p.dot(u) / (z * t);
+      if (x < -1.0 + panel + 0.02 || x > 0.97 || std::abs(y) > 0.92) return false;
+    }
+    return true;
+  };
+  double lo = 1.0, hi = 20000.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (fits(mid) ? hi : lo) = mid;
+  }
+  c.eye = c.centre + dir * hi;
+  c.far_mm = hi * 4.0 + 1000.0;
   return c;
 }
 

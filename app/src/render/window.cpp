@@ -4,6 +4,7 @@
 
 #include <SDL.h>
 
+#include <cstdlib>
 #include <stdexcept>
 
 namespace sh::render {
@@ -14,8 +15,20 @@ GlProc sdl_get_proc(const char* name) { return reinterpret_cast<GlProc>(SDL_GL_G
 
 bool display_available(std::string* why) {
   if (SDL_WasInit(SDL_INIT_VIDEO)) return true;
+  const auto set = [](const char* v) { const char* e = std::getenv(v); return e && *e; };
+  if (!set("DISPLAY") && !set("WAYLAND_DISPLAY") && !set("SDL_VIDEODRIVER")) {
+    if (why) *why = "neither DISPLAY nor WAYLAND_DISPLAY is set";
+    return false;
+  }
   if (SDL_InitSubSystem(SDL_INIT_VIDEO) != 0) {
     if (why) *why = SDL_GetError();
+    return false;
+  }
+  // SDL falls back to drivers that show nothing to anyone; they are no display for a game.
+  const std::string driver = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+  if ((driver == "offscreen" || driver == "dummy") && !set("SDL_VIDEODRIVER")) {
+    SDL_QuitSubSystem(SDL_INIT_VIDEO);
+    if (why) *why = "SDL found only its '" + driver + "' video driver";
     return false;
   }
   return true;

@@ -42,5 +42,7 @@ struct SessionOptions {
 void add_trace_command(CLI::App& app, CommandList& out);
 void add_run_command(CLI::App& app, CommandList& out);
 void add_snapshot_command(CLI::App& app, CommandList& out);
+void add_play_command(CLI::App& app, CommandList& out);
+void add_bench_render_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh
