@@ -60,3 +60,6 @@ if(Python3_Interpreter_FOUND)
 else()
   message(WARNING "python3 not found: the independent reference checks of the constraint are skipped")
 endif()
+
+# The renderer, the off-screen path, the window (under Xvfb) and the game flow.
+steadyhand_test_folder(render steadyhand::app)
