@@ -33,7 +33,9 @@ void add_play_command(CLI::App& app, CommandList& out) {
   c->add_option("--screenshot", o->play.screenshot, "Window: write the last frame (back buffer) to this PNG");
   c->add_flag("--headless", o->play.headless, "Run the headless demo even when a display exists");
   c->add_option("--snapshot", o->play.snapshot, "Headless demo: the PNG snapshot to write")->capture_default_str();
-  c->add_option("--samples", o->play.samples, "Multisample anti-aliasing samples (1 = off)")->capture_default_str();
+  c->add_option("--samples", o->play.samples,
+                "Multisample anti-aliasing samples (1 = off; 0 = auto: 4 on a GPU, 1 on llvmpipe)")
+      ->capture_default_str();
   out.push_back({c, [o] {
                    PlayOptions p = o->play;
                    render::parse_size("--size", o->size, &p.width, &p.height);
@@ -44,7 +46,7 @@ void add_play_command(CLI::App& app, CommandList& out) {
                      throw InputError("--countdown " + format_double(p.countdown_s) + ": must be >= 0");
                    if (p.ticks_per_frame < 0 || p.ticks_per_frame > 1000)
                      throw InputError("--ticks-per-frame: must be 0..1000");
-                   if (p.samples < 1 || p.samples > 16) throw InputError("--samples: must be 1..16");
+                   if (p.samples < 0 || p.samples > 16) throw InputError("--samples: must be 0..16");
                    p.session.build();  // bad options are errors before any window opens
                    if (p.headless) return play_headless(p);
                    std::string why;

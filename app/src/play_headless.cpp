@@ -26,7 +26,7 @@ int play_headless(const PlayOptions& opt) {
     }
   }
   if (!have_frame) frame = render::scene_from(session, session.last(), {}, opt.width, opt.height);
-  write_snapshot_png(frame, opt.snapshot, opt.samples);
+  write_snapshot_png(frame, opt.snapshot, opt.samples > 0 ? opt.samples : 4);
   const Metrics& m = session.metrics();
   std::printf("play: pathway '%s', %s, seed %llu: %s after %.3f s\n", cfg.pathway.name.c_str(),
               std::string(method_name(cfg.method)).c_str(), static_cast<unsigned long long>(cfg.seed),

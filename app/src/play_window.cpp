@@ -45,7 +45,11 @@ struct Run {
 int play_window(const PlayOptions& opt) {
   render::Window win("steadyhand", opt.width, opt.height);
   render::RendererOptions ro;
-  ro.samples = opt.samples;
+  // Auto (0): 4× MSAA on a GPU; none on Mesa's software rasterisers, where 4× MSAA costs about 2.5×
+  // the frame time (bench-render) and the display rate matters more.
+  const std::string gl = win.description();
+  const bool software = gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos;
+  ro.samples = opt.samples > 0 ? opt.samples : (software ? 1 : 4);
   render::Renderer renderer(ro);
   std::printf("play: %s\n", win.description().c_str());
 

@@ -66,7 +66,7 @@ TEST(WindowUnderXvfb, GameRunsAndExitsCleanlyAndItsScreenshotMatches) {
   // Deterministic frames: 50 ticks a frame, 40 frames: the last frame shows tick 2000.
   const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
                              " play --autostart --countdown 0 --frames 40 --seconds 20 --ticks-per-frame 50"
-                             " --size 480x270 --screenshot " + shot);
+                             " --size 480x270 --samples 4 --screenshot " + shot);
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("play: SDL x11: OpenGL"));
   EXPECT_THAT(o.text, HasSubstr("play: 40 frames"));

@@ -350,6 +350,7 @@ struct Renderer::Impl {
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   int msaa_w = 0, msaa_h = 0;
   MeshData wire_data, floor_data;
+  std::vector<Vec3> wire_points;
   TextCache text;
   long triangles = 0;
 
@@ -438,7 +439,12 @@ struct Renderer::Impl {
     const V3f shadow_light = V3f::UnitZ();
 
     // Wire mesh from this frame's centreline.
-    build_tube(s.wire, s.wire_radius_mm, 20, wire_data);
+    // Every second centreline point (and the last): the spline is smooth at that spacing, and the
+    // vertex cost of the tube (drawn twice: shadow and colour) halves.
+    wire_points.clear();
+    for (std::size_t i = 0; i < s.wire.size(); i += 2) wire_points.push_back(s.wire[i]);
+    if (s.wire.size() > 1 && (s.wire.size() - 1) % 2 != 0) wire_points.push_back(s.wire.back());
+    build_tube(wire_points, s.wire_radius_mm, 16, wire_data);
     wire.upload(wire_data, GL_STREAM_DRAW);
     const double ring_major = s.ring_inner_radius_mm + s.ring_tube_radius_mm;
     if (torus.count == 0 || torus_major != ring_major || torus_tube != s.ring_tube_radius_mm) {

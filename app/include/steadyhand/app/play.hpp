@@ -21,7 +21,7 @@ struct PlayOptions {
   std::string screenshot;       ///< window: write the last frame's back buffer here (PNG)
   bool headless = false;        ///< run the headless demo even with a display
   std::string snapshot = "/tmp/steadyhand-play.png";  ///< headless demo: the PNG it writes
-  int samples = 4;
+  int samples = 0;  ///< MSAA samples; 0: auto (4 on a GPU, 1 on a software rasteriser)
 };
 
 /// The windowed game (SDL2 + OpenGL 3.3 core). Returns the exit code.
