@@ -84,6 +84,16 @@ TEST(WindowUnderXvfb, SecondsOptionEndsTheGameOnItsOwn) {
   EXPECT_THAT(o.text, HasSubstr("state menu"));
 }
 
+// libGL and libOSMesa both export gl*: the binary must link neither (both are loaded at run time,
+// by SDL and by the off-screen context), or the direct GL calls may bind to a no-op dispatch.
+TEST(GlLinking, BinaryLinksNeitherLibGLNorLibOSMesa) {
+  const Output o = run_shell("ldd " + std::string(STEADYHAND_BINARY));
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, ::testing::Not(HasSubstr("libGL.so")));
+  EXPECT_THAT(o.text, ::testing::Not(HasSubstr("libOSMesa")));
+  EXPECT_THAT(o.text, ::testing::Not(HasSubstr("libGLX")));
+}
+
 TEST(RenderFrames, WritesNumberedFramesAndSaysWhetherAVideoWasMade) {
   const std::string dir = out_dir() + "/frames";
   std::filesystem::remove_all(dir);
