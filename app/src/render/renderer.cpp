@@ -28,7 +28,7 @@ using V3f = Eigen::Vector3f;
 
 // The background gradient, shared by the background pass and the floor's fade.
 #define BACKGROUND_FN \
-  "vec3 background(float y) { return mix(vec3(0.60, 0.63, 0.66), vec3(0.20, 0.25, 0.33), pow(clamp(y, 0.0, 1.0), 0.8)); }\n"
+  "vec3 background(float y) { return mix(vec3(0.60, 0.63, 0.66), vec3(0.20, 0.25, 0.33), clamp(y, 0.0, 1.0)); }\n"
 
 // ---- shaders ----------------------------------------------------------------------------------
 
@@ -113,23 +113,22 @@ uniform vec4 u_rect;
 uniform vec2 u_texel;     // one shadow texel in uv
 uniform vec3 u_base;
 out vec4 o_color;
-float grid(vec2 p, float step, float width) {
+float grid(vec2 p, vec2 fw, float step, float width) {
   vec2 g = abs(fract(p / step - 0.5) - 0.5) * step;
-  vec2 w = fwidth(p) * width;
+  vec2 w = fw * width;
   vec2 l = 1.0 - smoothstep(vec2(0.0), w, g);
   return max(l.x, l.y);
 }
 void main() {
   vec2 uv = (v_pos.xy - u_rect.xy) / (u_rect.zw - u_rect.xy);
-  // The mask is coarse (≈0.8 mm a texel) and bilinear: four taps around the point give a soft
-  // penumbra for the cost of four texture reads.
-  float s = 0.25 * (texture(u_shadow, uv + vec2(-2.2, -0.9) * u_texel).r +
-                    texture(u_shadow, uv + vec2( 0.9, -2.2) * u_texel).r +
-                    texture(u_shadow, uv + vec2(-0.9,  2.2) * u_texel).r +
-                    texture(u_shadow, uv + vec2( 2.2,  0.9) * u_texel).r);
+  // The mask (≈0.8 mm a texel) is mipmapped: one trilinear look-up between levels 1 and 2 is a
+  // soft penumbra for the price of one texture read (the floor covers most of the screen, and on
+  // llvmpipe its per-pixel cost dominates the frame).
+  float s = textureLod(u_shadow, uv, 1.6).r;
   vec3 c = u_base;
-  c = mix(c, c * 0.80, grid(v_pos.xy, 10.0, 1.0) * 0.6);
-  c = mix(c, c * 0.66, grid(v_pos.xy, 50.0, 1.5));
+  vec2 fw = fwidth(v_pos.xy);
+  c = mix(c, c * 0.80, grid(v_pos.xy, fw, 10.0, 1.0) * 0.6);
+  c = mix(c, c * 0.66, grid(v_pos.xy, fw, 50.0, 1.5));
   c *= 1.0 - 0.55 * clamp(s, 0.0, 1.0);
   // Fade the floor's edge into the background, computed here so that the floor is opaque (no
   // blending, and drawn before the background so that hidden pixels are never shaded twice).
@@ -361,7 +360,7 @@ struct Renderer::Impl {
     background.build(kBackgroundVs, kBackgroundFs, "background");
     hud.build(kHudVs, kHudFs, "hud");
     for (GpuMesh* m : {&wire, &torus, &sphere, &cylinder, &floor_quad}) m->create();
-    sphere.upload(build_sphere(32, 16), GL_STATIC_DRAW);
+    sphere.upload(build_sphere(24, 12), GL_STATIC_DRAW);
     cylinder.upload(build_cylinder(16), GL_STATIC_DRAW);
     glGenVertexArrays(1, &empty_vao);
     // The HUD's unit quad (two triangles).
@@ -378,7 +377,8 @@ struct Renderer::Impl {
     glGenTextures(1, &shadow_tex);
     glBindTexture(GL_TEXTURE_2D, shadow_tex);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, kShadowW, kShadowH, 0, GL_RED, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
@@ -444,11 +444,11 @@ struct Renderer::Impl {
     wire_points.clear();
     for (std::size_t i = 0; i < s.wire.size(); i += 2) wire_points.push_back(s.wire[i]);
     if (s.wire.size() > 1 && (s.wire.size() - 1) % 2 != 0) wire_points.push_back(s.wire.back());
-    build_tube(wire_points, s.wire_radius_mm, 16, wire_data);
+    build_tube(wire_points, s.wire_radius_mm, 12, wire_data);
     wire.upload(wire_data, GL_STREAM_DRAW);
     const double ring_major = s.ring_inner_radius_mm + s.ring_tube_radius_mm;
     if (torus.count == 0 || torus_major != ring_major || torus_tube != s.ring_tube_radius_mm) {
-      torus.upload(build_torus(ring_major, s.ring_tube_radius_mm, 64, 20), GL_STATIC_DRAW);
+      torus.upload(build_torus(ring_major, s.ring_tube_radius_mm, 48, 12), GL_STATIC_DRAW);
       torus_major = ring_major;
       torus_tube = s.ring_tube_radius_mm;
     }
@@ -562,6 +562,7 @@ struct Renderer::Impl {
     floor.seti("u_shadow", 0);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, shadow_tex);
+    glGenerateMipmap(GL_TEXTURE_2D);  // the blur of the shadow mask
     floor_quad.draw();
     // Background last, at the far plane: only where nothing else was drawn.
     glUseProgram(background.id);
