@@ -79,3 +79,5 @@ option(STEADYHAND_FUZZ "Build the libFuzzer target of the replay reader (clang o
 if(STEADYHAND_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# The renderer, the off-screen path, the window (under Xvfb) and the game flow.
+steadyhand_test_folder(render steadyhand::app)

@@ -102,7 +102,7 @@ double nice_step(double range) {
 
 }  // namespace
 
-Image box_plot(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& series, int width,
+render::Image box_plot(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& series, int width,
                int height) {
   Canvas c(width, height);
   c.color(255, 255, 255);
@@ -165,10 +165,7 @@ Image box_plot(const std::string& title, const std::string& y_label, const std::
          height - 8, 1, 2, true);
   SDL_RenderPresent(c.r);
 
-  Image img;
-  img.width = width;
-  img.height = height;
-  img.rgba.resize(static_cast<std::size_t>(width) * height * 4);
+  render::Image img(width, height);
   SDL_LockSurface(c.surface);
   for (int y = 0; y < height; ++y)
     std::memcpy(img.rgba.data() + static_cast<std::size_t>(y) * width * 4,

@@ -28,6 +28,9 @@ int run_cli(int argc, char** argv) {
   add_info_command(app, commands);
   add_export_command(app, commands);
   add_repair_command(app, commands);
+  add_snapshot_command(app, commands);
+  add_play_command(app, commands);
+  add_bench_render_command(app, commands);
 
   try {
     app.parse(argc, argv);

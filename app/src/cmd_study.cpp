@@ -94,8 +94,8 @@ void write_outputs(const StudyOptions& o, std::vector<StudyRow> rows, const fs::
     sep.push_back(std::move(s));
     con.push_back(std::move(c));
   }
-  write_png((dir / "separation.png").string(), box_plot("Mean ring-pathway separation per run", "separation (mm)", sep));
-  write_png((dir / "contact.png").string(), box_plot("Contact percentage per run", "contact (%)", con));
+  render::write_png((dir / "separation.png").string(), box_plot("Mean ring-pathway separation per run", "separation (mm)", sep));
+  render::write_png((dir / "contact.png").string(), box_plot("Contact percentage per run", "contact (%)", con));
 }
 
 void print_progress(std::size_t done, std::size_t total, std::chrono::steady_clock::time_point t0) {

@@ -20,7 +20,7 @@ TEST(BoxPlot, TukeyBoxStatistics) {
 }
 
 // Counts pixels of the box fill colour in a column band.
-int fill_pixels(const Image& im, int x0, int x1) {
+int fill_pixels(const render::Image& im, int x0, int x1) {
   int n = 0;
   for (int y = 0; y < im.height; ++y)
     for (int x = x0; x < x1; ++x) {
@@ -31,7 +31,7 @@ int fill_pixels(const Image& im, int x0, int x1) {
 }
 
 TEST(BoxPlot, DrawsATallerBoxForTheWiderSpread) {
-  const Image im = box_plot("test", "value", {{"narrow", {4.0, 4.5, 5.0, 5.5, 6.0}, std::nullopt},
+  const render::Image im = box_plot("test", "value", {{"narrow", {4.0, 4.5, 5.0, 5.5, 6.0}, std::nullopt},
                                               {"wide", {1, 3, 5, 7, 9}, 5.0}});
   ASSERT_EQ(im.width, 900);
   ASSERT_EQ(im.height, 520);
@@ -42,10 +42,10 @@ TEST(BoxPlot, DrawsATallerBoxForTheWiderSpread) {
 }
 
 TEST(BoxPlot, PngRoundTrip) {
-  const Image im = box_plot("t", "v", {{"a", {1, 2, 3}, std::nullopt}}, 200, 120);
+  const render::Image im = box_plot("t", "v", {{"a", {1, 2, 3}, std::nullopt}}, 200, 120);
   const auto path = std::filesystem::temp_directory_path() / ("sh_box_" + std::to_string(::getpid()) + ".png");
-  write_png(path.string(), im);
-  const Image back = read_png(path.string());
+  render::write_png(path.string(), im);
+  const render::Image back = render::read_png(path.string());
   std::filesystem::remove(path);
   EXPECT_EQ(back.width, im.width);
   EXPECT_EQ(back.height, im.height);

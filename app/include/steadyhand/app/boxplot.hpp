@@ -1,7 +1,7 @@
 #pragma once
 /// Box plots like the paper's figures 5 and 6, drawn with SDL2's software renderer and SDL2_ttf
 /// (no display needed) into an RGBA image.
-#include "steadyhand/app/png.hpp"
+#include "steadyhand/app/render/image.hpp"
 
 #include <optional>
 #include <string>
@@ -24,7 +24,7 @@ struct BoxStats {
 BoxStats box_stats(const std::vector<double>& values);
 
 /// Draws the plot. Throws std::runtime_error when SDL or the font cannot be initialised.
-Image box_plot(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& series,
+render::Image box_plot(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& series,
                int width = 900, int height = 520);
 
 /// The font the plots and the HUD use (DejaVu Sans from fonts-dejavu-core).

@@ -51,5 +51,8 @@ void add_replay_command(CLI::App& app, CommandList& out);
 void add_info_command(CLI::App& app, CommandList& out);
 void add_export_command(CLI::App& app, CommandList& out);
 void add_repair_command(CLI::App& app, CommandList& out);
+void add_snapshot_command(CLI::App& app, CommandList& out);
+void add_play_command(CLI::App& app, CommandList& out);
+void add_bench_render_command(CLI::App& app, CommandList& out);
 
 }  // namespace sh
