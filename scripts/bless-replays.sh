@@ -18,6 +18,9 @@ goldens=(
   "handle-p2-DFC3R      handle-follower 2 DFC3R 8"
   "handle-p3-FC6        handle-follower 3 FC6   9"
   "handle-p4-DFC6       handle-follower 4 DFC6  10"
+  "scripted-p5-DFC6     scripted        5 DFC6  11"
+  "scripted-p1-UC       scripted        1 UC    12"
+  "scripted-p2-FC6      scripted        2 FC6   13"
 )
 mkdir -p replays/expected
 for g in "${goldens[@]}"; do

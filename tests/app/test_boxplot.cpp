@@ -49,7 +49,12 @@ TEST(BoxPlot, PngRoundTrip) {
   std::filesystem::remove(path);
   EXPECT_EQ(back.width, im.width);
   EXPECT_EQ(back.height, im.height);
-  EXPECT_EQ(back.rgba, im.rgba);
+  // The PNG is opaque RGB: compare the colour channels.
+  for (std::size_t i = 0; i < im.rgba.size(); ++i) {
+    if (i % 4 != 3) {
+      ASSERT_EQ(back.rgba[i], im.rgba[i]) << i;
+    }
+  }
 }
 
 }  // namespace
