@@ -1,8 +1,11 @@
 // `steadyhand replay`: re-simulate a recording and check every recorded state hash, or run its
 // inputs through another method (the counterfactual).
 #include "steadyhand/app/commands.hpp"
+#include "steadyhand/app/render/render_frames.hpp"
+#include "steadyhand/app/render/scene_from.hpp"
 #include "steadyhand/app/run.hpp"
 #include "steadyhand/engine/errors.hpp"
+#include "steadyhand/engine/number_format.hpp"
 #include "steadyhand/engine/replay_driver.hpp"
 
 #include <nlohmann/json.hpp>
@@ -62,6 +65,8 @@ void add_replay_command(CLI::App& app, CommandList& out) {
     bool json = false;
     std::optional<std::uint64_t> until;
     std::string method;
+    std::string render_dir, size = "1280x720";
+    double fps = 30.0;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand(
@@ -72,15 +77,45 @@ void add_replay_command(CLI::App& app, CommandList& out) {
   c->add_flag("--json", o->json, "Print one JSON object (the keys of `steadyhand run --json`, plus hash_checks, diverged, ...)");
   c->add_option("--until", o->until, "Stop after this many ticks");
   c->add_option("--method,-m", o->method, "Counterfactual: replay the inputs through this method (hashes not checked)");
+  c->add_option("--render", o->render_dir, "Also render the replay off-screen (OSMesa) to PNG frames in this folder "
+                                           "(and a video when ffmpeg is on the PATH)");
+  c->add_option("--fps", o->fps, "--render: frames per second of simulated time")->capture_default_str();
+  c->add_option("--size", o->size, "--render: frame size WIDTHxHEIGHT")->capture_default_str();
   out.push_back({c, [o] {
                    const std::string bytes = read_file_bytes(o->file);
                    ReplayOptions opt;
+                   // --render: keep a scene every 1/fps s of simulated time, render them afterwards.
+                   int width = 0, height = 0;
+                   std::vector<render::Scene> scenes;
+                   if (!o->render_dir.empty()) {
+                     render::parse_size("--size", o->size, &width, &height);
+                     if (!(o->fps > 0 && o->fps <= 1000)) throw InputError("--fps " + format_double(o->fps) + ": must be in (0, 1000]");
+                     const auto every = static_cast<std::uint64_t>(std::max(1.0, std::round(1000.0 / o->fps)));
+                     opt.on_step = [&, every](const Session& s, const TickOutput& out) {
+                       if (out.tick % every == 0) scenes.push_back(render::scene_from(s, out, {}, width, height));
+                     };
+                   }
                    if (!o->method.empty()) opt.method = method_option(o->method);
                    opt.until = o->until;
                    Progress progress;
                    opt.progress = [&progress](std::uint64_t d, std::uint64_t t) { progress(d, t); };
                    const ReplayOutcome r = replay_session(bytes, o->file, opt);
                    progress.finish();
+                   if (!o->render_dir.empty()) {
+                     render::FramesOptions fo;
+                     fo.dir = o->render_dir;
+                     fo.fps = o->fps;
+                     fo.width = width;
+                     fo.height = height;
+                     const render::FramesResult fr = render::render_frames(
+                         [&](int k, render::Scene& scene) {
+                           if (k >= static_cast<int>(scenes.size())) return false;
+                           scene = scenes[static_cast<std::size_t>(k)];
+                           return true;
+                         },
+                         fo);
+                     std::fprintf(stderr, "replay: rendered %d frames to %s (%s)\n", fr.frames, o->render_dir.c_str(), fr.note.c_str());
+                   }
                    if (o->json) {
                      std::printf("%s\n", replay_json(r).c_str());
                    } else {

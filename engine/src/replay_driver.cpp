@@ -63,6 +63,7 @@ ReplayOutcome replay_session(std::string_view bytes, const std::string& name, co
       }
       const TickOutput& out = session->step(in);
       if (opt.on_tick) opt.on_tick(in, out);
+      if (opt.on_step) opt.on_step(*session, out);
       if (k < chunk.keyframes.size() && chunk.keyframes[k].tick == out.tick) {
         const Keyframe& kf = chunk.keyframes[k++];
         if (r.counterfactual) continue;

@@ -168,3 +168,17 @@ TEST(ExportCommand, WritesOneRowPerTickAtomically) {
 }
 
 }  // namespace
+
+TEST(ReplayCommand, RendersTheReplayOffScreenToPngFrames) {
+  Dir d;
+  const std::string golden = std::string(STEADYHAND_SOURCE_DIR) + "/replays/follower-p1-UC.shreplay";
+  const Output o = run("replay " + golden + " --render " + (d / "frames") + " --fps 2 --size 320x180");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("rendered 6 frames"));
+  for (int k = 0; k < 6; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%06d.png", k);
+    EXPECT_TRUE(fs::exists(d / "frames" + std::string(name))) << name;
+  }
+  EXPECT_EQ(run("replay " + golden + " --render " + (d / "f2") + " --size 10x10").code, 2);
+}

@@ -19,6 +19,8 @@ struct ReplayOptions {
   std::function<void(std::uint64_t, std::uint64_t)> progress;
   /// Called after every stepped tick (export); may be empty.
   std::function<void(const TickInput&, const TickOutput&)> on_tick;
+  /// Called after every stepped tick with the session itself (rendering); may be empty.
+  std::function<void(const Session&, const TickOutput&)> on_step;
 };
 
 /// The first keyframe whose recorded state differs from the re-simulated one.
