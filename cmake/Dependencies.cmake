@@ -30,6 +30,7 @@ steadyhand_require_cmake(nlohmann_json nlohmann-json3-dev CONFIG)
 steadyhand_require_cmake(Threads libc6-dev)
 steadyhand_require_pkg(SDL2 sdl2 libsdl2-dev)
 steadyhand_require_pkg(SDL2_TTF SDL2_ttf libsdl2-ttf-dev)
+steadyhand_require_pkg(SPNAV spnav libspnav-dev)
 steadyhand_require_pkg(PNG libpng libpng-dev)
 
 if(STEADYHAND_BUILD_TESTS)

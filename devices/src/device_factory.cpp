@@ -1,9 +1,13 @@
 #include "steadyhand/devices/device_factory.hpp"
 
 #include "steadyhand/devices/follower_device.hpp"
+#include "steadyhand/devices/gamepad_input.hpp"
+#include "steadyhand/devices/interactive_device.hpp"
+#include "steadyhand/devices/mouse_input.hpp"
 #include "steadyhand/devices/participant.hpp"
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/devices/scripted_device.hpp"
+#include "steadyhand/devices/spacenav_input.hpp"
 #include "steadyhand/devices/w5d_client.hpp"
 #include "steadyhand/engine/errors.hpp"
 #include "steadyhand/engine/rng.hpp"
@@ -37,6 +41,16 @@ std::unique_ptr<Device> make_scripted(const DeviceOptions& o) {
 }
 std::unique_ptr<Device> make_w5d(const DeviceOptions& o) { return std::make_unique<W5dDevice>(o.w5d); }
 
+std::unique_ptr<Device> make_mouse(const DeviceOptions& o) {
+  return std::make_unique<MouseDevice>(o.mouse, o.view, pathway_home(need_session(o, "mouse"), o.home_arc_mm));
+}
+std::unique_ptr<Device> make_gamepad(const DeviceOptions& o) {
+  return std::make_unique<GamepadDevice>(o.gamepad, o.view, pathway_home(need_session(o, "gamepad"), o.home_arc_mm));
+}
+std::unique_ptr<Device> make_spacenav(const DeviceOptions& o) {
+  return std::make_unique<SpacenavDevice>(o.spnav, o.view, pathway_home(need_session(o, "spacenav"), o.home_arc_mm));
+}
+
 // One line per device.
 const std::array kDevices{
     DeviceEntry{"follower", "kinematic path follower as the tool pose (no hardware, wrench ignored)",
@@ -47,6 +61,9 @@ const std::array kDevices{
                 InputKind::HandTarget, make_scripted},
     DeviceEntry{"w5d", "the Entact W5D over UDP (--w5d-address A, else discovery by broadcast)", InputKind::ToolPose,
                 make_w5d},
+    DeviceEntry{"mouse", "mouse and keyboard on the simulated handle (fed by the game loop)", InputKind::HandTarget, make_mouse},
+    DeviceEntry{"gamepad", "an SDL game controller on the simulated handle (fed by the game loop)", InputKind::HandTarget, make_gamepad},
+    DeviceEntry{"spacenav", "a 3-D mouse via spacenavd on the simulated handle (fed by the game loop)", InputKind::HandTarget, make_spacenav},
 };
 
 }  // namespace

@@ -33,7 +33,17 @@ TEST(DeviceFactory, BuildsTheFollowersWithTheirDeclaredInputKinds) {
   DeviceOptions o;
   o.session = &s;
   for (const DeviceEntry& e : device_registry()) {
-    auto d = make_device(e.name, o);
+    std::unique_ptr<Device> d;
+    try {
+      d = make_device(e.name, o);
+    } catch (const InputError& ex) {
+      // Hardware this machine may lack: a one-line error naming the device instead.
+      const std::string name = e.name;
+      ASSERT_TRUE(name == "w5d" || name == "gamepad" || name == "spacenav") << name << ": " << ex.what();
+      EXPECT_EQ(std::string(ex.what()).find("--device " + name + ": "), 0u) << ex.what();
+      EXPECT_EQ(std::string(ex.what()).find('\n'), std::string::npos);
+      continue;
+    }
     ASSERT_TRUE(d);
     EXPECT_STREQ(d->capabilities().name, e.name);
     EXPECT_EQ(d->capabilities().input, e.input);

@@ -3,6 +3,10 @@
 /// Devices by name: `--device NAME` everywhere. Each device registers one line in the table in
 /// device_factory.cpp (name, summary, the input kind the session must use, a constructor).
 #include "steadyhand/devices/device.hpp"
+#include "steadyhand/devices/gamepad_input.hpp"
+#include "steadyhand/devices/hand_motion.hpp"
+#include "steadyhand/devices/mouse_input.hpp"
+#include "steadyhand/devices/spacenav_input.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/session.hpp"
 
@@ -25,6 +29,15 @@ struct DeviceOptions {
   int participant = 0;
   /// The W5D: address (empty: discover by broadcast), ports, limits, tick budget.
   W5dConfig w5d;
+  /// The interactive devices (mouse, gamepad, spacenav: InteractiveDevice, fed by the main
+  /// thread). Their home pose is pathway_home(*session, home_arc_mm): on the centreline this far
+  /// from the start, threaded, axis along the tangent (as the scripted participant starts).
+  double home_arc_mm = 15.0;
+  /// The camera frame the screen directions map through (the game passes its camera's).
+  ViewFrame view;
+  MouseMapping mouse;
+  GamepadMapping gamepad;
+  SpnavMapping spnav;
 };
 
 struct DeviceEntry {
