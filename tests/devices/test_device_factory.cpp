@@ -48,7 +48,7 @@ TEST(DeviceFactory, BuildsEveryDeviceWithItsDeclaredInputKind) {
     } catch (const InputError& ex) {
       // Hardware this machine may lack: a one-line error naming the device instead.
       const std::string name = e.name;
-      ASSERT_TRUE(name == "w5d" || name == "gamepad" || name == "spacenav") << name << ": " << ex.what();
+      ASSERT_TRUE(name == "gamepad" || name == "spacenav") << name << ": " << ex.what();
       EXPECT_NE(std::string(ex.what()).find(name + ": "), std::string::npos) << ex.what();
       EXPECT_EQ(std::string(ex.what()).find('\n'), std::string::npos);
       continue;

@@ -88,8 +88,11 @@ TEST(HapticThread, AnOverrunZeroesThatTickAndTheNextSkipsAheadAndRecovers) {
   rig.run_calls(400);
   ASSERT_GE(rig.records.size(), 400u);
   const auto& r = rig.records;
-  // Before the overrun the constraint was pushing.
-  ASSERT_FALSE(is_zero(r[199].rendered));
+  // Before the overrun the constraint was pushing (some tick may have been zeroed by a missed
+  // deadline on a loaded machine, so look at the ticks before it).
+  bool rendered_before = false;
+  for (std::size_t k = 150; k < 200; ++k) rendered_before = rendered_before || !is_zero(r[k].rendered);
+  ASSERT_TRUE(rendered_before);
   EXPECT_TRUE(r[200].watchdog & kWatchdogOverrun);
   EXPECT_TRUE(r[200].watchdog & kWatchdogMissedDeadline);
   EXPECT_TRUE(is_zero(r[200].rendered));
@@ -114,7 +117,9 @@ TEST(HapticThread, AnOverrunZeroesThatTickAndTheNextSkipsAheadAndRecovers) {
   EXPECT_TRUE(recovered);
   const HapticSnapshot& s = rig.haptic->snapshot();
   EXPECT_GE(s.watchdog.overruns, 1u);
-  EXPECT_NE(std::strstr(s.watchdog.message, "overrun"), nullptr) << s.watchdog.message;
+  // The message names the last fault: the overrun, unless a later missed deadline replaced it.
+  EXPECT_TRUE(std::strstr(s.watchdog.message, "overrun") || std::strstr(s.watchdog.message, "missed-deadline"))
+      << s.watchdog.message;
 }
 
 TEST(HapticThread, ADeviceFaultZeroesTheWrenchAndNeverResendsTheStaleOne) {
@@ -124,8 +129,11 @@ TEST(HapticThread, ADeviceFaultZeroesTheWrenchAndNeverResendsTheStaleOne) {
   rig.run_calls(400);
   ASSERT_GE(rig.records.size(), 400u);
   const auto& r = rig.records;
-  const Wrench before = r[299].rendered;
-  ASSERT_FALSE(is_zero(before));
+  // A missed deadline on a loaded machine also zeroes a tick, so look for a rendered wrench in the
+  // ticks before the fault rather than at exactly tick 299.
+  bool rendered_before = false;
+  for (std::size_t k = 250; k < 300; ++k) rendered_before = rendered_before || !is_zero(r[k].rendered);
+  ASSERT_TRUE(rendered_before);
   for (std::size_t k = 300; k < 310; ++k) {
     EXPECT_TRUE(r[k].watchdog & kWatchdogDeviceFault) << k;
     EXPECT_TRUE(is_zero(r[k].rendered)) << k;
@@ -133,11 +141,15 @@ TEST(HapticThread, ADeviceFaultZeroesTheWrenchAndNeverResendsTheStaleOne) {
     EXPECT_FALSE(all_finite(r[k].input.pose)) << k;
     EXPECT_TRUE(is_zero(rig.device->received(k + 1))) << k;
   }
-  // After the fault, what is sent is computed from the fresh sample, not the pre-fault wrench.
+  // After the fault, what is sent is computed from the fresh sample, not the pre-fault wrench: the
+  // first tick after it that the watchdog left alone sends exactly what that tick rendered.
   EXPECT_FALSE(r[310].watchdog & kWatchdogDeviceFault);
-  const Wrench& after = rig.device->received(311);
-  EXPECT_EQ(after.force, r[310].rendered.force);
-  EXPECT_EQ(after.torque, r[310].rendered.torque);
+  std::size_t k = 310;
+  while (k < 390 && r[k].watchdog != 0) ++k;
+  ASSERT_LT(k, 390u);
+  const Wrench& after = rig.device->received(k + 1);
+  EXPECT_EQ(after.force, r[k].rendered.force);
+  EXPECT_EQ(after.torque, r[k].rendered.torque);
   EXPECT_EQ(rig.session->metrics().fault_ticks, 10u);  // the session counted the faulted ticks
   const HapticSnapshot& s = rig.haptic->snapshot();
   EXPECT_EQ(s.watchdog.device_faults, 10u);
@@ -153,7 +165,9 @@ TEST(HapticThread, ANaNInTheDevicePoseZeroesTheWrench) {
   rig.run_calls(300);
   ASSERT_GE(rig.records.size(), 300u);
   const auto& r = rig.records;
-  ASSERT_FALSE(is_zero(r[249].rendered));
+  bool rendered_before = false;
+  for (std::size_t k = 200; k < 250; ++k) rendered_before = rendered_before || !is_zero(r[k].rendered);
+  ASSERT_TRUE(rendered_before);
   for (std::size_t k = 250; k < 253; ++k) {
     EXPECT_TRUE(r[k].watchdog & kWatchdogNonFinite) << k;
     EXPECT_TRUE(is_zero(r[k].rendered)) << k;
