@@ -184,7 +184,10 @@ Anova one_way_anova(const std::vector<std::vector<double>>& groups) {
   a.ms_between = ssb / a.df_between;
   a.ms_within = ssw / a.df_within;
   a.f = a.ms_within > 0 ? a.ms_between / a.ms_within : std::numeric_limits<double>::infinity();
-  a.p = std::isinf(a.f) ? 0.0 : 1.0 - f_cdf(a.f, a.df_between, a.df_within);
+  // The upper tail directly, I_{d2/(d2 + d1 F)}(d2/2, d1/2): 1 − cdf would round tiny p to 0.
+  a.p = std::isinf(a.f) ? 0.0
+                        : incomplete_beta(0.5 * a.df_within, 0.5 * a.df_between,
+                                          a.df_within / (a.df_within + a.df_between * a.f));
   return a;
 }
 

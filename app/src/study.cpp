@@ -332,9 +332,9 @@ std::string report_md(const StudyOptions& o, const std::vector<StudyRow>& rows, 
   s << "\n## One-way ANOVA\n\n";
   s << "| metric | F | df | p |\n|---|---|---|---|\n";
   s << "| separation | " << fmt("%.2f", as.f) << " | " << as.df_between << ", " << as.df_within << " | "
-    << fmt("%.3g", as.p) << " |\n";
+    << (as.p < 1e-300 ? std::string("< 1e-300") : fmt("%.3g", as.p)) << " |\n";
   s << "| contact | " << fmt("%.2f", ac.f) << " | " << ac.df_between << ", " << ac.df_within << " | "
-    << fmt("%.3g", ac.p) << " |\n";
+    << (ac.p < 1e-300 ? std::string("< 1e-300") : fmt("%.3g", ac.p)) << " |\n";
   s << "\nThe paper found both significant at p < 1e-6.\n";
   s << "\n## Table III: Tukey HSD for ring–pathway separation, 95 % (**) and 90 % (*)\n\n";
   tukey_table(s, o.methods, stats::tukey_hsd(sep), paper ? &kPaperTable3 : nullptr);

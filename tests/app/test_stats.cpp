@@ -53,6 +53,18 @@ TEST(Stats, OneWayAnovaOfAKnownExample) {
   EXPECT_EQ(a.df_within, 15);
   EXPECT_NEAR(a.f, 84.0 / 2 / (68.0 / 15), 1e-12);
   EXPECT_NEAR(a.p, 0.0024, 5e-5);
+  EXPECT_NEAR(a.p, 1.0 - f_cdf(a.f, 2, 15), 1e-12);
+}
+
+TEST(Stats, TinyAnovaPValuesDoNotRoundToZero) {
+  // F = 50 on (4, 205): p is about 1e-29, far below what 1 − cdf can resolve.
+  std::vector<std::vector<double>> g(5);
+  for (int m = 0; m < 5; ++m)
+    for (int i = 0; i < 42; ++i) g[static_cast<std::size_t>(m)].push_back(m * 0.5 + 0.3 * std::sin(i * 1.7 + m));
+  const Anova a = one_way_anova(g);
+  EXPECT_GT(a.f, 50);
+  EXPECT_GT(a.p, 0.0);
+  EXPECT_LT(a.p, 1e-20);
 }
 
 TEST(Stats, TukeyHsdOfTheKnownExample) {
