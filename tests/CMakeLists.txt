@@ -7,7 +7,7 @@ function(steadyhand_test_folder folder lib)
     return()
   endif()
   set(exe steadyhand_tests_${folder})
-  add_executable(${exe} ${srcs})
+  add_executable(${exe} ${srcs} ${STEADYHAND_TEST_EXTRA_${folder}})
   target_link_libraries(${exe} PRIVATE ${lib} GTest::gtest GTest::gtest_main GTest::gmock steadyhand_flags ${ARGN})
   target_compile_definitions(${exe} PRIVATE
     STEADYHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -16,6 +16,9 @@ function(steadyhand_test_folder folder lib)
   gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
 endfunction()
 
+# The allocation counter replaces the global operator new: one copy, in the binaries that count.
+set(STEADYHAND_TEST_EXTRA_engine ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
+set(STEADYHAND_TEST_EXTRA_devices ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
 steadyhand_test_folder(constraints steadyhand::constraints)
 steadyhand_test_folder(engine steadyhand::engine)
 steadyhand_test_folder(devices steadyhand::devices)

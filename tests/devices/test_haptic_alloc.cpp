@@ -4,7 +4,7 @@
 #include "steadyhand/devices/haptic_thread.hpp"
 #include "steadyhand/devices/record_queue_sink.hpp"
 
-#include "alloc_counter.hpp"
+#include "../support/alloc_counter.hpp"
 #include "haptic_test_support.hpp"
 
 #include <gtest/gtest.h>

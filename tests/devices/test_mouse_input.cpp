@@ -5,7 +5,7 @@
 #include "steadyhand/devices/mouse_input.hpp"
 #include "steadyhand/engine/errors.hpp"
 
-#include "alloc_counter.hpp"
+#include "../support/alloc_counter.hpp"
 #include "haptic_test_support.hpp"
 
 #include <SDL.h>

@@ -1,6 +1,6 @@
 // The recording writer: round trip through a real file, allocation-free push, no gaps, and a
 // recording cut off by a crash keeps every complete chunk.
-#include "alloc_counter.hpp"
+#include "../support/alloc_counter.hpp"
 #include "replay_test_support.hpp"
 #include "steadyhand/engine/errors.hpp"
 #include "steadyhand/engine/replay_reader.hpp"
