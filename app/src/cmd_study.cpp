@@ -9,6 +9,8 @@
 #include "steadyhand/engine/errors.hpp"
 #include "steadyhand/engine/number_format.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/replay_format.hpp"
+#include "steadyhand/engine/replay_writer.hpp"
 #include "steadyhand/engine/rng.hpp"
 
 #include <nlohmann/json.hpp>
@@ -19,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <unistd.h>
 
 namespace sh {
@@ -123,17 +126,43 @@ std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, 
     cfg.seed = Rng::derive(s.seed, 1000u * static_cast<std::uint64_t>(j.participant) + j.pathway);
     cfg.rules.timeout_s = 120.0;
     const ParticipantParams params = population.sample(s.seed, static_cast<std::uint64_t>(j.participant));
-    const ParticipantRunResult r = run_participant(cfg, params, participant_seed(s.seed, j.participant));
+    cfg.input = InputKind::HandTarget;
+    // The same loop as run_participant, with every tick recorded so that any run can be replayed
+    // and rendered: runs/p<P>-w<W>-<METHOD>.shreplay beside runs.csv.
+    Session session(cfg);
+    const double dt = session.model().params.dt;
+    ScriptedParticipant participant(params, participant_seed(s.seed, static_cast<std::uint64_t>(j.participant)), dt);
+    const std::string rel = "runs/p" + std::to_string(j.participant + 1) + "-w" + std::to_string(j.pathway) + "-" +
+                            std::string(method_name(j.method)) + ".shreplay";
+    RecordingOptions ro;
+    ro.path = (out_dir / rel).string();
+    ro.header.device = "scripted";
+    ro.header.device_settings = {{"participant", static_cast<double>(j.participant)}};
+    ro.header.program_version = STEADYHAND_VERSION;
+    ro.zstd_level = 3;  // many files at once: fast compression
+    RecordingWriter writer(cfg, ro);
+    TickInput in;
+    while (!session.finished()) {
+      in.pose = participant.next(session, dt);
+      const TickRecord rec = make_tick_record(in, session.step(in));
+      // Headless: wait for room rather than lose a tick.
+      while (!writer.push(rec) && !writer.failed()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      if (writer.failed()) throw InputError(ro.path + ": recording failed");
+    }
+    writer.close();
+    const Metrics& m = session.metrics();
     StudyResult res;
-    res.completed = r.phase == Phase::Completed;
-    res.mean_separation_mm = r.metrics.mean_separation_mm();
-    res.contact_percent = r.metrics.contact_percent();
-    res.mean_power_mW = r.metrics.mean_power_mW();
-    res.energy_absorbed_mJ = r.metrics.energy_absorbed_mJ;
-    res.completion_s = r.metrics.completion_s;
-    res.state_hash = r.final_state_hash;
+    res.completed = session.phase() == Phase::Completed;
+    res.mean_separation_mm = m.mean_separation_mm();
+    res.contact_percent = m.contact_percent();
+    res.mean_power_mW = m.mean_power_mW();
+    res.energy_absorbed_mJ = m.energy_absorbed_mJ;
+    res.completion_s = m.completion_s;
+    res.replay = rel;
+    res.state_hash = session.state_hash();
     return res;
   };
+  fs::create_directories(out_dir / "runs");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<StudyRow> rows =
       run_study(s, run, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
@@ -271,7 +300,16 @@ void add_study_command(CLI::App& app, CommandList& out) {
                      if (seen[static_cast<std::size_t>(so.shard_index)])
                        throw InputError(d + ": shard " + std::to_string(so.shard_index) + " given twice");
                      seen[static_cast<std::size_t>(so.shard_index)] = true;
-                     for (StudyRow& r : parse_runs_csv(slurp(fs::path(d) / "runs.csv"), d + "/runs.csv")) rows.push_back(r);
+                     for (StudyRow& r : parse_runs_csv(slurp(fs::path(d) / "runs.csv"), d + "/runs.csv")) {
+                       // The recordings come along, so the merged runs.csv points at files that exist.
+                       if (!r.result.replay.empty()) {
+                         const fs::path from = fs::path(d) / r.result.replay, to = fs::path(m->second) / r.result.replay;
+                         if (!fs::exists(from)) throw InputError(from.string() + ": recording named in runs.csv is missing");
+                         fs::create_directories(to.parent_path());
+                         fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+                       }
+                       rows.push_back(r);
+                     }
                    }
                    for (std::size_t i = 0; i < seen.size(); ++i)
                      if (!seen[i]) throw InputError("study-merge: shard " + std::to_string(i) + "/" + std::to_string(seen.size()) + " is missing");

@@ -41,6 +41,11 @@ TEST(StudyCommand, SameSeedSameFilesWhateverTheJobsAndShards) {
     EXPECT_EQ(a, slurp(dir / "m" / f)) << f << " differs after study-merge";
   }
   EXPECT_NE(slurp(dir / "s0" / "runs.csv"), slurp(dir / "s1" / "runs.csv"));
+  // Every run is recorded, and its recording replays with every hash matching.
+  const fs::path rec = dir / "m" / "runs" / "p1-w1-DFC6.shreplay";
+  ASSERT_TRUE(fs::exists(rec));
+  EXPECT_THAT(slurp(dir / "a" / "runs.csv"), ::testing::HasSubstr("runs/p1-w1-DFC6.shreplay"));
+  EXPECT_EQ(sh("replay " + rec.string()), 0);
   // A missing shard and a bad --shard are one-line errors.
   EXPECT_EQ(sh("study-merge " + (dir / "s0").string() + " --out " + (dir / "x").string()), 2);
   EXPECT_EQ(sh("study --shard 2/2 --out " + (dir / "x").string()), 2);

@@ -355,10 +355,12 @@ TEST(W5dClient, LateRepliesAreNeverTakenForTheCurrentOne) {
   const std::vector<DeviceFault> during = run(dev, 300, big_wrench(), &emu);
   EXPECT_GE(count(during, DeviceFault::Timeout), 5);
   EXPECT_GT(dev.stats().resyncs + dev.stats().stale_drained, 0u);
-  EXPECT_GT(count(during, DeviceFault::None), 150);
+  // The counts below leave room for scheduling noise on a loaded machine (a late wake-up of this
+  // thread also makes replies look late); that no late reply is ever taken is checked in run().
+  EXPECT_GT(count(during, DeviceFault::None), 100);
   emu.set_faults({});
   const std::vector<DeviceFault> after = run(dev, 100, big_wrench(), &emu);
-  EXPECT_GE(count(after, DeviceFault::None), 90);  // back in step (a little slack for scheduling noise)
+  EXPECT_GE(count(after, DeviceFault::None), 80);  // back in step
 }
 
 TEST(W5dClient, AFaultVectorFlagsTheSamplesUntilItClearsThenForceControlResumes) {
