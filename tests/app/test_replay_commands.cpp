@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/run_binary.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -18,20 +20,8 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-struct Output {
-  int code;
-  std::string text;  // stdout and stderr together
-};
-
-Output run(const std::string& args) {
-  const std::string cmd = std::string(STEADYHAND_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string s;
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) s.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), s};
-}
+using sh::test::Output;
+using sh::test::run;
 
 std::string slurp(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/run_binary.hpp"
+
 #include <array>
 #include <cstdio>
 #include <string>
@@ -18,17 +20,8 @@ std::string read_all(FILE* p) {
   return s;
 }
 
-struct Output {
-  int code;
-  std::string text;
-};
-
-Output run(const std::string& args) {
-  FILE* p = popen((std::string(STEADYHAND_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  std::string s = read_all(p);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), s};
-}
+using sh::test::Output;
+using sh::test::run;
 
 TEST(W5dCommands, TheProbeHomesAndTimesTheExchangeAgainstTheEmulator) {
   // The emulator on an ephemeral port, for 1.5 s; its first line names the port.
