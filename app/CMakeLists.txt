@@ -33,7 +33,7 @@ target_include_directories(steadyhand_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_compile_definitions(steadyhand_render PRIVATE
   STEADYHAND_FONT_DIR="/usr/share/fonts/truetype/dejavu")
 target_link_libraries(steadyhand_render
-  PUBLIC steadyhand::engine PkgConfig::SDL2
+  PUBLIC steadyhand::devices PkgConfig::SDL2
   PRIVATE steadyhand_flags steadyhand_glad PkgConfig::SDL2_TTF PkgConfig::PNG ${CMAKE_DL_LIBS})
 
 # --- Application ---------------------------------------------------------------------------------

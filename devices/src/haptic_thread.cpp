@@ -195,6 +195,7 @@ void HapticThread::publish(const TickOutput& out, const Wrench& rendered, std::u
   s.phase = out.phase;
   s.method = session_->model().method;
   s.progress = out.progress;
+  s.has_target = out.closest.segment >= 0;
   s.threaded = out.threaded;
   s.paused = out.paused;
   s.input_fault = out.fault;

@@ -67,20 +67,35 @@ double default_floor_z(const PathwaySpec& spec, double wire_radius_mm) {
   return reach(spec).min().z() - wire_radius_mm - 25.0;
 }
 
-Scene scene_from(const Session& session, const TickOutput& out, const HudContext& hud, int width, int height) {
-  const SessionConfig& cfg = session.config();
+namespace {
+
+/// What a scene is made of, whichever side (a Session, a haptic snapshot) it comes from.
+struct SceneFacts {
+  const Vec3* wire = nullptr;
+  std::size_t wire_count = 0;
+  Pose tool, target;
+  bool show_target = true;
+  ContactResult contact;
+  Phase phase = Phase::Waiting;
+  bool paused = false;
+  double progress = 0.0;
+  Wrench wrench;  ///< shown on the gauges
+  const Metrics* metrics = nullptr;
+  double dt = 0.001;
+};
+
+Scene compose(const SessionConfig& cfg, const SceneFacts& in, const HudContext& hud, int width, int height) {
   Scene s;
   s.width = width;
   s.height = height;
-  const auto pts = session.pathway().centreline_points();
-  s.wire.assign(pts.begin(), pts.end());
+  s.wire.assign(in.wire, in.wire + in.wire_count);
   s.wire_radius_mm = cfg.collision.wire_radius;
   s.ring_inner_radius_mm = cfg.collision.ring_inner_radius;
   s.ring_tube_radius_mm = cfg.collision.ring_tube_radius;
-  s.contact = out.contact.contact;
-  s.ring = out.tool;
-  s.target = out.target;
-  s.show_target = out.closest.segment >= 0;
+  s.contact = in.contact.contact;
+  s.ring = in.tool;
+  s.target = in.target;
+  s.show_target = in.show_target;
   s.camera = default_camera(cfg.pathway, width, height);
   s.floor_z_mm = default_floor_z(cfg.pathway, s.wire_radius_mm);
   const Eigen::AlignedBox3d box = reach(cfg.pathway);
@@ -94,26 +109,65 @@ Scene scene_from(const Session& session, const TickOutput& out, const HudContext
   s.title = method + "  \u00b7  " + cfg.pathway.name;
   if (!hud.status.empty())
     s.status = hud.status;
-  else if (out.paused)
+  else if (in.paused)
     s.status = "PAUSED";
   else
-    s.status = upper(phase_name(out.phase)) + (out.contact.contact ? "  \u00b7  CONTACT" : "");
+    s.status = upper(phase_name(in.phase)) + (in.contact.contact ? "  \u00b7  CONTACT" : "");
 
-  const double dt = session.model().params.dt;
-  const Metrics& mt = session.metrics();
-  s.hud.push_back({"time", fmt("%.2f s", double(mt.traversal_ticks) * dt)});
-  s.hud.push_back({"separation", out.contact.beyond_range
+  const Metrics& mt = *in.metrics;
+  s.hud.push_back({"time", fmt("%.2f s", double(mt.traversal_ticks) * in.dt)});
+  s.hud.push_back({"separation", in.contact.beyond_range
                                      ? "> " + fmt("%.0f mm", cfg.collision.max_separation)
-                                     : fmt("%.2f mm", out.contact.separation)});
+                                     : fmt("%.2f mm", in.contact.separation)});
   s.hud.push_back({"contact", fmt("%.1f %%", mt.contact_percent())});
   s.hud.push_back({"haptic rate", std::isfinite(hud.haptic_rate_hz) ? fmt("%.0f Hz", hud.haptic_rate_hz) : "\u2013"});
-  const double f = out.wrench.force.norm(), tq = out.wrench.torque.norm();
+  const double f = in.wrench.force.norm(), tq = in.wrench.torque.norm();
   const double fmax = std::max(cfg.params.f_c * 1.5, 1e-9), tmax = std::max(cfg.params.tau_c * 1.5, 1e-9);
-  s.gauges.push_back({"progress", fmt("%.0f %%", 100.0 * out.progress), out.progress, 2.0});
+  s.gauges.push_back({"progress", fmt("%.0f %%", 100.0 * in.progress), in.progress, 2.0});
   s.gauges.push_back({"force", fmt("%.2f N", f), f / fmax, cfg.params.f_c / fmax});
   s.gauges.push_back({"torque", fmt("%.1f N\u00b7mm", tq), tq / tmax, cfg.params.tau_c / tmax});
   s.hint = "H: help";
   return s;
+}
+
+}  // namespace
+
+Scene scene_from(const Session& session, const TickOutput& out, const HudContext& hud, int width, int height) {
+  const auto pts = session.pathway().centreline_points();
+  SceneFacts f;
+  f.wire = pts.data();
+  f.wire_count = pts.size();
+  f.tool = out.tool;
+  f.target = out.target;
+  f.show_target = out.closest.segment >= 0;
+  f.contact = out.contact;
+  f.phase = out.phase;
+  f.paused = out.paused;
+  f.progress = out.progress;
+  f.wrench = out.wrench;
+  f.metrics = &session.metrics();
+  f.dt = session.model().params.dt;
+  return compose(session.config(), f, hud, width, height);
+}
+
+Scene scene_from(const HapticSnapshot& snap, const SessionConfig& cfg, const HudContext& hud, int width, int height) {
+  SceneFacts f;
+  f.wire = snap.centreline.data();
+  f.wire_count = static_cast<std::size_t>(std::clamp(snap.centreline_count, 0, HapticSnapshot::kMaxCentrelinePoints));
+  f.tool = snap.tool;
+  f.target = snap.target;
+  f.show_target = snap.valid && snap.has_target;
+  f.contact = snap.contact;
+  f.phase = snap.phase;
+  f.paused = snap.paused;
+  f.progress = snap.progress;
+  // The gauges show what the hand feels: the wrench after saturation and the watchdog.
+  f.wrench = snap.rendered_wrench;
+  f.metrics = &snap.metrics;
+  f.dt = cfg.params.dt;
+  SessionConfig shown = cfg;
+  shown.method = snap.method;  // a SetMethod command changes it during the run
+  return compose(shown, f, hud, width, height);
 }
 
 }  // namespace sh::render

@@ -30,6 +30,7 @@ struct HapticSnapshot {
   Phase phase = Phase::Waiting;
   Method method = Method::DFC6;
   double progress = 0.0;        ///< [0, 1] along the wire
+  bool has_target = false;      ///< the session found a closest point this tick (target is meaningful)
   bool threaded = false;
   bool paused = false;
   bool input_fault = false;     ///< the session saw a non-finite input this tick

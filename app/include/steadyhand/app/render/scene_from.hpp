@@ -1,6 +1,7 @@
 #pragma once
 /// Building the renderer's Scene from a running Session.
 #include "steadyhand/app/render/scene.hpp"
+#include "steadyhand/devices/haptic_snapshot.hpp"
 #include "steadyhand/engine/session.hpp"
 
 #include <limits>
@@ -28,6 +29,12 @@ double default_floor_z(const PathwaySpec& spec, double wire_radius_mm);
 /// the contact flag, and the HUD (method, pathway, time, progress, separation, contact %, force,
 /// torque, haptic rate).
 Scene scene_from(const Session& session, const TickOutput& out, const HudContext& hud = {}, int width = 1280,
+                 int height = 720);
+
+/// The same scene from the haptic thread's snapshot (the game loop's view of a session it does not
+/// own): `cfg` is the configuration the session was built with (pathway, geometry, parameters);
+/// the method shown is the snapshot's. The gauges show the rendered (saturated) wrench.
+Scene scene_from(const HapticSnapshot& snap, const SessionConfig& cfg, const HudContext& hud = {}, int width = 1280,
                  int height = 720);
 
 }  // namespace sh::render
