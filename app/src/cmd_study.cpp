@@ -140,6 +140,10 @@ std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, 
     ro.header.device_settings = {{"participant", static_cast<double>(j.participant)}};
     ro.header.program_version = STEADYHAND_VERSION;
     ro.zstd_level = 3;  // many files at once: fast compression
+    // A batch run is re-run, not recovered, after a crash: sync once at close, not every chunk,
+    // and give the writer a 32 s ring so the session (~10x faster than real time) rarely waits.
+    ro.sync_chunks = false;
+    ro.ring_capacity = 1u << 15;
     RecordingWriter writer(cfg, ro);
     TickInput in;
     while (!session.finished()) {

@@ -134,41 +134,69 @@ void ClosestPointIndex::rebuild(std::span<const Vec3> pts) noexcept {
     n_leaves_ = 0;
     return;
   }
-  n_points_ = static_cast<int>(pts.size());
   std::copy(pts.begin(), pts.end(), pts_.begin());
-  cumulative_arc_length(points(), {arc_.data(), pts.size()});
+  rebuild_stored(pts.size());
+}
+
+std::span<Vec3> ClosestPointIndex::storage(std::size_t n) noexcept {
+  if (n < 2 || n > static_cast<std::size_t>(max_points_)) return {};
+  return {pts_.data(), n};
+}
+
+void ClosestPointIndex::rebuild_stored(std::size_t n) noexcept {
+  if (n < 2 || n > static_cast<std::size_t>(max_points_)) {
+    n_points_ = 0;
+    n_leaves_ = 0;
+    return;
+  }
+  n_points_ = static_cast<int>(n);
   const int nseg = n_points_ - 1;
   n_leaves_ = (nseg + kLeafSegments - 1) / kLeafSegments;
-  // Leaf-major, then component, then segment: 7 runs of kLeafSegments doubles per leaf. The
-  // unused lanes of the last leaf are zeros and are never ranked.
-  constexpr int n = kLeafSegments;
-  std::fill(seg_.begin(), seg_.begin() + static_cast<std::ptrdiff_t>(kSegStride * n * n_leaves_), 0.0);
-  for (int i = 0; i < nseg; ++i) {
-    const Vec3& a = pts_[static_cast<std::size_t>(i)];
-    const Vec3& b = pts_[static_cast<std::size_t>(i) + 1];
-    double* g = &seg_[static_cast<std::size_t>(kSegStride * n * (i / n) + i % n)];
-    g[0] = a.x();
-    g[n] = a.y();
-    g[2 * n] = a.z();
-    g[3 * n] = b.x() - a.x();
-    g[4 * n] = b.y() - a.y();
-    g[5 * n] = b.z() - a.z();
-    g[6 * n] = g[3 * n] * g[3 * n] + g[4 * n] * g[4 * n] + g[5 * n] * g[5 * n];
-  }
   leaf_base_ = 1;
   while (leaf_base_ < n_leaves_) leaf_base_ *= 2;
+  // One pass per leaf over its segments: the leaf's SIMD lanes (leaf-major, then component, then
+  // segment: 7 runs of kLeafSegments doubles), the arc lengths and the leaf's box. The arc length
+  // adds sqrt(dd) with dd summed as seg_length sums it, so the bits are those of
+  // cumulative_arc_length; the unused lanes of the last leaf are zeros and are never ranked.
+  constexpr int n16 = kLeafSegments;
   const Vec3 empty_lo = Vec3::Constant(kInf), empty_hi = Vec3::Constant(-kInf);
-  for (int l = 0; l < leaf_base_; ++l) {
+  arc_[0] = 0.0;
+  double arc = 0.0;
+  for (int l = 0; l < n_leaves_; ++l) {
+    double* g = &seg_[static_cast<std::size_t>(kSegStride * n16 * l)];
+    const int first = l * n16;
+    const int count = std::min(n16, nseg - first);
+    double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;
+    for (int k = 0; k < count; ++k) {
+      const Vec3& a = pts_[static_cast<std::size_t>(first + k)];
+      const Vec3& b = pts_[static_cast<std::size_t>(first + k) + 1];
+      const double ax = a.x(), ay = a.y(), az = a.z();
+      const double dx = b.x() - ax, dy = b.y() - ay, dz = b.z() - az;
+      const double dd = dx * dx + dy * dy + dz * dz;
+      g[k] = ax;
+      g[n16 + k] = ay;
+      g[2 * n16 + k] = az;
+      g[3 * n16 + k] = dx;
+      g[4 * n16 + k] = dy;
+      g[5 * n16 + k] = dz;
+      g[6 * n16 + k] = dd;
+      arc += std::sqrt(dd);
+      arc_[static_cast<std::size_t>(first + k) + 1] = arc;
+      lx = std::min(lx, ax), ly = std::min(ly, ay), lz = std::min(lz, az);
+      hx = std::max(hx, ax), hy = std::max(hy, ay), hz = std::max(hz, az);
+    }
+    for (int k = count; k < n16; ++k)
+      for (int c = 0; c < kSegStride; ++c) g[c * n16 + k] = 0.0;
+    // The box also holds the leaf's last point (the end of its last segment).
+    const Vec3& e = pts_[static_cast<std::size_t>(first + count)];
+    Box& box = nodes_[static_cast<std::size_t>(leaf_base_ + l)];
+    box.lo = Vec3(std::min(lx, e.x()), std::min(ly, e.y()), std::min(lz, e.z()));
+    box.hi = Vec3(std::max(hx, e.x()), std::max(hy, e.y()), std::max(hz, e.z()));
+  }
+  for (int l = n_leaves_; l < leaf_base_; ++l) {
     Box& box = nodes_[static_cast<std::size_t>(leaf_base_ + l)];
     box.lo = empty_lo;
     box.hi = empty_hi;
-    if (l >= n_leaves_) continue;
-    const int first = l * kLeafSegments;
-    const int last_pt = std::min(first + kLeafSegments, nseg);  // the leaf's last point index
-    for (int j = first; j <= last_pt; ++j) {
-      box.lo = box.lo.cwiseMin(pts_[static_cast<std::size_t>(j)]);
-      box.hi = box.hi.cwiseMax(pts_[static_cast<std::size_t>(j)]);
-    }
   }
   for (int k = leaf_base_ - 1; k >= 1; --k) {
     const Box& l = nodes_[static_cast<std::size_t>(2 * k)];

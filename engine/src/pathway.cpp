@@ -32,7 +32,6 @@ std::uint64_t mix(std::uint64_t h, const Vec3& v) noexcept {
 Pathway::Pathway(PathwaySpec spec)
     : spec_(checked(spec)),
       walk_(spec_.points, spec_.walk),
-      centre_(static_cast<std::size_t>(spec_.segments) + 1),
       index_(spec_.segments + 1) {
   update_centreline();
 }
@@ -43,8 +42,10 @@ void Pathway::step(double dt) noexcept {
 }
 
 void Pathway::update_centreline() noexcept {
-  spline_sample(walk_.points(), spec_.tension, centre_);
-  index_.rebuild(centre_);
+  // Sampled straight into the index's storage: the centreline is the index's point array.
+  const auto n = static_cast<std::size_t>(spec_.segments) + 1;
+  spline_sample(walk_.points(), spec_.tension, index_.storage(n));
+  index_.rebuild_stored(n);
 }
 
 std::uint64_t Pathway::state_hash() const noexcept {

@@ -8,7 +8,7 @@
 namespace sh {
 
 RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions options)
-    : opt_(std::move(options)), file_(opt_.path), ring_(opt_.ring_capacity) {
+    : opt_(std::move(options)), file_(opt_.path, opt_.sync_chunks), ring_(opt_.ring_capacity) {
   ReplayHeader& h = opt_.header;
   h.config = config;
   if (h.ticks_per_chunk == 0 || h.ticks_per_chunk > kReplayMaxTicksPerChunk)

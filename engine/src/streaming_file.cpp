@@ -17,7 +17,8 @@ std::string dir_of(const std::string& p) {
 }
 }  // namespace
 
-StreamingFile::StreamingFile(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
+StreamingFile::StreamingFile(std::string path, bool sync_each_append)
+    : path_(std::move(path)), partial_(path_ + ".partial"), sync_each_append_(sync_each_append) {
   fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     if (errno == EEXIST)
@@ -43,7 +44,7 @@ void StreamingFile::append(std::string_view bytes) {
     p += w;
     left -= static_cast<std::size_t>(w);
   }
-  if (::fdatasync(fd_) != 0) throw InputError(partial_ + ": sync failed: " + std::strerror(errno));
+  if (sync_each_append_ && ::fdatasync(fd_) != 0) throw InputError(partial_ + ": sync failed: " + std::strerror(errno));
   size_ += bytes.size();
 }
 

@@ -76,6 +76,24 @@ TEST(RecordingWriter, RoundTripsEveryTickThroughAFinishedFile) {
   EXPECT_EQ(c.header.device, "synthetic");
 }
 
+TEST(RecordingWriter, UnsyncedChunksWriteTheSameFileAsSyncedOnes) {
+  // sync_chunks only decides when the bytes reach the disk, never which bytes.
+  test::TempDir dir;
+  std::string bytes[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string path = dir.file(k ? "unsynced.shr" : "synced.shr");
+    RecordingOptions o = options(path, 500);
+    o.sync_chunks = k == 0;
+    RecordingWriter w(any_config(), o);
+    push_all(w, 0, 1700);
+    w.close();
+    EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+    bytes[k] = read_file_bytes(path);
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
+  EXPECT_TRUE(read_replay(bytes[1], "unsynced.shr").complete);
+}
+
 TEST(RecordingWriter, PushNeitherAllocatesNorWaits) {
   test::TempDir dir;
   RecordingOptions o = options(dir.file("a.shr"));

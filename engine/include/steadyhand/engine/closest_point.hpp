@@ -49,6 +49,10 @@ class ClosestPointIndex {
   /// Copies pts (2 ≤ size ≤ max_points, else the index becomes empty) and rebuilds the boxes and
   /// arc lengths. No allocation.
   void rebuild(std::span<const Vec3> pts) noexcept;
+  /// In-place update without the copy: write the n points into storage(n) (empty when n is out
+  /// of 2..max_points), then call rebuild_stored(n). Same result as rebuild(). No allocation.
+  std::span<Vec3> storage(std::size_t n) noexcept;
+  void rebuild_stored(std::size_t n) noexcept;
 
   /// The same result as closest_point_exhaustive(points(), x), bit for bit. `hint` (a segment,
   /// e.g. the previous answer's; ignored when out of range) is searched first so that the bound

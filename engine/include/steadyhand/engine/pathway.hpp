@@ -48,7 +48,7 @@ class Pathway {
   double time() const noexcept { return walk_.state().time_s; }
 
   /// The centreline polyline: segments + 1 points, mm.
-  std::span<const Vec3> centreline_points() const noexcept { return centre_; }
+  std::span<const Vec3> centreline_points() const noexcept { return index_.points(); }
   /// Cumulative arc length at each centreline point, mm (first 0, last == length()).
   std::span<const double> arc_lengths() const noexcept { return index_.arc_lengths(); }
   /// Total centreline length, mm.
@@ -67,7 +67,6 @@ class Pathway {
 
   PathwaySpec spec_;
   BoundedWalk walk_;
-  std::vector<Vec3> centre_;
   ClosestPointIndex index_;
 };
 

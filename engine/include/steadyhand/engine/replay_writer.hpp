@@ -34,6 +34,10 @@ struct RecordingOptions {
   double poll_interval_s = 0.02;
   /// zstd compression level.
   int zstd_level = 15;
+  /// fdatasync every chunk (a crash loses at most max_chunk_age_s). False for batch jobs (the
+  /// study) that re-run a run rather than recover it: only close() syncs, which saves one disk
+  /// flush per chunk.
+  bool sync_chunks = true;
 };
 
 class RecordingWriter {

@@ -2,6 +2,8 @@
 /// A file written progressively under a temporary name and renamed into place at the end: the
 /// crash-safe sibling of AtomicFile. Every append is fsync'ed (fdatasync), so after a crash or a
 /// power loss "<path>.partial" holds everything appended before it; commit() renames it to path.
+/// With sync_each_append = false (batch jobs that are re-run rather than recovered) only commit()
+/// syncs: a crash may lose the appended bytes, but never leaves a half-written file under path.
 #include <string>
 #include <string_view>
 
@@ -11,7 +13,7 @@ class StreamingFile {
  public:
   /// Creates "<path>.partial" (it must not exist: it may be an earlier cut-off recording).
   /// Throws InputError naming the file when it cannot.
-  explicit StreamingFile(std::string path);
+  explicit StreamingFile(std::string path, bool sync_each_append = true);
   /// Closes the file. Without commit() the partial file stays on disk (like after a crash).
   ~StreamingFile();
   StreamingFile(const StreamingFile&) = delete;
@@ -31,6 +33,7 @@ class StreamingFile {
   std::string path_;
   std::string partial_;
   int fd_ = -1;
+  bool sync_each_append_ = true;
   unsigned long long size_ = 0;
 };
 
