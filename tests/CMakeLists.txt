@@ -19,6 +19,7 @@ endfunction()
 # The allocation counter replaces the global operator new: one copy, in the binaries that count.
 set(STEADYHAND_TEST_EXTRA_engine ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
 set(STEADYHAND_TEST_EXTRA_devices ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
+set(STEADYHAND_TEST_EXTRA_app ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
 steadyhand_test_folder(constraints steadyhand::constraints)
 steadyhand_test_folder(engine steadyhand::engine)
 steadyhand_test_folder(devices steadyhand::devices)
