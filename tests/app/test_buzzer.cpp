@@ -125,7 +125,7 @@ TEST(Buzzer, DefaultDriverNeverThrowsAndEitherPlaysOrSaysWhy) {
   EXPECT_EQ(SDL_WasInit(SDL_INIT_AUDIO), 0u);
 }
 
-TEST(Buzzer, DiskDriverRecordsTheBuzzWhileInContactThenSilence) {
+TEST(Buzzer, DiskDriverRecordsTheBuzzWhileInContactLouderWhenDeeperThenSilence) {
   const auto file = temp_file("buzz");
   std::filesystem::remove(file);
   ScopedEnv driver("SDL_AUDIODRIVER", "disk");
@@ -141,8 +141,10 @@ TEST(Buzzer, DiskDriverRecordsTheBuzzWhileInContactThenSilence) {
     // the audio callback.
     test::start_counting_allocations();
     std::this_thread::sleep_for(60ms);
-    b->set_contact(true, 1.0);
-    std::this_thread::sleep_for(300ms);
+    b->set_contact(true, 0.0);  // a graze, ...
+    std::this_thread::sleep_for(200ms);
+    b->set_contact(true, 1.0);  // ... then deep in the wire
+    std::this_thread::sleep_for(200ms);
     b->set_contact(false, 0.0);
     std::this_thread::sleep_for(250ms);
     EXPECT_EQ(test::stop_counting_allocations().operator_new, 0);
@@ -175,6 +177,15 @@ TEST(Buzzer, DiskDriverRecordsTheBuzzWhileInContactThenSilence) {
   // The ramps in and out: the first and last buzz samples are within a few envelope steps of 0.
   EXPECT_LT(std::fabs(buzz.front()), 0.05 * volume);
   EXPECT_LT(std::fabs(buzz.back()), 0.05 * volume);
+  // The intensity crossed to the audio thread: the deep second part is louder than the graze.
+  auto rms = [&](std::size_t from, std::size_t to) {
+    double e = 0.0;
+    for (std::size_t i = from; i < to; ++i) e += double(buzz[i]) * double(buzz[i]);
+    return std::sqrt(e / double(to - from));
+  };
+  const std::size_t n = buzz.size();
+  EXPECT_GT(rms(n * 7 / 10, n * 9 / 10), 1.3 * rms(n / 10, n * 3 / 10))
+      << "deep rms " << rms(n * 7 / 10, n * 9 / 10) << " graze rms " << rms(n / 10, n * 3 / 10);
   // The fundamental as played: upward zero crossings per second.
   const double measured_hz = up / (double(buzz.size()) / kBuzzerSampleRate_hz);
   EXPECT_NEAR(measured_hz, frequency, 0.1 * frequency);
