@@ -65,8 +65,17 @@ Buzzer::Buzzer(const BuzzerSettings& settings)
 }
 
 Buzzer::~Buzzer() {
-  // SDL_CloseAudioDevice waits for a running callback to return before the synth goes away.
-  if (device_ != 0) SDL_CloseAudioDevice(device_);
+  if (device_ != 0) {
+    set_contact(false, 0.0);
+    // Closing mid-buzz would cut the wave (a click): give the audio thread time to release.
+    const Uint64 start = SDL_GetTicks64();
+    while (sounding_.load(std::memory_order_acquire) &&
+           double(SDL_GetTicks64() - start) < 1000.0 * kBuzzerCloseWait_s) {
+      SDL_Delay(2);
+    }
+    // SDL_CloseAudioDevice waits for a running callback to return before the synth goes away.
+    SDL_CloseAudioDevice(device_);
+  }
   if (audio_initialised_) SDL_QuitSubSystem(SDL_INIT_AUDIO);
 }
 
@@ -83,6 +92,7 @@ void Buzzer::callback(void* self, std::uint8_t* stream, int bytes) noexcept {
   buzzer->synth_.set_contact(contact, intensity);
   const auto frames = static_cast<std::size_t>(bytes) / sizeof(float);
   buzzer->synth_.render(reinterpret_cast<float*>(stream), frames);
+  buzzer->sounding_.store(!buzzer->synth_.silent(), std::memory_order_release);
 }
 
 }  // namespace sh

@@ -191,6 +191,26 @@ TEST(Buzzer, DiskDriverRecordsTheBuzzWhileInContactLouderWhenDeeperThenSilence) 
   EXPECT_NEAR(measured_hz, frequency, 0.1 * frequency);
 }
 
+TEST(Buzzer, ClosingMidBuzzReleasesInsteadOfCutting) {
+  const auto file = temp_file("close");
+  std::filesystem::remove(file);
+  ScopedEnv driver("SDL_AUDIODRIVER", "disk");
+  ScopedEnv out("SDL_DISKAUDIOFILE", file.string());
+  const double volume = 1.0;
+  {
+    const auto b = Buzzer::open({.enabled = true, .volume = volume, .frequency_hz = 110.0});
+    ASSERT_TRUE(b->available()) << b->why();
+    b->set_contact(true, 1.0);
+    std::this_thread::sleep_for(100ms);
+  }  // closed while in contact
+  const auto v = read_floats(file);
+  std::filesystem::remove(file);
+  const auto last = std::find_if(v.rbegin(), v.rend(), [](float x) { return x != 0.0f; });
+  ASSERT_NE(last, v.rend()) << "nothing was played";
+  // The stream ends at the bottom of the release ramp, not somewhere on the wave.
+  EXPECT_LE(std::fabs(*last), volume / (kBuzzRelease_s * kBuzzerSampleRate_hz) + 1e-6);
+}
+
 TEST(Buzzer, AudioSubsystemIsBalancedAndLeavesVideoAlone) {
   ScopedEnv video("SDL_VIDEODRIVER", "dummy");
   ScopedEnv audio("SDL_AUDIODRIVER", "dummy");

@@ -22,6 +22,8 @@ struct BuzzerSettings {
 
 inline constexpr int kBuzzerSampleRate_hz = 48000;
 inline constexpr int kBuzzerBufferFrames = 512;
+/// Longest wait in ~Buzzer for the release to finish, s.
+inline constexpr double kBuzzerCloseWait_s = 0.2;
 
 class Buzzer {
  public:
@@ -32,6 +34,8 @@ class Buzzer {
   /// The audio driver is SDL's choice (SDL_AUDIODRIVER overrides it). Never returns null.
   static std::unique_ptr<Buzzer> open(const BuzzerSettings& settings);
 
+  /// Lets a sounding buzz release first (waits for the audio thread, at most
+  /// kBuzzerCloseWait_s), so quitting mid-contact does not click; then closes the device.
   ~Buzzer();
   Buzzer(const Buzzer&) = delete;
   Buzzer& operator=(const Buzzer&) = delete;
@@ -55,6 +59,7 @@ class Buzzer {
   BuzzSynth synth_;  // touched only by the audio callback once the device is open
   std::atomic<bool> contact_{false};
   std::atomic<double> intensity_{0.0};
+  std::atomic<bool> sounding_{false};  // written by the callback: the synth is not silent
   static_assert(std::atomic<double>::is_always_lock_free);
   std::uint32_t device_ = 0;  // SDL_AudioDeviceID; 0: none
   bool audio_initialised_ = false;
