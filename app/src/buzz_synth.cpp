@@ -39,9 +39,9 @@ double clamp_intensity(double i) noexcept {
   return i < 1.0 ? i : 1.0;
 }
 
-[[noreturn]] void out_of_range(const char* field, double value, const char* range) {
-  throw std::invalid_argument(std::string("buzz ") + field + " " + format_double(value) +
-                              " is outside " + range);
+[[noreturn]] void invalid(const char* field, double value, const std::string& problem) {
+  throw std::invalid_argument(std::string("buzz ") + field + " " + format_double(value) + " " +
+                              problem);
 }
 
 }  // namespace
@@ -53,15 +53,16 @@ double buzz_intensity_from_penetration(double penetration_mm) noexcept {
 BuzzSynth::BuzzSynth(double sample_rate_hz, double frequency_hz, double volume)
     : rate_(sample_rate_hz), frequency_(frequency_hz), volume_(volume) {
   if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz)) {
-    out_of_range("sample_rate_hz", sample_rate_hz, "(0, inf) Hz");
+    invalid("sample_rate_hz", sample_rate_hz, "is not a positive finite rate in Hz");
   }
   if (!(frequency_hz >= kBuzzMinFrequency_hz && frequency_hz <= kBuzzMaxFrequency_hz)) {
-    out_of_range("frequency_hz", frequency_hz, "[20, 2000] Hz");
+    invalid("frequency_hz", frequency_hz, "is outside [20, 2000] Hz");
   }
   if (!(frequency_hz < 0.5 * sample_rate_hz)) {
-    out_of_range("frequency_hz", frequency_hz, "the Nyquist frequency of the sample rate");
+    invalid("frequency_hz", frequency_hz,
+            "is not below the Nyquist frequency " + format_double(0.5 * sample_rate_hz) + " Hz");
   }
-  if (!(volume >= 0.0 && volume <= 1.0)) out_of_range("volume", volume, "[0, 1]");
+  if (!(volume >= 0.0 && volume <= 1.0)) invalid("volume", volume, "is outside [0, 1]");
   phase_step_ = frequency_hz / sample_rate_hz;
   attack_step_ = 1.0 / (kBuzzAttack_s * sample_rate_hz);
   release_step_ = 1.0 / (kBuzzRelease_s * sample_rate_hz);

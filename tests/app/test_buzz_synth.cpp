@@ -254,7 +254,8 @@ TEST(BuzzSynth, RejectsOutOfRangeSettingsNamingTheFieldAndValue) {
   EXPECT_EQ(message(kRate, 5.0, 0.5), "buzz frequency_hz 5 is outside [20, 2000] Hz");
   EXPECT_NE(message(kRate, std::nan(""), 0.5).find("frequency_hz nan"), std::string::npos);
   EXPECT_NE(message(0.0, 110.0, 0.5).find("sample_rate_hz 0"), std::string::npos);
-  EXPECT_NE(message(3000.0, 1600.0, 0.5).find("Nyquist"), std::string::npos);
+  EXPECT_EQ(message(3000.0, 1600.0, 0.5),
+            "buzz frequency_hz 1600 is not below the Nyquist frequency 1500 Hz");
 }
 
 }  // namespace
