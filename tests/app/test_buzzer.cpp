@@ -118,9 +118,8 @@ TEST(Buzzer, DefaultDriverNeverThrowsAndEitherPlaysOrSaysWhy) {
     EXPECT_FALSE(b->why().empty());
   }
   RecordProperty("outcome", b->available() ? "driver " + b->driver() : b->why());
-  b->set_contact(true, 0.5);
+  // No contact: on a desktop, running the tests must not buzz the speakers.
   std::this_thread::sleep_for(20ms);
-  b->set_contact(false, 0.0);
   b.reset();
   EXPECT_EQ(SDL_WasInit(SDL_INIT_AUDIO), 0u);
 }
