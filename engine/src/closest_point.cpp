@@ -167,6 +167,7 @@ void ClosestPointIndex::rebuild_stored(std::size_t n) noexcept {
     const int first = l * n16;
     const int count = std::min(n16, nseg - first);
     double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;
+    double len[n16];
     for (int k = 0; k < count; ++k) {
       const Vec3& a = pts_[static_cast<std::size_t>(first + k)];
       const Vec3& b = pts_[static_cast<std::size_t>(first + k) + 1];
@@ -180,10 +181,14 @@ void ClosestPointIndex::rebuild_stored(std::size_t n) noexcept {
       g[4 * n16 + k] = dy;
       g[5 * n16 + k] = dz;
       g[6 * n16 + k] = dd;
-      arc += std::sqrt(dd);
-      arc_[static_cast<std::size_t>(first + k) + 1] = arc;
       lx = std::min(lx, ax), ly = std::min(ly, ay), lz = std::min(lz, az);
       hx = std::max(hx, ax), hy = std::max(hy, ay), hz = std::max(hz, az);
+    }
+    // The square roots apart from the running sum, so they are independent (and vectorise).
+    for (int k = 0; k < count; ++k) len[k] = std::sqrt(g[6 * n16 + k]);
+    for (int k = 0; k < count; ++k) {
+      arc += len[k];
+      arc_[static_cast<std::size_t>(first + k) + 1] = arc;
     }
     for (int k = count; k < n16; ++k)
       for (int c = 0; c < kSegStride; ++c) g[c * n16 + k] = 0.0;

@@ -1,5 +1,6 @@
 #include "steadyhand/engine/spline.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sh {
@@ -67,31 +68,64 @@ Vec3 spline_derivative(std::span<const Vec3> ctrl, double tension, double u) noe
   return d00 * p.p0 + d10 * p.m0 + d01 * p.p1 + d11 * p.m1;
 }
 
+namespace {
+
+// u_j, clamped as piece_at clamps it.
+inline double sample_u(std::size_t j, double span_u, double denom) noexcept {
+  double u = static_cast<double>(j) * span_u / denom;
+  if (!(u > 0.0)) u = 0.0;
+  if (u > span_u) u = span_u;
+  return u;
+}
+
+inline long piece_of(double u, long last) noexcept {
+  long i = static_cast<long>(std::floor(u));
+  if (i > last - 1) i = last - 1;
+  return i;
+}
+
+}  // namespace
+
 void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> out) noexcept {
   const std::size_t n = out.size();
   const long last = static_cast<long>(ctrl.size()) - 1;
   const double span_u = static_cast<double>(last);
   const double denom = static_cast<double>(n - 1);
   const double kt = 0.5 * (1.0 - tension);
-  // The samples walk the pieces in order: build each piece's cubic once, not once per sample.
-  // Same parameter, clamping, tangents and arithmetic as piece_at + spline_position.
-  long piece = -1;
-  Cubic k{};
-  Vec3 end = Vec3::Zero();
-  for (std::size_t j = 0; j < n; ++j) {
-    double u = static_cast<double>(j) * span_u / denom;
-    if (!(u > 0.0)) u = 0.0;
-    if (u > span_u) u = span_u;
-    long i = static_cast<long>(std::floor(u));
-    if (i > last - 1) i = last - 1;
-    if (i != piece) {
-      const Vec3& p0 = ctrl[static_cast<std::size_t>(i)];
-      const Vec3& p1 = ctrl[static_cast<std::size_t>(i + 1)];
-      k = cubic_of(p0, p1, kt * (p1 - padded(ctrl, i - 1)), kt * (padded(ctrl, i + 2) - p0));
-      end = p1;
-      piece = i;
+  // Piece by piece: build the piece's cubic once, then evaluate its samples in a loop of plain
+  // scalar arithmetic over independent samples (the compiler may vectorise it across samples;
+  // no operation is reordered, so the bits are those of spline_position).
+  std::size_t j = 0;
+  while (j < n) {
+    const long i = piece_of(sample_u(j, span_u, denom), last);
+    const Vec3& p0 = ctrl[static_cast<std::size_t>(i)];
+    const Vec3& p1 = ctrl[static_cast<std::size_t>(i + 1)];
+    const Cubic k = cubic_of(p0, p1, kt * (p1 - padded(ctrl, i - 1)), kt * (padded(ctrl, i + 2) - p0));
+    // The first sample of the next piece: guessed from u_j = j·(K−1)/(n−1), then confirmed with
+    // the exact per-sample test (two or three evaluations per piece instead of one per sample).
+    std::size_t end = n;
+    if (i < last - 1) {
+      const double guess = std::ceil(static_cast<double>(i + 1) * denom / span_u);
+      end = guess <= static_cast<double>(j + 1) ? j + 1 : std::min(n, static_cast<std::size_t>(guess));
+      while (end > j + 1 && piece_of(sample_u(end - 1, span_u, denom), last) > i) --end;
+      while (end < n && piece_of(sample_u(end, span_u, denom), last) <= i) ++end;
     }
-    out[j] = horner(k, end, u - static_cast<double>(i));
+    const double ax = k.a.x(), ay = k.a.y(), az = k.a.z(), bx = k.b.x(), by = k.b.y(), bz = k.b.z();
+    const double cx = k.c.x(), cy = k.c.y(), cz = k.c.z(), dx = k.d.x(), dy = k.d.y(), dz = k.d.z();
+    const double ex = p1.x(), ey = p1.y(), ez = p1.z();
+    const double di = static_cast<double>(i);
+    for (std::size_t q = j; q < end; ++q) {
+      const double sq = sample_u(q, span_u, denom) - di;
+      const bool at_end = sq == 1.0;  // as horner(): the Hermite form is exactly p1 there
+      const double x = ((dx * sq + cx) * sq + bx) * sq + ax;
+      const double y = ((dy * sq + cy) * sq + by) * sq + ay;
+      const double z = ((dz * sq + cz) * sq + bz) * sq + az;
+      double* o = out[q].data();
+      o[0] = at_end ? ex : x;
+      o[1] = at_end ? ey : y;
+      o[2] = at_end ? ez : z;
+    }
+    j = end;
   }
   // The ends exactly at the end control points, whatever the rounding of u.
   out[0] = ctrl[0];
