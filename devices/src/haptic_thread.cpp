@@ -158,10 +158,14 @@ void HapticThread::loop() noexcept {
 
     // 6. Hand-over: the record, then the snapshot.
     if (s_.sink) {
-      TickRecord r;
+      HapticTickRecord r;
       r.tick = out.tick;
       r.input = in;
       r.state_hash = out.state_hash;
+      r.tool_p = out.tool.p;
+      r.wrench = out.wrench;
+      r.separation_mm = out.contact.separation;
+      r.phase = out.phase;
       r.rendered = w;
       r.watchdog = reasons;
       r.deadline_ns = deadline;

@@ -42,14 +42,14 @@ struct Rig {
     drain();
   }
   void drain() {
-    TickRecord r;
+    HapticTickRecord r;
     while (sink->pop(r)) records.push_back(r);
   }
   const Session* session = nullptr;
   std::unique_ptr<TestDevice> device;
   std::unique_ptr<RecordQueueSink> sink;
   std::unique_ptr<HapticThread> haptic;
-  std::vector<TickRecord> records;
+  std::vector<HapticTickRecord> records;
 };
 
 TEST(HapticThread, KeepsItsRateForOneSecond) {
@@ -79,7 +79,7 @@ TEST(HapticThread, EveryTickIsRecordedInOrderWithItsStateHash) {
   EXPECT_EQ(rig.records.back().state_hash, rig.session->state_hash());
   // Replaying the recorded inputs through a fresh session reproduces every hash.
   Session replay(haptic_config());
-  for (const TickRecord& r : rig.records) ASSERT_EQ(replay.step(r.input).state_hash, r.state_hash) << r.tick;
+  for (const HapticTickRecord& r : rig.records) ASSERT_EQ(replay.step(r.input).state_hash, r.state_hash) << r.tick;
 }
 
 TEST(HapticThread, AnOverrunZeroesThatTickAndTheNextSkipsAheadAndRecovers) {
@@ -194,8 +194,8 @@ TEST(HapticThread, CommandsApplyAtTickBoundariesInOrderAndAreRecorded) {
   while (rig.device->calls() < 50 + 300 + 50) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   rig.haptic->stop();
   rig.drain();
-  std::vector<TickRecord> with_cmd;
-  for (const TickRecord& r : rig.records)
+  std::vector<HapticTickRecord> with_cmd;
+  for (const HapticTickRecord& r : rig.records)
     if (r.input.command.kind != CommandKind::None) with_cmd.push_back(r);
   ASSERT_EQ(with_cmd.size(), sent.size());  // none lost
   for (std::size_t i = 0; i < sent.size(); ++i) {
@@ -212,7 +212,7 @@ TEST(HapticThread, CommandsApplyAtTickBoundariesInOrderAndAreRecorded) {
   EXPECT_EQ(rig.session->model().method, cycle[299 % 5]);
   // Replaying the records (commands included) gives the same hashes.
   Session replay(haptic_config());
-  for (const TickRecord& r : rig.records) ASSERT_EQ(replay.step(r.input).state_hash, r.state_hash) << r.tick;
+  for (const HapticTickRecord& r : rig.records) ASSERT_EQ(replay.step(r.input).state_hash, r.state_hash) << r.tick;
 }
 
 TEST(HapticThread, AStopCommandEndsTheLoopAndStopsTheDevice) {

@@ -14,16 +14,16 @@ class RecordQueueSink final : public TickSink {
   /// 2^14 records: 16 s of ticks at 1 kHz.
   static constexpr std::size_t kCapacity = 1u << 14;
 
-  void on_tick(const TickRecord& r) noexcept override {
+  void on_tick(const HapticTickRecord& r) noexcept override {
     if (!queue_.push(r)) dropped_.fetch_add(1, std::memory_order_relaxed);
   }
   /// Consumer side: the oldest record; false when none is queued.
-  bool pop(TickRecord& out) noexcept { return queue_.pop(out); }
+  bool pop(HapticTickRecord& out) noexcept { return queue_.pop(out); }
   /// Records dropped because the queue was full.
   std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
 
  private:
-  SpscQueue<TickRecord, kCapacity> queue_;
+  SpscQueue<HapticTickRecord, kCapacity> queue_;
   std::atomic<std::uint64_t> dropped_{0};
 };
 
