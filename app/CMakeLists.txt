@@ -48,5 +48,9 @@ target_link_libraries(steadyhand_app
   PUBLIC steadyhand::devices steadyhand::render CLI11::CLI11
   PRIVATE steadyhand_flags nlohmann_json::nlohmann_json PkgConfig::SDL2 PkgConfig::SDL2_TTF PkgConfig::PNG)
 
+# toml++ (the game's settings file): the engine links the library; only this file needs its
+# definitions, so the other sources keep their flags.
+set_source_files_properties(src/game_settings.cpp PROPERTIES COMPILE_DEFINITIONS "TOML_HEADER_ONLY=0;TOML_SHARED_LIB=1")
+
 add_executable(steadyhand src/main.cpp)
 target_link_libraries(steadyhand PRIVATE steadyhand::app CLI11::CLI11 steadyhand_flags)

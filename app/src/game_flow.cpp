@@ -21,7 +21,9 @@ const char* game_state_name(GameState s) noexcept {
 GameFlow::GameFlow(const GameFlowSettings& s, const GameSelection& initial) : s_(s), sel_(initial) {
   if (!(s.countdown_s >= 0) || !std::isfinite(s.countdown_s)) throw std::invalid_argument("countdown: must be >= 0 s");
   if (s.pathway_count < 1) throw std::invalid_argument("pathway_count: must be >= 1");
+  if (s.device_count < 1) throw std::invalid_argument("device_count: must be >= 1");
   if (sel_.pathway < 1 || sel_.pathway > s.pathway_count) sel_.pathway = 1;
+  if (sel_.device < 0 || sel_.device >= s.device_count) sel_.device = 0;
   run_method_ = sel_.method;
 }
 
@@ -70,6 +72,8 @@ Effect GameFlow::handle(Action a) {
           break;
         }
         case Action::ToggleBlind: sel_.blind = !sel_.blind; break;
+        case Action::NextDevice: sel_.device = (sel_.device + 1) % s_.device_count; break;
+        case Action::PrevDevice: sel_.device = (sel_.device + s_.device_count - 1) % s_.device_count; break;
         default: break;
       }
       return Effect::None;
@@ -108,6 +112,14 @@ Effect GameFlow::advance(double dt_s) {
   countdown_ = 0;
   state_ = GameState::Running;
   return Effect::BeginRun;
+}
+
+Effect GameFlow::abort_to_menu() {
+  const bool on = state_ == GameState::Countdown || state_ == GameState::Running;
+  paused_ = false;
+  countdown_ = 0;
+  if (state_ != GameState::Quit) state_ = GameState::Menu;
+  return on ? Effect::EndRun : Effect::None;
 }
 
 Effect GameFlow::session_finished() {

@@ -9,7 +9,7 @@ namespace sh {
 
 namespace {
 // Several keys may share an action: they are listed next to each other and share a help line.
-constexpr std::array<KeyBinding, 17> kBindings = {{
+constexpr std::array<KeyBinding, 19> kBindings = {{
     {SDLK_RETURN, Action::Start, "Enter", "start a run"},
     {SDLK_SPACE, Action::Start, "Space", "start a run"},
     {SDLK_p, Action::TogglePause, "P", "pause / resume (the force is zeroed)"},
@@ -19,6 +19,8 @@ constexpr std::array<KeyBinding, 17> kBindings = {{
     {SDLK_DOWN, Action::PrevMethod, "Down", "previous method (menu)"},
     {SDLK_UP, Action::NextMethod, "Up", "next method (menu)"},
     {SDLK_b, Action::ToggleBlind, "B", "blind: a random method, not shown (menu)"},
+    {SDLK_d, Action::NextDevice, "D", "next input device (menu)"},
+    {SDLK_s, Action::PrevDevice, "S", "previous input device (menu)"},
     {SDLK_m, Action::Menu, "M", "back to the menu"},
     {SDLK_BACKSPACE, Action::Menu, "Backspace", "back to the menu"},
     {SDLK_h, Action::ToggleHelp, "H", "this help"},

@@ -6,6 +6,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <regex>
+
 #include <unistd.h>
 
 namespace sh::render::test {
@@ -41,18 +44,78 @@ TEST(SnapshotCommand, BadArgumentsAreOneLineErrorsAndWriteNothing) {
   EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << o.text;
 }
 
-TEST(PlayCommand, WithoutADisplayItSaysSoAndRunsTheHeadlessDemo) {
+// The path in "play: recording PATH (N ticks)", or "".
+std::string recording_path(const std::string& text) {
+  const std::string key = "play: recording ";
+  const auto a = text.find(key);
+  if (a == std::string::npos) return "";
+  const auto b = text.find(" (", a);
+  return text.substr(a + key.size(), b - a - key.size());
+}
+
+// `steadyhand replay FILE` must find every recorded state hash matching.
+void expect_replays(const std::string& file) {
+  ASSERT_FALSE(file.empty());
+  ASSERT_TRUE(std::filesystem::exists(file)) << file;
+  const Output r = run_binary("replay " + file);
+  EXPECT_EQ(r.code, 0) << r.text;
+  EXPECT_THAT(r.text, HasSubstr("recorded state hashes match")) << r.text;
+}
+
+TEST(PlayCommand, WithoutADisplayItSaysSoAndRunsTheHeadlessDemoAndRecordsIt) {
   const std::string snap = out_dir() + "/play.png";
+  const std::string rec = out_dir() + "/play-headless-recordings";
   std::filesystem::remove(snap);
-  const Output o = run_binary("play --pathway 1 --size 320x180 --snapshot " + snap,
+  std::filesystem::remove_all(rec);
+  const Output o = run_binary("play --pathway 1 --size 320x180 --snapshot " + snap + " --record-dir " + rec,
                               "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER");
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_EQ(o.text.rfind("play: no display (", 0), 0u) << o.text;
   EXPECT_THAT(o.text, HasSubstr("running the headless demo instead\n"));
+  EXPECT_THAT(o.text, HasSubstr("scripted participant 0"));
   EXPECT_THAT(o.text, HasSubstr("completed after"));
   EXPECT_THAT(o.text, HasSubstr("mean separation"));
   EXPECT_THAT(o.text, HasSubstr("play: snapshot " + snap));
   EXPECT_EQ(read_png(snap).width, 320);
+  const std::string file = recording_path(o.text);
+  EXPECT_EQ(file.rfind(rec + "/play-", 0), 0u) << o.text;
+  EXPECT_NE(file.find("-DFC6.shreplay"), std::string::npos) << file;
+  expect_replays(file);
+}
+
+TEST(PlayCommand, TheSettingsFileAppliesAndTheCommandLineOverridesIt) {
+  const std::string dir = out_dir() + "/play-settings";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir + "/game.toml");
+    f << "[window]\nwidth = 200\nheight = 100\n[game]\nmethod = \"UC\"\n[record]\nenabled = false\n";
+  }
+  const std::string snap = dir + "/s.png";
+  Output o = run_binary("play --headless --settings " + dir + "/game.toml --snapshot " + snap);
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr(", UC, "));
+  EXPECT_THAT(o.text, ::testing::Not(HasSubstr("play: recording")));
+  EXPECT_EQ(read_png(snap).width, 200);
+  o = run_binary("play --headless --settings " + dir + "/game.toml --size 320x180 --method FC6 --snapshot " + snap);
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr(", FC6, "));
+  EXPECT_EQ(read_png(snap).width, 320);
+}
+
+TEST(PlayCommand, ABadSettingsFileIsAOneLineErrorNamingFileLineAndKey) {
+  const std::string dir = out_dir() + "/play-settings-bad";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir + "/game.toml");
+    f << "[audio]\nenabled = true\nvolum = 0.5\n";
+  }
+  const Output o = run_binary("play --headless --settings " + dir + "/game.toml");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(o.text, "steadyhand: error: " + dir + "/game.toml:3: unknown key audio.volum (known: enabled, volume)\n");
+  const Output m = run_binary("play --headless --settings " + dir + "/missing.toml");
+  EXPECT_EQ(m.code, 2);
+  EXPECT_THAT(m.text, HasSubstr("missing.toml: cannot open the settings file"));
 }
 
 bool have_xvfb() { return run_shell("command -v xvfb-run").code == 0; }
@@ -65,8 +128,8 @@ TEST(WindowUnderXvfb, GameRunsAndExitsCleanlyAndItsScreenshotMatches) {
   std::filesystem::remove(shot);
   // Deterministic frames: 50 ticks a frame, 40 frames: the last frame shows tick 2000.
   const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
-                             " play --autostart --countdown 0 --frames 40 --seconds 20 --ticks-per-frame 50"
-                             " --size 480x270 --samples 4 --screenshot " + shot);
+                             " play --device follower --autostart --countdown 0 --frames 40 --seconds 20"
+                             " --ticks-per-frame 50 --size 480x270 --samples 4 --no-record --screenshot " + shot);
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("play: SDL x11: OpenGL"));
   EXPECT_THAT(o.text, HasSubstr("play: 40 frames"));
@@ -81,6 +144,40 @@ TEST(WindowUnderXvfb, SecondsOptionEndsTheGameOnItsOwn) {
   const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
                              " play --seconds 2 --size 320x180");
   ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("state menu"));
+}
+
+// The real architecture: the scripted participant on the 1 kHz haptic thread, the main loop
+// drawing its snapshots and draining its records; the recording replays with every hash matching.
+TEST(WindowUnderXvfb, AHapticThreadRunIsRecordedAndReplaysWithEveryHashMatching) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
+  const std::string rec = out_dir() + "/play-window-recordings";
+  std::filesystem::remove_all(rec);
+  const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
+                             " play --device scripted --autostart --countdown 0 --seconds 3 --size 320x180"
+                             " --record-dir " + rec);
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("play: haptic thread: "));
+  EXPECT_THAT(o.text, HasSubstr("haptic ticks, missed deadlines"));
+  const std::string file = recording_path(o.text);
+  EXPECT_EQ(file.rfind(rec + "/play-", 0), 0u) << o.text;
+  expect_replays(file);
+  // About 3 s of ticks at 1 kHz, less the window's start-up (and any deadlines skipped).
+  const Output info = run_binary("replay " + file);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(info.text, m, std::regex("([0-9]+) of ([0-9]+) ticks"))) << info.text;
+  EXPECT_EQ(m[1].str(), m[2].str());
+  EXPECT_GE(std::stoll(m[2].str()), 1500) << info.text;
+  EXPECT_LE(std::stoll(m[2].str()), 3100) << info.text;
+}
+
+// A device that cannot be built (no gamepad under Xvfb) is one line, and the game stays in the menu.
+TEST(WindowUnderXvfb, ADeviceThatCannotBeBuiltLeavesTheGameInTheMenu) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
+  const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
+                             " play --device gamepad --autostart --countdown 0 --seconds 1 --size 320x180 --no-record");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("play: gamepad: "));
   EXPECT_THAT(o.text, HasSubstr("state menu"));
 }
 

@@ -118,6 +118,45 @@ TEST(GameFlow, HelpTogglesAnywhereAndQuitEndsFromAnyState) {
 TEST(GameFlow, BadSettingsAreRejected) {
   EXPECT_THROW(GameFlow(GameFlowSettings{-1.0, 6, 1}), std::invalid_argument);
   EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 0, 1}), std::invalid_argument);
+  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 6, 1, 0}), std::invalid_argument);
+}
+
+TEST(GameFlow, MenuCyclesDevicesBothWaysAndKeepsThemForTheRun) {
+  GameSelection initial;
+  initial.device = 2;
+  GameFlow f(GameFlowSettings{0.0, 6, 7, 4}, initial);
+  EXPECT_EQ(f.selection().device, 2);
+  f.handle(Action::NextDevice);
+  EXPECT_EQ(f.selection().device, 3);
+  f.handle(Action::NextDevice);
+  EXPECT_EQ(f.selection().device, 0);
+  f.handle(Action::PrevDevice);
+  EXPECT_EQ(f.selection().device, 3);
+  f.handle(Action::Start);
+  f.handle(Action::NextDevice);  // not during a run
+  EXPECT_EQ(f.selection().device, 3);
+  // An out-of-range initial device falls back to the first.
+  initial.device = 9;
+  EXPECT_EQ(GameFlow(GameFlowSettings{0.0, 6, 7, 4}, initial).selection().device, 0);
+}
+
+TEST(GameFlow, AbortToMenuEndsACountdownOrRunAndKeepsTheSelection) {
+  GameFlow f(GameFlowSettings{3.0, 6, 7, 3});
+  f.handle(Action::NextPathway);
+  f.handle(Action::NextDevice);
+  EXPECT_EQ(f.abort_to_menu(), Effect::None);  // already in the menu
+  f.handle(Action::Start);
+  EXPECT_EQ(f.abort_to_menu(), Effect::EndRun);
+  EXPECT_EQ(f.state(), GameState::Menu);
+  EXPECT_EQ(f.countdown_left(), 0.0);
+  EXPECT_EQ(f.selection().pathway, 2);
+  EXPECT_EQ(f.selection().device, 1);
+  f.handle(Action::Start);
+  f.advance(5.0);
+  f.handle(Action::TogglePause);
+  EXPECT_EQ(f.abort_to_menu(), Effect::EndRun);
+  EXPECT_FALSE(f.paused());
+  EXPECT_EQ(f.handle(Action::Start), Effect::NewSession);
 }
 
 }  // namespace

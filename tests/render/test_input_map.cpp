@@ -18,6 +18,19 @@ TEST(InputMap, DocumentedKeysMapToTheirActions) {
   EXPECT_EQ(action_for_key(SDLK_LEFT), Action::PrevPathway);
   EXPECT_EQ(action_for_key(SDLK_b), Action::ToggleBlind);
   EXPECT_EQ(action_for_key(SDLK_z), Action::None);
+  EXPECT_EQ(action_for_key(SDLK_d), Action::NextDevice);
+  EXPECT_EQ(action_for_key(SDLK_s), Action::PrevDevice);
+}
+
+// During a run the mouse device gets the keys too: the game's keys must not be the ones it
+// moves the hand with (arrows and PageUp/PageDown act on the game only in the menu).
+TEST(InputMap, KeysTheMouseDeviceUsesDoNothingInARun) {
+  for (int k : {SDLK_LEFT, SDLK_RIGHT, SDLK_UP, SDLK_DOWN, SDLK_PAGEUP, SDLK_PAGEDOWN}) {
+    const Action a = action_for_key(k);
+    EXPECT_TRUE(a == Action::None || a == Action::NextPathway || a == Action::PrevPathway || a == Action::NextMethod ||
+                a == Action::PrevMethod)
+        << k;
+  }
 }
 
 TEST(InputMap, EveryKeyIsBoundOnceAndAppearsInTheHelp) {
@@ -37,7 +50,8 @@ TEST(InputMap, EveryGameActionHasAKey) {
   std::set<Action> bound;
   for (const KeyBinding& b : key_bindings()) bound.insert(b.action);
   for (Action a : {Action::Start, Action::Restart, Action::Menu, Action::Quit, Action::TogglePause, Action::ToggleHelp,
-                   Action::NextPathway, Action::PrevPathway, Action::NextMethod, Action::PrevMethod, Action::ToggleBlind})
+                   Action::NextPathway, Action::PrevPathway, Action::NextMethod, Action::PrevMethod, Action::ToggleBlind,
+                   Action::NextDevice, Action::PrevDevice})
     EXPECT_TRUE(bound.count(a)) << int(a);
 }
 

@@ -26,6 +26,8 @@ enum class Action : std::uint8_t {
   NextMethod,
   PrevMethod,
   ToggleBlind,   ///< the method is drawn at random and not shown (the paper's protocol)
+  NextDevice,    ///< menu: the next input device
+  PrevDevice,    ///< menu: the previous input device
 };
 
 /// What the game loop must do after a transition.
@@ -43,12 +45,14 @@ struct GameSelection {
   int pathway = 1;  ///< 1..pathway_count
   Method method = Method::DFC6;
   bool blind = false;
+  int device = 0;   ///< 0..device_count − 1: an index into the window's device list
 };
 
 struct GameFlowSettings {
   double countdown_s = 3.0;  ///< ≥ 0; 0 starts the run at once
   int pathway_count = 6;
   std::uint64_t seed = 1;    ///< draws the blind methods
+  int device_count = 1;      ///< how many devices the menu cycles through
 };
 
 class GameFlow {
@@ -61,6 +65,9 @@ class GameFlow {
   Effect advance(double dt_s);
   /// The session reached the far end or timed out.
   Effect session_finished();
+  /// The run could not start (its device or its recording failed): back to the menu, the
+  /// selection kept. Effect::EndRun when a run or countdown was on, else None.
+  Effect abort_to_menu();
 
   GameState state() const noexcept { return state_; }
   bool paused() const noexcept { return paused_; }
