@@ -298,6 +298,7 @@ int play_window(const PlayOptions& opt) {
   auto last = t0;
   long frames = 0;
   render::Image shot;
+  auto handle_snap = std::make_unique<HapticSnapshot>();  // ~25 kB: not on the stack
   bool relative_mouse = false;
   bool quit = false;
   while (!quit) {
@@ -355,7 +356,15 @@ int play_window(const PlayOptions& opt) {
       if (run->recorder) run->recorder->drain(*run->sink);
       if (snap.valid) {
         hc.haptic_rate_hz = rate_hz;
-        scene = render::scene_from(snap, run->cfg, hc, w, h);
+        // A device without actuators renders nothing: the constraint's wrench acts on the
+        // simulated handle inside the step, and that is what the gauges show.
+        const HapticSnapshot* shown = &snap;
+        if (run->caps.actuated_dof == 0) {
+          *handle_snap = snap;
+          handle_snap->rendered_wrench = snap.constraint_wrench;
+          shown = handle_snap.get();
+        }
+        scene = render::scene_from(*shown, run->cfg, hc, w, h);
         contact = snap.contact.contact;
         timing = snap.timing;
         if (snap.phase == Phase::Completed || snap.phase == Phase::TimedOut) apply(flow.session_finished());
