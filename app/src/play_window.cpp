@@ -219,7 +219,11 @@ int play_window(const PlayOptions& opt) {
       d.gamepad = g.gamepad;
       r->device = make_device(r->device_name, d);
     } catch (const std::exception& e) {
-      fail(r->device_name + ": " + e.what());
+      // "--device NAME: why" from the factory: in the game the device is named once.
+      std::string why = e.what();
+      const std::string prefix = "--device " + r->device_name + ": ";
+      if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+      fail(r->device_name + ": " + why);
       return false;
     }
     r->interactive = dynamic_cast<InteractiveDevice*>(r->device.get());

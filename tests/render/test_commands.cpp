@@ -171,6 +171,25 @@ TEST(WindowUnderXvfb, AHapticThreadRunIsRecordedAndReplaysWithEveryHashMatching)
   EXPECT_LE(std::stoll(m[2].str()), 3100) << info.text;
 }
 
+// Blind: the file is named "-blind" and only its header holds the method, which the game never printed.
+TEST(WindowUnderXvfb, ABlindRunIsNamedBlindAndOnlyItsFileHoldsTheMethod) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
+  const std::string rec = out_dir() + "/play-blind-recordings";
+  std::filesystem::remove_all(rec);
+  const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
+                             " play --blind --device follower --autostart --countdown 0 --seconds 1 --size 320x180"
+                             " --record-dir " + rec);
+  ASSERT_EQ(o.code, 0) << o.text;
+  const std::string file = recording_path(o.text);
+  EXPECT_NE(file.find("-blind.shreplay"), std::string::npos) << o.text;
+  const Output info = run_binary("info " + file);
+  ASSERT_EQ(info.code, 0) << info.text;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(info.text, m, std::regex("session: +pathway '[^']+' \\([0-9]+ control points\\), ([A-Z0-9]+),")))
+      << info.text;
+  EXPECT_THAT(o.text, ::testing::Not(HasSubstr(m[1].str()))) << m[1].str();
+}
+
 // A device that cannot be built (no gamepad under Xvfb) is one line, and the game stays in the menu.
 TEST(WindowUnderXvfb, ADeviceThatCannotBeBuiltLeavesTheGameInTheMenu) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
