@@ -217,6 +217,11 @@ int play_window(const PlayOptions& opt) {
       d.view = view_of(render::default_camera(r->cfg.pathway, w, h));
       d.mouse = g.mouse;
       d.gamepad = g.gamepad;
+      // The W5D connects and homes in its constructor (seconds): say so before the window stalls.
+      if (r->device_name == "w5d") {
+        std::printf("play: w5d: connecting and homing...\n");
+        std::fflush(stdout);
+      }
       r->device = make_device(r->device_name, d);
     } catch (const std::exception& e) {
       // "--device NAME: why" from the factory: in the game the device is named once.
