@@ -11,7 +11,7 @@ HEADER = """\
 # Format (lengths in mm; unknown keys are errors; see engine/include/steadyhand/engine/pathway.hpp):
 #   name     = string, required
 #   tension  = cardinal-spline tension, 0 <= tension < 1 (0 = Catmull-Rom), default 0
-#   segments = centreline segment count, integer in [1, 100000], default 400
+#   segments = centreline segment count, integer in [1, 100000], default 240
 #   points   = rest control points [[x, y, z], ...], at least 4, mm, required
 #   [walk]     the random walk of every control point (table and keys optional):
 #     speed_mm_s = speed, mm/s, >= 0, default 20
@@ -62,7 +62,11 @@ def main():
         f = 250.0 / length
         pts = [tuple(round(c * f, 1) for c in p) for p in pts]
         body = HEADER.format(num=num, title=title)
-        body += f'name = "{title}"\ntension = 0.0\nsegments = 400\npoints = [\n'
+        # The fewest segments (with margin) whose polyline stays within the ring model's 0.0365 mm
+        # of the spline as the wire deforms (tests/engine/pathway_test.cpp checks it): the zigzag's
+        # tight turns need more.
+        segments = 280 if title == "zigzag" else 240
+        body += f'name = "{title}"\ntension = 0.0\nsegments = {segments}\npoints = [\n'
         body += "".join(f"  [{x:.1f}, {y:.1f}, {z:.1f}],\n" for x, y, z in pts)
         body += "]\n\n[walk]\nspeed_mm_s = 20.0\nbound_mm = 15.0\nturn_rate = 1.0\n"
         body += f"seed = {num}\n"

@@ -28,6 +28,8 @@ struct Overrides {
   std::string record_dir;
   double spin_us = 0;
   bool no_fifo = false;
+  bool no_sound = false;
+  double volume = 0;
 };
 
 bool given(CLI::App* c, const char* name) { return c->get_option(name)->count() > 0; }
@@ -71,6 +73,8 @@ void add_play_command(CLI::App& app, CommandList& out) {
                 "window.samples)");
   c->add_option("--spin-us", o->o.spin_us, "Haptic thread: busy-wait before each deadline, us (settings: haptic.spin_us)");
   c->add_flag("--no-fifo", o->o.no_fifo, "Haptic thread: do not ask for SCHED_FIFO (settings: haptic.fifo)");
+  c->add_flag("--no-sound", o->o.no_sound, "No buzz while the ring touches the wire (settings: audio.enabled)");
+  c->add_option("--volume", o->o.volume, "Buzz volume, [0, 1] (settings: audio.volume)");
   out.push_back({c, [o, c] {
                    PlayOptions p = o->play;
                    const Overrides& ov = o->o;
@@ -112,6 +116,12 @@ void add_play_command(CLI::App& app, CommandList& out) {
                      g.haptic_spin_us = ov.spin_us;
                    }
                    if (ov.no_fifo) g.haptic_fifo = false;
+                   if (ov.no_sound) g.audio_enabled = false;
+                   if (given(c, "--volume")) {
+                     if (!(ov.volume >= 0) || !(ov.volume <= 1))
+                       throw InputError("--volume " + format_double(ov.volume) + ": must be in [0, 1]");
+                     g.audio_volume = ov.volume;
+                   }
                    g.record_dir = resolve_record_dir(g.record_dir);
                    p.settings = g;
                    if (!(p.seconds >= 0) || !std::isfinite(p.seconds))

@@ -9,6 +9,7 @@
 //
 // With --ticks-per-frame N > 0 there is no haptic thread: the main thread steps the session N
 // ticks a frame and exchanges with the device itself, so frames are reproducible (tests).
+#include "steadyhand/app/buzzer.hpp"
 #include "steadyhand/app/game_flow.hpp"
 #include "steadyhand/app/input_map.hpp"
 #include "steadyhand/app/play.hpp"
@@ -99,6 +100,15 @@ std::vector<std::pair<std::string, double>> play_device_settings(const PlayOptio
 int play_window(const PlayOptions& opt) {
   const GameSettings& g = opt.settings;
   render::Window win("steadyhand", g.width, g.height);
+  // The sound, after the window so it closes first. No audio device is not an error: say why.
+  BuzzerSettings bs;
+  bs.enabled = g.audio_enabled;
+  bs.volume = g.audio_volume;
+  const std::unique_ptr<Buzzer> buzzer = Buzzer::open(bs);
+  if (buzzer->available())
+    std::printf("play: sound: %s\n", buzzer->driver().c_str());
+  else if (g.audio_enabled)
+    std::printf("play: no sound: %s\n", buzzer->why().c_str());
   render::RendererOptions ro;
   // Auto (0): 4× MSAA on a GPU; none on Mesa's software rasterisers, where 4× MSAA costs about 2.5×
   // the frame time (bench-render) and the display rate matters more.
@@ -354,6 +364,7 @@ int play_window(const PlayOptions& opt) {
     else if (flow.state() == GameState::Menu) hc.status = "MENU";
     else if (flow.state() == GameState::Countdown) hc.status = "GET READY";
     bool contact = false;  // the ring touches the wire this frame
+    double penetration_mm = 0.0;  // how deep, for the buzz's loudness
     std::optional<LoopCounters> timing;
     if (stepping && run && run->haptic) {
       const HapticSnapshot& snap = run->haptic->snapshot();
@@ -375,6 +386,7 @@ int play_window(const PlayOptions& opt) {
         }
         scene = render::scene_from(*shown, run->cfg, hc, w, h);
         contact = snap.contact.contact;
+        penetration_mm = snap.contact.penetration;
         timing = snap.timing;
         if (snap.phase == Phase::Completed || snap.phase == Phase::TimedOut) apply(flow.session_finished());
       }
@@ -401,13 +413,14 @@ int play_window(const PlayOptions& opt) {
       const Session& s = flow.state() == GameState::Menu || !run ? *preview : run->session_view();
       scene = render::scene_from(s, s.last(), hc, w, h);
       contact = s.last().contact.contact && flow.state() == GameState::Running;
+      penetration_mm = s.last().contact.penetration;
     }
     if (timing) scene.hud.push_back({"missed", std::to_string(timing->missed_deadlines) + " deadlines"});
 
-    // Sound: the buzz goes here. Per frame, `contact` says whether the ring touches the wire and
-    // flow.paused() whether the game is paused (silent).
+    // The buzz sounds while the ring touches the wire in a live run (silent when paused, in menus
+    // and on the results screen), louder and harsher the deeper the contact.
     const bool buzz = contact && !flow.paused() && flow.state() == GameState::Running;
-    (void)buzz;
+    buzzer->set_contact(buzz, buzz ? buzz_intensity_from_penetration(penetration_mm) : 0.0);
 
     if (flow.state() == GameState::Menu) {
       scene.overlay_title = "steadyhand";

@@ -40,7 +40,7 @@ TEST(PathwaySpec, ParsesEveryKey) {
 TEST(PathwaySpec, Defaults) {
   const PathwaySpec s = parse_pathway_spec("name = \"d\"\npoints = [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\n", "d.toml");
   EXPECT_EQ(s.tension, 0.0);
-  EXPECT_EQ(s.segments, 400);
+  EXPECT_EQ(s.segments, 240);
   EXPECT_EQ(s.walk.speed_mm_s, 20.0);
   EXPECT_EQ(s.walk.bound_mm, 15.0);
   EXPECT_EQ(s.walk.turn_rate, 1.0);

@@ -1,5 +1,6 @@
 #include "steadyhand/engine/pathway.hpp"
 
+#include "steadyhand/engine/ring_geometry.hpp"
 #include "steadyhand/engine/spline.hpp"
 
 #include <gtest/gtest.h>
@@ -16,11 +17,36 @@ namespace {
 
 std::string asset(int n) { return builtin_pathway_path(n, std::string(STEADYHAND_SOURCE_DIR) + "/assets"); }
 
+// The polyline the closest point and the collision use must stay closer to the true spline than
+// the ring model is to the true torus (ring_geometry.hpp), at rest and as the wire deforms: more
+// segments would then buy no accuracy. Fine spline samples (8 per segment) against the polyline.
+TEST(BuiltinPathways, CentrelineStaysWithinTheRingModelErrorOfTheSpline) {
+  const double ring_error = chord_deviation_bound(8.5, 24);
+  for (int n = 1; n <= kBuiltinPathwayCount; ++n) {
+    SCOPED_TRACE(asset(n));
+    Pathway p(load_pathway_spec(asset(n)));
+    double worst = 0.0;
+    for (int snapshot = 0; snapshot < 24; ++snapshot) {
+      const auto c = p.centreline_points();
+      const auto ctrl = p.control_points();
+      const double span = static_cast<double>(ctrl.size() - 1), nseg = static_cast<double>(c.size() - 1);
+      for (std::size_t j = 0; j + 1 < c.size(); ++j)
+        for (int q = 1; q < 8; ++q) {
+          const Vec3 x = spline_position(ctrl, p.spec().tension, (static_cast<double>(j) + q / 8.0) * span / nseg);
+          worst = std::max(worst, closest_point_exhaustive(c.subspan(j, 2), x).distance);
+        }
+      for (int k = 0; k < 5000; ++k) p.step(0.001);  // 5 s of walking between looks (2 min in all)
+    }
+    EXPECT_LT(worst, ring_error);
+    EXPECT_GT(worst, 0.0);
+  }
+}
+
 TEST(BuiltinPathways, LoadAndAreLongAndThreeDimensional) {
   for (int n = 1; n <= kBuiltinPathwayCount; ++n) {
     SCOPED_TRACE(asset(n));
     const PathwaySpec s = load_pathway_spec(asset(n));
-    EXPECT_EQ(s.segments, 400);
+    EXPECT_GE(s.segments, 240);
     EXPECT_EQ(s.walk.speed_mm_s, 20.0);
     EXPECT_EQ(s.walk.bound_mm, 15.0);
     EXPECT_EQ(s.walk.seed, static_cast<std::uint64_t>(n));
@@ -136,7 +162,9 @@ namespace {
 // Replays must be bit-identical on every machine: pin the state after 1 s of built-in pathway 1
 // and a few centreline coordinates. A change here means every recorded replay changes.
 TEST(Pathway, PinnedReplay) {
-  Pathway p(load_pathway_spec(asset(1)));
+  PathwaySpec spec = load_pathway_spec(asset(1));
+  spec.segments = 400;  // pinned at 400 segments (the built-in count changed since; the bits did not)
+  Pathway p(spec);
   for (int n = 0; n < 1000; ++n) p.step(1e-3);
   const Vec3 c = p.centreline_points()[200];
   EXPECT_EQ(p.state_hash(), 0x100a2aa9d8afbfbull);
