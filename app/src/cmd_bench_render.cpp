@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <vector>
 
@@ -20,13 +21,29 @@ namespace {
 
 struct Figures {
   double median_ms = 0, p90_ms = 0;
+  double cpu_ms = 0;       ///< median CPU time of the whole process (every llvmpipe thread) a frame
+  double draw_ms = 0;      ///< median of draw() up to glFinish (the GPU, or llvmpipe, done)
   long triangles = 0;
 };
 
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) / 1e6;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 /// Renders `frames` frames of a live session (16 ticks between frames, so the wire moves and the
 /// mesh is rebuilt every frame); `present` reads back or swaps. Times each whole frame.
+/// With finish_between, glFinish after draw() splits the frame into drawing and presenting
+/// (read-back or swap); it serialises the two, so the total is then a little higher.
 template <class Present>
-Figures measure(render::Renderer& r, const SessionConfig& cfg, int w, int h, int frames, Present present) {
+Figures measure(render::Renderer& r, const SessionConfig& cfg, int w, int h, int frames, bool finish_between,
+                Present present) {
   Session s(cfg);
   PathFollower f(FollowerSettings{}, follower_seed(cfg.seed));
   TickInput in;
@@ -37,23 +54,41 @@ Figures measure(render::Renderer& r, const SessionConfig& cfg, int w, int h, int
     }
   };
   step(3000);
-  std::vector<double> ms;
+  std::vector<double> ms, cpu, draw;
   for (int k = 0; k < frames + 5; ++k) {
     step(16);
+    const double c0 = process_cpu_ms();
     const auto t0 = std::chrono::steady_clock::now();
     render::Scene scene = render::scene_from(s, s.last(), {}, w, h);
     r.draw(scene);
+    if (finish_between) r.finish();
+    const auto t1 = std::chrono::steady_clock::now();
     present();
-    const double dt = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (k >= 5) ms.push_back(dt);  // the first frames warm the caches and the shader JIT
+    const auto t2 = std::chrono::steady_clock::now();
+    const double c1 = process_cpu_ms();
+    if (k < 5) continue;  // the first frames warm the caches and the shader JIT
+    ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+    draw.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    cpu.push_back(c1 - c0);
   }
+  Figures fig;
+  fig.triangles = r.triangles_last_frame();
+  fig.cpu_ms = median(cpu);
+  fig.draw_ms = finish_between ? median(draw) : 0.0;
   std::sort(ms.begin(), ms.end());
-  return {ms[ms.size() / 2], ms[ms.size() * 9 / 10], r.triangles_last_frame()};
+  fig.median_ms = ms[ms.size() / 2];
+  fig.p90_ms = ms[ms.size() * 9 / 10];
+  return fig;
 }
 
 void report(const char* what, int w, int h, int samples, const Figures& f) {
-  std::printf("bench-render: %-30s %4dx%-4d msaa %d: median %6.2f ms (%6.1f fps), p90 %6.2f ms, %ld triangles\n", what,
-              w, h, samples, f.median_ms, 1000.0 / f.median_ms, f.p90_ms, f.triangles);
+  std::printf(
+      "bench-render: %-30s %4dx%-4d msaa %d: median %6.2f ms (%6.1f fps), p90 %6.2f ms, CPU %6.2f ms/frame, %ld "
+      "triangles\n",
+      what, w, h, samples, f.median_ms, 1000.0 / f.median_ms, f.p90_ms, f.cpu_ms, f.triangles);
+  if (f.draw_ms > 0)
+    std::printf("bench-render: %-30s   of which draw to glFinish %6.2f ms, present %6.2f ms\n", "", f.draw_ms,
+                f.median_ms - f.draw_ms);
 }
 
 }  // namespace
@@ -65,6 +100,7 @@ void add_bench_render_command(CLI::App& app, CommandList& out) {
     int frames = 120;
     std::vector<int> samples{4, 1};
     bool window = false;
+    bool phases = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("bench-render",
@@ -75,6 +111,7 @@ void add_bench_render_command(CLI::App& app, CommandList& out) {
   c->add_option("--frames", o->frames, "Frames measured per configuration")->capture_default_str();
   c->add_option("--samples", o->samples, "MSAA sample counts to measure")->capture_default_str();
   c->add_flag("--window", o->window, "Also measure in a window (needs a display)");
+  c->add_flag("--phases", o->phases, "glFinish after drawing: report drawing and presenting apart");
   out.push_back({c, [o] {
                    if (o->frames < 1) throw InputError("--frames: must be >= 1");
                    const SessionConfig cfg = o->session.build();
@@ -92,7 +129,7 @@ void add_bench_render_command(CLI::App& app, CommandList& out) {
                        ro.samples = samples;
                        render::Renderer r(ro);
                        render::Image img;
-                       const Figures f = measure(r, cfg, w, h, o->frames, [&] { r.read_pixels(w, h, img); });
+                       const Figures f = measure(r, cfg, w, h, o->frames, o->phases, [&] { r.read_pixels(w, h, img); });
                        report("off-screen + read-back", w, h, samples, f);
                        if (samples == o->samples.front() && w == sizes.back().first && h == sizes.back().second)
                          std::printf("bench-render: %s\n", ctx->description().c_str());
@@ -112,7 +149,7 @@ void add_bench_render_command(CLI::App& app, CommandList& out) {
                          render::Renderer r(ro);
                          int dw = w, dh = h;
                          win.drawable_size(&dw, &dh);
-                         const Figures f = measure(r, cfg, dw, dh, o->frames, [&] { win.swap(); });
+                         const Figures f = measure(r, cfg, dw, dh, o->frames, o->phases, [&] { win.swap(); });
                          report("window (swap)", dw, dh, samples, f);
                          if (samples == o->samples.front() && w == sizes.back().first)
                            std::printf("bench-render: %s\n", win.description().c_str());

@@ -29,6 +29,10 @@ class Renderer {
   /// scene.width × scene.height pixels.
   void draw(const Scene& scene);
 
+  /// Waits until every command issued so far has been executed (glFinish): for timing the
+  /// drawing apart from the read-back or the swap.
+  void finish();
+
   /// Reads the default framebuffer's colour (top row first) into img, resized to width × height.
   void read_pixels(int width, int height, Image& img);
 
