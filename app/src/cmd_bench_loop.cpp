@@ -1,16 +1,22 @@
 // `steadyhand bench-loop`: runs the 1 kHz haptic thread against a device for a while, optionally
-// beside a busy load, and prints its timing statistics.
+// beside a busy load and/or the off-screen renderer, and prints its timing statistics.
 #include "steadyhand/app/busy_load.hpp"
 #include "steadyhand/app/commands.hpp"
+#include "steadyhand/app/render/gl_context.hpp"
+#include "steadyhand/app/render/render_frames.hpp"
+#include "steadyhand/app/render/renderer.hpp"
+#include "steadyhand/app/render/scene_from.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/devices/haptic_thread.hpp"
 #include "steadyhand/engine/errors.hpp"
 #include "steadyhand/engine/number_format.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <thread>
+#include <vector>
 
 namespace sh {
 
@@ -29,7 +35,38 @@ struct BenchOpts {
   int cpu = -1;
   std::string w5d_address;
   int participant = 0;
+  std::string render;     ///< WIDTHxHEIGHT: render off-screen frames on the main thread; empty: none
+  double render_fps = 60.0;
 };
+
+/// The game loop's stand-in with --render: off-screen frames (OSMesa) of the haptic thread's latest
+/// snapshot, read back like a screenshot, paced at a target rate. Measures what it achieved.
+struct RenderLoad {
+  int width = 0, height = 0;
+  std::unique_ptr<render::OffscreenContext> ctx;
+  std::unique_ptr<render::Renderer> renderer;
+  render::Image image;
+  std::vector<double> frame_ms;  ///< scene + draw + read-back of each frame
+  std::uint64_t frames = 0;
+
+  RenderLoad(int w, int h) : width(w), height(h) {
+    ctx = render::create_offscreen_context(w, h);
+    render::RendererOptions ro;
+    ro.samples = 1;  // what `play` uses on llvmpipe
+    renderer = std::make_unique<render::Renderer>(ro);
+    frame_ms.reserve(1 << 16);
+  }
+  void frame(const HapticSnapshot& snap, const SessionConfig& cfg, double haptic_rate_hz) {
+    const auto t0 = std::chrono::steady_clock::now();
+    render::HudContext hud;
+    hud.haptic_rate_hz = haptic_rate_hz;
+    renderer->draw(render::scene_from(snap, cfg, hud, width, height));
+    renderer->read_pixels(width, height, image);
+    frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ++frames;
+  }
+};
+
 
 void print_hist(const char* label, const TimingHistogram& h) {
   std::printf("bench-loop: %-9s median %8.1f us  p99 %8.1f us  max %8.1f us  (min %.1f us, %llu samples)\n", label,
@@ -43,6 +80,10 @@ int run_bench_loop(const BenchOpts& o) {
   if (!(o.spin_us >= 0) || !(o.spin_us < 1000)) throw InputError("--spin-us " + format_double(o.spin_us) + ": must be in [0, 1000)");
   if (o.priority < 1 || o.priority > 99) throw InputError("--priority " + std::to_string(o.priority) + ": must be in 1..99");
   if (o.load_threads < 0) throw InputError("--load-threads " + std::to_string(o.load_threads) + ": must be >= 0");
+  if (!(o.render_fps > 0) || !(o.render_fps <= 1000))
+    throw InputError("--render-fps " + format_double(o.render_fps) + ": must be in (0, 1000]");
+  int render_w = 0, render_h = 0;
+  if (!o.render.empty()) render::parse_size("--render", o.render, &render_w, &render_h);
   const DeviceEntry& entry = find_device(o.device);
 
   SessionConfig cfg = o.session.build();
@@ -67,6 +108,10 @@ int run_bench_loop(const BenchOpts& o) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
 
+  // The renderer (context, shaders, fonts) is ready before the haptic thread starts.
+  std::unique_ptr<RenderLoad> renderer;
+  if (render_w > 0) renderer = std::make_unique<RenderLoad>(render_w, render_h);
+
   HapticSettings hs;
   hs.spin_ns = std::llround(o.spin_us * 1e3);
   hs.fifo = !o.no_fifo;
@@ -81,16 +126,40 @@ int run_bench_loop(const BenchOpts& o) {
                    : "no load");
   const RealtimeStatus rt = haptic.start();
   std::printf("bench-loop: scheduling: %s\n", rt.describe().c_str());
+  if (renderer)
+    std::printf("bench-loop: rendering %dx%d off-screen frames with read-back at up to %s fps on the main thread (%s)\n",
+                render_w, render_h, format_double(o.render_fps).c_str(), renderer->ctx->description().c_str());
 
-  // Stand in for the game loop: read the snapshot at ~60 Hz while the haptic thread runs.
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
-  std::uint64_t frames = 0, last_tick = 0;
+  // Stand in for the game loop: read the snapshot at ~60 Hz (--render-fps) while the haptic thread
+  // runs, and with --render draw it. Frames are paced on absolute deadlines; a late frame starts
+  // at once (no catching up by bursts).
+  const auto start = std::chrono::steady_clock::now();
+  const auto end = start + std::chrono::duration<double>(o.seconds);
+  const auto frame_period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / (renderer ? o.render_fps : 60.0)));
+  auto next = start;
+  std::uint64_t frames = 0, last_tick = 0, first_tick = 0;
+  auto first_tick_time = start;
   while (std::chrono::steady_clock::now() < end && haptic.running()) {
-    std::this_thread::sleep_for(std::chrono::microseconds(16667));
+    next += frame_period;
+    const auto now = std::chrono::steady_clock::now();
+    if (next > now)
+      std::this_thread::sleep_until(next);
+    else
+      next = now;
     const HapticSnapshot& s = haptic.snapshot();
     if (s.valid && s.tick >= last_tick) last_tick = s.tick;
+    if (s.valid && first_tick == 0) {
+      first_tick = s.tick;
+      first_tick_time = std::chrono::steady_clock::now();
+    }
+    if (renderer && s.valid) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_tick_time).count();
+      renderer->frame(s, cfg, elapsed > 0.5 ? double(s.tick - first_tick) / elapsed : std::nan(""));
+    }
     ++frames;
   }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   haptic.stop();
   if (load) load->stop();
 
@@ -100,6 +169,15 @@ int run_bench_loop(const BenchOpts& o) {
   std::printf("bench-loop: %llu ticks (%.3f s simulated), %llu deadlines skipped (not simulated), %llu snapshots read\n",
               static_cast<unsigned long long>(c.ticks), static_cast<double>(c.ticks) * cfg.params.dt,
               static_cast<unsigned long long>(c.skipped_deadlines), static_cast<unsigned long long>(frames));
+  if (renderer) {
+    std::vector<double> ms = renderer->frame_ms;
+    std::sort(ms.begin(), ms.end());
+    const auto q = [&](double p) { return ms.empty() ? 0.0 : ms[std::min(ms.size() - 1, std::size_t(p * double(ms.size())))]; };
+    std::printf("bench-loop: renderer  %llu frames %dx%d in %.2f s: %.1f fps achieved (target %s); frame median %.2f ms, "
+                "p99 %.2f ms\n",
+                static_cast<unsigned long long>(renderer->frames), render_w, render_h, wall_s,
+                double(renderer->frames) / wall_s, format_double(o.render_fps).c_str(), q(0.5), q(0.99));
+  }
   print_hist("period", t.period);
   std::printf("bench-loop: %-9s p1 %8.1f us  p99 %8.1f us  (target within +-100 us of %.0f us)\n", "period",
               t.period.quantile_ns(0.01) / 1e3, t.period.quantile_ns(0.99) / 1e3, period_us);
@@ -140,6 +218,10 @@ void add_bench_loop_command(CLI::App& app, CommandList& out) {
   c->add_option("--w5d-address", o->w5d_address, "--device w5d: address a.b.c.d[:port] (default: discover by broadcast)");
   c->add_option("--participant", o->participant, "--device scripted: participant index in the default population")
       ->capture_default_str();
+  c->add_option("--render", o->render,
+                "Also render off-screen frames (OSMesa) of the haptic thread's snapshot on the main thread, "
+                "WIDTHxHEIGHT, read back every frame");
+  c->add_option("--render-fps", o->render_fps, "--render: frames per second to aim for")->capture_default_str();
   c->add_option("--cpu", o->cpu, "Pin the haptic thread to this CPU (default: not pinned)");
   out.push_back({c, [o] { return run_bench_loop(*o); }});
 }

@@ -725,8 +725,6 @@ void Renderer::draw(const Scene& scene) {
 
 void Renderer::finish() { glFinish(); }
 
-void Renderer::finish() { glFinish(); }
-
 void Renderer::read_pixels(int width, int height, Image& img) {
   if (img.width != width || img.height != height) img = Image(width, height);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
