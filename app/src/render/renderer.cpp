@@ -248,11 +248,20 @@ struct GpuMesh {
                           reinterpret_cast<const void*>(offsetof(MeshVertex, n)));
     glBindVertexArray(0);
   }
+  std::size_t vbo_bytes = 0;
   void upload(const MeshData& m, GLenum usage, bool indices = true) {
     glBindVertexArray(vao);
-    // Orphan then fill: the driver need not wait for the previous frame's draw.
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.vertices.size() * sizeof(MeshVertex)), m.vertices.data(), usage);
+    const std::size_t bytes = m.vertices.size() * sizeof(MeshVertex);
+    // Same size: rewrite the storage in place. A new glBufferData every frame made llvmpipe free
+    // and allocate the buffer each time (heap growth, page faults); the previous frame's draws
+    // are finished by then (read-back or swap), so the rewrite does not stall.
+    if (bytes == vbo_bytes && usage == GL_STREAM_DRAW) {
+      glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), m.vertices.data());
+    } else {
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), m.vertices.data(), usage);
+      vbo_bytes = bytes;
+    }
     if (indices)
       glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(),
                    usage);
@@ -337,6 +346,7 @@ Rgba status_colour(const std::string& s) {
 }
 
 constexpr int kShadowW = 512, kShadowH = 320;
+constexpr int kShadowMaxLevel = 2;  // the floor shader's look-up is at level 1.6
 
 }  // namespace
 
@@ -349,6 +359,8 @@ struct Renderer::Impl {
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   int msaa_w = 0, msaa_h = 0;
   MeshData wire_data, floor_data;
+  std::size_t wire_index_count = 0;
+  std::array<float, 5> floor_uploaded{};  // the floor quad's rect and height as last uploaded
   std::vector<Vec3> wire_points;
   TextCache text;
   long triangles = 0;
@@ -376,7 +388,11 @@ struct Renderer::Impl {
     // The shadow mask: one channel, linear filtering for the blur.
     glGenTextures(1, &shadow_tex);
     glBindTexture(GL_TEXTURE_2D, shadow_tex);
+    // Levels 0..2 only: the floor samples between levels 1 and 2, and each generated level is a
+    // separate pass on llvmpipe (the full chain of 512×320 was nine).
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, kShadowW, kShadowH, 0, GL_RED, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, kShadowMaxLevel);
     glGenerateMipmap(GL_TEXTURE_2D);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -445,7 +461,11 @@ struct Renderer::Impl {
     for (std::size_t i = 0; i < s.wire.size(); i += 2) wire_points.push_back(s.wire[i]);
     if (s.wire.size() > 1 && (s.wire.size() - 1) % 2 != 0) wire_points.push_back(s.wire.back());
     build_tube(wire_points, s.wire_radius_mm, 12, wire_data);
-    wire.upload(wire_data, GL_STREAM_DRAW);
+    // The tube's indices depend only on the point count: upload them when it changes.
+    const bool new_indices = wire_data.indices.size() != wire_index_count;
+    wire.upload(wire_data, GL_STREAM_DRAW, new_indices);
+    wire.count = GLsizei(wire_data.indices.size());
+    wire_index_count = wire_data.indices.size();
     const double ring_major = s.ring_inner_radius_mm + s.ring_tube_radius_mm;
     if (torus.count == 0 || torus_major != ring_major || torus_tube != s.ring_tube_radius_mm) {
       torus.upload(build_torus(ring_major, s.ring_tube_radius_mm, 48, 12), GL_STATIC_DRAW);
@@ -552,7 +572,11 @@ struct Renderer::Impl {
                            {{float(rect[2]), float(rect[3]), float(fz)}, {0, 0, 1}},
                            {{float(rect[0]), float(rect[3]), float(fz)}, {0, 0, 1}}};
     floor_data.indices = {0, 1, 2, 0, 2, 3};
-    floor_quad.upload(floor_data, GL_STREAM_DRAW);
+    const std::array<float, 5> floor_key{float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]), float(fz)};
+    if (floor_quad.count == 0 || floor_key != floor_uploaded) {
+      floor_quad.upload(floor_data, GL_STATIC_DRAW);
+      floor_uploaded = floor_key;
+    }
     glUseProgram(floor.id);
     floor.set("u_viewport_h", float(h));
     floor.set("u_viewproj", vp);
