@@ -13,6 +13,8 @@
 
 #include <glad/gl.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -345,6 +347,20 @@ Rgba status_colour(const std::string& s) {
   return kTextDim;
 }
 
+// Mesa allocates and frees its per-frame buffers (bins, vertex data, text textures) on the heap;
+// glibc's default trims the heap top and serves large blocks by mmap, so the same memory was
+// unmapped and page-faulted back in every frame (~100 faults a frame at 1280x720, each a trap to
+// the kernel). Keep freed memory mapped: fixed thresholds far above any frame's needs. Process-
+// wide and once; the game's memory is bounded by its largest frame.
+void keep_heap_mapped() {
+  static const bool done = [] {
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    return true;
+  }();
+  (void)done;
+}
+
 constexpr int kShadowW = 512, kShadowH = 320;
 constexpr int kShadowMaxLevel = 2;  // the floor shader's look-up is at level 1.6
 
@@ -366,6 +382,7 @@ struct Renderer::Impl {
   long triangles = 0;
 
   explicit Impl(const RendererOptions& o) : opt(o), text(o.font_dir) {
+    keep_heap_mapped();
     mesh.build(kMeshVs, kMeshFs, "mesh");
     shadow.build(kShadowVs, kShadowFs, "shadow");
     floor.build(kFloorVs, kFloorFs, "floor");
