@@ -57,6 +57,7 @@ uniform vec3 u_light;   // unit, towards the light
 uniform vec3 u_eye;
 uniform float u_shine;
 uniform float u_spec;
+uniform vec3 u_fill;    // unit, the fill light: (-light.x, -light.y, 0.3) normalised
 out vec4 o_color;
 void main() {
   vec3 n = normalize(v_nrm);
@@ -66,9 +67,10 @@ void main() {
   // Sky above, warm bounce from the floor below.
   vec3 amb = mix(vec3(0.20, 0.18, 0.16), vec3(0.36, 0.40, 0.46), 0.5 + 0.5 * n.z);
   float spec = u_spec * pow(max(dot(n, h), 0.0), u_shine);
-  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.25;
+  float r1 = 1.0 - max(dot(n, v), 0.0);
+  float rim = r1 * r1 * r1 * 0.25;
   // A fill light from the camera side keeps the shaded side readable.
-  float fill = 0.25 * max(dot(n, normalize(vec3(-u_light.x, -u_light.y, 0.3))), 0.0);
+  float fill = 0.25 * max(dot(n, u_fill), 0.0);
   vec3 c = u_color * (amb + 0.8 * diff + fill) + vec3(spec) + rim * vec3(0.7, 0.8, 1.0);
   o_color = vec4(c, u_alpha);
 })";
@@ -471,12 +473,19 @@ struct Renderer::Impl {
     const V3f light = V3f(-0.35f, -0.55f, 1.0f).normalized();
     const V3f shadow_light = V3f::UnitZ();
 
-    // Wire mesh from this frame's centreline.
-    // Every second centreline point (and the last): the spline is smooth at that spacing, and the
-    // vertex cost of the tube (drawn twice: shadow and colour) halves.
+    // Wire mesh from this frame's centreline, resampled to rings about 0.75 wire radii apart (and
+    // the ends): the spline is smooth at that spacing (a 20 mm bend deviates < 0.06 mm from its
+    // chords), and the tube's vertex and triangle-setup cost (drawn twice: shadow and colour; on
+    // llvmpipe setup and binning run on the calling thread) does not grow with the sampling of the
+    // centreline. The centreline was ~1.2 mm between the points drawn before.
     wire_points.clear();
-    for (std::size_t i = 0; i < s.wire.size(); i += 2) wire_points.push_back(s.wire[i]);
-    if (s.wire.size() > 1 && (s.wire.size() - 1) % 2 != 0) wire_points.push_back(s.wire.back());
+    if (!s.wire.empty()) {
+      const double min_step2 = std::pow(0.75 * s.wire_radius_mm, 2.0);
+      wire_points.push_back(s.wire.front());
+      for (std::size_t i = 1; i + 1 < s.wire.size(); ++i)
+        if ((s.wire[i] - wire_points.back()).squaredNorm() >= min_step2) wire_points.push_back(s.wire[i]);
+      if (s.wire.size() > 1) wire_points.push_back(s.wire.back());
+    }
     build_tube(wire_points, s.wire_radius_mm, 12, wire_data);
     // The tube's indices depend only on the point count: upload them when it changes.
     const bool new_indices = wire_data.indices.size() != wire_index_count;
@@ -551,6 +560,7 @@ struct Renderer::Impl {
     glUseProgram(mesh.id);
     mesh.set("u_viewproj", vp);
     mesh.set("u_light", light);
+    mesh.set("u_fill", V3f(V3f(-light.x(), -light.y(), 0.3f).normalized()));
     mesh.set("u_eye", V3f(c.eye.cast<float>()));
     auto solid = [&](const GpuMesh& m, const Mat4& model, const V3f& colour, float alpha, float spec, float shine) {
       mesh.set("u_model", model);
