@@ -125,10 +125,11 @@ float grid(vec2 p, vec2 fw, float step, float width) {
 }
 void main() {
   vec2 uv = (v_pos.xy - u_rect.xy) / (u_rect.zw - u_rect.xy);
-  // The mask (≈0.8 mm a texel) is mipmapped: one trilinear look-up between levels 1 and 2 is a
-  // soft penumbra for the price of one texture read (the floor covers most of the screen, and on
-  // llvmpipe its per-pixel cost dominates the frame).
-  float s = textureLod(u_shadow, uv, 1.6).r;
+  // The mask (≈0.8 mm a texel) is mipmapped: one bilinear look-up in level 2 (4×4 texels
+  // averaged, ≈3 mm) is a soft penumbra for the price of one texture read. The floor covers most
+  // of the screen and on llvmpipe its per-pixel cost dominates the frame: a trilinear look-up
+  // between levels 1 and 2 cost ~10 % of the frame more for a barely sharper edge.
+  float s = textureLod(u_shadow, uv, 2.0).r;
   vec3 c = u_base;
   vec2 fw = fwidth(v_pos.xy);
   c = mix(c, c * 0.80, grid(v_pos.xy, fw, 10.0, 1.0) * 0.6);
@@ -364,7 +365,7 @@ void keep_heap_mapped() {
 }
 
 constexpr int kShadowW = 512, kShadowH = 320;
-constexpr int kShadowMaxLevel = 2;  // the floor shader's look-up is at level 1.6
+constexpr int kShadowMaxLevel = 2;  // the floor shader's look-up is in level 2
 
 }  // namespace
 
@@ -407,13 +408,13 @@ struct Renderer::Impl {
     // The shadow mask: one channel, linear filtering for the blur.
     glGenTextures(1, &shadow_tex);
     glBindTexture(GL_TEXTURE_2D, shadow_tex);
-    // Levels 0..2 only: the floor samples between levels 1 and 2, and each generated level is a
-    // separate pass on llvmpipe (the full chain of 512×320 was nine).
+    // Levels 0..2 only: the floor samples level 2, and each generated level is a separate pass on
+    // llvmpipe (the full chain of 512×320 was nine).
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, kShadowW, kShadowH, 0, GL_RED, GL_UNSIGNED_BYTE, nullptr);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, kShadowMaxLevel);
     glGenerateMipmap(GL_TEXTURE_2D);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
