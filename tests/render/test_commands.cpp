@@ -41,6 +41,25 @@ TEST(SnapshotCommand, BadArgumentsAreOneLineErrorsAndWriteNothing) {
   EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << o.text;
 }
 
+TEST(BenchLoopRender, RendersFramesBesideTheHapticThreadAndReportsTheirRate) {
+  const Output o = run_binary("bench-loop --seconds 1 --device scripted --render 320x180 --render-fps 30");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("rendering 320x180 off-screen frames"));
+  // Some frames were drawn (how many is the machine's business, not the test's).
+  EXPECT_THAT(o.text, ::testing::ContainsRegex("renderer +[1-9][0-9]* frames 320x180 in [0-9.]+ s: [0-9.]+ fps achieved"));
+  EXPECT_THAT(o.text, HasSubstr("missed deadlines"));
+}
+
+TEST(BenchLoopRender, BadRenderOptionsAreOneLineErrors) {
+  Output o = run_binary("bench-loop --seconds 1 --render 320by180");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("--render '320by180'"));
+  EXPECT_EQ(o.text.find('\n'), o.text.size() - 1) << o.text;
+  o = run_binary("bench-loop --seconds 1 --render 320x180 --render-fps 0");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(o.text, "steadyhand: error: --render-fps 0: must be in (0, 1000]\n");
+}
+
 TEST(PlayCommand, WithoutADisplayItSaysSoAndRunsTheHeadlessDemo) {
   const std::string snap = out_dir() + "/play.png";
   std::filesystem::remove(snap);
