@@ -13,6 +13,8 @@
 
 #include <glad/gl.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -55,6 +57,7 @@ uniform vec3 u_light;   // unit, towards the light
 uniform vec3 u_eye;
 uniform float u_shine;
 uniform float u_spec;
+uniform vec3 u_fill;    // unit, the fill light: (-light.x, -light.y, 0.3) normalised
 out vec4 o_color;
 void main() {
   vec3 n = normalize(v_nrm);
@@ -64,9 +67,10 @@ void main() {
   // Sky above, warm bounce from the floor below.
   vec3 amb = mix(vec3(0.20, 0.18, 0.16), vec3(0.36, 0.40, 0.46), 0.5 + 0.5 * n.z);
   float spec = u_spec * pow(max(dot(n, h), 0.0), u_shine);
-  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.25;
+  float r1 = 1.0 - max(dot(n, v), 0.0);
+  float rim = r1 * r1 * r1 * 0.25;
   // A fill light from the camera side keeps the shaded side readable.
-  float fill = 0.25 * max(dot(n, normalize(vec3(-u_light.x, -u_light.y, 0.3))), 0.0);
+  float fill = 0.25 * max(dot(n, u_fill), 0.0);
   vec3 c = u_color * (amb + 0.8 * diff + fill) + vec3(spec) + rim * vec3(0.7, 0.8, 1.0);
   o_color = vec4(c, u_alpha);
 })";
@@ -121,10 +125,11 @@ float grid(vec2 p, vec2 fw, float step, float width) {
 }
 void main() {
   vec2 uv = (v_pos.xy - u_rect.xy) / (u_rect.zw - u_rect.xy);
-  // The mask (≈0.8 mm a texel) is mipmapped: one trilinear look-up between levels 1 and 2 is a
-  // soft penumbra for the price of one texture read (the floor covers most of the screen, and on
-  // llvmpipe its per-pixel cost dominates the frame).
-  float s = textureLod(u_shadow, uv, 1.6).r;
+  // The mask (≈0.8 mm a texel) is mipmapped: one bilinear look-up in level 2 (4×4 texels
+  // averaged, ≈3 mm) is a soft penumbra for the price of one texture read. The floor covers most
+  // of the screen and on llvmpipe its per-pixel cost dominates the frame: a trilinear look-up
+  // between levels 1 and 2 cost ~10 % of the frame more for a barely sharper edge.
+  float s = textureLod(u_shadow, uv, 2.0).r;
   vec3 c = u_base;
   vec2 fw = fwidth(v_pos.xy);
   c = mix(c, c * 0.80, grid(v_pos.xy, fw, 10.0, 1.0) * 0.6);
@@ -248,11 +253,20 @@ struct GpuMesh {
                           reinterpret_cast<const void*>(offsetof(MeshVertex, n)));
     glBindVertexArray(0);
   }
+  std::size_t vbo_bytes = 0;
   void upload(const MeshData& m, GLenum usage, bool indices = true) {
     glBindVertexArray(vao);
-    // Orphan then fill: the driver need not wait for the previous frame's draw.
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.vertices.size() * sizeof(MeshVertex)), m.vertices.data(), usage);
+    const std::size_t bytes = m.vertices.size() * sizeof(MeshVertex);
+    // Same size: rewrite the storage in place. A new glBufferData every frame made llvmpipe free
+    // and allocate the buffer each time (heap growth, page faults); the previous frame's draws
+    // are finished by then (read-back or swap), so the rewrite does not stall.
+    if (bytes == vbo_bytes && usage == GL_STREAM_DRAW) {
+      glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), m.vertices.data());
+    } else {
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), m.vertices.data(), usage);
+      vbo_bytes = bytes;
+    }
     if (indices)
       glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(),
                    usage);
@@ -336,7 +350,22 @@ Rgba status_colour(const std::string& s) {
   return kTextDim;
 }
 
+// Mesa allocates and frees its per-frame buffers (bins, vertex data, text textures) on the heap;
+// glibc's default trims the heap top and serves large blocks by mmap, so the same memory was
+// unmapped and page-faulted back in every frame (~100 faults a frame at 1280x720, each a trap to
+// the kernel). Keep freed memory mapped: fixed thresholds far above any frame's needs. Process-
+// wide and once; the game's memory is bounded by its largest frame.
+void keep_heap_mapped() {
+  static const bool done = [] {
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    return true;
+  }();
+  (void)done;
+}
+
 constexpr int kShadowW = 512, kShadowH = 320;
+constexpr int kShadowMaxLevel = 2;  // the floor shader's look-up is in level 2
 
 }  // namespace
 
@@ -349,11 +378,14 @@ struct Renderer::Impl {
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   int msaa_w = 0, msaa_h = 0;
   MeshData wire_data, floor_data;
+  std::size_t wire_index_count = 0;
+  std::array<float, 5> floor_uploaded{};  // the floor quad's rect and height as last uploaded
   std::vector<Vec3> wire_points;
   TextCache text;
   long triangles = 0;
 
   explicit Impl(const RendererOptions& o) : opt(o), text(o.font_dir) {
+    keep_heap_mapped();
     mesh.build(kMeshVs, kMeshFs, "mesh");
     shadow.build(kShadowVs, kShadowFs, "shadow");
     floor.build(kFloorVs, kFloorFs, "floor");
@@ -376,9 +408,13 @@ struct Renderer::Impl {
     // The shadow mask: one channel, linear filtering for the blur.
     glGenTextures(1, &shadow_tex);
     glBindTexture(GL_TEXTURE_2D, shadow_tex);
+    // Levels 0..2 only: the floor samples level 2, and each generated level is a separate pass on
+    // llvmpipe (the full chain of 512×320 was nine).
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, kShadowW, kShadowH, 0, GL_RED, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, kShadowMaxLevel);
     glGenerateMipmap(GL_TEXTURE_2D);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
@@ -438,14 +474,25 @@ struct Renderer::Impl {
     const V3f light = V3f(-0.35f, -0.55f, 1.0f).normalized();
     const V3f shadow_light = V3f::UnitZ();
 
-    // Wire mesh from this frame's centreline.
-    // Every second centreline point (and the last): the spline is smooth at that spacing, and the
-    // vertex cost of the tube (drawn twice: shadow and colour) halves.
+    // Wire mesh from this frame's centreline, resampled to rings about 0.75 wire radii apart (and
+    // the ends): the spline is smooth at that spacing (a 20 mm bend deviates < 0.06 mm from its
+    // chords), and the tube's vertex and triangle-setup cost (drawn twice: shadow and colour; on
+    // llvmpipe setup and binning run on the calling thread) does not grow with the sampling of the
+    // centreline. The centreline was ~1.2 mm between the points drawn before.
     wire_points.clear();
-    for (std::size_t i = 0; i < s.wire.size(); i += 2) wire_points.push_back(s.wire[i]);
-    if (s.wire.size() > 1 && (s.wire.size() - 1) % 2 != 0) wire_points.push_back(s.wire.back());
+    if (!s.wire.empty()) {
+      const double min_step2 = std::pow(0.75 * s.wire_radius_mm, 2.0);
+      wire_points.push_back(s.wire.front());
+      for (std::size_t i = 1; i + 1 < s.wire.size(); ++i)
+        if ((s.wire[i] - wire_points.back()).squaredNorm() >= min_step2) wire_points.push_back(s.wire[i]);
+      if (s.wire.size() > 1) wire_points.push_back(s.wire.back());
+    }
     build_tube(wire_points, s.wire_radius_mm, 12, wire_data);
-    wire.upload(wire_data, GL_STREAM_DRAW);
+    // The tube's indices depend only on the point count: upload them when it changes.
+    const bool new_indices = wire_data.indices.size() != wire_index_count;
+    wire.upload(wire_data, GL_STREAM_DRAW, new_indices);
+    wire.count = GLsizei(wire_data.indices.size());
+    wire_index_count = wire_data.indices.size();
     const double ring_major = s.ring_inner_radius_mm + s.ring_tube_radius_mm;
     if (torus.count == 0 || torus_major != ring_major || torus_tube != s.ring_tube_radius_mm) {
       torus.upload(build_torus(ring_major, s.ring_tube_radius_mm, 48, 12), GL_STATIC_DRAW);
@@ -514,6 +561,7 @@ struct Renderer::Impl {
     glUseProgram(mesh.id);
     mesh.set("u_viewproj", vp);
     mesh.set("u_light", light);
+    mesh.set("u_fill", V3f(V3f(-light.x(), -light.y(), 0.3f).normalized()));
     mesh.set("u_eye", V3f(c.eye.cast<float>()));
     auto solid = [&](const GpuMesh& m, const Mat4& model, const V3f& colour, float alpha, float spec, float shine) {
       mesh.set("u_model", model);
@@ -552,7 +600,11 @@ struct Renderer::Impl {
                            {{float(rect[2]), float(rect[3]), float(fz)}, {0, 0, 1}},
                            {{float(rect[0]), float(rect[3]), float(fz)}, {0, 0, 1}}};
     floor_data.indices = {0, 1, 2, 0, 2, 3};
-    floor_quad.upload(floor_data, GL_STREAM_DRAW);
+    const std::array<float, 5> floor_key{float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]), float(fz)};
+    if (floor_quad.count == 0 || floor_key != floor_uploaded) {
+      floor_quad.upload(floor_data, GL_STATIC_DRAW);
+      floor_uploaded = floor_key;
+    }
     glUseProgram(floor.id);
     floor.set("u_viewport_h", float(h));
     floor.set("u_viewproj", vp);
@@ -722,6 +774,8 @@ void Renderer::draw(const Scene& scene) {
   impl_->draw_world(scene);
   impl_->draw_hud(scene);
 }
+
+void Renderer::finish() { glFinish(); }
 
 void Renderer::read_pixels(int width, int height, Image& img) {
   if (img.width != width || img.height != height) img = Image(width, height);
