@@ -4,7 +4,10 @@
 
 #include <SDL.h>
 
+#include <unistd.h>
+
 #include <stdexcept>
+#include <string_view>
 
 namespace sh {
 
@@ -43,6 +46,14 @@ Buzzer::Buzzer(const BuzzerSettings& settings)
     return;
   }
   audio_initialised_ = true;
+  // ALSA without any sound card (no /proc/asound: a server, a container) cannot open a device,
+  // and libasound would print its failure to stderr in several lines: say it in one instead.
+  if (const char* d = SDL_GetCurrentAudioDriver(); d && std::string_view(d) == "alsa" && ::access("/proc/asound", F_OK) != 0) {
+    why_ = "no audio device: ALSA has no sound card (/proc/asound is missing)";
+    SDL_QuitSubSystem(SDL_INIT_AUDIO);
+    audio_initialised_ = false;
+    return;
+  }
   SDL_AudioSpec want{};
   want.freq = kBuzzerSampleRate_hz;
   want.format = AUDIO_F32SYS;
