@@ -350,7 +350,10 @@ TEST(W5dClient, LateRepliesAreNeverTakenForTheCurrentOne) {
   run(dev, 20, big_wrench());
   W5dEmulatorFaults f;
   f.late_every = 50;
-  f.late_us = 4000;  // four budgets (within the 5 ms horizon): requests queue up, as on a stalled device
+  // Three budgets: requests queue up, as on a stalled device. Within the client's 5 ms horizon
+  // with 2 ms to spare: a reply later than the horizon (4 ms plus a loaded machine's scheduling
+  // delay was seen to be) cannot be told from the current one without sequence numbers.
+  f.late_us = 3000;
   emu.set_faults(f);
   const std::vector<DeviceFault> during = run(dev, 300, big_wrench(), &emu);
   EXPECT_GE(count(during, DeviceFault::Timeout), 5);
