@@ -91,9 +91,8 @@ void PlayRecorder::drain(RecordQueueSink& sink) noexcept {
   }
   HapticTickRecord h;
   while (sink.pop(h)) {
-    const TickRecord r = to_replay_record(h);
-    if (!accept(r)) {
-      held_ = r;
+    if (!accept(h.replay)) {
+      held_ = h.replay;
       return;
     }
   }
@@ -117,7 +116,7 @@ RecordingSummary PlayRecorder::close(RecordQueueSink* sink) {
   }
   if (sink) {
     HapticTickRecord h;
-    while (sink->pop(h)) push_waiting(to_replay_record(h));
+    while (sink->pop(h)) push_waiting(h.replay);
   }
   writer_->close();
   s.ticks = writer_->ticks_pushed();

@@ -159,13 +159,7 @@ void HapticThread::loop() noexcept {
     // 6. Hand-over: the record, then the snapshot.
     if (s_.sink) {
       HapticTickRecord r;
-      r.tick = out.tick;
-      r.input = in;
-      r.state_hash = out.state_hash;
-      r.tool_p = out.tool.p;
-      r.wrench = out.wrench;
-      r.separation_mm = out.contact.separation;
-      r.phase = out.phase;
+      r.replay = make_tick_record(in, out);
       r.rendered = w;
       r.watchdog = reasons;
       r.deadline_ns = deadline;

@@ -44,13 +44,7 @@ void produce(Session& s, RecordQueueSink& sink, int ticks, std::uint64_t skip = 
     in.pose = src->next(s, s.model().params.dt);
     const TickOutput& out = s.step(in);
     HapticTickRecord h;
-    h.tick = out.tick;
-    h.input = in;
-    h.state_hash = out.state_hash;
-    h.tool_p = out.tool.p;
-    h.wrench = out.wrench;
-    h.separation_mm = out.contact.separation;
-    h.phase = out.phase;
+    h.replay = make_tick_record(in, out);
     if (out.tick != skip) sink.on_tick(h);
   }
 }

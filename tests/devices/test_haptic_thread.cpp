@@ -73,13 +73,13 @@ TEST(HapticThread, EveryTickIsRecordedInOrderWithItsStateHash) {
   ASSERT_GE(rig.records.size(), 300u);
   ASSERT_EQ(rig.records.size(), rig.session->ticks());
   for (std::size_t k = 0; k < rig.records.size(); ++k) {
-    ASSERT_EQ(rig.records[k].tick, k);
+    ASSERT_EQ(rig.records[k].replay.tick, k);
     ASSERT_GE(rig.records[k].wake_ns, rig.records[k].deadline_ns);
   }
-  EXPECT_EQ(rig.records.back().state_hash, rig.session->state_hash());
+  EXPECT_EQ(rig.records.back().replay.state_hash, rig.session->state_hash());
   // Replaying the recorded inputs through a fresh session reproduces every hash.
   Session replay(haptic_config());
-  for (const HapticTickRecord& r : rig.records) ASSERT_EQ(replay.step(r.input).state_hash, r.state_hash) << r.tick;
+  for (const HapticTickRecord& r : rig.records) ASSERT_EQ(replay.step(r.replay.input).state_hash, r.replay.state_hash) << r.replay.tick;
 }
 
 TEST(HapticThread, AnOverrunZeroesThatTickAndTheNextSkipsAheadAndRecovers) {
@@ -138,7 +138,7 @@ TEST(HapticThread, ADeviceFaultZeroesTheWrenchAndNeverResendsTheStaleOne) {
     EXPECT_TRUE(r[k].watchdog & kWatchdogDeviceFault) << k;
     EXPECT_TRUE(is_zero(r[k].rendered)) << k;
     // The recorded input marks the tick faulted for a replay.
-    EXPECT_FALSE(all_finite(r[k].input.pose)) << k;
+    EXPECT_FALSE(all_finite(r[k].replay.input.pose)) << k;
     EXPECT_TRUE(is_zero(rig.device->received(k + 1))) << k;
   }
   // After the fault, what is sent is computed from the fresh sample, not the pre-fault wrench: the
@@ -196,23 +196,23 @@ TEST(HapticThread, CommandsApplyAtTickBoundariesInOrderAndAreRecorded) {
   rig.drain();
   std::vector<HapticTickRecord> with_cmd;
   for (const HapticTickRecord& r : rig.records)
-    if (r.input.command.kind != CommandKind::None) with_cmd.push_back(r);
+    if (r.replay.input.command.kind != CommandKind::None) with_cmd.push_back(r);
   ASSERT_EQ(with_cmd.size(), sent.size());  // none lost
   for (std::size_t i = 0; i < sent.size(); ++i) {
     const Command expect = to_session_command(sent[i]);
-    ASSERT_EQ(with_cmd[i].input.command.kind, expect.kind) << i;  // none reordered
+    ASSERT_EQ(with_cmd[i].replay.input.command.kind, expect.kind) << i;  // none reordered
     if (expect.kind == CommandKind::SetMethod) {
-      ASSERT_EQ(with_cmd[i].input.command.method, expect.method) << i;
+      ASSERT_EQ(with_cmd[i].replay.input.command.method, expect.method) << i;
     }
     if (i) {
-      ASSERT_GT(with_cmd[i].tick, with_cmd[i - 1].tick);  // at most one per tick
+      ASSERT_GT(with_cmd[i].replay.tick, with_cmd[i - 1].replay.tick);  // at most one per tick
     }
   }
   // The last command was SetMethod(cycle[299 % 5]); the session runs that method.
   EXPECT_EQ(rig.session->model().method, cycle[299 % 5]);
   // Replaying the records (commands included) gives the same hashes.
   Session replay(haptic_config());
-  for (const HapticTickRecord& r : rig.records) ASSERT_EQ(replay.step(r.input).state_hash, r.state_hash) << r.tick;
+  for (const HapticTickRecord& r : rig.records) ASSERT_EQ(replay.step(r.replay.input).state_hash, r.replay.state_hash) << r.replay.tick;
 }
 
 TEST(HapticThread, AStopCommandEndsTheLoopAndStopsTheDevice) {
