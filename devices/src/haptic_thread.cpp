@@ -166,7 +166,7 @@ void HapticThread::loop() noexcept {
       r.wake_ns = wake;
       s_.sink->on_tick(r);
     }
-    publish(out, w, sample.buttons, wake);
+    publish(w, sample.buttons, wake);
 
     // The next deadline; skip ahead (no burst) past any that have already gone by.
     deadline += period_ns_;
@@ -179,39 +179,14 @@ void HapticThread::loop() noexcept {
   }
 }
 
-void HapticThread::publish(const TickOutput& out, const Wrench& rendered, std::uint32_t buttons,
-                           std::int64_t wake) noexcept {
+void HapticThread::publish(const Wrench& rendered, std::uint32_t buttons, std::int64_t wake) noexcept {
   HapticSnapshot& s = snap_->back();
-  s.valid = true;
-  s.tick = out.tick;
+  fill_from_session(s, *session_);
   s.wake_ns = wake;
-  s.tool = out.tool;
-  s.target = out.target;
-  s.constraint_wrench = out.wrench;
   s.rendered_wrench = rendered;
-  s.contact = out.contact;
-  s.phase = out.phase;
-  s.method = session_->model().method;
-  s.progress = out.progress;
-  s.has_target = out.closest.segment >= 0;
-  s.threaded = out.threaded;
-  s.paused = out.paused;
-  s.input_fault = out.fault;
   s.buttons = buttons;
-  s.metrics = session_->metrics();
   s.timing = timing_->counters;
   s.watchdog = watchdog_.status();
-  // The centreline, evenly subsampled when it has more points than the snapshot holds.
-  const auto pts = session_->pathway().centreline_points();
-  const std::size_t n = pts.size();
-  constexpr std::size_t cap = HapticSnapshot::kMaxCentrelinePoints;
-  if (n <= cap) {
-    for (std::size_t i = 0; i < n; ++i) s.centreline[i] = pts[i];
-    s.centreline_count = static_cast<int>(n);
-  } else {
-    for (std::size_t i = 0; i < cap; ++i) s.centreline[i] = pts[i * (n - 1) / (cap - 1)];
-    s.centreline_count = static_cast<int>(cap);
-  }
   snap_->publish();
 }
 

@@ -17,26 +17,11 @@ SessionConfig config() {
   return cfg;
 }
 
-// A snapshot filled as the haptic thread fills it after a tick (haptic_thread.cpp publish()).
+// A snapshot filled as the haptic thread fills it after a tick.
 HapticSnapshot snapshot_of(const Session& s, const Wrench& rendered) {
   HapticSnapshot snap;
-  const TickOutput& out = s.last();
-  snap.valid = true;
-  snap.tick = out.tick;
-  snap.tool = out.tool;
-  snap.target = out.target;
-  snap.constraint_wrench = out.wrench;
+  fill_from_session(snap, s);
   snap.rendered_wrench = rendered;
-  snap.contact = out.contact;
-  snap.phase = out.phase;
-  snap.method = s.model().method;
-  snap.progress = out.progress;
-  snap.has_target = out.closest.segment >= 0;
-  snap.paused = out.paused;
-  snap.metrics = s.metrics();
-  const auto pts = s.pathway().centreline_points();
-  for (std::size_t i = 0; i < pts.size(); ++i) snap.centreline[i] = pts[i];
-  snap.centreline_count = static_cast<int>(pts.size());
   return snap;
 }
 

@@ -42,4 +42,11 @@ struct HapticSnapshot {
   std::array<Vec3, kMaxCentrelinePoints> centreline;  ///< mm
 };
 
+/// Fills every field of `s` that comes from the session after its last step (session.last()):
+/// tick, poses, constraint wrench, contact, phase, method, progress, flags, metrics and the
+/// centreline (evenly subsampled when longer than the snapshot holds), and sets valid. The
+/// haptic thread adds the rest (wake time, rendered wrench, buttons, timing, watchdog). No
+/// allocation.
+void fill_from_session(HapticSnapshot& s, const Session& session) noexcept;
+
 }  // namespace sh

@@ -97,7 +97,7 @@ class HapticThread {
 
  private:
   void loop() noexcept;
-  void publish(const TickOutput& out, const Wrench& rendered, std::uint32_t buttons, std::int64_t wake) noexcept;
+  void publish(const Wrench& rendered, std::uint32_t buttons, std::int64_t wake) noexcept;
 
   std::unique_ptr<Session> session_;
   Device& device_;
