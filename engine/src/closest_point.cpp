@@ -129,12 +129,8 @@ ClosestPointIndex::ClosestPointIndex(int max_points) : max_points_(std::max(max_
 }
 
 void ClosestPointIndex::rebuild(std::span<const Vec3> pts) noexcept {
-  if (pts.size() < 2 || pts.size() > static_cast<std::size_t>(max_points_)) {
-    n_points_ = 0;
-    n_leaves_ = 0;
-    return;
-  }
-  std::copy(pts.begin(), pts.end(), pts_.begin());
+  const std::span<Vec3> dst = storage(pts.size());  // empty when the size is out of range
+  if (!dst.empty()) std::copy(pts.begin(), pts.end(), dst.begin());
   rebuild_stored(pts.size());
 }
 

@@ -92,9 +92,8 @@ void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> o
   const double span_u = static_cast<double>(last);
   const double denom = static_cast<double>(n - 1);
   const double kt = 0.5 * (1.0 - tension);
-  // Piece by piece: build the piece's cubic once, then evaluate its samples in a loop of plain
-  // scalar arithmetic over independent samples (the compiler may vectorise it across samples;
-  // no operation is reordered, so the bits are those of spline_position).
+  // Piece by piece: build the piece's cubic once, then evaluate its samples with the same
+  // parameter, clamping and arithmetic as spline_position (so the same bits).
   std::size_t j = 0;
   while (j < n) {
     const long i = piece_of(sample_u(j, span_u, denom), last);
@@ -110,21 +109,8 @@ void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> o
       while (end > j + 1 && piece_of(sample_u(end - 1, span_u, denom), last) > i) --end;
       while (end < n && piece_of(sample_u(end, span_u, denom), last) <= i) ++end;
     }
-    const double ax = k.a.x(), ay = k.a.y(), az = k.a.z(), bx = k.b.x(), by = k.b.y(), bz = k.b.z();
-    const double cx = k.c.x(), cy = k.c.y(), cz = k.c.z(), dx = k.d.x(), dy = k.d.y(), dz = k.d.z();
-    const double ex = p1.x(), ey = p1.y(), ez = p1.z();
     const double di = static_cast<double>(i);
-    for (std::size_t q = j; q < end; ++q) {
-      const double sq = sample_u(q, span_u, denom) - di;
-      const bool at_end = sq == 1.0;  // as horner(): the Hermite form is exactly p1 there
-      const double x = ((dx * sq + cx) * sq + bx) * sq + ax;
-      const double y = ((dy * sq + cy) * sq + by) * sq + ay;
-      const double z = ((dz * sq + cz) * sq + bz) * sq + az;
-      double* o = out[q].data();
-      o[0] = at_end ? ex : x;
-      o[1] = at_end ? ey : y;
-      o[2] = at_end ? ez : z;
-    }
+    for (std::size_t q = j; q < end; ++q) out[q] = horner(k, p1, sample_u(q, span_u, denom) - di);
     j = end;
   }
   // The ends exactly at the end control points, whatever the rounding of u.
