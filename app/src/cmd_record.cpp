@@ -6,10 +6,8 @@
 #include "steadyhand/engine/number_format.hpp"
 #include "steadyhand/engine/replay_writer.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 namespace sh {
 
@@ -73,13 +71,7 @@ void add_record_command(CLI::App& app, CommandList& out) {
                    while (session.ticks() < max_ticks && !session.finished()) {
                      in.pose = source->next(session, dt);
                      const TickRecord rec = make_tick_record(in, session.step(in));
-                     // Headless, the session runs faster than the writer may: wait for room
-                     // instead of losing a tick (the 1 kHz thread would never wait).
-                     while (!writer.push(rec)) {
-                       if (writer.failed()) break;
-                       std::this_thread::sleep_for(std::chrono::milliseconds(1));
-                     }
-                     if (writer.failed()) break;
+                     if (!writer.push_waiting(rec)) break;  // close() reports a failure
                    }
                    writer.close();
                    std::printf("record: %llu ticks (%s s) of %s on '%s' (%s, seed %llu, %s) -> %s\n",

@@ -21,7 +21,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 #include <unistd.h>
 
 namespace sh {
@@ -149,9 +148,7 @@ std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, 
     while (!session.finished()) {
       in.pose = participant.next(session, dt);
       const TickRecord rec = make_tick_record(in, session.step(in));
-      // Headless: wait for room rather than lose a tick.
-      while (!writer.push(rec) && !writer.failed()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      if (writer.failed()) throw InputError(ro.path + ": recording failed");
+      if (!writer.push_waiting(rec)) throw InputError(ro.path + ": recording failed");
     }
     writer.close();
     const Metrics& m = session.metrics();

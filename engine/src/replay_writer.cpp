@@ -3,7 +3,9 @@
 #include "steadyhand/engine/crc32c.hpp"
 #include "steadyhand/engine/errors.hpp"
 
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 
 namespace sh {
 
@@ -34,6 +36,14 @@ bool RecordingWriter::push(const TickRecord& r) noexcept {
   }
   if (!ring_.try_push(r)) return false;
   ++next_tick_;
+  return true;
+}
+
+bool RecordingWriter::push_waiting(const TickRecord& r) {
+  while (!push(r)) {
+    if (gap_ || failed()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   return true;
 }
 

@@ -94,6 +94,20 @@ TEST(RecordingWriter, UnsyncedChunksWriteTheSameFileAsSyncedOnes) {
   EXPECT_TRUE(read_replay(bytes[1], "unsynced.shr").complete);
 }
 
+TEST(RecordingWriter, PushWaitingLosesNoTickThroughAFullRingAndRefusesAGap) {
+  test::TempDir dir;
+  const std::string path = dir.file("w.shr");
+  RecordingOptions o = options(path, 500);
+  o.ring_capacity = 64;  // far fewer than the ticks pushed: the producer must wait
+  RecordingWriter w(any_config(), o);
+  for (std::uint64_t k = 0; k < 3000; ++k) ASSERT_TRUE(w.push_waiting(test::synthetic_record(k))) << k;
+  EXPECT_FALSE(w.push_waiting(test::synthetic_record(3001)));  // 3000 is missing: refused, no wait
+  w.close();
+  const ReplayContents c = read_replay(read_file_bytes(path), path);
+  EXPECT_TRUE(c.complete);
+  EXPECT_EQ(c.inputs.size(), 3000U);
+}
+
 TEST(RecordingWriter, PushNeitherAllocatesNorWaits) {
   test::TempDir dir;
   RecordingOptions o = options(dir.file("a.shr"));

@@ -55,6 +55,10 @@ class RecordingWriter {
   /// headless producer can wait); any later tick is refused, so that a recording never has a
   /// gap: it ends before the first lost tick. noexcept, lock-free, no allocation, no system call.
   bool push(const TickRecord& r) noexcept;
+  /// push() for a headless producer, which runs faster than the writer may: waits (1 ms sleeps)
+  /// while the ring is full instead of losing the tick. False when the tick is refused for good
+  /// (a gap) or the writer failed (close() then says why). Never on the 1 kHz thread.
+  bool push_waiting(const TickRecord& r);
 
   /// Writes the remaining ticks and the footer, syncs and renames to path. Throws InputError on
   /// an I/O error (the .partial file then keeps what was written).
