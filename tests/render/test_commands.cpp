@@ -137,6 +137,12 @@ TEST(PlayCommand, ABadSettingsFileIsAOneLineErrorNamingFileLineAndKey) {
   EXPECT_THAT(m.text, HasSubstr("missing.toml: cannot open the settings file"));
 }
 
+TEST(PlayCommand, AnOutOfRangeVolumeIsAOneLineErrorBeforeAnythingRuns) {
+  const Output o = run_binary("play --headless --volume 1.5");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(o.text, "steadyhand: error: --volume 1.5: must be in [0, 1]\n");
+}
+
 bool have_xvfb() { return run_shell("command -v xvfb-run").code == 0; }
 
 // The game under Xvfb for a few seconds: it opens the window, runs, exits cleanly, and its last
