@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(steadyhand VERSION 0.1.0 LANGUAGES CXX)
 
 # Friction-based haptic active constraints (Bowyer & Rodriguez y Baena) as a steady-hand game.
-# Dependency direction: constraints <- engine <- devices <- app.
+# Dependency direction: base, constraints <- engine <- replays, devices <- app (render, game, study, cli).
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,10 +16,14 @@ option(STEADYHAND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEADYHAND_BUILD_BENCH "Build the Google Benchmark targets" ON)
 
 include(cmake/Warnings.cmake)
+include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
+include(cmake/Library.cmake)
 
+add_subdirectory(base)
 add_subdirectory(constraints)
 add_subdirectory(engine)
+add_subdirectory(replays)
 add_subdirectory(devices)
 add_subdirectory(app)
 

@@ -1,4 +1,5 @@
-# The command-line program, the renderer and the game window.
+# The application: the renderer (render/), the game (game/), the simulated study (study/) and the
+# command line (cli/), each a library target of its own.
 enable_language(C)
 
 # --- OpenGL loader -------------------------------------------------------------------------------
@@ -18,39 +19,9 @@ add_custom_command(
 # Generated C: not held to the project's warning flags.
 add_library(steadyhand_glad STATIC ${STEADYHAND_GLAD_DIR}/src/gl.c)
 set_target_properties(steadyhand_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(steadyhand_glad SYSTEM PUBLIC ${STEADYHAND_GLAD_DIR}/include)
+target_include_directories(steadyhand_glad SYSTEM PUBLIC $<BUILD_INTERFACE:${STEADYHAND_GLAD_DIR}/include>)
 
-# --- Renderer ------------------------------------------------------------------------------------
-# Neither -lGL nor -lOSMesa is linked: both export the gl* symbols, and with both in one binary the
-# direct calls were seen to bind to a no-op dispatch. Every GL function goes through glad, fed by
-# SDL_GL_GetProcAddress (SDL dlopens libGL itself for the window) or by OSMesaGetProcAddress
-# (libOSMesa is dlopen'ed RTLD_LOCAL at run time by the off-screen context, osmesa_context.cpp).
-# SDL2, SDL2_ttf and libpng are found in cmake/Dependencies.cmake.
-file(GLOB STEADYHAND_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp)
-add_library(steadyhand_render STATIC ${STEADYHAND_RENDER_SOURCES})
-add_library(steadyhand::render ALIAS steadyhand_render)
-target_include_directories(steadyhand_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(steadyhand_render PRIVATE
-  STEADYHAND_FONT_DIR="/usr/share/fonts/truetype/dejavu")
-target_link_libraries(steadyhand_render
-  PUBLIC steadyhand::devices PkgConfig::SDL2
-  PRIVATE steadyhand_flags steadyhand_glad PkgConfig::SDL2_TTF PkgConfig::PNG ${CMAKE_DL_LIBS})
-
-# --- Application ---------------------------------------------------------------------------------
-file(GLOB STEADYHAND_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM STEADYHAND_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
-add_library(steadyhand_app STATIC ${STEADYHAND_APP_SOURCES})
-add_library(steadyhand::app ALIAS steadyhand_app)
-target_include_directories(steadyhand_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(steadyhand_app PUBLIC STEADYHAND_VERSION="${PROJECT_VERSION}"
-  PRIVATE STEADYHAND_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-target_link_libraries(steadyhand_app
-  PUBLIC steadyhand::devices steadyhand::render CLI11::CLI11
-  PRIVATE steadyhand_flags nlohmann_json::nlohmann_json PkgConfig::SDL2 PkgConfig::SDL2_TTF PkgConfig::PNG)
-
-# toml++ (the game's settings file): the engine links the library; only this file needs its
-# definitions, so the other sources keep their flags.
-set_source_files_properties(src/game_settings.cpp PROPERTIES COMPILE_DEFINITIONS "TOML_HEADER_ONLY=0;TOML_SHARED_LIB=1")
-
-add_executable(steadyhand src/main.cpp)
-target_link_libraries(steadyhand PRIVATE steadyhand::app CLI11::CLI11 steadyhand_flags)
+add_subdirectory(render)
+add_subdirectory(game)
+add_subdirectory(study)
+add_subdirectory(cli)

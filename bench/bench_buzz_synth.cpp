@@ -1,7 +1,7 @@
 // The buzz synthesis cost of one SDL audio buffer (512 frames at 48 kHz = 10.7 ms of sound):
 // sounding (the per-sample oscillator, filter and envelope) and resting (a zero fill).
-#include "steadyhand/app/buzz_synth.hpp"
-#include "steadyhand/app/buzzer.hpp"
+#include "steadyhand/game/buzz_synth.hpp"
+#include "steadyhand/game/buzzer.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -1,7 +1,7 @@
 // Speed of the whole session step (wire walk, closest point, constraint, Bullet collision, rules,
 // metrics): median and 99th percentile of single ticks, and ticks per second of a headless run.
 // Run: build/release/bin/bench_session --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-#include "steadyhand/app/run.hpp"
+#include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/session.hpp"

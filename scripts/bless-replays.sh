@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Re-records the golden replays in replays/ and their expected metrics replays/expected/<name>.json
+# Re-records the golden replays in replays/golden/ and their expected metrics replays/expected/<name>.json
 # from the current build. Run it only when the simulation changes on purpose: the review then shows
 # the change as changed expected metrics (and changed binary recordings).
 #   scripts/bless-replays.sh [path/to/steadyhand]     (default build/release/bin/steadyhand)
@@ -22,12 +22,12 @@ goldens=(
   "scripted-p1-UC       scripted        1 UC    12"
   "scripted-p2-FC6      scripted        2 FC6   13"
 )
-mkdir -p replays/expected
+mkdir -p replays/golden replays/expected
 for g in "${goldens[@]}"; do
   read -r name device pathway method seed <<<"$g"
-  rm -f "replays/$name.shreplay" "replays/$name.shreplay.partial"
+  rm -f "replays/golden/$name.shreplay" "replays/golden/$name.shreplay.partial"
   "$bin" record --device "$device" --pathway "$pathway" --method "$method" --seed "$seed" --duration 3 \
-    --out "replays/$name.shreplay" >/dev/null
-  "$bin" replay "replays/$name.shreplay" --json >"replays/expected/$name.json"
+    --out "replays/golden/$name.shreplay" >/dev/null
+  "$bin" replay "replays/golden/$name.shreplay" --json >"replays/expected/$name.json"
 done
-echo "blessed ${#goldens[@]} golden replays in replays/ with $bin"
+echo "blessed ${#goldens[@]} golden replays in replays/golden/ with $bin"

@@ -14,7 +14,7 @@ cmake --build "$dir" -j2 --target fuzz_replay_reader
 corpus="$dir/fuzz-corpus"
 rm -rf "$corpus"
 mkdir -p "$corpus"
-for g in replays/*.shreplay; do
+for g in replays/golden/*.shreplay; do
   n=$(basename "$g" .shreplay)
   size=$(stat -c %s "$g")
   cp "$g" "$corpus/$n"

@@ -2,12 +2,13 @@
 include(GoogleTest)
 
 function(steadyhand_test_folder folder lib)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(NOT srcs)
     return()
   endif()
   set(exe steadyhand_tests_${folder})
   add_executable(${exe} ${srcs} ${STEADYHAND_TEST_EXTRA_${folder}})
+  target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${exe} PRIVATE ${lib} GTest::gtest GTest::gtest_main GTest::gmock steadyhand_flags ${ARGN})
   target_compile_definitions(${exe} PRIVATE
     STEADYHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -17,13 +18,18 @@ function(steadyhand_test_folder folder lib)
 endfunction()
 
 # The allocation counter replaces the global operator new: one copy, in the binaries that count.
-set(STEADYHAND_TEST_EXTRA_engine ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
-set(STEADYHAND_TEST_EXTRA_devices ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
-set(STEADYHAND_TEST_EXTRA_app ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
+foreach(folder engine replays devices game)
+  set(STEADYHAND_TEST_EXTRA_${folder} ${CMAKE_CURRENT_SOURCE_DIR}/support/alloc_counter.cpp)
+endforeach()
+steadyhand_test_folder(base steadyhand::base)
 steadyhand_test_folder(constraints steadyhand::constraints)
 steadyhand_test_folder(engine steadyhand::engine)
+steadyhand_test_folder(replays steadyhand::replays)
 steadyhand_test_folder(devices steadyhand::devices)
-steadyhand_test_folder(app steadyhand::app)
+steadyhand_test_folder(render steadyhand::render)
+steadyhand_test_folder(game steadyhand::game)
+steadyhand_test_folder(study steadyhand::study)
+steadyhand_test_folder(cli steadyhand::cli)
 
 # The bundled trajectory through the real binary gives the bundled expected output, bit for bit.
 foreach(m UC DFC3T DFC3R FC6 DFC6)
@@ -33,7 +39,7 @@ foreach(m UC DFC3T DFC3R FC6 DFC6)
       -DINPUT=${PROJECT_SOURCE_DIR}/assets/trajectories/demo_poses.csv
       -DEXPECTED=${PROJECT_SOURCE_DIR}/assets/trajectories/demo_wrench_${m}.csv
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trace_${m}.csv
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/app/trace_golden.cmake)
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/trace_golden.cmake)
 endforeach()
 
 # Independent Python reference (tests/constraints/reference_dfc.py, written from dfc-conventions.md
@@ -65,16 +71,16 @@ else()
   message(WARNING "python3 not found: the independent reference checks of the constraint are skipped")
 endif()
 
-# Golden replays: each recording in replays/ re-simulated by the real binary must match every
+# Golden replays: each recording in replays/golden/ re-simulated by the real binary must match every
 # recorded state hash and give exactly the expected metrics (scripts/bless-replays.sh re-records).
-file(GLOB golden_replays CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/replays/*.shreplay)
+file(GLOB golden_replays CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/replays/golden/*.shreplay)
 foreach(g ${golden_replays})
   get_filename_component(name ${g} NAME_WE)
   add_test(NAME replay.golden.${name}
     COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:steadyhand> -DREPLAY=${g}
       -DEXPECTED=${PROJECT_SOURCE_DIR}/replays/expected/${name}.json
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/app/replay_golden.cmake)
-  set_tests_properties(replay.golden.${name} PROPERTIES LABELS app)
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_golden.cmake)
+  set_tests_properties(replay.golden.${name} PROPERTIES LABELS replays)
 endforeach()
 
 # The libFuzzer target of the replay reader: only in a clang build configured with
@@ -83,5 +89,3 @@ option(STEADYHAND_FUZZ "Build the libFuzzer target of the replay reader (clang o
 if(STEADYHAND_FUZZ)
   add_subdirectory(fuzz)
 endif()
-# The renderer, the off-screen path, the window (under Xvfb) and the game flow.
-steadyhand_test_folder(render steadyhand::app)

@@ -1,15 +1,15 @@
 #include "steadyhand/devices/device_factory.hpp"
 
 #include "steadyhand/devices/follower_device.hpp"
-#include "steadyhand/devices/gamepad_input.hpp"
+#include "steadyhand/devices/gamepad_device.hpp"
 #include "steadyhand/devices/interactive_device.hpp"
-#include "steadyhand/devices/mouse_input.hpp"
+#include "steadyhand/devices/mouse_device.hpp"
 #include "steadyhand/devices/participant.hpp"
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/devices/scripted_device.hpp"
-#include "steadyhand/devices/spacenav_input.hpp"
-#include "steadyhand/devices/w5d_client.hpp"
-#include "steadyhand/engine/errors.hpp"
+#include "steadyhand/devices/spacenav_device.hpp"
+#include "steadyhand/devices/w5d/w5d_device.hpp"
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/engine/rng.hpp"
 
 #include <array>

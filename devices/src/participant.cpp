@@ -2,7 +2,7 @@
 
 #include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/engine/follower.hpp"
-#include "steadyhand/engine/number_format.hpp"
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/target_pose.hpp"
 
 #include <algorithm>

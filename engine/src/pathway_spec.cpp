@@ -1,6 +1,6 @@
 #include "steadyhand/engine/pathway_spec.hpp"
 
-#include "steadyhand/engine/errors.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <toml++/toml.h>
 

@@ -1,7 +1,7 @@
 #include "steadyhand/engine/sim_handle.hpp"
 
 #include "steadyhand/constraints/so3.hpp"
-#include "steadyhand/engine/number_format.hpp"
+#include "steadyhand/base/number_format.hpp"
 
 #include <cmath>
 #include <stdexcept>

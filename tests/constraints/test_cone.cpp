@@ -1,7 +1,7 @@
 // The closed-form projections of section II-B equal the brute-force arg-min over the set.
 #include "steadyhand/constraints/cone.hpp"
 
-#include "../support/random.hpp"
+#include "support/random.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 #include "steadyhand/constraints/dfc.hpp"
 #include "steadyhand/constraints/so3.hpp"
 
-#include "../support/random.hpp"
+#include "support/random.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The appendix's chain of forms of the 1-D EP Coulomb model gives the same z_k as eqs (2)-(4).
 #include "steadyhand/constraints/ep_model.hpp"
 
-#include "../support/random.hpp"
+#include "support/random.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The rotation-vector (azimuthal equidistant) mapping of unit quaternions.
 #include "steadyhand/constraints/so3.hpp"
 
-#include "../support/random.hpp"
+#include "support/random.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // Devices by name: the follower devices, and a one-line error listing the known names.
 #include "steadyhand/devices/device_factory.hpp"
-#include "steadyhand/devices/w5d_emulator.hpp"
+#include "steadyhand/devices/w5d/w5d_emulator.hpp"
 #include "steadyhand/devices/follower_device.hpp"
-#include "steadyhand/devices/realtime.hpp"
-#include "steadyhand/engine/errors.hpp"
+#include "steadyhand/devices/haptic/realtime.hpp"
+#include "steadyhand/base/errors.hpp"
 
-#include "haptic_test_support.hpp"
+#include "devices/haptic/haptic_test_support.hpp"
 
 #include <gtest/gtest.h>
 

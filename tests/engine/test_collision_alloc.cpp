@@ -8,7 +8,7 @@
 
 #include <steadyhand/engine/collision.hpp>
 
-#include "../support/alloc_counter.hpp"
+#include "support/alloc_counter.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // Constraint parameters from TOML: every error names the file, the line and the key.
 #include "steadyhand/engine/params_file.hpp"
 
-#include "steadyhand/engine/errors.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

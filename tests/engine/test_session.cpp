@@ -5,7 +5,7 @@
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/rng.hpp"
 
-#include "../support/alloc_counter.hpp"
+#include "support/alloc_counter.hpp"
 
 #include <gtest/gtest.h>
 

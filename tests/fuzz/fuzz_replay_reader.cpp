@@ -1,7 +1,7 @@
 // libFuzzer entry: any bytes through the replay reader must give a header error (InputError) or a
 // valid prefix, without a crash, a sanitizer report, a hang or an unbounded allocation.
-#include "steadyhand/engine/errors.hpp"
-#include "steadyhand/engine/replay_reader.hpp"
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/replays/reader.hpp"
 
 #include <cstdint>
 #include <cstdlib>

@@ -1,9 +1,9 @@
 #pragma once
 // Shared by the render tests: fixed scenes, off-screen rendering, running the binary, references.
-#include "steadyhand/app/render/gl_context.hpp"
-#include "steadyhand/app/render/image.hpp"
-#include "steadyhand/app/render/renderer.hpp"
-#include "steadyhand/app/render/scene.hpp"
+#include "steadyhand/render/gl_context.hpp"
+#include "steadyhand/render/image.hpp"
+#include "steadyhand/render/renderer.hpp"
+#include "steadyhand/render/scene.hpp"
 
 #include <array>
 #include <cmath>

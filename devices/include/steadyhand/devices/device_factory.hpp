@@ -1,12 +1,12 @@
 #pragma once
-#include "steadyhand/devices/w5d_client.hpp"
+#include "steadyhand/devices/w5d/w5d_device.hpp"
 /// Devices by name: `--device NAME` everywhere. Each device registers one line in the table in
 /// device_factory.cpp (name, summary, the input kind the session must use, a constructor).
 #include "steadyhand/devices/device.hpp"
-#include "steadyhand/devices/gamepad_input.hpp"
+#include "steadyhand/devices/gamepad_device.hpp"
 #include "steadyhand/devices/hand_motion.hpp"
-#include "steadyhand/devices/mouse_input.hpp"
-#include "steadyhand/devices/spacenav_input.hpp"
+#include "steadyhand/devices/mouse_device.hpp"
+#include "steadyhand/devices/spacenav_device.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/session.hpp"
 

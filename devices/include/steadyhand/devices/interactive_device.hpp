@@ -8,7 +8,7 @@
 /// Game-loop use: `if (auto* d = dynamic_cast<InteractiveDevice*>(device.get()))` then, for
 /// every SDL event, d->feed(event), and once per frame d->update(frame_seconds).
 #include "steadyhand/devices/device.hpp"
-#include "steadyhand/devices/handover.hpp"
+#include "steadyhand/devices/haptic/handover.hpp"
 #include "steadyhand/engine/session.hpp"
 
 #include <cstdint>

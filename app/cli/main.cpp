@@ -1,0 +1,3 @@
+#include "steadyhand/cli/cli.hpp"
+
+int main(int argc, char** argv) { return sh::run_cli(argc, argv); }

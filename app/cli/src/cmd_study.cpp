@@ -1,0 +1,330 @@
+#include "steadyhand/engine/assets.hpp"
+#include "steadyhand/render/boxplot.hpp"
+#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/study/stats.hpp"
+#include "steadyhand/study/study.hpp"
+#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/base/atomic_file.hpp"
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/number_format.hpp"
+#include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/replays/format.hpp"
+#include "steadyhand/replays/writer.hpp"
+#include "steadyhand/engine/rng.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace sh {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kCalibration =
+    "The simulated participants come from the default ParticipantPopulation "
+    "(devices/include/steadyhand/devices/participant.hpp). Its ranges were calibrated against the "
+    "paper's unconstrained (UC) row only: a realistic unassisted difficulty. The other four rows are "
+    "predictions of the model: nothing was tuned to match them.";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(p.string() + ": cannot open");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  AtomicFile f(p.string());
+  f.write(text);
+  f.commit();
+}
+
+// The study's own description, kept beside the results so that shards can be merged and checked.
+std::string options_json(const StudyOptions& o) {
+  nlohmann::ordered_json j;
+  j["participants"] = o.participants;
+  j["pathways"] = o.pathways;
+  j["seed"] = o.seed;
+  j["deformation_speed_mm_s"] = o.deformation_speed_mm_s;
+  j["theta"] = o.theta ? nlohmann::ordered_json(*o.theta) : nlohmann::ordered_json(nullptr);
+  j["shard_index"] = o.shard_index;
+  j["shard_count"] = o.shard_count;
+  return j.dump(2) + "\n";
+}
+
+StudyOptions parse_options_json(const std::string& text, const std::string& name) {
+  StudyOptions o;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    o.participants = j.at("participants").get<int>();
+    o.pathways = j.at("pathways").get<int>();
+    o.seed = j.at("seed").get<std::uint64_t>();
+    o.deformation_speed_mm_s = j.at("deformation_speed_mm_s").get<double>();
+    if (!j.at("theta").is_null()) o.theta = j.at("theta").get<double>();
+    o.shard_index = j.at("shard_index").get<int>();
+    o.shard_count = j.at("shard_count").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(name + ": not a study.json (" + e.what() + ")");
+  }
+  return o;
+}
+
+void write_outputs(const StudyOptions& o, std::vector<StudyRow> rows, const fs::path& dir) {
+  fs::create_directories(dir);
+  write_text(dir / "study.json", options_json(o));
+  write_text(dir / "runs.csv", runs_csv(rows));
+  write_text(dir / "summary.json", summary_json(o, rows));
+  write_text(dir / "report.md", report_md(o, rows, kCalibration));
+  // Box plots per method, with the paper's means as markers.
+  const double paper_sep[] = {0.14, 1.20, 0.17, 1.06, 1.57}, paper_con[] = {82.2, 23.4, 82.1, 34.0, 12.8};
+  std::vector<BoxSeries> sep, con;
+  for (Method m : o.methods) {
+    std::vector<double> s, c;
+    for (const StudyRow& r : rows)
+      if (r.job.method == m) s.push_back(r.result.mean_separation_mm), c.push_back(r.result.contact_percent);
+    sep.push_back({std::string(method_name(m)), stats::box_stats(s), paper_sep[static_cast<int>(m)]});
+    con.push_back({std::string(method_name(m)), stats::box_stats(c), paper_con[static_cast<int>(m)]});
+  }
+  render::write_png((dir / "separation.png").string(), box_plot("Mean ring-pathway separation per run", "separation (mm)", sep));
+  render::write_png((dir / "contact.png").string(), box_plot("Contact percentage per run", "contact (%)", con));
+}
+
+void print_progress(std::size_t done, std::size_t total, std::chrono::steady_clock::time_point t0) {
+  if (!::isatty(STDERR_FILENO)) return;
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double left = done ? el * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+  constexpr int kBar = 30;
+  const int fill = total ? static_cast<int>(kBar * done / total) : kBar;
+  std::fprintf(stderr, "\rstudy [%.*s%*s] %zu/%zu runs, %.0f s elapsed, ~%.0f s left ", fill,
+               "##############################", kBar - fill, "", done, total, el, left);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, const fs::path& out_dir) {
+  std::vector<PathwaySpec> specs;
+  for (int w = 1; w <= s.pathways; ++w) specs.push_back(load_pathway_spec(builtin_pathway_path(w, assets)));
+  const ParticipantPopulation population;
+  const auto run = [&](const StudyJob& j) {
+    SessionConfig cfg;
+    cfg.pathway = specs[static_cast<std::size_t>(j.pathway - 1)];
+    cfg.pathway.walk.speed_mm_s = s.deformation_speed_mm_s;
+    cfg.method = j.method;
+    if (s.theta) cfg.params.theta = *s.theta;
+    // The same wire walk for every method of a (participant, pathway): a paired design.
+    cfg.seed = Rng::derive(s.seed, 1000u * static_cast<std::uint64_t>(j.participant) + j.pathway);
+    cfg.rules.timeout_s = 120.0;
+    const ParticipantParams params = population.sample(s.seed, static_cast<std::uint64_t>(j.participant));
+    cfg.input = InputKind::HandTarget;
+    // The same loop as run_participant, with every tick recorded so that any run can be replayed
+    // and rendered: runs/p<P>-w<W>-<METHOD>.shreplay beside runs.csv.
+    Session session(cfg);
+    const double dt = session.model().params.dt;
+    ScriptedParticipant participant(params, participant_seed(s.seed, static_cast<std::uint64_t>(j.participant)), dt);
+    const std::string rel = "runs/p" + std::to_string(j.participant + 1) + "-w" + std::to_string(j.pathway) + "-" +
+                            std::string(method_name(j.method)) + ".shreplay";
+    RecordingOptions ro;
+    ro.path = (out_dir / rel).string();
+    ro.header.device = "scripted";
+    ro.header.device_settings = {{"participant", static_cast<double>(j.participant)}};
+    ro.header.program_version = STEADYHAND_VERSION;
+    ro.zstd_level = 3;  // many files at once: fast compression
+    // A batch run is re-run, not recovered, after a crash: sync once at close, not every chunk,
+    // and give the writer a 32 s ring so the session (~10x faster than real time) rarely waits.
+    ro.sync_chunks = false;
+    ro.ring_capacity = 1u << 15;
+    RecordingWriter writer(cfg, ro);
+    TickInput in;
+    while (!session.finished()) {
+      in.pose = participant.next(session, dt);
+      const TickRecord rec = make_tick_record(in, session.step(in));
+      if (!writer.push_waiting(rec)) throw InputError(ro.path + ": recording failed");
+    }
+    writer.close();
+    const Metrics& m = session.metrics();
+    StudyResult res;
+    res.completed = session.phase() == Phase::Completed;
+    res.mean_separation_mm = m.mean_separation_mm();
+    res.contact_percent = m.contact_percent();
+    res.mean_power_mW = m.mean_power_mW();
+    res.energy_absorbed_mJ = m.energy_absorbed_mJ;
+    res.completion_s = m.completion_s;
+    res.replay = rel;
+    res.state_hash = session.state_hash();
+    return res;
+  };
+  fs::create_directories(out_dir / "runs");
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<StudyRow> rows =
+      run_study(s, run, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
+  write_outputs(s, rows, out_dir);
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("study: %zu runs in %.1f s -> %s/{runs.csv,summary.json,report.md,separation.png,contact.png}\n",
+              rows.size(), el, out_dir.string().c_str());
+  return rows;
+}
+
+// The comparison of a sweep: one row per value, one column pair per method.
+std::string sweep_md(const StudyOptions& base, const std::vector<std::pair<std::string, std::vector<StudyRow>>>& results,
+    bool theta) {
+  std::ostringstream md;
+  md << "# steadyhand study sweep: " << (theta ? "apex angle theta (DFC6)" : "deformation speed") << "\n\n";
+  md << base.participants << " participants x " << base.pathways << " pathways per study; each study's full report is in its folder.\n\n";
+  md << "| " << (theta ? "theta" : "speed") << " |";
+  for (Method m : base.methods) md << " " << method_name(m) << " separation (mm) | " << method_name(m) << " contact (%) |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < base.methods.size(); ++i) md << "---|---|";
+  md << "\n";
+  for (const auto& [label, rows] : results) {
+    md << "| " << label.substr(label.find('-') + 1) << " |";
+    for (Method m : base.methods) {
+      std::vector<double> sep, con;
+      for (const StudyRow& r : rows)
+        if (r.job.method == m) sep.push_back(r.result.mean_separation_mm), con.push_back(r.result.contact_percent);
+      char b[96];
+      std::snprintf(b, sizeof b, " %.2f ± %.2f | %.1f ± %.1f |", stats::mean(sep), stats::stdev(sep), stats::mean(con),
+   stats::stdev(con));
+      md << b;
+    }
+    md << "\n";
+  }
+  if (!theta)
+    md << "\nThe paper predicts that faster deformation widens the gap between FC6 and the methods with redirection (DFC3T, DFC6).\n";
+  return md.str();
+}
+
+}  // namespace
+
+void add_study_command(CLI::App& app, CommandList& out) {
+  struct Opts {
+    StudyOptions study;
+    std::string out, shard, assets;
+    std::optional<double> theta;
+    std::vector<double> speeds, theta_sweep;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* c = app.add_subcommand(
+      "study", "Re-run the paper's experiment with simulated participants: participants x pathways x the five "
+               "methods, in a randomised order per participant, in parallel; writes runs.csv, summary.json, "
+               "report.md, separation.png and contact.png.");
+  c->add_option("--participants", o->study.participants, "Simulated participants")->capture_default_str()->check(CLI::Range(1, 1000));
+  c->add_option("--pathways", o->study.pathways, "Built-in pathways 1..N")->capture_default_str()->check(CLI::Range(1, kBuiltinPathwayCount));
+  c->add_option("--seed", o->study.seed, "Study seed")->capture_default_str();
+  c->add_option("--deformation-speed", o->study.deformation_speed_mm_s, "Control-point speed of the wire's walk, mm/s")
+      ->capture_default_str()->check(CLI::Range(0.0, 500.0));
+  c->add_option("--theta", o->theta, "Apex angle for DFC3T, DFC3R and DFC6, rad in [0, pi/2] (default 0.4)");
+  c->add_option("--speeds", o->speeds, "Sweep: one study per deformation speed (mm/s), e.g. --speeds 10,20,40")
+      ->delimiter(',');
+  c->add_option("--theta-sweep", o->theta_sweep, "Sweep: one DFC6 study per apex angle (rad), e.g. --theta-sweep 0,0.2,0.4,0.8")
+      ->delimiter(',')->excludes("--speeds");
+  c->add_option("--jobs,-j", o->study.jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, 256));
+  c->add_option("--shard", o->shard, "Run share I of N (I/N, 0-based) for a sweep over several machines");
+  c->add_option("--assets", o->assets, "Assets folder");
+  c->add_option("--out", o->out, "Output folder")->required();
+  out.push_back({c, [o] {
+                   StudyOptions s = o->study;
+                   if (o->theta) {
+                     DfcParams p;
+                     p.theta = *o->theta;
+                     if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta: " + e);
+                     s.theta = o->theta;
+                   }
+                   if (!o->shard.empty()) {
+                     int i = -1, n = -1;
+                     char tail = 0;
+                     if (std::sscanf(o->shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n)
+                       throw InputError("--shard '" + o->shard + "': expected I/N with 0 <= I < N, e.g. 0/4");
+                     s.shard_index = i;
+                     s.shard_count = n;
+                   }
+                   const std::string assets = assets_dir(o->assets);
+                   if (o->speeds.empty() && o->theta_sweep.empty()) {
+                     execute(s, assets, o->out);
+                     return 0;
+                   }
+                   // A sweep: one study per value in its own folder, and a comparison in sweep.md.
+                   std::vector<std::pair<std::string, std::vector<StudyRow>>> results;
+                   StudyOptions base = s;
+                   if (!o->theta_sweep.empty()) base.methods.assign(1, Method::DFC6);
+                   const std::vector<double>& values = o->speeds.empty() ? o->theta_sweep : o->speeds;
+                   for (double v : values) {
+                     StudyOptions one = base;
+                     std::string label;
+                     if (o->speeds.empty()) {
+                       DfcParams p;
+                       p.theta = v;
+                       if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta-sweep: " + e);
+                       one.theta = v;
+                       label = "theta-" + format_double(v);
+                     } else {
+                       if (!(v >= 0 && v <= 500)) throw InputError("--speeds: " + format_double(v) + " is not in [0, 500] mm/s");
+                       one.deformation_speed_mm_s = v;
+                       label = "speed-" + format_double(v);
+                     }
+                     results.emplace_back(label, execute(one, assets, fs::path(o->out) / label));
+                   }
+                   write_text(fs::path(o->out) / "sweep.md", sweep_md(base, results, o->speeds.empty()));
+                   std::printf("study: sweep of %zu studies -> %s/sweep.md\n", results.size(), o->out.c_str());
+                   return 0;
+                 }});
+
+  // study-merge
+  auto m = std::make_shared<std::pair<std::vector<std::string>, std::string>>();
+  CLI::App* mc = app.add_subcommand("study-merge", "Combine the output folders of `study --shard I/N` runs into the "
+                                                   "files one machine would have written.");
+  mc->add_option("dirs", m->first, "Shard output folders")->required();
+  mc->add_option("--out", m->second, "Output folder")->required();
+  out.push_back({mc, [m] {
+                   std::optional<StudyOptions> base;
+                   std::vector<StudyRow> rows;
+                   std::vector<bool> seen;
+                   for (const std::string& d : m->first) {
+                     StudyOptions so = parse_options_json(slurp(fs::path(d) / "study.json"), d + "/study.json");
+                     if (!base) {
+                       base = so;
+                       seen.assign(static_cast<std::size_t>(so.shard_count), false);
+                     }
+                     if (so.participants != base->participants || so.pathways != base->pathways || so.seed != base->seed ||
+                         so.deformation_speed_mm_s != base->deformation_speed_mm_s || so.theta != base->theta ||
+                         so.shard_count != base->shard_count)
+                       throw InputError(d + "/study.json: a shard of a different study than " + m->first.front());
+                     if (seen[static_cast<std::size_t>(so.shard_index)])
+                       throw InputError(d + ": shard " + std::to_string(so.shard_index) + " given twice");
+                     seen[static_cast<std::size_t>(so.shard_index)] = true;
+                     for (StudyRow& r : parse_runs_csv(slurp(fs::path(d) / "runs.csv"), d + "/runs.csv")) {
+                       // The recordings come along, so the merged runs.csv points at files that exist.
+                       if (!r.result.replay.empty()) {
+                         const fs::path from = fs::path(d) / r.result.replay, to = fs::path(m->second) / r.result.replay;
+                         if (!fs::exists(from)) throw InputError(from.string() + ": recording named in runs.csv is missing");
+                         fs::create_directories(to.parent_path());
+                         fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+                       }
+                       rows.push_back(r);
+                     }
+                   }
+                   for (std::size_t i = 0; i < seen.size(); ++i)
+                     if (!seen[i]) throw InputError("study-merge: shard " + std::to_string(i) + "/" + std::to_string(seen.size()) + " is missing");
+                   StudyOptions whole = *base;
+                   whole.shard_index = 0;
+                   whole.shard_count = 1;
+                   // Canonical order: (participant, pathway, method).
+                   const auto key = [&](const StudyRow& r) {
+                     return (r.job.participant * whole.pathways + (r.job.pathway - 1)) * 5 + static_cast<int>(r.job.method);
+                   };
+                   std::sort(rows.begin(), rows.end(), [&](const StudyRow& a, const StudyRow& b) { return key(a) < key(b); });
+                   write_outputs(whole, rows, m->second);
+                   std::printf("study-merge: %zu runs from %zu shards -> %s\n", rows.size(), m->first.size(), m->second.c_str());
+                   return 0;
+                 }});
+}
+
+}  // namespace sh

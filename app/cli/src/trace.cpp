@@ -1,0 +1,155 @@
+#include "steadyhand/cli/trace.hpp"
+
+#include "steadyhand/base/atomic_file.hpp"
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/number_format.hpp"
+#include "steadyhand/engine/params_file.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace sh {
+
+namespace {
+
+constexpr std::array<const char*, 15> kColumns = {"tick", "x",  "y",   "z",   "qw",  "qx",  "qy", "qz",
+                                                  "tx",   "ty", "tz", "tqw", "tqx", "tqy", "tqz"};
+
+std::string at(const std::string& name, std::size_t line) { return name + ":" + std::to_string(line) + ": "; }
+
+std::string col(std::size_t c) {
+  return "column " + std::to_string(c + 1) + " (" + kColumns[c] + ")";
+}
+
+std::string quote(std::string_view s) {
+  constexpr std::size_t kMax = 40;
+  return "'" + std::string(s.substr(0, kMax)) + (s.size() > kMax ? "...'" : "'");
+}
+
+Quat checked_quat(const std::array<double, 15>& v, std::size_t c0, const std::string& where) {
+  const double n = std::sqrt(v[c0] * v[c0] + v[c0 + 1] * v[c0 + 1] + v[c0 + 2] * v[c0 + 2] + v[c0 + 3] * v[c0 + 3]);
+  if (!(std::fabs(n - 1.0) <= 1e-6)) {
+    std::ostringstream s;
+    s.precision(17);
+    s << where << "columns " << c0 + 1 << "-" << c0 + 4 << " (" << kColumns[c0] << ".." << kColumns[c0 + 3]
+      << "): quaternion norm " << n << " is off from 1 by more than 1e-6";
+    throw InputError(s.str());
+  }
+  return Quat(v[c0] / n, v[c0 + 1] / n, v[c0 + 2] / n, v[c0 + 3] / n);
+}
+
+}  // namespace
+
+std::vector<TraceRow> parse_trace_csv(const std::string& text, const std::string& name) {
+  std::vector<TraceRow> rows;
+  std::size_t pos = 0;
+  std::size_t line_no = 0;
+  bool header_seen = false;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    const bool has_lf = end != std::string::npos;
+    if (!has_lf) end = text.size();
+    std::string_view line(text.data() + pos, end - pos);
+    pos = has_lf ? end + 1 : end;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+
+    if (!header_seen) {
+      if (line != kTraceInputHeader)
+        throw InputError(at(name, line_no) + "the header must be exactly '" + kTraceInputHeader + "', found " +
+                         quote(line));
+      header_seen = true;
+      continue;
+    }
+    if (line.empty()) throw InputError(at(name, line_no) + "empty line (expected 15 columns)");
+
+    std::array<std::string_view, 15> fields;
+    std::size_t n = 0;
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t comma = line.find(',', start);
+      const std::string_view f = line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
+      if (n < fields.size()) fields[n] = f;
+      ++n;
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+    if (n != fields.size())
+      throw InputError(at(name, line_no) + std::to_string(n) + " columns, expected 15 (" +
+                       (n < fields.size() ? "missing " + col(n) : "extra column " + std::to_string(16)) + ")");
+
+    std::array<double, 15> v{};
+    for (std::size_t c = 0; c < fields.size(); ++c) {
+      const std::optional<double> d = parse_double(fields[c]);
+      if (!d) throw InputError(at(name, line_no) + col(c) + ": " + quote(fields[c]) + " is not a number");
+      if (!std::isfinite(*d)) throw InputError(at(name, line_no) + col(c) + ": " + quote(fields[c]) + " is not finite");
+      v[c] = *d;
+    }
+    TraceRow r;
+    if (v[0] != std::floor(v[0]) || std::fabs(v[0]) > 9.0e15)
+      throw InputError(at(name, line_no) + col(0) + ": " + quote(fields[0]) + " is not an integer tick");
+    r.tick = static_cast<std::int64_t>(v[0]);
+    if (!rows.empty() && r.tick != rows.back().tick + 1)
+      throw InputError(at(name, line_no) + col(0) + ": tick " + std::to_string(r.tick) + " does not follow tick " +
+                       std::to_string(rows.back().tick) + " (ticks must be consecutive)");
+    r.tool.p = Vec3(v[1], v[2], v[3]);
+    r.tool.q = checked_quat(v, 4, at(name, line_no));
+    r.target.p = Vec3(v[8], v[9], v[10]);
+    r.target.q = checked_quat(v, 11, at(name, line_no));
+    rows.push_back(r);
+  }
+  if (!header_seen) throw InputError(name + ": empty file (expected the header '" + kTraceInputHeader + "')");
+  return rows;
+}
+
+TraceSummary run_trace(const TraceOptions& opt) {
+  DfcParams params = opt.params_file.empty() ? DfcParams{} : load_dfc_params(opt.params_file);
+  if (opt.theta) {
+    if (opt.method == Method::FC6)
+      throw InputError("--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
+    if (opt.method == Method::UC) throw InputError("--theta: UC renders no constraint, so it has no apex angle");
+    params.theta = *opt.theta;
+    if (std::string e = validation_error(params); !e.empty()) throw InputError("--theta: " + e);
+  }
+  const DfcModel model = DfcModel::make(opt.method, params);
+
+  std::ifstream in(opt.input, std::ios::binary);
+  if (!in) throw InputError(opt.input + ": cannot open the input file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::vector<TraceRow> rows = parse_trace_csv(ss.str(), opt.input);
+
+  TraceSummary sum;
+  sum.theta = model.theta;
+  std::string out;
+  out.reserve(64 + rows.size() * 200);
+  out += kTraceOutputHeader;
+  out += '\n';
+  DfcState state;
+  for (const TraceRow& r : rows) {
+    const DfcOutput o = dfc_step(model, state, r.tool, r.target);
+    out += std::to_string(r.tick);
+    for (const Vec3* v : std::array<const Vec3*, 4>{&o.wrench.force, &o.wrench.torque, &state.z_t, &state.z_r})
+      for (int i = 0; i < 3; ++i) {
+        out += ',';
+        append_double(out, (*v)[i]);
+      }
+    out += '\n';
+    sum.peak_force_N = std::max(sum.peak_force_N, o.wrench.force.norm());
+    sum.peak_torque_Nmm = std::max(sum.peak_torque_Nmm, o.wrench.torque.norm());
+    sum.max_stored_mJ = std::max(sum.max_stored_mJ, state.energy.stored_mJ);
+  }
+  sum.ticks = rows.size();
+  sum.work_mJ = state.energy.work_mJ;
+  sum.dissipated_mJ = state.energy.dissipated_mJ;
+
+  AtomicFile file(opt.output);
+  file.write(out);
+  file.commit();
+  return sum;
+}
+
+}  // namespace sh

@@ -1,0 +1,138 @@
+#include "steadyhand/game/play_recording.hpp"
+
+#include "steadyhand/base/errors.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <system_error>
+#include <thread>
+
+namespace sh {
+
+namespace fs = std::filesystem;
+
+std::string play_recording_name(std::time_t t, const std::string& pathway_name, const std::string& method_label) {
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  std::string slug;
+  for (const char c : pathway_name) {
+    const char l = (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+    const bool keep = (l >= 'a' && l <= 'z') || (l >= '0' && l <= '9');
+    if (keep) slug += l;
+    else if (!slug.empty() && slug.back() != '-') slug += '-';
+  }
+  while (!slug.empty() && slug.back() == '-') slug.pop_back();
+  if (slug.empty()) slug = "pathway";
+  return std::string("play-") + stamp + "-" + slug + "-" + method_label + ".shreplay";
+}
+
+std::string unique_recording_path(const std::string& dir, const std::string& name) {
+  const fs::path base = fs::path(dir) / name;
+  const auto taken = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::exists(p, ec) || fs::exists(fs::path(p.string() + ".partial"), ec);
+  };
+  if (!taken(base)) return base.string();
+  const std::string stem = base.stem().string(), ext = base.extension().string();
+  for (int k = 2;; ++k) {
+    const fs::path p = fs::path(dir) / (stem + "-" + std::to_string(k) + ext);
+    if (!taken(p)) return p.string();
+  }
+}
+
+std::string RecordingSummary::describe() const {
+  if (complete) return "recording " + path + " (" + std::to_string(ticks) + " ticks)";
+  return "recording INCOMPLETE: " + std::to_string(dropped) + " ticks lost (the record queue was full); " + path +
+         " holds the first " + std::to_string(ticks) + " ticks only";
+}
+
+PlayRecorder::PlayRecorder(const SessionConfig& config, const std::string& method_label, const std::string& dir,
+                           const std::string& device,
+                           std::vector<std::pair<std::string, double>> device_settings, std::time_t now) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the recordings folder: " + ec.message());
+  path_ = unique_recording_path(dir, play_recording_name(now, config.pathway.name, method_label));
+  RecordingOptions ro;
+  ro.path = path_;
+  ro.header.device = device;
+  ro.header.device_settings = std::move(device_settings);
+  ro.header.program_version = STEADYHAND_VERSION;
+  // 16384 records: as much slack as the haptic thread's queue, so a slow disk never drops first.
+  ro.ring_capacity = 1u << 14;
+  writer_ = std::make_unique<RecordingWriter>(config, ro);
+}
+
+PlayRecorder::~PlayRecorder() = default;  // without close(): the .partial file stays (cut off)
+
+bool PlayRecorder::accept(const TickRecord& r) noexcept {
+  if (gap_) {
+    ++lost_;
+    return true;
+  }
+  if (r.tick != next_tick_) {
+    // A record is missing: the file ends before it; everything from here on is lost.
+    gap_ = true;
+    lost_ += r.tick - next_tick_ + 1;
+    return true;
+  }
+  if (!writer_->push(r)) return false;
+  ++next_tick_;
+  return true;
+}
+
+void PlayRecorder::drain(RecordQueueSink& sink) noexcept {
+  if (held_) {
+    if (!accept(*held_)) return;
+    held_.reset();
+  }
+  HapticTickRecord h;
+  while (sink.pop(h)) {
+    if (!accept(h.replay)) {
+      held_ = h.replay;
+      return;
+    }
+  }
+}
+
+void PlayRecorder::push_waiting(const TickRecord& r) {
+  while (!accept(r)) {
+    if (writer_->failed()) return;  // close() reports the error
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+RecordingSummary PlayRecorder::close(RecordQueueSink* sink) {
+  RecordingSummary s;
+  if (closed_) return s;
+  closed_ = true;
+  // Whatever is still queued: wait for room, the producer has stopped.
+  if (held_) {
+    push_waiting(*held_);
+    held_.reset();
+  }
+  if (sink) {
+    HapticTickRecord h;
+    while (sink->pop(h)) push_waiting(h.replay);
+  }
+  writer_->close();
+  s.ticks = writer_->ticks_pushed();
+  // Ticks the sink dropped at the very end leave no later record to reveal the gap: count them.
+  const std::uint64_t sink_dropped = sink ? sink->dropped() : 0;
+  s.dropped = std::max(lost_, sink_dropped);
+  s.complete = s.dropped == 0;
+  s.path = path_;
+  if (!s.complete) {
+    fs::path p(path_);
+    const fs::path bad = p.parent_path() / (p.stem().string() + "-incomplete" + p.extension().string());
+    std::error_code ec;
+    fs::rename(p, bad, ec);
+    if (!ec) s.path = bad.string();
+  }
+  return s;
+}
+
+}  // namespace sh

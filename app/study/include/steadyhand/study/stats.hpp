@@ -1,0 +1,56 @@
+#pragma once
+/// The statistics of the paper's section IV: descriptive statistics, one-way ANOVA and Tukey's
+/// honest significant difference (Tukey–Kramer for unequal group sizes), with the F and
+/// studentised-range distributions computed in the project.
+#include "steadyhand/base/box_stats.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sh::stats {
+
+double mean(const std::vector<double>& x);
+/// Sample standard deviation (n − 1 in the denominator); 0 for fewer than 2 values.
+double stdev(const std::vector<double>& x);
+/// Linear-interpolation quantile (type 7, as R's default), q in [0, 1].
+double quantile(std::vector<double> x, double q);
+/// Tukey's box: quartiles (type 7), whiskers at the most extreme values within 1.5 IQR.
+BoxStats box_stats(const std::vector<double>& values);
+
+/// Regularised incomplete beta function I_x(a, b), a, b > 0, x in [0, 1].
+double incomplete_beta(double a, double b, double x);
+
+/// CDF of the F distribution with d1, d2 degrees of freedom.
+double f_cdf(double f, double d1, double d2);
+
+/// CDF of the studentised range q for k means and df degrees of freedom of the error variance
+/// (df = +inf allowed: the range of k standard normals). Accurate to ~1e-6 for k in [2, 100].
+double ptukey(double q, int k, double df);
+
+/// The q with ptukey(q, k, df) = p, by bisection.
+double qtukey(double p, int k, double df);
+
+struct Anova {
+  double f = 0.0;
+  double df_between = 0.0;
+  double df_within = 0.0;
+  double ms_between = 0.0;
+  double ms_within = 0.0;
+  double p = 1.0;
+};
+
+/// One-way ANOVA over groups (each with ≥ 1 value; ≥ 2 groups; more values than groups).
+/// Throws std::invalid_argument otherwise.
+Anova one_way_anova(const std::vector<std::vector<double>>& groups);
+
+struct TukeyPair {
+  int a = 0, b = 0;        ///< group indices, a < b
+  double diff = 0.0;       ///< mean[b] − mean[a]
+  double q = 0.0;          ///< studentised range statistic
+  double p = 1.0;          ///< adjusted p-value
+};
+
+/// Tukey's HSD (Tukey–Kramer) for every pair of groups, in order (0,1), (0,2), …, (k−2, k−1).
+std::vector<TukeyPair> tukey_hsd(const std::vector<std::vector<double>>& groups);
+
+}  // namespace sh::stats

@@ -1,0 +1,236 @@
+#include "steadyhand/study/stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace sh::stats {
+
+double mean(const std::vector<double>& x) {
+  if (x.empty()) return 0.0;
+  double s = 0.0;
+  for (double v : x) s += v;
+  return s / static_cast<double>(x.size());
+}
+
+double stdev(const std::vector<double>& x) {
+  if (x.size() < 2) return 0.0;
+  const double m = mean(x);
+  double s = 0.0;
+  for (double v : x) s += (v - m) * (v - m);
+  return std::sqrt(s / static_cast<double>(x.size() - 1));
+}
+
+double quantile(std::vector<double> x, double q) {
+  if (x.empty()) return 0.0;
+  std::sort(x.begin(), x.end());
+  const double h = (static_cast<double>(x.size()) - 1.0) * q;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, x.size() - 1);
+  return x[lo] + (h - static_cast<double>(lo)) * (x[hi] - x[lo]);
+}
+
+namespace {
+
+// Continued fraction of the incomplete beta function (modified Lentz's method).
+double beta_cf(double a, double b, double x) {
+  constexpr double kTiny = 1e-300;
+  double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
+  if (std::fabs(d) < kTiny) d = kTiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m <= 10000; ++m) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((a - 1.0 + m2) * (a + m2));
+    d = 1.0 + aa * d;
+    if (std::fabs(d) < kTiny) d = kTiny;
+    c = 1.0 + aa / c;
+    if (std::fabs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    h *= d * c;
+    aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + 1.0 + m2));
+    d = 1.0 + aa * d;
+    if (std::fabs(d) < kTiny) d = kTiny;
+    c = 1.0 + aa / c;
+    if (std::fabs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::fabs(del - 1.0) < 1e-15) break;
+  }
+  return h;
+}
+
+// Gauss–Legendre nodes and weights on [−1, 1] (Newton iteration on the Legendre polynomial).
+struct GaussLegendre {
+  std::vector<double> x, w;
+  explicit GaussLegendre(int n) : x(static_cast<std::size_t>(n)), w(static_cast<std::size_t>(n)) {
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
+      double dp = 0.0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1.0, p1 = 0.0;
+        for (int j = 1; j <= n; ++j) {
+          const double p2 = p1;
+          p1 = p0;
+          p0 = ((2.0 * j - 1.0) * z * p1 - (j - 1.0) * p2) / j;
+        }
+        dp = n * (z * p0 - p1) / (z * z - 1.0);
+        const double dz = p0 / dp;
+        z -= dz;
+        if (std::fabs(dz) < 1e-16) break;
+      }
+      x[static_cast<std::size_t>(i)] = z;
+      w[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+  }
+  // ∫_a^b f over `panels` equal panels.
+  template <class F>
+  double integrate(F&& f, double a, double b, int panels) const {
+    double s = 0.0;
+    const double h = (b - a) / panels;
+    for (int p = 0; p < panels; ++p) {
+      const double c = a + (p + 0.5) * h;
+      for (std::size_t i = 0; i < x.size(); ++i) s += w[i] * f(c + 0.5 * h * x[i]);
+    }
+    return 0.5 * h * s;
+  }
+};
+
+const GaussLegendre& gl() {
+  static const GaussLegendre g(16);
+  return g;
+}
+
+double phi(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * std::numbers::pi); }
+double Phi(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
+
+// CDF of the range of k independent standard normals: k ∫ φ(z) [Φ(z) − Φ(z − w)]^{k−1} dz.
+double prange(double w, int k) {
+  if (w <= 0.0) return 0.0;
+  const double v = gl().integrate(
+      [&](double z) {
+        const double d = Phi(z) - Phi(z - w);
+        return d > 0 ? phi(z) * std::pow(d, k - 1) : 0.0;
+      },
+      -8.5, 8.5 + w, 10);
+  return std::min(1.0, k * v);
+}
+
+}  // namespace
+
+double incomplete_beta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double lbeta = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
+  // The continued fraction converges fast for x < (a+1)/(a+b+2); use the symmetry otherwise.
+  if (x < (a + 1.0) / (a + b + 2.0)) return std::exp(lbeta) * beta_cf(a, b, x) / a;
+  return 1.0 - std::exp(lbeta) * beta_cf(b, a, 1.0 - x) / b;
+}
+
+double f_cdf(double f, double d1, double d2) {
+  if (f <= 0.0) return 0.0;
+  return incomplete_beta(0.5 * d1, 0.5 * d2, d1 * f / (d1 * f + d2));
+}
+
+double ptukey(double q, int k, double df) {
+  if (q <= 0.0) return 0.0;
+  if (std::isinf(df) || df > 50000) return prange(q, k);
+  // Average the range CDF over s = sqrt(χ²_df / df), whose density is
+  // df^{df/2} s^{df−1} e^{−df s²/2} / (Γ(df/2) 2^{df/2−1}).
+  const double ln_c = 0.5 * df * std::log(df) - std::lgamma(0.5 * df) - (0.5 * df - 1.0) * std::log(2.0);
+  const auto density = [&](double s) {
+    return s > 0 ? std::exp(ln_c + (df - 1.0) * std::log(s) - 0.5 * df * s * s) : 0.0;
+  };
+  const double sd = 1.0 / std::sqrt(2.0 * df);
+  const double lo = std::max(0.0, 1.0 - 12.0 * sd), hi = 1.0 + 12.0 * sd + (df < 10 ? 6.0 : 0.0);
+  const double v = gl().integrate([&](double s) { return density(s) * prange(q * s, k); }, lo, hi, 8);
+  return std::clamp(v, 0.0, 1.0);
+}
+
+double qtukey(double p, int k, double df) {
+  double lo = 0.0, hi = 1.0;
+  while (ptukey(hi, k, df) < p) hi *= 2.0;
+  // 40 halvings: far below the 1e-3 of published tables.
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ptukey(mid, k, df) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+Anova one_way_anova(const std::vector<std::vector<double>>& groups) {
+  std::size_t n = 0;
+  double grand = 0.0;
+  for (const auto& g : groups) {
+    if (g.empty()) throw std::invalid_argument("one_way_anova: an empty group");
+    n += g.size();
+    for (double v : g) grand += v;
+  }
+  const std::size_t k = groups.size();
+  if (k < 2 || n <= k) throw std::invalid_argument("one_way_anova: needs >= 2 groups and more values than groups");
+  grand /= static_cast<double>(n);
+  double ssb = 0.0, ssw = 0.0;
+  for (const auto& g : groups) {
+    const double m = mean(g);
+    ssb += static_cast<double>(g.size()) * (m - grand) * (m - grand);
+    for (double v : g) ssw += (v - m) * (v - m);
+  }
+  Anova a;
+  a.df_between = static_cast<double>(k - 1);
+  a.df_within = static_cast<double>(n - k);
+  a.ms_between = ssb / a.df_between;
+  a.ms_within = ssw / a.df_within;
+  a.f = a.ms_within > 0 ? a.ms_between / a.ms_within : std::numeric_limits<double>::infinity();
+  // The upper tail directly, I_{d2/(d2 + d1 F)}(d2/2, d1/2): 1 − cdf would round tiny p to 0.
+  a.p = std::isinf(a.f) ? 0.0
+                        : incomplete_beta(0.5 * a.df_within, 0.5 * a.df_between,
+                                          a.df_within / (a.df_within + a.df_between * a.f));
+  return a;
+}
+
+std::vector<TukeyPair> tukey_hsd(const std::vector<std::vector<double>>& groups) {
+  const Anova a = one_way_anova(groups);
+  const int k = static_cast<int>(groups.size());
+  std::vector<TukeyPair> out;
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j) {
+      TukeyPair t;
+      t.a = i;
+      t.b = j;
+      const auto& gi = groups[static_cast<std::size_t>(i)];
+      const auto& gj = groups[static_cast<std::size_t>(j)];
+      t.diff = mean(gj) - mean(gi);
+      const double se = std::sqrt(0.5 * a.ms_within * (1.0 / static_cast<double>(gi.size()) + 1.0 / static_cast<double>(gj.size())));
+      t.q = se > 0 ? std::fabs(t.diff) / se : std::numeric_limits<double>::infinity();
+      t.p = std::isinf(t.q) ? 0.0 : 1.0 - ptukey(t.q, k, a.df_within);
+      out.push_back(t);
+    }
+  return out;
+}
+
+BoxStats box_stats(const std::vector<double>& v) {
+  BoxStats b;
+  b.count = v.size();
+  if (v.empty()) return b;
+  b.q1 = quantile(v, 0.25);
+  b.median = quantile(v, 0.5);
+  b.q3 = quantile(v, 0.75);
+  const double iqr = b.q3 - b.q1, lo = b.q1 - 1.5 * iqr, hi = b.q3 + 1.5 * iqr;
+  b.whisker_lo = b.q1;
+  b.whisker_hi = b.q3;
+  for (double x : v) {
+    if (x < lo || x > hi) {
+      b.outliers.push_back(x);
+      continue;
+    }
+    b.whisker_lo = std::min(b.whisker_lo, x);
+    b.whisker_hi = std::max(b.whisker_hi, x);
+  }
+  std::sort(b.outliers.begin(), b.outliers.end());
+  return b;
+}
+
+}  // namespace sh::stats

@@ -1,0 +1,4 @@
+# What every layer shares and that needs nothing but the standard library: the user-input error,
+# whole-file reading and atomic writing, number formatting, the lock-free SPSC queue.
+steadyhand_library(base)
+target_compile_definitions(steadyhand_base PUBLIC STEADYHAND_VERSION="${PROJECT_VERSION}")

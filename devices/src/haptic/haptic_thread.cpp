@@ -1,0 +1,193 @@
+#include "steadyhand/devices/haptic/haptic_thread.hpp"
+
+#include "steadyhand/devices/haptic/monotonic_clock.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace sh {
+
+namespace {
+
+bool state_finite(const DfcState& s) noexcept {
+  return s.z_t.allFinite() && s.z_r.allFinite() && s.x_prev.allFinite() && s.q_prev.coeffs().allFinite();
+}
+
+bool output_finite(const TickOutput& o) noexcept {
+  return all_finite(o.wrench) && all_finite(o.tool) && all_finite(o.target) && std::isfinite(o.progress) &&
+         std::isfinite(o.power_mW) && std::isfinite(o.contact.separation) && std::isfinite(o.contact.penetration);
+}
+
+/// Touches a generous stack area once so its pages are resident (and locked) before the loop.
+[[gnu::noinline]] void prefault_stack() noexcept {
+  volatile char buf[64 * 1024];
+  for (std::size_t i = 0; i < sizeof buf; i += 512) buf[i] = 0;
+}
+
+}  // namespace
+
+HapticThread::HapticThread(std::unique_ptr<Session> session, Device& device, HapticSettings settings)
+    : session_(std::move(session)),
+      device_(device),
+      caps_(device.capabilities()),
+      s_(settings),
+      period_ns_(0),
+      watchdog_(settings.compute_budget_ns, settings.recovery_ticks) {
+  if (!session_) throw std::invalid_argument("HapticThread: no session");
+  if (caps_.input != session_->config().input)
+    throw std::invalid_argument(std::string("HapticThread: device '") + caps_.name + "' gives " +
+                                input_kind_name(caps_.input) + " input but the session expects " +
+                                input_kind_name(session_->config().input));
+  period_ns_ = s_.period_ns > 0 ? s_.period_ns : std::llround(session_->model().params.dt * 1e9);
+  if (period_ns_ <= 0) throw std::invalid_argument("HapticThread: the period must be > 0");
+  if (s_.spin_ns < 0 || s_.spin_ns >= period_ns_)
+    throw std::invalid_argument("HapticThread: spin_ns must be in [0, period)");
+  if (s_.compute_budget_ns <= 0) throw std::invalid_argument("HapticThread: compute_budget_ns must be > 0");
+  if (s_.recovery_ticks < 0) throw std::invalid_argument("HapticThread: recovery_ticks must be >= 0");
+  if (s_.fifo && (s_.fifo_priority < 1 || s_.fifo_priority > 99))
+    throw std::invalid_argument("HapticThread: fifo_priority must be in 1..99");
+  timing_ = std::make_unique<LoopTiming>();
+  snap_ = std::make_unique<TripleBuffer<HapticSnapshot>>();
+}
+
+HapticThread::~HapticThread() { stop(); }
+
+RealtimeStatus HapticThread::start() {
+  if (started_) throw std::logic_error("HapticThread::start: already started");
+  started_ = true;
+  running_.store(true, std::memory_order_release);
+  thread_ = std::thread([this] {
+    // Wait until start() has set the scheduling, so the loop begins under its final policy.
+    while (!go_.load(std::memory_order_acquire)) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    prefault_stack();
+    loop();
+    device_.stop();
+    running_.store(false, std::memory_order_release);
+  });
+  if (s_.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(s_.cpu, &set);
+    pthread_setaffinity_np(thread_.native_handle(), sizeof set, &set);
+  }
+  rt_ = make_realtime(thread_.native_handle(), s_.fifo, s_.fifo_priority, s_.lock_memory);
+  go_.store(true, std::memory_order_release);
+  return rt_;
+}
+
+void HapticThread::stop() noexcept {
+  stop_.store(true, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+const HapticSnapshot& HapticThread::snapshot() noexcept {
+  snap_->update();
+  return snap_->front();
+}
+
+void HapticThread::loop() noexcept {
+  LoopTiming& t = *timing_;
+  LoopCounters& c = t.counters;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Wrench send{};  // the wrench of the previous tick, already saturated or zeroed
+  std::int64_t deadline = monotonic_now_ns() + period_ns_;
+  std::int64_t prev_wake = -1;
+
+  for (;;) {
+    sleep_until_ns(deadline, s_.spin_ns);
+    const std::int64_t wake = monotonic_now_ns();
+    const std::int64_t late = wake - deadline;
+    t.lateness.add(late);
+    c.last_lateness_ns = late;
+    if (late > c.max_lateness_ns) c.max_lateness_ns = late;
+    if (prev_wake >= 0) {
+      t.period.add(wake - prev_wake);
+      t.jitter.add(std::llabs(wake - prev_wake - period_ns_));
+      c.last_period_ns = wake - prev_wake;
+    }
+    prev_wake = wake;
+
+    // 1. The tick boundary: stop, or take at most one command for this tick.
+    if (stop_.load(std::memory_order_acquire)) break;
+    TickInput in;
+    HapticCommand hc;
+    if (commands_.pop(hc)) {
+      if (hc.kind == HapticCommandKind::Stop) break;
+      in.command = to_session_command(hc);
+    }
+
+    // 2.–4. Device exchange and the session step.
+    const DeviceSample sample = device_.exchange(send);
+    in.pose = sample.pose;
+    in.buttons = sample.buttons;
+    // A faulted sample's pose is not trusted: NaN makes the session treat the tick as faulted
+    // (zero wrench, constraint and metrics held), and the recorded input replays the same way.
+    if (sample.fault != DeviceFault::None) in.pose.p = Vec3::Constant(nan);
+    const bool input_non_finite = sample.fault == DeviceFault::None && !all_finite(sample.pose);
+    const TickOutput& out = session_->step(in);
+    Wrench w = saturate(out.wrench, caps_, out.tool.q);
+    const std::int64_t ready = monotonic_now_ns();
+
+    // 5. The watchdog.
+    WatchdogInput wi;
+    wi.tick = out.tick;
+    wi.compute_ns = ready - wake;
+    wi.missed_deadline = ready > deadline + period_ns_;
+    wi.device_fault = sample.fault;
+    wi.device_message = sample.fault != DeviceFault::None ? device_.fault_message() : "";
+    wi.non_finite = input_non_finite || (sample.fault == DeviceFault::None && out.fault) || !output_finite(out) ||
+                    !state_finite(session_->constraint_state());
+    const std::uint32_t reasons = watchdog_.check(wi);
+    if (reasons) w = Wrench{};
+    send = w;
+
+    ++c.ticks;
+    t.compute.add(wi.compute_ns);
+    c.last_compute_ns = wi.compute_ns;
+    if (wi.compute_ns > c.max_compute_ns) c.max_compute_ns = wi.compute_ns;
+    if (reasons & kWatchdogOverrun) ++c.overruns;
+    if (wi.missed_deadline) ++c.missed_deadlines;
+
+    // 6. Hand-over: the record, then the snapshot.
+    if (s_.sink) {
+      HapticTickRecord r;
+      r.replay = make_tick_record(in, out);
+      r.rendered = w;
+      r.watchdog = reasons;
+      r.deadline_ns = deadline;
+      r.wake_ns = wake;
+      s_.sink->on_tick(r);
+    }
+    publish(w, sample.buttons, wake);
+
+    // The next deadline; skip ahead (no burst) past any that have already gone by.
+    deadline += period_ns_;
+    const std::int64_t now = monotonic_now_ns();
+    if (now >= deadline) {
+      const std::int64_t n = (now - deadline) / period_ns_ + 1;
+      deadline += n * period_ns_;
+      c.skipped_deadlines += static_cast<std::uint64_t>(n);
+    }
+  }
+}
+
+void HapticThread::publish(const Wrench& rendered, std::uint32_t buttons, std::int64_t wake) noexcept {
+  HapticSnapshot& s = snap_->back();
+  fill_from_session(s, *session_);
+  s.wake_ns = wake;
+  s.rendered_wrench = rendered;
+  s.buttons = buttons;
+  s.timing = timing_->counters;
+  s.watchdog = watchdog_.status();
+  snap_->publish();
+}
+
+}  // namespace sh

@@ -1,0 +1,30 @@
+#include "steadyhand/engine/session_options.hpp"
+
+#include "steadyhand/engine/assets.hpp"
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/engine/params_file.hpp"
+#include "steadyhand/engine/pathway_spec.hpp"
+
+namespace sh {
+
+Method method_option(const std::string& s) {
+  if (const auto m = parse_method(s)) return *m;
+  throw InputError("--method '" + s + "': unknown method (expected one of " + std::string(method_list()) + ")");
+}
+
+SessionConfig SessionOptions::build() const {
+  SessionConfig c;
+  c.method = method_option(method);
+  c.seed = seed;
+  c.params = params.empty() ? DfcParams{} : load_dfc_params(params);
+  if (theta) {
+    if (c.method == Method::FC6)
+      throw InputError("--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
+    c.params.theta = *theta;
+    if (std::string e = validation_error(c.params); !e.empty()) throw InputError("--theta: " + e);
+  }
+  c.pathway = load_pathway_spec(resolve_pathway(pathway, assets_dir(assets)));
+  return c;
+}
+
+}  // namespace sh

@@ -1,0 +1,61 @@
+#pragma once
+/// Re-simulating a replay file: builds the Session from the recorded configuration, feeds it the
+/// recorded inputs tick by tick and compares the state at every keyframe with the recorded one.
+#include "steadyhand/replays/reader.hpp"
+
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace sh {
+
+struct ReplayOptions {
+  /// Counterfactual: the same recorded inputs through another method. Hashes are not checked
+  /// (the state differs by design).
+  std::optional<Method> method;
+  /// Stop after this many ticks (the whole recording when unset).
+  std::optional<std::uint64_t> until;
+  /// Called after every chunk with (bytes read so far, file size), e.g. for a progress bar.
+  std::function<void(std::uint64_t, std::uint64_t)> progress;
+  /// Called after every stepped tick (export); may be empty.
+  std::function<void(const TickInput&, const TickOutput&)> on_tick;
+  /// Called after every stepped tick with the session itself (rendering); may be empty.
+  std::function<void(const Session&, const TickOutput&)> on_step;
+};
+
+/// The first keyframe whose recorded state differs from the re-simulated one.
+struct ReplayDivergence {
+  std::uint64_t tick = 0;             ///< the keyframe's tick: the divergence is in (last_match, tick]
+  std::optional<std::uint64_t> last_match;  ///< the last keyframe tick that matched
+  std::uint64_t recorded_hash = 0;
+  std::uint64_t replayed_hash = 0;
+  std::string what;                   ///< which readable parts differ, with both values
+};
+
+struct ReplayOutcome {
+  ReplayHeader header;
+  /// The configuration simulated (the header's, with the method replaced when counterfactual).
+  SessionConfig config;
+  bool counterfactual = false;
+  std::uint64_t ticks = 0;
+  Phase phase = Phase::Waiting;
+  Metrics metrics;
+  std::uint64_t final_state_hash = 0;
+  /// Keyframes compared, and how many of them differed.
+  std::uint64_t hash_checks = 0;
+  std::uint64_t mismatches = 0;
+  std::optional<ReplayDivergence> divergence;
+  /// Where the valid data ended and whether the file was complete.
+  ReplayTail tail;
+  bool complete = false;
+  /// "" for a complete file, else ReplayReader::tail_message().
+  std::string tail_message;
+  /// Ticks the file holds (the valid prefix), even when `until` stopped earlier.
+  std::uint64_t recorded_ticks = 0;
+};
+
+/// Replays `bytes` (named `name` in messages). Throws InputError for a header that does not check
+/// out or a configuration the Session rejects; a bad chunk ends the replay there (see tail).
+ReplayOutcome replay_session(std::string_view bytes, const std::string& name, const ReplayOptions& opt = {});
+
+}  // namespace sh

@@ -1,0 +1,117 @@
+#pragma once
+/// The binary layout of a replay file (replays/FORMAT.md): a fixed file header, the session
+/// configuration as checksummed JSON, then zstd-compressed, CRC32C-checked chunks of per-tick
+/// inputs with keyframes, and an optional footer. Every integer is little-endian.
+/// This file holds the byte layout and the encoding of one chunk; replay_header.hpp holds the
+/// configuration JSON, replay_reader.hpp / replay_writer.hpp read and write whole files.
+#include "steadyhand/engine/session.hpp"
+#include "steadyhand/engine/tick_record.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sh {
+
+/// The 8 bytes every replay file starts with.
+inline constexpr char kReplayMagic[8] = {'S', 'H', 'R', 'E', 'P', 'L', 'A', 'Y'};
+/// The format version this program writes and reads.
+inline constexpr std::uint16_t kReplayFormatVersion = 1;
+/// Caps that keep a damaged or hostile file from making the reader allocate without bound.
+inline constexpr std::uint32_t kReplayMaxConfigBytes = 1U << 20;     ///< configuration JSON
+inline constexpr std::uint32_t kReplayMaxTicksPerChunk = 4096;        ///< ticks in one chunk
+inline constexpr std::uint32_t kReplayMaxRawChunkBytes = 1U << 20;    ///< decompressed chunk payload
+inline constexpr std::uint32_t kReplayMaxCompressedChunkBytes = (1U << 20) + (1U << 16);
+
+/// The fixed file header (offset 0). Serialised field by field, little-endian, in this order with
+/// no padding; the offsets are pinned by static_asserts in replay_format.cpp.
+struct ReplayFileHeader {
+  char magic[8];                  ///< kReplayMagic
+  std::uint16_t format_version;   ///< kReplayFormatVersion
+  std::uint16_t fixed_size;       ///< kReplayFileHeaderSize
+  std::uint32_t config_length;    ///< bytes of configuration JSON after the fixed header
+  char program_version[12];       ///< e.g. "0.1.0", NUL-padded
+  std::uint32_t config_crc;       ///< CRC32C of the configuration JSON
+  std::uint32_t header_crc;       ///< CRC32C of the 32 bytes before this field
+};
+inline constexpr std::size_t kReplayFileHeaderSize = 36;
+
+/// Kinds of the 40-byte records that follow the configuration.
+inline constexpr char kChunkMagic[4] = {'S', 'H', 'R', 'C'};
+inline constexpr char kFooterMagic[4] = {'S', 'H', 'R', 'F'};
+inline constexpr std::size_t kReplayRecordHeaderSize = 40;
+
+/// The header of one chunk; the zstd frame of compressed_length bytes follows it.
+struct ReplayChunkHeader {
+  char magic[4];                   ///< kChunkMagic
+  std::uint32_t chunk_index;       ///< 0, 1, 2, … in file order
+  std::uint64_t first_tick;        ///< tick index of the chunk's first record (= ticks before it)
+  std::uint32_t tick_count;        ///< 1 … kReplayMaxTicksPerChunk
+  std::uint32_t raw_length;        ///< decompressed payload bytes, ≤ kReplayMaxRawChunkBytes
+  std::uint32_t compressed_length; ///< bytes of the zstd frame, ≤ kReplayMaxCompressedChunkBytes
+  std::uint16_t keyframe_count;    ///< 1 … tick_count (the last tick always has one)
+  std::uint16_t reserved;          ///< 0
+  std::uint32_t payload_crc;       ///< CRC32C of the compressed payload
+  std::uint32_t header_crc;        ///< CRC32C of the 36 bytes before this field
+};
+
+/// The optional footer, after the last chunk.
+struct ReplayFooter {
+  char magic[4];                ///< kFooterMagic
+  std::uint32_t chunk_count;
+  std::uint64_t tick_count;
+  std::uint64_t final_hash;     ///< state hash after the last tick
+  std::uint64_t reserved0;      ///< 0
+  std::uint32_t reserved1;      ///< 0
+  std::uint32_t crc;            ///< CRC32C of the 36 bytes before this field
+};
+
+/// A checkpoint: the state hash after `tick` and a few readable parts of the state, so that a
+/// diverging replay can say what differs.
+struct Keyframe {
+  std::uint64_t tick = 0;
+  std::uint64_t state_hash = 0;
+  Vec3 tool_p = Vec3::Zero();
+  Vec3 force = Vec3::Zero();
+  Vec3 torque = Vec3::Zero();
+  double separation_mm = 0.0;
+  Phase phase = Phase::Waiting;
+};
+
+/// The fixed header bytes for a configuration JSON of the given length and CRC.
+std::string encode_file_header(std::string_view program_version, std::uint32_t config_length,
+                               std::uint32_t config_crc);
+
+/// Parses and checks the fixed header (magic, version, size, header CRC, config length cap).
+/// Returns "" and fills `h` when valid, else the problem (without file name or offset).
+std::string decode_file_header(std::string_view bytes, ReplayFileHeader& h);
+
+/// One chunk (header + compressed payload) holding `records` (consecutive ticks starting at
+/// records[0].tick), with a keyframe at every tick where (tick + 1) % keyframe_interval == 0 and
+/// at the last one. `zstd_level` as for ZSTD_compress. Throws std::invalid_argument on bad input.
+std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
+                         std::uint32_t keyframe_interval, int zstd_level);
+
+/// The footer bytes.
+std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, std::uint64_t final_hash);
+
+/// Parses and checks a 40-byte chunk header. "" when valid, else the problem.
+std::string decode_chunk_header(std::string_view bytes, ReplayChunkHeader& h);
+/// Parses and checks a 40-byte footer. "" when valid, else the problem.
+std::string decode_footer(std::string_view bytes, ReplayFooter& f);
+
+/// A decoded chunk.
+struct DecodedChunk {
+  std::vector<TickInput> inputs;
+  std::vector<Keyframe> keyframes;
+};
+
+/// Checks the payload CRC, decompresses and decodes `payload` (compressed_length bytes) of the
+/// chunk with header `h` into `out` (reusing its storage). "" when valid, else the problem.
+/// Rejects a non-finite pose, an unknown command or method, keyframes out of order.
+std::string decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out);
+
+}  // namespace sh

@@ -1,0 +1,99 @@
+#pragma once
+/// Reading a replay file chunk by chunk. The reader accepts the longest valid prefix: a header
+/// that does not check out is an error (InputError); a chunk that does not (truncated, corrupted,
+/// out of sequence) ends the valid data there, and tail() says where and why. Memory use is
+/// bounded by one chunk (kReplayMaxTicksPerChunk ticks) whatever the file says.
+#include "steadyhand/replays/format.hpp"
+#include "steadyhand/replays/header.hpp"
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sh {
+
+/// Where a chunk lies in the file.
+struct ReplayChunkInfo {
+  std::uint64_t offset = 0;      ///< of its 40-byte header
+  std::uint64_t size = 0;        ///< header + compressed payload, bytes
+  std::uint32_t index = 0;
+  std::uint64_t first_tick = 0;
+  std::uint32_t tick_count = 0;
+  std::uint32_t keyframe_count = 0;
+};
+
+/// How the valid data ends.
+struct ReplayTail {
+  bool has_footer = false;
+  ReplayFooter footer{};
+  /// Offset just past the last valid chunk (or the footer): the valid prefix is [0, valid_end).
+  std::uint64_t valid_end = 0;
+  /// Valid chunks and the ticks they hold.
+  std::uint32_t chunks = 0;
+  std::uint64_t ticks = 0;
+  /// The state hash at the last tick read (0 before any).
+  std::uint64_t last_hash = 0;
+  /// Why the data ends before the end of the file ("" when it ends at a chunk or the footer).
+  std::string problem;
+  /// Offset of the problem (== valid_end).
+  std::uint64_t problem_offset = 0;
+};
+
+/// Reads the whole file into memory. Throws InputError ("FILE: problem") when it cannot, or when
+/// it is larger than 2 GiB.
+std::string read_file_bytes(const std::string& path);
+
+class ReplayReader {
+ public:
+  /// Checks the fixed header and parses the configuration of `bytes` (the whole file, kept by the
+  /// caller while the reader lives). Throws InputError "NAME: offset N: problem".
+  ReplayReader(std::string_view bytes, std::string name);
+
+  const ReplayHeader& header() const noexcept { return header_; }
+  /// Offset of the first chunk.
+  std::uint64_t header_end() const noexcept { return header_end_; }
+  const std::string& name() const noexcept { return name_; }
+  std::string_view bytes() const noexcept { return bytes_; }
+
+  /// Decodes the next valid chunk into `out` (reusing its storage) and its place into `info`.
+  /// false at the end of the valid data; then tail() is final. Never throws for bad data.
+  bool next(DecodedChunk& out, ReplayChunkInfo* info = nullptr);
+
+  const ReplayTail& tail() const noexcept { return tail_; }
+  /// Whether the valid data has ended (next() returned false).
+  bool at_end() const noexcept { return ended_; }
+  /// The file ends with a footer that matches the chunks, and nothing after it.
+  bool complete() const noexcept { return ended_ && tail_.has_footer && tail_.problem.empty(); }
+  /// One line for a file that is not complete (after the end): "NAME: truncated at offset X
+  /// (chunk K): problem", or "NAME: no footer after chunk K (offset X): the recording was cut off".
+  /// "" for a complete file.
+  std::string tail_message() const;
+
+ private:
+  void stop(std::uint64_t at, std::string problem);
+
+  std::string_view bytes_;
+  std::string name_;
+  ReplayHeader header_;
+  std::uint64_t header_end_ = 0;
+  std::uint64_t pos_ = 0;
+  bool ended_ = false;
+  ReplayTail tail_;
+};
+
+/// A whole file in memory: for tests, tools and small files.
+struct ReplayContents {
+  ReplayHeader header;
+  std::vector<TickInput> inputs;
+  std::vector<Keyframe> keyframes;
+  std::vector<ReplayChunkInfo> chunks;
+  ReplayTail tail;
+  bool complete = false;
+  std::string tail_message;
+};
+
+/// Reads every valid chunk. Throws InputError for a bad header (as ReplayReader).
+ReplayContents read_replay(std::string_view bytes, const std::string& name);
+
+}  // namespace sh

@@ -1,0 +1,109 @@
+#pragma once
+/// Recording a session to a replay file. The 1 kHz thread calls push() once per stepped tick:
+/// lock-free, allocation-free, never blocking. A background thread takes the records from an SPSC
+/// ring, compresses a chunk at most every `ticks_per_chunk` ticks or `max_chunk_age_s` seconds,
+/// and appends it (fsync'ed) to "<path>.partial"; close() adds the footer and renames the file to
+/// path. A crash keeps every complete chunk in the .partial file (at most ~1 s of input lost).
+#include "steadyhand/replays/format.hpp"
+#include "steadyhand/replays/header.hpp"
+#include "steadyhand/base/spsc_ring.hpp"
+#include "steadyhand/replays/streaming_file.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace sh {
+
+struct RecordingOptions {
+  /// The finished file; "<path>.partial" while recording.
+  std::string path;
+  /// The header's device, settings, program version, keyframe interval and chunk size are taken
+  /// from here (its config is replaced by the session's).
+  ReplayHeader header;
+  /// Records the ring holds (power of two): 8192 = 8 s at 1 kHz of slack for the writer thread.
+  std::size_t ring_capacity = 8192;
+  /// A chunk is written when it is this old even if not full, s (bounds the loss on a crash).
+  double max_chunk_age_s = 1.0;
+  /// How often the writer thread looks at the ring, s.
+  double poll_interval_s = 0.02;
+  /// zstd compression level.
+  int zstd_level = 15;
+  /// fdatasync every chunk (a crash loses at most max_chunk_age_s). False for batch jobs (the
+  /// study) that re-run a run rather than recover it: only close() syncs, which saves one disk
+  /// flush per chunk.
+  bool sync_chunks = true;
+};
+
+class RecordingWriter {
+ public:
+  /// Creates "<path>.partial", writes the header and starts the writer thread. Throws InputError
+  /// (the file) or std::invalid_argument (the options).
+  RecordingWriter(const SessionConfig& config, RecordingOptions options);
+  /// Without close(): writes what was pushed and leaves the .partial file (a cut-off recording).
+  ~RecordingWriter();
+  RecordingWriter(const RecordingWriter&) = delete;
+  RecordingWriter& operator=(const RecordingWriter&) = delete;
+
+  /// Hands one tick over. Ticks must come in order from 0; false when the ring is full or the
+  /// tick is not the next one. After a false, pushing the same tick again may succeed (a
+  /// headless producer can wait); any later tick is refused, so that a recording never has a
+  /// gap: it ends before the first lost tick. noexcept, lock-free, no allocation, no system call.
+  bool push(const TickRecord& r) noexcept;
+  /// push() for a headless producer, which runs faster than the writer may: waits (1 ms sleeps)
+  /// while the ring is full instead of losing the tick. False when the tick is refused for good
+  /// (a gap) or the writer failed (close() then says why). Never on the 1 kHz thread.
+  bool push_waiting(const TickRecord& r);
+
+  /// Writes the remaining ticks and the footer, syncs and renames to path. Throws InputError on
+  /// an I/O error (the .partial file then keeps what was written).
+  void close();
+
+  /// Ticks accepted by push().
+  std::uint64_t ticks_pushed() const noexcept { return next_tick_; }
+  /// Chunks on disk so far (written and synced).
+  std::uint64_t chunks_written() const noexcept { return chunks_written_.load(std::memory_order_acquire); }
+  /// Ticks on disk so far.
+  std::uint64_t ticks_written() const noexcept { return ticks_written_.load(std::memory_order_acquire); }
+  /// Bytes on disk so far.
+  std::uint64_t bytes_written() const noexcept { return bytes_written_.load(std::memory_order_acquire); }
+  const std::string& partial_path() const noexcept { return file_.partial_path(); }
+  /// The writer thread hit an I/O error and stopped (close() throws it): stop waiting on push().
+  bool failed() const noexcept { return failed_.load(std::memory_order_acquire); }
+
+ private:
+  void run() noexcept;
+  void drain_and_write(bool final_flush);
+  void write_chunk();
+  void stop_thread();
+
+  RecordingOptions opt_;
+  StreamingFile file_;
+  SpscRing<TickRecord> ring_;
+  // Producer side only.
+  std::uint64_t next_tick_ = 0;
+  bool gap_ = false;
+  // Writer thread side.
+  std::vector<TickRecord> pending_;
+  std::uint32_t chunk_index_ = 0;
+  std::uint64_t last_hash_ = 0;
+  std::chrono::steady_clock::time_point pending_since_;
+  std::string error_;
+  // Shared.
+  std::atomic<std::uint64_t> chunks_written_{0};
+  std::atomic<std::uint64_t> ticks_written_{0};
+  std::atomic<std::uint64_t> bytes_written_{0};
+  std::atomic<bool> failed_{false};
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  bool closed_ = false;
+  std::thread thread_;
+};
+
+}  // namespace sh

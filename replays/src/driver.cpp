@@ -1,0 +1,97 @@
+#include "steadyhand/replays/driver.hpp"
+
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/number_format.hpp"
+
+#include <memory>
+#include <stdexcept>
+
+namespace sh {
+
+namespace {
+
+std::string vec_text(const Vec3& v) {
+  return "(" + format_double(v.x()) + ", " + format_double(v.y()) + ", " + format_double(v.z()) + ")";
+}
+
+// Which of the keyframe's readable parts differ from the replayed tick, bit for bit.
+std::string differences(const Keyframe& k, const TickOutput& o) {
+  std::string s;
+  const auto add = [&s](const std::string& part) { s += (s.empty() ? "" : "; ") + part; };
+  if (k.tool_p != o.tool.p) add("tool position recorded " + vec_text(k.tool_p) + " replayed " + vec_text(o.tool.p));
+  if (k.force != o.wrench.force) add("force recorded " + vec_text(k.force) + " N replayed " + vec_text(o.wrench.force) + " N");
+  if (k.torque != o.wrench.torque)
+    add("torque recorded " + vec_text(k.torque) + " N*mm replayed " + vec_text(o.wrench.torque) + " N*mm");
+  if (k.separation_mm != o.contact.separation)
+    add("separation recorded " + format_double(k.separation_mm) + " mm replayed " + format_double(o.contact.separation) + " mm");
+  if (k.phase != o.phase) add(std::string("phase recorded ") + phase_name(k.phase) + " replayed " + phase_name(o.phase));
+  if (s.empty()) s = "tool position, wrench, separation and phase agree: the difference is in the internal state "
+                     "(constraint, wire walk or metrics)";
+  return s;
+}
+
+}  // namespace
+
+ReplayOutcome replay_session(std::string_view bytes, const std::string& name, const ReplayOptions& opt) {
+  ReplayReader reader(bytes, name);
+  ReplayOutcome r;
+  r.header = reader.header();
+  r.config = r.header.config;
+  if (opt.method) {
+    r.counterfactual = true;
+    r.config.method = *opt.method;
+  }
+  std::unique_ptr<Session> session;
+  try {
+    session = std::make_unique<Session>(r.config);
+  } catch (const InputError& e) {
+    throw InputError(name + ": the recorded configuration is rejected: " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(name + ": the recorded configuration is rejected: " + e.what());
+  }
+  const std::uint64_t limit = opt.until.value_or(~std::uint64_t{0});
+  std::optional<std::uint64_t> last_match;
+  DecodedChunk chunk;
+  ReplayChunkInfo info;
+  bool stopped = false;
+  while (reader.next(chunk, &info)) {
+    std::size_t k = 0;  // next keyframe of this chunk
+    for (const TickInput& in : chunk.inputs) {
+      if (session->ticks() >= limit) {
+        stopped = true;
+        break;
+      }
+      const TickOutput& out = session->step(in);
+      if (opt.on_tick) opt.on_tick(in, out);
+      if (opt.on_step) opt.on_step(*session, out);
+      if (k < chunk.keyframes.size() && chunk.keyframes[k].tick == out.tick) {
+        const Keyframe& kf = chunk.keyframes[k++];
+        if (r.counterfactual) continue;
+        ++r.hash_checks;
+        if (kf.state_hash == out.state_hash) {
+          if (!r.divergence) last_match = out.tick;
+          continue;
+        }
+        ++r.mismatches;
+        if (!r.divergence) r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, out.state_hash, differences(kf, out)};
+      }
+    }
+    if (opt.progress) opt.progress(info.offset + info.size, bytes.size());
+    if (stopped) break;
+  }
+  // Read to the end even after --until, so that the tail (and its message) is about the whole file.
+  if (stopped)
+    while (reader.next(chunk, nullptr)) {
+    }
+  r.ticks = session->ticks();
+  r.phase = session->phase();
+  r.metrics = session->metrics();
+  r.final_state_hash = session->state_hash();
+  r.tail = reader.tail();
+  r.complete = reader.complete();
+  r.tail_message = reader.tail_message();
+  r.recorded_ticks = r.tail.ticks;
+  return r;
+}
+
+}  // namespace sh

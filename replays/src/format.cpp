@@ -1,0 +1,467 @@
+#include "steadyhand/replays/format.hpp"
+
+#include "steadyhand/replays/crc32c.hpp"
+
+#include <zstd.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <limits>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <stdexcept>
+
+namespace sh {
+
+// The in-memory structs mirror the on-disk layout exactly (no padding), which pins the layout
+// documented in replays/FORMAT.md. Serialisation is still field by field, little-endian.
+static_assert(sizeof(ReplayFileHeader) == kReplayFileHeaderSize);
+static_assert(offsetof(ReplayFileHeader, format_version) == 8);
+static_assert(offsetof(ReplayFileHeader, fixed_size) == 10);
+static_assert(offsetof(ReplayFileHeader, config_length) == 12);
+static_assert(offsetof(ReplayFileHeader, program_version) == 16);
+static_assert(offsetof(ReplayFileHeader, config_crc) == 28);
+static_assert(offsetof(ReplayFileHeader, header_crc) == 32);
+static_assert(sizeof(ReplayChunkHeader) == kReplayRecordHeaderSize);
+static_assert(offsetof(ReplayChunkHeader, chunk_index) == 4);
+static_assert(offsetof(ReplayChunkHeader, first_tick) == 8);
+static_assert(offsetof(ReplayChunkHeader, tick_count) == 16);
+static_assert(offsetof(ReplayChunkHeader, raw_length) == 20);
+static_assert(offsetof(ReplayChunkHeader, compressed_length) == 24);
+static_assert(offsetof(ReplayChunkHeader, keyframe_count) == 28);
+static_assert(offsetof(ReplayChunkHeader, payload_crc) == 32);
+static_assert(offsetof(ReplayChunkHeader, header_crc) == 36);
+static_assert(sizeof(ReplayFooter) == kReplayRecordHeaderSize);
+static_assert(offsetof(ReplayFooter, tick_count) == 8);
+static_assert(offsetof(ReplayFooter, final_hash) == 16);
+static_assert(offsetof(ReplayFooter, crc) == 36);
+static_assert(kReplayMaxCompressedChunkBytes >= ZSTD_COMPRESSBOUND(kReplayMaxRawChunkBytes));
+
+namespace {
+
+void put_u8(std::string& s, std::uint8_t v) { s.push_back(static_cast<char>(v)); }
+void put_u16(std::string& s, std::uint16_t v) {
+  for (int i = 0; i < 2; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xffU));
+}
+void put_u32(std::string& s, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xffU));
+}
+void put_u64(std::string& s, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xffU));
+}
+void put_f64(std::string& s, double v) { put_u64(s, std::bit_cast<std::uint64_t>(v)); }
+void put_varint(std::string& s, std::uint64_t v) {
+  while (v >= 0x80) {
+    s.push_back(static_cast<char>((v & 0x7fU) | 0x80U));
+    v >>= 7;
+  }
+  s.push_back(static_cast<char>(v));
+}
+
+std::uint64_t get_le(const char* p, int n) noexcept {
+  std::uint64_t v = 0;
+  for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+  return v;
+}
+std::uint16_t get_u16(const char* p) noexcept { return static_cast<std::uint16_t>(get_le(p, 2)); }
+std::uint32_t get_u32(const char* p) noexcept { return static_cast<std::uint32_t>(get_le(p, 4)); }
+std::uint64_t get_u64(const char* p) noexcept { return get_le(p, 8); }
+
+/// Bounds-checked reading of a decompressed payload.
+struct Cursor {
+  const char* p;
+  const char* end;
+  bool ok = true;
+  std::uint8_t u8() noexcept {
+    if (p >= end) return ok = false, 0;
+    return static_cast<std::uint8_t>(*p++);
+  }
+  std::uint64_t u64() noexcept {
+    if (end - p < 8) return ok = false, 0;
+    const std::uint64_t v = get_u64(p);
+    p += 8;
+    return v;
+  }
+  double f64() noexcept { return std::bit_cast<double>(u64()); }
+  std::uint64_t varint() noexcept {
+    std::uint64_t v = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      if (p >= end) return ok = false, 0;
+      const auto b = static_cast<std::uint8_t>(*p++);
+      v |= static_cast<std::uint64_t>(b & 0x7fU) << shift;
+      if (!(b & 0x80U)) {
+        // The tenth byte may carry only the top bit of a 64-bit value.
+        if (shift == 63 && b > 1) ok = false;
+        return v;
+      }
+    }
+    ok = false;
+    return 0;
+  }
+};
+
+std::uint64_t zigzag(std::uint64_t v) noexcept {
+  const auto s = static_cast<std::int64_t>(v);
+  return (v << 1) ^ static_cast<std::uint64_t>(s >> 63);
+}
+std::uint64_t unzigzag(std::uint64_t v) noexcept { return (v >> 1) ^ (0 - (v & 1U)); }
+
+// The pose of a tick as 7 bit patterns (x, y, z, qw, qx, qy, qz).
+void pose_bits(const Pose& p, std::uint64_t out[7]) noexcept {
+  const double v[7] = {p.p.x(), p.p.y(), p.p.z(), p.q.w(), p.q.x(), p.q.y(), p.q.z()};
+  for (int i = 0; i < 7; ++i) out[i] = std::bit_cast<std::uint64_t>(v[i]);
+}
+
+constexpr std::uint8_t kFlagFault = 1;  // the pose was not finite: stored as zeros
+
+bool pose_finite(const Pose& p) noexcept {
+  return std::isfinite(p.p.x()) && std::isfinite(p.p.y()) && std::isfinite(p.p.z()) && std::isfinite(p.q.w()) &&
+         std::isfinite(p.q.x()) && std::isfinite(p.q.y()) && std::isfinite(p.q.z());
+}
+
+// Pose columns. Each coordinate's bit pattern u is stored as the zigzagged integer difference
+// from a prediction (wrapping integer arithmetic, so lossless for any double, NaN included):
+//  - x, y, z, qx, qy, qz: polynomial extrapolation of order 1, 2 or 3 from the ticks before,
+//    the order chosen per column and chunk (one byte) as the one needing the fewest bytes;
+//  - qw: sqrt(1 − qx² − qy² − qz²) with the sign of the previous qw, which is within a few ulps
+//    for the unit quaternions devices deliver.
+// The residuals are then written as 8 byte planes (all least significant bytes first), so that
+// zstd sees long runs of the zero high bytes.
+constexpr int kPoseOrder[7] = {0, 1, 2, 4, 5, 6, 3};  // column order: qw last, after qx, qy, qz
+
+std::uint64_t predict(int order, std::uint64_t u1, std::uint64_t u2, std::uint64_t u3) noexcept {
+  switch (order) {
+    case 1: return u1;
+    case 2: return 2 * u1 - u2;
+    default: return 3 * u1 - 3 * u2 + u3;
+  }
+}
+
+std::uint64_t predict_w(const std::array<std::uint64_t, 7>& b, std::uint64_t prev_w) noexcept {
+  const double x = std::bit_cast<double>(b[4]), y = std::bit_cast<double>(b[5]), z = std::bit_cast<double>(b[6]);
+  const double s = 1.0 - x * x - y * y - z * z;
+  const double w = s > 0 ? std::sqrt(s) : 0.0;
+  const double signed_w = (prev_w >> 63) ? -w : w;
+  return std::bit_cast<std::uint64_t>(signed_w);
+}
+
+void put_planes(std::string& raw, const std::vector<std::uint64_t>& r) {
+  for (int byte = 0; byte < 8; ++byte)
+    for (const std::uint64_t v : r) raw.push_back(static_cast<char>((v >> (8 * byte)) & 0xffU));
+}
+
+int width_bytes(std::uint64_t v) noexcept { return (std::bit_width(v) + 7) / 8; }
+
+void encode_pose_columns(const std::vector<std::array<std::uint64_t, 7>>& bits, std::string& raw) {
+  const std::size_t n = bits.size();
+  std::vector<std::uint64_t> r(n), best(n);
+  for (const int f : kPoseOrder) {
+    const auto col = static_cast<std::size_t>(f);
+    if (f == 3) {
+      std::uint64_t prev = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        best[i] = zigzag(bits[i][3] - predict_w(bits[i], prev));
+        prev = bits[i][3];
+      }
+      put_planes(raw, best);
+      continue;
+    }
+    long best_cost = -1;
+    int best_order = 1;
+    for (int order = 1; order <= 3; ++order) {
+      std::uint64_t u1 = 0, u2 = 0, u3 = 0;
+      long cost = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint64_t u = bits[i][col];
+        r[i] = zigzag(u - predict(order, u1, u2, u3));
+        cost += width_bytes(r[i]);
+        u3 = u2, u2 = u1, u1 = u;
+      }
+      if (best_cost < 0 || cost < best_cost) best_cost = cost, best_order = order, best.swap(r);
+    }
+    put_u8(raw, static_cast<std::uint8_t>(best_order));
+    put_planes(raw, best);
+  }
+}
+
+// Reads one column of byte planes into `col` of bits (as residuals).
+bool get_planes(Cursor& c, std::vector<std::array<std::uint64_t, 7>>& bits, std::size_t col) {
+  const std::size_t n = bits.size();
+  if (static_cast<std::size_t>(c.end - c.p) < 8 * n) return c.ok = false, false;
+  for (std::size_t i = 0; i < n; ++i) bits[i][col] = 0;
+  for (int byte = 0; byte < 8; ++byte)
+    for (std::size_t i = 0; i < n; ++i)
+      bits[i][col] |= static_cast<std::uint64_t>(static_cast<unsigned char>(*c.p++)) << (8 * byte);
+  return true;
+}
+
+bool decode_pose_columns(Cursor& c, std::vector<std::array<std::uint64_t, 7>>& bits) {
+  const std::size_t n = bits.size();
+  for (const int f : kPoseOrder) {
+    const auto col = static_cast<std::size_t>(f);
+    if (f == 3) {
+      if (!get_planes(c, bits, 3)) return false;
+      std::uint64_t prev = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        bits[i][3] = unzigzag(bits[i][3]) + predict_w(bits[i], prev);
+        prev = bits[i][3];
+      }
+      continue;
+    }
+    const int order = c.u8();
+    if (!c.ok || order < 1 || order > 3) return c.ok = false, false;
+    if (!get_planes(c, bits, col)) return false;
+    std::uint64_t u1 = 0, u2 = 0, u3 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t u = unzigzag(bits[i][col]) + predict(order, u1, u2, u3);
+      bits[i][col] = u;
+      u3 = u2, u2 = u1, u1 = u;
+    }
+  }
+  return true;
+}
+
+std::string finish_record_header(std::string s) {
+  put_u32(s, crc32c(s));
+  return s;
+}
+
+}  // namespace
+
+std::string encode_file_header(std::string_view program_version, std::uint32_t config_length,
+                               std::uint32_t config_crc) {
+  std::string s(kReplayMagic, sizeof kReplayMagic);
+  put_u16(s, kReplayFormatVersion);
+  put_u16(s, static_cast<std::uint16_t>(kReplayFileHeaderSize));
+  put_u32(s, config_length);
+  char v[12] = {};
+  std::memcpy(v, program_version.data(), std::min<std::size_t>(program_version.size(), sizeof v));
+  s.append(v, sizeof v);
+  put_u32(s, config_crc);
+  return finish_record_header(std::move(s));
+}
+
+std::string decode_file_header(std::string_view b, ReplayFileHeader& h) {
+  if (b.size() < kReplayFileHeaderSize)
+    return "file too short for the " + std::to_string(kReplayFileHeaderSize) + "-byte header (" +
+           std::to_string(b.size()) + " bytes)";
+  if (std::memcmp(b.data(), kReplayMagic, sizeof kReplayMagic) != 0) return "not a steadyhand replay (wrong magic bytes)";
+  std::memcpy(h.magic, b.data(), 8);
+  h.format_version = get_u16(b.data() + 8);
+  h.fixed_size = get_u16(b.data() + 10);
+  h.config_length = get_u32(b.data() + 12);
+  std::memcpy(h.program_version, b.data() + 16, 12);
+  h.config_crc = get_u32(b.data() + 28);
+  h.header_crc = get_u32(b.data() + 32);
+  if (h.header_crc != crc32c(b.substr(0, 32))) return "header checksum mismatch";
+  if (h.format_version != kReplayFormatVersion)
+    return "format version " + std::to_string(h.format_version) + " is not supported (this program reads version " +
+           std::to_string(kReplayFormatVersion) + ")";
+  if (h.fixed_size != kReplayFileHeaderSize) return "header size " + std::to_string(h.fixed_size) + " is not 36";
+  if (h.config_length == 0 || h.config_length > kReplayMaxConfigBytes)
+    return "configuration length " + std::to_string(h.config_length) + " is out of range (1.." +
+           std::to_string(kReplayMaxConfigBytes) + ")";
+  return "";
+}
+
+std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
+                         std::uint32_t keyframe_interval, int zstd_level) {
+  if (records.empty() || records.size() > kReplayMaxTicksPerChunk)
+    throw std::invalid_argument("encode_chunk: 1.." + std::to_string(kReplayMaxTicksPerChunk) + " records per chunk");
+  if (keyframe_interval == 0) throw std::invalid_argument("encode_chunk: keyframe interval must be >= 1");
+  const std::uint64_t first = records.front().tick;
+  for (std::size_t i = 0; i < records.size(); ++i)
+    if (records[i].tick != first + i) throw std::invalid_argument("encode_chunk: ticks are not consecutive");
+
+  // Columns, one field of every tick after another, so that zstd sees similar bytes together
+  // (the pose columns as described at encode_pose_columns).
+  std::string raw;
+  raw.reserve(records.size() * 40 + 256);
+  const std::size_t n = records.size();
+  std::vector<std::uint8_t> flags(n);
+  std::vector<std::array<std::uint64_t, 7>> bits(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pose_finite(records[i].input.pose)) {
+      pose_bits(records[i].input.pose, bits[i].data());
+    } else {
+      flags[i] = kFlagFault;
+      bits[i].fill(0);
+    }
+  }
+  encode_pose_columns(bits, raw);
+  for (std::size_t i = 0; i < n; ++i) put_u8(raw, flags[i]);
+  std::uint32_t prev_buttons = 0;
+  for (const TickRecord& r : records) {
+    put_varint(raw, r.input.buttons ^ prev_buttons);
+    prev_buttons = r.input.buttons;
+  }
+  for (const TickRecord& r : records) put_u8(raw, static_cast<std::uint8_t>(r.input.command.kind));
+  for (const TickRecord& r : records)
+    if (r.input.command.kind == CommandKind::SetMethod) put_u8(raw, static_cast<std::uint8_t>(r.input.command.method));
+  std::uint16_t keyframes = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const TickRecord& r = records[i];
+    if ((r.tick + 1) % keyframe_interval != 0 && i + 1 != n) continue;
+    ++keyframes;
+    put_varint(raw, i);
+    put_u64(raw, r.state_hash);
+    for (const Vec3* v : {&r.tool_p, &r.wrench.force, &r.wrench.torque})
+      for (int k = 0; k < 3; ++k) put_f64(raw, (*v)[k]);
+    put_f64(raw, r.separation_mm);
+    put_u8(raw, static_cast<std::uint8_t>(r.phase));
+  }
+  if (raw.size() > kReplayMaxRawChunkBytes) throw std::invalid_argument("encode_chunk: payload too large");
+
+  std::string payload(ZSTD_compressBound(raw.size()), '\0');
+  const std::size_t z = ZSTD_compress(payload.data(), payload.size(), raw.data(), raw.size(), zstd_level);
+  if (ZSTD_isError(z)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(z));
+  payload.resize(z);
+
+  std::string s(kChunkMagic, sizeof kChunkMagic);
+  put_u32(s, chunk_index);
+  put_u64(s, first);
+  put_u32(s, static_cast<std::uint32_t>(n));
+  put_u32(s, static_cast<std::uint32_t>(raw.size()));
+  put_u32(s, static_cast<std::uint32_t>(payload.size()));
+  put_u16(s, keyframes);
+  put_u16(s, 0);
+  put_u32(s, crc32c(payload));
+  s = finish_record_header(std::move(s));
+  s += payload;
+  return s;
+}
+
+std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, std::uint64_t final_hash) {
+  std::string s(kFooterMagic, sizeof kFooterMagic);
+  put_u32(s, chunk_count);
+  put_u64(s, tick_count);
+  put_u64(s, final_hash);
+  put_u64(s, 0);
+  put_u32(s, 0);
+  return finish_record_header(std::move(s));
+}
+
+std::string decode_chunk_header(std::string_view b, ReplayChunkHeader& h) {
+  if (b.size() < kReplayRecordHeaderSize) return "incomplete chunk header";
+  if (std::memcmp(b.data(), kChunkMagic, 4) != 0) return "not a chunk (wrong magic bytes)";
+  if (get_u32(b.data() + 36) != crc32c(b.substr(0, 36))) return "chunk header checksum mismatch";
+  std::memcpy(h.magic, b.data(), 4);
+  h.chunk_index = get_u32(b.data() + 4);
+  h.first_tick = get_u64(b.data() + 8);
+  h.tick_count = get_u32(b.data() + 16);
+  h.raw_length = get_u32(b.data() + 20);
+  h.compressed_length = get_u32(b.data() + 24);
+  h.keyframe_count = get_u16(b.data() + 28);
+  h.reserved = get_u16(b.data() + 30);
+  h.payload_crc = get_u32(b.data() + 32);
+  h.header_crc = get_u32(b.data() + 36);
+  if (h.tick_count == 0 || h.tick_count > kReplayMaxTicksPerChunk)
+    return "tick count " + std::to_string(h.tick_count) + " is out of range (1.." + std::to_string(kReplayMaxTicksPerChunk) + ")";
+  if (h.raw_length == 0 || h.raw_length > kReplayMaxRawChunkBytes)
+    return "payload length " + std::to_string(h.raw_length) + " is out of range";
+  if (h.compressed_length == 0 || h.compressed_length > kReplayMaxCompressedChunkBytes)
+    return "compressed length " + std::to_string(h.compressed_length) + " is out of range";
+  if (h.keyframe_count == 0 || h.keyframe_count > h.tick_count)
+    return "keyframe count " + std::to_string(h.keyframe_count) + " is out of range";
+  if (h.reserved != 0) return "reserved field is not zero";
+  return "";
+}
+
+std::string decode_footer(std::string_view b, ReplayFooter& f) {
+  if (b.size() < kReplayRecordHeaderSize) return "incomplete footer";
+  if (std::memcmp(b.data(), kFooterMagic, 4) != 0) return "not a footer (wrong magic bytes)";
+  if (get_u32(b.data() + 36) != crc32c(b.substr(0, 36))) return "footer checksum mismatch";
+  std::memcpy(f.magic, b.data(), 4);
+  f.chunk_count = get_u32(b.data() + 4);
+  f.tick_count = get_u64(b.data() + 8);
+  f.final_hash = get_u64(b.data() + 16);
+  f.reserved0 = get_u64(b.data() + 24);
+  f.reserved1 = get_u32(b.data() + 32);
+  f.crc = get_u32(b.data() + 36);
+  if (f.reserved0 != 0 || f.reserved1 != 0) return "footer reserved fields are not zero";
+  return "";
+}
+
+std::string decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out) {
+  if (payload.size() != h.compressed_length) return "incomplete payload";
+  if (crc32c(payload) != h.payload_crc) return "payload checksum mismatch";
+  const unsigned long long content = ZSTD_getFrameContentSize(payload.data(), payload.size());
+  if (content != h.raw_length) return "compressed frame does not hold the stated payload length";
+  thread_local std::string raw;
+  raw.resize(h.raw_length);
+  const std::size_t z = ZSTD_decompress(raw.data(), raw.size(), payload.data(), payload.size());
+  if (ZSTD_isError(z)) return std::string("zstd: ") + ZSTD_getErrorName(z);
+  if (z != h.raw_length) return "decompressed payload length differs from the header";
+
+  const std::size_t n = h.tick_count;
+  Cursor c{raw.data(), raw.data() + raw.size()};
+  thread_local std::vector<std::array<std::uint64_t, 7>> bits;
+  bits.resize(n);
+  if (!decode_pose_columns(c, bits)) return "payload ends inside the poses or names an unknown predictor";
+  if (!c.ok) return "payload ends inside the poses";
+  out.inputs.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t flag = c.u8();
+    TickInput& in = out.inputs[i];
+    const auto d = [&](std::size_t f) { return std::bit_cast<double>(bits[i][f]); };
+    if (flag == kFlagFault) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      in.pose.p = Vec3(nan, nan, nan);
+      in.pose.q = Quat(nan, nan, nan, nan);
+    } else if (flag == 0) {
+      in.pose.p = Vec3(d(0), d(1), d(2));
+      in.pose.q = Quat(d(3), d(4), d(5), d(6));
+      if (!pose_finite(in.pose)) return "tick " + std::to_string(h.first_tick + i) + ": the pose is not finite";
+    } else {
+      return "tick " + std::to_string(h.first_tick + i) + ": unknown flags " + std::to_string(flag);
+    }
+  }
+  std::uint32_t buttons = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t x = c.varint();
+    if (x > 0xffffffffULL) return "tick " + std::to_string(h.first_tick + i) + ": buttons out of range";
+    buttons ^= static_cast<std::uint32_t>(x);
+    out.inputs[i].buttons = buttons;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t k = c.u8();
+    if (k > static_cast<std::uint8_t>(CommandKind::SetMethod))
+      return "tick " + std::to_string(h.first_tick + i) + ": unknown command " + std::to_string(k);
+    out.inputs[i].command = Command{static_cast<CommandKind>(k), Method::DFC6};
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (out.inputs[i].command.kind != CommandKind::SetMethod) continue;
+    const std::uint8_t m = c.u8();
+    if (m > static_cast<std::uint8_t>(Method::DFC6))
+      return "tick " + std::to_string(h.first_tick + i) + ": unknown method " + std::to_string(m);
+    out.inputs[i].command.method = static_cast<Method>(m);
+  }
+  if (!c.ok) return "payload ends inside the buttons or commands";
+  out.keyframes.resize(h.keyframe_count);
+  std::uint64_t prev = 0;
+  for (std::size_t k = 0; k < h.keyframe_count; ++k) {
+    Keyframe& kf = out.keyframes[k];
+    const std::uint64_t i = c.varint();
+    if (!c.ok || i >= n || (k > 0 && i <= prev)) return "keyframe " + std::to_string(k) + ": tick out of order or range";
+    prev = i;
+    kf.tick = h.first_tick + i;
+    kf.state_hash = c.u64();
+    double v[10];
+    for (double& x : v) x = c.f64();
+    kf.tool_p = Vec3(v[0], v[1], v[2]);
+    kf.force = Vec3(v[3], v[4], v[5]);
+    kf.torque = Vec3(v[6], v[7], v[8]);
+    kf.separation_mm = v[9];
+    const std::uint8_t ph = c.u8();
+    if (!c.ok) return "payload ends inside the keyframes";
+    if (ph > static_cast<std::uint8_t>(Phase::TimedOut)) return "keyframe " + std::to_string(k) + ": unknown phase";
+    kf.phase = static_cast<Phase>(ph);
+  }
+  if (prev + 1 != n) return "the last tick has no keyframe";
+  if (c.p != c.end) return std::to_string(c.end - c.p) + " unexpected bytes at the end of the payload";
+  return "";
+}
+
+}  // namespace sh

@@ -1,0 +1,235 @@
+#include "steadyhand/replays/header.hpp"
+
+#include "steadyhand/constraints/params.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <set>
+
+namespace sh {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+/// Thrown inside the parser only; turned into the returned message.
+struct Bad {
+  std::string what;
+};
+
+// Reading one JSON object strictly: every key must be read exactly once, nothing else present.
+class Obj {
+ public:
+  Obj(const Json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j_.is_object()) throw Bad{path_ + ": expected an object"};
+  }
+  ~Obj() = default;
+  const Json& at(const char* key) {
+    const auto it = j_.find(key);
+    if (it == j_.end()) throw Bad{where(key) + ": missing"};
+    seen_.insert(key);
+    return *it;
+  }
+  double num(const char* key) {
+    const Json& v = at(key);
+    if (!v.is_number()) throw Bad{where(key) + ": expected a number"};
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw Bad{where(key) + ": not finite"};
+    return d;
+  }
+  std::uint64_t u64(const char* key) {
+    const Json& v = at(key);
+    if (!v.is_number_unsigned()) throw Bad{where(key) + ": expected an integer >= 0"};
+    return v.get<std::uint64_t>();
+  }
+  int int_in(const char* key, int lo, int hi) {
+    const std::uint64_t v = u64(key);
+    if (v < static_cast<std::uint64_t>(lo) || v > static_cast<std::uint64_t>(hi))
+      throw Bad{where(key) + ": out of range " + std::to_string(lo) + ".." + std::to_string(hi)};
+    return static_cast<int>(v);
+  }
+  std::string str(const char* key) {
+    const Json& v = at(key);
+    if (!v.is_string()) throw Bad{where(key) + ": expected a string"};
+    return v.get<std::string>();
+  }
+  void done() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+      if (!seen_.count(it.key())) throw Bad{where(it.key().c_str()) + ": unknown key"};
+  }
+  std::string where(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
+
+ private:
+  const Json& j_;
+  std::string path_;
+  std::set<std::string> seen_;
+};
+
+Json vec3(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+std::string replay_header_json(const ReplayHeader& h) {
+  const SessionConfig& c = h.config;
+  Json j;
+  j["format"] = "steadyhand-replay";
+  j["program_version"] = h.program_version;
+  Json dev;
+  dev["kind"] = h.device;
+  Json settings = Json::object();
+  for (const auto& [k, v] : h.device_settings) settings[k] = v;
+  dev["settings"] = settings;
+  j["device"] = dev;
+  j["keyframe_interval"] = h.keyframe_interval;
+  j["ticks_per_chunk"] = h.ticks_per_chunk;
+
+  Json s;
+  s["seed"] = c.seed;
+  s["method"] = std::string(method_name(c.method));
+  s["input"] = input_kind_name(c.input);
+  Json p;
+  p["name"] = c.pathway.name;
+  p["tension"] = c.pathway.tension;
+  p["segments"] = c.pathway.segments;
+  p["walk"] = Json{{"speed_mm_s", c.pathway.walk.speed_mm_s},
+                   {"bound_mm", c.pathway.walk.bound_mm},
+                   {"turn_rate", c.pathway.walk.turn_rate},
+                   {"seed", c.pathway.walk.seed}};
+  Json pts = Json::array();
+  for (const Vec3& v : c.pathway.points) pts.push_back(vec3(v));
+  p["points"] = pts;
+  s["pathway"] = p;
+  Json params;
+  std::size_t n = 0;
+  const DfcParamField* f = dfc_param_fields(&n);
+  for (std::size_t i = 0; i < n; ++i) params[std::string(f[i].key)] = c.params.*(f[i].member);
+  s["params"] = params;
+  const CollisionSettings& k = c.collision;
+  s["collision"] = Json{{"ring_inner_radius", k.ring_inner_radius}, {"ring_tube_radius", k.ring_tube_radius},
+                        {"wire_radius", k.wire_radius},             {"max_separation", k.max_separation},
+                        {"chord_count", k.chord_count},             {"max_segments", k.max_segments}};
+  const RulesSettings& r = c.rules;
+  s["rules"] = Json{{"start_zone_mm", r.start_zone_mm},
+                    {"finish_zone_mm", r.finish_zone_mm},
+                    {"thread_max_tilt_rad", r.thread_max_tilt_rad},
+                    {"timeout_s", r.timeout_s}};
+  const HandleSettings& hs = c.handle;
+  s["handle"] = Json{{"mass_kg", hs.mass_kg},
+                     {"inertia_kgmm2", hs.inertia_kgmm2},
+                     {"damping_Ns_mm", hs.damping_Ns_mm},
+                     {"rot_damping_Nmm_s", hs.rot_damping_Nmm_s},
+                     {"coupling_N_mm", hs.coupling_N_mm},
+                     {"coupling_damping_Ns_mm", hs.coupling_damping_Ns_mm},
+                     {"rot_coupling_Nmm_rad", hs.rot_coupling_Nmm_rad},
+                     {"rot_coupling_damping", hs.rot_coupling_damping}};
+  j["session"] = s;
+  return j.dump();
+}
+
+std::string parse_replay_header_json(std::string_view text, ReplayHeader& out) {
+  const Json j = Json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) return "the configuration is not valid JSON";
+  try {
+    ReplayHeader h;
+    Obj top(j, "");
+    if (top.str("format") != "steadyhand-replay") throw Bad{"format: not \"steadyhand-replay\""};
+    h.program_version = top.str("program_version");
+    {
+      Obj dev(top.at("device"), "device");
+      h.device = dev.str("kind");
+      const Json& set = dev.at("settings");
+      if (!set.is_object()) throw Bad{"device.settings: expected an object"};
+      for (auto it = set.begin(); it != set.end(); ++it) {
+        if (!it->is_number() || !std::isfinite(it->get<double>()))
+          throw Bad{"device.settings." + it.key() + ": expected a finite number"};
+        h.device_settings.emplace_back(it.key(), it->get<double>());
+      }
+      dev.done();
+    }
+    h.keyframe_interval = static_cast<std::uint32_t>(top.int_in("keyframe_interval", 1, 1000000));
+    h.ticks_per_chunk = static_cast<std::uint32_t>(top.int_in("ticks_per_chunk", 1, 4096));
+
+    SessionConfig& c = h.config;
+    Obj s(top.at("session"), "session");
+    c.seed = s.u64("seed");
+    const std::string m = s.str("method");
+    const auto method = parse_method(m);
+    if (!method) throw Bad{"session.method: unknown method '" + m + "'"};
+    c.method = *method;
+    const std::string in = s.str("input");
+    if (in == input_kind_name(InputKind::ToolPose)) c.input = InputKind::ToolPose;
+    else if (in == input_kind_name(InputKind::HandTarget)) c.input = InputKind::HandTarget;
+    else throw Bad{"session.input: unknown input kind '" + in + "'"};
+    {
+      Obj p(s.at("pathway"), "session.pathway");
+      c.pathway.name = p.str("name");
+      c.pathway.tension = p.num("tension");
+      c.pathway.segments = p.int_in("segments", 1, 100000);
+      Obj w(p.at("walk"), "session.pathway.walk");
+      c.pathway.walk.speed_mm_s = w.num("speed_mm_s");
+      c.pathway.walk.bound_mm = w.num("bound_mm");
+      c.pathway.walk.turn_rate = w.num("turn_rate");
+      c.pathway.walk.seed = w.u64("seed");
+      w.done();
+      const Json& pts = p.at("points");
+      if (!pts.is_array() || pts.size() > 10000) throw Bad{"session.pathway.points: expected an array of at most 10000 points"};
+      for (const Json& q : pts) {
+        if (!q.is_array() || q.size() != 3 || !q[0].is_number() || !q[1].is_number() || !q[2].is_number())
+          throw Bad{"session.pathway.points: expected [x, y, z] numbers"};
+        c.pathway.points.emplace_back(q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
+      }
+      p.done();
+      if (std::string e = pathway_spec_error(c.pathway); !e.empty()) throw Bad{"session.pathway: " + e};
+    }
+    {
+      Obj p(s.at("params"), "session.params");
+      std::size_t n = 0;
+      const DfcParamField* f = dfc_param_fields(&n);
+      for (std::size_t i = 0; i < n; ++i) c.params.*(f[i].member) = p.num(std::string(f[i].key).c_str());
+      p.done();
+      if (std::string e = validation_error(c.params); !e.empty()) throw Bad{"session.params: " + e};
+    }
+    {
+      Obj k(s.at("collision"), "session.collision");
+      c.collision.ring_inner_radius = k.num("ring_inner_radius");
+      c.collision.ring_tube_radius = k.num("ring_tube_radius");
+      c.collision.wire_radius = k.num("wire_radius");
+      c.collision.max_separation = k.num("max_separation");
+      c.collision.chord_count = k.int_in("chord_count", 3, 4096);
+      c.collision.max_segments = k.int_in("max_segments", 1, 100000);
+      k.done();
+    }
+    {
+      Obj r(s.at("rules"), "session.rules");
+      c.rules.start_zone_mm = r.num("start_zone_mm");
+      c.rules.finish_zone_mm = r.num("finish_zone_mm");
+      c.rules.thread_max_tilt_rad = r.num("thread_max_tilt_rad");
+      c.rules.timeout_s = r.num("timeout_s");
+      r.done();
+    }
+    {
+      Obj hs(s.at("handle"), "session.handle");
+      HandleSettings& x = c.handle;
+      x.mass_kg = hs.num("mass_kg");
+      x.inertia_kgmm2 = hs.num("inertia_kgmm2");
+      x.damping_Ns_mm = hs.num("damping_Ns_mm");
+      x.rot_damping_Nmm_s = hs.num("rot_damping_Nmm_s");
+      x.coupling_N_mm = hs.num("coupling_N_mm");
+      x.coupling_damping_Ns_mm = hs.num("coupling_damping_Ns_mm");
+      x.rot_coupling_Nmm_rad = hs.num("rot_coupling_Nmm_rad");
+      x.rot_coupling_damping = hs.num("rot_coupling_damping");
+      hs.done();
+    }
+    s.done();
+    top.done();
+    out = std::move(h);
+    return "";
+  } catch (const Bad& b) {
+    return "configuration: " + b.what;
+  } catch (const nlohmann::json::exception& e) {
+    return std::string("configuration: ") + e.what();
+  }
+}
+
+}  // namespace sh

@@ -1,0 +1,67 @@
+#include "steadyhand/replays/streaming_file.hpp"
+
+#include "steadyhand/base/errors.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace sh {
+
+namespace {
+std::string dir_of(const std::string& p) {
+  const auto slash = p.rfind('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : p.substr(0, slash);
+}
+}  // namespace
+
+StreamingFile::StreamingFile(std::string path, bool sync_each_append)
+    : path_(std::move(path)), partial_(path_ + ".partial"), sync_each_append_(sync_each_append) {
+  fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    if (errno == EEXIST)
+      throw InputError(partial_ + ": already exists (an earlier recording cut off? `steadyhand repair` it or remove it)");
+    throw InputError(partial_ + ": cannot create the file: " + std::strerror(errno));
+  }
+}
+
+StreamingFile::~StreamingFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void StreamingFile::append(std::string_view bytes) {
+  if (fd_ < 0) throw InputError(partial_ + ": write after commit");
+  const char* p = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t w = ::write(fd_, p, left);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(partial_ + ": write failed: " + std::strerror(errno));
+    }
+    p += w;
+    left -= static_cast<std::size_t>(w);
+  }
+  if (sync_each_append_ && ::fdatasync(fd_) != 0) throw InputError(partial_ + ": sync failed: " + std::strerror(errno));
+  size_ += bytes.size();
+}
+
+void StreamingFile::commit() {
+  if (fd_ < 0) throw InputError(partial_ + ": already committed");
+  if (::fsync(fd_) != 0) throw InputError(partial_ + ": sync failed: " + std::strerror(errno));
+  const int rc = ::close(fd_);
+  fd_ = -1;
+  if (rc != 0) throw InputError(partial_ + ": close failed: " + std::strerror(errno));
+  if (::rename(partial_.c_str(), path_.c_str()) != 0)
+    throw InputError(path_ + ": cannot rename the finished file into place: " + std::strerror(errno));
+  // The rename itself is durable only once the directory is synced.
+  const int dfd = ::open(dir_of(path_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+}  // namespace sh

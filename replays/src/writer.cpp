@@ -1,0 +1,113 @@
+#include "steadyhand/replays/writer.hpp"
+
+#include "steadyhand/replays/crc32c.hpp"
+#include "steadyhand/base/errors.hpp"
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+namespace sh {
+
+RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions options)
+    : opt_(std::move(options)), file_(opt_.path, opt_.sync_chunks), ring_(opt_.ring_capacity) {
+  ReplayHeader& h = opt_.header;
+  h.config = config;
+  if (h.ticks_per_chunk == 0 || h.ticks_per_chunk > kReplayMaxTicksPerChunk)
+    throw std::invalid_argument("recording: ticks per chunk must be in 1.." + std::to_string(kReplayMaxTicksPerChunk));
+  if (h.keyframe_interval == 0) throw std::invalid_argument("recording: the keyframe interval must be >= 1");
+  if (!(opt_.max_chunk_age_s > 0) || !(opt_.poll_interval_s > 0))
+    throw std::invalid_argument("recording: the chunk age and poll interval must be > 0");
+  const std::string json = replay_header_json(h);
+  file_.append(encode_file_header(h.program_version, static_cast<std::uint32_t>(json.size()), crc32c(json)) + json);
+  bytes_written_ = file_.size();
+  pending_.reserve(h.ticks_per_chunk);
+  thread_ = std::thread([this] { run(); });
+}
+
+RecordingWriter::~RecordingWriter() { stop_thread(); }
+
+bool RecordingWriter::push(const TickRecord& r) noexcept {
+  if (gap_) return false;
+  if (r.tick != next_tick_) {
+    // A tick was lost before this one: end the recording here rather than leave a gap.
+    gap_ = true;
+    return false;
+  }
+  if (!ring_.try_push(r)) return false;
+  ++next_tick_;
+  return true;
+}
+
+bool RecordingWriter::push_waiting(const TickRecord& r) {
+  while (!push(r)) {
+    if (gap_ || failed()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+void RecordingWriter::stop_thread() {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    stop_ = true;
+  }
+  cv_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
+
+void RecordingWriter::close() {
+  if (closed_) return;
+  closed_ = true;
+  stop_thread();
+  if (!error_.empty()) throw InputError(error_);
+  const std::string footer = encode_footer(chunk_index_, ticks_written_.load(), last_hash_);
+  file_.append(footer);
+  bytes_written_ = file_.size();
+  file_.commit();
+}
+
+void RecordingWriter::write_chunk() {
+  if (pending_.empty()) return;
+  const std::string chunk = encode_chunk(chunk_index_, pending_, opt_.header.keyframe_interval, opt_.zstd_level);
+  file_.append(chunk);
+  ++chunk_index_;
+  last_hash_ = pending_.back().state_hash;
+  ticks_written_.fetch_add(pending_.size(), std::memory_order_release);
+  bytes_written_.store(file_.size(), std::memory_order_release);
+  chunks_written_.fetch_add(1, std::memory_order_release);
+  pending_.clear();
+}
+
+void RecordingWriter::drain_and_write(bool final_flush) {
+  TickRecord r;
+  while (ring_.try_pop(r)) {
+    if (pending_.empty()) pending_since_ = std::chrono::steady_clock::now();
+    pending_.push_back(r);
+    if (pending_.size() == opt_.header.ticks_per_chunk) write_chunk();
+  }
+  const auto age = std::chrono::duration<double>(std::chrono::steady_clock::now() - pending_since_).count();
+  if (final_flush || (!pending_.empty() && age >= opt_.max_chunk_age_s)) write_chunk();
+}
+
+void RecordingWriter::run() noexcept {
+  const auto poll = std::chrono::duration<double>(opt_.poll_interval_s);
+  try {
+    for (;;) {
+      bool stopping;
+      {
+        std::unique_lock<std::mutex> lk(mu_);
+        cv_.wait_for(lk, poll, [this] { return stop_; });
+        stopping = stop_;
+      }
+      drain_and_write(stopping);
+      if (stopping) return;
+    }
+  } catch (const std::exception& e) {
+    // Writing stops; close() reports it. The .partial file keeps every chunk written before.
+    error_ = e.what();
+    failed_.store(true, std::memory_order_release);
+  }
+}
+
+}  // namespace sh

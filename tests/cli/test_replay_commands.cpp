@@ -1,0 +1,174 @@
+// `steadyhand record / replay / info / export / repair` through the real binary: exit codes,
+// messages, and that a recording replays to the same metrics as `steadyhand run`.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/run_binary.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+using sh::test::Output;
+using sh::test::run;
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+struct Dir {
+  fs::path path;
+  Dir() {
+    std::string t = (fs::temp_directory_path() / "sh-replay-app-XXXXXX").string();
+    path = ::mkdtemp(t.data());
+  }
+  ~Dir() { fs::remove_all(path); }
+  std::string operator/(const std::string& n) const { return (path / n).string(); }
+};
+
+TEST(RecordCommand, AFollowerRecordingReplaysToTheMetricsOfRun) {
+  Dir d;
+  const Output rec = run("record --device follower --pathway 2 --method DFC6 --seed 3 --duration 2 --out " + (d / "a.shr"));
+  ASSERT_EQ(rec.code, 0) << rec.text;
+  EXPECT_THAT(rec.text, HasSubstr("record: 2000 ticks (2 s) of DFC6"));
+  const Output rr = run("run --pathway 2 --method DFC6 --seed 3 --duration 2 --json");
+  const Output rp = run("replay " + (d / "a.shr") + " --json");
+  ASSERT_EQ(rp.code, 0) << rp.text;
+  // The replay prints run's keys in run's order, then its own.
+  const std::string run_keys = rr.text.substr(0, rr.text.rfind('\n', rr.text.size() - 2));
+  EXPECT_EQ(rp.text.substr(0, run_keys.size()), run_keys);
+  EXPECT_THAT(rp.text, HasSubstr("\"hash_checks\": 20,\n  \"diverged\": false"));
+}
+
+TEST(RecordCommand, HandleFollowerRecordsHandTargetsAndTheCounterfactualIsLabelled) {
+  Dir d;
+  ASSERT_EQ(run("record --device handle-follower --pathway 1 --method DFC6 --duration 1 --out " + (d / "h.shr")).code, 0);
+  const Output info = run("info " + (d / "h.shr"));
+  EXPECT_EQ(info.code, 0) << info.text;
+  EXPECT_THAT(info.text, HasSubstr("device:      handle-follower (hand-target)"));
+  EXPECT_THAT(info.text, HasSubstr("chunks:      1 (up to 1000 ticks each), 10 keyframes"));
+  EXPECT_THAT(info.text, HasSubstr("status:      complete"));
+  const Output cf = run("replay " + (d / "h.shr") + " --method UC");
+  EXPECT_EQ(cf.code, 0) << cf.text;
+  EXPECT_THAT(cf.text, HasSubstr("replay: COUNTERFACTUAL: the inputs recorded with DFC6 replayed through UC"));
+  const Output cfj = run("replay " + (d / "h.shr") + " --method UC --json");
+  EXPECT_THAT(cfj.text, HasSubstr("\"method\": \"UC\""));
+  EXPECT_THAT(cfj.text, HasSubstr("\"hash_checks\": 0"));
+  EXPECT_THAT(cfj.text, HasSubstr("\"counterfactual\": true"));
+}
+
+TEST(RecordCommand, AScriptedParticipantRecordingReplaysWithEveryHashMatching) {
+  Dir d;
+  Output o = run("record --device scripted --participant 2 --pathway 3 --method DFC6 --duration 2 --out " + (d / "s.shr"));
+  ASSERT_EQ(o.code, 0) << o.text;
+  o = run("replay " + (d / "s.shr") + " --json");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("\"diverged\": false"));
+  EXPECT_THAT(o.text, HasSubstr("\"ticks\": 2000"));
+}
+
+TEST(RecordCommand, UnknownDevicesAreOneLineErrors) {
+  Dir d;
+  Output o = run("record --device mouse --duration 1 --out " + (d / "s.shr"));
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(o.text, "steadyhand: error: --device 'mouse': unknown device (expected one of follower, handle-follower, scripted)\n");
+  EXPECT_FALSE(fs::exists(d / "s.shr"));
+}
+
+TEST(ReplayCommand, ACutOffFileIsReplayedAsFarAsItGoesThenRepaired) {
+  Dir d;
+  ASSERT_EQ(run("record --pathway 3 --duration 2.5 --out " + (d / "a.shr")).code, 0);
+  std::string bytes = slurp(d / "a.shr");
+  const std::string cut = d / "cut.shr";
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 1000);
+  const Output o = run("replay " + cut);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("2000 of 2000 ticks"));
+  EXPECT_THAT(o.text, HasSubstr("all 20 recorded state hashes match"));
+  EXPECT_THAT(o.text, HasSubstr("steadyhand: error: " + cut + ": truncated at offset "));
+  EXPECT_THAT(o.text, HasSubstr("(chunk 2): truncated: the chunk's payload has"));
+  const Output info = run("info " + cut);
+  EXPECT_EQ(info.code, 2);
+  EXPECT_THAT(info.text, HasSubstr("status:      damaged tail"));
+
+  const Output rep = run("repair " + cut + " --out " + (d / "fixed.shr"));
+  EXPECT_EQ(rep.code, 0) << rep.text;
+  EXPECT_THAT(rep.text, HasSubstr("kept 2 chunks (2000 ticks)"));
+  EXPECT_EQ(slurp(cut), bytes.substr(0, bytes.size() - 1000));  // the original is untouched
+  const Output ok = run("replay " + (d / "fixed.shr"));
+  EXPECT_EQ(ok.code, 0) << ok.text;
+  // In place, then a second repair has nothing to do.
+  EXPECT_EQ(run("repair " + cut).code, 0);
+  EXPECT_EQ(slurp(cut), slurp(d / "fixed.shr"));
+  EXPECT_THAT(run("repair " + cut).text, HasSubstr("is already complete"));
+}
+
+TEST(ReplayCommand, BadFilesAreOneLineErrorsNamingFileAndOffset) {
+  Dir d;
+  const std::string f = d / "bad.shr";
+  std::ofstream(f, std::ios::binary) << "not a replay file at all, just some text";
+  Output o = run("replay " + f);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(o.text, "steadyhand: error: " + f + ": offset 0: not a steadyhand replay (wrong magic bytes)\n");
+  o = run("replay " + (d / "missing.shr"));
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("missing.shr: cannot open"));
+  std::ofstream(f, std::ios::binary) << "";
+  o = run("info " + f);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr(": offset 0: file too short"));
+}
+
+TEST(ReplayCommand, UntilStopsAtTheGivenTick) {
+  Dir d;
+  ASSERT_EQ(run("record --duration 1 --out " + (d / "a.shr")).code, 0);
+  const Output o = run("replay " + (d / "a.shr") + " --until 250 --json");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("\"ticks\": 250,"));
+  EXPECT_THAT(o.text, HasSubstr("\"hash_checks\": 2,"));
+}
+
+TEST(ExportCommand, WritesOneRowPerTickAtomically) {
+  Dir d;
+  ASSERT_EQ(run("record --duration 0.5 --out " + (d / "a.shr")).code, 0);
+  const Output o = run("export " + (d / "a.shr") + " --csv " + (d / "a.csv"));
+  ASSERT_EQ(o.code, 0) << o.text;
+  const std::string csv = slurp(d / "a.csv");
+  EXPECT_EQ(csv.rfind("tick,t_s,x,y,z,qw,qx,qy,qz,tx,ty,tz,tqw,tqx,tqy,tqz,fx,fy,fz,mx,my,mz,separation_mm,contact,power_mW\n0,0,", 0), 0U);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 501);
+  EXPECT_THAT(csv, HasSubstr("\n499,0.499,"));
+  // A bad input leaves no CSV behind.
+  const Output bad = run("export " + (d / "nope.shr") + " --csv " + (d / "b.csv"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_FALSE(fs::exists(d / "b.csv"));
+}
+
+}  // namespace
+
+TEST(ReplayCommand, RendersTheReplayOffScreenToPngFrames) {
+  Dir d;
+  const std::string golden = std::string(STEADYHAND_SOURCE_DIR) + "/replays/golden/follower-p1-UC.shreplay";
+  const Output o = run("replay " + golden + " --render " + (d / "frames") + " --fps 2 --size 320x180");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("rendered 6 frames"));
+  for (int k = 0; k < 6; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%06d.png", k);
+    EXPECT_TRUE(fs::exists(d / "frames" + std::string(name))) << name;
+  }
+  EXPECT_EQ(run("replay " + golden + " --render " + (d / "f2") + " --size 10x10").code, 2);
+}

@@ -1,0 +1,55 @@
+// `steadyhand run`: one headless session; the same command twice prints the same bytes.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/run_binary.hpp"
+
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+using sh::test::Output;
+using sh::test::run;
+
+TEST(RunCommand, SameCommandTwiceGivesTheSameBytes) {
+  const std::string args = "run --pathway 2 --method DFC6 --seed 3 --duration 2 --json";
+  const Output a = run(args), b = run(args);
+  ASSERT_EQ(a.code, 0) << a.text;
+  EXPECT_EQ(a.text, b.text);
+  for (const char* key : {"\"ticks\": 2000", "\"completed\": false", "\"mean_separation_mm\"", "\"contact_percent\"",
+                          "\"mean_power_mW\"", "\"energy_absorbed_mJ\"", "\"final_state_hash\""})
+    EXPECT_THAT(a.text, HasSubstr(key));
+}
+
+TEST(RunCommand, SeedAndMethodChangeTheOutcome) {
+  const Output a = run("run --pathway 1 --method DFC6 --seed 1 --duration 1 --json");
+  const Output b = run("run --pathway 1 --method DFC6 --seed 2 --duration 1 --json");
+  const Output c = run("run --pathway 1 --method FC6 --seed 1 --duration 1 --json");
+  EXPECT_NE(a.text, b.text);
+  EXPECT_NE(a.text, c.text);
+}
+
+TEST(RunCommand, BadArgumentsAreOneLineErrorsWithExitTwo) {
+  Output o = run("run --pathway 9 --duration 1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(o.text, "steadyhand: error: --pathway 9: no such built-in pathway (1..6, or the path of a pathway .toml file)\n");
+  o = run("run --pathway /nonexistent.toml --duration 1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("/nonexistent.toml"));
+  o = run("run --method XYZ --duration 1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("--method 'XYZ': unknown method"));
+  o = run("run --duration -1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("--duration"));
+  o = run("run --follow-lag 0 --duration 1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("lag_s"));
+}
+
+}  // namespace

@@ -1,0 +1,143 @@
+#include "steadyhand/engine/pathway_spec.hpp"
+
+#include "steadyhand/base/errors.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace sh {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kGood =
+    "name = \"test\"\n"                                     // 1
+    "tension = 0.25\n"                                      // 2
+    "segments = 120\n"                                      // 3
+    "points = [[0, 0, 0], [10, 0, 0], [20, 5, 1.5], [30, 5, 2]]\n"  // 4
+    "[walk]\n"                                              // 5
+    "speed_mm_s = 12.5\n"                                   // 6
+    "bound_mm = 4\n"                                        // 7
+    "turn_rate = 0.5\n"                                     // 8
+    "seed = 9\n";                                           // 9
+
+TEST(PathwaySpec, ParsesEveryKey) {
+  const PathwaySpec s = parse_pathway_spec(kGood, "good.toml");
+  EXPECT_EQ(s.name, "test");
+  EXPECT_EQ(s.tension, 0.25);
+  EXPECT_EQ(s.segments, 120);
+  ASSERT_EQ(s.points.size(), 4u);
+  EXPECT_EQ(s.points[2], Vec3(20, 5, 1.5));
+  EXPECT_EQ(s.walk.speed_mm_s, 12.5);
+  EXPECT_EQ(s.walk.bound_mm, 4.0);
+  EXPECT_EQ(s.walk.turn_rate, 0.5);
+  EXPECT_EQ(s.walk.seed, 9u);
+  EXPECT_EQ(pathway_spec_error(s), "");
+}
+
+TEST(PathwaySpec, Defaults) {
+  const PathwaySpec s = parse_pathway_spec("name = \"d\"\npoints = [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\n", "d.toml");
+  EXPECT_EQ(s.tension, 0.0);
+  EXPECT_EQ(s.segments, 240);
+  EXPECT_EQ(s.walk.speed_mm_s, 20.0);
+  EXPECT_EQ(s.walk.bound_mm, 15.0);
+  EXPECT_EQ(s.walk.turn_rate, 1.0);
+  EXPECT_EQ(s.walk.seed, 1u);
+}
+
+// Replaces line `line` (1-based) of kGood with `text`.
+std::string with_line(int line, const std::string& text) {
+  std::string out;
+  std::size_t pos = 0;
+  for (int l = 1; pos < kGood.size(); ++l) {
+    const std::size_t end = kGood.find('\n', pos);
+    out += (l == line ? text : kGood.substr(pos, end - pos)) + "\n";
+    pos = end + 1;
+  }
+  return out;
+}
+
+struct BadCase {
+  int line;
+  std::string text;
+  std::string where;  // expected "FILE:LINE: key"
+  std::string problem;
+};
+
+TEST(PathwaySpec, ErrorsNameFileLineAndKey) {
+  const BadCase cases[] = {
+      {3, "segmnts = 120", "bad.toml:3: segmnts", "unknown key"},
+      {7, "bound_mn = 4", "bad.toml:7: walk.bound_mn", "unknown key"},
+      {1, "name = 3", "bad.toml:1: name", "must be a string"},
+      {2, "tension = \"x\"", "bad.toml:2: tension", "must be a number"},
+      {2, "tension = 1.0", "bad.toml:2: tension", "[0, 1)"},
+      {3, "segments = 1.5", "bad.toml:3: segments", "must be an integer"},
+      {3, "segments = 0", "bad.toml:3: segments", "[1, 100000]"},
+      {4, "points = [[0, 0, 0], [10, 0, 0], [20, 5, 1]]", "bad.toml:4: points", "at least 4"},
+      {4, "points = [[0, 0, 0], [10, 0], [20, 5, 1], [1, 2, 3]]", "bad.toml:4: points[1]", "3 numbers"},
+      {4, "points = [[0, 0, 0], [10, 0, nan], [20, 5, 1], [1, 2, 3]]", "bad.toml:4: points[1]", "finite"},
+      {4, "points = [[0, 0, 0], [10, 0, 1], [20, \"a\", 1], [1, 2, 3]]", "bad.toml:4: points[2]", "number"},
+      {4, "points = 5", "bad.toml:4: points", "must be an array"},
+      {6, "speed_mm_s = -1", "bad.toml:6: walk.speed_mm_s", ">= 0"},
+      {6, "speed_mm_s = inf", "bad.toml:6: walk.speed_mm_s", "finite"},
+      {7, "bound_mm = -0.5", "bad.toml:7: walk.bound_mm", ">= 0"},
+      {8, "turn_rate = -2", "bad.toml:8: walk.turn_rate", ">= 0"},
+      {9, "seed = -3", "bad.toml:9: walk.seed", ">= 0"},
+      {9, "seed = 1.5", "bad.toml:9: walk.seed", "integer"},
+      {5, "[wlak]", "bad.toml:5: wlak", "unknown key"},
+      {1, "", "bad.toml:1: name", "missing key"},
+      {4, "", "bad.toml:1: points", "missing key"},
+      {3, "segments = = 3", "bad.toml:3: syntax", ""},
+  };
+  for (const BadCase& c : cases) {
+    const std::string text = with_line(c.line, c.text);
+    try {
+      parse_pathway_spec(text, "bad.toml");
+      ADD_FAILURE() << "no error for line " << c.line << ": " << c.text;
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_THAT(msg, HasSubstr(c.where)) << c.text;
+      EXPECT_THAT(msg, HasSubstr(c.problem)) << c.text;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(PathwaySpec, WalkMustBeATable) {
+  try {
+    parse_pathway_spec("name = \"w\"\nwalk = 3\npoints = [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\n", "w.toml");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("w.toml:2: walk: must be a table"));
+  }
+}
+
+TEST(PathwaySpec, MissingFile) {
+  try {
+    load_pathway_spec("/nonexistent/p.toml");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("/nonexistent/p.toml:1:"));
+  }
+}
+
+TEST(PathwaySpec, BuiltinPaths) {
+  EXPECT_EQ(builtin_pathway_path(1, "assets"), "assets/pathways/01.toml");
+  EXPECT_EQ(builtin_pathway_path(6, "/a/b"), "/a/b/pathways/06.toml");
+  EXPECT_THROW(builtin_pathway_path(0, "assets"), InputError);
+  EXPECT_THROW(builtin_pathway_path(7, "assets"), InputError);
+}
+
+TEST(PathwaySpec, ValidationOfBuiltSpecs) {
+  PathwaySpec s = parse_pathway_spec(kGood, "good.toml");
+  s.points.pop_back();
+  EXPECT_THAT(pathway_spec_error(s), HasSubstr("points"));
+  s = parse_pathway_spec(kGood, "good.toml");
+  s.walk.bound_mm = -1;
+  EXPECT_THAT(pathway_spec_error(s), HasSubstr("bound_mm"));
+}
+
+}  // namespace
+}  // namespace sh

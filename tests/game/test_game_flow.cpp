@@ -1,0 +1,163 @@
+// The game flow without a window: menu → countdown → run → results → restart, pause, help, blind.
+#include "steadyhand/game/game_flow.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace sh {
+namespace {
+
+GameFlow flow(double countdown = 3.0) { return GameFlow(GameFlowSettings{countdown, 6, 7}); }
+
+TEST(GameFlow, StartsInTheMenuAndCountsDownIntoTheRun) {
+  GameFlow f = flow();
+  EXPECT_EQ(f.state(), GameState::Menu);
+  EXPECT_EQ(f.handle(Action::Start), Effect::NewSession);
+  EXPECT_EQ(f.state(), GameState::Countdown);
+  EXPECT_DOUBLE_EQ(f.countdown_left(), 3.0);
+  EXPECT_EQ(f.advance(1.0), Effect::None);
+  EXPECT_EQ(f.advance(1.5), Effect::None);
+  EXPECT_EQ(f.state(), GameState::Countdown);
+  EXPECT_EQ(f.advance(0.6), Effect::BeginRun);
+  EXPECT_EQ(f.state(), GameState::Running);
+  EXPECT_EQ(f.countdown_left(), 0.0);
+}
+
+TEST(GameFlow, ZeroCountdownBeginsAtTheFirstAdvance) {
+  GameFlow f = flow(0.0);
+  f.handle(Action::Start);
+  EXPECT_EQ(f.advance(0.0), Effect::BeginRun);
+}
+
+TEST(GameFlow, FinishedSessionShowsResultsAndRestartBeginsANewRun) {
+  GameFlow f = flow(0.0);
+  f.handle(Action::Start);
+  f.advance(0.0);
+  EXPECT_EQ(f.session_finished(), Effect::EndRun);
+  EXPECT_EQ(f.state(), GameState::Results);
+  EXPECT_EQ(f.session_finished(), Effect::None);  // only once
+  EXPECT_EQ(f.handle(Action::Restart), Effect::NewSession);
+  EXPECT_EQ(f.state(), GameState::Countdown);
+  EXPECT_EQ(f.runs(), 2);
+  f.advance(0.0);
+  f.session_finished();
+  EXPECT_EQ(f.handle(Action::Menu), Effect::None);
+  EXPECT_EQ(f.state(), GameState::Menu);
+}
+
+TEST(GameFlow, PauseTogglesOnlyWhileRunningAndZeroesTheWrenchThroughTheSession) {
+  GameFlow f = flow(0.0);
+  EXPECT_EQ(f.handle(Action::TogglePause), Effect::None);  // menu: nothing to pause
+  f.handle(Action::Start);
+  EXPECT_EQ(f.handle(Action::TogglePause), Effect::None);  // countdown
+  f.advance(0.0);
+  EXPECT_EQ(f.handle(Action::TogglePause), Effect::Pause);
+  EXPECT_TRUE(f.paused());
+  EXPECT_EQ(f.handle(Action::TogglePause), Effect::Resume);
+  EXPECT_FALSE(f.paused());
+  f.handle(Action::TogglePause);
+  EXPECT_EQ(f.handle(Action::Restart), Effect::NewSession);
+  EXPECT_FALSE(f.paused());  // a new run is never paused
+}
+
+TEST(GameFlow, MenuCyclesPathwaysAndMethodsBothWays) {
+  GameFlow f = flow();
+  f.handle(Action::PrevPathway);
+  EXPECT_EQ(f.selection().pathway, 6);
+  f.handle(Action::NextPathway);
+  f.handle(Action::NextPathway);
+  EXPECT_EQ(f.selection().pathway, 2);
+  EXPECT_EQ(f.selection().method, Method::DFC6);
+  f.handle(Action::NextMethod);
+  EXPECT_EQ(f.selection().method, Method::UC);
+  f.handle(Action::PrevMethod);
+  f.handle(Action::PrevMethod);
+  EXPECT_EQ(f.selection().method, Method::FC6);
+  // Not in a run.
+  f.handle(Action::Start);
+  f.handle(Action::NextPathway);
+  EXPECT_EQ(f.selection().pathway, 2);
+}
+
+TEST(GameFlow, BlindDrawsAHiddenMethodReproduciblyFromTheSeed) {
+  auto draws = [] {
+    GameFlow f = flow(0.0);
+    f.handle(Action::ToggleBlind);
+    std::vector<Method> m;
+    for (int i = 0; i < 20; ++i) {
+      f.handle(i == 0 ? Action::Start : Action::Restart);
+      EXPECT_EQ(f.shown_method(), "blind");
+      m.push_back(f.run_method());
+    }
+    return m;
+  };
+  const auto a = draws(), b = draws();
+  EXPECT_EQ(a, b);
+  EXPECT_GE(std::set<Method>(a.begin(), a.end()).size(), 3u);
+  GameFlow f = flow(0.0);
+  f.handle(Action::NextMethod);
+  f.handle(Action::Start);
+  EXPECT_EQ(f.run_method(), Method::UC);
+  EXPECT_EQ(f.shown_method(), "UC");
+}
+
+TEST(GameFlow, HelpTogglesAnywhereAndQuitEndsFromAnyState) {
+  GameFlow f = flow(0.0);
+  f.handle(Action::ToggleHelp);
+  EXPECT_TRUE(f.help_visible());
+  f.handle(Action::Start);
+  f.advance(0.0);
+  f.handle(Action::ToggleHelp);
+  EXPECT_FALSE(f.help_visible());
+  EXPECT_EQ(f.handle(Action::Quit), Effect::Quit);
+  EXPECT_EQ(f.state(), GameState::Quit);
+  EXPECT_EQ(f.handle(Action::Start), Effect::None);
+}
+
+TEST(GameFlow, BadSettingsAreRejected) {
+  EXPECT_THROW(GameFlow(GameFlowSettings{-1.0, 6, 1}), std::invalid_argument);
+  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 0, 1}), std::invalid_argument);
+  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 6, 1, 0}), std::invalid_argument);
+}
+
+TEST(GameFlow, MenuCyclesDevicesBothWaysAndKeepsThemForTheRun) {
+  GameSelection initial;
+  initial.device = 2;
+  GameFlow f(GameFlowSettings{0.0, 6, 7, 4}, initial);
+  EXPECT_EQ(f.selection().device, 2);
+  f.handle(Action::NextDevice);
+  EXPECT_EQ(f.selection().device, 3);
+  f.handle(Action::NextDevice);
+  EXPECT_EQ(f.selection().device, 0);
+  f.handle(Action::PrevDevice);
+  EXPECT_EQ(f.selection().device, 3);
+  f.handle(Action::Start);
+  f.handle(Action::NextDevice);  // not during a run
+  EXPECT_EQ(f.selection().device, 3);
+  // An out-of-range initial device falls back to the first.
+  initial.device = 9;
+  EXPECT_EQ(GameFlow(GameFlowSettings{0.0, 6, 7, 4}, initial).selection().device, 0);
+}
+
+TEST(GameFlow, AbortToMenuEndsACountdownOrRunAndKeepsTheSelection) {
+  GameFlow f(GameFlowSettings{3.0, 6, 7, 3});
+  f.handle(Action::NextPathway);
+  f.handle(Action::NextDevice);
+  EXPECT_EQ(f.abort_to_menu(), Effect::None);  // already in the menu
+  f.handle(Action::Start);
+  EXPECT_EQ(f.abort_to_menu(), Effect::EndRun);
+  EXPECT_EQ(f.state(), GameState::Menu);
+  EXPECT_EQ(f.countdown_left(), 0.0);
+  EXPECT_EQ(f.selection().pathway, 2);
+  EXPECT_EQ(f.selection().device, 1);
+  f.handle(Action::Start);
+  f.advance(5.0);
+  f.handle(Action::TogglePause);
+  EXPECT_EQ(f.abort_to_menu(), Effect::EndRun);
+  EXPECT_FALSE(f.paused());
+  EXPECT_EQ(f.handle(Action::Start), Effect::NewSession);
+}
+
+}  // namespace
+}  // namespace sh

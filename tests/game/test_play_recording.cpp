@@ -1,0 +1,122 @@
+// The game's recordings: their names, and that what the haptic thread's record queue carries
+// becomes a file that replays with every hash matching — or, after a lost record, a file that
+// says it is incomplete and ends before the gap.
+#include "steadyhand/engine/session_options.hpp"
+#include "steadyhand/game/play_recording.hpp"
+#include "steadyhand/devices/record_input_source.hpp"
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/replays/driver.hpp"
+#include "steadyhand/replays/reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+
+namespace sh {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string t = (fs::temp_directory_path() / "sh-play-rec-XXXXXX").string();
+    path = ::mkdtemp(t.data());
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+SessionConfig follower_config() {
+  SessionOptions so;
+  so.pathway = "2";
+  return so.build();
+}
+
+// Steps `ticks` ticks with the follower and hands every record to the sink as the haptic thread
+// does, except tick `skip` (as if the queue had been full).
+void produce(Session& s, RecordQueueSink& sink, int ticks, std::uint64_t skip = ~0ULL) {
+  auto src = make_record_source("follower", FollowerSettings{}, s.config().seed);
+  TickInput in;
+  for (int i = 0; i < ticks; ++i) {
+    in.pose = src->next(s, s.model().params.dt);
+    const TickOutput& out = s.step(in);
+    HapticTickRecord h;
+    h.replay = make_tick_record(in, out);
+    if (out.tick != skip) sink.on_tick(h);
+  }
+}
+
+TEST(PlayRecording, NameCarriesTheLocalTimeThePathwayAndTheMethod) {
+  ::setenv("TZ", "UTC", 1);
+  ::tzset();
+  const std::time_t t = 1706711101;  // 2024-01-31 14:25:01 UTC
+  EXPECT_EQ(play_recording_name(t, "S-curve", "DFC6"), "play-20240131-142501-s-curve-DFC6.shreplay");
+  EXPECT_EQ(play_recording_name(t, "  Big  Helix (3) ", "blind"), "play-20240131-142501-big-helix-3-blind.shreplay");
+  EXPECT_EQ(play_recording_name(t, "***", "UC"), "play-20240131-142501-pathway-UC.shreplay");
+}
+
+TEST(PlayRecording, AnExistingFileIsNeverOverwritten) {
+  TempDir d;
+  const std::string n = "play-x-DFC6.shreplay";
+  EXPECT_EQ(unique_recording_path(d.path.string(), n), (d.path / n).string());
+  std::ofstream(d.path / n) << "x";
+  EXPECT_EQ(unique_recording_path(d.path.string(), n), (d.path / "play-x-DFC6-2.shreplay").string());
+  std::ofstream(d.path / "play-x-DFC6-2.shreplay.partial") << "x";
+  EXPECT_EQ(unique_recording_path(d.path.string(), n), (d.path / "play-x-DFC6-3.shreplay").string());
+}
+
+TEST(PlayRecording, DrainedQueueRecordsReplayWithEveryHashMatching) {
+  TempDir d;
+  const SessionConfig cfg = follower_config();
+  Session s(cfg);
+  auto sink = std::make_unique<RecordQueueSink>();
+  const fs::path dir = d.path / "new" / "folder";  // created
+  PlayRecorder rec(cfg, "DFC6", dir.string(), "follower", {{"speed_mm_s", 20.0}});
+  EXPECT_EQ(fs::path(rec.path()).parent_path(), dir);
+  for (int frame = 0; frame < 5; ++frame) {
+    produce(s, *sink, 700);
+    rec.drain(*sink);
+  }
+  produce(s, *sink, 123);  // still queued when the run ends: close() takes it
+  const RecordingSummary sum = rec.close(sink.get());
+  EXPECT_TRUE(sum.complete);
+  EXPECT_EQ(sum.ticks, 3623u);
+  EXPECT_EQ(sum.path, rec.path());
+  const ReplayOutcome r = replay_session(read_file_bytes(sum.path), sum.path);
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.ticks, 3623u);
+  EXPECT_GT(r.hash_checks, 30u);
+  EXPECT_EQ(r.mismatches, 0u);
+  EXPECT_EQ(r.final_state_hash, s.state_hash());
+  EXPECT_EQ(r.header.device, "follower");
+}
+
+TEST(PlayRecording, ALostRecordEndsTheFileBeforeTheGapAndSaysItIsIncomplete) {
+  TempDir d;
+  const SessionConfig cfg = follower_config();
+  Session s(cfg);
+  auto sink = std::make_unique<RecordQueueSink>();
+  PlayRecorder rec(cfg, "DFC6", d.path.string(), "follower", {});
+  produce(s, *sink, 1000, 400);
+  rec.drain(*sink);
+  const RecordingSummary sum = rec.close(sink.get());
+  EXPECT_FALSE(sum.complete);
+  EXPECT_EQ(sum.ticks, 400u);
+  EXPECT_EQ(sum.dropped, 600u);  // the lost tick and every one after it
+  EXPECT_NE(sum.path.find("-incomplete.shreplay"), std::string::npos) << sum.path;
+  EXPECT_FALSE(fs::exists(rec.path()));
+  EXPECT_NE(sum.describe().find("INCOMPLETE"), std::string::npos);
+  const ReplayOutcome r = replay_session(read_file_bytes(sum.path), sum.path);
+  EXPECT_EQ(r.ticks, 400u);
+  EXPECT_EQ(r.mismatches, 0u);
+}
+
+TEST(PlayRecording, AFolderThatCannotBeCreatedIsAnError) {
+  EXPECT_THROW(PlayRecorder(follower_config(), "DFC6", "/proc/no/such", "follower", {}), InputError);
+}
+
+}  // namespace
+}  // namespace sh

@@ -1,0 +1,56 @@
+#pragma once
+// Shared helpers of the replay tests: deterministic tick records and temporary folders.
+#include "steadyhand/replays/format.hpp"
+#include "steadyhand/engine/rng.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sh::test {
+
+/// A deterministic record for tick k: a smooth pose with a seeded wobble, some buttons and
+/// commands, and a fake state hash derived from k.
+inline TickRecord synthetic_record(std::uint64_t k) {
+  TickRecord r;
+  r.tick = k;
+  const double t = static_cast<double>(k) * 0.001;
+  Rng rng(Rng::derive(42, k));
+  r.input.pose.p = Vec3(10 * std::sin(t) + 1e-4 * rng.uniform(), 20 + t, -3 * std::cos(2 * t));
+  r.input.pose.q = Quat(Eigen::AngleAxisd(0.3 * std::sin(t), Vec3(0.2, 0.5, 0.8).normalized()));
+  r.input.buttons = (k / 700) % 3;
+  if (k % 997 == 5) r.input.command = Command{CommandKind::SetMethod, static_cast<Method>(k % 5)};
+  if (k % 1511 == 7) r.input.command = Command{CommandKind::Pause, Method::DFC6};
+  r.state_hash = Rng::derive(7, k);
+  r.tool_p = r.input.pose.p;
+  r.wrench.force = Vec3(t, -t, 0.5);
+  r.separation_mm = 1.0 + t;
+  r.phase = k < 500 ? Phase::Waiting : Phase::Running;
+  return r;
+}
+
+inline bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+inline bool same_input(const TickInput& a, const TickInput& b) {
+  const double va[7] = {a.pose.p.x(), a.pose.p.y(), a.pose.p.z(), a.pose.q.w(), a.pose.q.x(), a.pose.q.y(), a.pose.q.z()};
+  const double vb[7] = {b.pose.p.x(), b.pose.p.y(), b.pose.p.z(), b.pose.q.w(), b.pose.q.x(), b.pose.q.y(), b.pose.q.z()};
+  for (int i = 0; i < 7; ++i)
+    if (!same_bits(va[i], vb[i])) return false;
+  return a.buttons == b.buttons && a.command.kind == b.command.kind &&
+         (a.command.kind != CommandKind::SetMethod || a.command.method == b.command.method);
+}
+
+/// A fresh empty folder under the system temp dir, removed on destruction.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "sh-replay-XXXXXX").string();
+    path = ::mkdtemp(tmpl.data());
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+}  // namespace sh::test
