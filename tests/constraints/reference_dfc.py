@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Independent reference implementation of the dynamic frictional constraint step.
 
-Written directly from /work/shared/reference/dfc-conventions.md (not ported from the C++ code),
+Written directly from docs/dfc-conventions.md (not ported from the C++ code),
 in plain Python 3 with the standard library only, so that it can check `steadyhand trace`.
 
 Usage:
