@@ -63,7 +63,7 @@ def main():
         pts = [tuple(round(c * f, 1) for c in p) for p in pts]
         body = HEADER.format(num=num, title=title)
         # The fewest segments (with margin) whose polyline stays within the ring model's 0.0365 mm
-        # of the spline as the wire deforms (tests/engine/pathway_test.cpp checks it): the zigzag's
+        # of the spline as the wire deforms (tests/engine/test_pathway.cpp checks it): the zigzag's
         # tight turns need more.
         segments = 280 if title == "zigzag" else 240
         body += f'name = "{title}"\ntension = 0.0\nsegments = {segments}\npoints = [\n'
