@@ -1,13 +1,10 @@
 # Google Benchmark targets: speed is measured here, never by a timed test. Each links only the
 # library it measures.
-function(steadyhand_bench name lib)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE ${lib} benchmark::benchmark steadyhand_flags)
-  target_compile_definitions(${name} PRIVATE STEADYHAND_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-endfunction()
-steadyhand_bench(bench_constraints steadyhand::constraints)
-steadyhand_bench(bench_closest_point steadyhand::engine)
-steadyhand_bench(bench_collision steadyhand::engine)
-steadyhand_bench(bench_session steadyhand::engine)
-steadyhand_bench(bench_replay steadyhand::replays)
-steadyhand_bench(bench_buzz_synth steadyhand::game)
+foreach(bench constraints:constraints closest_point:engine collision:engine session:engine replay:replays
+              buzz_synth:game)
+  string(REPLACE ":" ";" parts ${bench})
+  list(GET parts 0 name)
+  list(GET parts 1 lib)
+  add_executable(bench_${name} bench_${name}.cpp)
+  target_link_libraries(bench_${name} PRIVATE steadyhand::${lib} benchmark::benchmark steadyhand_flags)
+endforeach()

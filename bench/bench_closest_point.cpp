@@ -48,52 +48,29 @@ std::vector<sh::Vec3> tracking_queries(const sh::Pathway& p, int n) {
   return q;
 }
 
-void BM_Exhaustive(benchmark::State& st) {
-  const sh::Pathway p = make_pathway();
-  const auto q = random_queries(p, 4096);
-  std::size_t i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(sh::closest_point_exhaustive(p.centreline_points(), q[i]));
-    i = (i + 1) & 4095;
-  }
-}
-BENCHMARK(BM_Exhaustive);
+enum class Queries { Random, Tracking };
+enum class Search { Exhaustive, Index };
 
-void BM_IndexCold(benchmark::State& st) {
+// The paper's exhaustive search or the index, over random points (cold: no hint) or a tool
+// moving along the wire (the index gets the previous answer as its hint, as in the game).
+void BM_ClosestPoint(benchmark::State& st, Search search, Queries queries) {
   const sh::Pathway p = make_pathway();
-  const auto q = random_queries(p, 4096);
-  std::size_t i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(p.closest_point(q[i]));
-    i = (i + 1) & 4095;
-  }
-}
-BENCHMARK(BM_IndexCold);
-
-void BM_IndexTracking(benchmark::State& st) {
-  const sh::Pathway p = make_pathway();
-  const auto q = tracking_queries(p, 4096);
+  const auto q = queries == Queries::Random ? random_queries(p, 4096) : tracking_queries(p, 4096);
   std::size_t i = 0;
   int hint = -1;
   for (auto _ : st) {
-    const sh::ClosestPoint cp = p.closest_point(q[i], hint);
+    const sh::ClosestPoint cp = search == Search::Exhaustive
+                                    ? sh::closest_point_exhaustive(p.centreline_points(), q[i])
+                                    : p.closest_point(q[i], queries == Queries::Tracking ? hint : -1);
     benchmark::DoNotOptimize(cp);
     hint = cp.segment;
     i = (i + 1) & 4095;
   }
 }
-BENCHMARK(BM_IndexTracking);
-
-void BM_ExhaustiveTracking(benchmark::State& st) {
-  const sh::Pathway p = make_pathway();
-  const auto q = tracking_queries(p, 4096);
-  std::size_t i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(sh::closest_point_exhaustive(p.centreline_points(), q[i]));
-    i = (i + 1) & 4095;
-  }
-}
-BENCHMARK(BM_ExhaustiveTracking);
+BENCHMARK_CAPTURE(BM_ClosestPoint, Exhaustive, Search::Exhaustive, Queries::Random);
+BENCHMARK_CAPTURE(BM_ClosestPoint, IndexCold, Search::Index, Queries::Random);
+BENCHMARK_CAPTURE(BM_ClosestPoint, IndexTracking, Search::Index, Queries::Tracking);
+BENCHMARK_CAPTURE(BM_ClosestPoint, ExhaustiveTracking, Search::Exhaustive, Queries::Tracking);
 
 // The per-tick cost of the pathway itself: walk, spline resampling, arc lengths, tree rebuild.
 void BM_PathwayStep1000(benchmark::State& st) {

@@ -42,49 +42,17 @@ std::vector<sh::Pose> threaded_poses(const std::vector<Vec3>& wire, int segments
   return poses;
 }
 
-void BM_UpdateAndQuery(benchmark::State& state) {
+// One tick of the collider: with update, the wire moves to the frame's shape first (the game's
+// case); without, only the query. offset_mm: the ring's distance from the centreline (0: ring
+// centred on the wire, every chord equally near — the midphase's worst case).
+void BM_Collision(benchmark::State& state, bool update, double offset_mm) {
   const int n = static_cast<int>(state.range(0));
   const auto frames = deforming_wire(n);
-  const auto poses = threaded_poses(frames[0], n, 2.0);
+  const auto poses = threaded_poses(frames[0], n, offset_mm);
   sh::RingWireCollider col(sh::CollisionSettings{}, frames[0]);
   std::size_t f = 0;
   for (auto _ : state) {
-    const sh::ContactResult r = col.step(frames[f], poses[f]);
-    benchmark::DoNotOptimize(r.separation);
-    f = (f + 1) % kFrames;
-  }
-  const sh::CollisionQueryStats st = col.last_query_stats();
-  state.counters["candidates"] = st.candidate_segments;
-  state.counters["tested"] = st.tested_segments;
-  state.counters["pairs"] = st.narrowphase_pairs;
-}
-
-void BM_QueryOnly(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const auto frames = deforming_wire(n);
-  const auto poses = threaded_poses(frames[0], n, 2.0);
-  sh::RingWireCollider col(sh::CollisionSettings{}, frames[0]);
-  std::size_t f = 0;
-  for (auto _ : state) {
-    const sh::ContactResult r = col.query(poses[f]);
-    benchmark::DoNotOptimize(r.separation);
-    f = (f + 1) % kFrames;
-  }
-  const sh::CollisionQueryStats st = col.last_query_stats();
-  state.counters["candidates"] = st.candidate_segments;
-  state.counters["tested"] = st.tested_segments;
-  state.counters["pairs"] = st.narrowphase_pairs;
-}
-
-// Worst case for the midphase: ring centred on the wire, every chord equally near.
-void BM_UpdateAndQueryCentred(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const auto frames = deforming_wire(n);
-  const auto poses = threaded_poses(frames[0], n, 0.0);
-  sh::RingWireCollider col(sh::CollisionSettings{}, frames[0]);
-  std::size_t f = 0;
-  for (auto _ : state) {
-    const sh::ContactResult r = col.step(frames[f], poses[f]);
+    const sh::ContactResult r = update ? col.step(frames[f], poses[f]) : col.query(poses[f]);
     benchmark::DoNotOptimize(r.separation);
     f = (f + 1) % kFrames;
   }
@@ -96,7 +64,7 @@ void BM_UpdateAndQueryCentred(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_UpdateAndQuery)->Arg(400)->Arg(1000);
-BENCHMARK(BM_QueryOnly)->Arg(400)->Arg(1000);
-BENCHMARK(BM_UpdateAndQueryCentred)->Arg(400)->Arg(1000);
+BENCHMARK_CAPTURE(BM_Collision, UpdateAndQuery, true, 2.0)->Arg(400)->Arg(1000);
+BENCHMARK_CAPTURE(BM_Collision, QueryOnly, false, 2.0)->Arg(400)->Arg(1000);
+BENCHMARK_CAPTURE(BM_Collision, UpdateAndQueryCentred, true, 0.0)->Arg(400)->Arg(1000);
 BENCHMARK_MAIN();

@@ -3,6 +3,7 @@
 // time (1 kHz); the target is >= 100x. Also the encoded size of 10 minutes at 1 kHz.
 // Run: build/release/bin/bench_replay --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "steadyhand/replays/crc32c.hpp"
+#include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/replays/driver.hpp"
@@ -21,7 +22,7 @@ using namespace sh;
 // A replay file of `seconds` of the follower on `pathway`, built in memory with the writer's encoding.
 std::string recording(int pathway, Method m, InputKind kind, double seconds) {
   ReplayHeader h;
-  h.config.pathway = load_pathway_spec(builtin_pathway_path(pathway, STEADYHAND_ASSETS_DIR));
+  h.config.pathway = load_pathway_spec(builtin_pathway_path(pathway, sh::assets_dir()));
   h.config.method = m;
   h.config.input = kind;
   h.config.rules.timeout_s = 1e9;

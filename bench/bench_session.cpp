@@ -2,6 +2,7 @@
 // metrics): median and 99th percentile of single ticks, and ticks per second of a headless run.
 // Run: build/release/bin/bench_session --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "steadyhand/engine/headless_run.hpp"
+#include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/session.hpp"
@@ -18,7 +19,7 @@ using namespace sh;
 
 SessionConfig config(int pathway, Method m, int segments) {
   SessionConfig c;
-  c.pathway = load_pathway_spec(builtin_pathway_path(pathway, STEADYHAND_ASSETS_DIR));
+  c.pathway = load_pathway_spec(builtin_pathway_path(pathway, sh::assets_dir()));
   if (segments > 0) c.pathway.segments = segments;
   c.method = m;
   c.rules.timeout_s = 1e9;

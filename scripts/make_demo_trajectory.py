@@ -3,24 +3,12 @@
 every branch of the constraint (penetration, parallel sliding, retraction, rotation about all axes).
 Deterministic: plain Python floats, no randomness."""
 import math
+import os
 import sys
 
-
-def qmul(a, b):
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw)
-
-
-def qexp(r):
-    a = math.sqrt(sum(c * c for c in r))
-    if a == 0.0:
-        return (1.0, 0.0, 0.0, 0.0)
-    s = math.sin(a / 2) / a
-    return (math.cos(a / 2), s * r[0], s * r[1], s * r[2])
+# The quaternion helpers of the constraint's independent Python reference.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "constraints"))
+from reference_dfc import qexp, qmul  # noqa: E402
 
 
 def main(path):

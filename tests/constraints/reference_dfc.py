@@ -151,6 +151,12 @@ def project_cone(zc, p, theta, radius):
 # --------------------------------------------------------------------------------------------
 # The constraint over a whole trajectory
 # --------------------------------------------------------------------------------------------
+def ep_wrench(z_new, z, motion, sigma0, sigma1, sigma2, dt):
+    """The elasto-plastic force (or torque) of one block: -(s0 z' + s1 (z' - z)/dt + s2 motion/dt)."""
+    return vscale(-1.0, vadd(vadd(vscale(sigma0, z_new), vscale(sigma1 / dt, vsub(z_new, z))),
+                             vscale(sigma2 / dt, motion)))
+
+
 def method_flags(method):
     translate = method in ("DFC3T", "FC6", "DFC6")
     rotate = method in ("DFC3R", "FC6", "DFC6")
@@ -187,9 +193,7 @@ def run_reference(rows, method, theta=0.4, params=None):
             pt = vsub(x, tx)
             zc = vadd(zt, dx)
             zt_new, case_t = project_cone(zc, pt, prm.theta, zt_css)
-            f = vscale(-1.0, vadd(vadd(vscale(prm.sigma_t0, zt_new),
-                                       vscale(prm.sigma_t1 / dt, vsub(zt_new, zt))),
-                                  vscale(prm.sigma_t2 / dt, dx)))
+            f = ep_wrench(zt_new, zt, dx, prm.sigma_t0, prm.sigma_t1, prm.sigma_t2, dt)
         else:
             zt_new, case_t, f = ZERO3, "off", ZERO3
 
@@ -199,9 +203,7 @@ def run_reference(rows, method, theta=0.4, params=None):
             zqc = qmul(dq, qexp(zr))
             zrc = qlog(zqc)
             zr_new, case_r = project_cone(zrc, pr, prm.theta, zr_css)
-            tau = vscale(-1.0, vadd(vadd(vscale(prm.sigma_r0, zr_new),
-                                         vscale(prm.sigma_r1 / dt, vsub(zr_new, zr))),
-                                    vscale(prm.sigma_r2 / dt, w_rot)))
+            tau = ep_wrench(zr_new, zr, w_rot, prm.sigma_r0, prm.sigma_r1, prm.sigma_r2, dt)
         else:
             zr_new, case_r, tau = ZERO3, "off", ZERO3
 
