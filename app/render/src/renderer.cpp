@@ -194,17 +194,24 @@ void main() {
 
 // ---- GL helpers -------------------------------------------------------------------------------
 
+// Throws with GL's info log when a shader did not compile or a program did not link: `get` and
+// `get_log` are glGetShaderiv and glGetShaderInfoLog, or glGetProgramiv and glGetProgramInfoLog.
+template <class Get, class GetLog>
+void check_status(GLuint id, GLenum status, Get get, GetLog get_log, const std::string& what) {
+  GLint ok = 0;
+  get(id, status, &ok);
+  if (!ok) {
+    char log[2048];
+    get_log(id, sizeof log, nullptr, log);
+    throw std::runtime_error(what + ": " + log);
+  }
+}
+
 GLuint compile(GLenum type, const char* src, const char* name) {
   const GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &src, nullptr);
   glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("shader ") + name + ": " + log);
-  }
+  check_status(s, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, std::string("shader ") + name);
   return s;
 }
 
@@ -218,13 +225,7 @@ struct Program {
     glLinkProgram(id);
     glDeleteShader(v);
     glDeleteShader(f);
-    GLint ok = 0;
-    glGetProgramiv(id, GL_LINK_STATUS, &ok);
-    if (!ok) {
-      char log[2048];
-      glGetProgramInfoLog(id, sizeof log, nullptr, log);
-      throw std::runtime_error(std::string("program ") + name + ": " + log);
-    }
+    check_status(id, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, std::string("program ") + name);
   }
   GLint loc(const char* n) const { return glGetUniformLocation(id, n); }
   void set(const char* n, const Mat4& m) const { glUniformMatrix4fv(loc(n), 1, GL_FALSE, m.data()); }
@@ -324,6 +325,32 @@ Mat4 translate_scale(const Vec3& t, double s) {
   return m;
 }
 
+// A vertical post of the given radius (mm) from the floor at height fz up to p.
+Mat4 post_matrix(const Vec3& p, double fz, float radius) {
+  Mat4 post = Mat4::Identity();
+  post(0, 0) = post(1, 1) = radius;
+  post(2, 2) = float(std::max(p.z() - fz, 0.0));
+  post.block<3, 1>(0, 3) = Vec3(p.x(), p.y(), fz).cast<float>();
+  return post;
+}
+
+// The floor rectangle, mm (x0, y0, x1, y1): the scene's, or when it has none, fitted to the wire
+// and the ring with a 60 mm margin.
+std::array<double, 4> floor_rect(const Scene& s) {
+  std::array<double, 4> rect{s.floor_rect[0], s.floor_rect[1], s.floor_rect[2], s.floor_rect[3]};
+  if (!(rect[2] > rect[0] && rect[3] > rect[1])) {
+    Eigen::AlignedBox3d box;
+    for (const Vec3& p : s.wire) box.extend(p);
+    box.extend(s.ring.p);
+    const double m = 60.0;
+    rect[0] = box.min().x() - m;
+    rect[1] = box.min().y() - m;
+    rect[2] = box.max().x() + m;
+    rect[3] = box.max().y() + m;
+  }
+  return rect;
+}
+
 struct Rgba {
   float r, g, b, a;
 };
@@ -381,6 +408,7 @@ struct Renderer::Impl {
   std::size_t wire_index_count = 0;
   std::array<float, 5> floor_uploaded{};  // the floor quad's rect and height as last uploaded
   std::vector<Vec3> wire_points;
+  double torus_major = -1.0, torus_tube = -1.0;  // the torus mesh's size as last built
   TextCache text;
   long triangles = 0;
 
@@ -467,18 +495,42 @@ struct Renderer::Impl {
 
   // ---- the 3-D part ----
 
-  void draw_world(const Scene& s) {
-    const int w = s.width, h = s.height;
-    // Key light from above, front left. Shadows fall straight down (their own light): a shadow is
-    // then exactly below its caster, the cue for where the ring is over the wire.
-    const V3f light = V3f(-0.35f, -0.55f, 1.0f).normalized();
-    const V3f shadow_light = V3f::UnitZ();
+  /// What the passes of one frame share, worked out before the first.
+  struct WorldFrame {
+    V3f light;           ///< unit, towards the key light
+    std::array<double, 4> rect;  ///< the floor rectangle, mm: x0, y0, x1, y1
+    double fz;           ///< the floor's height, mm
+    Mat4 ring_m;         ///< the ring's model matrix
+    Vec3 goal, start;    ///< the wire's ends, mm
+    double marker_r;     ///< the goal marker's radius, mm (the start's is 0.8 of it)
+    Mat4 vp;             ///< the camera's view-projection
+  };
 
-    // Wire mesh from this frame's centreline, resampled to rings about 0.75 wire radii apart (and
-    // the ends): the spline is smooth at that spacing (a 20 mm bend deviates < 0.06 mm from its
-    // chords), and the tube's vertex and triangle-setup cost (drawn twice: shadow and colour; on
-    // llvmpipe setup and binning run on the calling thread) does not grow with the sampling of the
-    // centreline. The centreline was ~1.2 mm between the points drawn before.
+  void draw_world(const Scene& s) {
+    // (1) meshes
+    update_wire(s);
+    update_torus(s);
+    const WorldFrame f = world_frame(s);
+    triangles = 0;
+    // (2) shadow mask
+    draw_shadow_mask(s, f);
+    // (3) the scene, multisampled: opaque meshes, the floor, the background behind them, then the
+    // translucent ghost ring at the target pose
+    begin_scene(s.width, s.height);
+    draw_meshes(s, f);
+    draw_floor(f, s.height);
+    draw_background();
+    if (s.show_target) draw_ghost_ring(s.target);
+    // (4) resolve
+    resolve(s.width, s.height);
+  }
+
+  // Wire mesh from this frame's centreline, resampled to rings about 0.75 wire radii apart (and
+  // the ends): the spline is smooth at that spacing (a 20 mm bend deviates < 0.06 mm from its
+  // chords), and the tube's vertex and triangle-setup cost (drawn twice: shadow and colour; on
+  // llvmpipe setup and binning run on the calling thread) does not grow with the sampling of the
+  // centreline. The centreline was ~1.2 mm between the points drawn before.
+  void update_wire(const Scene& s) {
     wire_points.clear();
     if (!s.wire.empty()) {
       const double min_step2 = std::pow(0.75 * s.wire_radius_mm, 2.0);
@@ -493,33 +545,38 @@ struct Renderer::Impl {
     wire.upload(wire_data, GL_STREAM_DRAW, new_indices);
     wire.count = GLsizei(wire_data.indices.size());
     wire_index_count = wire_data.indices.size();
+  }
+
+  // The ring's torus, rebuilt only when its size changes.
+  void update_torus(const Scene& s) {
     const double ring_major = s.ring_inner_radius_mm + s.ring_tube_radius_mm;
     if (torus.count == 0 || torus_major != ring_major || torus_tube != s.ring_tube_radius_mm) {
       torus.upload(build_torus(ring_major, s.ring_tube_radius_mm, 48, 12), GL_STATIC_DRAW);
       torus_major = ring_major;
       torus_tube = s.ring_tube_radius_mm;
     }
+  }
 
-    // Floor rectangle: given, or fitted to the wire.
-    double rect[4] = {s.floor_rect[0], s.floor_rect[1], s.floor_rect[2], s.floor_rect[3]};
-    if (!(rect[2] > rect[0] && rect[3] > rect[1])) {
-      Eigen::AlignedBox3d box;
-      for (const Vec3& p : s.wire) box.extend(p);
-      box.extend(s.ring.p);
-      const double m = 60.0;
-      rect[0] = box.min().x() - m;
-      rect[1] = box.min().y() - m;
-      rect[2] = box.max().x() + m;
-      rect[3] = box.max().y() + m;
-    }
-    const double fz = s.floor_z_mm;
-    const Mat4 ring_m = pose_matrix(s.ring);
-    const Vec3 goal = s.wire.empty() ? Vec3::Zero() : s.wire.back();
-    const Vec3 start = s.wire.empty() ? Vec3::Zero() : s.wire.front();
-    const double marker_r = s.wire_radius_mm * 1.6;
-    triangles = 0;
+  static WorldFrame world_frame(const Scene& s) {
+    WorldFrame f;
+    // Key light from above, front left.
+    f.light = V3f(-0.35f, -0.55f, 1.0f).normalized();
+    f.rect = floor_rect(s);
+    f.fz = s.floor_z_mm;
+    f.ring_m = pose_matrix(s.ring);
+    f.goal = s.wire.empty() ? Vec3::Zero() : s.wire.back();
+    f.start = s.wire.empty() ? Vec3::Zero() : s.wire.front();
+    f.marker_r = s.wire_radius_mm * 1.6;
+    const Camera& c = s.camera;
+    Mat4 proj = perspective(c.fov_y_rad, double(s.width) / double(s.height), c.near_mm, c.far_mm);
+    proj(0, 2) -= float(c.shift_x);  // x_ndc += shift_x (off-axis)
+    f.vp = proj * look_at(c.eye, c.centre, c.up);
+    return f;
+  }
 
-    // (2) shadow mask
+  // Shadows fall straight down (their own light, not the key light): a shadow is then exactly
+  // below its caster, the cue for where the ring is over the wire.
+  void draw_shadow_mask(const Scene& s, const WorldFrame& f) {
     glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
     glViewport(0, 0, kShadowW, kShadowH);
     glClearColor(0, 0, 0, 0);
@@ -528,73 +585,69 @@ struct Renderer::Impl {
     glEnable(GL_BLEND);
     glBlendEquation(GL_MAX);
     glUseProgram(shadow.id);
-    shadow.set("u_light", shadow_light);
-    shadow.set("u_floor", float(fz));
-    shadow.set("u_rect", float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
-    auto cast = [&](const GpuMesh& m, const Mat4& model) {
-      shadow.set("u_model", model);
-      m.draw();
-      triangles += m.count / 3;
-    };
-    cast(wire, Mat4::Identity());
-    cast(torus, ring_m);
+    shadow.set("u_light", V3f(V3f::UnitZ()));
+    shadow.set("u_floor", float(f.fz));
+    shadow.set("u_rect", float(f.rect[0]), float(f.rect[1]), float(f.rect[2]), float(f.rect[3]));
+    cast_shadow(wire, Mat4::Identity());
+    cast_shadow(torus, f.ring_m);
     if (s.show_end_markers && !s.wire.empty()) {
-      cast(sphere, translate_scale(goal, marker_r));
-      cast(sphere, translate_scale(start, marker_r * 0.8));
+      cast_shadow(sphere, translate_scale(f.goal, f.marker_r));
+      cast_shadow(sphere, translate_scale(f.start, f.marker_r * 0.8));
     }
     glBlendEquation(GL_FUNC_ADD);
+  }
 
-    // (3) the scene, multisampled
+  void cast_shadow(const GpuMesh& m, const Mat4& model) {
+    shadow.set("u_model", model);
+    m.draw();
+    triangles += m.count / 3;
+  }
+
+  void begin_scene(int w, int h) {
     ensure_msaa(w, h);
     glBindFramebuffer(GL_FRAMEBUFFER, opt.samples > 1 ? msaa_fbo : 0);
     glViewport(0, 0, w, h);
     glClearColor(0.2f, 0.25f, 0.3f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glDisable(GL_BLEND);
+  }
 
-    const Camera& c = s.camera;
-    Mat4 proj = perspective(c.fov_y_rad, double(w) / double(h), c.near_mm, c.far_mm);
-    proj(0, 2) -= float(c.shift_x);  // x_ndc += shift_x (off-axis)
-    const Mat4 vp = proj * look_at(c.eye, c.centre, c.up);
-
+  // The opaque meshes, lit: the wire, the ring, the end markers on their posts, the ring's drop line.
+  void draw_meshes(const Scene& s, const WorldFrame& f) {
     glEnable(GL_DEPTH_TEST);
     glUseProgram(mesh.id);
-    mesh.set("u_viewproj", vp);
-    mesh.set("u_light", light);
-    mesh.set("u_fill", V3f(V3f(-light.x(), -light.y(), 0.3f).normalized()));
-    mesh.set("u_eye", V3f(c.eye.cast<float>()));
-    auto solid = [&](const GpuMesh& m, const Mat4& model, const V3f& colour, float alpha, float spec, float shine) {
-      mesh.set("u_model", model);
-      mesh.set("u_color", colour);
-      mesh.set("u_alpha", alpha);
-      mesh.set("u_spec", spec);
-      mesh.set("u_shine", shine);
-      m.draw();
-      triangles += m.count / 3;
-    };
-    solid(wire, Mat4::Identity(), s.contact ? kWireContact : kWireColour, 1.0f, 0.55f, 40.0f);
-    solid(torus, ring_m, kRingColour, 1.0f, 0.7f, 60.0f);
+    mesh.set("u_viewproj", f.vp);
+    mesh.set("u_light", f.light);
+    mesh.set("u_fill", V3f(V3f(-f.light.x(), -f.light.y(), 0.3f).normalized()));
+    mesh.set("u_eye", V3f(s.camera.eye.cast<float>()));
+    draw_solid(wire, Mat4::Identity(), s.contact ? kWireContact : kWireColour, 1.0f, 0.55f, 40.0f);
+    draw_solid(torus, f.ring_m, kRingColour, 1.0f, 0.7f, 60.0f);
     if (s.show_end_markers && !s.wire.empty()) {
-      solid(sphere, translate_scale(goal, marker_r), kGoalColour, 1.0f, 0.4f, 30.0f);
-      solid(sphere, translate_scale(start, marker_r * 0.8), kStartColour, 1.0f, 0.4f, 30.0f);
+      draw_solid(sphere, translate_scale(f.goal, f.marker_r), kGoalColour, 1.0f, 0.4f, 30.0f);
+      draw_solid(sphere, translate_scale(f.start, f.marker_r * 0.8), kStartColour, 1.0f, 0.4f, 30.0f);
       // Posts from the floor to the end markers: heights against the floor's grid.
-      for (const Vec3& p : {goal, start}) {
-        Mat4 post = Mat4::Identity();
-        post(0, 0) = post(1, 1) = 0.8f;
-        post(2, 2) = float(std::max(p.z() - fz, 0.0));
-        post.block<3, 1>(0, 3) = Vec3(p.x(), p.y(), fz).cast<float>();
-        solid(cylinder, post, V3f(0.55f, 0.55f, 0.58f), 1.0f, 0.2f, 20.0f);
-      }
+      for (const Vec3& p : {f.goal, f.start})
+        draw_solid(cylinder, post_matrix(p, f.fz, 0.8f), V3f(0.55f, 0.55f, 0.58f), 1.0f, 0.2f, 20.0f);
     }
     // A drop line under the ring for its height above the floor.
-    {
-      Mat4 post = Mat4::Identity();
-      post(0, 0) = post(1, 1) = 0.5f;
-      post(2, 2) = float(std::max(s.ring.p.z() - fz, 0.0));
-      post.block<3, 1>(0, 3) = Vec3(s.ring.p.x(), s.ring.p.y(), fz).cast<float>();
-      solid(cylinder, post, V3f(0.35f, 0.55f, 0.95f), 1.0f, 0.1f, 10.0f);
-    }
-    // Floor: the shadow rectangle, fading out at its edges.
+    draw_solid(cylinder, post_matrix(s.ring.p, f.fz, 0.5f), V3f(0.35f, 0.55f, 0.95f), 1.0f, 0.1f, 10.0f);
+  }
+
+  /// One lit mesh through the mesh program (in use, its frame's uniforms set).
+  void draw_solid(const GpuMesh& m, const Mat4& model, const V3f& colour, float alpha, float spec, float shine) {
+    mesh.set("u_model", model);
+    mesh.set("u_color", colour);
+    mesh.set("u_alpha", alpha);
+    mesh.set("u_spec", spec);
+    mesh.set("u_shine", shine);
+    m.draw();
+    triangles += m.count / 3;
+  }
+
+  // Floor: the shadow rectangle, fading out at its edges.
+  void draw_floor(const WorldFrame& f, int h) {
+    const std::array<double, 4>& rect = f.rect;
+    const double fz = f.fz;
     floor_data.vertices = {{{float(rect[0]), float(rect[1]), float(fz)}, {0, 0, 1}},
                            {{float(rect[2]), float(rect[1]), float(fz)}, {0, 0, 1}},
                            {{float(rect[2]), float(rect[3]), float(fz)}, {0, 0, 1}},
@@ -607,7 +660,7 @@ struct Renderer::Impl {
     }
     glUseProgram(floor.id);
     floor.set("u_viewport_h", float(h));
-    floor.set("u_viewproj", vp);
+    floor.set("u_viewproj", f.vp);
     floor.set("u_rect", float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
     floor.set("u_texel", 1.0f / kShadowW, 1.0f / kShadowH);
     floor.set("u_base", V3f(0.82f, 0.81f, 0.78f));
@@ -616,7 +669,10 @@ struct Renderer::Impl {
     glBindTexture(GL_TEXTURE_2D, shadow_tex);
     glGenerateMipmap(GL_TEXTURE_2D);  // the blur of the shadow mask
     floor_quad.draw();
-    // Background last, at the far plane: only where nothing else was drawn.
+  }
+
+  // Background last, at the far plane: only where nothing else was drawn.
+  void draw_background() {
     glUseProgram(background.id);
     glBindVertexArray(empty_vao);
     glDepthFunc(GL_LEQUAL);
@@ -624,19 +680,21 @@ struct Renderer::Impl {
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
+  }
 
-    // Translucent last: the ghost ring at the target pose.
-    if (s.show_target) {
-      glUseProgram(mesh.id);
-      glEnable(GL_BLEND);
-      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-      glDepthMask(GL_FALSE);
-      solid(torus, pose_matrix(s.target), kTargetColour, 0.35f, 0.3f, 30.0f);
-      glDepthMask(GL_TRUE);
-      glDisable(GL_BLEND);
-    }
+  // Translucent last: the ghost ring at the target pose.
+  void draw_ghost_ring(const Pose& target) {
+    glUseProgram(mesh.id);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    draw_solid(torus, pose_matrix(target), kTargetColour, 0.35f, 0.3f, 30.0f);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
 
-    // (4) resolve
+  // The multisampled frame into the default framebuffer.
+  void resolve(int w, int h) {
     if (opt.samples > 1) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
@@ -644,9 +702,20 @@ struct Renderer::Impl {
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
     }
   }
-  double torus_major = -1.0, torus_tube = -1.0;
 
   // ---- the HUD ----
+
+  /// The HUD's sizes: they scale with the window height (designed at 720 px).
+  struct HudMetrics {
+    float k;                       ///< the scale
+    int f_title, f_body, f_small;  ///< font sizes, px
+    float pad, line;               ///< panel padding and row height, px
+  };
+  static HudMetrics hud_metrics(int height) {
+    const float k = std::clamp(float(height) / 720.0f, 0.6f, 2.5f);
+    return {k,      int(std::lround(24 * k)), int(std::lround(16 * k)), int(std::lround(14 * k)),
+            14 * k, std::round(24 * k)};
+  }
 
   int vw = 0, vh = 0;
 
@@ -672,8 +741,20 @@ struct Renderer::Impl {
   float text_width(const std::string& s, TextStyle style, int px) { return s.empty() ? 0.0f : float(text.get(s, style, px).width); }
 
   void draw_hud(const Scene& s) {
-    vw = s.width;
-    vh = s.height;
+    begin_hud(s.width, s.height);
+    const HudMetrics m = hud_metrics(vh);
+    if (!s.title.empty() || !s.hud.empty() || !s.gauges.empty()) draw_panel(s, m);
+    if (!s.hint.empty()) draw_hint(s.hint, m);
+    if (!s.overlay.empty() || !s.overlay_title.empty()) draw_overlay(s, m);
+    if (!s.banner.empty()) draw_banner(s.banner, m);
+    glBindVertexArray(0);
+    glDisable(GL_BLEND);
+    text.end_frame();
+  }
+
+  void begin_hud(int w, int h) {
+    vw = w;
+    vh = h;
     glViewport(0, 0, vw, vh);
     glDisable(GL_DEPTH_TEST);
     glEnable(GL_BLEND);
@@ -683,86 +764,88 @@ struct Renderer::Impl {
     hud.seti("u_tex", 0);
     glActiveTexture(GL_TEXTURE0);
     glBindVertexArray(hud_vao);
+  }
 
-    // Sizes scale with the window height (designed at 720 px).
-    const float k = std::clamp(float(vh) / 720.0f, 0.6f, 2.5f);
-    const int f_title = int(std::lround(24 * k)), f_body = int(std::lround(16 * k)), f_small = int(std::lround(14 * k));
-    const float pad = 14 * k, line = std::round(24 * k);
-
-    // Left panel: title, status, rows, gauges.
+  // Left panel: title, status, rows, gauges.
+  void draw_panel(const Scene& s, const HudMetrics& m) {
+    const float k = m.k, pad = m.pad, line = m.line;
     const float px = 16 * k, py = 16 * k, pw = 340 * k;
     const float ph = pad * 2 + (s.title.empty() ? 0 : 34 * k) + (s.status.empty() ? 0 : line + 4 * k) +
                      line * float(s.hud.size()) + (s.gauges.empty() ? 0 : 6 * k) + 42 * k * float(s.gauges.size());
-    if (!s.title.empty() || !s.hud.empty() || !s.gauges.empty()) {
-      quad(px, py, pw, ph, kPanel, 10 * k);
-      float y = py + pad;
-      if (!s.title.empty()) {
-        label(s.title, TextStyle::Bold, f_title, px + pad, y, kTextMain);
-        y += 34 * k;
-      }
-      if (!s.status.empty()) {
-        const Rgba sc = status_colour(s.status);
-        quad(px + pad, y + 3 * k, 8 * k, 8 * k + 6 * k, sc, 3 * k);
-        label(s.status, TextStyle::Bold, f_small, px + pad + 16 * k, y, sc);
-        y += line + 4 * k;
-      }
-      for (const HudLine& l : s.hud) {
-        label(l.label, TextStyle::Regular, f_body, px + pad, y, kTextDim);
-        const float vwid = text_width(l.value, TextStyle::Regular, f_body);
-        label(l.value, TextStyle::Regular, f_body, px + pw - pad - vwid, y, kTextMain);
-        y += line;
-      }
-      if (!s.gauges.empty()) y += 6 * k;
-      for (const HudGauge& g : s.gauges) {
-        label(g.label, TextStyle::Regular, f_small, px + pad, y, kTextDim);
-        const float vwid = text_width(g.value, TextStyle::Regular, f_small);
-        label(g.value, TextStyle::Regular, f_small, px + pw - pad - vwid, y, kTextMain);
-        const float by = y + 22 * k, bw = pw - 2 * pad, bh = 9 * k;
-        quad(px + pad, by, bw, bh, kGaugeBack, bh / 2);
-        const double f = std::clamp(g.fraction, 0.0, 1.0);
-        if (f > 0) quad(px + pad, by, std::max(float(f) * bw, bh), bh, f > g.warn_at ? kGaugeWarn : kGaugeFill, bh / 2);
-        y += 42 * k;
-      }
+    quad(px, py, pw, ph, kPanel, 10 * k);
+    float y = py + pad;
+    if (!s.title.empty()) {
+      label(s.title, TextStyle::Bold, m.f_title, px + pad, y, kTextMain);
+      y += 34 * k;
     }
+    if (!s.status.empty()) {
+      const Rgba sc = status_colour(s.status);
+      quad(px + pad, y + 3 * k, 8 * k, 8 * k + 6 * k, sc, 3 * k);
+      label(s.status, TextStyle::Bold, m.f_small, px + pad + 16 * k, y, sc);
+      y += line + 4 * k;
+    }
+    for (const HudLine& l : s.hud) {
+      panel_row(l.label, l.value, m.f_body, px, pw, pad, y);
+      y += line;
+    }
+    if (!s.gauges.empty()) y += 6 * k;
+    for (const HudGauge& g : s.gauges) {
+      panel_row(g.label, g.value, m.f_small, px, pw, pad, y);
+      const float by = y + 22 * k, bw = pw - 2 * pad, bh = 9 * k;
+      quad(px + pad, by, bw, bh, kGaugeBack, bh / 2);
+      const double f = std::clamp(g.fraction, 0.0, 1.0);
+      if (f > 0) quad(px + pad, by, std::max(float(f) * bw, bh), bh, f > g.warn_at ? kGaugeWarn : kGaugeFill, bh / 2);
+      y += 42 * k;
+    }
+  }
 
-    if (!s.hint.empty()) {
-      const float hw = text_width(s.hint, TextStyle::Regular, f_small);
-      quad(vw - hw - 2 * pad - 16 * k, vh - 40 * k, hw + 2 * pad, 28 * k, kPanel, 8 * k);
-      label(s.hint, TextStyle::Regular, f_small, vw - hw - pad - 16 * k, vh - 40 * k + 5 * k, kTextDim);
-    }
+  /// A panel row at height y: the label at the left, dim, and the value aligned right.
+  void panel_row(const std::string& name, const std::string& value, int font, float px, float pw, float pad, float y) {
+    label(name, TextStyle::Regular, font, px + pad, y, kTextDim);
+    const float vwid = text_width(value, TextStyle::Regular, font);
+    label(value, TextStyle::Regular, font, px + pw - pad - vwid, y, kTextMain);
+  }
 
-    if (!s.overlay.empty() || !s.overlay_title.empty()) {
-      const int f_ot = int(std::lround(28 * k)), f_ol = int(std::lround(17 * k));
-      float w = text_width(s.overlay_title, TextStyle::Bold, f_ot);
-      for (const std::string& l : s.overlay) w = std::max(w, text_width(l, TextStyle::Mono, f_ol));
-      w += 4 * pad;
-      const float lh = std::round(26 * k);
-      const float h = 3 * pad + (s.overlay_title.empty() ? 0 : 48 * k) + lh * float(s.overlay.size());
-      const float x = (vw - w) / 2, y0 = (vh - h) / 2;
-      quad(x, y0, w, h, {0.05f, 0.06f, 0.08f, 0.86f}, 14 * k);
-      float y = y0 + 1.5f * pad;
-      if (!s.overlay_title.empty()) {
-        label(s.overlay_title, TextStyle::Bold, f_ot, (vw - text_width(s.overlay_title, TextStyle::Bold, f_ot)) / 2, y,
-              kTextMain);
-        y += 48 * k;
-      }
-      for (const std::string& l : s.overlay) {
-        label(l, TextStyle::Mono, f_ol, x + 2 * pad, y, kTextMain);
-        y += lh;
-      }
-    }
+  // The hint, bottom right.
+  void draw_hint(const std::string& hint, const HudMetrics& m) {
+    const float k = m.k, pad = m.pad;
+    const float hw = text_width(hint, TextStyle::Regular, m.f_small);
+    quad(vw - hw - 2 * pad - 16 * k, vh - 40 * k, hw + 2 * pad, 28 * k, kPanel, 8 * k);
+    label(hint, TextStyle::Regular, m.f_small, vw - hw - pad - 16 * k, vh - 40 * k + 5 * k, kTextDim);
+  }
 
-    if (!s.banner.empty()) {
-      const int f_b = int(std::lround(140 * k));
-      const float bw = text_width(s.banner, TextStyle::Bold, f_b);
-      const TextTexture& t = text.get(s.banner, TextStyle::Bold, f_b);
-      const float x = (vw - bw) / 2, y = (vh - float(t.height)) / 2;
-      label(s.banner, TextStyle::Bold, f_b, x + 4 * k, y + 4 * k, {0, 0, 0, 0.45f});
-      label(s.banner, TextStyle::Bold, f_b, x, y, kTextMain);
+  // The centred panel: its title, then its lines in a fixed-width font.
+  void draw_overlay(const Scene& s, const HudMetrics& m) {
+    const float k = m.k, pad = m.pad;
+    const int f_ot = int(std::lround(28 * k)), f_ol = int(std::lround(17 * k));
+    float w = text_width(s.overlay_title, TextStyle::Bold, f_ot);
+    for (const std::string& l : s.overlay) w = std::max(w, text_width(l, TextStyle::Mono, f_ol));
+    w += 4 * pad;
+    const float lh = std::round(26 * k);
+    const float h = 3 * pad + (s.overlay_title.empty() ? 0 : 48 * k) + lh * float(s.overlay.size());
+    const float x = (vw - w) / 2, y0 = (vh - h) / 2;
+    quad(x, y0, w, h, {0.05f, 0.06f, 0.08f, 0.86f}, 14 * k);
+    float y = y0 + 1.5f * pad;
+    if (!s.overlay_title.empty()) {
+      label(s.overlay_title, TextStyle::Bold, f_ot, (vw - text_width(s.overlay_title, TextStyle::Bold, f_ot)) / 2, y,
+            kTextMain);
+      y += 48 * k;
     }
-    glBindVertexArray(0);
-    glDisable(GL_BLEND);
-    text.end_frame();
+    for (const std::string& l : s.overlay) {
+      label(l, TextStyle::Mono, f_ol, x + 2 * pad, y, kTextMain);
+      y += lh;
+    }
+  }
+
+  // The banner (the countdown): large, centred, over its own shadow.
+  void draw_banner(const std::string& banner, const HudMetrics& m) {
+    const float k = m.k;
+    const int f_b = int(std::lround(140 * k));
+    const float bw = text_width(banner, TextStyle::Bold, f_b);
+    const TextTexture& t = text.get(banner, TextStyle::Bold, f_b);
+    const float x = (vw - bw) / 2, y = (vh - float(t.height)) / 2;
+    label(banner, TextStyle::Bold, f_b, x + 4 * k, y + 4 * k, {0, 0, 0, 0.45f});
+    label(banner, TextStyle::Bold, f_b, x, y, kTextMain);
   }
 };
 

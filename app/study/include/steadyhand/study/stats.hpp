@@ -30,13 +30,14 @@ double ptukey(double q, int k, double df);
 /// The q with ptukey(q, k, df) = p, by bisection.
 double qtukey(double p, int k, double df);
 
+/// The one-way ANOVA table's row of interest: F = ms_between / ms_within on (df_between, df_within).
 struct Anova {
-  double f = 0.0;
-  double df_between = 0.0;
-  double df_within = 0.0;
-  double ms_between = 0.0;
-  double ms_within = 0.0;
-  double p = 1.0;
+  double f = 0.0;           ///< the F statistic
+  double df_between = 0.0;  ///< k − 1 for k groups
+  double df_within = 0.0;   ///< N − k for N values
+  double ms_between = 0.0;  ///< mean square between groups (the values' unit, squared)
+  double ms_within = 0.0;   ///< mean square within groups (the values' unit, squared)
+  double p = 1.0;           ///< P(F' ≥ f) under the null hypothesis of equal means
 };
 
 /// One-way ANOVA over groups (each with ≥ 1 value; ≥ 2 groups; more values than groups).
