@@ -27,6 +27,8 @@ add_subdirectory(replays)
 add_subdirectory(devices)
 add_subdirectory(app)
 
+# The include-direction test (tests/layout) reads each library's declared dependencies from here.
+set(STEADYHAND_LAYOUT_FILE ${PROJECT_BINARY_DIR}/steadyhand_layout.cmake)
 if(STEADYHAND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -34,3 +36,5 @@ endif()
 if(STEADYHAND_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+steadyhand_write_layout(${STEADYHAND_LAYOUT_FILE})

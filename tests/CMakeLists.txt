@@ -89,3 +89,6 @@ option(STEADYHAND_FUZZ "Build the libFuzzer target of the replay reader (clang o
 if(STEADYHAND_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The include direction of every library (layout/).
+add_subdirectory(layout)
