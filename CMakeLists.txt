@@ -19,6 +19,7 @@ include(cmake/Warnings.cmake)
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Library.cmake)
+include(cmake/InstallDirs.cmake)
 
 add_subdirectory(base)
 add_subdirectory(constraints)
@@ -37,4 +38,7 @@ if(STEADYHAND_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+# cmake --install: the binary, the assets, and every library's headers and exported targets for
+# find_package(steadyhand) (cmake/Install.cmake).
+include(cmake/Install.cmake)
 steadyhand_write_layout(${STEADYHAND_LAYOUT_FILE})

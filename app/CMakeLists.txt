@@ -16,8 +16,9 @@ add_custom_command(
   COMMAND ${GLAD_EXECUTABLE} --api gl:core=3.3 --out-path ${STEADYHAND_GLAD_DIR} --reproducible --quiet c
   COMMENT "Generating the OpenGL 3.3 core loader (glad)"
   VERBATIM)
-# Generated C: not held to the project's warning flags.
-add_library(steadyhand_glad STATIC ${STEADYHAND_GLAD_DIR}/src/gl.c)
+# Generated C: not held to the project's warning flags. An object library: its objects go into
+# libsteadyhand_render.a, so the installed render library needs no glad of its own.
+add_library(steadyhand_glad OBJECT ${STEADYHAND_GLAD_DIR}/src/gl.c)
 set_target_properties(steadyhand_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(steadyhand_glad SYSTEM PUBLIC $<BUILD_INTERFACE:${STEADYHAND_GLAD_DIR}/include>)
 

@@ -5,11 +5,14 @@ if(NOT PkgConfig_FOUND)
   message(FATAL_ERROR "pkg-config not found: install the Debian package 'pkg-config' (or run scripts/install-deps.sh)")
 endif()
 
+# Each module is also recorded (STEADYHAND_PKG_MODULES): the installed package's
+# steadyhandConfig.cmake looks them up again for the exported targets that link them.
 macro(steadyhand_require_pkg target module debpkg)
   pkg_check_modules(${target} QUIET IMPORTED_TARGET ${module})
   if(NOT ${target}_FOUND)
     message(FATAL_ERROR "pkg-config module '${module}' not found: install the Debian package '${debpkg}' (or run scripts/install-deps.sh)")
   endif()
+  set_property(GLOBAL APPEND PROPERTY STEADYHAND_PKG_MODULES "${target}=${module}")
 endmacro()
 
 macro(steadyhand_require_cmake name debpkg)

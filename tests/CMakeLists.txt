@@ -90,5 +90,6 @@ if(STEADYHAND_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# The include direction of every library (layout/).
+# The include direction of every library (layout/) and the installed package (install/).
 add_subdirectory(layout)
+add_subdirectory(install)

@@ -4,8 +4,10 @@
 
 namespace sh {
 
-/// The assets folder: `explicit_dir` when given, else $STEADYHAND_ASSETS, else the source tree's
-/// assets/ compiled in at build time. Throws InputError when the folder has no pathways/.
+/// The assets folder: `explicit_dir` when given, else $STEADYHAND_ASSETS, else the first that has
+/// pathways/ of: the installed assets beside the running binary (<bindir>/../share/steadyhand/assets),
+/// the source tree's assets/ compiled in at build time, the configured install location
+/// (<prefix>/share/steadyhand/assets). Throws InputError when the folder has no pathways/.
 std::string assets_dir(const std::string& explicit_dir = "");
 
 /// A pathway argument: "1".."6" for a built-in pathway, or the path of a pathway TOML file.
