@@ -19,6 +19,7 @@ include(cmake/Warnings.cmake)
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Library.cmake)
+include(cmake/InstallDirs.cmake)
 
 add_subdirectory(base)
 add_subdirectory(constraints)
@@ -27,6 +28,8 @@ add_subdirectory(replays)
 add_subdirectory(devices)
 add_subdirectory(app)
 
+# The include-direction test (tests/layout) reads each library's declared dependencies from here.
+set(STEADYHAND_LAYOUT_FILE ${PROJECT_BINARY_DIR}/steadyhand_layout.cmake)
 if(STEADYHAND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -34,3 +37,8 @@ endif()
 if(STEADYHAND_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# cmake --install: the binary, the assets, and every library's headers and exported targets for
+# find_package(steadyhand) (cmake/Install.cmake).
+include(cmake/Install.cmake)
+steadyhand_write_layout(${STEADYHAND_LAYOUT_FILE})

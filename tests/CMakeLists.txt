@@ -89,3 +89,7 @@ option(STEADYHAND_FUZZ "Build the libFuzzer target of the replay reader (clang o
 if(STEADYHAND_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The include direction of every library (layout/) and the installed package (install/).
+add_subdirectory(layout)
+add_subdirectory(install)
