@@ -6,7 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 
 namespace sh {
@@ -129,6 +132,40 @@ TEST(GameSettings, ABadValueNamesTheFileTheLineAndTheKey) {
   EXPECT_EQ(error_of("[haptic]\nspin_us = 1000\n"), "g.toml:2: haptic.spin_us must be in [0, 1000) (us), not 1000");
   EXPECT_EQ(error_of("[game]\nseed = -1\n"), "g.toml:2: game.seed must be an integer >= 0");
   EXPECT_EQ(error_of("[window]\nwidth = 640\nwidth = 641\n").rfind("g.toml:3: ", 0), 0u);  // a TOML error, with its line
+}
+
+// The problem a command-line override of `key` reports (what follows "--option: ").
+std::string override_error(const char* key, const SettingValue& v) {
+  GameSettings g;
+  try {
+    set_game_setting(g, key, v);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(GameSettings, TheCountdownAndTheParticipantHaveOneRangeInTheFileAndOnTheCommandLine) {
+  EXPECT_EQ(error_of("[game]\ncountdown_s = 3601\n"), "g.toml:2: game.countdown_s must be in [0, 3600] (s), not 3601");
+  EXPECT_EQ(override_error("game.countdown_s", 3601.0), "must be in [0, 3600] (s), not 3601");
+  EXPECT_EQ(error_of("[game]\nparticipant = 1000001\n"), "g.toml:2: game.participant must be in 0..1000000, not 1000001");
+  EXPECT_EQ(override_error("game.participant", std::int64_t{1000001}), "must be in 0..1000000, not 1000001");
+  EXPECT_EQ(override_error("game.participant", std::int64_t{-1}), "must be in 0..1000000, not -1");
+  EXPECT_EQ(override_error("audio.volume", 1.5), "must be in [0, 1] (fraction of full volume), not 1.5");
+  EXPECT_EQ(override_error("game.countdown_s", std::nan("")), "must be in [0, 3600] (s), not nan");
+}
+
+TEST(GameSettings, AnOverrideInRangeIsStoredLikeTheFilesValue) {
+  GameSettings g;
+  set_game_setting(g, "game.countdown_s", 3600.0);
+  set_game_setting(g, "game.participant", std::int64_t{1000000});
+  set_game_setting(g, "window.samples", std::int64_t{16});
+  set_game_setting(g, "game.device", std::string("scripted"));
+  EXPECT_EQ(g.countdown_s, 3600.0);
+  EXPECT_EQ(g.participant, 1000000);
+  EXPECT_EQ(g.samples, 16);
+  EXPECT_EQ(g.device, "scripted");
+  EXPECT_THROW(set_game_setting(g, "game.no_such_key", true), std::logic_error);
 }
 
 TEST(GameSettings, AMissingFileIsAnErrorNamingIt) {

@@ -11,7 +11,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
+#include <string_view>
 #include <stdexcept>
 #include <vector>
 
@@ -19,8 +21,9 @@ namespace sh {
 
 namespace {
 
-// A setter checks the node's type and range and stores it; it returns "" or the problem.
-using Setter = std::function<std::string(GameSettings&, const toml::node&)>;
+// A setter checks a value's type and range and stores it; it throws InputError with the problem
+// alone ("must be in [0, 3600] (s), not 4000"), and the caller says where the value came from.
+using Setter = std::function<void(GameSettings&, const SettingValue&)>;
 
 struct Field {
   const char* table;
@@ -28,83 +31,87 @@ struct Field {
   Setter set;
 };
 
+// A TOML integer is a number too; a boolean, a string or nothing is not.
+std::optional<double> as_number(const SettingValue& v) {
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  return std::nullopt;
+}
+
 Setter number(double GameSettings::*m, double lo, double hi, bool hi_open, const char* unit) {
-  return [=](GameSettings& g, const toml::node& n) -> std::string {
-    const std::optional<double> d = n.value<double>();
-    if (!(n.is_floating_point() || n.is_integer()) || !d) return std::string("must be a number (") + unit + ")";
+  return [=](GameSettings& g, const SettingValue& v) {
+    const std::optional<double> d = as_number(v);
+    if (!d) throw InputError(std::string("must be a number (") + unit + ")");
     if (!std::isfinite(*d) || *d < lo || (hi_open ? *d >= hi : *d > hi))
-      return "must be in [" + format_double(lo) + ", " + format_double(hi) + (hi_open ? ")" : "]") + " (" + unit +
-             "), not " + format_double(*d);
+      throw InputError("must be in [" + format_double(lo) + ", " + format_double(hi) + (hi_open ? ")" : "]") + " (" +
+                       unit + "), not " + format_double(*d));
     g.*m = *d;
-    return "";
   };
 }
 
 Setter integer(int GameSettings::*m, std::int64_t lo, std::int64_t hi) {
-  return [=](GameSettings& g, const toml::node& n) -> std::string {
-    const std::optional<std::int64_t> v = n.value<std::int64_t>();
-    if (!n.is_integer() || !v) return "must be an integer";
-    if (*v < lo || *v > hi) return "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", not " + std::to_string(*v);
-    g.*m = static_cast<int>(*v);
-    return "";
+  return [=](GameSettings& g, const SettingValue& v) {
+    const auto* i = std::get_if<std::int64_t>(&v);
+    if (!i) throw InputError("must be an integer");
+    if (*i < lo || *i > hi)
+      throw InputError("must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", not " + std::to_string(*i));
+    g.*m = static_cast<int>(*i);
   };
 }
 
 Setter boolean(bool GameSettings::*m) {
-  return [=](GameSettings& g, const toml::node& n) -> std::string {
-    if (!n.is_boolean()) return "must be true or false";
-    g.*m = *n.value<bool>();
-    return "";
+  return [=](GameSettings& g, const SettingValue& v) {
+    const auto* b = std::get_if<bool>(&v);
+    if (!b) throw InputError("must be true or false");
+    g.*m = *b;
   };
 }
 
-Setter string(std::string GameSettings::*m, std::function<std::string(const std::string&)> check = {}) {
-  return [=](GameSettings& g, const toml::node& n) -> std::string {
-    if (!n.is_string()) return "must be a string";
-    std::string v = *n.value<std::string>();
-    if (check)
-      if (std::string e = check(v); !e.empty()) return e;
-    g.*m = std::move(v);
-    return "";
+Setter string(std::string GameSettings::*m, void (*check)(const std::string&) = nullptr) {
+  return [=](GameSettings& g, const SettingValue& v) {
+    const auto* s = std::get_if<std::string>(&v);
+    if (!s) throw InputError("must be a string");
+    if (check) check(*s);
+    g.*m = *s;
   };
 }
 
 // A member of a mapping struct, checked by the mapping's own validate() after the change.
 template <class Mapping>
 Setter mapping(Mapping GameSettings::*map, double Mapping::*m, const char* unit) {
-  return [=](GameSettings& g, const toml::node& n) -> std::string {
-    const std::optional<double> d = n.value<double>();
-    if (!(n.is_floating_point() || n.is_integer()) || !d) return std::string("must be a number (") + unit + ")";
+  return [=](GameSettings& g, const SettingValue& v) {
+    const std::optional<double> d = as_number(v);
+    if (!d) throw InputError(std::string("must be a number (") + unit + ")");
     Mapping trial = g.*map;
     trial.*m = *d;
     try {
       validate(trial);
     } catch (const std::invalid_argument& e) {
-      return e.what();
+      throw InputError(e.what());
     }
     g.*map = trial;
-    return "";
   };
 }
 
-std::string check_device(const std::string& v) {
+void check_device(const std::string& v) {
   try {
     find_device(v);
   } catch (const InputError&) {
-    return "unknown device '" + v + "' (expected one of " + device_names() + ")";
+    throw InputError("unknown device '" + v + "' (expected one of " + device_names() + ")");
   }
-  return "";
 }
 
-std::string check_method(const std::string& v) {
-  if (parse_method(v)) return "";
-  return "unknown method '" + v + "' (expected one of " + std::string(method_list()) + ")";
+void check_method(const std::string& v) {
+  if (!parse_method(v)) throw InputError("unknown method '" + v + "' (expected one of " + std::string(method_list()) + ")");
 }
 
-std::string check_nonempty(const std::string& v) { return v.empty() ? "must not be empty" : ""; }
+void check_nonempty(const std::string& v) {
+  if (v.empty()) throw InputError("must not be empty");
+}
 
 const std::vector<Field>& fields() {
   using G = GameSettings;
+  // The one range of each setting, whether it comes from game.toml or from a command-line option.
   static const std::vector<Field> f = {
       {"window", "width", integer(&G::width, 16, 8192)},
       {"window", "height", integer(&G::height, 16, 8192)},
@@ -115,11 +122,10 @@ const std::vector<Field>& fields() {
       {"game", "blind", boolean(&G::blind)},
       {"game", "countdown_s", number(&G::countdown_s, 0.0, 3600.0, false, "s")},
       {"game", "seed",
-       [](G& g, const toml::node& n) -> std::string {
-         const std::optional<std::int64_t> v = n.value<std::int64_t>();
-         if (!n.is_integer() || !v || *v < 0) return "must be an integer >= 0";
-         g.seed = static_cast<std::uint64_t>(*v);
-         return "";
+       [](G& g, const SettingValue& v) {
+         const auto* i = std::get_if<std::int64_t>(&v);
+         if (!i || *i < 0) throw InputError("must be an integer >= 0");
+         g.seed = static_cast<std::uint64_t>(*i);
        }},
       {"game", "participant", integer(&G::participant, 0, 1'000'000)},
       {"game", "w5d_address", string(&G::w5d_address)},
@@ -150,6 +156,21 @@ std::string where(const std::string& name, const toml::source_region& r) {
   return name + ":" + std::to_string(r.begin.line);
 }
 
+const Field* find_field(std::string_view table, std::string_view key) {
+  for (const Field& f : fields())
+    if (table == f.table && key == f.key) return &f;
+  return nullptr;
+}
+
+// The value of a TOML node as the setters take it; an array, a table or a date is none of them.
+SettingValue value_of(const toml::node& n) {
+  if (const auto* b = n.as_boolean()) return b->get();
+  if (const auto* i = n.as_integer()) return i->get();
+  if (const auto* d = n.as_floating_point()) return d->get();
+  if (const auto* s = n.as_string()) return s->get();
+  return std::monostate{};
+}
+
 std::string known_keys(const std::string& table) {
   std::string s;
   for (const Field& f : fields())
@@ -175,16 +196,25 @@ GameSettings parse_game_settings(const std::string& text, const std::string& nam
     if (!t) throw InputError(where(name, tnode.source()) + ": '" + table + "' must be a table");
     for (auto&& [k, v] : *t) {
       const std::string key(k.str());
-      const Field* f = nullptr;
-      for (const Field& c : fields())
-        if (table == c.table && key == c.key) f = &c;
+      const Field* f = find_field(table, key);
       if (!f)
         throw InputError(where(name, v.source()) + ": unknown key " + table + "." + key + " (known: " +
                          known_keys(table) + ")");
-      if (std::string e = f->set(g, v); !e.empty()) throw InputError(where(name, v.source()) + ": " + table + "." + key + " " + e);
+      try {
+        f->set(g, value_of(v));
+      } catch (const InputError& e) {
+        throw InputError(where(name, v.source()) + ": " + table + "." + key + " " + e.what());
+      }
     }
   }
   return g;
+}
+
+void set_game_setting(GameSettings& g, std::string_view key, const SettingValue& v) {
+  const std::size_t dot = key.find('.');
+  const Field* f = dot == std::string_view::npos ? nullptr : find_field(key.substr(0, dot), key.substr(dot + 1));
+  if (!f) throw std::logic_error("set_game_setting: no setting " + std::string(key));
+  f->set(g, v);
 }
 
 GameSettings load_game_settings(const std::string& path, GameSettings base) {

@@ -4,8 +4,8 @@
 ///
 ///   [window]  width, height (pixels, 16..8192), samples (MSAA 0..16; 0 = auto)
 ///   [game]    device (a --device name), pathway ("1".."6" or a pathway .toml file), method (UC,
-///             DFC3T, DFC3R, FC6, DFC6), blind (bool), countdown_s (s, >= 0), seed (>= 0),
-///             participant (scripted participant index, >= 0), w5d_address ("" = discover)
+///             DFC3T, DFC3R, FC6, DFC6), blind (bool), countdown_s (s, [0, 3600]), seed (>= 0),
+///             participant (scripted participant index, 0..1000000), w5d_address ("" = discover)
 ///   [record]  enabled (bool), dir ("" = $XDG_DATA_HOME/steadyhand/recordings, else
 ///             ~/.local/share/steadyhand/recordings; a leading "~/" is the home folder)
 ///   [mouse]   mm_per_px, wheel_mm, rad_per_px, nudge_mm, depth_step_mm (MouseMapping)
@@ -15,12 +15,15 @@
 ///   [haptic]  spin_us ([0, 1000) µs), fifo (bool), priority (1..99), lock_memory (bool)
 ///
 /// A key left out keeps its default. An unknown table or key, a value of the wrong type or out
-/// of range is an InputError "FILE:LINE: …" naming the key.
+/// of range is an InputError "FILE:LINE: …" naming the key. A command-line option that overrides
+/// a setting goes through the same table (set_game_setting), so it has the same range and message.
 #include "steadyhand/devices/gamepad_device.hpp"
 #include "steadyhand/devices/mouse_device.hpp"
 
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <variant>
 
 namespace sh {
 
@@ -53,6 +56,15 @@ struct GameSettings {
   int haptic_priority = 80;      ///< 1..99
   bool haptic_lock_memory = true;///< ask for mlockall
 };
+
+/// A setting's value as given, in game.toml or on the command line, before its check.
+using SettingValue = std::variant<std::monostate, bool, std::int64_t, double, std::string>;
+
+/// Sets `key` ("table.key", e.g. "game.countdown_s") of `g` to `v` through the settings table:
+/// the one type and range check of that setting. Throws InputError with the problem alone (e.g.
+/// "must be in [0, 3600] (s), not 4000"); the caller says where the value came from. A key that is
+/// not in the table is a programming error (std::logic_error).
+void set_game_setting(GameSettings& g, std::string_view key, const SettingValue& v);
 
 /// Parses settings TOML `text` (named `name` in messages) over `base`. Throws InputError
 /// "NAME:LINE: …" for a syntax error, an unknown table or key, or a bad value.

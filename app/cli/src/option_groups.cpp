@@ -1,0 +1,60 @@
+// Option groups that several commands share, and the range checks of option values.
+#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/base/number_format.hpp"
+
+#include <cmath>
+
+namespace sh {
+
+void add_session_options(CLI::App& c, SessionOptions& o) {
+  c.add_option("--pathway,-p", o.pathway, "Built-in pathway 1..6, or a pathway .toml file")->capture_default_str();
+  c.add_option("--method,-m", o.method, "Constraint method: UC, DFC3T, DFC3R, FC6 or DFC6")->capture_default_str();
+  c.add_option("--seed,-s", o.seed, "Session seed (the wire's walk and the input's randomness)")->capture_default_str();
+  c.add_option("--theta", o.theta, "Apex angle of the redirection cone in rad, [0, pi/2] (default 0.4)");
+  c.add_option("--params", o.params, "TOML parameters file with a [constraint] table (default: Table I)");
+  c.add_option("--assets", o.assets, "Assets folder (default: $STEADYHAND_ASSETS or the source tree's assets/)");
+}
+
+void add_follower_options(CLI::App& c, FollowerSettings& f) {
+  c.add_option("--follow-speed", f.speed_mm_s, "Follower: progress along the wire, mm/s")->capture_default_str();
+  c.add_option("--follow-offset", f.lateral_offset_mm, "Follower: lateral offset, mm")->capture_default_str();
+  c.add_option("--follow-lag", f.lag_s, "Follower: lag time constant, s")->capture_default_str();
+  c.add_option("--follow-wobble", f.wobble_mm, "Follower: wobble amplitude, mm")->capture_default_str();
+  c.add_option("--follow-tilt", f.tilt_rad, "Follower: orientation wobble, rad")->capture_default_str();
+}
+
+void add_duration_option(CLI::App& c, double& duration_s) {
+  c.add_option("--duration,-d", duration_s, "Stop after this much simulated time, s (or at completion)")
+      ->capture_default_str()
+      ->check(real_range(0.0, INFINITY, true, false, "s"));
+}
+
+CLI::Validator real_range(double lo, double hi, bool lo_open, bool hi_open, const char* unit) {
+  std::string want = std::isinf(hi) ? std::string(lo_open ? "must be > " : "must be >= ") + format_double(lo)
+                                    : std::string("must be in ") + (lo_open ? "(" : "[") + format_double(lo) + ", " +
+                                          format_double(hi) + (hi_open ? ")" : "]");
+  if (unit[0]) want += std::string(" (") + unit + ")";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v)) return "";
+        const bool in = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+        return in ? "" : want + ", not " + format_double(v);
+      },
+      "");
+}
+
+CLI::Validator int_range(long long lo, long long hi) {
+  const std::string want = hi == std::numeric_limits<long long>::max()
+                               ? "must be >= " + std::to_string(lo)
+                               : "must be in " + std::to_string(lo) + ".." + std::to_string(hi);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        long long v = 0;
+        if (!CLI::detail::lexical_cast(text, v)) return "";
+        return v >= lo && v <= hi ? "" : want + ", not " + std::to_string(v);
+      },
+      "");
+}
+
+}  // namespace sh
