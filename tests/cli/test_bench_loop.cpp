@@ -36,7 +36,7 @@ TEST(BenchLoopCommand, BadOptionsAreOneLineErrorsWithExitTwo) {
   EXPECT_EQ(o.text.find('\n'), o.text.size() - 1);
   o = run("bench-loop --seconds -1");
   EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(o.text, "steadyhand: error: --seconds -1: must be a number of seconds in (0, 3600]\n");
+  EXPECT_EQ(o.text, "steadyhand: error: --seconds: must be in (0, 3600] (s), not -1\n");
 }
 
 }  // namespace

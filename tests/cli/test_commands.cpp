@@ -60,7 +60,7 @@ TEST(BenchLoopRender, BadRenderOptionsAreOneLineErrors) {
   EXPECT_EQ(o.text.find('\n'), o.text.size() - 1) << o.text;
   o = run_binary("bench-loop --seconds 1 --render 320x180 --render-fps 0");
   EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(o.text, "steadyhand: error: --render-fps 0: must be in (0, 1000]\n");
+  EXPECT_EQ(o.text, "steadyhand: error: --render-fps: must be in (0, 1000], not 0\n");
 }
 
 // The path in "play: recording PATH (N ticks)", or "".
@@ -140,7 +140,41 @@ TEST(PlayCommand, ABadSettingsFileIsAOneLineErrorNamingFileLineAndKey) {
 TEST(PlayCommand, AnOutOfRangeVolumeIsAOneLineErrorBeforeAnythingRuns) {
   const Output o = run_binary("play --headless --volume 1.5");
   EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(o.text, "steadyhand: error: --volume 1.5: must be in [0, 1]\n");
+  EXPECT_EQ(o.text, "steadyhand: error: --volume: must be in [0, 1] (fraction of full volume), not 1.5\n");
+}
+
+// A setting has one range and one message, given in the settings file or on the command line.
+TEST(PlayCommand, AnOverrideAndTheSettingsFileGiveTheSameRangeAndMessage) {
+  const std::string dir = out_dir() + "/play-settings-range";
+  std::filesystem::create_directories(dir);
+  const struct {
+    const char* option;
+    const char* toml;
+    const char* message;
+  } cases[] = {
+      {"--countdown 3601", "[game]\ncountdown_s = 3601\n", "game.countdown_s must be in [0, 3600] (s), not 3601\n"},
+      {"--participant 1000001", "[game]\nparticipant = 1000001\n", "game.participant must be in 0..1000000, not 1000001\n"},
+      {"--samples 17", "[window]\nsamples = 17\n", "window.samples must be in 0..16, not 17\n"},
+      {"--spin-us 1000", "[haptic]\nspin_us = 1000\n", "haptic.spin_us must be in [0, 1000) (us), not 1000\n"},
+  };
+  for (const auto& c : cases) {
+    {
+      std::ofstream f(dir + "/game.toml");
+      f << c.toml;
+    }
+    const Output file = run_binary("play --headless --settings " + dir + "/game.toml");
+    EXPECT_EQ(file.code, 2);
+    EXPECT_EQ(file.text, "steadyhand: error: " + dir + "/game.toml:2: " + c.message);
+    const std::string option(c.option);
+    const std::string message(c.message);
+    const Output cli = run_binary("play --headless " + option);
+    EXPECT_EQ(cli.code, 2);
+    EXPECT_EQ(cli.text, "steadyhand: error: " + option.substr(0, option.find(' ')) + ": " + message.substr(message.find(' ') + 1));
+  }
+  // In range on the command line: the file's bound, not a tighter one.
+  const Output o = run_binary("play --headless --countdown 3600 --no-record --snapshot " + dir +
+                              "/s.png --size 160x96");
+  EXPECT_EQ(o.code, 0) << o.text;
 }
 
 bool have_xvfb() { return run_shell("command -v xvfb-run").code == 0; }

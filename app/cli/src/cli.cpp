@@ -4,34 +4,108 @@
 #include "steadyhand/base/errors.hpp"
 
 #include <cstdio>
+#include <functional>
+#include <memory>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace sh {
 
-int run_cli(int argc, char** argv) {
-  CLI::App app{"steadyhand: friction-based haptic active constraints (dynamic frictional constraints, DFC) "
-               "as a steady-hand game. Units: mm, N, N*mm, rad, s."};
-  app.set_version_flag("--version", std::string("steadyhand ") + STEADYHAND_VERSION);
-  app.require_subcommand(1);
+namespace {
 
-  // One line per subcommand; each lives in app/src/cmd_<name>.cpp.
-  CommandList commands;
-  add_trace_command(app, commands);
-  add_run_command(app, commands);
-  add_study_command(app, commands);
-  add_participant_command(app, commands);
-  add_bench_loop_command(app, commands);
-  add_w5d_emulator_command(app, commands);
-  add_w5d_probe_command(app, commands);
-  add_record_command(app, commands);
-  add_replay_command(app, commands);
-  add_info_command(app, commands);
-  add_export_command(app, commands);
-  add_repair_command(app, commands);
-  add_snapshot_command(app, commands);
-  add_play_command(app, commands);
-  add_bench_render_command(app, commands);
+using BoundRun = std::function<int()>;
 
+// One subcommand, in the manner of ninja's kTools[]: its name and description for --help, and
+// how its options are added (`add` returns the command's run() bound to the parsed values).
+struct Subcommand {
+  const char* name;
+  const char* description;
+  BoundRun (*add)(CLI::App& sub);
+};
+
+template <class Args>
+BoundRun add(CLI::App& sub) {
+  auto args = std::make_shared<Args>();
+  args->add_options(sub);
+  return [args] { return run(*args); };
+}
+
+// Every subcommand, once; each one's arguments and run() are in app/cli/src/cmd_<name>.cpp.
+const Subcommand kCommands[] = {
+    {"trace",
+     "Run a constraint over a pose trajectory CSV (tool and target pose per 1 ms tick) and write the wrench and "
+     "elastic displacements per tick (CSV contract: see README, File formats).",
+     add<TraceArgs>},
+    {"run",
+     "Run one session headless, driven by the built-in kinematic path follower (it ignores the wrench), and print "
+     "the section IV metrics.",
+     add<RunArgs>},
+    {"study",
+     "Re-run the paper's experiment with simulated participants: participants x pathways x the five methods, in a "
+     "randomised order per participant, in parallel; writes runs.csv, summary.json, report.md, separation.png and "
+     "contact.png.",
+     add<StudyArgs>},
+    {"study-merge",
+     "Combine the output folders of `study --shard I/N` runs into the files one machine would have written.",
+     add<StudyMergeArgs>},
+    {"participant",
+     "Run one session headless with participant I of the default scripted-participant population (it steers the "
+     "simulated handle and reacts to the constraint), and print the section IV metrics.",
+     add<ParticipantArgs>},
+    {"bench-loop",
+     "Run the 1 kHz haptic thread against a device for a while and print its timing statistics (period, lateness, "
+     "compute time, missed deadlines, scheduling obtained).",
+     add<BenchLoopArgs>},
+    {"w5d-emulator",
+     "Emulate an Entact W5D on UDP: its protocol, a simulated handle (a scripted hand moves it, the received force "
+     "pushes it) and injected faults. Stops on Ctrl-C/SIGTERM or after --seconds.",
+     add<W5dEmulatorArgs>},
+    {"w5d-probe",
+     "Connect to a W5D (discovery when no --w5d-address), home it, enable force control, run the DATA_FC/DATA "
+     "exchange at 1 kHz with zero force and print round-trip statistics.",
+     add<W5dProbeArgs>},
+    {"record",
+     "Run one session headless and record it to a replay file (replays/FORMAT.md), written crash-safely as "
+     "FILE.partial and renamed to FILE when complete.",
+     add<RecordArgs>},
+    {"replay",
+     "Re-simulate a recording headless and check every recorded state hash (exit 0 only when none differs; 1 when "
+     "one does; 2 for a bad or cut-off file, after replaying what is there). With --method, the counterfactual: "
+     "the same recorded inputs through another method.",
+     add<ReplayArgs>},
+    {"info",
+     "Show a replay file's header, duration, size and chunks (exit 2 when it is cut off or damaged, after showing "
+     "what is valid).",
+     add<InfoArgs>},
+    {"export",
+     "Re-simulate a recording and write one CSV row per tick: time (s), tool pose and target pose (mm, unit "
+     "quaternion w,x,y,z), wrench (N, N*mm), separation (mm), contact (0/1), power (mW). Written atomically; a "
+     "cut-off file exports its valid part and exits 2.",
+     add<ExportArgs>},
+    {"repair",
+     "Rewrite a cut-off or damaged replay file (e.g. a FILE.partial left by a crash) as a valid file: its header, "
+     "every valid chunk and a footer. The new file is written under a temporary name and renamed only when "
+     "complete, so the original survives any failure.",
+     add<RepairArgs>},
+    {"snapshot",
+     "Render one frame of a session off-screen (OSMesa, no display needed) to a PNG: the session is stepped --tick "
+     "ticks with the built-in path follower as input.",
+     add<SnapshotArgs>},
+    {"play",
+     "Play the steady-hand game in a window (menu, countdown, run, results) with any input device, every run "
+     "recorded. Settings come from --settings (default: assets/game.toml); options given here override them. "
+     "Without a display it says so and runs the headless demo: the scripted participant plays one round, the run "
+     "is recorded, a PNG snapshot is written and the metrics are printed.",
+     add<PlayArgs>},
+    {"bench-render",
+     "Measure the renderer's frame rate: off-screen (OSMesa) with read-back, and with --window in an SDL window "
+     "(e.g. under xvfb-run). Prints medians.",
+     add<BenchRenderArgs>},
+};
+
+// Parses the arguments; returns the exit code of --help, --version or a usage error, or -1 to go on.
+int parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -40,14 +114,34 @@ int run_cli(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ValidationError& e) {
+    // A value out of range: the message names the option and the value.
+    std::fprintf(stderr, "steadyhand: error: %s\n", e.what());
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "steadyhand: error: %s (see steadyhand --help)\n", e.what());
     return 2;
   }
+  return -1;
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  CLI::App app{"steadyhand: friction-based haptic active constraints (dynamic frictional constraints, DFC) "
+               "as a steady-hand game. Units: mm, N, N*mm, rad, s."};
+  app.set_version_flag("--version", std::string("steadyhand ") + STEADYHAND_VERSION);
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, BoundRun>> commands;
+  for (const Subcommand& c : kCommands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.description);
+    commands.emplace_back(sub, c.add(*sub));
+  }
+  if (const int code = parse(app, argc, argv); code >= 0) return code;
 
   try {
-    for (const CommandEntry& c : commands)
-      if (c.sub->parsed()) return c.run();
+    for (const auto& [sub, run_command] : commands)
+      if (sub->parsed()) return run_command();
   } catch (const InputError& e) {
     std::fprintf(stderr, "steadyhand: error: %s\n", e.what());
     return 2;

@@ -93,70 +93,67 @@ void report(const char* what, int w, int h, int samples, const Figures& f) {
 
 }  // namespace
 
-void add_bench_render_command(CLI::App& app, CommandList& out) {
-  struct Opts {
-    SessionOptions session;
-    std::vector<std::string> sizes{"640x480", "1280x720"};
-    int frames = 120;
-    std::vector<int> samples{4, 1};
-    bool window = false;
-    bool phases = false;
-  };
-  auto o = std::make_shared<Opts>();
-  CLI::App* c = app.add_subcommand("bench-render",
-                                   "Measure the renderer's frame rate: off-screen (OSMesa) with read-back, and with "
-                                   "--window in an SDL window (e.g. under xvfb-run). Prints medians.");
-  add_session_options(c, o->session);
-  c->add_option("--sizes", o->sizes, "Frame sizes, WIDTHxHEIGHT")->capture_default_str();
-  c->add_option("--frames", o->frames, "Frames measured per configuration")->capture_default_str();
-  c->add_option("--samples", o->samples, "MSAA sample counts to measure")->capture_default_str();
-  c->add_flag("--window", o->window, "Also measure in a window (needs a display)");
-  c->add_flag("--phases", o->phases, "glFinish after drawing: report drawing and presenting apart");
-  out.push_back({c, [o] {
-                   if (o->frames < 1) throw InputError("--frames: must be >= 1");
-                   const SessionConfig cfg = o->session.build();
-                   std::vector<std::pair<int, int>> sizes;
-                   for (const std::string& s : o->sizes) {
-                     int w = 0, h = 0;
-                     render::parse_size("--sizes", s, &w, &h);
-                     sizes.emplace_back(w, h);
-                   }
-                   for (int samples : o->samples) {
-                     if (samples < 1 || samples > 16) throw InputError("--samples: must be 1..16");
-                     for (auto [w, h] : sizes) {
-                       auto ctx = render::create_offscreen_context(w, h);
-                       render::RendererOptions ro;
-                       ro.samples = samples;
-                       render::Renderer r(ro);
-                       render::Image img;
-                       const Figures f = measure(r, cfg, w, h, o->frames, o->phases, [&] { r.read_pixels(w, h, img); });
-                       report("off-screen + read-back", w, h, samples, f);
-                       if (samples == o->samples.front() && w == sizes.back().first && h == sizes.back().second)
-                         std::printf("bench-render: %s\n", ctx->description().c_str());
-                     }
-                   }
-                   if (o->window) {
-                     std::string why;
-                     if (!render::display_available(&why)) {
-                       std::printf("bench-render: window: no display (%s)\n", why.c_str());
-                       return 0;
-                     }
-                     for (int samples : o->samples)
-                       for (auto [w, h] : sizes) {
-                         render::Window win("steadyhand bench-render", w, h);
-                         render::RendererOptions ro;
-                         ro.samples = samples;
-                         render::Renderer r(ro);
-                         int dw = w, dh = h;
-                         win.drawable_size(&dw, &dh);
-                         const Figures f = measure(r, cfg, dw, dh, o->frames, o->phases, [&] { win.swap(); });
-                         report("window (swap)", dw, dh, samples, f);
-                         if (samples == o->samples.front() && w == sizes.back().first)
-                           std::printf("bench-render: %s\n", win.description().c_str());
-                       }
-                   }
-                   return 0;
-                 }});
+void BenchRenderArgs::add_options(CLI::App& c) {
+  add_session_options(c, session);
+  c.add_option("--sizes", sizes, "Frame sizes, WIDTHxHEIGHT")->capture_default_str();
+  c.add_option("--frames", frames, "Frames measured per configuration")->capture_default_str()->check(int_range(1));
+  c.add_option("--samples", samples, "MSAA sample counts to measure")->capture_default_str()->check(int_range(1, 16));
+  c.add_flag("--window", window, "Also measure in a window (needs a display)");
+  c.add_flag("--phases", phases, "glFinish after drawing: report drawing and presenting apart");
+}
+
+namespace {
+
+void measure_offscreen(const BenchRenderArgs& a, const SessionConfig& cfg, const std::vector<std::pair<int, int>>& sizes) {
+  for (int samples : a.samples) {
+    for (auto [w, h] : sizes) {
+      auto ctx = render::create_offscreen_context(w, h);
+      render::RendererOptions ro;
+      ro.samples = samples;
+      render::Renderer r(ro);
+      render::Image img;
+      const Figures f = measure(r, cfg, w, h, a.frames, a.phases, [&] { r.read_pixels(w, h, img); });
+      report("off-screen + read-back", w, h, samples, f);
+      if (samples == a.samples.front() && w == sizes.back().first && h == sizes.back().second)
+        std::printf("bench-render: %s\n", ctx->description().c_str());
+    }
+  }
+}
+
+void measure_window(const BenchRenderArgs& a, const SessionConfig& cfg, const std::vector<std::pair<int, int>>& sizes) {
+  std::string why;
+  if (!render::display_available(&why)) {
+    std::printf("bench-render: window: no display (%s)\n", why.c_str());
+    return;
+  }
+  for (int samples : a.samples)
+    for (auto [w, h] : sizes) {
+      render::Window win("steadyhand bench-render", w, h);
+      render::RendererOptions ro;
+      ro.samples = samples;
+      render::Renderer r(ro);
+      int dw = w, dh = h;
+      win.drawable_size(&dw, &dh);
+      const Figures f = measure(r, cfg, dw, dh, a.frames, a.phases, [&] { win.swap(); });
+      report("window (swap)", dw, dh, samples, f);
+      if (samples == a.samples.front() && w == sizes.back().first)
+        std::printf("bench-render: %s\n", win.description().c_str());
+    }
+}
+
+}  // namespace
+
+int run(const BenchRenderArgs& a) {
+  const SessionConfig cfg = a.session.build();
+  std::vector<std::pair<int, int>> sizes;
+  for (const std::string& s : a.sizes) {
+    int w = 0, h = 0;
+    render::parse_size("--sizes", s, &w, &h);
+    sizes.emplace_back(w, h);
+  }
+  measure_offscreen(a, cfg, sizes);
+  if (a.window) measure_window(a, cfg, sizes);
+  return 0;
 }
 
 }  // namespace sh

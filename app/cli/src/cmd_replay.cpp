@@ -58,111 +58,109 @@ struct Progress {
   }
 };
 
+// --render: a scene kept every 1/fps s of simulated time while replaying, rendered afterwards.
+struct ReplayFrames {
+  int width = 0, height = 0;
+  std::vector<render::Scene> scenes;
+
+  void keep_scenes(const ReplayArgs& a, ReplayOptions& opt) {
+    render::parse_size("--size", a.size, &width, &height);
+    const auto every = static_cast<std::uint64_t>(std::max(1.0, std::round(1000.0 / a.fps)));
+    opt.on_step = [this, every](const Session& s, const TickOutput& out) {
+      if (out.tick % every == 0) scenes.push_back(render::scene_from(s, out, {}, width, height));
+    };
+  }
+  void render(const ReplayArgs& a) const {
+    render::FramesOptions fo;
+    fo.dir = a.render_dir;
+    fo.fps = a.fps;
+    fo.width = width;
+    fo.height = height;
+    const render::FramesResult fr = render::render_frames(
+        [&](int k, render::Scene& scene) {
+          if (k >= static_cast<int>(scenes.size())) return false;
+          scene = scenes[static_cast<std::size_t>(k)];
+          return true;
+        },
+        fo);
+    std::fprintf(stderr, "replay: rendered %d frames to %s (%s)\n", fr.frames, a.render_dir.c_str(), fr.note.c_str());
+  }
+};
+
+// The hash check's verdict: every hash matched, or where the first one differed.
+void print_hash_checks(const ReplayOutcome& r) {
+  if (r.divergence)
+    std::printf("replay: DIVERGED: %llu of %llu state hashes differ; first at tick %llu (%s): recorded %s, "
+                "replayed %s: %s\n",
+                static_cast<unsigned long long>(r.mismatches), static_cast<unsigned long long>(r.hash_checks),
+                static_cast<unsigned long long>(r.divergence->tick),
+                r.divergence->last_match ? ("after the match at tick " + std::to_string(*r.divergence->last_match)).c_str()
+                                         : "no earlier match",
+                hex64(r.divergence->recorded_hash).c_str(), hex64(r.divergence->replayed_hash).c_str(),
+                r.divergence->what.c_str());
+  else
+    std::printf("replay: all %llu recorded state hashes match\n", static_cast<unsigned long long>(r.hash_checks));
+}
+
+void print_text(const ReplayOutcome& r, const std::string& file) {
+  const SessionConfig& cfg = r.config;
+  if (r.counterfactual)
+    std::printf("replay: COUNTERFACTUAL: the inputs recorded with %s replayed through %s%s; hashes not checked\n",
+                std::string(method_name(r.header.config.method)).c_str(), std::string(method_name(cfg.method)).c_str(),
+                cfg.input == InputKind::ToolPose
+                    ? " (a tool-pose recording: the tool moves as recorded, only the wrench and what follows from it change)"
+                    : "");
+  std::printf("replay: %s: pathway '%s', %s, seed %llu, device %s (%s): %llu of %llu ticks, %s\n", file.c_str(),
+              cfg.pathway.name.c_str(), std::string(method_name(cfg.method)).c_str(),
+              static_cast<unsigned long long>(cfg.seed), r.header.device.c_str(), input_kind_name(cfg.input),
+              static_cast<unsigned long long>(r.ticks), static_cast<unsigned long long>(r.recorded_ticks),
+              phase_name(r.phase));
+  const Metrics& m = r.metrics;
+  std::printf("replay: mean separation %.3f mm, contact %.1f %%, mean power %.3f mW, absorbed %.3f mJ\n",
+              m.mean_separation_mm(), m.contact_percent(), m.mean_power_mW(), m.energy_absorbed_mJ);
+  if (!r.counterfactual) print_hash_checks(r);
+  std::printf("replay: final state hash %s\n", hex64(r.final_state_hash).c_str());
+}
+
 }  // namespace
 
-void add_replay_command(CLI::App& app, CommandList& out) {
-  struct Opts {
-    std::string file;
-    bool json = false;
-    std::optional<std::uint64_t> until;
-    std::string method;
-    std::string render_dir, size = "1280x720";
-    double fps = 30.0;
-  };
-  auto o = std::make_shared<Opts>();
-  CLI::App* c = app.add_subcommand(
-      "replay", "Re-simulate a recording headless and check every recorded state hash (exit 0 only when none "
-                "differs; 1 when one does; 2 for a bad or cut-off file, after replaying what is there). With "
-                "--method, the counterfactual: the same recorded inputs through another method.");
-  c->add_option("file", o->file, "The replay file")->required();
-  c->add_flag("--json", o->json, "Print one JSON object (the keys of `steadyhand run --json`, plus hash_checks, diverged, ...)");
-  c->add_option("--until", o->until, "Stop after this many ticks");
-  c->add_option("--method,-m", o->method, "Counterfactual: replay the inputs through this method (hashes not checked)");
-  c->add_option("--render", o->render_dir, "Also render the replay off-screen (OSMesa) to PNG frames in this folder "
-                                           "(and a video when ffmpeg is on the PATH)");
-  c->add_option("--fps", o->fps, "--render: frames per second of simulated time")->capture_default_str();
-  c->add_option("--size", o->size, "--render: frame size WIDTHxHEIGHT")->capture_default_str();
-  out.push_back({c, [o] {
-                   const std::string bytes = read_file_bytes(o->file);
-                   ReplayOptions opt;
-                   // --render: keep a scene every 1/fps s of simulated time, render them afterwards.
-                   int width = 0, height = 0;
-                   std::vector<render::Scene> scenes;
-                   if (!o->render_dir.empty()) {
-                     render::parse_size("--size", o->size, &width, &height);
-                     if (!(o->fps > 0 && o->fps <= 1000)) throw InputError("--fps " + format_double(o->fps) + ": must be in (0, 1000]");
-                     const auto every = static_cast<std::uint64_t>(std::max(1.0, std::round(1000.0 / o->fps)));
-                     opt.on_step = [&, every](const Session& s, const TickOutput& out) {
-                       if (out.tick % every == 0) scenes.push_back(render::scene_from(s, out, {}, width, height));
-                     };
-                   }
-                   if (!o->method.empty()) opt.method = method_option(o->method);
-                   opt.until = o->until;
-                   Progress progress;
-                   opt.progress = [&progress](std::uint64_t d, std::uint64_t t) { progress(d, t); };
-                   const ReplayOutcome r = replay_session(bytes, o->file, opt);
-                   progress.finish();
-                   if (!o->render_dir.empty()) {
-                     render::FramesOptions fo;
-                     fo.dir = o->render_dir;
-                     fo.fps = o->fps;
-                     fo.width = width;
-                     fo.height = height;
-                     const render::FramesResult fr = render::render_frames(
-                         [&](int k, render::Scene& scene) {
-                           if (k >= static_cast<int>(scenes.size())) return false;
-                           scene = scenes[static_cast<std::size_t>(k)];
-                           return true;
-                         },
-                         fo);
-                     std::fprintf(stderr, "replay: rendered %d frames to %s (%s)\n", fr.frames, o->render_dir.c_str(), fr.note.c_str());
-                   }
-                   if (o->json) {
-                     std::printf("%s\n", replay_json(r).c_str());
-                   } else {
-                     const SessionConfig& cfg = r.config;
-                     if (r.counterfactual)
-                       std::printf("replay: COUNTERFACTUAL: the inputs recorded with %s replayed through %s%s; hashes not checked\n",
-                                   std::string(method_name(r.header.config.method)).c_str(),
-                                   std::string(method_name(cfg.method)).c_str(),
-                                   cfg.input == InputKind::ToolPose
-                                       ? " (a tool-pose recording: the tool moves as recorded, only the wrench and what follows from it change)"
-                                       : "");
-                     std::printf("replay: %s: pathway '%s', %s, seed %llu, device %s (%s): %llu of %llu ticks, %s\n",
-                                 o->file.c_str(), cfg.pathway.name.c_str(), std::string(method_name(cfg.method)).c_str(),
-                                 static_cast<unsigned long long>(cfg.seed), r.header.device.c_str(), input_kind_name(cfg.input),
-                                 static_cast<unsigned long long>(r.ticks), static_cast<unsigned long long>(r.recorded_ticks),
-                                 phase_name(r.phase));
-                     const Metrics& m = r.metrics;
-                     std::printf("replay: mean separation %.3f mm, contact %.1f %%, mean power %.3f mW, absorbed %.3f mJ\n",
-                                 m.mean_separation_mm(), m.contact_percent(), m.mean_power_mW(), m.energy_absorbed_mJ);
-                     if (!r.counterfactual) {
-                       if (r.divergence)
-                         std::printf("replay: DIVERGED: %llu of %llu state hashes differ; first at tick %llu (%s): recorded %s, "
-                                     "replayed %s: %s\n",
-                                     static_cast<unsigned long long>(r.mismatches),
-                                     static_cast<unsigned long long>(r.hash_checks),
-                                     static_cast<unsigned long long>(r.divergence->tick),
-                                     r.divergence->last_match
-                                         ? ("after the match at tick " + std::to_string(*r.divergence->last_match)).c_str()
-                                         : "no earlier match",
-                                     hex64(r.divergence->recorded_hash).c_str(), hex64(r.divergence->replayed_hash).c_str(),
-                                     r.divergence->what.c_str());
-                       else
-                         std::printf("replay: all %llu recorded state hashes match\n",
-                                     static_cast<unsigned long long>(r.hash_checks));
-                     }
-                     std::printf("replay: final state hash %s\n", hex64(r.final_state_hash).c_str());
-                   }
-                   std::fflush(stdout);
-                   if (!r.complete) {
-                     std::fprintf(stderr, "steadyhand: error: %s; replayed the %llu ticks before it (`steadyhand repair %s` "
-                                          "rewrites it as a valid file)\n",
-                                  r.tail_message.c_str(), static_cast<unsigned long long>(r.recorded_ticks), o->file.c_str());
-                     return 2;
-                   }
-                   return r.divergence ? 1 : 0;
-                 }});
+void ReplayArgs::add_options(CLI::App& c) {
+  c.add_option("file", file, "The replay file")->required();
+  c.add_flag("--json", json, "Print one JSON object (the keys of `steadyhand run --json`, plus hash_checks, diverged, ...)");
+  c.add_option("--until", until, "Stop after this many ticks");
+  c.add_option("--method,-m", method, "Counterfactual: replay the inputs through this method (hashes not checked)");
+  c.add_option("--render", render_dir, "Also render the replay off-screen (OSMesa) to PNG frames in this folder "
+                                       "(and a video when ffmpeg is on the PATH)");
+  c.add_option("--fps", fps, "--render: frames per second of simulated time")
+      ->capture_default_str()
+      ->check(real_range(0.0, 1000.0, true, false, ""));
+  c.add_option("--size", size, "--render: frame size WIDTHxHEIGHT")->capture_default_str();
+}
+
+int run(const ReplayArgs& a) {
+  const std::string bytes = read_file_bytes(a.file);
+  ReplayOptions opt;
+  ReplayFrames frames;
+  if (!a.render_dir.empty()) frames.keep_scenes(a, opt);
+  if (!a.method.empty()) opt.method = method_option(a.method);
+  opt.until = a.until;
+  Progress progress;
+  opt.progress = [&progress](std::uint64_t d, std::uint64_t t) { progress(d, t); };
+  const ReplayOutcome r = replay_session(bytes, a.file, opt);
+  progress.finish();
+  if (!a.render_dir.empty()) frames.render(a);
+  if (a.json)
+    std::printf("%s\n", replay_json(r).c_str());
+  else
+    print_text(r, a.file);
+  std::fflush(stdout);
+  if (!r.complete) {
+    std::fprintf(stderr, "steadyhand: error: %s; replayed the %llu ticks before it (`steadyhand repair %s` "
+                         "rewrites it as a valid file)\n",
+                 r.tail_message.c_str(), static_cast<unsigned long long>(r.recorded_ticks), a.file.c_str());
+    return 2;
+  }
+  return r.divergence ? 1 : 0;
 }
 
 }  // namespace sh

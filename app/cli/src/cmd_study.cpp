@@ -202,129 +202,132 @@ std::string sweep_md(const StudyOptions& base, const std::vector<std::pair<std::
   return md.str();
 }
 
+// --theta and --shard over the parsed options.
+StudyOptions study_options(const StudyArgs& a) {
+  StudyOptions s = a.study;
+  if (a.theta) {
+    DfcParams p;
+    p.theta = *a.theta;
+    if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta: " + e);
+    s.theta = a.theta;
+  }
+  if (!a.shard.empty()) {
+    int i = -1, n = -1;
+    char tail = 0;
+    if (std::sscanf(a.shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n)
+      throw InputError("--shard '" + a.shard + "': expected I/N with 0 <= I < N, e.g. 0/4");
+    s.shard_index = i;
+    s.shard_count = n;
+  }
+  return s;
+}
+
+// A sweep: one study per value in its own folder, and a comparison in sweep.md.
+void run_sweep(const StudyArgs& a, const StudyOptions& s, const std::string& assets) {
+  std::vector<std::pair<std::string, std::vector<StudyRow>>> results;
+  StudyOptions base = s;
+  if (!a.theta_sweep.empty()) base.methods.assign(1, Method::DFC6);
+  const std::vector<double>& values = a.speeds.empty() ? a.theta_sweep : a.speeds;
+  for (double v : values) {
+    StudyOptions one = base;
+    std::string label;
+    if (a.speeds.empty()) {
+      DfcParams p;
+      p.theta = v;
+      if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta-sweep: " + e);
+      one.theta = v;
+      label = "theta-" + format_double(v);
+    } else {
+      one.deformation_speed_mm_s = v;
+      label = "speed-" + format_double(v);
+    }
+    results.emplace_back(label, execute(one, assets, fs::path(a.out) / label));
+  }
+  write_text(fs::path(a.out) / "sweep.md", sweep_md(base, results, a.speeds.empty()));
+  std::printf("study: sweep of %zu studies -> %s/sweep.md\n", results.size(), a.out.c_str());
+}
+
+// Adds the rows of one shard's runs.csv to `rows`, copying the recordings they name into `out`,
+// so that the merged runs.csv points at files that exist.
+void merge_shard_rows(const std::string& dir, const std::string& out, std::vector<StudyRow>& rows) {
+  for (StudyRow& r : parse_runs_csv(slurp(fs::path(dir) / "runs.csv"), dir + "/runs.csv")) {
+    if (!r.result.replay.empty()) {
+      const fs::path from = fs::path(dir) / r.result.replay, to = fs::path(out) / r.result.replay;
+      if (!fs::exists(from)) throw InputError(from.string() + ": recording named in runs.csv is missing");
+      fs::create_directories(to.parent_path());
+      fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+    }
+    rows.push_back(r);
+  }
+}
+
 }  // namespace
 
-void add_study_command(CLI::App& app, CommandList& out) {
-  struct Opts {
-    StudyOptions study;
-    std::string out, shard, assets;
-    std::optional<double> theta;
-    std::vector<double> speeds, theta_sweep;
-  };
-  auto o = std::make_shared<Opts>();
-  CLI::App* c = app.add_subcommand(
-      "study", "Re-run the paper's experiment with simulated participants: participants x pathways x the five "
-               "methods, in a randomised order per participant, in parallel; writes runs.csv, summary.json, "
-               "report.md, separation.png and contact.png.");
-  c->add_option("--participants", o->study.participants, "Simulated participants")->capture_default_str()->check(CLI::Range(1, 1000));
-  c->add_option("--pathways", o->study.pathways, "Built-in pathways 1..N")->capture_default_str()->check(CLI::Range(1, kBuiltinPathwayCount));
-  c->add_option("--seed", o->study.seed, "Study seed")->capture_default_str();
-  c->add_option("--deformation-speed", o->study.deformation_speed_mm_s, "Control-point speed of the wire's walk, mm/s")
+void StudyArgs::add_options(CLI::App& c) {
+  c.add_option("--participants", study.participants, "Simulated participants")->capture_default_str()->check(CLI::Range(1, 1000));
+  c.add_option("--pathways", study.pathways, "Built-in pathways 1..N")->capture_default_str()->check(CLI::Range(1, kBuiltinPathwayCount));
+  c.add_option("--seed", study.seed, "Study seed")->capture_default_str();
+  c.add_option("--deformation-speed", study.deformation_speed_mm_s, "Control-point speed of the wire's walk, mm/s")
       ->capture_default_str()->check(CLI::Range(0.0, 500.0));
-  c->add_option("--theta", o->theta, "Apex angle for DFC3T, DFC3R and DFC6, rad in [0, pi/2] (default 0.4)");
-  c->add_option("--speeds", o->speeds, "Sweep: one study per deformation speed (mm/s), e.g. --speeds 10,20,40")
-      ->delimiter(',');
-  c->add_option("--theta-sweep", o->theta_sweep, "Sweep: one DFC6 study per apex angle (rad), e.g. --theta-sweep 0,0.2,0.4,0.8")
+  c.add_option("--theta", theta, "Apex angle for DFC3T, DFC3R and DFC6, rad in [0, pi/2] (default 0.4)");
+  c.add_option("--speeds", speeds, "Sweep: one study per deformation speed (mm/s), e.g. --speeds 10,20,40")
+      ->delimiter(',')
+      ->check(real_range(0.0, 500.0, false, false, "mm/s"));
+  c.add_option("--theta-sweep", theta_sweep, "Sweep: one DFC6 study per apex angle (rad), e.g. --theta-sweep 0,0.2,0.4,0.8")
       ->delimiter(',')->excludes("--speeds");
-  c->add_option("--jobs,-j", o->study.jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, 256));
-  c->add_option("--shard", o->shard, "Run share I of N (I/N, 0-based) for a sweep over several machines");
-  c->add_option("--assets", o->assets, "Assets folder");
-  c->add_option("--out", o->out, "Output folder")->required();
-  out.push_back({c, [o] {
-                   StudyOptions s = o->study;
-                   if (o->theta) {
-                     DfcParams p;
-                     p.theta = *o->theta;
-                     if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta: " + e);
-                     s.theta = o->theta;
-                   }
-                   if (!o->shard.empty()) {
-                     int i = -1, n = -1;
-                     char tail = 0;
-                     if (std::sscanf(o->shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n)
-                       throw InputError("--shard '" + o->shard + "': expected I/N with 0 <= I < N, e.g. 0/4");
-                     s.shard_index = i;
-                     s.shard_count = n;
-                   }
-                   const std::string assets = assets_dir(o->assets);
-                   if (o->speeds.empty() && o->theta_sweep.empty()) {
-                     execute(s, assets, o->out);
-                     return 0;
-                   }
-                   // A sweep: one study per value in its own folder, and a comparison in sweep.md.
-                   std::vector<std::pair<std::string, std::vector<StudyRow>>> results;
-                   StudyOptions base = s;
-                   if (!o->theta_sweep.empty()) base.methods.assign(1, Method::DFC6);
-                   const std::vector<double>& values = o->speeds.empty() ? o->theta_sweep : o->speeds;
-                   for (double v : values) {
-                     StudyOptions one = base;
-                     std::string label;
-                     if (o->speeds.empty()) {
-                       DfcParams p;
-                       p.theta = v;
-                       if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta-sweep: " + e);
-                       one.theta = v;
-                       label = "theta-" + format_double(v);
-                     } else {
-                       if (!(v >= 0 && v <= 500)) throw InputError("--speeds: " + format_double(v) + " is not in [0, 500] mm/s");
-                       one.deformation_speed_mm_s = v;
-                       label = "speed-" + format_double(v);
-                     }
-                     results.emplace_back(label, execute(one, assets, fs::path(o->out) / label));
-                   }
-                   write_text(fs::path(o->out) / "sweep.md", sweep_md(base, results, o->speeds.empty()));
-                   std::printf("study: sweep of %zu studies -> %s/sweep.md\n", results.size(), o->out.c_str());
-                   return 0;
-                 }});
+  c.add_option("--jobs,-j", study.jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, 256));
+  c.add_option("--shard", shard, "Run share I of N (I/N, 0-based) for a sweep over several machines");
+  c.add_option("--assets", assets, "Assets folder");
+  c.add_option("--out", out, "Output folder")->required();
+}
 
-  // study-merge
-  auto m = std::make_shared<std::pair<std::vector<std::string>, std::string>>();
-  CLI::App* mc = app.add_subcommand("study-merge", "Combine the output folders of `study --shard I/N` runs into the "
-                                                   "files one machine would have written.");
-  mc->add_option("dirs", m->first, "Shard output folders")->required();
-  mc->add_option("--out", m->second, "Output folder")->required();
-  out.push_back({mc, [m] {
-                   std::optional<StudyOptions> base;
-                   std::vector<StudyRow> rows;
-                   std::vector<bool> seen;
-                   for (const std::string& d : m->first) {
-                     StudyOptions so = parse_options_json(slurp(fs::path(d) / "study.json"), d + "/study.json");
-                     if (!base) {
-                       base = so;
-                       seen.assign(static_cast<std::size_t>(so.shard_count), false);
-                     }
-                     if (so.participants != base->participants || so.pathways != base->pathways || so.seed != base->seed ||
-                         so.deformation_speed_mm_s != base->deformation_speed_mm_s || so.theta != base->theta ||
-                         so.shard_count != base->shard_count)
-                       throw InputError(d + "/study.json: a shard of a different study than " + m->first.front());
-                     if (seen[static_cast<std::size_t>(so.shard_index)])
-                       throw InputError(d + ": shard " + std::to_string(so.shard_index) + " given twice");
-                     seen[static_cast<std::size_t>(so.shard_index)] = true;
-                     for (StudyRow& r : parse_runs_csv(slurp(fs::path(d) / "runs.csv"), d + "/runs.csv")) {
-                       // The recordings come along, so the merged runs.csv points at files that exist.
-                       if (!r.result.replay.empty()) {
-                         const fs::path from = fs::path(d) / r.result.replay, to = fs::path(m->second) / r.result.replay;
-                         if (!fs::exists(from)) throw InputError(from.string() + ": recording named in runs.csv is missing");
-                         fs::create_directories(to.parent_path());
-                         fs::copy_file(from, to, fs::copy_options::overwrite_existing);
-                       }
-                       rows.push_back(r);
-                     }
-                   }
-                   for (std::size_t i = 0; i < seen.size(); ++i)
-                     if (!seen[i]) throw InputError("study-merge: shard " + std::to_string(i) + "/" + std::to_string(seen.size()) + " is missing");
-                   StudyOptions whole = *base;
-                   whole.shard_index = 0;
-                   whole.shard_count = 1;
-                   // Canonical order: (participant, pathway, method).
-                   const auto key = [&](const StudyRow& r) {
-                     return (r.job.participant * whole.pathways + (r.job.pathway - 1)) * 5 + static_cast<int>(r.job.method);
-                   };
-                   std::sort(rows.begin(), rows.end(), [&](const StudyRow& a, const StudyRow& b) { return key(a) < key(b); });
-                   write_outputs(whole, rows, m->second);
-                   std::printf("study-merge: %zu runs from %zu shards -> %s\n", rows.size(), m->first.size(), m->second.c_str());
-                   return 0;
-                 }});
+int run(const StudyArgs& a) {
+  const StudyOptions s = study_options(a);
+  const std::string assets = assets_dir(a.assets);
+  if (a.speeds.empty() && a.theta_sweep.empty())
+    execute(s, assets, a.out);
+  else
+    run_sweep(a, s, assets);
+  return 0;
+}
+
+void StudyMergeArgs::add_options(CLI::App& c) {
+  c.add_option("dirs", dirs, "Shard output folders")->required();
+  c.add_option("--out", out, "Output folder")->required();
+}
+
+int run(const StudyMergeArgs& a) {
+  std::optional<StudyOptions> base;
+  std::vector<StudyRow> rows;
+  std::vector<bool> seen;
+  for (const std::string& d : a.dirs) {
+    StudyOptions so = parse_options_json(slurp(fs::path(d) / "study.json"), d + "/study.json");
+    if (!base) {
+      base = so;
+      seen.assign(static_cast<std::size_t>(so.shard_count), false);
+    }
+    if (so.participants != base->participants || so.pathways != base->pathways || so.seed != base->seed ||
+        so.deformation_speed_mm_s != base->deformation_speed_mm_s || so.theta != base->theta ||
+        so.shard_count != base->shard_count)
+      throw InputError(d + "/study.json: a shard of a different study than " + a.dirs.front());
+    if (seen[static_cast<std::size_t>(so.shard_index)])
+      throw InputError(d + ": shard " + std::to_string(so.shard_index) + " given twice");
+    seen[static_cast<std::size_t>(so.shard_index)] = true;
+    merge_shard_rows(d, a.out, rows);
+  }
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (!seen[i]) throw InputError("study-merge: shard " + std::to_string(i) + "/" + std::to_string(seen.size()) + " is missing");
+  StudyOptions whole = *base;
+  whole.shard_index = 0;
+  whole.shard_count = 1;
+  // Canonical order: (participant, pathway, method).
+  const auto key = [&](const StudyRow& r) {
+    return (r.job.participant * whole.pathways + (r.job.pathway - 1)) * 5 + static_cast<int>(r.job.method);
+  };
+  std::sort(rows.begin(), rows.end(), [&](const StudyRow& x, const StudyRow& y) { return key(x) < key(y); });
+  write_outputs(whole, rows, a.out);
+  std::printf("study-merge: %zu runs from %zu shards -> %s\n", rows.size(), a.dirs.size(), a.out.c_str());
+  return 0;
 }
 
 }  // namespace sh
