@@ -9,22 +9,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace sh {
 
 namespace {
-
-bool state_finite(const DfcState& s) noexcept {
-  return s.z_t.allFinite() && s.z_r.allFinite() && s.x_prev.allFinite() && s.q_prev.coeffs().allFinite();
-}
-
-bool output_finite(const TickOutput& o) noexcept {
-  return all_finite(o.wrench) && all_finite(o.tool) && all_finite(o.target) && std::isfinite(o.progress) &&
-         std::isfinite(o.power_mW) && std::isfinite(o.contact.separation) && std::isfinite(o.contact.penetration);
-}
 
 /// Touches a generous stack area once so its pages are resident (and locked) before the loop.
 [[gnu::noinline]] void prefault_stack() noexcept {
@@ -39,8 +29,7 @@ HapticThread::HapticThread(std::unique_ptr<Session> session, Device& device, Hap
       device_(device),
       caps_(device.capabilities()),
       s_(settings),
-      period_ns_(0),
-      watchdog_(settings.compute_budget_ns, settings.recovery_ticks) {
+      period_ns_(0) {
   if (!session_) throw std::invalid_argument("HapticThread: no session");
   if (caps_.input != session_->config().input)
     throw std::invalid_argument(std::string("HapticThread: device '") + caps_.name + "' gives " +
@@ -54,6 +43,7 @@ HapticThread::HapticThread(std::unique_ptr<Session> session, Device& device, Hap
   if (s_.recovery_ticks < 0) throw std::invalid_argument("HapticThread: recovery_ticks must be >= 0");
   if (s_.fifo && (s_.fifo_priority < 1 || s_.fifo_priority > 99))
     throw std::invalid_argument("HapticThread: fifo_priority must be in 1..99");
+  tick_ = std::make_unique<HapticTick>(*session_, device_, s_.compute_budget_ns, s_.recovery_ticks);
   timing_ = std::make_unique<LoopTiming>();
   snap_ = std::make_unique<TripleBuffer<HapticSnapshot>>();
 }
@@ -96,8 +86,6 @@ const HapticSnapshot& HapticThread::snapshot() noexcept {
 void HapticThread::loop() noexcept {
   LoopTiming& t = *timing_;
   LoopCounters& c = t.counters;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  Wrench send{};  // the wrench of the previous tick, already saturated or zeroed
   std::int64_t deadline = monotonic_now_ns() + period_ns_;
   std::int64_t prev_wake = -1;
 
@@ -117,56 +105,27 @@ void HapticThread::loop() noexcept {
 
     // 1. The tick boundary: stop, or take at most one command for this tick.
     if (stop_.load(std::memory_order_acquire)) break;
-    TickInput in;
+    Command command;
     HapticCommand hc;
     if (commands_.pop(hc)) {
       if (hc.kind == HapticCommandKind::Stop) break;
-      in.command = to_session_command(hc);
+      command = to_session_command(hc);
     }
 
-    // 2.–4. Device exchange and the session step.
-    const DeviceSample sample = device_.exchange(send);
-    in.pose = sample.pose;
-    in.buttons = sample.buttons;
-    // A faulted sample's pose is not trusted: NaN makes the session treat the tick as faulted
-    // (zero wrench, constraint and metrics held), and the recorded input replays the same way.
-    if (sample.fault != DeviceFault::None) in.pose.p = Vec3::Constant(nan);
-    const bool input_non_finite = sample.fault == DeviceFault::None && !all_finite(sample.pose);
-    const TickOutput& out = session_->step(in);
-    Wrench w = saturate(out.wrench, caps_, out.tool.q);
-    const std::int64_t ready = monotonic_now_ns();
-
-    // 5. The watchdog.
-    WatchdogInput wi;
-    wi.tick = out.tick;
-    wi.compute_ns = ready - wake;
-    wi.missed_deadline = ready > deadline + period_ns_;
-    wi.device_fault = sample.fault;
-    wi.device_message = sample.fault != DeviceFault::None ? device_.fault_message() : "";
-    wi.non_finite = input_non_finite || (sample.fault == DeviceFault::None && out.fault) || !output_finite(out) ||
-                    !state_finite(session_->constraint_state());
-    const std::uint32_t reasons = watchdog_.check(wi);
-    if (reasons) w = Wrench{};
-    send = w;
+    // 2.–5. The tick itself: exchange, fault handling, step, saturation, watchdog.
+    const HapticTickRecord& r = tick_->run(command, TickClock{deadline, wake, period_ns_});
 
     ++c.ticks;
-    t.compute.add(wi.compute_ns);
-    c.last_compute_ns = wi.compute_ns;
-    if (wi.compute_ns > c.max_compute_ns) c.max_compute_ns = wi.compute_ns;
-    if (reasons & kWatchdogOverrun) ++c.overruns;
-    if (wi.missed_deadline) ++c.missed_deadlines;
+    const std::int64_t compute_ns = tick_->compute_ns();
+    t.compute.add(compute_ns);
+    c.last_compute_ns = compute_ns;
+    if (compute_ns > c.max_compute_ns) c.max_compute_ns = compute_ns;
+    if (r.watchdog & kWatchdogOverrun) ++c.overruns;
+    if (tick_->missed_deadline()) ++c.missed_deadlines;
 
     // 6. Hand-over: the record, then the snapshot.
-    if (s_.sink) {
-      HapticTickRecord r;
-      r.replay = make_tick_record(in, out);
-      r.rendered = w;
-      r.watchdog = reasons;
-      r.deadline_ns = deadline;
-      r.wake_ns = wake;
-      s_.sink->on_tick(r);
-    }
-    publish(w, sample.buttons, wake);
+    if (s_.sink) s_.sink->on_tick(r);
+    publish(r.rendered, tick_->buttons(), wake);
 
     // The next deadline; skip ahead (no burst) past any that have already gone by.
     deadline += period_ns_;
@@ -186,7 +145,7 @@ void HapticThread::publish(const Wrench& rendered, std::uint32_t buttons, std::i
   s.rendered_wrench = rendered;
   s.buttons = buttons;
   s.timing = timing_->counters;
-  s.watchdog = watchdog_.status();
+  s.watchdog = tick_->watchdog().status();
   snap_->publish();
 }
 

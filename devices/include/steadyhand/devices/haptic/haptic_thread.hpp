@@ -12,6 +12,7 @@
 ///      deadline, a device fault or a non-finite value, and for `recovery_ticks` ticks after an
 ///      overrun or a miss;
 ///   6. the tick record goes to the TickSink and the snapshot is published.
+/// Steps 2–5 are HapticTick::run (haptic_tick.hpp), which the game's stepped mode also calls.
 /// Then the next deadline is the previous one plus the period. When that has already passed (an
 /// overrun or a late wake-up), the loop skips ahead to the first deadline still in the future
 /// instead of bursting through the missed ones: skipped deadlines are not simulated (the session
@@ -22,6 +23,7 @@
 #include "steadyhand/devices/device.hpp"
 #include "steadyhand/devices/haptic/haptic_command.hpp"
 #include "steadyhand/devices/haptic/haptic_snapshot.hpp"
+#include "steadyhand/devices/haptic/haptic_tick.hpp"
 #include "steadyhand/devices/haptic/loop_timing.hpp"
 #include "steadyhand/devices/haptic/realtime.hpp"
 #include "steadyhand/base/spsc_queue.hpp"
@@ -104,7 +106,7 @@ class HapticThread {
   DeviceCapabilities caps_;
   HapticSettings s_;
   std::int64_t period_ns_;
-  Watchdog watchdog_;
+  std::unique_ptr<HapticTick> tick_;  // steps 2–5 of every tick; holds the watchdog
   std::unique_ptr<LoopTiming> timing_;
   std::unique_ptr<TripleBuffer<HapticSnapshot>> snap_;
   SpscQueue<HapticCommand, kCommandCapacity> commands_;

@@ -1,0 +1,72 @@
+#pragma once
+/// One haptic tick, the same wherever it runs: the 1 kHz thread (HapticThread) calls it at each
+/// deadline, the game's stepped mode (`play --ticks-per-frame N`) calls it N times a frame.
+///
+///   1. sample = device.exchange(the previous tick's wrench: saturated, or zero);
+///   2. a device fault replaces the pose by NaN, so the session marks the tick faulted (zero
+///      wrench, constraint held) and a replay of the record does the same;
+///   3. out = session.step(input, with the command given for this tick);
+///   4. wrench = saturate(out.wrench, capabilities, tool orientation);
+///   5. the watchdog zeroes it on a device fault, a non-finite value, and — timed ticks only — an
+///      overrun (compute time over budget), a missed deadline and the recovery ticks after them;
+///   6. the record: the replay record, the wrench the next exchange sends, the watchdog's reasons.
+///
+/// The wrench a tick sends is only ever the previous tick's, saturated, or zero: a zeroed tick
+/// is never followed by the force from before it. noexcept; no allocation, no locks.
+#include "steadyhand/devices/device.hpp"
+#include "steadyhand/devices/haptic/haptic_tick_record.hpp"
+#include "steadyhand/devices/haptic/watchdog.hpp"
+#include "steadyhand/engine/session.hpp"
+
+#include <cstdint>
+
+namespace sh {
+
+/// When one tick runs, for the watchdog's timing checks (CLOCK_MONOTONIC, ns).
+struct TickClock {
+  std::int64_t deadline_ns = 0;  ///< the tick's deadline
+  std::int64_t wake_ns = 0;      ///< when the tick began (≥ the deadline)
+  /// The tick period; 0: untimed. An untimed tick has no compute time and no deadline to miss, so
+  /// it is a function of the device's samples and the commands alone (reproducible frames).
+  std::int64_t period_ns = 0;
+};
+
+class HapticTick {
+ public:
+  /// Steps `session` against `device`; both must outlive this object. The watchdog's compute
+  /// budget (ns) and recovery ticks are HapticSettings'.
+  HapticTick(Session& session, Device& device, std::int64_t compute_budget_ns = 900'000, int recovery_ticks = 1);
+
+  /// One tick; `command` rides on its input (and so on its record). Returns the record, valid
+  /// until the next call.
+  const HapticTickRecord& run(const Command& command, const TickClock& clock = {}) noexcept;
+
+  /// The last tick's record (zero wrench before the first tick).
+  const HapticTickRecord& record() const noexcept { return record_; }
+  /// The last tick's session output.
+  const TickOutput& output() const noexcept { return session_.last(); }
+  /// The buttons of the last sample.
+  std::uint32_t buttons() const noexcept { return buttons_; }
+  /// Wake-up to wrench ready of the last tick, ns (0 when untimed).
+  std::int64_t compute_ns() const noexcept { return compute_ns_; }
+  /// The last tick finished after the next tick's deadline (never when untimed).
+  bool missed_deadline() const noexcept { return missed_deadline_; }
+  const Watchdog& watchdog() const noexcept { return watchdog_; }
+  const DeviceCapabilities& capabilities() const noexcept { return caps_; }
+  const Session& session() const noexcept { return session_; }
+
+ private:
+  WatchdogInput watch(const DeviceSample& sample, const TickInput& in, const TickOutput& out,
+                      const TickClock& clock) noexcept;
+
+  Session& session_;
+  Device& device_;
+  DeviceCapabilities caps_;
+  Watchdog watchdog_;
+  HapticTickRecord record_;  // record_.rendered: what the next exchange sends
+  std::uint32_t buttons_ = 0;
+  std::int64_t compute_ns_ = 0;
+  bool missed_deadline_ = false;
+};
+
+}  // namespace sh

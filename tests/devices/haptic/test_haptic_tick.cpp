@@ -1,0 +1,116 @@
+// One haptic tick (HapticTick::run), without the thread: exchange → fault handling → step →
+// saturate → watchdog → record, timed and untimed.
+#include "steadyhand/devices/haptic/haptic_tick.hpp"
+#include "steadyhand/devices/haptic/monotonic_clock.hpp"
+
+#include "support/alloc_counter.hpp"
+#include "haptic_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace sh {
+namespace {
+
+using test::haptic_config;
+using test::is_zero;
+using test::TestDevice;
+
+struct Rig {
+  Session session{haptic_config()};
+  TestDevice device{session};
+  HapticTick tick{session, device};
+  // Runs n untimed ticks without commands.
+  void run(int n) {
+    for (int i = 0; i < n; ++i) tick.run({});
+  }
+};
+
+TEST(HapticTick, RecordsTheStepsInputAndOutputAndSendsTheSaturatedWrenchNextTick) {
+  Rig rig;
+  rig.run(150);
+  const HapticTickRecord& r = rig.tick.run({CommandKind::SetMethod, Method::FC6});
+  EXPECT_EQ(r.replay.tick, 150u);
+  EXPECT_EQ(r.replay.state_hash, rig.session.state_hash());
+  EXPECT_EQ(r.replay.input.command.kind, CommandKind::SetMethod);
+  EXPECT_EQ(rig.session.model().method, Method::FC6);
+  EXPECT_EQ(r.watchdog, 0u);
+  const Wrench expect = saturate(rig.session.last().wrench, rig.device.capabilities(), rig.session.last().tool.q);
+  EXPECT_EQ(r.rendered.force, expect.force);
+  EXPECT_EQ(r.rendered.torque, expect.torque);
+  EXPECT_FALSE(is_zero(r.rendered));  // the constraint pushes the follower 2.5 mm off the wire
+  rig.tick.run({});
+  EXPECT_EQ(rig.device.received(151).force, expect.force);
+  EXPECT_EQ(rig.device.received(151).torque, expect.torque);
+}
+
+TEST(HapticTick, ADeviceFaultIsSteppedAsANaNPoseAndZeroesTheWrenchNeverResendingTheStaleOne) {
+  Rig rig;
+  rig.device.fault_from = 150;
+  rig.device.fault_to = 152;
+  rig.run(150);
+  ASSERT_FALSE(is_zero(rig.tick.record().rendered));
+  for (int k = 150; k < 152; ++k) {
+    const HapticTickRecord& r = rig.tick.run({});
+    EXPECT_TRUE(r.watchdog & kWatchdogDeviceFault) << k;
+    EXPECT_FALSE(all_finite(r.replay.input.pose)) << k;  // a replay marks the tick faulted too
+    EXPECT_TRUE(is_zero(r.rendered)) << k;
+  }
+  const HapticTickRecord& after = rig.tick.run({});
+  EXPECT_EQ(after.watchdog, 0u);
+  // Exchanges 151 and 152 followed faulted ticks: zero, not the force from before the fault.
+  EXPECT_TRUE(is_zero(rig.device.received(151)));
+  EXPECT_TRUE(is_zero(rig.device.received(152)));
+  EXPECT_EQ(rig.tick.watchdog().status().device_faults, 2u);
+  EXPECT_NE(std::strstr(rig.tick.watchdog().status().message, "timeout: test device: no reply"), nullptr)
+      << rig.tick.watchdog().status().message;
+}
+
+TEST(HapticTick, ANonFinitePoseFromAHealthyDeviceZeroesTheWrench) {
+  Rig rig;
+  rig.device.nan_from = 150;
+  rig.device.nan_to = 151;
+  rig.run(150);
+  const HapticTickRecord& r = rig.tick.run({});
+  EXPECT_EQ(r.watchdog, static_cast<std::uint32_t>(kWatchdogNonFinite));
+  EXPECT_TRUE(is_zero(r.rendered));
+}
+
+TEST(HapticTick, UntimedTicksHaveNoComputeTimeAndMissNoDeadline) {
+  Rig rig;
+  rig.device.sleep_at = 10;  // a 3 ms exchange: an overrun, were the tick timed
+  rig.run(20);
+  EXPECT_EQ(rig.tick.compute_ns(), 0);
+  EXPECT_FALSE(rig.tick.missed_deadline());
+  EXPECT_EQ(rig.tick.watchdog().status().zeroed_ticks, 0u);
+}
+
+TEST(HapticTick, ATimedTickPastItsBudgetAndDeadlineIsZeroedAndTheNextRecovers) {
+  Rig rig;
+  rig.run(150);
+  const std::int64_t now = monotonic_now_ns();
+  // Woken 5 ms late for a 1 ms period: over the 0.9 ms budget and past the next deadline.
+  const HapticTickRecord& r = rig.tick.run({}, TickClock{now - 5'000'000, now - 5'000'000, 1'000'000});
+  EXPECT_TRUE(r.watchdog & kWatchdogOverrun);
+  EXPECT_TRUE(r.watchdog & kWatchdogMissedDeadline);
+  EXPECT_TRUE(rig.tick.missed_deadline());
+  EXPECT_GE(rig.tick.compute_ns(), 5'000'000);
+  EXPECT_TRUE(is_zero(r.rendered));
+  EXPECT_EQ(r.deadline_ns, now - 5'000'000);
+  EXPECT_EQ(rig.tick.run({}).watchdog, static_cast<std::uint32_t>(kWatchdogRecovery));  // one recovery tick
+  EXPECT_EQ(rig.tick.run({}).watchdog, 0u);
+}
+
+TEST(HapticTick, RunAllocatesNothing) {
+  Rig rig;
+  rig.run(50);
+  test::start_counting_allocations();
+  rig.run(300);
+  const test::AllocationCount n = test::stop_counting_allocations();
+  EXPECT_EQ(n.operator_new, 0);
+  EXPECT_EQ(n.bullet, 0);
+}
+
+}  // namespace
+}  // namespace sh
