@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <utility>
 
 namespace sh {
 namespace {
@@ -157,6 +158,71 @@ TEST(GameFlow, AbortToMenuEndsACountdownOrRunAndKeepsTheSelection) {
   EXPECT_EQ(f.abort_to_menu(), Effect::EndRun);
   EXPECT_FALSE(f.paused());
   EXPECT_EQ(f.handle(Action::Start), Effect::NewSession);
+}
+
+// A flow brought into state `s` by the player's actions.
+GameFlow in_state(GameState s) {
+  GameFlow f = flow(0.0);
+  if (s == GameState::Menu) return f;
+  if (s == GameState::Quit) {
+    f.handle(Action::Quit);
+    return f;
+  }
+  f.handle(Action::Start);
+  if (s == GameState::Countdown) return f;
+  f.advance(0.0);
+  if (s == GameState::Results) f.session_finished();
+  return f;
+}
+
+constexpr GameState kStates[] = {GameState::Menu, GameState::Countdown, GameState::Running, GameState::Results,
+                                 GameState::Quit};
+
+TEST(GameFlow, EachStateAndActionHasAtMostOneTransition) {
+  std::set<std::pair<GameState, Action>> seen;
+  for (const GameFlow::Transition& t : GameFlow::transitions())
+    EXPECT_TRUE(seen.insert({t.from, t.action}).second)
+        << game_state_name(t.from) << " action " << static_cast<int>(t.action) << " is listed twice";
+  // Help and quit work everywhere.
+  for (GameState s : kStates) {
+    EXPECT_TRUE(seen.count({s, Action::Quit})) << game_state_name(s);
+    EXPECT_TRUE(seen.count({s, Action::ToggleHelp})) << game_state_name(s);
+  }
+}
+
+TEST(GameFlow, AnActionWithoutATransitionChangesNothing) {
+  std::set<std::pair<GameState, Action>> listed;
+  for (const GameFlow::Transition& t : GameFlow::transitions()) listed.insert({t.from, t.action});
+  for (GameState s : kStates) {
+    for (int i = 0; i <= static_cast<int>(Action::PrevDevice); ++i) {
+      const Action a = static_cast<Action>(i);
+      if (listed.count({s, a})) continue;
+      GameFlow f = in_state(s);
+      const GameSelection before = f.selection();
+      EXPECT_EQ(f.handle(a), Effect::None) << game_state_name(s) << " action " << i;
+      EXPECT_EQ(f.state(), s) << game_state_name(s) << " action " << i;
+      EXPECT_EQ(f.selection().pathway, before.pathway);
+      EXPECT_EQ(f.selection().method, before.method);
+      EXPECT_EQ(f.selection().blind, before.blind);
+      EXPECT_EQ(f.selection().device, before.device);
+      EXPECT_FALSE(f.paused());
+      EXPECT_FALSE(f.help_visible());
+    }
+  }
+}
+
+TEST(GameFlow, LeavingACountdownOrARunForTheMenuEndsItButLeavingTheResultsDoesNot) {
+  GameFlow f = in_state(GameState::Countdown);
+  EXPECT_EQ(f.handle(Action::Menu), Effect::EndRun);
+  EXPECT_EQ(f.state(), GameState::Menu);
+  f = in_state(GameState::Running);
+  f.handle(Action::TogglePause);
+  EXPECT_EQ(f.handle(Action::Menu), Effect::EndRun);
+  EXPECT_EQ(f.state(), GameState::Menu);
+  EXPECT_FALSE(f.paused());
+  f = in_state(GameState::Results);
+  EXPECT_EQ(f.handle(Action::Menu), Effect::None);
+  EXPECT_EQ(f.state(), GameState::Menu);
 }
 
 }  // namespace

@@ -31,7 +31,59 @@ std::string GameFlow::shown_method() const {
   return sel_.blind ? "blind" : std::string(method_name(run_method_));
 }
 
-Effect GameFlow::begin_countdown() {
+std::span<const GameFlow::Transition> GameFlow::transitions() noexcept {
+  using S = GameState;
+  using A = Action;
+  using F = GameFlow;
+  static constexpr Transition kTable[] = {
+      {S::Menu, A::Start, &F::begin_countdown},
+      {S::Menu, A::NextPathway, &F::select},
+      {S::Menu, A::PrevPathway, &F::select},
+      {S::Menu, A::NextMethod, &F::select},
+      {S::Menu, A::PrevMethod, &F::select},
+      {S::Menu, A::ToggleBlind, &F::select},
+      {S::Menu, A::NextDevice, &F::select},
+      {S::Menu, A::PrevDevice, &F::select},
+      {S::Countdown, A::Restart, &F::begin_countdown},
+      {S::Countdown, A::Menu, &F::leave_run},
+      {S::Running, A::TogglePause, &F::toggle_pause},
+      {S::Running, A::Restart, &F::begin_countdown},
+      {S::Running, A::Menu, &F::leave_run},
+      {S::Results, A::Start, &F::begin_countdown},
+      {S::Results, A::Restart, &F::begin_countdown},
+      {S::Results, A::Menu, &F::leave_results},
+      // Help and quit, wherever the game is.
+      {S::Menu, A::ToggleHelp, &F::toggle_help},
+      {S::Countdown, A::ToggleHelp, &F::toggle_help},
+      {S::Running, A::ToggleHelp, &F::toggle_help},
+      {S::Results, A::ToggleHelp, &F::toggle_help},
+      {S::Quit, A::ToggleHelp, &F::toggle_help},
+      {S::Menu, A::Quit, &F::quit},
+      {S::Countdown, A::Quit, &F::quit},
+      {S::Running, A::Quit, &F::quit},
+      {S::Results, A::Quit, &F::quit},
+      {S::Quit, A::Quit, &F::quit},
+  };
+  return kTable;
+}
+
+Effect GameFlow::handle(Action a) {
+  for (const Transition& t : transitions())
+    if (t.from == state_ && t.action == a) return (this->*t.apply)(a);
+  return Effect::None;
+}
+
+Effect GameFlow::quit(Action) {
+  state_ = GameState::Quit;
+  return Effect::Quit;
+}
+
+Effect GameFlow::toggle_help(Action) {
+  help_ = !help_;
+  return Effect::None;
+}
+
+Effect GameFlow::begin_countdown(Action) {
   // Blind: each run draws its method from its own stream of the seed.
   if (sel_.blind) {
     Rng rng(Rng::derive(s_.seed, 0xb11dULL + static_cast<std::uint64_t>(runs_)));
@@ -46,62 +98,41 @@ Effect GameFlow::begin_countdown() {
   return Effect::NewSession;
 }
 
-Effect GameFlow::handle(Action a) {
-  if (a == Action::Quit) {
-    state_ = GameState::Quit;
-    return Effect::Quit;
-  }
-  if (a == Action::ToggleHelp) {
-    help_ = !help_;
-    return Effect::None;
-  }
+Effect GameFlow::select(Action a) {
   const auto cycle = [](int v, int d, int n) { return ((v - 1 + d) % n + n) % n + 1; };
-  const auto method_index = [](Method m) { return static_cast<int>(m); };
-  switch (state_) {
-    case GameState::Menu:
-      switch (a) {
-        case Action::Start: return begin_countdown();
-        case Action::NextPathway: sel_.pathway = cycle(sel_.pathway, 1, s_.pathway_count); break;
-        case Action::PrevPathway: sel_.pathway = cycle(sel_.pathway, -1, s_.pathway_count); break;
-        case Action::NextMethod:
-        case Action::PrevMethod: {
-          const int n = static_cast<int>(kAllMethods.size());
-          const int i = (method_index(sel_.method) + (a == Action::NextMethod ? 1 : n - 1)) % n;
-          sel_.method = kAllMethods[static_cast<std::size_t>(i)];
-          sel_.blind = false;
-          break;
-        }
-        case Action::ToggleBlind: sel_.blind = !sel_.blind; break;
-        case Action::NextDevice: sel_.device = (sel_.device + 1) % s_.device_count; break;
-        case Action::PrevDevice: sel_.device = (sel_.device + s_.device_count - 1) % s_.device_count; break;
-        default: break;
-      }
-      return Effect::None;
-    case GameState::Countdown:
-      if (a == Action::Menu) {
-        state_ = GameState::Menu;
-        return Effect::EndRun;
-      }
-      if (a == Action::Restart) return begin_countdown();
-      return Effect::None;
-    case GameState::Running:
-      if (a == Action::TogglePause) {
-        paused_ = !paused_;
-        return paused_ ? Effect::Pause : Effect::Resume;
-      }
-      if (a == Action::Restart) return begin_countdown();
-      if (a == Action::Menu) {
-        paused_ = false;
-        state_ = GameState::Menu;
-        return Effect::EndRun;
-      }
-      return Effect::None;
-    case GameState::Results:
-      if (a == Action::Start || a == Action::Restart) return begin_countdown();
-      if (a == Action::Menu) state_ = GameState::Menu;
-      return Effect::None;
-    case GameState::Quit: return Effect::None;
+  switch (a) {
+    case Action::NextPathway: sel_.pathway = cycle(sel_.pathway, 1, s_.pathway_count); break;
+    case Action::PrevPathway: sel_.pathway = cycle(sel_.pathway, -1, s_.pathway_count); break;
+    case Action::NextMethod:
+    case Action::PrevMethod: {
+      const int n = static_cast<int>(kAllMethods.size());
+      const int i = (static_cast<int>(sel_.method) + (a == Action::NextMethod ? 1 : n - 1)) % n;
+      sel_.method = kAllMethods[static_cast<std::size_t>(i)];
+      sel_.blind = false;
+      break;
+    }
+    case Action::ToggleBlind: sel_.blind = !sel_.blind; break;
+    case Action::NextDevice: sel_.device = (sel_.device + 1) % s_.device_count; break;
+    case Action::PrevDevice: sel_.device = (sel_.device + s_.device_count - 1) % s_.device_count; break;
+    default: break;
   }
+  return Effect::None;
+}
+
+Effect GameFlow::toggle_pause(Action) {
+  paused_ = !paused_;
+  return paused_ ? Effect::Pause : Effect::Resume;
+}
+
+// A countdown or a run left for the menu: the run ends (a countdown is never paused).
+Effect GameFlow::leave_run(Action) {
+  paused_ = false;
+  state_ = GameState::Menu;
+  return Effect::EndRun;
+}
+
+Effect GameFlow::leave_results(Action) {
+  state_ = GameState::Menu;
   return Effect::None;
 }
 

@@ -5,6 +5,7 @@
 #include "steadyhand/constraints/method.hpp"
 
 #include <cstdint>
+#include <span>
 #include <string>
 
 namespace sh {
@@ -57,9 +58,21 @@ struct GameFlowSettings {
 
 class GameFlow {
  public:
+  /// One row of the transition table: in state `from`, `action` runs `apply`, which moves to the
+  /// next state and returns what the game loop must do.
+  struct Transition {
+    GameState from;
+    Action action;
+    Effect (GameFlow::*apply)(Action);
+  };
+  /// The game's one transition table. Quit and ToggleHelp have a row in every state; a state and
+  /// action without a row do nothing (Effect::None).
+  static std::span<const Transition> transitions() noexcept;
+
   /// Throws std::invalid_argument for a negative countdown or no pathways.
   explicit GameFlow(const GameFlowSettings& s, const GameSelection& initial = {});
 
+  /// Runs the transition of (state(), a) from the table.
   Effect handle(Action a);
   /// Advances the countdown by dt seconds (≥ 0).
   Effect advance(double dt_s);
@@ -83,7 +96,15 @@ class GameFlow {
   int runs() const noexcept { return runs_; }
 
  private:
-  Effect begin_countdown();
+  // The transitions (the table's `apply`).
+  Effect quit(Action);
+  Effect toggle_help(Action);
+  Effect begin_countdown(Action);
+  Effect select(Action a);
+  Effect toggle_pause(Action);
+  Effect leave_run(Action);
+  Effect leave_results(Action);
+
   GameFlowSettings s_;
   GameSelection sel_;
   GameState state_ = GameState::Menu;
