@@ -44,7 +44,8 @@ struct ThreadRun {
   std::vector<HapticTickRecord> records;
 };
 
-// The haptic thread with a pause posted for tick 0 and a resume for tick 1, until kTicks ticks ran.
+// The haptic thread with a pause posted for tick 0 and a resume for tick 1, until the device has
+// had kTicks + 1 exchanges (the last sends tick kTicks - 1's wrench).
 ThreadRun run_thread() {
   auto session = std::make_unique<Session>(haptic_config());
   ThreadRun r;
@@ -59,7 +60,7 @@ ThreadRun run_thread() {
   EXPECT_TRUE(thread.post(HapticCommand::resume()));
   thread.start();
   const auto t0 = std::chrono::steady_clock::now();
-  while (r.device->calls() < kTicks && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
+  while (r.device->calls() < kTicks + 1 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   thread.stop();
   HapticTickRecord rec;

@@ -13,11 +13,10 @@
 namespace sh {
 namespace {
 
-using test::haptic_config;
-using test::is_zero;
-using test::TestDevice;
+using namespace test;  // haptic_config, TestDevice, is_zero
 
-struct Rig {
+// A session, the test device and the tick that steps one against the other.
+struct TickRig {
   Session session{haptic_config()};
   TestDevice device{session};
   HapticTick tick{session, device};
@@ -28,7 +27,7 @@ struct Rig {
 };
 
 TEST(HapticTick, RecordsTheStepsInputAndOutputAndSendsTheSaturatedWrenchNextTick) {
-  Rig rig;
+  TickRig rig;
   rig.run(150);
   const HapticTickRecord& r = rig.tick.run({CommandKind::SetMethod, Method::FC6});
   EXPECT_EQ(r.replay.tick, 150u);
@@ -46,7 +45,7 @@ TEST(HapticTick, RecordsTheStepsInputAndOutputAndSendsTheSaturatedWrenchNextTick
 }
 
 TEST(HapticTick, ADeviceFaultIsSteppedAsANaNPoseAndZeroesTheWrenchNeverResendingTheStaleOne) {
-  Rig rig;
+  TickRig rig;
   rig.device.fault_from = 150;
   rig.device.fault_to = 152;
   rig.run(150);
@@ -68,7 +67,7 @@ TEST(HapticTick, ADeviceFaultIsSteppedAsANaNPoseAndZeroesTheWrenchNeverResending
 }
 
 TEST(HapticTick, ANonFinitePoseFromAHealthyDeviceZeroesTheWrench) {
-  Rig rig;
+  TickRig rig;
   rig.device.nan_from = 150;
   rig.device.nan_to = 151;
   rig.run(150);
@@ -78,7 +77,7 @@ TEST(HapticTick, ANonFinitePoseFromAHealthyDeviceZeroesTheWrench) {
 }
 
 TEST(HapticTick, UntimedTicksHaveNoComputeTimeAndMissNoDeadline) {
-  Rig rig;
+  TickRig rig;
   rig.device.sleep_at = 10;  // a 3 ms exchange: an overrun, were the tick timed
   rig.run(20);
   EXPECT_EQ(rig.tick.compute_ns(), 0);
@@ -87,7 +86,7 @@ TEST(HapticTick, UntimedTicksHaveNoComputeTimeAndMissNoDeadline) {
 }
 
 TEST(HapticTick, ATimedTickPastItsBudgetAndDeadlineIsZeroedAndTheNextRecovers) {
-  Rig rig;
+  TickRig rig;
   rig.run(150);
   const std::int64_t now = monotonic_now_ns();
   // Woken 5 ms late for a 1 ms period: over the 0.9 ms budget and past the next deadline.
@@ -103,7 +102,7 @@ TEST(HapticTick, ATimedTickPastItsBudgetAndDeadlineIsZeroedAndTheNextRecovers) {
 }
 
 TEST(HapticTick, RunAllocatesNothing) {
-  Rig rig;
+  TickRig rig;
   rig.run(50);
   test::start_counting_allocations();
   rig.run(300);
