@@ -13,6 +13,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
+using sh::test::one_line_error;
 using sh::test::Output;
 using sh::test::run;
 
@@ -35,21 +36,11 @@ TEST(RunCommand, SeedAndMethodChangeTheOutcome) {
 }
 
 TEST(RunCommand, BadArgumentsAreOneLineErrorsWithExitTwo) {
-  Output o = run("run --pathway 9 --duration 1");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(o.text, "steadyhand: error: --pathway 9: no such built-in pathway (1..6, or the path of a pathway .toml file)\n");
-  o = run("run --pathway /nonexistent.toml --duration 1");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.text, HasSubstr("/nonexistent.toml"));
-  o = run("run --method XYZ --duration 1");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.text, HasSubstr("--method 'XYZ': unknown method"));
-  o = run("run --duration -1");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.text, HasSubstr("--duration"));
-  o = run("run --follow-lag 0 --duration 1");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.text, HasSubstr("lag_s"));
+  EXPECT_EQ(run("run --pathway 9 --duration 1").text, "steadyhand: error: --pathway 9: no such built-in pathway (1..6, or the path of a pathway .toml file)\n");
+  EXPECT_TRUE(one_line_error(run("run --pathway /nonexistent.toml --duration 1"), "/nonexistent.toml"));
+  EXPECT_TRUE(one_line_error(run("run --method XYZ --duration 1"), "--method 'XYZ': unknown method"));
+  EXPECT_TRUE(one_line_error(run("run --duration -1"), "--duration"));
+  EXPECT_TRUE(one_line_error(run("run --follow-lag 0 --duration 1"), "lag_s"));
 }
 
 }  // namespace

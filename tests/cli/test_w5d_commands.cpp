@@ -20,6 +20,7 @@ std::string read_all(FILE* p) {
   return s;
 }
 
+using sh::test::one_line_error;
 using sh::test::Output;
 using sh::test::run;
 
@@ -46,18 +47,10 @@ TEST(W5dCommands, TheProbeHomesAndTimesTheExchangeAgainstTheEmulator) {
 }
 
 TEST(W5dCommands, BadOptionsAreOneLineErrorsWithExitTwo) {
-  Output o = run("w5d-probe --w5d-address 300.1.2.3 --seconds 1");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(o.text, "steadyhand: error: --w5d-address '300.1.2.3': not an IPv4 address (expected a.b.c.d or a.b.c.d:port)\n");
-  o = run("w5d-probe --w5d-address 127.0.0.1 --seconds 0");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.text, HasSubstr("--seconds"));
-  o = run("w5d-emulator --bind nowhere --seconds 1");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.text, HasSubstr("'nowhere'"));
-  o = run("w5d-emulator --drop-probability 2 --seconds 1");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.text, HasSubstr("drop probability"));
+  EXPECT_EQ(run("w5d-probe --w5d-address 300.1.2.3 --seconds 1").text, "steadyhand: error: --w5d-address '300.1.2.3': not an IPv4 address (expected a.b.c.d or a.b.c.d:port)\n");
+  EXPECT_TRUE(one_line_error(run("w5d-probe --w5d-address 127.0.0.1 --seconds 0"), "--seconds"));
+  EXPECT_TRUE(one_line_error(run("w5d-emulator --bind nowhere --seconds 1"), "'nowhere'"));
+  EXPECT_TRUE(one_line_error(run("w5d-emulator --drop-probability 2 --seconds 1"), "drop probability"));
 }
 
 }  // namespace

@@ -73,6 +73,18 @@ std::filesystem::path temp_file(const char* name) {
          (std::string("steadyhand-") + name + "-" + std::to_string(::getpid()) + ".f32");
 }
 
+/// SDL's disk audio driver for the test's lifetime, writing what the device plays to a fresh file.
+struct DiskAudio {
+  explicit DiskAudio(const char* name) : file(fresh(temp_file(name))) {}
+  static std::filesystem::path fresh(std::filesystem::path f) {
+    std::filesystem::remove(f);
+    return f;
+  }
+  const std::filesystem::path file;
+  ScopedEnv driver{"SDL_AUDIODRIVER", "disk"};
+  ScopedEnv out{"SDL_DISKAUDIOFILE", file.string()};
+};
+
 TEST(Buzzer, RejectsOutOfRangeSettingsNamingTheFieldAndValue) {
   EXPECT_EQ(open_error({.enabled = true, .volume = 1.5, .frequency_hz = 110.0}),
             "buzzer volume 1.5 is outside [0, 1]");
@@ -125,10 +137,8 @@ TEST(Buzzer, DefaultDriverNeverThrowsAndEitherPlaysOrSaysWhy) {
 }
 
 TEST(Buzzer, DiskDriverRecordsTheBuzzWhileInContactLouderWhenDeeperThenSilence) {
-  const auto file = temp_file("buzz");
-  std::filesystem::remove(file);
-  ScopedEnv driver("SDL_AUDIODRIVER", "disk");
-  ScopedEnv out("SDL_DISKAUDIOFILE", file.string());
+  const DiskAudio audio("buzz");
+  const auto& file = audio.file;
   const double volume = 0.6;
   const double frequency = 110.0;
   {
@@ -191,10 +201,8 @@ TEST(Buzzer, DiskDriverRecordsTheBuzzWhileInContactLouderWhenDeeperThenSilence) 
 }
 
 TEST(Buzzer, ClosingMidBuzzReleasesInsteadOfCutting) {
-  const auto file = temp_file("close");
-  std::filesystem::remove(file);
-  ScopedEnv driver("SDL_AUDIODRIVER", "disk");
-  ScopedEnv out("SDL_DISKAUDIOFILE", file.string());
+  const DiskAudio audio("close");
+  const auto& file = audio.file;
   const double volume = 1.0;
   {
     const auto b = Buzzer::open({.enabled = true, .volume = volume, .frequency_hz = 110.0});
