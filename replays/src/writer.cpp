@@ -4,7 +4,6 @@
 #include "steadyhand/base/errors.hpp"
 
 #include <chrono>
-#include <stdexcept>
 #include <thread>
 
 namespace sh {
@@ -14,10 +13,10 @@ RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions o
   ReplayHeader& h = opt_.header;
   h.config = config;
   if (h.ticks_per_chunk == 0 || h.ticks_per_chunk > kReplayMaxTicksPerChunk)
-    throw std::invalid_argument("recording: ticks per chunk must be in 1.." + std::to_string(kReplayMaxTicksPerChunk));
-  if (h.keyframe_interval == 0) throw std::invalid_argument("recording: the keyframe interval must be >= 1");
+    throw InputError("recording: ticks per chunk must be in 1.." + std::to_string(kReplayMaxTicksPerChunk));
+  if (h.keyframe_interval == 0) throw InputError("recording: the keyframe interval must be >= 1");
   if (!(opt_.max_chunk_age_s > 0) || !(opt_.poll_interval_s > 0))
-    throw std::invalid_argument("recording: the chunk age and poll interval must be > 0");
+    throw InputError("recording: the chunk age and poll interval must be > 0");
   const std::string json = replay_header_json(h);
   file_.append(encode_file_header(h.program_version, static_cast<std::uint32_t>(json.size()), crc32c(json)) + json);
   bytes_written_ = file_.size();
@@ -34,7 +33,7 @@ bool RecordingWriter::push(const TickRecord& r) noexcept {
     gap_ = true;
     return false;
   }
-  if (!ring_.try_push(r)) return false;
+  if (!ring_.push(r)) return false;
   ++next_tick_;
   return true;
 }
@@ -81,7 +80,7 @@ void RecordingWriter::write_chunk() {
 
 void RecordingWriter::drain_and_write(bool final_flush) {
   TickRecord r;
-  while (ring_.try_pop(r)) {
+  while (ring_.pop(r)) {
     if (pending_.empty()) pending_since_ = std::chrono::steady_clock::now();
     pending_.push_back(r);
     if (pending_.size() == opt_.header.ticks_per_chunk) write_chunk();

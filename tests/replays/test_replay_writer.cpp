@@ -5,7 +5,6 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/replays/reader.hpp"
 #include "steadyhand/replays/writer.hpp"
-#include "steadyhand/base/spsc_ring.hpp"
 
 #include <gtest/gtest.h>
 
@@ -38,19 +37,6 @@ SessionConfig any_config() {
 void push_all(RecordingWriter& w, std::uint64_t from, std::uint64_t to) {
   for (std::uint64_t k = from; k < to; ++k)
     while (!w.push(test::synthetic_record(k))) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-}
-
-TEST(SpscRing, IsFifoAndRefusesWhenFull) {
-  SpscRing<int> r(4);
-  for (int i = 0; i < 4; ++i) EXPECT_TRUE(r.try_push(i));
-  EXPECT_FALSE(r.try_push(99));
-  int v = -1;
-  for (int i = 0; i < 4; ++i) {
-    ASSERT_TRUE(r.try_pop(v));
-    EXPECT_EQ(v, i);
-  }
-  EXPECT_FALSE(r.try_pop(v));
-  EXPECT_THROW(SpscRing<int>(3), std::invalid_argument);
 }
 
 TEST(RecordingWriter, RoundTripsEveryTickThroughAFinishedFile) {

@@ -6,7 +6,7 @@
 /// path. A crash keeps every complete chunk in the .partial file (at most ~1 s of input lost).
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
-#include "steadyhand/base/spsc_ring.hpp"
+#include "steadyhand/base/spsc_queue.hpp"
 #include "steadyhand/replays/streaming_file.hpp"
 
 #include <atomic>
@@ -43,7 +43,7 @@ struct RecordingOptions {
 class RecordingWriter {
  public:
   /// Creates "<path>.partial", writes the header and starts the writer thread. Throws InputError
-  /// (the file) or std::invalid_argument (the options).
+  /// naming the file or the option that is out of range.
   RecordingWriter(const SessionConfig& config, RecordingOptions options);
   /// Without close(): writes what was pushed and leaves the .partial file (a cut-off recording).
   ~RecordingWriter();
@@ -84,7 +84,7 @@ class RecordingWriter {
 
   RecordingOptions opt_;
   StreamingFile file_;
-  SpscRing<TickRecord> ring_;
+  SpscQueue<TickRecord> ring_;
   // Producer side only.
   std::uint64_t next_tick_ = 0;
   bool gap_ = false;
