@@ -22,6 +22,7 @@
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/devices/interactive_device.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 
 #include <SDL.h>
@@ -39,12 +40,6 @@ namespace sh {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string fmt(const char* f, double v) {
-  char b[96];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 /// The camera's frame as the interactive devices map screen directions through it.
 ViewFrame view_of(const render::Camera& c) {

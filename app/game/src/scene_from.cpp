@@ -1,5 +1,7 @@
 #include "steadyhand/game/scene_from.hpp"
 
+#include "steadyhand/base/number_format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,11 +9,6 @@
 namespace sh::render {
 
 namespace {
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 Eigen::AlignedBox3d reach(const PathwaySpec& spec) {
   Eigen::AlignedBox3d box;
   for (const Vec3& p : spec.points) box.extend(p);

@@ -144,12 +144,6 @@ constexpr std::array<const char*, 10> kPaperTable4 = {"**", "", "**", "**", "**"
 
 const char* mark(double p) { return p < 0.05 ? "**" : (p < 0.10 ? "*" : ""); }
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 bool paper_methods(const std::vector<Method>& m) {
   return m.size() == 5 && std::equal(m.begin(), m.end(), kAllMethods.begin());
 }
