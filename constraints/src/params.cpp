@@ -3,7 +3,6 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
-#include <stdexcept>
 
 namespace sh {
 
@@ -21,11 +20,11 @@ constexpr DfcParamField kFields[] = {
     {"dt", &DfcParams::dt, "s"},
 };
 
-std::string bad(std::string_view key, double v, std::string_view why) {
+Problem bad(std::string_view key, double v, std::string_view why) {
   std::ostringstream s;
   s.precision(17);
   s << "invalid parameter " << key << " = " << v << ": " << why;
-  return s.str();
+  return {s.str(), std::nullopt};
 }
 }  // namespace
 
@@ -34,30 +33,32 @@ const DfcParamField* dfc_param_fields(std::size_t* count) noexcept {
   return kFields;
 }
 
-std::string validation_error(const DfcParams& p) {
+MaybeProblem validation_error(const DfcParams& p) {
   for (const auto& f : kFields) {
     const double v = p.*f.member;
     if (!std::isfinite(v)) return bad(f.key, v, "must be a finite number");
   }
-  const auto nonneg = [&](std::string_view key, double v) -> std::string {
-    return v < 0.0 ? bad(key, v, "must be >= 0") : std::string();
+  const auto nonneg = [&](std::string_view key, double v) -> MaybeProblem {
+    if (v < 0.0) return bad(key, v, "must be >= 0");
+    return std::nullopt;
   };
-  const auto positive = [&](std::string_view key, double v, std::string_view what) -> std::string {
-    return v <= 0.0 ? bad(key, v, std::string(what) + " must be > 0") : std::string();
+  const auto positive = [&](std::string_view key, double v, std::string_view what) -> MaybeProblem {
+    if (v <= 0.0) return bad(key, v, std::string(what) + " must be > 0");
+    return std::nullopt;
   };
-  for (const std::string& e :
+  for (const MaybeProblem& e :
        {nonneg("f_c", p.f_c), positive("sigma_t0", p.sigma_t0, "the stiffness"), nonneg("sigma_t1", p.sigma_t1),
         nonneg("sigma_t2", p.sigma_t2), nonneg("tau_c", p.tau_c), positive("sigma_r0", p.sigma_r0, "the stiffness"),
         nonneg("sigma_r1", p.sigma_r1), nonneg("sigma_r2", p.sigma_r2), positive("dt", p.dt, "the time step")}) {
-    if (!e.empty()) return e;
+    if (e) return e;
   }
   if (p.theta < 0.0 || p.theta > std::numbers::pi / 2)
     return bad("theta", p.theta, "must lie in [0, pi/2] rad so that the cone stays convex");
-  return {};
+  return std::nullopt;
 }
 
 void validate(const DfcParams& p) {
-  if (std::string e = validation_error(p); !e.empty()) throw std::invalid_argument(e);
+  if (MaybeProblem e = validation_error(p)) throw InputError(e->message);
 }
 
 }  // namespace sh

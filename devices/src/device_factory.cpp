@@ -13,7 +13,7 @@
 #include "steadyhand/engine/rng.hpp"
 
 #include <array>
-#include <stdexcept>
+#include <utility>
 
 namespace sh {
 
@@ -24,31 +24,43 @@ const Session& need_session(const DeviceOptions& o, const char* name) {
   return *o.session;
 }
 
+// A device's constructor checks its own settings and connection; what it finds wrong is named
+// after the option that chose the device ("--device mouse: mouse mapping: …").
+template <class D, class... Args>
+std::unique_ptr<Device> construct(const char* name, Args&&... args) {
+  try {
+    return std::make_unique<D>(std::forward<Args>(args)...);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--device ") + name + ": " + e.what());
+  }
+}
+
 // The follower's randomness is its own stream of the seed (as in `steadyhand run`).
 std::unique_ptr<Device> make_follower(const DeviceOptions& o) {
-  return std::make_unique<FollowerDevice>(need_session(o, "follower"), o.follower, Rng::derive(o.seed, 0xf0110e5ULL));
+  return construct<FollowerDevice>("follower", need_session(o, "follower"), o.follower, Rng::derive(o.seed, 0xf0110e5ULL));
 }
 std::unique_ptr<Device> make_handle_follower(const DeviceOptions& o) {
-  return std::make_unique<HandleFollowerDevice>(need_session(o, "handle-follower"), o.follower,
-                                                Rng::derive(o.seed, 0xf0110e5ULL));
+  return construct<HandleFollowerDevice>("handle-follower", need_session(o, "handle-follower"), o.follower,
+                                         Rng::derive(o.seed, 0xf0110e5ULL));
 }
 
 std::unique_ptr<Device> make_scripted(const DeviceOptions& o) {
   const ParticipantPopulation population;
   const auto index = static_cast<std::uint64_t>(o.participant);
-  return std::make_unique<ScriptedDevice>(need_session(o, "scripted"), population.sample(o.seed, index),
-                                          participant_seed(o.seed, index));
+  return construct<ScriptedDevice>("scripted", need_session(o, "scripted"), population.sample(o.seed, index),
+                                   participant_seed(o.seed, index));
 }
+// The W5D's messages name the device themselves ("w5d 10.0.0.2: …").
 std::unique_ptr<Device> make_w5d(const DeviceOptions& o) { return std::make_unique<W5dDevice>(o.w5d); }
 
 std::unique_ptr<Device> make_mouse(const DeviceOptions& o) {
-  return std::make_unique<MouseDevice>(o.mouse, o.view, pathway_home(need_session(o, "mouse"), o.home_arc_mm));
+  return construct<MouseDevice>("mouse", o.mouse, o.view, pathway_home(need_session(o, "mouse"), o.home_arc_mm));
 }
 std::unique_ptr<Device> make_gamepad(const DeviceOptions& o) {
-  return std::make_unique<GamepadDevice>(o.gamepad, o.view, pathway_home(need_session(o, "gamepad"), o.home_arc_mm));
+  return construct<GamepadDevice>("gamepad", o.gamepad, o.view, pathway_home(need_session(o, "gamepad"), o.home_arc_mm));
 }
 std::unique_ptr<Device> make_spacenav(const DeviceOptions& o) {
-  return std::make_unique<SpacenavDevice>(o.spnav, o.view, pathway_home(need_session(o, "spacenav"), o.home_arc_mm));
+  return construct<SpacenavDevice>("spacenav", o.spnav, o.view, pathway_home(need_session(o, "spacenav"), o.home_arc_mm));
 }
 
 // One line per device.
@@ -86,12 +98,7 @@ const DeviceEntry& find_device(const std::string& name) {
 }
 
 std::unique_ptr<Device> make_device(const std::string& name, const DeviceOptions& options) {
-  const DeviceEntry& e = find_device(name);
-  try {
-    return e.make(options);
-  } catch (const std::invalid_argument& ex) {
-    throw InputError(std::string("--device ") + e.name + ": " + ex.what());
-  }
+  return find_device(name).make(options);
 }
 
 }  // namespace sh

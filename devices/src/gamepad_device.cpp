@@ -1,4 +1,5 @@
 #include "steadyhand/devices/gamepad_device.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <SDL.h>
 
@@ -11,7 +12,7 @@ namespace sh {
 
 void validate(const GamepadMapping& m) {
   auto bad = [](const char* what, double v, const char* range) {
-    throw std::invalid_argument(std::string("gamepad mapping: ") + what + " must be in " + range + " (got " +
+    throw InputError(std::string("gamepad mapping: ") + what + " must be in " + range + " (got " +
                                 std::to_string(v) + ")");
   };
   if (!(m.dead_zone >= 0 && m.dead_zone <= 0.9)) bad("dead_zone", m.dead_zone, "[0, 0.9]");
@@ -53,7 +54,7 @@ GamepadDevice::GamepadDevice(const GamepadMapping& m, const ViewFrame& view, con
   if (!open_first()) {
     const int joysticks = SDL_NumJoysticks();
     SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
-    throw std::invalid_argument("no game controller connected (SDL sees " + std::to_string(std::max(0, joysticks)) +
+    throw InputError("no game controller connected (SDL sees " + std::to_string(std::max(0, joysticks)) +
                                 " joystick(s)): connect one and retry");
   }
 }

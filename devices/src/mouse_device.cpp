@@ -1,9 +1,9 @@
 #include "steadyhand/devices/mouse_device.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/constraints/so3.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 namespace sh {
@@ -19,7 +19,7 @@ void validate(const MouseMapping& m) {
                 {"depth_step_mm", m.depth_step_mm}};
   for (const auto& s : scales)
     if (!std::isfinite(s.v) || s.v <= 0)
-      throw std::invalid_argument(std::string("mouse mapping: ") + s.name + " must be finite and > 0 (got " +
+      throw InputError(std::string("mouse mapping: ") + s.name + " must be finite and > 0 (got " +
                                   std::to_string(s.v) + ")");
 }
 

@@ -1,4 +1,5 @@
 #include "steadyhand/devices/participant.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/engine/follower.hpp"
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 
 namespace sh {
@@ -58,7 +58,7 @@ std::string range_text(const Check& c) {
 
 void check_view_axis(const Vec3& v, const char* what) {
   if (!v.allFinite() || v.norm() < 1e-9)
-    throw std::invalid_argument(std::string("invalid ") + what + " view_axis: must be a finite non-zero vector");
+    throw InputError(std::string("invalid ") + what + " view_axis: must be a finite non-zero vector");
 }
 
 }  // namespace
@@ -68,7 +68,7 @@ void validate(const ParticipantParams& p) {
   checks_of(p, c);
   for (const Check& x : c)
     if (!in_range(x, x.v))
-      throw std::invalid_argument(std::string("invalid participant parameter ") + x.key + " = " + format_double(x.v) +
+      throw InputError(std::string("invalid participant parameter ") + x.key + " = " + format_double(x.v) +
                                   ": must be in " + range_text(x));
   check_view_axis(p.view_axis, "participant");
 }
@@ -102,7 +102,7 @@ void ParticipantPopulation::validate() const {
   checks_of(ParticipantParams{}, c);
   for (int i = 0; i < 18; ++i) {
     if (!(r[i]->lo <= r[i]->hi) || !in_range(c[i], r[i]->lo) || !in_range(c[i], r[i]->hi))
-      throw std::invalid_argument(std::string("invalid population range ") + c[i].key + " = [" +
+      throw InputError(std::string("invalid population range ") + c[i].key + " = [" +
                                   format_double(r[i]->lo) + ", " + format_double(r[i]->hi) +
                                   "]: must be ordered and inside " + range_text(c[i]));
   }
@@ -128,7 +128,7 @@ ParticipantParams ParticipantPopulation::sample(std::uint64_t seed, std::uint64_
 ScriptedParticipant::ScriptedParticipant(const ParticipantParams& params, std::uint64_t seed, double dt)
     : p_(params), dt_(dt), delay_ticks_(0), rng_(seed) {
   validate(p_);
-  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("participant: dt must be > 0");
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("participant: dt must be > 0");
   delay_ticks_ = static_cast<int>(std::llround(p_.reaction_delay_s / dt));
   delay_line_.resize(static_cast<std::size_t>(delay_ticks_) + 1);
   view_ = p_.view_axis.normalized();

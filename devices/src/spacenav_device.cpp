@@ -1,4 +1,5 @@
 #include "steadyhand/devices/spacenav_device.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <spnav.h>
 #include <poll.h>
@@ -7,7 +8,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 namespace sh {
@@ -19,7 +19,7 @@ std::atomic<bool> g_spnav_open{false};
 
 void validate(const SpnavMapping& m) {
   auto bad = [](const char* what, double v) {
-    throw std::invalid_argument(std::string("spacenav mapping: ") + what + " out of range (got " + std::to_string(v) +
+    throw InputError(std::string("spacenav mapping: ") + what + " out of range (got " + std::to_string(v) +
                                 ")");
   };
   if (!(m.mm_s_per_count > 0 && std::isfinite(m.mm_s_per_count))) bad("mm_s_per_count", m.mm_s_per_count);
@@ -39,10 +39,10 @@ HandTwist spnav_twist(const SpnavMapping& m, const ViewFrame& view, const SpnavM
 SpacenavDevice::SpacenavDevice(const SpnavMapping& m, const ViewFrame& view, const Pose& home)
     : InteractiveDevice(home), m_((validate(m), m)), view_(view) {
   if (g_spnav_open.exchange(true))
-    throw std::invalid_argument("spacenav: already open (libspnav allows one connection per process)");
+    throw InputError("spacenav: already open (libspnav allows one connection per process)");
   if (spnav_open() == -1) {
     g_spnav_open.store(false);
-    throw std::invalid_argument(kNoSpacenavd);
+    throw InputError(kNoSpacenavd);
   }
 }
 

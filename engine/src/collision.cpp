@@ -1,4 +1,5 @@
 #include "steadyhand/engine/collision.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -125,7 +126,7 @@ btDefaultCollisionConstructionInfo small_pools() {
 
 void validate(const CollisionSettings& s) {
   auto need = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("CollisionSettings: ") + what);
+    if (!ok) throw InputError(std::string("CollisionSettings: ") + what);
   };
   need(std::isfinite(s.ring_inner_radius) && s.ring_inner_radius > 0.0, "ring_inner_radius must be > 0");
   need(std::isfinite(s.ring_tube_radius) && s.ring_tube_radius > 0.0, "ring_tube_radius must be > 0");

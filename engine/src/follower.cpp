@@ -1,4 +1,5 @@
 #include "steadyhand/engine/follower.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/engine/target_pose.hpp"
@@ -6,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 
 namespace sh {
@@ -21,7 +21,7 @@ void validate(const FollowerSettings& s) {
            {"wobble_hz", s.wobble_hz, false}, {"tilt_rad", s.tilt_rad, false}, {"noise_mm", s.noise_mm, false}};
   for (const auto& x : f)
     if (!std::isfinite(x.v) || x.v < 0 || (x.positive && x.v == 0))
-      throw std::invalid_argument(std::string("invalid follower setting ") + x.key + " = " + std::to_string(x.v) +
+      throw InputError(std::string("invalid follower setting ") + x.key + " = " + std::to_string(x.v) +
                                   (x.positive ? ": must be > 0" : ": must be >= 0"));
 }
 

@@ -1,17 +1,17 @@
 #include "steadyhand/engine/params_file.hpp"
 
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
 
 #include <toml++/toml.h>
 
-#include <fstream>
-#include <sstream>
 
 namespace sh {
 
 namespace {
-std::string where(const std::string& name, const toml::source_region& r) {
-  return name + ":" + std::to_string(r.begin.line);
+// "NAME:LINE: problem" at the TOML node's line.
+InputError at(const std::string& name, const toml::source_region& r, std::string problem) {
+  return InputError::at_line(name, r.begin.line, std::move(problem));
 }
 }  // namespace
 
@@ -20,16 +20,16 @@ DfcParams parse_dfc_params(const std::string& text, const std::string& name, Dfc
   try {
     root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw InputError(name + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+    throw at(name, e.source(), std::string(e.description()));
   }
   std::size_t n = 0;
   const DfcParamField* fields = dfc_param_fields(&n);
   for (auto&& [key, node] : root) {
     if (key.str() != "constraint")
-      throw InputError(where(name, node.source()) + ": unknown table '" + std::string(key.str()) +
+      throw at(name, node.source(), "unknown table '" + std::string(key.str()) +
                        "' (expected [constraint])");
     const toml::table* t = node.as_table();
-    if (!t) throw InputError(where(name, node.source()) + ": 'constraint' must be a table");
+    if (!t) throw at(name, node.source(), "'constraint' must be a table");
     for (auto&& [k, v] : *t) {
       const DfcParamField* f = nullptr;
       for (std::size_t i = 0; i < n; ++i)
@@ -37,16 +37,16 @@ DfcParams parse_dfc_params(const std::string& text, const std::string& name, Dfc
       if (!f) {
         std::string known;
         for (std::size_t i = 0; i < n; ++i) known += (i ? ", " : "") + std::string(fields[i].key);
-        throw InputError(where(name, v.source()) + ": unknown key constraint." + std::string(k.str()) +
+        throw at(name, v.source(), "unknown key constraint." + std::string(k.str()) +
                          " (known: " + known + ")");
       }
       const std::optional<double> d = v.value<double>();
       if (!d || !(v.is_floating_point() || v.is_integer()))
-        throw InputError(where(name, v.source()) + ": constraint." + std::string(k.str()) + " must be a number (" +
+        throw at(name, v.source(), "constraint." + std::string(k.str()) + " must be a number (" +
                          std::string(f->unit) + ")");
       DfcParams trial = p;
       trial.*(f->member) = *d;
-      if (std::string e = validation_error(trial); !e.empty()) throw InputError(where(name, v.source()) + ": " + e);
+      if (MaybeProblem e = validation_error(trial)) throw at(name, v.source(), e->message);
       p = trial;
     }
   }
@@ -54,11 +54,7 @@ DfcParams parse_dfc_params(const std::string& text, const std::string& name, Dfc
 }
 
 DfcParams load_dfc_params(const std::string& path, DfcParams base) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the parameters file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_dfc_params(ss.str(), path, base);
+  return parse_dfc_params(read_text_file(path, kMaxSettingsFileBytes, "the parameters file"), path, base);
 }
 
 }  // namespace sh

@@ -1,16 +1,16 @@
 #include "steadyhand/engine/pathway.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/engine/spline.hpp"
 
 #include <bit>
-#include <stdexcept>
 
 namespace sh {
 
 namespace {
 
 const PathwaySpec& checked(const PathwaySpec& s) {
-  if (std::string e = pathway_spec_error(s); !e.empty()) throw std::invalid_argument("pathway '" + s.name + "': " + e);
+  if (MaybeProblem e = pathway_spec_error(s)) throw InputError("pathway '" + s.name + "': " + e->message);
   return s;
 }
 

@@ -1,12 +1,11 @@
 #include "steadyhand/engine/pathway_spec.hpp"
 
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
 
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace sh {
 
@@ -17,7 +16,7 @@ constexpr int kMaxSegments = 100000;
 [[noreturn]] void fail(const std::string& file, const toml::source_region& r, const std::string& key,
                        const std::string& problem) {
   const auto line = r.begin.line > 0 ? r.begin.line : 1;
-  throw InputError(file + ":" + std::to_string(line) + ": " + key + ": " + problem);
+  throw InputError::at_line(file, line, key + ": " + problem);
 }
 
 double number(const std::string& file, const std::string& key, const toml::node& v) {
@@ -72,17 +71,20 @@ void parse_points(const std::string& file, const toml::node& v, std::vector<Vec3
 
 }  // namespace
 
-std::string pathway_spec_error(const PathwaySpec& s) {
-  if (s.name.empty()) return "name: must not be empty";
-  if (!std::isfinite(s.tension) || s.tension < 0.0 || s.tension >= 1.0) return "tension: must be in [0, 1)";
-  if (s.segments < 1 || s.segments > kMaxSegments) return "segments: must be in [1, 100000]";
-  if (!std::isfinite(s.walk.speed_mm_s) || s.walk.speed_mm_s < 0.0) return "walk.speed_mm_s: must be finite and >= 0";
-  if (!std::isfinite(s.walk.bound_mm) || s.walk.bound_mm < 0.0) return "walk.bound_mm: must be finite and >= 0";
-  if (!std::isfinite(s.walk.turn_rate) || s.walk.turn_rate < 0.0) return "walk.turn_rate: must be finite and >= 0";
-  if (s.points.size() < 4) return "points: needs at least 4 control points";
+MaybeProblem pathway_spec_error(const PathwaySpec& s) {
+  const auto problem = [](const char* message) { return Problem{message, std::nullopt}; };
+  if (s.name.empty()) return problem("name: must not be empty");
+  if (!std::isfinite(s.tension) || s.tension < 0.0 || s.tension >= 1.0) return problem("tension: must be in [0, 1)");
+  if (s.segments < 1 || s.segments > kMaxSegments) return problem("segments: must be in [1, 100000]");
+  if (!std::isfinite(s.walk.speed_mm_s) || s.walk.speed_mm_s < 0.0)
+    return problem("walk.speed_mm_s: must be finite and >= 0");
+  if (!std::isfinite(s.walk.bound_mm) || s.walk.bound_mm < 0.0) return problem("walk.bound_mm: must be finite and >= 0");
+  if (!std::isfinite(s.walk.turn_rate) || s.walk.turn_rate < 0.0)
+    return problem("walk.turn_rate: must be finite and >= 0");
+  if (s.points.size() < 4) return problem("points: needs at least 4 control points");
   for (const Vec3& p : s.points)
-    if (!p.allFinite()) return "points: must be finite";
-  return {};
+    if (!p.allFinite()) return problem("points: must be finite");
+  return std::nullopt;
 }
 
 PathwaySpec parse_pathway_spec(const std::string& text, const std::string& file) {
@@ -127,11 +129,7 @@ PathwaySpec parse_pathway_spec(const std::string& text, const std::string& file)
 }
 
 PathwaySpec load_pathway_spec(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ":1: file: cannot open the pathway file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_pathway_spec(ss.str(), path);
+  return parse_pathway_spec(read_text_file(path, kMaxSettingsFileBytes, "the pathway file"), path);
 }
 
 std::string builtin_pathway_path(int n, const std::string& assets_dir) {

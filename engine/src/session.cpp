@@ -1,4 +1,5 @@
 #include "steadyhand/engine/session.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/engine/rng.hpp"
 #include "steadyhand/engine/state_hash.hpp"
@@ -38,7 +39,7 @@ Session::Session(SessionConfig config)
   const RulesSettings& r = config_.rules;
   if (!(r.start_zone_mm > 0) || !(r.finish_zone_mm > 0) || !(r.timeout_s > 0) ||
       !(r.thread_max_tilt_rad > 0 && r.thread_max_tilt_rad <= 1.5707963267948966))
-    throw std::invalid_argument("invalid rules: zones and time-out must be > 0, the tilt in (0, pi/2]");
+    throw InputError("invalid rules: zones and time-out must be > 0, the tilt in (0, pi/2]");
   if (config_.input == InputKind::HandTarget) validate(config_.handle, model_.params.dt);
 }
 

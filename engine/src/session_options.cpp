@@ -21,7 +21,7 @@ SessionConfig SessionOptions::build() const {
     if (c.method == Method::FC6)
       throw InputError("--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
     c.params.theta = *theta;
-    if (std::string e = validation_error(c.params); !e.empty()) throw InputError("--theta: " + e);
+    if (MaybeProblem e = validation_error(c.params)) throw InputError("--theta: " + e->message);
   }
   c.pathway = load_pathway_spec(resolve_pathway(pathway, assets_dir(assets)));
   return c;

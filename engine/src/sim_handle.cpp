@@ -1,10 +1,10 @@
 #include "steadyhand/engine/sim_handle.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/base/number_format.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 namespace sh {
@@ -13,7 +13,7 @@ namespace {
 void check(const char* key, double v, double lo, bool lo_open, double hi) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
   if (!ok)
-    throw std::invalid_argument(std::string("invalid handle setting ") + key + " = " + format_double(v) + ": must be in " +
+    throw InputError(std::string("invalid handle setting ") + key + " = " + format_double(v) + ": must be in " +
                                 (lo_open ? "(" : "[") + format_double(lo) + ", " + format_double(hi) + "]");
 }
 // Mass in kg with lengths in mm: a [mm/s²] = 1000 · F [N] / m [kg]; α = 1000 · τ [N·mm] / I [kg·mm²].
@@ -34,7 +34,7 @@ void validate(const HandleSettings& s, double dt) {
   const double dtr = kScale * (s.damping_Ns_mm + s.coupling_damping_Ns_mm) * dt / s.mass_kg;
   const double drr = kScale * (s.rot_damping_Nmm_s + s.rot_coupling_damping) * dt / s.inertia_kgmm2;
   if (wt >= 0.5 || wr >= 0.5 || dtr >= 0.5 || drr >= 0.5)
-    throw std::invalid_argument("invalid handle settings: too stiff or too damped for the 1 kHz integration (omega*dt = " +
+    throw InputError("invalid handle settings: too stiff or too damped for the 1 kHz integration (omega*dt = " +
                                 format_double(std::max(wt, wr)) + ", damping*dt/mass = " + format_double(std::max(dtr, drr)) +
                                 "; both must be < 0.5)");
 }

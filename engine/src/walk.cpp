@@ -1,7 +1,7 @@
 #include "steadyhand/engine/walk.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
 namespace sh {
 
@@ -24,10 +24,10 @@ Vec3 random_unit(Rng& r) noexcept {
 
 BoundedWalk::BoundedWalk(std::span<const Vec3> rest, const WalkParams& params)
     : params_(params), rest_(rest.begin(), rest.end()) {
-  if (rest_.empty()) throw std::invalid_argument("BoundedWalk: no control points");
+  if (rest_.empty()) throw InputError("BoundedWalk: no control points");
   for (const double v : {params.speed_mm_s, params.bound_mm, params.turn_rate})
     if (!std::isfinite(v) || v < 0.0)
-      throw std::invalid_argument("BoundedWalk: speed_mm_s, bound_mm and turn_rate must be finite and >= 0");
+      throw InputError("BoundedWalk: speed_mm_s, bound_mm and turn_rate must be finite and >= 0");
   const std::size_t k = rest_.size();
   state_.offset.assign(k, Vec3::Zero());
   state_.points = rest_;

@@ -45,9 +45,7 @@ ReplayOutcome replay_session(std::string_view bytes, const std::string& name, co
   try {
     session = std::make_unique<Session>(r.config);
   } catch (const InputError& e) {
-    throw InputError(name + ": the recorded configuration is rejected: " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw InputError(name + ": the recorded configuration is rejected: " + e.what());
+    throw InputError(name, std::string("the recorded configuration is rejected: ") + e.what());
   }
   const std::uint64_t limit = opt.until.value_or(~std::uint64_t{0});
   std::optional<std::uint64_t> last_match;

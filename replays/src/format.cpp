@@ -1,4 +1,5 @@
 #include "steadyhand/replays/format.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/replays/crc32c.hpp"
 
@@ -223,6 +224,9 @@ bool decode_pose_columns(Cursor& c, std::vector<std::array<std::uint64_t, 7>>& b
   return true;
 }
 
+// A decoder's problem, at the start of what it was given.
+Problem problem(std::string message) { return {std::move(message), std::nullopt}; }
+
 std::string finish_record_header(std::string s) {
   put_u32(s, crc32c(s));
   return s;
@@ -243,11 +247,11 @@ std::string encode_file_header(std::string_view program_version, std::uint32_t c
   return finish_record_header(std::move(s));
 }
 
-std::string decode_file_header(std::string_view b, ReplayFileHeader& h) {
+MaybeProblem decode_file_header(std::string_view b, ReplayFileHeader& h) {
   if (b.size() < kReplayFileHeaderSize)
-    return "file too short for the " + std::to_string(kReplayFileHeaderSize) + "-byte header (" +
-           std::to_string(b.size()) + " bytes)";
-  if (std::memcmp(b.data(), kReplayMagic, sizeof kReplayMagic) != 0) return "not a steadyhand replay (wrong magic bytes)";
+    return problem("file too short for the " + std::to_string(kReplayFileHeaderSize) + "-byte header (" +
+           std::to_string(b.size()) + " bytes)");
+  if (std::memcmp(b.data(), kReplayMagic, sizeof kReplayMagic) != 0) return problem("not a steadyhand replay (wrong magic bytes)");
   std::memcpy(h.magic, b.data(), 8);
   h.format_version = get_u16(b.data() + 8);
   h.fixed_size = get_u16(b.data() + 10);
@@ -255,25 +259,25 @@ std::string decode_file_header(std::string_view b, ReplayFileHeader& h) {
   std::memcpy(h.program_version, b.data() + 16, 12);
   h.config_crc = get_u32(b.data() + 28);
   h.header_crc = get_u32(b.data() + 32);
-  if (h.header_crc != crc32c(b.substr(0, 32))) return "header checksum mismatch";
+  if (h.header_crc != crc32c(b.substr(0, 32))) return problem("header checksum mismatch");
   if (h.format_version != kReplayFormatVersion)
-    return "format version " + std::to_string(h.format_version) + " is not supported (this program reads version " +
-           std::to_string(kReplayFormatVersion) + ")";
-  if (h.fixed_size != kReplayFileHeaderSize) return "header size " + std::to_string(h.fixed_size) + " is not 36";
+    return problem("format version " + std::to_string(h.format_version) + " is not supported (this program reads version " +
+           std::to_string(kReplayFormatVersion) + ")");
+  if (h.fixed_size != kReplayFileHeaderSize) return problem("header size " + std::to_string(h.fixed_size) + " is not 36");
   if (h.config_length == 0 || h.config_length > kReplayMaxConfigBytes)
-    return "configuration length " + std::to_string(h.config_length) + " is out of range (1.." +
-           std::to_string(kReplayMaxConfigBytes) + ")";
-  return "";
+    return problem("configuration length " + std::to_string(h.config_length) + " is out of range (1.." +
+           std::to_string(kReplayMaxConfigBytes) + ")");
+  return std::nullopt;
 }
 
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level) {
   if (records.empty() || records.size() > kReplayMaxTicksPerChunk)
-    throw std::invalid_argument("encode_chunk: 1.." + std::to_string(kReplayMaxTicksPerChunk) + " records per chunk");
-  if (keyframe_interval == 0) throw std::invalid_argument("encode_chunk: keyframe interval must be >= 1");
+    throw InputError("encode_chunk: 1.." + std::to_string(kReplayMaxTicksPerChunk) + " records per chunk");
+  if (keyframe_interval == 0) throw InputError("encode_chunk: keyframe interval must be >= 1");
   const std::uint64_t first = records.front().tick;
   for (std::size_t i = 0; i < records.size(); ++i)
-    if (records[i].tick != first + i) throw std::invalid_argument("encode_chunk: ticks are not consecutive");
+    if (records[i].tick != first + i) throw InputError("encode_chunk: ticks are not consecutive");
 
   // Columns, one field of every tick after another, so that zstd sees similar bytes together
   // (the pose columns as described at encode_pose_columns).
@@ -312,7 +316,7 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
     put_f64(raw, r.separation_mm);
     put_u8(raw, static_cast<std::uint8_t>(r.phase));
   }
-  if (raw.size() > kReplayMaxRawChunkBytes) throw std::invalid_argument("encode_chunk: payload too large");
+  if (raw.size() > kReplayMaxRawChunkBytes) throw InputError("encode_chunk: payload too large");
 
   std::string payload(ZSTD_compressBound(raw.size()), '\0');
   const std::size_t z = ZSTD_compress(payload.data(), payload.size(), raw.data(), raw.size(), zstd_level);
@@ -343,10 +347,10 @@ std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, s
   return finish_record_header(std::move(s));
 }
 
-std::string decode_chunk_header(std::string_view b, ReplayChunkHeader& h) {
-  if (b.size() < kReplayRecordHeaderSize) return "incomplete chunk header";
-  if (std::memcmp(b.data(), kChunkMagic, 4) != 0) return "not a chunk (wrong magic bytes)";
-  if (get_u32(b.data() + 36) != crc32c(b.substr(0, 36))) return "chunk header checksum mismatch";
+MaybeProblem decode_chunk_header(std::string_view b, ReplayChunkHeader& h) {
+  if (b.size() < kReplayRecordHeaderSize) return problem("incomplete chunk header");
+  if (std::memcmp(b.data(), kChunkMagic, 4) != 0) return problem("not a chunk (wrong magic bytes)");
+  if (get_u32(b.data() + 36) != crc32c(b.substr(0, 36))) return problem("chunk header checksum mismatch");
   std::memcpy(h.magic, b.data(), 4);
   h.chunk_index = get_u32(b.data() + 4);
   h.first_tick = get_u64(b.data() + 8);
@@ -358,21 +362,21 @@ std::string decode_chunk_header(std::string_view b, ReplayChunkHeader& h) {
   h.payload_crc = get_u32(b.data() + 32);
   h.header_crc = get_u32(b.data() + 36);
   if (h.tick_count == 0 || h.tick_count > kReplayMaxTicksPerChunk)
-    return "tick count " + std::to_string(h.tick_count) + " is out of range (1.." + std::to_string(kReplayMaxTicksPerChunk) + ")";
+    return problem("tick count " + std::to_string(h.tick_count) + " is out of range (1.." + std::to_string(kReplayMaxTicksPerChunk) + ")");
   if (h.raw_length == 0 || h.raw_length > kReplayMaxRawChunkBytes)
-    return "payload length " + std::to_string(h.raw_length) + " is out of range";
+    return problem("payload length " + std::to_string(h.raw_length) + " is out of range");
   if (h.compressed_length == 0 || h.compressed_length > kReplayMaxCompressedChunkBytes)
-    return "compressed length " + std::to_string(h.compressed_length) + " is out of range";
+    return problem("compressed length " + std::to_string(h.compressed_length) + " is out of range");
   if (h.keyframe_count == 0 || h.keyframe_count > h.tick_count)
-    return "keyframe count " + std::to_string(h.keyframe_count) + " is out of range";
-  if (h.reserved != 0) return "reserved field is not zero";
-  return "";
+    return problem("keyframe count " + std::to_string(h.keyframe_count) + " is out of range");
+  if (h.reserved != 0) return problem("reserved field is not zero");
+  return std::nullopt;
 }
 
-std::string decode_footer(std::string_view b, ReplayFooter& f) {
-  if (b.size() < kReplayRecordHeaderSize) return "incomplete footer";
-  if (std::memcmp(b.data(), kFooterMagic, 4) != 0) return "not a footer (wrong magic bytes)";
-  if (get_u32(b.data() + 36) != crc32c(b.substr(0, 36))) return "footer checksum mismatch";
+MaybeProblem decode_footer(std::string_view b, ReplayFooter& f) {
+  if (b.size() < kReplayRecordHeaderSize) return problem("incomplete footer");
+  if (std::memcmp(b.data(), kFooterMagic, 4) != 0) return problem("not a footer (wrong magic bytes)");
+  if (get_u32(b.data() + 36) != crc32c(b.substr(0, 36))) return problem("footer checksum mismatch");
   std::memcpy(f.magic, b.data(), 4);
   f.chunk_count = get_u32(b.data() + 4);
   f.tick_count = get_u64(b.data() + 8);
@@ -380,27 +384,27 @@ std::string decode_footer(std::string_view b, ReplayFooter& f) {
   f.reserved0 = get_u64(b.data() + 24);
   f.reserved1 = get_u32(b.data() + 32);
   f.crc = get_u32(b.data() + 36);
-  if (f.reserved0 != 0 || f.reserved1 != 0) return "footer reserved fields are not zero";
-  return "";
+  if (f.reserved0 != 0 || f.reserved1 != 0) return problem("footer reserved fields are not zero");
+  return std::nullopt;
 }
 
-std::string decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out) {
-  if (payload.size() != h.compressed_length) return "incomplete payload";
-  if (crc32c(payload) != h.payload_crc) return "payload checksum mismatch";
+MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out) {
+  if (payload.size() != h.compressed_length) return problem("incomplete payload");
+  if (crc32c(payload) != h.payload_crc) return problem("payload checksum mismatch");
   const unsigned long long content = ZSTD_getFrameContentSize(payload.data(), payload.size());
-  if (content != h.raw_length) return "compressed frame does not hold the stated payload length";
+  if (content != h.raw_length) return problem("compressed frame does not hold the stated payload length");
   thread_local std::string raw;
   raw.resize(h.raw_length);
   const std::size_t z = ZSTD_decompress(raw.data(), raw.size(), payload.data(), payload.size());
-  if (ZSTD_isError(z)) return std::string("zstd: ") + ZSTD_getErrorName(z);
-  if (z != h.raw_length) return "decompressed payload length differs from the header";
+  if (ZSTD_isError(z)) return problem(std::string("zstd: ") + ZSTD_getErrorName(z));
+  if (z != h.raw_length) return problem("decompressed payload length differs from the header");
 
   const std::size_t n = h.tick_count;
   Cursor c{raw.data(), raw.data() + raw.size()};
   thread_local std::vector<std::array<std::uint64_t, 7>> bits;
   bits.resize(n);
-  if (!decode_pose_columns(c, bits)) return "payload ends inside the poses or names an unknown predictor";
-  if (!c.ok) return "payload ends inside the poses";
+  if (!decode_pose_columns(c, bits)) return problem("payload ends inside the poses or names an unknown predictor");
+  if (!c.ok) return problem("payload ends inside the poses");
   out.inputs.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t flag = c.u8();
@@ -413,38 +417,38 @@ std::string decode_chunk_payload(const ReplayChunkHeader& h, std::string_view pa
     } else if (flag == 0) {
       in.pose.p = Vec3(d(0), d(1), d(2));
       in.pose.q = Quat(d(3), d(4), d(5), d(6));
-      if (!pose_finite(in.pose)) return "tick " + std::to_string(h.first_tick + i) + ": the pose is not finite";
+      if (!pose_finite(in.pose)) return problem("tick " + std::to_string(h.first_tick + i) + ": the pose is not finite");
     } else {
-      return "tick " + std::to_string(h.first_tick + i) + ": unknown flags " + std::to_string(flag);
+      return problem("tick " + std::to_string(h.first_tick + i) + ": unknown flags " + std::to_string(flag));
     }
   }
   std::uint32_t buttons = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint64_t x = c.varint();
-    if (x > 0xffffffffULL) return "tick " + std::to_string(h.first_tick + i) + ": buttons out of range";
+    if (x > 0xffffffffULL) return problem("tick " + std::to_string(h.first_tick + i) + ": buttons out of range");
     buttons ^= static_cast<std::uint32_t>(x);
     out.inputs[i].buttons = buttons;
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t k = c.u8();
     if (k > static_cast<std::uint8_t>(CommandKind::SetMethod))
-      return "tick " + std::to_string(h.first_tick + i) + ": unknown command " + std::to_string(k);
+      return problem("tick " + std::to_string(h.first_tick + i) + ": unknown command " + std::to_string(k));
     out.inputs[i].command = Command{static_cast<CommandKind>(k), Method::DFC6};
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (out.inputs[i].command.kind != CommandKind::SetMethod) continue;
     const std::uint8_t m = c.u8();
     if (m > static_cast<std::uint8_t>(Method::DFC6))
-      return "tick " + std::to_string(h.first_tick + i) + ": unknown method " + std::to_string(m);
+      return problem("tick " + std::to_string(h.first_tick + i) + ": unknown method " + std::to_string(m));
     out.inputs[i].command.method = static_cast<Method>(m);
   }
-  if (!c.ok) return "payload ends inside the buttons or commands";
+  if (!c.ok) return problem("payload ends inside the buttons or commands");
   out.keyframes.resize(h.keyframe_count);
   std::uint64_t prev = 0;
   for (std::size_t k = 0; k < h.keyframe_count; ++k) {
     Keyframe& kf = out.keyframes[k];
     const std::uint64_t i = c.varint();
-    if (!c.ok || i >= n || (k > 0 && i <= prev)) return "keyframe " + std::to_string(k) + ": tick out of order or range";
+    if (!c.ok || i >= n || (k > 0 && i <= prev)) return problem("keyframe " + std::to_string(k) + ": tick out of order or range");
     prev = i;
     kf.tick = h.first_tick + i;
     kf.state_hash = c.u64();
@@ -455,13 +459,13 @@ std::string decode_chunk_payload(const ReplayChunkHeader& h, std::string_view pa
     kf.torque = Vec3(v[6], v[7], v[8]);
     kf.separation_mm = v[9];
     const std::uint8_t ph = c.u8();
-    if (!c.ok) return "payload ends inside the keyframes";
-    if (ph > static_cast<std::uint8_t>(Phase::TimedOut)) return "keyframe " + std::to_string(k) + ": unknown phase";
+    if (!c.ok) return problem("payload ends inside the keyframes");
+    if (ph > static_cast<std::uint8_t>(Phase::TimedOut)) return problem("keyframe " + std::to_string(k) + ": unknown phase");
     kf.phase = static_cast<Phase>(ph);
   }
-  if (prev + 1 != n) return "the last tick has no keyframe";
-  if (c.p != c.end) return std::to_string(c.end - c.p) + " unexpected bytes at the end of the payload";
-  return "";
+  if (prev + 1 != n) return problem("the last tick has no keyframe");
+  if (c.p != c.end) return problem(std::to_string(c.end - c.p) + " unexpected bytes at the end of the payload");
+  return std::nullopt;
 }
 
 }  // namespace sh

@@ -1,5 +1,7 @@
 #include "steadyhand/replays/header.hpp"
 
+#include "steadyhand/base/errors.hpp"
+
 #include "steadyhand/constraints/params.hpp"
 
 #include <nlohmann/json.hpp>
@@ -68,6 +70,9 @@ class Obj {
 
 Json vec3(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
+// A problem in the configuration JSON (the reader gives its offset).
+Problem problem(std::string message) { return {std::move(message), std::nullopt}; }
+
 }  // namespace
 
 std::string replay_header_json(const ReplayHeader& h) {
@@ -127,9 +132,9 @@ std::string replay_header_json(const ReplayHeader& h) {
   return j.dump();
 }
 
-std::string parse_replay_header_json(std::string_view text, ReplayHeader& out) {
+MaybeProblem parse_replay_header_json(std::string_view text, ReplayHeader& out) {
   const Json j = Json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) return "the configuration is not valid JSON";
+  if (j.is_discarded()) return problem("the configuration is not valid JSON");
   try {
     ReplayHeader h;
     Obj top(j, "");
@@ -180,7 +185,7 @@ std::string parse_replay_header_json(std::string_view text, ReplayHeader& out) {
         c.pathway.points.emplace_back(q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
       }
       p.done();
-      if (std::string e = pathway_spec_error(c.pathway); !e.empty()) throw Bad{"session.pathway: " + e};
+      if (MaybeProblem e = pathway_spec_error(c.pathway)) throw Bad{"session.pathway: " + e->message};
     }
     {
       Obj p(s.at("params"), "session.params");
@@ -188,7 +193,7 @@ std::string parse_replay_header_json(std::string_view text, ReplayHeader& out) {
       const DfcParamField* f = dfc_param_fields(&n);
       for (std::size_t i = 0; i < n; ++i) c.params.*(f[i].member) = p.num(std::string(f[i].key).c_str());
       p.done();
-      if (std::string e = validation_error(c.params); !e.empty()) throw Bad{"session.params: " + e};
+      if (MaybeProblem e = validation_error(c.params)) throw Bad{"session.params: " + e->message};
     }
     {
       Obj k(s.at("collision"), "session.collision");
@@ -224,11 +229,11 @@ std::string parse_replay_header_json(std::string_view text, ReplayHeader& out) {
     s.done();
     top.done();
     out = std::move(h);
-    return "";
+    return std::nullopt;
   } catch (const Bad& b) {
-    return "configuration: " + b.what;
+    return problem("configuration: " + b.what);
   } catch (const nlohmann::json::exception& e) {
-    return std::string("configuration: ") + e.what();
+    return problem(std::string("configuration: ") + e.what());
   }
 }
 

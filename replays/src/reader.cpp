@@ -3,53 +3,30 @@
 #include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/base/errors.hpp"
 
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
-#include <fstream>
 
 namespace sh {
 
-std::string read_file_bytes(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  std::string s;
-  char buf[1 << 16];
-  constexpr std::size_t kMax = std::size_t{2} << 30;
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, f)) {
-    if (s.size() + n > kMax) {
-      std::fclose(f);
-      throw InputError(path + ": larger than 2 GiB: not a replay this program reads");
-    }
-    s.append(buf, n);
-  }
-  const bool err = std::ferror(f) != 0;
-  std::fclose(f);
-  if (err) throw InputError(path + ": read error");
-  return s;
-}
-
 ReplayReader::ReplayReader(std::string_view bytes, std::string name) : bytes_(bytes), name_(std::move(name)) {
   ReplayFileHeader fh{};
-  if (std::string e = decode_file_header(bytes_, fh); !e.empty()) throw InputError(name_ + ": offset 0: " + e);
+  if (MaybeProblem e = decode_file_header(bytes_, fh)) throw InputError(name_, 0, *e);
   const std::uint64_t end = kReplayFileHeaderSize + std::uint64_t{fh.config_length};
   if (bytes_.size() < end)
-    throw InputError(name_ + ": offset " + std::to_string(kReplayFileHeaderSize) + ": truncated inside the configuration (" +
-                     std::to_string(bytes_.size() - kReplayFileHeaderSize) + " of " + std::to_string(fh.config_length) +
-                     " bytes)");
+    throw InputError::at_offset(name_, kReplayFileHeaderSize,
+                                "truncated inside the configuration (" + std::to_string(bytes_.size() - kReplayFileHeaderSize) +
+                                    " of " + std::to_string(fh.config_length) + " bytes)");
   const std::string_view json = bytes_.substr(kReplayFileHeaderSize, fh.config_length);
   if (crc32c(json) != fh.config_crc)
-    throw InputError(name_ + ": offset " + std::to_string(kReplayFileHeaderSize) + ": configuration checksum mismatch");
-  if (std::string e = parse_replay_header_json(json, header_); !e.empty())
-    throw InputError(name_ + ": offset " + std::to_string(kReplayFileHeaderSize) + ": " + e);
+    throw InputError::at_offset(name_, kReplayFileHeaderSize, "configuration checksum mismatch");
+  if (MaybeProblem e = parse_replay_header_json(json, header_)) throw InputError(name_, kReplayFileHeaderSize, *e);
   header_end_ = pos_ = end;
   tail_.valid_end = end;
 }
 
-void ReplayReader::stop(std::uint64_t at, std::string problem) {
+void ReplayReader::stop(std::uint64_t at, Problem problem) {
   ended_ = true;
-  tail_.problem = std::move(problem);
-  tail_.problem_offset = at;
+  tail_.problem = std::move(problem.message);
+  tail_.problem_offset = at + problem.offset.value_or(0);
 }
 
 bool ReplayReader::next(DecodedChunk& out, ReplayChunkInfo* info) {
@@ -61,38 +38,43 @@ bool ReplayReader::next(DecodedChunk& out, ReplayChunkInfo* info) {
   }
   const std::string_view rest = bytes_.substr(at);
   if (rest.size() < kReplayRecordHeaderSize) {
-    stop(at, "truncated: " + std::to_string(rest.size()) + " bytes, too short for a chunk header");
+    stop(at, {"truncated: " + std::to_string(rest.size()) + " bytes, too short for a chunk header", std::nullopt});
     return false;
   }
   if (std::memcmp(rest.data(), kFooterMagic, 4) == 0) {
     ReplayFooter f{};
-    if (std::string e = decode_footer(rest, f); !e.empty()) return stop(at, e), false;
+    if (MaybeProblem e = decode_footer(rest, f)) return stop(at, std::move(*e)), false;
     if (f.chunk_count != tail_.chunks || f.tick_count != tail_.ticks || f.final_hash != tail_.last_hash)
-      return stop(at, "the footer does not match the chunks before it"), false;
+      return stop(at, {"the footer does not match the chunks before it", std::nullopt}), false;
     tail_.has_footer = true;
     tail_.footer = f;
     tail_.valid_end = at + kReplayRecordHeaderSize;
     if (rest.size() > kReplayRecordHeaderSize)
-      return stop(tail_.valid_end, std::to_string(rest.size() - kReplayRecordHeaderSize) + " unexpected bytes after the footer"), false;
+      return stop(tail_.valid_end,
+                  {std::to_string(rest.size() - kReplayRecordHeaderSize) + " unexpected bytes after the footer", std::nullopt}),
+             false;
     ended_ = true;
     return false;
   }
   ReplayChunkHeader h{};
-  if (std::string e = decode_chunk_header(rest, h); !e.empty()) return stop(at, e), false;
+  if (MaybeProblem e = decode_chunk_header(rest, h)) return stop(at, std::move(*e)), false;
   if (h.chunk_index != tail_.chunks)
-    return stop(at, "chunk index " + std::to_string(h.chunk_index) + " out of sequence (expected " +
-                        std::to_string(tail_.chunks) + ")"),
+    return stop(at, {"chunk index " + std::to_string(h.chunk_index) + " out of sequence (expected " +
+                         std::to_string(tail_.chunks) + ")",
+                     std::nullopt}),
            false;
   if (h.first_tick != tail_.ticks)
-    return stop(at, "first tick " + std::to_string(h.first_tick) + " out of sequence (expected " +
-                        std::to_string(tail_.ticks) + ")"),
+    return stop(at, {"first tick " + std::to_string(h.first_tick) + " out of sequence (expected " +
+                         std::to_string(tail_.ticks) + ")",
+                     std::nullopt}),
            false;
   if (rest.size() - kReplayRecordHeaderSize < h.compressed_length)
-    return stop(at, "truncated: the chunk's payload has " + std::to_string(rest.size() - kReplayRecordHeaderSize) +
-                        " of " + std::to_string(h.compressed_length) + " bytes"),
+    return stop(at, {"truncated: the chunk's payload has " + std::to_string(rest.size() - kReplayRecordHeaderSize) +
+                         " of " + std::to_string(h.compressed_length) + " bytes",
+                     std::nullopt}),
            false;
   const std::string_view payload = rest.substr(kReplayRecordHeaderSize, h.compressed_length);
-  if (std::string e = decode_chunk_payload(h, payload, out); !e.empty()) return stop(at, e), false;
+  if (MaybeProblem e = decode_chunk_payload(h, payload, out)) return stop(at, std::move(*e)), false;
   const std::uint64_t size = kReplayRecordHeaderSize + std::uint64_t{h.compressed_length};
   if (info) *info = {at, size, h.chunk_index, h.first_tick, h.tick_count, h.keyframe_count};
   pos_ = at + size;

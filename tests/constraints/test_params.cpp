@@ -14,7 +14,7 @@ std::string error_of(void (*mutate)(DfcParams&)) {
   mutate(p);
   try {
     DfcModel::make(Method::DFC6, p);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";
@@ -31,7 +31,7 @@ TEST(Params, TableOneIsTheDefault) {
   EXPECT_EQ(p.sigma_r1, 0.0);
   EXPECT_EQ(p.sigma_r2, 0.002);
   EXPECT_EQ(p.theta, 0.4);
-  EXPECT_TRUE(validation_error(p).empty());
+  EXPECT_FALSE(validation_error(p).has_value());
   const DfcModel m = DfcModel::make(Method::DFC6, p);
   EXPECT_EQ(m.zt_css, 3.0);
   EXPECT_EQ(m.zr_css, 0.2);

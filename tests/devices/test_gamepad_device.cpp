@@ -1,6 +1,7 @@
 // Gamepad → hand velocity: the response curve, the mapping, integration, and the real SDL
 // game-controller path through an SDL virtual controller (no physical gamepad here).
 #include "steadyhand/devices/gamepad_device.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <SDL.h>
 #include <gtest/gtest.h>
@@ -86,7 +87,7 @@ TEST(GamepadMapping, RejectsOutOfRangeSettingsNamingThem) {
   try {
     validate(m);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("dead_zone"), std::string::npos);
   }
 }
@@ -155,7 +156,7 @@ TEST(GamepadDevice, WithNoControllerSaysSoInOneLine) {
   try {
     GamepadDevice d(GamepadMapping{}, ViewFrame{}, Pose{});
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.find("no game controller connected"), 0u) << m;
     EXPECT_EQ(m.find('\n'), std::string::npos);

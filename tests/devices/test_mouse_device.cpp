@@ -153,7 +153,7 @@ TEST(MouseMapping, RejectsANonPositiveScaleNamingIt) {
   try {
     validate(m);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("rad_per_px"), std::string::npos) << e.what();
   }
 }

@@ -1,6 +1,7 @@
 // Scripted participants: determinism, population sampling, completion, the reaction delay, the
 // attention suppression, and the behavioural direction of DFC6 against UC.
 #include "steadyhand/devices/participant.hpp"
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/devices/scripted_device.hpp"
 
@@ -83,12 +84,12 @@ TEST(ParticipantPopulation, RejectsParametersOutsideTheDocumentedRanges) {
   try {
     validate(p);
     FAIL() << "accepted a 0.6 s delay";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("reaction_delay_s"), std::string::npos) << e.what();
   }
   ParticipantPopulation pop;
   pop.tremor_hz = {7.0, 9.0};
-  EXPECT_THROW(pop.validate(), std::invalid_argument);
+  EXPECT_THROW(pop.validate(), InputError);
 }
 
 TEST(ScriptedParticipant, CompletesPathway1UnconstrainedWithinTheTimeLimit) {

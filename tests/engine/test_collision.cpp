@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include <steadyhand/base/errors.hpp>
 #include <steadyhand/engine/collision.hpp>
 #include <steadyhand/engine/ring_geometry.hpp>
 
@@ -249,10 +250,10 @@ TEST(RingWireCollider, WireTruncationAndEmptyWire) {
 TEST(RingWireCollider, InvalidSettingsThrow) {
   sh::CollisionSettings s;
   s.chord_count = 2;
-  EXPECT_THROW(sh::RingWireCollider(s, straight_wire(0, 0, 4, 1)), std::invalid_argument);
+  EXPECT_THROW(sh::RingWireCollider(s, straight_wire(0, 0, 4, 1)), sh::InputError);
   s = {};
   s.wire_radius = 0.0;
-  EXPECT_THROW(sh::RingWireCollider(s, straight_wire(0, 0, 4, 1)), std::invalid_argument);
+  EXPECT_THROW(sh::RingWireCollider(s, straight_wire(0, 0, 4, 1)), sh::InputError);
 }
 
 // Thousands of poses near a helix: threaded, random near, tube through the wire, and grazing.

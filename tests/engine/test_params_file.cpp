@@ -53,7 +53,8 @@ TEST(ParamsFile, MissingFileIsNamed) {
     load_dfc_params("/nonexistent/p.toml");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/p.toml: cannot open the parameters file");
+    EXPECT_STREQ(e.what(), "/nonexistent/p.toml: cannot open the parameters file (No such file or directory)");
+    EXPECT_EQ(e.file(), "/nonexistent/p.toml");
   }
 }
 

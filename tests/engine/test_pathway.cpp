@@ -1,4 +1,5 @@
 #include "steadyhand/engine/pathway.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/engine/ring_geometry.hpp"
 #include "steadyhand/engine/spline.hpp"
@@ -147,10 +148,10 @@ TEST(Pathway, ClosestPointIsExhaustive) {
 TEST(Pathway, RejectsInvalidSpec) {
   PathwaySpec s = small_spec(1);
   s.points.resize(3);
-  EXPECT_THROW(Pathway{s}, std::invalid_argument);
+  EXPECT_THROW(Pathway{s}, InputError);
   s = small_spec(1);
   s.segments = 0;
-  EXPECT_THROW(Pathway{s}, std::invalid_argument);
+  EXPECT_THROW(Pathway{s}, InputError);
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ TEST(PathwaySpec, ParsesEveryKey) {
   EXPECT_EQ(s.walk.bound_mm, 4.0);
   EXPECT_EQ(s.walk.turn_rate, 0.5);
   EXPECT_EQ(s.walk.seed, 9u);
-  EXPECT_EQ(pathway_spec_error(s), "");
+  EXPECT_FALSE(pathway_spec_error(s).has_value());
 }
 
 TEST(PathwaySpec, Defaults) {
@@ -119,7 +119,8 @@ TEST(PathwaySpec, MissingFile) {
     load_pathway_spec("/nonexistent/p.toml");
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("/nonexistent/p.toml:1:"));
+    EXPECT_STREQ(e.what(), "/nonexistent/p.toml: cannot open the pathway file (No such file or directory)");
+    EXPECT_EQ(e.file(), "/nonexistent/p.toml");
   }
 }
 
@@ -133,10 +134,10 @@ TEST(PathwaySpec, BuiltinPaths) {
 TEST(PathwaySpec, ValidationOfBuiltSpecs) {
   PathwaySpec s = parse_pathway_spec(kGood, "good.toml");
   s.points.pop_back();
-  EXPECT_THAT(pathway_spec_error(s), HasSubstr("points"));
+  EXPECT_THAT(pathway_spec_error(s).value_or(Problem{}).message, HasSubstr("points"));
   s = parse_pathway_spec(kGood, "good.toml");
   s.walk.bound_mm = -1;
-  EXPECT_THAT(pathway_spec_error(s), HasSubstr("bound_mm"));
+  EXPECT_THAT(pathway_spec_error(s).value_or(Problem{}).message, HasSubstr("bound_mm"));
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "steadyhand/engine/walk.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <gtest/gtest.h>
 
@@ -83,11 +84,11 @@ TEST(BoundedWalk, ZeroBoundStaysAtRest) {
 TEST(BoundedWalk, RejectsBadParameters) {
   WalkParams p;
   p.bound_mm = -1;
-  EXPECT_THROW(BoundedWalk(rest_line(4), p), std::invalid_argument);
+  EXPECT_THROW(BoundedWalk(rest_line(4), p), InputError);
   p = {};
   p.speed_mm_s = std::nan("");
-  EXPECT_THROW(BoundedWalk(rest_line(4), p), std::invalid_argument);
-  EXPECT_THROW(BoundedWalk(std::vector<Vec3>{}, WalkParams{}), std::invalid_argument);
+  EXPECT_THROW(BoundedWalk(rest_line(4), p), InputError);
+  EXPECT_THROW(BoundedWalk(std::vector<Vec3>{}, WalkParams{}), InputError);
 }
 
 }  // namespace

@@ -136,7 +136,7 @@ TEST(GameSettings, AMissingFileIsAnErrorNamingIt) {
     load_game_settings("/nonexistent/game.toml");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/game.toml: cannot open the settings file");
+    EXPECT_STREQ(e.what(), "/nonexistent/game.toml: cannot open the settings file (No such file or directory)");
   }
 }
 

@@ -12,6 +12,9 @@
 namespace sh {
 namespace {
 
+// The problem's message, "" for none: what the decoders say, compared as text.
+std::string message_of(const MaybeProblem& p) { return p ? p->message : std::string(); }
+
 TEST(Crc32c, MatchesTheStandardCheckValueAndContinues) {
   EXPECT_EQ(crc32c("123456789"), 0xE3069283U);
   EXPECT_EQ(crc32c(""), 0U);
@@ -42,7 +45,7 @@ TEST(ReplayHeaderJson, RoundTripsEveryDoubleExactly) {
   h.program_version = "0.1.0";
   h.keyframe_interval = 50;
   ReplayHeader back;
-  ASSERT_EQ(parse_replay_header_json(replay_header_json(h), back), "");
+  ASSERT_EQ(message_of(parse_replay_header_json(replay_header_json(h), back)), "");
   EXPECT_EQ(replay_header_json(back), replay_header_json(h));
   const SessionConfig& a = h.config;
   const SessionConfig& b = back.config;
@@ -64,17 +67,17 @@ TEST(ReplayHeaderJson, RejectsMissingUnknownAndOutOfRangeKeys) {
   h.config = sample_config();
   const std::string good = replay_header_json(h);
   ReplayHeader out;
-  EXPECT_EQ(parse_replay_header_json("{not json", out), "the configuration is not valid JSON");
+  EXPECT_EQ(message_of(parse_replay_header_json("{not json", out)), "the configuration is not valid JSON");
   std::string s = good;
   s.replace(s.find("\"seed\""), 6, "\"sEed\"");
-  EXPECT_NE(parse_replay_header_json(s, out).find("session.seed: missing"), std::string::npos);
+  EXPECT_NE(message_of(parse_replay_header_json(s, out)).find("session.seed: missing"), std::string::npos);
   s = good;
   s.insert(1, "\"extra\":1,");
-  EXPECT_NE(parse_replay_header_json(s, out).find("extra: unknown key"), std::string::npos);
+  EXPECT_NE(message_of(parse_replay_header_json(s, out)).find("extra: unknown key"), std::string::npos);
   s = good;
   const auto at = s.find("\"sigma_t0\":") + 11;
   s.replace(at, s.find(',', at) - at, "0");
-  EXPECT_NE(parse_replay_header_json(s, out).find("sigma_t0"), std::string::npos);
+  EXPECT_NE(message_of(parse_replay_header_json(s, out)).find("sigma_t0"), std::string::npos);
 }
 
 TEST(ReplayChunk, RoundTripsInputsBitForBitIncludingOddDoublesAndFaults) {
@@ -88,13 +91,13 @@ TEST(ReplayChunk, RoundTripsInputsBitForBitIncludingOddDoublesAndFaults) {
   recs[8].input.command = Command{CommandKind::Resume, Method::DFC6};
   const std::string bytes = encode_chunk(4, recs, 100, 3);
   ReplayChunkHeader h{};
-  ASSERT_EQ(decode_chunk_header(bytes, h), "");
+  ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
   EXPECT_EQ(h.chunk_index, 4U);
   EXPECT_EQ(h.first_tick, 2000U);
   EXPECT_EQ(h.tick_count, 350U);
   EXPECT_EQ(h.keyframe_count, 4U);  // ticks 2099, 2199, 2299 and the last, 2349
   DecodedChunk d;
-  ASSERT_EQ(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d), "");
+  ASSERT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d)), "");
   ASSERT_EQ(d.inputs.size(), recs.size());
   for (std::size_t i = 0; i < recs.size(); ++i) {
     if (i == 6) continue;
@@ -118,31 +121,31 @@ TEST(ReplayChunk, DetectsAbsurdLengthsAndChecksums) {
   for (int i = 0; i < 4; ++i) bad[24 + i] = '\xff';
   const std::uint32_t crc = crc32c(std::string_view(bad).substr(0, 36));
   for (int i = 0; i < 4; ++i) bad[36 + i] = static_cast<char>((crc >> (8 * i)) & 0xff);
-  EXPECT_NE(decode_chunk_header(bad, h).find("compressed length 4294967295 is out of range"), std::string::npos);
+  EXPECT_NE(message_of(decode_chunk_header(bad, h)).find("compressed length 4294967295 is out of range"), std::string::npos);
   bytes[kReplayRecordHeaderSize + 3] ^= 0x10;
-  ASSERT_EQ(decode_chunk_header(bytes, h), "");
+  ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
   DecodedChunk d;
-  EXPECT_EQ(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d),
+  EXPECT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d)),
             "payload checksum mismatch");
 }
 
 TEST(ReplayFileHeader, NamesWrongMagicVersionAndLength) {
   ReplayFileHeader h{};
-  EXPECT_NE(decode_file_header("SHREP", h).find("too short"), std::string::npos);
+  EXPECT_NE(message_of(decode_file_header("SHREP", h)).find("too short"), std::string::npos);
   std::string b = encode_file_header("0.1.0", 100, 0);
   b[0] = 'X';
-  EXPECT_EQ(decode_file_header(b, h), "not a steadyhand replay (wrong magic bytes)");
+  EXPECT_EQ(message_of(decode_file_header(b, h)), "not a steadyhand replay (wrong magic bytes)");
   // Version 2 with a correct header CRC: refused by version, not by checksum.
   b = encode_file_header("0.1.0", 100, 0);
   b[8] = 2;
   const std::uint32_t crc = crc32c(std::string_view(b).substr(0, 32));
   for (int i = 0; i < 4; ++i) b[32 + i] = static_cast<char>((crc >> (8 * i)) & 0xff);
-  EXPECT_EQ(decode_file_header(b, h), "format version 2 is not supported (this program reads version 1)");
+  EXPECT_EQ(message_of(decode_file_header(b, h)), "format version 2 is not supported (this program reads version 1)");
   b = encode_file_header("0.1.0", kReplayMaxConfigBytes + 1, 0);
-  EXPECT_NE(decode_file_header(b, h).find("configuration length"), std::string::npos);
+  EXPECT_NE(message_of(decode_file_header(b, h)).find("configuration length"), std::string::npos);
   b = encode_file_header("0.1.0", 100, 0);
   b[20] ^= 1;
-  EXPECT_EQ(decode_file_header(b, h), "header checksum mismatch");
+  EXPECT_EQ(message_of(decode_file_header(b, h)), "header checksum mismatch");
 }
 
 }  // namespace

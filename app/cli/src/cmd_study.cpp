@@ -7,6 +7,7 @@
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/replays/format.hpp"
@@ -35,13 +36,7 @@ const char* kCalibration =
     "paper's unconstrained (UC) row only: a realistic unassisted difficulty. The other four rows are "
     "predictions of the model: nothing was tuned to match them.";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string() + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string slurp(const fs::path& p) { return read_text_file(p.string(), kMaxDataFileBytes); }
 
 void write_text(const fs::path& p, const std::string& text) {
   AtomicFile f(p.string());
@@ -235,7 +230,7 @@ void add_study_command(CLI::App& app, CommandList& out) {
                    if (o->theta) {
                      DfcParams p;
                      p.theta = *o->theta;
-                     if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta: " + e);
+                     if (MaybeProblem e = validation_error(p)) throw InputError("--theta: " + e->message);
                      s.theta = o->theta;
                    }
                    if (!o->shard.empty()) {
@@ -262,7 +257,7 @@ void add_study_command(CLI::App& app, CommandList& out) {
                      if (o->speeds.empty()) {
                        DfcParams p;
                        p.theta = v;
-                       if (std::string e = validation_error(p); !e.empty()) throw InputError("--theta-sweep: " + e);
+                       if (MaybeProblem e = validation_error(p)) throw InputError("--theta-sweep: " + e->message);
                        one.theta = v;
                        label = "theta-" + format_double(v);
                      } else {

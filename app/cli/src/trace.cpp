@@ -2,6 +2,7 @@
 
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/params_file.hpp"
 
@@ -112,15 +113,12 @@ TraceSummary run_trace(const TraceOptions& opt) {
       throw InputError("--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
     if (opt.method == Method::UC) throw InputError("--theta: UC renders no constraint, so it has no apex angle");
     params.theta = *opt.theta;
-    if (std::string e = validation_error(params); !e.empty()) throw InputError("--theta: " + e);
+    if (MaybeProblem e = validation_error(params)) throw InputError("--theta: " + e->message);
   }
   const DfcModel model = DfcModel::make(opt.method, params);
 
-  std::ifstream in(opt.input, std::ios::binary);
-  if (!in) throw InputError(opt.input + ": cannot open the input file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::vector<TraceRow> rows = parse_trace_csv(ss.str(), opt.input);
+  const std::vector<TraceRow> rows =
+      parse_trace_csv(read_text_file(opt.input, kMaxDataFileBytes, "the input file"), opt.input);
 
   TraceSummary sum;
   sum.theta = model.theta;

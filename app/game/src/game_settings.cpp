@@ -3,6 +3,7 @@
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
 
 #include <toml++/toml.h>
@@ -79,7 +80,7 @@ Setter mapping(Mapping GameSettings::*map, double Mapping::*m, const char* unit)
     trial.*m = *d;
     try {
       validate(trial);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       return e.what();
     }
     g.*map = trial;
@@ -188,11 +189,7 @@ GameSettings parse_game_settings(const std::string& text, const std::string& nam
 }
 
 GameSettings load_game_settings(const std::string& path, GameSettings base) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the settings file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_game_settings(ss.str(), path, std::move(base));
+  return parse_game_settings(read_text_file(path, kMaxSettingsFileBytes, "the settings file"), path, std::move(base));
 }
 
 std::string default_settings_path(const std::string& assets) { return assets_dir(assets) + "/game.toml"; }

@@ -1,13 +1,13 @@
 #include "steadyhand/devices/haptic/timing_histogram.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 namespace sh {
 
 TimingHistogram::TimingHistogram(std::int64_t bin_ns, int bins) : bin_ns_(bin_ns) {
-  if (bin_ns <= 0 || bins <= 0) throw std::invalid_argument("TimingHistogram: bin width and count must be > 0");
+  if (bin_ns <= 0 || bins <= 0) throw InputError("TimingHistogram: bin width and count must be > 0");
   bins_.assign(static_cast<std::size_t>(bins) + 1, 0);  // + the overflow bin
 }
 

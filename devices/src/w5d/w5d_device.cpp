@@ -194,36 +194,27 @@ int W5dDevice::drain() noexcept {
   return stale;
 }
 
-bool W5dDevice::setup_request(std::span<const std::uint8_t> req, Cmd want, int timeout_ms, Reply& reply, std::string& why) {
+MaybeProblem W5dDevice::setup_request(std::span<const std::uint8_t> req, Cmd want, int timeout_ms, Reply& reply) {
+  const auto problem = [](std::string message) { return Problem{std::move(message), std::nullopt}; };
   drain();
   const UdpResult sr = sock_.send(req);
-  if (sr.status != UdpStatus::Ok) {
-    why = std::string("send: ") + std::strerror(sr.err);
-    return false;
-  }
+  if (sr.status != UdpStatus::Ok) return problem(std::string("send: ") + std::strerror(sr.err));
   const std::int64_t deadline = monotonic_ns() + timeout_ms * kMs;
   for (;;) {
     const UdpResult r = sock_.receive(rx_, deadline);
-    if (r.status == UdpStatus::Timeout) {
-      why = "no reply within " + std::to_string(timeout_ms) + " ms";
-      return false;
-    }
-    if (r.status != UdpStatus::Ok) {
-      why = r.status == UdpStatus::Refused ? "port unreachable (no device listening)" : std::strerror(r.err);
-      return false;
-    }
+    if (r.status == UdpStatus::Timeout) return problem("no reply within " + std::to_string(timeout_ms) + " ms");
+    if (r.status != UdpStatus::Ok)
+      return problem(r.status == UdpStatus::Refused ? "port unreachable (no device listening)" : std::strerror(r.err));
     reply.bytes = r.bytes;
     reply.header_error = decode_header(std::span(rx_.data(), std::min(r.bytes, rx_.size())), reply.header);
-    if (reply.header_error != DecodeError::None) {
-      why = std::string("malformed reply (") + decode_error_name(reply.header_error) + ", " + std::to_string(r.bytes) + " bytes)";
-      return false;
-    }
-    if (reply.header.cmd == static_cast<std::uint16_t>(want)) return true;
+    if (reply.header_error != DecodeError::None)
+      return problem(std::string("malformed reply (") + decode_error_name(reply.header_error) + ", " +
+                     std::to_string(r.bytes) + " bytes)");
+    if (reply.header.cmd == static_cast<std::uint16_t>(want)) return std::nullopt;
     if (reply.header.cmd == static_cast<std::uint16_t>(Cmd::Nack)) {
       NackCode c{};
       const bool ok = decode_nack(std::span(rx_.data(), r.bytes), c) == DecodeError::None;
-      why = ok ? "NACK code " + std::to_string(static_cast<int>(c)) : std::string("malformed NACK");
-      return false;
+      return problem(ok ? "NACK code " + std::to_string(static_cast<int>(c)) : std::string("malformed NACK"));
     }
     // Anything else is a late reply to an earlier request: keep waiting for ours.
   }
@@ -235,7 +226,9 @@ StatusPayload W5dDevice::setup_status(const char* when) {
   std::string why;
   for (int a = 0; a < cfg_.setup_attempts; ++a) {
     Reply r;
-    if (setup_request(std::span(req.data(), n), Cmd::StatusReply, cfg_.setup_timeout_ms, r, why)) {
+    if (MaybeProblem p = setup_request(std::span(req.data(), n), Cmd::StatusReply, cfg_.setup_timeout_ms, r)) {
+      why = std::move(p->message);
+    } else {
       StatusPayload st;
       const DecodeError e = decode_status(std::span(rx_.data(), r.bytes), st);
       if (e == DecodeError::None) return st;
@@ -251,7 +244,9 @@ void W5dDevice::setup_ack(std::span<const std::uint8_t> req, AckCode want, const
   std::string why;
   for (int a = 0; a < cfg_.setup_attempts; ++a) {
     Reply r;
-    if (setup_request(req, Cmd::Ack, cfg_.setup_timeout_ms, r, why)) {
+    if (MaybeProblem p = setup_request(req, Cmd::Ack, cfg_.setup_timeout_ms, r)) {
+      why = std::move(p->message);
+    } else {
       AckCode c{};
       const DecodeError e = decode_ack(std::span(rx_.data(), r.bytes), c);
       if (e == DecodeError::None && c == want) return;
@@ -270,7 +265,9 @@ void W5dDevice::setup_home() {
   std::string why;
   for (int a = 1; a <= cfg_.home_attempts; ++a) {
     Reply r;
-    if (setup_request(std::span(req.data(), n), Cmd::Ack, cfg_.home_timeout_ms, r, why)) {
+    if (MaybeProblem p = setup_request(std::span(req.data(), n), Cmd::Ack, cfg_.home_timeout_ms, r)) {
+      why = std::move(p->message);
+    } else {
       AckCode c{};
       const DecodeError e = decode_ack(std::span(rx_.data(), r.bytes), c);
       if (e == DecodeError::None && c == AckCode::Homed) {

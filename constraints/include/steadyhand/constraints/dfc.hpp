@@ -22,7 +22,7 @@ struct DfcModel {
   double zt_css = 3.0;     ///< f_C / σ_t0, mm: radius of the translational cone
   double zr_css = 0.2;     ///< τ_C / σ_r0, rad: radius of the rotational cone
 
-  /// Validates params (throws std::invalid_argument naming the key) and derives the constants.
+  /// Validates params (throws InputError naming the key) and derives the constants.
   /// FC6 uses θ = 0 whatever params.theta says.
   static DfcModel make(Method method, const DfcParams& params = {});
 };

@@ -1,5 +1,7 @@
 #pragma once
 /// Parameters of the frictional constraints (Table I of the paper) and their validation.
+#include "steadyhand/base/errors.hpp"
+
 #include <string>
 #include <string_view>
 
@@ -29,11 +31,11 @@ struct DfcParamField {
 /// Every field of DfcParams with its key (as in the parameters file) and unit, in a fixed order.
 const DfcParamField* dfc_param_fields(std::size_t* count) noexcept;
 
-/// Throws std::invalid_argument naming the key and value of the first out-of-range parameter:
+/// Throws InputError naming the key and value of the first out-of-range parameter:
 /// a negative or non-finite gain, zero stiffness, θ outside [0, π/2], a non-positive Δt.
 void validate(const DfcParams& p);
 
-/// Like validate, but returns the message instead ("" when valid).
-std::string validation_error(const DfcParams& p);
+/// Like validate, but returns the problem instead (nullopt when valid).
+MaybeProblem validation_error(const DfcParams& p);
 
 }  // namespace sh

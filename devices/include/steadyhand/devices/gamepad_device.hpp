@@ -44,7 +44,7 @@ struct GamepadMapping {
   double max_dt_s = 0.1;                ///< a longer frame is integrated as this long, s, > 0
 };
 
-/// Throws std::invalid_argument naming the first setting out of its range.
+/// Throws InputError naming the first setting out of its range.
 void validate(const GamepadMapping& m);
 
 /// The controller's state, normalised: sticks [−1, 1], triggers [0, 1].
@@ -69,7 +69,7 @@ HandTwist gamepad_twist(const GamepadMapping& m, const ViewFrame& view, const Qu
 class GamepadDevice final : public InteractiveDevice {
  public:
   /// Initialises SDL's game-controller subsystem and opens the first controller. Throws
-  /// std::invalid_argument with a one-line message when none is connected (or the mapping is
+  /// InputError with a one-line message when none is connected (or the mapping is
   /// invalid), std::runtime_error when SDL cannot initialise it.
   GamepadDevice(const GamepadMapping& m, const ViewFrame& view, const Pose& home);
   ~GamepadDevice() override;

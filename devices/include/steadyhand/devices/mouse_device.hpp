@@ -37,7 +37,7 @@ struct MouseMapping {
   double depth_step_mm = 2.0;   ///< per PageUp/PageDown press, mm
 };
 
-/// Throws std::invalid_argument naming the first scale that is not finite and positive.
+/// Throws InputError naming the first scale that is not finite and positive.
 void validate(const MouseMapping& m);
 
 /// The mapping as a small state machine (it remembers shift and the left button).
@@ -65,7 +65,7 @@ class MouseMapper {
 /// actuated DOF. feed() on the main thread; exchange() (haptic thread) returns the latest hand.
 class MouseDevice final : public InteractiveDevice {
  public:
-  /// Throws std::invalid_argument for an invalid mapping.
+  /// Throws InputError for an invalid mapping.
   MouseDevice(const MouseMapping& m, const ViewFrame& view, const Pose& home);
 
   DeviceCapabilities capabilities() const noexcept override;

@@ -62,7 +62,7 @@ struct ParticipantParams {
   Vec3 view_axis = Vec3::UnitY();        ///< the virtual camera's viewing direction (world), normalised on use
 };
 
-/// Throws std::invalid_argument naming the first parameter outside its documented range.
+/// Throws InputError naming the first parameter outside its documented range.
 void validate(const ParticipantParams& p);
 
 /// A uniform interval [lo, hi] of one parameter (lo == hi: a fixed value).
@@ -99,7 +99,7 @@ struct ParticipantPopulation {
   /// Participant `index` of this population for `seed`: deterministic, within every range.
   ParticipantParams sample(std::uint64_t seed, std::uint64_t index) const noexcept;
 
-  /// Throws std::invalid_argument when a range is reversed or leaves the documented range.
+  /// Throws InputError when a range is reversed or leaves the documented range.
   void validate() const;
 };
 
@@ -118,7 +118,7 @@ struct Percept {
 
 class ScriptedParticipant {
  public:
-  /// Validates `params` (std::invalid_argument) and preallocates the delay line for a tick of
+  /// Validates `params` (InputError) and preallocates the delay line for a tick of
   /// `dt` seconds. `seed` drives tremor phases, depth noise and attention switches.
   ScriptedParticipant(const ParticipantParams& params, std::uint64_t seed, double dt = 0.001);
 

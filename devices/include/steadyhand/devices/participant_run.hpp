@@ -21,7 +21,7 @@ struct ParticipantRunResult {
 };
 
 /// Runs `config` (its input forced to InputKind::HandTarget) with a participant of `params` and
-/// `seed` until it completes or times out (config.rules.timeout_s). Throws std::invalid_argument
+/// `seed` until it completes or times out (config.rules.timeout_s). Throws InputError
 /// for an invalid configuration or parameters.
 ParticipantRunResult run_participant(SessionConfig config, const ParticipantParams& params, std::uint64_t seed);
 

@@ -35,7 +35,7 @@ struct SpnavMapping {
   double max_dt_s = 0.1;           ///< a longer frame is integrated as this long, s, > 0
 };
 
-/// Throws std::invalid_argument naming the first setting out of range.
+/// Throws InputError naming the first setting out of range.
 void validate(const SpnavMapping& m);
 
 /// One motion report: x, y, z, rx, ry, rz counts.
@@ -50,7 +50,7 @@ inline constexpr const char* kNoSpacenavd = "no spacenavd: install and start spa
 /// name "spacenav", InputKind::HandTarget, 6 sensed and 0 actuated DOF.
 class SpacenavDevice final : public InteractiveDevice {
  public:
-  /// Connects to spacenavd (spnav_open). Throws std::invalid_argument with kNoSpacenavd when it
+  /// Connects to spacenavd (spnav_open). Throws InputError with kNoSpacenavd when it
   /// is not running, or when another SpacenavDevice is open; or for an invalid mapping.
   SpacenavDevice(const SpnavMapping& m, const ViewFrame& view, const Pose& home);
   ~SpacenavDevice() override;

@@ -51,7 +51,7 @@ struct CollisionQueryStats {
 /// queries). Not thread-safe; one instance per session.
 class RingWireCollider {
  public:
-  /// Builds the Bullet shapes. Throws std::invalid_argument for invalid settings.
+  /// Builds the Bullet shapes. Throws InputError for invalid settings.
   RingWireCollider(const CollisionSettings& settings, std::span<const Vec3> centreline);
   ~RingWireCollider();
   RingWireCollider(const RingWireCollider&) = delete;

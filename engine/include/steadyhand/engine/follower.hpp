@@ -20,7 +20,7 @@ struct FollowerSettings {
   double noise_mm = 0.6;           ///< amplitude of the smoothed random part of the wobble, mm
 };
 
-/// Throws std::invalid_argument naming the first setting out of range.
+/// Throws InputError naming the first setting out of range.
 void validate(const FollowerSettings& s);
 
 class PathFollower {

@@ -32,7 +32,7 @@ namespace sh {
 
 class Pathway {
  public:
-  /// Validates spec (std::invalid_argument with pathway_spec_error's message when invalid),
+  /// Validates spec (InputError with pathway_spec_error's message when invalid),
   /// preallocates everything and samples the rest-pose centreline.
   explicit Pathway(PathwaySpec spec);
 

@@ -19,6 +19,7 @@
 /// Numbers may be written as TOML integers or floats; inf and nan are rejected.
 /// Errors are sh::InputError with one line "FILE:LINE: key: problem" (a missing required key is
 /// reported at line 1, where the top-level table starts).
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/constraints/types.hpp"
 #include "steadyhand/engine/walk.hpp"
 
@@ -56,7 +57,7 @@ PathwaySpec parse_pathway_spec(const std::string& text, const std::string& name)
 /// "<assets_dir>/pathways/0N.toml" for N in 1…kBuiltinPathwayCount; InputError otherwise.
 std::string builtin_pathway_path(int n, const std::string& assets_dir);
 
-/// A non-empty message saying what is wrong with spec (same rules as the file), or "" if valid.
-std::string pathway_spec_error(const PathwaySpec& spec);
+/// What is wrong with spec (same rules as the file), or nullopt if valid.
+MaybeProblem pathway_spec_error(const PathwaySpec& spec);
 
 }  // namespace sh

@@ -102,7 +102,7 @@ struct TickOutput {
 
 class Session {
  public:
-  /// Validates the configuration (std::invalid_argument / InputError naming the problem) and
+  /// Validates the configuration (InputError naming the problem) and
   /// builds the pathway, the constraint and the Bullet world.
   explicit Session(SessionConfig config);
 

@@ -21,7 +21,7 @@ struct HandleSettings {
   double rot_coupling_damping = 2.5;      ///< hand–tool rotational damper, N·mm·s/rad, ≥ 0
 };
 
-/// Throws std::invalid_argument naming the first setting out of range, or whose combination with
+/// Throws InputError naming the first setting out of range, or whose combination with
 /// dt = 1 ms would make the explicit integration unstable (ω_n·dt ≥ 0.5 or damping·dt/mass ≥ 0.5).
 void validate(const HandleSettings& s, double dt = 0.001);
 

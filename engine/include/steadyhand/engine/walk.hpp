@@ -42,7 +42,7 @@ struct WalkState {
 class BoundedWalk {
  public:
   /// Starts every point at rest with a direction uniform on the sphere. Throws
-  /// std::invalid_argument for a negative or non-finite parameter or no points.
+  /// InputError for a negative or non-finite parameter or no points.
   BoundedWalk(std::span<const Vec3> rest, const WalkParams& params);
 
   /// Advances every point by dt seconds (dt ≥ 0; ≤ bound_mm/speed_mm_s keeps a reflection within

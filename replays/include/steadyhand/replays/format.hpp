@@ -4,6 +4,7 @@
 /// inputs with keyframes, and an optional footer. Every integer is little-endian.
 /// This file holds the byte layout and the encoding of one chunk; replay_header.hpp holds the
 /// configuration JSON, replay_reader.hpp / replay_writer.hpp read and write whole files.
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/engine/session.hpp"
 #include "steadyhand/engine/tick_record.hpp"
 
@@ -86,22 +87,22 @@ std::string encode_file_header(std::string_view program_version, std::uint32_t c
                                std::uint32_t config_crc);
 
 /// Parses and checks the fixed header (magic, version, size, header CRC, config length cap).
-/// Returns "" and fills `h` when valid, else the problem (without file name or offset).
-std::string decode_file_header(std::string_view bytes, ReplayFileHeader& h);
+/// Returns nullopt and fills `h` when valid, else the problem (without file name or offset).
+MaybeProblem decode_file_header(std::string_view bytes, ReplayFileHeader& h);
 
 /// One chunk (header + compressed payload) holding `records` (consecutive ticks starting at
 /// records[0].tick), with a keyframe at every tick where (tick + 1) % keyframe_interval == 0 and
-/// at the last one. `zstd_level` as for ZSTD_compress. Throws std::invalid_argument on bad input.
+/// at the last one. `zstd_level` as for ZSTD_compress. Throws InputError on bad input.
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level);
 
 /// The footer bytes.
 std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, std::uint64_t final_hash);
 
-/// Parses and checks a 40-byte chunk header. "" when valid, else the problem.
-std::string decode_chunk_header(std::string_view bytes, ReplayChunkHeader& h);
-/// Parses and checks a 40-byte footer. "" when valid, else the problem.
-std::string decode_footer(std::string_view bytes, ReplayFooter& f);
+/// Parses and checks a 40-byte chunk header. nullopt when valid, else the problem.
+MaybeProblem decode_chunk_header(std::string_view bytes, ReplayChunkHeader& h);
+/// Parses and checks a 40-byte footer. nullopt when valid, else the problem.
+MaybeProblem decode_footer(std::string_view bytes, ReplayFooter& f);
 
 /// A decoded chunk.
 struct DecodedChunk {
@@ -110,8 +111,8 @@ struct DecodedChunk {
 };
 
 /// Checks the payload CRC, decompresses and decodes `payload` (compressed_length bytes) of the
-/// chunk with header `h` into `out` (reusing its storage). "" when valid, else the problem.
+/// chunk with header `h` into `out` (reusing its storage). nullopt when valid, else the problem.
 /// Rejects a non-finite pose, an unknown command or method, keyframes out of order.
-std::string decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out);
+MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out);
 
 }  // namespace sh

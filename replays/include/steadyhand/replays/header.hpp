@@ -2,6 +2,7 @@
 /// The configuration block of a replay file: everything needed to re-simulate the session
 /// (the full SessionConfig), plus what recorded it. Stored as JSON (exact round trip of every
 /// double) right after the fixed header; see replays/FORMAT.md for the keys.
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/engine/session.hpp"
 
 #include <cstdint>
@@ -29,8 +30,8 @@ struct ReplayHeader {
 std::string replay_header_json(const ReplayHeader& h);
 
 /// Parses the configuration JSON. Every key is required, unknown keys are rejected, and the
-/// session configuration must be one Session accepts. Returns "" and fills `out` when valid, else
-/// the problem (one line, without the file name).
-std::string parse_replay_header_json(std::string_view text, ReplayHeader& out);
+/// session configuration must be one Session accepts. Returns nullopt and fills `out` when valid,
+/// else the problem (one line, without the file name).
+MaybeProblem parse_replay_header_json(std::string_view text, ReplayHeader& out);
 
 }  // namespace sh

@@ -5,6 +5,7 @@
 /// bounded by one chunk (kReplayMaxTicksPerChunk ticks) whatever the file says.
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
+#include "steadyhand/base/file_io.hpp"
 
 #include <cstdint>
 #include <string>
@@ -40,9 +41,11 @@ struct ReplayTail {
   std::uint64_t problem_offset = 0;
 };
 
-/// Reads the whole file into memory. Throws InputError ("FILE: problem") when it cannot, or when
-/// it is larger than 2 GiB.
-std::string read_file_bytes(const std::string& path);
+/// The whole replay file at `path` in memory (read_text_file with the data-file cap). Throws
+/// InputError ("FILE: problem") when it cannot, or when it is larger than 2 GiB.
+inline std::string read_file_bytes(const std::string& path) {
+  return read_text_file(path, kMaxDataFileBytes, "the replay");
+}
 
 class ReplayReader {
  public:
@@ -71,7 +74,7 @@ class ReplayReader {
   std::string tail_message() const;
 
  private:
-  void stop(std::uint64_t at, std::string problem);
+  void stop(std::uint64_t at, Problem problem);
 
   std::string_view bytes_;
   std::string name_;

@@ -21,6 +21,7 @@
 /// Threads: exchange(), fault_message() and stats() from the one thread that runs the haptic
 /// loop; stop() on that thread or once it no longer calls exchange(). exchange() never throws,
 /// locks or allocates (fixed buffers; the fault message is formatted into a member array).
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/device.hpp"
 #include "steadyhand/devices/w5d/udp_socket.hpp"
 #include "steadyhand/devices/w5d/protocol.hpp"
@@ -148,8 +149,8 @@ class W5dDevice final : public Device {
   };
   void log(const std::string& line) const;
   /// Set-up: drain, send `req`, wait up to timeout_ms for a reply of `want` (skipping others);
-  /// a NACK ends the wait. False with `why` on failure.
-  bool setup_request(std::span<const std::uint8_t> req, w5d::Cmd want, int timeout_ms, Reply& reply, std::string& why);
+  /// a NACK ends the wait. nullopt with the reply in `reply`, else what went wrong.
+  MaybeProblem setup_request(std::span<const std::uint8_t> req, w5d::Cmd want, int timeout_ms, Reply& reply);
   w5d::StatusPayload setup_status(const char* when);
   void setup_home();
   void setup_ack(std::span<const std::uint8_t> req, w5d::AckCode want, const char* what);

@@ -1,0 +1,41 @@
+#include "steadyhand/base/file_io.hpp"
+
+#include "steadyhand/base/errors.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+namespace sh {
+
+namespace {
+
+// "2 GiB", "64 MiB", or the byte count when it is not a whole number of either.
+std::string size_text(std::size_t bytes) {
+  if (bytes % (std::size_t{1} << 30) == 0) return std::to_string(bytes >> 30) + " GiB";
+  if (bytes % (std::size_t{1} << 20) == 0) return std::to_string(bytes >> 20) + " MiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+struct FileCloser {
+  void operator()(std::FILE* f) const noexcept { std::fclose(f); }
+};
+
+}  // namespace
+
+std::string read_text_file(const std::string& path, std::size_t max_bytes, std::string_view what) {
+  const std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+  if (!f) throw InputError(path, "cannot open " + std::string(what) + " (" + std::strerror(errno) + ")");
+  std::string s;
+  char buf[1 << 16];
+  while (const std::size_t n = std::fread(buf, 1, sizeof buf, f.get())) {
+    if (s.size() + n > max_bytes)
+      throw InputError(path, "larger than " + size_text(max_bytes) + ": too large for " + std::string(what));
+    s.append(buf, n);
+  }
+  if (std::ferror(f.get()) != 0) throw InputError(path, "cannot read " + std::string(what) + " (" + std::strerror(errno) + ")");
+  return s;
+}
+
+}  // namespace sh
