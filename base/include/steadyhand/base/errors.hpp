@@ -40,19 +40,13 @@ class InputError : public std::runtime_error {
 
   /// "FILE:LINE: problem".
   static InputError at_line(std::string file, std::uint64_t line, std::string problem) {
-    InputError e(file + ":" + std::to_string(line) + ": " + problem);
-    e.file_ = std::move(file);
-    e.line_ = line;
-    e.problem_ = std::move(problem);
-    return e;
+    std::string what = file + ":" + std::to_string(line) + ": " + problem;
+    return InputError(std::move(what), std::move(file), line, std::nullopt, std::move(problem));
   }
   /// "FILE: offset N: problem".
   static InputError at_offset(std::string file, std::uint64_t offset, std::string problem) {
-    InputError e(file + ": offset " + std::to_string(offset) + ": " + problem);
-    e.file_ = std::move(file);
-    e.offset_ = offset;
-    e.problem_ = std::move(problem);
-    return e;
+    std::string what = file + ": offset " + std::to_string(offset) + ": " + problem;
+    return InputError(std::move(what), std::move(file), std::nullopt, offset, std::move(problem));
   }
 
   /// The file ("" for an option or setting).
@@ -65,6 +59,10 @@ class InputError : public std::runtime_error {
   const std::string& problem() const noexcept { return problem_; }
 
  private:
+  InputError(const std::string& what, std::string file, std::optional<std::uint64_t> line,
+             std::optional<std::uint64_t> offset, std::string problem)
+      : std::runtime_error(what), file_(std::move(file)), line_(line), offset_(offset), problem_(std::move(problem)) {}
+
   std::string file_;
   std::optional<std::uint64_t> line_;
   std::optional<std::uint64_t> offset_;

@@ -1,0 +1,51 @@
+// read_text_file: the bytes as they are, and one-line errors naming the file.
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace sh {
+namespace {
+
+std::string temp_file(const std::string& name, const std::string& bytes) {
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+TEST(ReadTextFile, ReturnsTheBytesUnchangedIncludingNulAndCarriageReturn) {
+  const std::string bytes("a\r\nb\0c", 6);
+  const std::string path = temp_file("steadyhand_read_text_file_bytes", bytes);
+  EXPECT_EQ(read_text_file(path, 1024), bytes);
+  std::remove(path.c_str());
+}
+
+TEST(ReadTextFile, AMissingFileIsNamedWithTheReason) {
+  try {
+    read_text_file("/nonexistent/x.csv", 1024, "the input file");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/x.csv: cannot open the input file (No such file or directory)");
+    EXPECT_EQ(e.file(), "/nonexistent/x.csv");
+  }
+}
+
+TEST(ReadTextFile, AFileOverTheCapIsRefused) {
+  const std::string path = temp_file("steadyhand_read_text_file_cap", std::string(5000, 'x'));
+  EXPECT_EQ(read_text_file(path, 5000).size(), 5000u);
+  try {
+    read_text_file(path, 4096, "the replay");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": larger than 4096 bytes: too large for the replay");
+  }
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace sh
