@@ -3,6 +3,7 @@
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
 
 #include <toml++/toml.h>
@@ -84,11 +85,7 @@ Setter mapping(Mapping GameSettings::*map, double Mapping::*m, const char* unit)
     if (!d) throw InputError(std::string("must be a number (") + unit + ")");
     Mapping trial = g.*map;
     trial.*m = *d;
-    try {
-      validate(trial);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
+    validate(trial);  // InputError with the problem alone
     g.*map = trial;
   };
 }
@@ -218,11 +215,7 @@ void set_game_setting(GameSettings& g, std::string_view key, const SettingValue&
 }
 
 GameSettings load_game_settings(const std::string& path, GameSettings base) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the settings file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_game_settings(ss.str(), path, std::move(base));
+  return parse_game_settings(read_text_file(path, kMaxSettingsFileBytes, "the settings file"), path, std::move(base));
 }
 
 std::string default_settings_path(const std::string& assets) { return assets_dir(assets) + "/game.toml"; }

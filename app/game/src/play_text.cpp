@@ -1,20 +1,12 @@
 #include "steadyhand/game/play_text.hpp"
 
+#include "steadyhand/base/number_format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 namespace sh {
-
-namespace {
-
-std::string fmt(const char* f, double v) {
-  char b[96];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
-}  // namespace
 
 std::string hud_status(GameState state, bool paused) {
   if (paused) return "PAUSED";
