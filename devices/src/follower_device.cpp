@@ -8,12 +8,7 @@ FollowerDevice::FollowerDevice(const Session& session, const FollowerSettings& s
 }
 
 DeviceCapabilities FollowerDevice::capabilities() const noexcept {
-  DeviceCapabilities c;
-  c.name = "follower";
-  c.input = InputKind::ToolPose;
-  c.sensed_dof = 6;
-  c.actuated_dof = 0;
-  return c;
+  return {.name = "follower", .input = InputKind::ToolPose};  // 6 DOF sensed, none actuated
 }
 
 DeviceSample FollowerDevice::exchange(const Wrench& wrench) noexcept {

@@ -87,12 +87,7 @@ void GamepadDevice::close() noexcept {
 }
 
 DeviceCapabilities GamepadDevice::capabilities() const noexcept {
-  DeviceCapabilities c;
-  c.name = "gamepad";
-  c.input = InputKind::HandTarget;
-  c.sensed_dof = 6;
-  c.actuated_dof = 0;
-  return c;
+  return {.name = "gamepad", .input = InputKind::HandTarget};  // 6 DOF sensed, none actuated
 }
 
 const char* GamepadDevice::fault_message() const noexcept {

@@ -66,12 +66,7 @@ MouseDevice::MouseDevice(const MouseMapping& m, const ViewFrame& view, const Pos
     : InteractiveDevice(home), mapper_((validate(m), m), view, home) {}
 
 DeviceCapabilities MouseDevice::capabilities() const noexcept {
-  DeviceCapabilities c;
-  c.name = "mouse";
-  c.input = InputKind::HandTarget;
-  c.sensed_dof = 6;
-  c.actuated_dof = 0;
-  return c;
+  return {.name = "mouse", .input = InputKind::HandTarget};  // 6 DOF sensed, none actuated
 }
 
 void MouseDevice::feed(const SDL_Event& e) noexcept { feed(to_input_event(e)); }

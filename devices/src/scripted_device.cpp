@@ -6,12 +6,7 @@ ScriptedDevice::ScriptedDevice(const Session& session, const ParticipantParams& 
     : session_(session), participant_(params, seed, session.model().params.dt), dt_(session.model().params.dt) {}
 
 DeviceCapabilities ScriptedDevice::capabilities() const noexcept {
-  DeviceCapabilities c;
-  c.name = "scripted";
-  c.input = InputKind::HandTarget;
-  c.sensed_dof = 6;
-  c.actuated_dof = 0;
-  return c;
+  return {.name = "scripted", .input = InputKind::HandTarget};  // 6 DOF sensed, none actuated
 }
 
 DeviceSample ScriptedDevice::exchange(const Wrench& /*wrench*/) noexcept {

@@ -52,12 +52,7 @@ SpacenavDevice::~SpacenavDevice() {
 }
 
 DeviceCapabilities SpacenavDevice::capabilities() const noexcept {
-  DeviceCapabilities c;
-  c.name = "spacenav";
-  c.input = InputKind::HandTarget;
-  c.sensed_dof = 6;
-  c.actuated_dof = 0;
-  return c;
+  return {.name = "spacenav", .input = InputKind::HandTarget};  // 6 DOF sensed, none actuated
 }
 
 const char* SpacenavDevice::fault_message() const noexcept {

@@ -4,6 +4,7 @@
 #include "steadyhand/base/errors.hpp"
 
 #include <SDL.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -84,12 +85,7 @@ TEST(GamepadTwist, RightStickTiltsLikeTheMouseRightDrag) {
 TEST(GamepadMapping, RejectsOutOfRangeSettingsNamingThem) {
   GamepadMapping m;
   m.dead_zone = 0.95;
-  try {
-    validate(m);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("dead_zone"), std::string::npos);
-  }
+  EXPECT_THAT([&] { validate(m); }, ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("dead_zone")));
 }
 
 // SDL's virtual joystick, typed as a game controller, stands in for a physical pad.

@@ -9,6 +9,7 @@
 #include "devices/haptic/haptic_test_support.hpp"
 
 #include <SDL.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -150,12 +151,7 @@ TEST_F(MouseFixture, LeftButtonIsThePrimaryButton) {
 TEST(MouseMapping, RejectsANonPositiveScaleNamingIt) {
   MouseMapping m;
   m.rad_per_px = 0;
-  try {
-    validate(m);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("rad_per_px"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { validate(m); }, ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("rad_per_px")));
 }
 
 TEST(MouseDevice, ExchangeReturnsWhatFeedLastProduced) {

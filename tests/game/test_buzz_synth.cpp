@@ -1,6 +1,7 @@
 // The synthesised buzz: silence out of contact, bounded amplitude, click-free envelope, the set
 // fundamental, intensity → louder and brighter, determinism, no allocation while rendering.
 #include "steadyhand/game/buzz_synth.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "support/alloc_counter.hpp"
 
@@ -244,7 +245,7 @@ TEST(BuzzSynth, RejectsOutOfRangeSettingsNamingTheFieldAndValue) {
   auto message = [](double rate, double f, double volume) {
     try {
       BuzzSynth s(rate, f, volume);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("(no exception)");

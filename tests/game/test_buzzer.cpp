@@ -2,6 +2,7 @@
 // goes to a file) the buzz sounds while in contact and goes silent after; without a usable driver
 // it opens "unavailable" with a reason instead of throwing; SDL's audio subsystem is balanced.
 #include "steadyhand/game/buzzer.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "support/alloc_counter.hpp"
 
@@ -53,7 +54,7 @@ class ScopedEnv {
 std::string open_error(const BuzzerSettings& s) {
   try {
     Buzzer::open(s);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "(no exception)";

@@ -1,5 +1,6 @@
 // The game flow without a window: menu → countdown → run → results → restart, pause, help, blind.
 #include "steadyhand/game/game_flow.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <gtest/gtest.h>
 
@@ -117,9 +118,9 @@ TEST(GameFlow, HelpTogglesAnywhereAndQuitEndsFromAnyState) {
 }
 
 TEST(GameFlow, BadSettingsAreRejected) {
-  EXPECT_THROW(GameFlow(GameFlowSettings{-1.0, 6, 1}), std::invalid_argument);
-  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 0, 1}), std::invalid_argument);
-  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 6, 1, 0}), std::invalid_argument);
+  EXPECT_THROW(GameFlow(GameFlowSettings{-1.0, 6, 1}), InputError);
+  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 0, 1}), InputError);
+  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 6, 1, 0}), InputError);
 }
 
 TEST(GameFlow, MenuCyclesDevicesBothWaysAndKeepsThemForTheRun) {

@@ -1,5 +1,6 @@
 // ANOVA and Tukey's HSD against published table values and known results.
 #include "steadyhand/study/stats.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <gtest/gtest.h>
 
@@ -82,9 +83,9 @@ TEST(Stats, TukeyHsdOfTheKnownExample) {
 }
 
 TEST(Stats, AnovaRejectsDegenerateInput) {
-  EXPECT_THROW(one_way_anova({{1, 2, 3}}), std::invalid_argument);
-  EXPECT_THROW(one_way_anova({{1}, {2}}), std::invalid_argument);
-  EXPECT_THROW(one_way_anova({{1, 2}, {}}), std::invalid_argument);
+  EXPECT_THROW(one_way_anova({{1, 2, 3}}), InputError);
+  EXPECT_THROW(one_way_anova({{1}, {2}}), InputError);
+  EXPECT_THROW(one_way_anova({{1, 2}, {}}), InputError);
 }
 
 TEST(BoxStats, TukeyBoxQuartilesWhiskersAndOutliers) {

@@ -145,9 +145,6 @@ int run_cli(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "steadyhand: error: %s\n", e.what());
     return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "steadyhand: error: %s\n", e.what());
-    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "steadyhand: internal error: %s\n", e.what());
     return 1;

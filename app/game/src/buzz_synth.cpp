@@ -1,4 +1,5 @@
 #include "steadyhand/game/buzz_synth.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/base/number_format.hpp"
 
@@ -40,7 +41,7 @@ double clamp_intensity(double i) noexcept {
 }
 
 [[noreturn]] void invalid(const char* field, double value, const std::string& problem) {
-  throw std::invalid_argument(std::string("buzz ") + field + " " + format_double(value) + " " +
+  throw InputError(std::string("buzz ") + field + " " + format_double(value) + " " +
                               problem);
 }
 

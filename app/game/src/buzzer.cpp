@@ -1,4 +1,5 @@
 #include "steadyhand/game/buzzer.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/base/number_format.hpp"
 
@@ -20,7 +21,7 @@ std::string sdl_error() {
 
 void BuzzerSettings::validate() const {
   auto fail = [](const char* field, double v, const char* range) {
-    throw std::invalid_argument(std::string("buzzer ") + field + " " + format_double(v) +
+    throw InputError(std::string("buzzer ") + field + " " + format_double(v) +
                                 " is outside " + range);
   };
   if (!(volume >= 0.0 && volume <= 1.0)) fail("volume", volume, "[0, 1]");

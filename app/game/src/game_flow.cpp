@@ -1,4 +1,5 @@
 #include "steadyhand/game/game_flow.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/engine/rng.hpp"
 
@@ -19,9 +20,9 @@ const char* game_state_name(GameState s) noexcept {
 }
 
 GameFlow::GameFlow(const GameFlowSettings& s, const GameSelection& initial) : s_(s), sel_(initial) {
-  if (!(s.countdown_s >= 0) || !std::isfinite(s.countdown_s)) throw std::invalid_argument("countdown: must be >= 0 s");
-  if (s.pathway_count < 1) throw std::invalid_argument("pathway_count: must be >= 1");
-  if (s.device_count < 1) throw std::invalid_argument("device_count: must be >= 1");
+  if (!(s.countdown_s >= 0) || !std::isfinite(s.countdown_s)) throw InputError("countdown: must be >= 0 s");
+  if (s.pathway_count < 1) throw InputError("pathway_count: must be >= 1");
+  if (s.device_count < 1) throw InputError("device_count: must be >= 1");
   if (sel_.pathway < 1 || sel_.pathway > s.pathway_count) sel_.pathway = 1;
   if (sel_.device < 0 || sel_.device >= s.device_count) sel_.device = 0;
   run_method_ = sel_.method;

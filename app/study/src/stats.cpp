@@ -1,4 +1,5 @@
 #include "steadyhand/study/stats.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -165,12 +166,12 @@ Anova one_way_anova(const std::vector<std::vector<double>>& groups) {
   std::size_t n = 0;
   double grand = 0.0;
   for (const auto& g : groups) {
-    if (g.empty()) throw std::invalid_argument("one_way_anova: an empty group");
+    if (g.empty()) throw InputError("one_way_anova: an empty group");
     n += g.size();
     for (double v : g) grand += v;
   }
   const std::size_t k = groups.size();
-  if (k < 2 || n <= k) throw std::invalid_argument("one_way_anova: needs >= 2 groups and more values than groups");
+  if (k < 2 || n <= k) throw InputError("one_way_anova: needs >= 2 groups and more values than groups");
   grand /= static_cast<double>(n);
   double ssb = 0.0, ssw = 0.0;
   for (const auto& g : groups) {

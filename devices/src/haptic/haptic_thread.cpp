@@ -1,4 +1,5 @@
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/devices/haptic/monotonic_clock.hpp"
 
@@ -30,19 +31,19 @@ HapticThread::HapticThread(std::unique_ptr<Session> session, Device& device, Hap
       caps_(device.capabilities()),
       s_(settings),
       period_ns_(0) {
-  if (!session_) throw std::invalid_argument("HapticThread: no session");
+  if (!session_) throw InputError("HapticThread: no session");
   if (caps_.input != session_->config().input)
-    throw std::invalid_argument(std::string("HapticThread: device '") + caps_.name + "' gives " +
+    throw InputError(std::string("HapticThread: device '") + caps_.name + "' gives " +
                                 input_kind_name(caps_.input) + " input but the session expects " +
                                 input_kind_name(session_->config().input));
   period_ns_ = s_.period_ns > 0 ? s_.period_ns : std::llround(session_->model().params.dt * 1e9);
-  if (period_ns_ <= 0) throw std::invalid_argument("HapticThread: the period must be > 0");
+  if (period_ns_ <= 0) throw InputError("HapticThread: the period must be > 0");
   if (s_.spin_ns < 0 || s_.spin_ns >= period_ns_)
-    throw std::invalid_argument("HapticThread: spin_ns must be in [0, period)");
-  if (s_.compute_budget_ns <= 0) throw std::invalid_argument("HapticThread: compute_budget_ns must be > 0");
-  if (s_.recovery_ticks < 0) throw std::invalid_argument("HapticThread: recovery_ticks must be >= 0");
+    throw InputError("HapticThread: spin_ns must be in [0, period)");
+  if (s_.compute_budget_ns <= 0) throw InputError("HapticThread: compute_budget_ns must be > 0");
+  if (s_.recovery_ticks < 0) throw InputError("HapticThread: recovery_ticks must be >= 0");
   if (s_.fifo && (s_.fifo_priority < 1 || s_.fifo_priority > 99))
-    throw std::invalid_argument("HapticThread: fifo_priority must be in 1..99");
+    throw InputError("HapticThread: fifo_priority must be in 1..99");
   tick_ = std::make_unique<HapticTick>(*session_, device_, s_.compute_budget_ns, s_.recovery_ticks);
   timing_ = std::make_unique<LoopTiming>();
   snap_ = std::make_unique<TripleBuffer<HapticSnapshot>>();

@@ -3,6 +3,7 @@
 // records them. Timing assertions are loose (CI machines are noisy); the targets are measured by
 // `steadyhand bench-loop`.
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/haptic/record_queue_sink.hpp"
 
 #include "haptic_test_support.hpp"
@@ -257,7 +258,7 @@ TEST(HapticThread, TheSnapshotIsConsistentWhileTheLoopRuns) {
 TEST(HapticThread, RefusesADeviceWhoseInputKindDiffersFromTheSession) {
   auto s = std::make_unique<Session>(haptic_config(Method::DFC6, InputKind::HandTarget));
   TestDevice d(*s);  // declares ToolPose
-  EXPECT_THROW(HapticThread(std::move(s), d), std::invalid_argument);
+  EXPECT_THROW(HapticThread(std::move(s), d), InputError);
 }
 
 TEST(HapticThread, ReportsTheSchedulingItGot) {

@@ -311,35 +311,30 @@ void expect_survives(const W5dEmulatorFaults& f, DeviceFault expected, int ticks
   EXPECT_STREQ(dev.fault_message(), "");
 }
 
-TEST(W5dClient, SurvivesDroppedReplies) {
-  W5dEmulatorFaults f;
-  f.drop_every = 40;
-  expect_survives(f, DeviceFault::Timeout, 400, 10);
+// Each fault kind at a steady rate: the fault flagged at least min_flagged times over `ticks`.
+struct SteadyFault {
+  const char* name;
+  W5dEmulatorFaults faults;
+  DeviceFault expected;
+  int ticks;
+  int min_flagged;
+};
+
+class W5dClientSurvives : public ::testing::TestWithParam<SteadyFault> {};
+
+TEST_P(W5dClientSurvives, FlagsEachFaultZeroesTheForceAndRecovers) {
+  const SteadyFault& c = GetParam();
+  expect_survives(c.faults, c.expected, c.ticks, c.min_flagged);
 }
 
-TEST(W5dClient, SurvivesRandomlyDroppedReplies) {
-  W5dEmulatorFaults f;
-  f.drop_probability = 0.02;
-  expect_survives(f, DeviceFault::Timeout, 500, 3);
-}
-
-TEST(W5dClient, SurvivesNacks) {
-  W5dEmulatorFaults f;
-  f.nack_every = 25;
-  expect_survives(f, DeviceFault::Nack, 400, 16);
-}
-
-TEST(W5dClient, SurvivesWrongSizeReplies) {
-  W5dEmulatorFaults f;
-  f.wrong_size_every = 30;
-  expect_survives(f, DeviceFault::BadPacket, 300, 10);
-}
-
-TEST(W5dClient, SurvivesWrongCommandReplies) {
-  W5dEmulatorFaults f;
-  f.wrong_cmd_every = 30;
-  expect_survives(f, DeviceFault::BadPacket, 300, 10);
-}
+INSTANTIATE_TEST_SUITE_P(
+    W5dClient, W5dClientSurvives,
+    ::testing::Values(SteadyFault{"DroppedReplies", {.drop_every = 40}, DeviceFault::Timeout, 400, 10},
+                      SteadyFault{"RandomlyDroppedReplies", {.drop_probability = 0.02}, DeviceFault::Timeout, 500, 3},
+                      SteadyFault{"Nacks", {.nack_every = 25}, DeviceFault::Nack, 400, 16},
+                      SteadyFault{"WrongSizeReplies", {.wrong_size_every = 30}, DeviceFault::BadPacket, 300, 10},
+                      SteadyFault{"WrongCommandReplies", {.wrong_cmd_every = 30}, DeviceFault::BadPacket, 300, 10}),
+    [](const ::testing::TestParamInfo<SteadyFault>& i) { return std::string(i.param.name); });
 
 TEST(W5dClient, LateRepliesAreNeverTakenForTheCurrentOne) {
   W5dEmulator emu(emulator_config());

@@ -41,7 +41,7 @@ struct Anova {
 };
 
 /// One-way ANOVA over groups (each with ≥ 1 value; ≥ 2 groups; more values than groups).
-/// Throws std::invalid_argument otherwise.
+/// Throws InputError otherwise.
 Anova one_way_anova(const std::vector<std::vector<double>>& groups);
 
 struct TukeyPair {

@@ -62,7 +62,7 @@ struct HapticSettings {
 class HapticThread {
  public:
   /// Takes the session and drives `device` (which must outlive this object). Throws
-  /// std::invalid_argument when the device's input kind differs from the session's or a setting
+  /// InputError when the device's input kind differs from the session's or a setting
   /// is out of range. Allocates everything the loop needs.
   HapticThread(std::unique_ptr<Session> session, Device& device, HapticSettings settings = {});
   ~HapticThread();  ///< stops the thread
