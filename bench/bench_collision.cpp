@@ -21,7 +21,7 @@ std::vector<std::vector<Vec3>> deforming_wire(int segments) {
     for (int i = 0; i <= segments; ++i) {
       const double x = -150.0 + 300.0 * i / segments;
       frames[static_cast<std::size_t>(f)].emplace_back(x, 30.0 * std::sin(x / 25.0) * (1.0 + w),
-                                                        10.0 * std::sin(x / 40.0 + w));
+                                                       10.0 * std::sin(x / 40.0 + w));
     }
   }
   return frames;

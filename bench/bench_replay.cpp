@@ -2,14 +2,14 @@
 // and re-simulated with every hash checked. Reports ticks per second and the multiple of real
 // time (1 kHz); the target is >= 100x. Also the encoded size of 10 minutes at 1 kHz.
 // Run: build/release/bin/bench_replay --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/rng.hpp"
+#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/replays/driver.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
-#include "steadyhand/engine/rng.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -1,9 +1,9 @@
 // Speed of the whole session step (wire walk, closest point, constraint, Bullet collision, rules,
 // metrics): median and 99th percentile of single ticks, and ticks per second of a headless run.
 // Run: build/release/bin/bench_session --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-#include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/follower.hpp"
+#include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/session.hpp"
 
@@ -34,7 +34,8 @@ void BM_SessionTick(benchmark::State& st) {
   {
     Session probe(c);
     PathFollower f(FollowerSettings{}, 1);
-    for (int k = 0; k < kTicks; ++k) inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0, {}});
+    for (int k = 0; k < kTicks; ++k)
+      inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0, {}});
   }
   std::vector<double> us(kTicks);
   std::vector<double> all_median, all_p99;

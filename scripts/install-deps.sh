@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libzstd-dev
   libspnav-dev libsdl2-ttf-dev fonts-dejavu-core libpng-dev python3-glad
-  clang libfuzzer-14-dev libclang-rt-14-dev
+  clang libfuzzer-14-dev libclang-rt-14-dev clang-format
   xvfb xauth
 )
 

@@ -2,11 +2,11 @@
 
 #include "steadyhand/base/errors.hpp"
 
-#include <cerrno>
-#include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
 
 #include <cstdlib>
 #include <vector>

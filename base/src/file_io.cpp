@@ -34,7 +34,8 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes, std::
       throw InputError(path, "larger than " + size_text(max_bytes) + ": too large for " + std::string(what));
     s.append(buf, n);
   }
-  if (std::ferror(f.get()) != 0) throw InputError(path, "cannot read " + std::string(what) + " (" + std::strerror(errno) + ")");
+  if (std::ferror(f.get()) != 0)
+    throw InputError(path, "cannot read " + std::string(what) + " (" + std::strerror(errno) + ")");
   return s;
 }
 

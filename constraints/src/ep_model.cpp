@@ -13,9 +13,7 @@ double motion_sign(double dx, double z_prev) noexcept {
 double z_ss(double dx, double z_prev, double z_css) noexcept { return motion_sign(dx, z_prev) * z_css; }
 
 // z / z_ss < 1 with z_ss = ±z_css is z · sign(z_ss) < z_css: exact, no rounding of a quotient.
-bool below_steady_state(double z, double zss) noexcept {
-  return (zss < 0.0 ? -z : z) < std::fabs(zss);
-}
+bool below_steady_state(double z, double zss) noexcept { return (zss < 0.0 ? -z : z) < std::fabs(zss); }
 
 static double sgn(double v) noexcept { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 

@@ -6,11 +6,16 @@ namespace sh {
 
 std::string_view method_name(Method m) noexcept {
   switch (m) {
-    case Method::UC: return "UC";
-    case Method::DFC3T: return "DFC3T";
-    case Method::DFC3R: return "DFC3R";
-    case Method::FC6: return "FC6";
-    case Method::DFC6: return "DFC6";
+    case Method::UC:
+      return "UC";
+    case Method::DFC3T:
+      return "DFC3T";
+    case Method::DFC3R:
+      return "DFC3R";
+    case Method::FC6:
+      return "FC6";
+    case Method::DFC6:
+      return "DFC6";
   }
   return "?";
 }
@@ -20,8 +25,7 @@ std::optional<Method> parse_method(std::string_view name) noexcept {
     const std::string_view n = method_name(m);
     if (n.size() != name.size()) continue;
     bool same = true;
-    for (std::size_t i = 0; i < n.size(); ++i)
-      same = same && std::toupper(static_cast<unsigned char>(name[i])) == n[i];
+    for (std::size_t i = 0; i < n.size(); ++i) same = same && std::toupper(static_cast<unsigned char>(name[i])) == n[i];
     if (same) return m;
   }
   return std::nullopt;

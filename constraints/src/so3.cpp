@@ -32,12 +32,8 @@ Quat exp_map(const Vec3& r) noexcept {
 
 Quat delta_rotation(const Quat& q_now, const Quat& q_prev) noexcept { return q_now * q_prev.conjugate(); }
 
-Vec3 rotation_candidate(const Quat& dq, const Vec3& zr_prev) noexcept {
-  return log_map(dq * exp_map(zr_prev));
-}
+Vec3 rotation_candidate(const Quat& dq, const Vec3& zr_prev) noexcept { return log_map(dq * exp_map(zr_prev)); }
 
-Vec3 rotation_penetration(const Quat& tool, const Quat& target) noexcept {
-  return log_map(tool * target.conjugate());
-}
+Vec3 rotation_penetration(const Quat& tool, const Quat& target) noexcept { return log_map(tool * target.conjugate()); }
 
 }  // namespace sh

@@ -4,14 +4,22 @@ namespace sh {
 
 const char* device_fault_name(DeviceFault f) noexcept {
   switch (f) {
-    case DeviceFault::None: return "none";
-    case DeviceFault::Timeout: return "timeout";
-    case DeviceFault::Nack: return "nack";
-    case DeviceFault::BadPacket: return "bad-packet";
-    case DeviceFault::FaultVector: return "fault-vector";
-    case DeviceFault::Disconnected: return "disconnected";
-    case DeviceFault::NonFinite: return "non-finite";
-    case DeviceFault::NotReady: return "not-ready";
+    case DeviceFault::None:
+      return "none";
+    case DeviceFault::Timeout:
+      return "timeout";
+    case DeviceFault::Nack:
+      return "nack";
+    case DeviceFault::BadPacket:
+      return "bad-packet";
+    case DeviceFault::FaultVector:
+      return "fault-vector";
+    case DeviceFault::Disconnected:
+      return "disconnected";
+    case DeviceFault::NonFinite:
+      return "non-finite";
+    case DeviceFault::NotReady:
+      return "not-ready";
   }
   return "?";
 }

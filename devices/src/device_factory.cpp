@@ -1,5 +1,6 @@
 #include "steadyhand/devices/device_factory.hpp"
 
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/follower_device.hpp"
 #include "steadyhand/devices/gamepad_device.hpp"
 #include "steadyhand/devices/interactive_device.hpp"
@@ -9,7 +10,6 @@
 #include "steadyhand/devices/scripted_device.hpp"
 #include "steadyhand/devices/spacenav_device.hpp"
 #include "steadyhand/devices/w5d/w5d_device.hpp"
-#include "steadyhand/base/errors.hpp"
 #include "steadyhand/engine/rng.hpp"
 
 #include <array>
@@ -37,7 +37,8 @@ std::unique_ptr<Device> construct(const char* name, Args&&... args) {
 
 // The follower's randomness is its own stream of the seed (as in `steadyhand run`).
 std::unique_ptr<Device> make_follower(const DeviceOptions& o) {
-  return construct<FollowerDevice>("follower", need_session(o, "follower"), o.follower, Rng::derive(o.seed, 0xf0110e5ULL));
+  return construct<FollowerDevice>("follower", need_session(o, "follower"), o.follower,
+                                   Rng::derive(o.seed, 0xf0110e5ULL));
 }
 std::unique_ptr<Device> make_handle_follower(const DeviceOptions& o) {
   return construct<HandleFollowerDevice>("handle-follower", need_session(o, "handle-follower"), o.follower,
@@ -57,10 +58,12 @@ std::unique_ptr<Device> make_mouse(const DeviceOptions& o) {
   return construct<MouseDevice>("mouse", o.mouse, o.view, pathway_home(need_session(o, "mouse"), o.home_arc_mm));
 }
 std::unique_ptr<Device> make_gamepad(const DeviceOptions& o) {
-  return construct<GamepadDevice>("gamepad", o.gamepad, o.view, pathway_home(need_session(o, "gamepad"), o.home_arc_mm));
+  return construct<GamepadDevice>("gamepad", o.gamepad, o.view,
+                                  pathway_home(need_session(o, "gamepad"), o.home_arc_mm));
 }
 std::unique_ptr<Device> make_spacenav(const DeviceOptions& o) {
-  return construct<SpacenavDevice>("spacenav", o.spnav, o.view, pathway_home(need_session(o, "spacenav"), o.home_arc_mm));
+  return construct<SpacenavDevice>("spacenav", o.spnav, o.view,
+                                   pathway_home(need_session(o, "spacenav"), o.home_arc_mm));
 }
 
 // One line per device.
@@ -73,9 +76,12 @@ const std::array kDevices{
                 InputKind::HandTarget, make_scripted},
     DeviceEntry{"w5d", "the Entact W5D over UDP (--w5d-address A, else discovery by broadcast)", InputKind::ToolPose,
                 make_w5d},
-    DeviceEntry{"mouse", "mouse and keyboard on the simulated handle (fed by the game loop)", InputKind::HandTarget, make_mouse},
-    DeviceEntry{"gamepad", "an SDL game controller on the simulated handle (fed by the game loop)", InputKind::HandTarget, make_gamepad},
-    DeviceEntry{"spacenav", "a 3-D mouse via spacenavd on the simulated handle (fed by the game loop)", InputKind::HandTarget, make_spacenav},
+    DeviceEntry{"mouse", "mouse and keyboard on the simulated handle (fed by the game loop)", InputKind::HandTarget,
+                make_mouse},
+    DeviceEntry{"gamepad", "an SDL game controller on the simulated handle (fed by the game loop)",
+                InputKind::HandTarget, make_gamepad},
+    DeviceEntry{"spacenav", "a 3-D mouse via spacenavd on the simulated handle (fed by the game loop)",
+                InputKind::HandTarget, make_spacenav},
 };
 
 }  // namespace

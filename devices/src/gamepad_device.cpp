@@ -12,8 +12,8 @@ namespace sh {
 
 void validate(const GamepadMapping& m) {
   auto bad = [](const char* what, double v, const char* range) {
-    throw InputError(std::string("gamepad mapping: ") + what + " must be in " + range + " (got " +
-                                std::to_string(v) + ")");
+    throw InputError(std::string("gamepad mapping: ") + what + " must be in " + range + " (got " + std::to_string(v) +
+                     ")");
   };
   if (!(m.dead_zone >= 0 && m.dead_zone <= 0.9)) bad("dead_zone", m.dead_zone, "[0, 0.9]");
   if (!(m.exponent >= 1 && m.exponent <= 4)) bad("exponent", m.exponent, "[1, 4]");
@@ -55,7 +55,7 @@ GamepadDevice::GamepadDevice(const GamepadMapping& m, const ViewFrame& view, con
     const int joysticks = SDL_NumJoysticks();
     SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
     throw InputError("no game controller connected (SDL sees " + std::to_string(std::max(0, joysticks)) +
-                                " joystick(s)): connect one and retry");
+                     " joystick(s)): connect one and retry");
   }
 }
 

@@ -8,16 +8,25 @@ namespace {
 
 InputKey key_of(SDL_Keycode k) noexcept {
   switch (k) {
-    case SDLK_r: return InputKey::R;
-    case SDLK_LEFT: return InputKey::Left;
-    case SDLK_RIGHT: return InputKey::Right;
-    case SDLK_UP: return InputKey::Up;
-    case SDLK_DOWN: return InputKey::Down;
-    case SDLK_PAGEUP: return InputKey::PageUp;
-    case SDLK_PAGEDOWN: return InputKey::PageDown;
+    case SDLK_r:
+      return InputKey::R;
+    case SDLK_LEFT:
+      return InputKey::Left;
+    case SDLK_RIGHT:
+      return InputKey::Right;
+    case SDLK_UP:
+      return InputKey::Up;
+    case SDLK_DOWN:
+      return InputKey::Down;
+    case SDLK_PAGEUP:
+      return InputKey::PageUp;
+    case SDLK_PAGEDOWN:
+      return InputKey::PageDown;
     case SDLK_LSHIFT:
-    case SDLK_RSHIFT: return InputKey::Shift;
-    default: return InputKey::Other;
+    case SDLK_RSHIFT:
+      return InputKey::Shift;
+    default:
+      return InputKey::Other;
   }
 }
 
@@ -58,7 +67,8 @@ InputEvent to_input_event(const SDL_Event& e) noexcept {
       out.kind = InputEventKind::ControllerRemoved;
       out.which = e.cdevice.which;
       break;
-    default: break;
+    default:
+      break;
   }
   return out;
 }

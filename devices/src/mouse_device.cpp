@@ -19,8 +19,8 @@ void validate(const MouseMapping& m) {
                 {"depth_step_mm", m.depth_step_mm}};
   for (const auto& s : scales)
     if (!std::isfinite(s.v) || s.v <= 0)
-      throw InputError(std::string("mouse mapping: ") + s.name + " must be finite and > 0 (got " +
-                                  std::to_string(s.v) + ")");
+      throw InputError(std::string("mouse mapping: ") + s.name + " must be finite and > 0 (got " + std::to_string(s.v) +
+                       ")");
 }
 
 Pose MouseMapper::apply(const Pose& hand, const InputEvent& e) noexcept {
@@ -39,7 +39,9 @@ Pose MouseMapper::apply(const Pose& hand, const InputEvent& e) noexcept {
     case InputEventKind::MouseButton:
       if (e.button == 1) left_ = e.down;
       break;
-    case InputEventKind::MouseWheel: out.p += m_.wheel_mm * e.wheel * view_.forward; break;
+    case InputEventKind::MouseWheel:
+      out.p += m_.wheel_mm * e.wheel * view_.forward;
+      break;
     case InputEventKind::Key:
       if (e.key == InputKey::Shift) {
         shift_ = e.down;
@@ -47,17 +49,33 @@ Pose MouseMapper::apply(const Pose& hand, const InputEvent& e) noexcept {
       }
       if (!e.down) break;
       switch (e.key) {
-        case InputKey::R: out = home_; break;
-        case InputKey::Left: out.p -= m_.nudge_mm * view_.right; break;
-        case InputKey::Right: out.p += m_.nudge_mm * view_.right; break;
-        case InputKey::Up: out.p += m_.nudge_mm * view_.up; break;
-        case InputKey::Down: out.p -= m_.nudge_mm * view_.up; break;
-        case InputKey::PageUp: out.p += m_.depth_step_mm * view_.forward; break;
-        case InputKey::PageDown: out.p -= m_.depth_step_mm * view_.forward; break;
-        default: break;
+        case InputKey::R:
+          out = home_;
+          break;
+        case InputKey::Left:
+          out.p -= m_.nudge_mm * view_.right;
+          break;
+        case InputKey::Right:
+          out.p += m_.nudge_mm * view_.right;
+          break;
+        case InputKey::Up:
+          out.p += m_.nudge_mm * view_.up;
+          break;
+        case InputKey::Down:
+          out.p -= m_.nudge_mm * view_.up;
+          break;
+        case InputKey::PageUp:
+          out.p += m_.depth_step_mm * view_.forward;
+          break;
+        case InputKey::PageDown:
+          out.p -= m_.depth_step_mm * view_.forward;
+          break;
+        default:
+          break;
       }
       break;
-    default: break;
+    default:
+      break;
   }
   return out;
 }

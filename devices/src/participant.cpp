@@ -1,9 +1,9 @@
 #include "steadyhand/devices/participant.hpp"
 #include "steadyhand/base/errors.hpp"
 
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/engine/follower.hpp"
-#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/target_pose.hpp"
 
 #include <algorithm>
@@ -48,9 +48,7 @@ void checks_of(const ParticipantParams& p, Check (&c)[18]) {
   std::copy(std::begin(all), std::end(all), std::begin(c));
 }
 
-bool in_range(const Check& c, double v) {
-  return std::isfinite(v) && (c.lo_open ? v > c.lo : v >= c.lo) && v <= c.hi;
-}
+bool in_range(const Check& c, double v) { return std::isfinite(v) && (c.lo_open ? v > c.lo : v >= c.lo) && v <= c.hi; }
 
 std::string range_text(const Check& c) {
   return std::string(c.lo_open ? "(" : "[") + format_double(c.lo) + ", " + format_double(c.hi) + "]";
@@ -69,27 +67,53 @@ void validate(const ParticipantParams& p) {
   for (const Check& x : c)
     if (!in_range(x, x.v))
       throw InputError(std::string("invalid participant parameter ") + x.key + " = " + format_double(x.v) +
-                                  ": must be in " + range_text(x));
+                       ": must be in " + range_text(x));
   check_view_axis(p.view_axis, "participant");
 }
 
 namespace {
 // The population's ranges in the same order as checks_of().
 const ParamRange* ranges_of(const ParticipantPopulation& pop, const ParamRange* (&r)[18]) {
-  const ParamRange* all[18] = {&pop.reaction_delay_s, &pop.bandwidth_hz, &pop.position_gain_per_s,
-                               &pop.orientation_gain_per_s, &pop.prediction_s, &pop.progress_speed_mm_s, &pop.lead_mm,
-                               &pop.start_arc_mm, &pop.tremor_mm, &pop.tremor_rad, &pop.tremor_hz,
-                               &pop.depth_gain, &pop.depth_bias_mm, &pop.depth_noise_mm,
-                               &pop.depth_noise_tau_s, &pop.position_dwell_s, &pop.orientation_dwell_s,
+  const ParamRange* all[18] = {&pop.reaction_delay_s,
+                               &pop.bandwidth_hz,
+                               &pop.position_gain_per_s,
+                               &pop.orientation_gain_per_s,
+                               &pop.prediction_s,
+                               &pop.progress_speed_mm_s,
+                               &pop.lead_mm,
+                               &pop.start_arc_mm,
+                               &pop.tremor_mm,
+                               &pop.tremor_rad,
+                               &pop.tremor_hz,
+                               &pop.depth_gain,
+                               &pop.depth_bias_mm,
+                               &pop.depth_noise_mm,
+                               &pop.depth_noise_tau_s,
+                               &pop.position_dwell_s,
+                               &pop.orientation_dwell_s,
                                &pop.attention_suppression};
   std::copy(std::begin(all), std::end(all), std::begin(r));
   return r[0];
 }
 double* fields_of(ParticipantParams& p, double* (&f)[18]) {
-  double* all[18] = {&p.reaction_delay_s, &p.bandwidth_hz, &p.position_gain_per_s, &p.orientation_gain_per_s,
-                     &p.prediction_s, &p.progress_speed_mm_s, &p.lead_mm, &p.start_arc_mm, &p.tremor_mm, &p.tremor_rad,
-                     &p.tremor_hz, &p.depth_gain, &p.depth_bias_mm, &p.depth_noise_mm, &p.depth_noise_tau_s,
-                     &p.position_dwell_s, &p.orientation_dwell_s, &p.attention_suppression};
+  double* all[18] = {&p.reaction_delay_s,
+                     &p.bandwidth_hz,
+                     &p.position_gain_per_s,
+                     &p.orientation_gain_per_s,
+                     &p.prediction_s,
+                     &p.progress_speed_mm_s,
+                     &p.lead_mm,
+                     &p.start_arc_mm,
+                     &p.tremor_mm,
+                     &p.tremor_rad,
+                     &p.tremor_hz,
+                     &p.depth_gain,
+                     &p.depth_bias_mm,
+                     &p.depth_noise_mm,
+                     &p.depth_noise_tau_s,
+                     &p.position_dwell_s,
+                     &p.orientation_dwell_s,
+                     &p.attention_suppression};
   std::copy(std::begin(all), std::end(all), std::begin(f));
   return f[0];
 }
@@ -102,9 +126,8 @@ void ParticipantPopulation::validate() const {
   checks_of(ParticipantParams{}, c);
   for (int i = 0; i < 18; ++i) {
     if (!(r[i]->lo <= r[i]->hi) || !in_range(c[i], r[i]->lo) || !in_range(c[i], r[i]->hi))
-      throw InputError(std::string("invalid population range ") + c[i].key + " = [" +
-                                  format_double(r[i]->lo) + ", " + format_double(r[i]->hi) +
-                                  "]: must be ordered and inside " + range_text(c[i]));
+      throw InputError(std::string("invalid population range ") + c[i].key + " = [" + format_double(r[i]->lo) + ", " +
+                       format_double(r[i]->hi) + "]: must be ordered and inside " + range_text(c[i]));
   }
   check_view_axis(view_axis, "population");
 }
@@ -145,7 +168,8 @@ ScriptedParticipant::ScriptedParticipant(const ParticipantParams& params, std::u
     rs_[i] = std::sin(2.0 * std::numbers::pi * f * dt);
   }
   focus_ = rng_.uniform() < 0.5 ? Attention::Position : Attention::Orientation;
-  focus_left_s_ = (focus_ == Attention::Position ? p_.position_dwell_s : p_.orientation_dwell_s) * (0.5 + rng_.uniform());
+  focus_left_s_ =
+      (focus_ == Attention::Position ? p_.position_dwell_s : p_.orientation_dwell_s) * (0.5 + rng_.uniform());
   depth_noise_ = p_.depth_noise_mm * rng_.normal();
 }
 
@@ -257,7 +281,8 @@ Pose ScriptedParticipant::step(std::span<const Vec3> centreline, std::span<const
   focus_left_s_ -= dt;
   if (focus_left_s_ <= 0.0) {
     focus_ = focus_ == Attention::Position ? Attention::Orientation : Attention::Position;
-    focus_left_s_ += (focus_ == Attention::Position ? p_.position_dwell_s : p_.orientation_dwell_s) * (0.5 + rng_.uniform());
+    focus_left_s_ +=
+        (focus_ == Attention::Position ? p_.position_dwell_s : p_.orientation_dwell_s) * (0.5 + rng_.uniform());
   }
   const double k = dt / p_.depth_noise_tau_s;
   depth_noise_ += -k * depth_noise_ + p_.depth_noise_mm * std::sqrt(2.0 * k) * rng_.normal();

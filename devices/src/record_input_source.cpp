@@ -1,8 +1,8 @@
 #include "steadyhand/devices/record_input_source.hpp"
 
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/participant.hpp"
 #include "steadyhand/devices/participant_run.hpp"
-#include "steadyhand/base/errors.hpp"
 #include "steadyhand/engine/rng.hpp"
 
 namespace sh {
@@ -17,9 +17,10 @@ class FollowerSource final : public RecordInputSource {
   Pose next(const Session& session, double dt) noexcept override { return follower_.next(session.pathway(), dt); }
   std::vector<std::pair<std::string, double>> settings() const override {
     const FollowerSettings& s = settings_;
-    return {{"speed_mm_s", s.speed_mm_s}, {"start_arc_mm", s.start_arc_mm}, {"lag_s", s.lag_s},
-            {"lateral_offset_mm", s.lateral_offset_mm}, {"wobble_mm", s.wobble_mm}, {"wobble_hz", s.wobble_hz},
-            {"tilt_rad", s.tilt_rad}, {"noise_mm", s.noise_mm}};
+    return {{"speed_mm_s", s.speed_mm_s}, {"start_arc_mm", s.start_arc_mm},
+            {"lag_s", s.lag_s},           {"lateral_offset_mm", s.lateral_offset_mm},
+            {"wobble_mm", s.wobble_mm},   {"wobble_hz", s.wobble_hz},
+            {"tilt_rad", s.tilt_rad},     {"noise_mm", s.noise_mm}};
   }
 
  private:
@@ -32,15 +33,19 @@ class FollowerSource final : public RecordInputSource {
 class ParticipantSource final : public RecordInputSource {
  public:
   ParticipantSource(std::uint64_t seed, std::uint64_t index)
-      : params_(ParticipantPopulation{}.sample(seed, index)), participant_(params_, participant_seed(seed, index)),
+      : params_(ParticipantPopulation{}.sample(seed, index)),
+        participant_(params_, participant_seed(seed, index)),
         index_(index) {}
   InputKind kind() const noexcept override { return InputKind::HandTarget; }
   Pose next(const Session& session, double dt) noexcept override { return participant_.next(session, dt); }
   std::vector<std::pair<std::string, double>> settings() const override {
     const ParticipantParams& p = params_;
-    return {{"participant", static_cast<double>(index_)}, {"reaction_delay_s", p.reaction_delay_s},
-            {"bandwidth_hz", p.bandwidth_hz}, {"progress_speed_mm_s", p.progress_speed_mm_s},
-            {"tremor_mm", p.tremor_mm}, {"depth_gain", p.depth_gain},
+    return {{"participant", static_cast<double>(index_)},
+            {"reaction_delay_s", p.reaction_delay_s},
+            {"bandwidth_hz", p.bandwidth_hz},
+            {"progress_speed_mm_s", p.progress_speed_mm_s},
+            {"tremor_mm", p.tremor_mm},
+            {"depth_gain", p.depth_gain},
             {"attention_suppression", p.attention_suppression}};
   }
 

@@ -1,8 +1,8 @@
 #include "steadyhand/devices/spacenav_device.hpp"
 #include "steadyhand/base/errors.hpp"
 
-#include <spnav.h>
 #include <poll.h>
+#include <spnav.h>
 #include <sys/socket.h>
 
 #include <algorithm>
@@ -19,8 +19,7 @@ std::atomic<bool> g_spnav_open{false};
 
 void validate(const SpnavMapping& m) {
   auto bad = [](const char* what, double v) {
-    throw InputError(std::string("spacenav mapping: ") + what + " out of range (got " + std::to_string(v) +
-                                ")");
+    throw InputError(std::string("spacenav mapping: ") + what + " out of range (got " + std::to_string(v) + ")");
   };
   if (!(m.mm_s_per_count > 0 && std::isfinite(m.mm_s_per_count))) bad("mm_s_per_count", m.mm_s_per_count);
   if (!(m.rad_s_per_count > 0 && std::isfinite(m.rad_s_per_count))) bad("rad_s_per_count", m.rad_s_per_count);
@@ -65,8 +64,8 @@ void SpacenavDevice::update(double dt_s) noexcept {
   // (peek returns 0) is the daemon's hang-up.
   pollfd p{spnav_fd(), POLLIN, 0};
   char peek = 0;
-  if (p.fd < 0 || (::poll(&p, 1, 0) > 0 && ((p.revents & (POLLHUP | POLLERR)) != 0 ||
-                                            ::recv(p.fd, &peek, 1, MSG_PEEK | MSG_DONTWAIT) == 0))) {
+  if (p.fd < 0 || (::poll(&p, 1, 0) > 0 &&
+                   ((p.revents & (POLLHUP | POLLERR)) != 0 || ::recv(p.fd, &peek, 1, MSG_PEEK | MSG_DONTWAIT) == 0))) {
     connected_ = false;
     motion_ = {};
     publish(hand(), 0, DeviceFault::Disconnected);

@@ -113,7 +113,8 @@ ClosestPoint closest_point_exhaustive(std::span<const Vec3> pts, const Vec3& x) 
     }
   }
   double arc0 = 0.0;
-  for (int j = 0; j < best; ++j) arc0 += seg_length(pts[static_cast<std::size_t>(j)], pts[static_cast<std::size_t>(j) + 1]);
+  for (int j = 0; j < best; ++j)
+    arc0 += seg_length(pts[static_cast<std::size_t>(j)], pts[static_cast<std::size_t>(j) + 1]);
   const auto b = static_cast<std::size_t>(best);
   return finish(pts[b], pts[b + 1], best, arc0, x);
 }

@@ -110,8 +110,8 @@ struct ChordCollector final : btDbvt::ICollide {
 };
 
 struct Candidate {
-  Vec3 a;        // segment start, ring frame (mm)
-  Vec3 b;        // segment end, ring frame (mm)
+  Vec3 a;           // segment start, ring frame (mm)
+  Vec3 b;           // segment end, ring frame (mm)
   double bound_sq;  // squared lower bound on the core distance to the chord polygon (mm²)
   int segment;
 };
@@ -162,7 +162,8 @@ struct RingWireCollider::Impl {
     // ring are re-posed and resized, lazily in query(), because that costs more than the query.
     capacity = std::max<std::size_t>(static_cast<std::size_t>(s.max_segments), initial_segments);
     wire_shapes.reserve(capacity);
-    for (std::size_t i = 0; i < capacity; ++i) wire_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.wire_radius, 0.0));
+    for (std::size_t i = 0; i < capacity; ++i)
+      wire_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.wire_radius, 0.0));
     points.resize(capacity + 1);
     candidates.resize(capacity);
     chord_hits.resize(static_cast<std::size_t>(s.chord_count));

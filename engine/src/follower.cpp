@@ -16,13 +16,18 @@ void validate(const FollowerSettings& s) {
     const char* key;
     double v;
     bool positive;
-  } f[] = {{"speed_mm_s", s.speed_mm_s, false}, {"start_arc_mm", s.start_arc_mm, false}, {"lag_s", s.lag_s, true},
-           {"lateral_offset_mm", s.lateral_offset_mm, false}, {"wobble_mm", s.wobble_mm, false},
-           {"wobble_hz", s.wobble_hz, false}, {"tilt_rad", s.tilt_rad, false}, {"noise_mm", s.noise_mm, false}};
+  } f[] = {{"speed_mm_s", s.speed_mm_s, false},
+           {"start_arc_mm", s.start_arc_mm, false},
+           {"lag_s", s.lag_s, true},
+           {"lateral_offset_mm", s.lateral_offset_mm, false},
+           {"wobble_mm", s.wobble_mm, false},
+           {"wobble_hz", s.wobble_hz, false},
+           {"tilt_rad", s.tilt_rad, false},
+           {"noise_mm", s.noise_mm, false}};
   for (const auto& x : f)
     if (!std::isfinite(x.v) || x.v < 0 || (x.positive && x.v == 0))
       throw InputError(std::string("invalid follower setting ") + x.key + " = " + std::to_string(x.v) +
-                                  (x.positive ? ": must be > 0" : ": must be >= 0"));
+                       (x.positive ? ": must be > 0" : ": must be >= 0"));
 }
 
 PathFollower::PathFollower(const FollowerSettings& settings, std::uint64_t seed) : s_(settings), rng_(seed) {

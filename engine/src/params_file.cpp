@@ -5,7 +5,6 @@
 
 #include <toml++/toml.h>
 
-
 namespace sh {
 
 namespace {
@@ -26,8 +25,7 @@ DfcParams parse_dfc_params(const std::string& text, const std::string& name, Dfc
   const DfcParamField* fields = dfc_param_fields(&n);
   for (auto&& [key, node] : root) {
     if (key.str() != "constraint")
-      throw at(name, node.source(), "unknown table '" + std::string(key.str()) +
-                       "' (expected [constraint])");
+      throw at(name, node.source(), "unknown table '" + std::string(key.str()) + "' (expected [constraint])");
     const toml::table* t = node.as_table();
     if (!t) throw at(name, node.source(), "'constraint' must be a table");
     for (auto&& [k, v] : *t) {
@@ -37,13 +35,12 @@ DfcParams parse_dfc_params(const std::string& text, const std::string& name, Dfc
       if (!f) {
         std::string known;
         for (std::size_t i = 0; i < n; ++i) known += (i ? ", " : "") + std::string(fields[i].key);
-        throw at(name, v.source(), "unknown key constraint." + std::string(k.str()) +
-                         " (known: " + known + ")");
+        throw at(name, v.source(), "unknown key constraint." + std::string(k.str()) + " (known: " + known + ")");
       }
       const std::optional<double> d = v.value<double>();
       if (!d || !(v.is_floating_point() || v.is_integer()))
-        throw at(name, v.source(), "constraint." + std::string(k.str()) + " must be a number (" +
-                         std::string(f->unit) + ")");
+        throw at(name, v.source(),
+                 "constraint." + std::string(k.str()) + " must be a number (" + std::string(f->unit) + ")");
       DfcParams trial = p;
       trial.*(f->member) = *d;
       if (MaybeProblem e = validation_error(trial)) throw at(name, v.source(), e->message);

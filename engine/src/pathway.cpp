@@ -29,10 +29,7 @@ std::uint64_t mix(std::uint64_t h, const Vec3& v) noexcept {
 
 }  // namespace
 
-Pathway::Pathway(PathwaySpec spec)
-    : spec_(checked(spec)),
-      walk_(spec_.points, spec_.walk),
-      index_(spec_.segments + 1) {
+Pathway::Pathway(PathwaySpec spec) : spec_(checked(spec)), walk_(spec_.points, spec_.walk), index_(spec_.segments + 1) {
   update_centreline();
 }
 

@@ -78,7 +78,8 @@ MaybeProblem pathway_spec_error(const PathwaySpec& s) {
   if (s.segments < 1 || s.segments > kMaxSegments) return problem("segments: must be in [1, 100000]");
   if (!std::isfinite(s.walk.speed_mm_s) || s.walk.speed_mm_s < 0.0)
     return problem("walk.speed_mm_s: must be finite and >= 0");
-  if (!std::isfinite(s.walk.bound_mm) || s.walk.bound_mm < 0.0) return problem("walk.bound_mm: must be finite and >= 0");
+  if (!std::isfinite(s.walk.bound_mm) || s.walk.bound_mm < 0.0)
+    return problem("walk.bound_mm: must be finite and >= 0");
   if (!std::isfinite(s.walk.turn_rate) || s.walk.turn_rate < 0.0)
     return problem("walk.turn_rate: must be finite and >= 0");
   if (s.points.size() < 4) return problem("points: needs at least 4 control points");

@@ -12,17 +12,19 @@ namespace sh {
 
 const char* phase_name(Phase p) noexcept {
   switch (p) {
-    case Phase::Waiting: return "waiting";
-    case Phase::Running: return "running";
-    case Phase::Completed: return "completed";
-    case Phase::TimedOut: return "timed-out";
+    case Phase::Waiting:
+      return "waiting";
+    case Phase::Running:
+      return "running";
+    case Phase::Completed:
+      return "completed";
+    case Phase::TimedOut:
+      return "timed-out";
   }
   return "?";
 }
 
-const char* input_kind_name(InputKind k) noexcept {
-  return k == InputKind::HandTarget ? "hand-target" : "tool-pose";
-}
+const char* input_kind_name(InputKind k) noexcept { return k == InputKind::HandTarget ? "hand-target" : "tool-pose"; }
 
 namespace {
 PathwaySpec seeded(PathwaySpec spec, std::uint64_t seed) {
@@ -50,7 +52,9 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
 
   // Commands apply at the start of the tick that carries them.
   switch (in.command.kind) {
-    case CommandKind::Pause: paused_ = true; break;
+    case CommandKind::Pause:
+      paused_ = true;
+      break;
     case CommandKind::Resume:
       if (paused_) dfc_.ticks = 0;  // first-tick semantics: no jump from the pose before the pause
       paused_ = false;
@@ -59,7 +63,8 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
       // The parameters were validated at construction, so this cannot throw.
       model_ = DfcModel::make(in.command.method, config_.params);
       break;
-    case CommandKind::None: break;
+    case CommandKind::None:
+      break;
   }
   o.paused = paused_;
   if (paused_) {
@@ -85,8 +90,8 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
   } else {
     input.q.normalize();
     // The simulated handle moves under the hand coupling and last tick's constraint wrench.
-    const Pose tool = config_.input == InputKind::HandTarget ? handle_step(config_.handle, handle_, input, last_wrench_, dt)
-                                                             : input;
+    const Pose tool =
+        config_.input == InputKind::HandTarget ? handle_step(config_.handle, handle_, input, last_wrench_, dt) : input;
     o.tool = tool;
     // 2. Target pose: closest centreline point, ring axis along the nearer tangent.
     o.closest = pathway_.closest_point(tool.p, o.closest.segment);

@@ -1,7 +1,7 @@
 #include "steadyhand/engine/session_options.hpp"
 
-#include "steadyhand/engine/assets.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/params_file.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 
@@ -19,7 +19,8 @@ SessionConfig SessionOptions::build() const {
   c.params = params.empty() ? DfcParams{} : load_dfc_params(params);
   if (theta) {
     if (c.method == Method::FC6)
-      throw InputError("--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
+      throw InputError(
+          "--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
     c.params.theta = *theta;
     if (MaybeProblem e = validation_error(c.params)) throw InputError("--theta: " + e->message);
   }

@@ -1,8 +1,8 @@
 #include "steadyhand/engine/sim_handle.hpp"
 #include "steadyhand/base/errors.hpp"
 
-#include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/constraints/so3.hpp"
 
 #include <cmath>
 #include <string>
@@ -14,7 +14,7 @@ void check(const char* key, double v, double lo, bool lo_open, double hi) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
   if (!ok)
     throw InputError(std::string("invalid handle setting ") + key + " = " + format_double(v) + ": must be in " +
-                                (lo_open ? "(" : "[") + format_double(lo) + ", " + format_double(hi) + "]");
+                     (lo_open ? "(" : "[") + format_double(lo) + ", " + format_double(hi) + "]");
 }
 // Mass in kg with lengths in mm: a [mm/s²] = 1000 · F [N] / m [kg]; α = 1000 · τ [N·mm] / I [kg·mm²].
 constexpr double kScale = 1000.0;
@@ -35,8 +35,8 @@ void validate(const HandleSettings& s, double dt) {
   const double drr = kScale * (s.rot_damping_Nmm_s + s.rot_coupling_damping) * dt / s.inertia_kgmm2;
   if (wt >= 0.5 || wr >= 0.5 || dtr >= 0.5 || drr >= 0.5)
     throw InputError("invalid handle settings: too stiff or too damped for the 1 kHz integration (omega*dt = " +
-                                format_double(std::max(wt, wr)) + ", damping*dt/mass = " + format_double(std::max(dtr, drr)) +
-                                "; both must be < 0.5)");
+                     format_double(std::max(wt, wr)) + ", damping*dt/mass = " + format_double(std::max(dtr, drr)) +
+                     "; both must be < 0.5)");
 }
 
 const Pose& handle_step(const HandleSettings& s, HandleState& st, const Pose& hand, const Wrench& external,
@@ -65,7 +65,8 @@ const Pose& handle_step(const HandleSettings& s, HandleState& st, const Pose& ha
 }
 
 double handle_energy(const HandleSettings& s, const HandleState& st, const Pose& hand) noexcept {
-  const double kin = 0.5 * s.mass_kg * st.v.squaredNorm() / kScale + 0.5 * s.inertia_kgmm2 * st.w.squaredNorm() / kScale;
+  const double kin =
+      0.5 * s.mass_kg * st.v.squaredNorm() / kScale + 0.5 * s.inertia_kgmm2 * st.w.squaredNorm() / kScale;
   const double pot = 0.5 * s.coupling_N_mm * (hand.p - st.tool.p).squaredNorm() +
                      0.5 * s.rot_coupling_Nmm_rad * log_map(hand.q * st.tool.q.conjugate()).squaredNorm();
   return kin + pot;

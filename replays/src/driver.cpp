@@ -19,14 +19,18 @@ std::string differences(const Keyframe& k, const TickOutput& o) {
   std::string s;
   const auto add = [&s](const std::string& part) { s += (s.empty() ? "" : "; ") + part; };
   if (k.tool_p != o.tool.p) add("tool position recorded " + vec_text(k.tool_p) + " replayed " + vec_text(o.tool.p));
-  if (k.force != o.wrench.force) add("force recorded " + vec_text(k.force) + " N replayed " + vec_text(o.wrench.force) + " N");
+  if (k.force != o.wrench.force)
+    add("force recorded " + vec_text(k.force) + " N replayed " + vec_text(o.wrench.force) + " N");
   if (k.torque != o.wrench.torque)
     add("torque recorded " + vec_text(k.torque) + " N*mm replayed " + vec_text(o.wrench.torque) + " N*mm");
   if (k.separation_mm != o.contact.separation)
-    add("separation recorded " + format_double(k.separation_mm) + " mm replayed " + format_double(o.contact.separation) + " mm");
-  if (k.phase != o.phase) add(std::string("phase recorded ") + phase_name(k.phase) + " replayed " + phase_name(o.phase));
-  if (s.empty()) s = "tool position, wrench, separation and phase agree: the difference is in the internal state "
-                     "(constraint, wire walk or metrics)";
+    add("separation recorded " + format_double(k.separation_mm) + " mm replayed " +
+        format_double(o.contact.separation) + " mm");
+  if (k.phase != o.phase)
+    add(std::string("phase recorded ") + phase_name(k.phase) + " replayed " + phase_name(o.phase));
+  if (s.empty())
+    s = "tool position, wrench, separation and phase agree: the difference is in the internal state "
+        "(constraint, wire walk or metrics)";
   return s;
 }
 
@@ -71,7 +75,8 @@ ReplayOutcome replay_session(std::string_view bytes, const std::string& name, co
           continue;
         }
         ++r.mismatches;
-        if (!r.divergence) r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, out.state_hash, differences(kf, out)};
+        if (!r.divergence)
+          r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, out.state_hash, differences(kf, out)};
       }
     }
     if (opt.progress) opt.progress(info.offset + info.size, bytes.size());

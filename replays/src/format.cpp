@@ -8,10 +8,10 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <limits>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace sh {
@@ -134,9 +134,12 @@ constexpr int kPoseOrder[7] = {0, 1, 2, 4, 5, 6, 3};  // column order: qw last, 
 
 std::uint64_t predict(int order, std::uint64_t u1, std::uint64_t u2, std::uint64_t u3) noexcept {
   switch (order) {
-    case 1: return u1;
-    case 2: return 2 * u1 - u2;
-    default: return 3 * u1 - 3 * u2 + u3;
+    case 1:
+      return u1;
+    case 2:
+      return 2 * u1 - u2;
+    default:
+      return 3 * u1 - 3 * u2 + u3;
   }
 }
 
@@ -250,8 +253,9 @@ std::string encode_file_header(std::string_view program_version, std::uint32_t c
 MaybeProblem decode_file_header(std::string_view b, ReplayFileHeader& h) {
   if (b.size() < kReplayFileHeaderSize)
     return problem("file too short for the " + std::to_string(kReplayFileHeaderSize) + "-byte header (" +
-           std::to_string(b.size()) + " bytes)");
-  if (std::memcmp(b.data(), kReplayMagic, sizeof kReplayMagic) != 0) return problem("not a steadyhand replay (wrong magic bytes)");
+                   std::to_string(b.size()) + " bytes)");
+  if (std::memcmp(b.data(), kReplayMagic, sizeof kReplayMagic) != 0)
+    return problem("not a steadyhand replay (wrong magic bytes)");
   std::memcpy(h.magic, b.data(), 8);
   h.format_version = get_u16(b.data() + 8);
   h.fixed_size = get_u16(b.data() + 10);
@@ -261,12 +265,13 @@ MaybeProblem decode_file_header(std::string_view b, ReplayFileHeader& h) {
   h.header_crc = get_u32(b.data() + 32);
   if (h.header_crc != crc32c(b.substr(0, 32))) return problem("header checksum mismatch");
   if (h.format_version != kReplayFormatVersion)
-    return problem("format version " + std::to_string(h.format_version) + " is not supported (this program reads version " +
-           std::to_string(kReplayFormatVersion) + ")");
-  if (h.fixed_size != kReplayFileHeaderSize) return problem("header size " + std::to_string(h.fixed_size) + " is not 36");
+    return problem("format version " + std::to_string(h.format_version) +
+                   " is not supported (this program reads version " + std::to_string(kReplayFormatVersion) + ")");
+  if (h.fixed_size != kReplayFileHeaderSize)
+    return problem("header size " + std::to_string(h.fixed_size) + " is not 36");
   if (h.config_length == 0 || h.config_length > kReplayMaxConfigBytes)
     return problem("configuration length " + std::to_string(h.config_length) + " is out of range (1.." +
-           std::to_string(kReplayMaxConfigBytes) + ")");
+                   std::to_string(kReplayMaxConfigBytes) + ")");
   return std::nullopt;
 }
 
@@ -362,7 +367,8 @@ MaybeProblem decode_chunk_header(std::string_view b, ReplayChunkHeader& h) {
   h.payload_crc = get_u32(b.data() + 32);
   h.header_crc = get_u32(b.data() + 36);
   if (h.tick_count == 0 || h.tick_count > kReplayMaxTicksPerChunk)
-    return problem("tick count " + std::to_string(h.tick_count) + " is out of range (1.." + std::to_string(kReplayMaxTicksPerChunk) + ")");
+    return problem("tick count " + std::to_string(h.tick_count) + " is out of range (1.." +
+                   std::to_string(kReplayMaxTicksPerChunk) + ")");
   if (h.raw_length == 0 || h.raw_length > kReplayMaxRawChunkBytes)
     return problem("payload length " + std::to_string(h.raw_length) + " is out of range");
   if (h.compressed_length == 0 || h.compressed_length > kReplayMaxCompressedChunkBytes)
@@ -417,7 +423,8 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
     } else if (flag == 0) {
       in.pose.p = Vec3(d(0), d(1), d(2));
       in.pose.q = Quat(d(3), d(4), d(5), d(6));
-      if (!pose_finite(in.pose)) return problem("tick " + std::to_string(h.first_tick + i) + ": the pose is not finite");
+      if (!pose_finite(in.pose))
+        return problem("tick " + std::to_string(h.first_tick + i) + ": the pose is not finite");
     } else {
       return problem("tick " + std::to_string(h.first_tick + i) + ": unknown flags " + std::to_string(flag));
     }
@@ -448,7 +455,8 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
   for (std::size_t k = 0; k < h.keyframe_count; ++k) {
     Keyframe& kf = out.keyframes[k];
     const std::uint64_t i = c.varint();
-    if (!c.ok || i >= n || (k > 0 && i <= prev)) return problem("keyframe " + std::to_string(k) + ": tick out of order or range");
+    if (!c.ok || i >= n || (k > 0 && i <= prev))
+      return problem("keyframe " + std::to_string(k) + ": tick out of order or range");
     prev = i;
     kf.tick = h.first_tick + i;
     kf.state_hash = c.u64();
@@ -460,7 +468,8 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
     kf.separation_mm = v[9];
     const std::uint8_t ph = c.u8();
     if (!c.ok) return problem("payload ends inside the keyframes");
-    if (ph > static_cast<std::uint8_t>(Phase::TimedOut)) return problem("keyframe " + std::to_string(k) + ": unknown phase");
+    if (ph > static_cast<std::uint8_t>(Phase::TimedOut))
+      return problem("keyframe " + std::to_string(k) + ": unknown phase");
     kf.phase = static_cast<Phase>(ph);
   }
   if (prev + 1 != n) return problem("the last tick has no keyframe");

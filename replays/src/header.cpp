@@ -111,9 +111,12 @@ std::string replay_header_json(const ReplayHeader& h) {
   for (std::size_t i = 0; i < n; ++i) params[std::string(f[i].key)] = c.params.*(f[i].member);
   s["params"] = params;
   const CollisionSettings& k = c.collision;
-  s["collision"] = Json{{"ring_inner_radius", k.ring_inner_radius}, {"ring_tube_radius", k.ring_tube_radius},
-                        {"wire_radius", k.wire_radius},             {"max_separation", k.max_separation},
-                        {"chord_count", k.chord_count},             {"max_segments", k.max_segments}};
+  s["collision"] = Json{{"ring_inner_radius", k.ring_inner_radius},
+                        {"ring_tube_radius", k.ring_tube_radius},
+                        {"wire_radius", k.wire_radius},
+                        {"max_separation", k.max_separation},
+                        {"chord_count", k.chord_count},
+                        {"max_segments", k.max_segments}};
   const RulesSettings& r = c.rules;
   s["rules"] = Json{{"start_zone_mm", r.start_zone_mm},
                     {"finish_zone_mm", r.finish_zone_mm},
@@ -163,9 +166,12 @@ MaybeProblem parse_replay_header_json(std::string_view text, ReplayHeader& out) 
     if (!method) throw Bad{"session.method: unknown method '" + m + "'"};
     c.method = *method;
     const std::string in = s.str("input");
-    if (in == input_kind_name(InputKind::ToolPose)) c.input = InputKind::ToolPose;
-    else if (in == input_kind_name(InputKind::HandTarget)) c.input = InputKind::HandTarget;
-    else throw Bad{"session.input: unknown input kind '" + in + "'"};
+    if (in == input_kind_name(InputKind::ToolPose))
+      c.input = InputKind::ToolPose;
+    else if (in == input_kind_name(InputKind::HandTarget))
+      c.input = InputKind::HandTarget;
+    else
+      throw Bad{"session.input: unknown input kind '" + in + "'"};
     {
       Obj p(s.at("pathway"), "session.pathway");
       c.pathway.name = p.str("name");
@@ -178,7 +184,8 @@ MaybeProblem parse_replay_header_json(std::string_view text, ReplayHeader& out) 
       c.pathway.walk.seed = w.u64("seed");
       w.done();
       const Json& pts = p.at("points");
-      if (!pts.is_array() || pts.size() > 10000) throw Bad{"session.pathway.points: expected an array of at most 10000 points"};
+      if (!pts.is_array() || pts.size() > 10000)
+        throw Bad{"session.pathway.points: expected an array of at most 10000 points"};
       for (const Json& q : pts) {
         if (!q.is_array() || q.size() != 3 || !q[0].is_number() || !q[1].is_number() || !q[2].is_number())
           throw Bad{"session.pathway.points: expected [x, y, z] numbers"};

@@ -1,7 +1,7 @@
 #include "steadyhand/replays/reader.hpp"
 
-#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/replays/crc32c.hpp"
 
 #include <cstring>
 
@@ -13,8 +13,9 @@ ReplayReader::ReplayReader(std::string_view bytes, std::string name) : bytes_(by
   const std::uint64_t end = kReplayFileHeaderSize + std::uint64_t{fh.config_length};
   if (bytes_.size() < end)
     throw InputError::at_offset(name_, kReplayFileHeaderSize,
-                                "truncated inside the configuration (" + std::to_string(bytes_.size() - kReplayFileHeaderSize) +
-                                    " of " + std::to_string(fh.config_length) + " bytes)");
+                                "truncated inside the configuration (" +
+                                    std::to_string(bytes_.size() - kReplayFileHeaderSize) + " of " +
+                                    std::to_string(fh.config_length) + " bytes)");
   const std::string_view json = bytes_.substr(kReplayFileHeaderSize, fh.config_length);
   if (crc32c(json) != fh.config_crc)
     throw InputError::at_offset(name_, kReplayFileHeaderSize, "configuration checksum mismatch");
@@ -51,7 +52,8 @@ bool ReplayReader::next(DecodedChunk& out, ReplayChunkInfo* info) {
     tail_.valid_end = at + kReplayRecordHeaderSize;
     if (rest.size() > kReplayRecordHeaderSize)
       return stop(tail_.valid_end,
-                  {std::to_string(rest.size() - kReplayRecordHeaderSize) + " unexpected bytes after the footer", std::nullopt}),
+                  {std::to_string(rest.size() - kReplayRecordHeaderSize) + " unexpected bytes after the footer",
+                   std::nullopt}),
              false;
     ended_ = true;
     return false;
@@ -89,7 +91,8 @@ std::string ReplayReader::tail_message() const {
   if (!ended_ || complete()) return "";
   const std::string chunk = "chunk " + std::to_string(tail_.chunks);
   if (!tail_.problem.empty())
-    return name_ + ": truncated at offset " + std::to_string(tail_.problem_offset) + " (" + chunk + "): " + tail_.problem;
+    return name_ + ": truncated at offset " + std::to_string(tail_.problem_offset) + " (" + chunk +
+           "): " + tail_.problem;
   return name_ + ": no footer after " + std::to_string(tail_.chunks) + " chunks (offset " +
          std::to_string(tail_.valid_end) + "): the recording was cut off";
 }

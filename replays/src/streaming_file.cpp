@@ -2,10 +2,10 @@
 
 #include "steadyhand/base/errors.hpp"
 
-#include <cerrno>
-#include <cstring>
 #include <fcntl.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
 
 namespace sh {
 
@@ -22,7 +22,8 @@ StreamingFile::StreamingFile(std::string path, bool sync_each_append)
   fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     if (errno == EEXIST)
-      throw InputError(partial_ + ": already exists (an earlier recording cut off? `steadyhand repair` it or remove it)");
+      throw InputError(partial_ +
+                       ": already exists (an earlier recording cut off? `steadyhand repair` it or remove it)");
     throw InputError(partial_ + ": cannot create the file: " + std::strerror(errno));
   }
 }

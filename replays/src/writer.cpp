@@ -1,7 +1,7 @@
 #include "steadyhand/replays/writer.hpp"
 
-#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/replays/crc32c.hpp"
 
 #include <chrono>
 #include <thread>

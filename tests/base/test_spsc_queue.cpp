@@ -77,7 +77,8 @@ std::uint64_t run_concurrently(Queue& q, bool& ok, std::uint64_t& produced_out) 
     done = true;
   });
   const auto matches = [](const Item& it, std::uint64_t seq) {
-    return it.seq == seq && it.payload == static_cast<std::uint32_t>(seq * 7) && it.value == static_cast<double>(seq) * 0.5;
+    return it.seq == seq && it.payload == static_cast<std::uint32_t>(seq * 7) &&
+           it.value == static_cast<double>(seq) * 0.5;
   };
   std::uint64_t expect = 0;
   ok = true;

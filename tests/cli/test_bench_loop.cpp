@@ -5,10 +5,10 @@
 
 #include "support/run_binary.hpp"
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -31,7 +31,8 @@ TEST(BenchLoopCommand, BadOptionsAreOneLineErrorsWithExitTwo) {
   Output o = run("bench-loop --seconds 1 --device nope");
   EXPECT_EQ(o.code, 2);
   // One line naming the known devices (more are added as they are written).
-  EXPECT_EQ(o.text.find("steadyhand: error: --device 'nope': unknown device (expected one of follower, handle-follower"), 0u)
+  EXPECT_EQ(
+      o.text.find("steadyhand: error: --device 'nope': unknown device (expected one of follower, handle-follower"), 0u)
       << o.text;
   EXPECT_EQ(o.text.find('\n'), o.text.size() - 1);
   o = run("bench-loop --seconds -1");

@@ -1,7 +1,7 @@
 // snapshot, play (headless and under Xvfb) and render_frames through the real binary and library.
 #include "render/render_support.hpp"
-#include "steadyhand/render/render_frames.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/render/render_frames.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -32,7 +32,8 @@ TEST(SnapshotCommand, BadArgumentsAreOneLineErrorsAndWriteNothing) {
   std::filesystem::remove(out);
   Output o = run_binary("snapshot --size 12x7000 --out " + out);
   EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(o.text, "steadyhand: error: --size '12x7000': expected WIDTHxHEIGHT in pixels, each 16..8192 (e.g. 1280x720)\n");
+  EXPECT_EQ(o.text,
+            "steadyhand: error: --size '12x7000': expected WIDTHxHEIGHT in pixels, each 16..8192 (e.g. 1280x720)\n");
   o = run_binary("snapshot --size 640x480x --out " + out);
   EXPECT_EQ(o.code, 2);
   o = run_binary("snapshot --pathway 9 --out " + out);
@@ -49,7 +50,8 @@ TEST(BenchLoopRender, RendersFramesBesideTheHapticThreadAndReportsTheirRate) {
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("rendering 320x180 off-screen frames"));
   // Some frames were drawn (how many is the machine's business, not the test's).
-  EXPECT_THAT(o.text, ::testing::ContainsRegex("renderer +[1-9][0-9]* frames 320x180 in [0-9.]+ s: [0-9.]+ fps achieved"));
+  EXPECT_THAT(o.text,
+              ::testing::ContainsRegex("renderer +[1-9][0-9]* frames 320x180 in [0-9.]+ s: [0-9.]+ fps achieved"));
   EXPECT_THAT(o.text, HasSubstr("missed deadlines"));
 }
 
@@ -153,7 +155,8 @@ TEST(PlayCommand, AnOverrideAndTheSettingsFileGiveTheSameRangeAndMessage) {
     const char* message;
   } cases[] = {
       {"--countdown 3601", "[game]\ncountdown_s = 3601\n", "game.countdown_s must be in [0, 3600] (s), not 3601\n"},
-      {"--participant 1000001", "[game]\nparticipant = 1000001\n", "game.participant must be in 0..1000000, not 1000001\n"},
+      {"--participant 1000001", "[game]\nparticipant = 1000001\n",
+       "game.participant must be in 0..1000000, not 1000001\n"},
       {"--samples 17", "[window]\nsamples = 17\n", "window.samples must be in 0..16, not 17\n"},
       {"--spin-us 1000", "[haptic]\nspin_us = 1000\n", "haptic.spin_us must be in [0, 1000) (us), not 1000\n"},
   };
@@ -169,11 +172,12 @@ TEST(PlayCommand, AnOverrideAndTheSettingsFileGiveTheSameRangeAndMessage) {
     const std::string message(c.message);
     const Output cli = run_binary("play --headless " + option);
     EXPECT_EQ(cli.code, 2);
-    EXPECT_EQ(cli.text, "steadyhand: error: " + option.substr(0, option.find(' ')) + ": " + message.substr(message.find(' ') + 1));
+    EXPECT_EQ(cli.text, "steadyhand: error: " + option.substr(0, option.find(' ')) + ": " +
+                            message.substr(message.find(' ') + 1));
   }
   // In range on the command line: the file's bound, not a tighter one.
-  const Output o = run_binary("play --headless --countdown 3600 --no-record --snapshot " + dir +
-                              "/s.png --size 160x96");
+  const Output o =
+      run_binary("play --headless --countdown 3600 --no-record --snapshot " + dir + "/s.png --size 160x96");
   EXPECT_EQ(o.code, 0) << o.text;
 }
 
@@ -188,7 +192,8 @@ TEST(WindowUnderXvfb, GameRunsAndExitsCleanlyAndItsScreenshotMatches) {
   // Deterministic frames: 50 ticks a frame, 40 frames: the last frame shows tick 2000.
   const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
                              " play --device follower --autostart --countdown 0 --frames 40 --seconds 20"
-                             " --ticks-per-frame 50 --size 480x270 --samples 4 --no-record --screenshot " + shot);
+                             " --ticks-per-frame 50 --size 480x270 --samples 4 --no-record --screenshot " +
+                             shot);
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("play: SDL x11: OpenGL"));
   EXPECT_THAT(o.text, HasSubstr("play: 40 frames"));
@@ -214,7 +219,8 @@ TEST(WindowUnderXvfb, AHapticThreadRunIsRecordedAndReplaysWithEveryHashMatching)
   std::filesystem::remove_all(rec);
   const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
                              " play --device scripted --autostart --countdown 0 --seconds 3 --size 320x180"
-                             " --record-dir " + rec);
+                             " --record-dir " +
+                             rec);
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("play: haptic thread: "));
   EXPECT_THAT(o.text, HasSubstr("haptic ticks, missed deadlines"));
@@ -237,14 +243,16 @@ TEST(WindowUnderXvfb, ABlindRunIsNamedBlindAndOnlyItsFileHoldsTheMethod) {
   std::filesystem::remove_all(rec);
   const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
                              " play --blind --device follower --autostart --countdown 0 --seconds 1 --size 320x180"
-                             " --record-dir " + rec);
+                             " --record-dir " +
+                             rec);
   ASSERT_EQ(o.code, 0) << o.text;
   const std::string file = recording_path(o.text);
   EXPECT_NE(file.find("-blind.shreplay"), std::string::npos) << o.text;
   const Output info = run_binary("info " + file);
   ASSERT_EQ(info.code, 0) << info.text;
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(info.text, m, std::regex("session: +pathway '[^']+' \\([0-9]+ control points\\), ([A-Z0-9]+),")))
+  ASSERT_TRUE(std::regex_search(info.text, m,
+                                std::regex("session: +pathway '[^']+' \\([0-9]+ control points\\), ([A-Z0-9]+),")))
       << info.text;
   EXPECT_THAT(o.text, ::testing::Not(HasSubstr(m[1].str()))) << m[1].str();
 }

@@ -5,6 +5,7 @@
 
 #include "support/run_binary.hpp"
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -13,7 +14,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -42,7 +42,8 @@ struct Dir {
 
 TEST(RecordCommand, AFollowerRecordingReplaysToTheMetricsOfRun) {
   Dir d;
-  const Output rec = run("record --device follower --pathway 2 --method DFC6 --seed 3 --duration 2 --out " + (d / "a.shr"));
+  const Output rec =
+      run("record --device follower --pathway 2 --method DFC6 --seed 3 --duration 2 --out " + (d / "a.shr"));
   ASSERT_EQ(rec.code, 0) << rec.text;
   EXPECT_THAT(rec.text, HasSubstr("record: 2000 ticks (2 s) of DFC6"));
   const Output rr = run("run --pathway 2 --method DFC6 --seed 3 --duration 2 --json");
@@ -56,7 +57,8 @@ TEST(RecordCommand, AFollowerRecordingReplaysToTheMetricsOfRun) {
 
 TEST(RecordCommand, HandleFollowerRecordsHandTargetsAndTheCounterfactualIsLabelled) {
   Dir d;
-  ASSERT_EQ(run("record --device handle-follower --pathway 1 --method DFC6 --duration 1 --out " + (d / "h.shr")).code, 0);
+  ASSERT_EQ(run("record --device handle-follower --pathway 1 --method DFC6 --duration 1 --out " + (d / "h.shr")).code,
+            0);
   const Output info = run("info " + (d / "h.shr"));
   EXPECT_EQ(info.code, 0) << info.text;
   EXPECT_THAT(info.text, HasSubstr("device:      handle-follower (hand-target)"));
@@ -73,7 +75,8 @@ TEST(RecordCommand, HandleFollowerRecordsHandTargetsAndTheCounterfactualIsLabell
 
 TEST(RecordCommand, AScriptedParticipantRecordingReplaysWithEveryHashMatching) {
   Dir d;
-  Output o = run("record --device scripted --participant 2 --pathway 3 --method DFC6 --duration 2 --out " + (d / "s.shr"));
+  Output o =
+      run("record --device scripted --participant 2 --pathway 3 --method DFC6 --duration 2 --out " + (d / "s.shr"));
   ASSERT_EQ(o.code, 0) << o.text;
   o = run("replay " + (d / "s.shr") + " --json");
   EXPECT_EQ(o.code, 0) << o.text;
@@ -85,7 +88,9 @@ TEST(RecordCommand, UnknownDevicesAreOneLineErrors) {
   Dir d;
   Output o = run("record --device mouse --duration 1 --out " + (d / "s.shr"));
   EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(o.text, "steadyhand: error: --device 'mouse': unknown device (expected one of follower, handle-follower, scripted)\n");
+  EXPECT_EQ(
+      o.text,
+      "steadyhand: error: --device 'mouse': unknown device (expected one of follower, handle-follower, scripted)\n");
   EXPECT_FALSE(fs::exists(d / "s.shr"));
 }
 
@@ -148,7 +153,11 @@ TEST(ExportCommand, WritesOneRowPerTickAtomically) {
   const Output o = run("export " + (d / "a.shr") + " --csv " + (d / "a.csv"));
   ASSERT_EQ(o.code, 0) << o.text;
   const std::string csv = slurp(d / "a.csv");
-  EXPECT_EQ(csv.rfind("tick,t_s,x,y,z,qw,qx,qy,qz,tx,ty,tz,tqw,tqx,tqy,tqz,fx,fy,fz,mx,my,mz,separation_mm,contact,power_mW\n0,0,", 0), 0U);
+  EXPECT_EQ(
+      csv.rfind(
+          "tick,t_s,x,y,z,qw,qx,qy,qz,tx,ty,tz,tqw,tqx,tqy,tqz,fx,fy,fz,mx,my,mz,separation_mm,contact,power_mW\n0,0,",
+          0),
+      0U);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 501);
   EXPECT_THAT(csv, HasSubstr("\n499,0.499,"));
   // A bad input leaves no CSV behind.

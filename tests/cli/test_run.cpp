@@ -4,10 +4,10 @@
 
 #include "support/run_binary.hpp"
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -36,7 +36,8 @@ TEST(RunCommand, SeedAndMethodChangeTheOutcome) {
 }
 
 TEST(RunCommand, BadArgumentsAreOneLineErrorsWithExitTwo) {
-  EXPECT_EQ(run("run --pathway 9 --duration 1").text, "steadyhand: error: --pathway 9: no such built-in pathway (1..6, or the path of a pathway .toml file)\n");
+  EXPECT_EQ(run("run --pathway 9 --duration 1").text,
+            "steadyhand: error: --pathway 9: no such built-in pathway (1..6, or the path of a pathway .toml file)\n");
   EXPECT_TRUE(one_line_error(run("run --pathway /nonexistent.toml --duration 1"), "/nonexistent.toml"));
   EXPECT_TRUE(one_line_error(run("run --method XYZ --duration 1"), "--method 'XYZ': unknown method"));
   EXPECT_TRUE(one_line_error(run("run --duration -1"), "--duration"));

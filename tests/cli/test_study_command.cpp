@@ -3,11 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace {
 
@@ -33,7 +33,8 @@ TEST(StudyCommand, SameSeedSameFilesWhateverTheJobsAndShards) {
   ASSERT_EQ(sh("study" + common + "--jobs 2 --out " + (dir / "b").string()), 0);
   ASSERT_EQ(sh("study" + common + "--shard 0/2 --out " + (dir / "s0").string()), 0);
   ASSERT_EQ(sh("study" + common + "--shard 1/2 --out " + (dir / "s1").string()), 0);
-  ASSERT_EQ(sh("study-merge " + (dir / "s1").string() + " " + (dir / "s0").string() + " --out " + (dir / "m").string()), 0);
+  ASSERT_EQ(sh("study-merge " + (dir / "s1").string() + " " + (dir / "s0").string() + " --out " + (dir / "m").string()),
+            0);
   for (const char* f : {"runs.csv", "summary.json", "report.md", "separation.png", "contact.png"}) {
     const std::string a = slurp(dir / "a" / f);
     EXPECT_FALSE(a.empty()) << f;

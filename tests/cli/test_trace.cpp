@@ -8,11 +8,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace sh {
 namespace {
@@ -38,7 +38,8 @@ std::string csv(std::initializer_list<std::string> rows) {
 }
 
 TEST(TraceCsv, ParsesTheContractAndAcceptsCrLf) {
-  const auto rows = parse_trace_csv(std::string(kTraceInputHeader) + "\r\n" + kRow + "\r\n1,0,0,1.5,1,0,0,0,0,0,0,1,0,0,0", "x");
+  const auto rows =
+      parse_trace_csv(std::string(kTraceInputHeader) + "\r\n" + kRow + "\r\n1,0,0,1.5,1,0,0,0,0,0,0,1,0,0,0", "x");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1].tick, 1);
   EXPECT_EQ(rows[1].tool.p.z(), 1.5);
@@ -77,7 +78,8 @@ struct ProcessResult {
 
 ProcessResult run_binary(const std::string& args) {
   const fs::path err = fs::temp_directory_path() / ("sh_trace_err_" + std::to_string(::getpid()));
-  const int status = std::system((std::string(STEADYHAND_BINARY) + " " + args + " 2>" + err.string() + " >/dev/null").c_str());
+  const int status =
+      std::system((std::string(STEADYHAND_BINARY) + " " + args + " 2>" + err.string() + " >/dev/null").c_str());
   std::ifstream in(err);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -125,7 +127,8 @@ TEST_F(TraceBinary, UnknownMethodAndBadThetaAndMissingFileAreUsageErrors) {
   const std::string out = (dir / "o.csv").string();
   ProcessResult r = run_binary("trace --method DFC7 --input " + in + " --output " + out);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "steadyhand: error: --method 'DFC7': unknown method (expected one of UC, DFC3T, DFC3R, FC6, DFC6)\n");
+  EXPECT_EQ(r.err,
+            "steadyhand: error: --method 'DFC7': unknown method (expected one of UC, DFC3T, DFC3R, FC6, DFC6)\n");
   r = run_binary("trace --method DFC6 --theta 2 --input " + in + " --output " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--theta: invalid parameter theta = 2"));

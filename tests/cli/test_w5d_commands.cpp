@@ -4,10 +4,10 @@
 
 #include "support/run_binary.hpp"
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -26,13 +26,15 @@ using sh::test::run;
 
 TEST(W5dCommands, TheProbeHomesAndTimesTheExchangeAgainstTheEmulator) {
   // The emulator on an ephemeral port, for 1.5 s; its first line names the port.
-  FILE* emu = popen((std::string(STEADYHAND_BINARY) + " w5d-emulator --port 0 --seconds 1.5 --home-failures 2 2>&1").c_str(), "r");
+  FILE* emu = popen(
+      (std::string(STEADYHAND_BINARY) + " w5d-emulator --port 0 --seconds 1.5 --home-failures 2 2>&1").c_str(), "r");
   ASSERT_NE(emu, nullptr);
   std::array<char, 256> line{};
   ASSERT_NE(std::fgets(line.data(), line.size(), emu), nullptr);
   const std::string first(line.data());
   ASSERT_THAT(first, HasSubstr("w5d-emulator: listening on 127.0.0.1:"));
-  const std::string addr = first.substr(first.find("127.0.0.1:"), first.find(' ', first.find("127.0.0.1:")) - first.find("127.0.0.1:"));
+  const std::string addr =
+      first.substr(first.find("127.0.0.1:"), first.find(' ', first.find("127.0.0.1:")) - first.find("127.0.0.1:"));
   const Output probe = run("w5d-probe --w5d-address " + addr + " --seconds 0.5 --host-port 0 --budget-us 5000");
   const std::string rest = read_all(emu);
   const int status = pclose(emu);
@@ -47,7 +49,8 @@ TEST(W5dCommands, TheProbeHomesAndTimesTheExchangeAgainstTheEmulator) {
 }
 
 TEST(W5dCommands, BadOptionsAreOneLineErrorsWithExitTwo) {
-  EXPECT_EQ(run("w5d-probe --w5d-address 300.1.2.3 --seconds 1").text, "steadyhand: error: --w5d-address '300.1.2.3': not an IPv4 address (expected a.b.c.d or a.b.c.d:port)\n");
+  EXPECT_EQ(run("w5d-probe --w5d-address 300.1.2.3 --seconds 1").text,
+            "steadyhand: error: --w5d-address '300.1.2.3': not an IPv4 address (expected a.b.c.d or a.b.c.d:port)\n");
   EXPECT_TRUE(one_line_error(run("w5d-probe --w5d-address 127.0.0.1 --seconds 0"), "--seconds"));
   EXPECT_TRUE(one_line_error(run("w5d-emulator --bind nowhere --seconds 1"), "'nowhere'"));
   EXPECT_TRUE(one_line_error(run("w5d-emulator --drop-probability 2 --seconds 1"), "drop probability"));

@@ -43,10 +43,12 @@ TEST(Params, RejectsNegativeGainsZeroStiffnessAndBadTheta) {
             "invalid parameter sigma_t0 = 0: the stiffness must be > 0");
   EXPECT_EQ(error_of([](DfcParams& p) { p.sigma_r0 = 0; }),
             "invalid parameter sigma_r0 = 0: the stiffness must be > 0");
-  EXPECT_THAT(error_of([](DfcParams& p) { p.theta = 2.0; }), HasSubstr("invalid parameter theta = 2: must lie in [0, pi/2]"));
+  EXPECT_THAT(error_of([](DfcParams& p) { p.theta = 2.0; }),
+              HasSubstr("invalid parameter theta = 2: must lie in [0, pi/2]"));
   EXPECT_THAT(error_of([](DfcParams& p) { p.theta = -0.1; }), HasSubstr("theta = -0.10000000000000001"));
   EXPECT_THAT(error_of([](DfcParams& p) { p.f_c = -3; }), HasSubstr("f_c = -3"));
-  EXPECT_THAT(error_of([](DfcParams& p) { p.tau_c = std::nan(""); }), HasSubstr("tau_c = nan: must be a finite number"));
+  EXPECT_THAT(error_of([](DfcParams& p) { p.tau_c = std::nan(""); }),
+              HasSubstr("tau_c = nan: must be a finite number"));
   EXPECT_THAT(error_of([](DfcParams& p) { p.dt = 0; }), HasSubstr("dt = 0: the time step must be > 0"));
   EXPECT_EQ(error_of([](DfcParams& p) { p.theta = 1.5707963267948966; }), "");
 }

@@ -1,9 +1,9 @@
 // Devices by name: the follower devices, and a one-line error listing the known names.
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/device_factory.hpp"
-#include "steadyhand/devices/w5d/w5d_emulator.hpp"
 #include "steadyhand/devices/follower_device.hpp"
 #include "steadyhand/devices/haptic/realtime.hpp"
-#include "steadyhand/base/errors.hpp"
+#include "steadyhand/devices/w5d/w5d_emulator.hpp"
 
 #include "devices/haptic/haptic_test_support.hpp"
 
@@ -25,9 +25,7 @@ TEST(DeviceFactory, AnUnknownNameListsTheKnownOnes) {
   }
 }
 
-TEST(DeviceFactory, TheFollowerNeedsASession) {
-  EXPECT_THROW(make_device("follower", DeviceOptions{}), InputError);
-}
+TEST(DeviceFactory, TheFollowerNeedsASession) { EXPECT_THROW(make_device("follower", DeviceOptions{}), InputError); }
 
 TEST(DeviceFactory, BuildsEveryDeviceWithItsDeclaredInputKind) {
   Session s(test::haptic_config());

@@ -1,7 +1,7 @@
 // Gamepad → hand velocity: the response curve, the mapping, integration, and the real SDL
 // game-controller path through an SDL virtual controller (no physical gamepad here).
-#include "steadyhand/devices/gamepad_device.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/devices/gamepad_device.hpp"
 
 #include <SDL.h>
 #include <gmock/gmock.h>
@@ -132,9 +132,9 @@ TEST_F(VirtualPad, TheLeftStickMovesTheHandAtTheMappedSpeedThroughSdl) {
   set(d, SDL_CONTROLLER_AXIS_LEFTX, 0);
   set(d, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, 32767);
   d.update(0.1);
-  EXPECT_LT((d.hand().p - (home.p + 0.2 * m.max_speed_mm_s * v.right + 0.1 * m.max_depth_speed_mm_s * v.forward))
-                .norm(),
-            1e-9);
+  EXPECT_LT(
+      (d.hand().p - (home.p + 0.2 * m.max_speed_mm_s * v.right + 0.1 * m.max_depth_speed_mm_s * v.forward)).norm(),
+      1e-9);
   // Y re-centres on the press; A is the primary button.
   press(SDL_CONTROLLER_BUTTON_Y, true);
   press(SDL_CONTROLLER_BUTTON_A, true);

@@ -1,12 +1,12 @@
 // Mouse and keyboard → hand target, driven by synthetic SDL events; the MouseDevice through the
 // haptic thread moves the simulated handle.
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/devices/mouse_device.hpp"
-#include "steadyhand/base/errors.hpp"
 
-#include "support/alloc_counter.hpp"
 #include "devices/haptic/haptic_test_support.hpp"
+#include "support/alloc_counter.hpp"
 
 #include <SDL.h>
 #include <gmock/gmock.h>

@@ -1,7 +1,7 @@
 // Scripted participants: determinism, population sampling, completion, the reaction delay, the
 // attention suppression, and the behavioural direction of DFC6 against UC.
-#include "steadyhand/devices/participant.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/devices/participant.hpp"
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/devices/scripted_device.hpp"
 

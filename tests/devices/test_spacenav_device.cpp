@@ -1,8 +1,8 @@
 // 3-D mouse → hand velocity: the mapping, the clear message without spacenavd, and the real
 // libspnav client against a stand-in spacenavd on a Unix socket ($SPNAV_SOCKET).
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/devices/spacenav_device.hpp"
-#include "steadyhand/base/errors.hpp"
 
 #include "devices/haptic/haptic_test_support.hpp"
 

@@ -116,7 +116,8 @@ TEST(ClosestPoint, ArcLengthsAgree) {
   idx.rebuild(pts);
   for (std::size_t j = 0; j < pts.size(); ++j) EXPECT_EQ(idx.arc_lengths()[j], arc[j]);
   const ClosestPoint c = closest_point_exhaustive(pts, Vec3(50, 50, 50));
-  EXPECT_EQ(c.arc_length, arc[static_cast<std::size_t>(c.segment)] + c.t * (pts[c.segment + 1] - pts[c.segment]).norm());
+  EXPECT_EQ(c.arc_length,
+            arc[static_cast<std::size_t>(c.segment)] + c.t * (pts[c.segment + 1] - pts[c.segment]).norm());
 }
 
 TEST(ClosestPoint, DegenerateInputs) {

@@ -34,9 +34,7 @@ std::vector<Vec3> straight_wire(double x, double y, int n, double half_length) {
 
 // Helix of radius 20 mm, pitch 60 mm, three turns.
 Vec3 helix(double t) { return {20.0 * std::cos(t), 20.0 * std::sin(t), 60.0 / (2.0 * kPi) * t}; }
-Vec3 helix_tangent(double t) {
-  return Vec3(-20.0 * std::sin(t), 20.0 * std::cos(t), 60.0 / (2.0 * kPi)).normalized();
-}
+Vec3 helix_tangent(double t) { return Vec3(-20.0 * std::sin(t), 20.0 * std::cos(t), 60.0 / (2.0 * kPi)).normalized(); }
 std::vector<Vec3> helix_wire(int n) {
   std::vector<Vec3> pts;
   for (int i = 0; i <= n; ++i) pts.push_back(helix(6.0 * kPi * i / n));
@@ -46,7 +44,10 @@ std::vector<Vec3> helix_wire(int n) {
 // Independent reference for one pose. Only segments that can be within range are kept.
 struct Reference {
   Reference(const sh::Pose& pose, const std::vector<Vec3>& wire, const sh::CollisionSettings& s)
-      : q(pose.q.normalized()), p(pose.p), major(s.ring_inner_radius + s.ring_tube_radius), tube(s.ring_tube_radius),
+      : q(pose.q.normalized()),
+        p(pose.p),
+        major(s.ring_inner_radius + s.ring_tube_radius),
+        tube(s.ring_tube_radius),
         wire_radius(s.wire_radius) {
     const double reach = major + tube + wire_radius + s.max_separation + 1.0;
     for (std::size_t i = 0; i + 1 < wire.size(); ++i)
@@ -130,9 +131,12 @@ struct Reference {
     for (int it = 0; it < 40; ++it) {
       const double l = wire_distance(core(ub - step));
       const double r = wire_distance(core(ub + step));
-      if (l < g && l <= r) g = l, ub -= step;
-      else if (r < g) g = r, ub += step;
-      else step *= 0.5;
+      if (l < g && l <= r)
+        g = l, ub -= step;
+      else if (r < g)
+        g = r, ub += step;
+      else
+        step *= 0.5;
     }
     if (u_best) *u_best = ub;
     return g - tube - wire_radius;
@@ -278,7 +282,8 @@ TEST(RingWireCollider, MatchesTrueTorusReference) {
       pose.p = c + 6.5 * uni(rng) * perp;
       const Vec3 tilt_axis = (random_unit(rng).cross(tan)).normalized();
       const Vec3 axis = Eigen::AngleAxisd(0.8 * uni(rng), tilt_axis) * tan;
-      pose.q = sh::Quat::FromTwoVectors(Vec3::UnitZ(), axis) * sh::Quat(Eigen::AngleAxisd(2 * kPi * uni(rng), Vec3::UnitZ()));
+      pose.q = sh::Quat::FromTwoVectors(Vec3::UnitZ(), axis) *
+               sh::Quat(Eigen::AngleAxisd(2 * kPi * uni(rng), Vec3::UnitZ()));
     } else if (kind == 1) {  // anywhere near, any orientation
       pose.q = random_quat(rng);
       pose.p = c + 28.0 * uni(rng) * random_unit(rng);
@@ -367,9 +372,9 @@ TEST(RingWireCollider, DeterministicRepeatIsBitIdentical) {
       pose.q = random_quat(rng);
       pose.p = helix(6.0 * kPi * uni(rng)) + 10.0 * uni(rng) * random_unit(rng);
       const sh::ContactResult r = col.step(wire, pose);
-      for (double v : {r.separation, r.penetration, r.point_on_ring.x(), r.point_on_ring.y(), r.point_on_ring.z(),
-                       r.point_on_wire.x(), r.point_on_wire.y(), r.point_on_wire.z(), r.normal.x(), r.normal.y(),
-                       r.normal.z()})
+      for (double v :
+           {r.separation, r.penetration, r.point_on_ring.x(), r.point_on_ring.y(), r.point_on_ring.z(),
+            r.point_on_wire.x(), r.point_on_wire.y(), r.point_on_wire.z(), r.normal.x(), r.normal.y(), r.normal.z()})
         out.push_back(std::bit_cast<std::uint64_t>(v));
       out.push_back(static_cast<std::uint64_t>(r.segment) * 4096u + static_cast<std::uint64_t>(r.chord) +
                     (r.contact ? 1u << 30 : 0u) + (r.beyond_range ? 1u << 31 : 0u));

@@ -38,7 +38,8 @@ TEST(ParamsFile, BundledTableOneFileIsTheDefault) {
 }
 
 TEST(ParamsFile, ErrorsNameFileLineAndKey) {
-  EXPECT_THAT(error_of("[constraint]\nf_c = 3.0\nsigma_x = 1\n"), HasSubstr("p.toml:3: unknown key constraint.sigma_x (known: f_c,"));
+  EXPECT_THAT(error_of("[constraint]\nf_c = 3.0\nsigma_x = 1\n"),
+              HasSubstr("p.toml:3: unknown key constraint.sigma_x (known: f_c,"));
   EXPECT_EQ(error_of("[constraint]\ntheta = \"wide\"\n"), "p.toml:2: constraint.theta must be a number (rad)");
   EXPECT_EQ(error_of("[constraint]\n\ntheta = 2\n"),
             "p.toml:3: invalid parameter theta = 2: must lie in [0, pi/2] rad so that the cone stays convex");

@@ -1,5 +1,5 @@
-#include "steadyhand/engine/pathway.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/engine/pathway.hpp"
 
 #include "steadyhand/engine/ring_geometry.hpp"
 #include "steadyhand/engine/spline.hpp"
@@ -68,7 +68,9 @@ TEST(BuiltinPathways, LoadAndAreLongAndThreeDimensional) {
     double max_turn = 0;
     for (std::size_t i = 0; i + 1 < c.size(); i += 10)
       for (std::size_t j = i + 10; j + 1 < c.size(); j += 10)
-        max_turn = std::max(max_turn, std::acos(std::clamp((c[i + 1] - c[i]).normalized().dot((c[j + 1] - c[j]).normalized()), -1.0, 1.0)));
+        max_turn = std::max(
+            max_turn,
+            std::acos(std::clamp((c[i + 1] - c[i]).normalized().dot((c[j + 1] - c[j]).normalized()), -1.0, 1.0)));
     EXPECT_GT(max_turn, 1.0);
   }
 }
@@ -94,8 +96,7 @@ TEST(Pathway, CentrelineFollowsTheSplineOfTheWalkedPoints) {
   const auto c = p.centreline_points();
   ASSERT_EQ(c.size(), 101u);
   ASSERT_EQ(p.arc_lengths().size(), 101u);
-  for (int j = 0; j <= 100; ++j)
-    EXPECT_EQ(c[j], spline_position(p.control_points(), 0.0, j * 4.0 / 100.0)) << j;
+  for (int j = 0; j <= 100; ++j) EXPECT_EQ(c[j], spline_position(p.control_points(), 0.0, j * 4.0 / 100.0)) << j;
   EXPECT_EQ(c.front(), p.control_points().front());
   EXPECT_EQ(c.back(), p.control_points().back());
   double s = 0;

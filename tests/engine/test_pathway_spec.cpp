@@ -13,15 +13,15 @@ namespace {
 using ::testing::HasSubstr;
 
 const std::string kGood =
-    "name = \"test\"\n"                                     // 1
-    "tension = 0.25\n"                                      // 2
-    "segments = 120\n"                                      // 3
+    "name = \"test\"\n"                                             // 1
+    "tension = 0.25\n"                                              // 2
+    "segments = 120\n"                                              // 3
     "points = [[0, 0, 0], [10, 0, 0], [20, 5, 1.5], [30, 5, 2]]\n"  // 4
-    "[walk]\n"                                              // 5
-    "speed_mm_s = 12.5\n"                                   // 6
-    "bound_mm = 4\n"                                        // 7
-    "turn_rate = 0.5\n"                                     // 8
-    "seed = 9\n";                                           // 9
+    "[walk]\n"                                                      // 5
+    "speed_mm_s = 12.5\n"                                           // 6
+    "bound_mm = 4\n"                                                // 7
+    "turn_rate = 0.5\n"                                             // 8
+    "seed = 9\n";                                                   // 9
 
 TEST(PathwaySpec, ParsesEveryKey) {
   const PathwaySpec s = parse_pathway_spec(kGood, "good.toml");

@@ -43,7 +43,7 @@ TEST(Rng, UniformMeanVarianceRange) {
     s2 += u * u;
   }
   const double mean = s / n, var = s2 / n - mean * mean;
-  EXPECT_NEAR(mean, 0.5, 0.003);       // σ/√n ≈ 0.00065
+  EXPECT_NEAR(mean, 0.5, 0.003);  // σ/√n ≈ 0.00065
   EXPECT_NEAR(var, 1.0 / 12.0, 0.001);
   for (int i = 0; i < 1000; ++i) {
     const double u = r.uniform(-3.0, 5.0);

@@ -1,6 +1,6 @@
 // The simulated handle: stable and passive in its documented ranges; the constraint acts on it.
-#include "steadyhand/engine/sim_handle.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/engine/sim_handle.hpp"
 
 #include "steadyhand/constraints/dfc.hpp"
 #include "steadyhand/constraints/so3.hpp"
@@ -92,8 +92,8 @@ TEST(SimHandle, TheConstraintResistsAHandPushingIntoIt) {
 TEST(SimHandle, ValidateRejectsUnstableOrOutOfRangeSettings) {
   HandleSettings s;
   s.mass_kg = 0;
-  EXPECT_THAT([&] { validate(s); }, ::testing::ThrowsMessage<InputError>(
-                                        ::testing::HasSubstr("mass_kg = 0: must be in (0.01, 10]")));
+  EXPECT_THAT([&] { validate(s); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("mass_kg = 0: must be in (0.01, 10]")));
   s = HandleSettings{};
   s.coupling_N_mm = 5.0;
   s.mass_kg = 0.011;

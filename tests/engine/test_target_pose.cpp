@@ -12,9 +12,7 @@ namespace {
 
 Vec3 random_unit(Rng& r) { return Vec3(r.normal(), r.normal(), r.normal()).normalized(); }
 
-Quat random_quat(Rng& r) {
-  return Quat(r.normal(), r.normal(), r.normal(), r.normal()).normalized();
-}
+Quat random_quat(Rng& r) { return Quat(r.normal(), r.normal(), r.normal(), r.normal()).normalized(); }
 
 ClosestPoint cp_with_tangent(const Vec3& t) {
   ClosestPoint cp;

@@ -1,5 +1,5 @@
-#include "steadyhand/engine/walk.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/engine/walk.hpp"
 
 #include <gtest/gtest.h>
 

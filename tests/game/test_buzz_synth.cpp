@@ -1,7 +1,7 @@
 // The synthesised buzz: silence out of contact, bounded amplitude, click-free envelope, the set
 // fundamental, intensity → louder and brighter, determinism, no allocation while rendering.
-#include "steadyhand/game/buzz_synth.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/game/buzz_synth.hpp"
 
 #include "support/alloc_counter.hpp"
 
@@ -81,7 +81,7 @@ TEST(BuzzSynth, SilentUntilContactAndExactlySilentAfterTheRelease) {
   s.set_contact(false, 0.5);
   const auto release_frames = static_cast<std::size_t>(std::ceil(kBuzzRelease_s * kRate));
   const auto off = render(s, release_frames + 2000);
-  EXPECT_GT(peak(off), 0.0);                 // the release is a fade, not a cut
+  EXPECT_GT(peak(off), 0.0);                  // the release is a fade, not a cut
   EXPECT_EQ(peak(off, release_frames), 0.0);  // ... and it ends in true zeros
   EXPECT_TRUE(s.silent());
   EXPECT_EQ(peak(render(s, 5000)), 0.0);
@@ -200,10 +200,13 @@ TEST(BuzzSynth, IntensityFollowsPenetrationUpToTwoMillimetres) {
 
 // A contact schedule: on at 0.5 intensity, deeper, off, on again before the release ends, off.
 std::vector<float> play_schedule(std::size_t block) {
-  struct Event { std::size_t at; bool contact; double intensity; };
-  const Event events[] = {{1000, true, 0.5}, {6000, true, 1.0}, {12000, false, 1.0},
-                          {12300, true, 0.2}, {20000, false, 0.2}, {30000, true, 0.7},
-                          {40000, false, 0.0}};
+  struct Event {
+    std::size_t at;
+    bool contact;
+    double intensity;
+  };
+  const Event events[] = {{1000, true, 0.5},   {6000, true, 1.0},  {12000, false, 1.0}, {12300, true, 0.2},
+                          {20000, false, 0.2}, {30000, true, 0.7}, {40000, false, 0.0}};
   BuzzSynth s(kRate, 117.0, 0.7);
   std::vector<float> out(kSecond);
   std::size_t n = 0, e = 0;
@@ -255,8 +258,7 @@ TEST(BuzzSynth, RejectsOutOfRangeSettingsNamingTheFieldAndValue) {
   EXPECT_EQ(message(kRate, 5.0, 0.5), "buzz frequency_hz 5 is outside [20, 2000] Hz");
   EXPECT_NE(message(kRate, std::nan(""), 0.5).find("frequency_hz nan"), std::string::npos);
   EXPECT_NE(message(0.0, 110.0, 0.5).find("sample_rate_hz 0"), std::string::npos);
-  EXPECT_EQ(message(3000.0, 1600.0, 0.5),
-            "buzz frequency_hz 1600 is not below the Nyquist frequency 1500 Hz");
+  EXPECT_EQ(message(3000.0, 1600.0, 0.5), "buzz frequency_hz 1600 is not below the Nyquist frequency 1500 Hz");
 }
 
 }  // namespace

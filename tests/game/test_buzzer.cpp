@@ -1,8 +1,8 @@
 // The SDL audio device of the buzz: through SDL's disk driver (a real device whose output stream
 // goes to a file) the buzz sounds while in contact and goes silent after; without a usable driver
 // it opens "unavailable" with a reason instead of throwing; SDL's audio subsystem is balanced.
-#include "steadyhand/game/buzzer.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/game/buzzer.hpp"
 
 #include "support/alloc_counter.hpp"
 
@@ -87,8 +87,7 @@ struct DiskAudio {
 };
 
 TEST(Buzzer, RejectsOutOfRangeSettingsNamingTheFieldAndValue) {
-  EXPECT_EQ(open_error({.enabled = true, .volume = 1.5, .frequency_hz = 110.0}),
-            "buzzer volume 1.5 is outside [0, 1]");
+  EXPECT_EQ(open_error({.enabled = true, .volume = 1.5, .frequency_hz = 110.0}), "buzzer volume 1.5 is outside [0, 1]");
   EXPECT_EQ(open_error({.enabled = false, .volume = -0.5, .frequency_hz = 110.0}),
             "buzzer volume -0.5 is outside [0, 1]");
   EXPECT_EQ(open_error({.enabled = true, .volume = 0.5, .frequency_hz = 10.0}),

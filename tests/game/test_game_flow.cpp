@@ -1,6 +1,6 @@
 // The game flow without a window: menu → countdown → run → results → restart, pause, help, blind.
-#include "steadyhand/game/game_flow.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/game/game_flow.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The game's settings file: the bundled file is the documented defaults, every table applies,
 // and a bad file is a one-line error naming the file, the line and the key.
-#include "steadyhand/game/game_settings.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/game/game_settings.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -114,7 +114,8 @@ lock_memory = false
 }
 
 TEST(GameSettings, AnUnknownKeyOrTableNamesTheFileTheLineAndTheKey) {
-  EXPECT_EQ(error_of("[window]\nwidth = 640\nwdth = 3\n"), "g.toml:3: unknown key window.wdth (known: width, height, samples)");
+  EXPECT_EQ(error_of("[window]\nwidth = 640\nwdth = 3\n"),
+            "g.toml:3: unknown key window.wdth (known: width, height, samples)");
   EXPECT_THAT(error_of("\n[sound]\nvolume = 1\n"), ::testing::StartsWith("g.toml:2: unknown table 'sound'"));
   EXPECT_THAT(error_of("width = 3\n"), ::testing::StartsWith("g.toml:1: unknown table 'width'"));
 }
@@ -122,16 +123,19 @@ TEST(GameSettings, AnUnknownKeyOrTableNamesTheFileTheLineAndTheKey) {
 TEST(GameSettings, ABadValueNamesTheFileTheLineAndTheKey) {
   EXPECT_EQ(error_of("[window]\nwidth = \"big\"\n"), "g.toml:2: window.width must be an integer");
   EXPECT_EQ(error_of("[window]\n\nheight = 9000\n"), "g.toml:3: window.height must be in 16..8192, not 9000");
-  EXPECT_EQ(error_of("[audio]\nvolume = 1.5\n"), "g.toml:2: audio.volume must be in [0, 1] (fraction of full volume), not 1.5");
+  EXPECT_EQ(error_of("[audio]\nvolume = 1.5\n"),
+            "g.toml:2: audio.volume must be in [0, 1] (fraction of full volume), not 1.5");
   EXPECT_EQ(error_of("[audio]\nenabled = 1\n"), "g.toml:2: audio.enabled must be true or false");
   EXPECT_THAT(error_of("[game]\ndevice = \"joystick\"\n"),
               ::testing::StartsWith("g.toml:2: game.device unknown device 'joystick' (expected one of follower"));
-  EXPECT_THAT(error_of("[game]\nmethod = \"DFC9\"\n"), ::testing::StartsWith("g.toml:2: game.method unknown method 'DFC9'"));
+  EXPECT_THAT(error_of("[game]\nmethod = \"DFC9\"\n"),
+              ::testing::StartsWith("g.toml:2: game.method unknown method 'DFC9'"));
   EXPECT_THAT(error_of("[mouse]\nmm_per_px = -1\n"), ::testing::StartsWith("g.toml:2: mouse.mm_per_px "));
   EXPECT_THAT(error_of("[gamepad]\ndead_zone = 0.95\n"), ::testing::StartsWith("g.toml:2: gamepad.dead_zone "));
   EXPECT_EQ(error_of("[haptic]\nspin_us = 1000\n"), "g.toml:2: haptic.spin_us must be in [0, 1000) (us), not 1000");
   EXPECT_EQ(error_of("[game]\nseed = -1\n"), "g.toml:2: game.seed must be an integer >= 0");
-  EXPECT_EQ(error_of("[window]\nwidth = 640\nwidth = 641\n").rfind("g.toml:3: ", 0), 0u);  // a TOML error, with its line
+  EXPECT_EQ(error_of("[window]\nwidth = 640\nwidth = 641\n").rfind("g.toml:3: ", 0),
+            0u);  // a TOML error, with its line
 }
 
 // The problem a command-line override of `key` reports (what follows "--option: ").
@@ -148,7 +152,8 @@ std::string override_error(const char* key, const SettingValue& v) {
 TEST(GameSettings, TheCountdownAndTheParticipantHaveOneRangeInTheFileAndOnTheCommandLine) {
   EXPECT_EQ(error_of("[game]\ncountdown_s = 3601\n"), "g.toml:2: game.countdown_s must be in [0, 3600] (s), not 3601");
   EXPECT_EQ(override_error("game.countdown_s", 3601.0), "must be in [0, 3600] (s), not 3601");
-  EXPECT_EQ(error_of("[game]\nparticipant = 1000001\n"), "g.toml:2: game.participant must be in 0..1000000, not 1000001");
+  EXPECT_EQ(error_of("[game]\nparticipant = 1000001\n"),
+            "g.toml:2: game.participant must be in 0..1000000, not 1000001");
   EXPECT_EQ(override_error("game.participant", std::int64_t{1000001}), "must be in 0..1000000, not 1000001");
   EXPECT_EQ(override_error("game.participant", std::int64_t{-1}), "must be in 0..1000000, not -1");
   EXPECT_EQ(override_error("audio.volume", 1.5), "must be in [0, 1] (fraction of full volume), not 1.5");

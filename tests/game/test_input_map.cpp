@@ -50,8 +50,8 @@ TEST(InputMap, EveryGameActionHasAKey) {
   std::set<Action> bound;
   for (const KeyBinding& b : key_bindings()) bound.insert(b.action);
   for (Action a : {Action::Start, Action::Restart, Action::Menu, Action::Quit, Action::TogglePause, Action::ToggleHelp,
-                   Action::NextPathway, Action::PrevPathway, Action::NextMethod, Action::PrevMethod, Action::ToggleBlind,
-                   Action::NextDevice, Action::PrevDevice})
+                   Action::NextPathway, Action::PrevPathway, Action::NextMethod, Action::PrevMethod,
+                   Action::ToggleBlind, Action::NextDevice, Action::PrevDevice})
     EXPECT_TRUE(bound.count(a)) << int(a);
 }
 

@@ -1,10 +1,10 @@
 // The game's recordings: their names, and that what the haptic thread's record queue carries
 // becomes a file that replays with every hash matching — or, after a lost record, a file that
 // says it is incomplete and ends before the gap.
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/devices/record_input_source.hpp"
 #include "steadyhand/engine/session_options.hpp"
 #include "steadyhand/game/play_recording.hpp"
-#include "steadyhand/devices/record_input_source.hpp"
-#include "steadyhand/base/errors.hpp"
 #include "steadyhand/replays/driver.hpp"
 #include "steadyhand/replays/reader.hpp"
 

@@ -1,9 +1,9 @@
 // The game's stepped mode (--ticks-per-frame) runs the haptic thread's own tick: for the same device
 // samples and commands it records the same ticks, zeroes the same wrenches and sends the device the
 // same forces as the 1 kHz thread.
-#include "steadyhand/game/play_stepped.hpp"
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/devices/haptic/record_queue_sink.hpp"
+#include "steadyhand/game/play_stepped.hpp"
 
 #include "devices/haptic/haptic_test_support.hpp"
 

@@ -20,11 +20,9 @@ TEST(PlayText, TheMenuShowsTheSelectionWithItsKeysAndTheMessageLast) {
   m.pathway_name = "S-curve";
   m.method = "DFC6";
   m.device = "mouse";
-  const std::vector<std::string> expect = {"pathway   <  3: S-curve  >   (Left/Right)",
-                                           "method    <  DFC6  >   (Up/Down, B: blind)",
-                                           "device    <  mouse  >   (D / S)",
-                                           "",
-                                           "Enter: start      H: help      Esc: quit"};
+  const std::vector<std::string> expect = {
+      "pathway   <  3: S-curve  >   (Left/Right)", "method    <  DFC6  >   (Up/Down, B: blind)",
+      "device    <  mouse  >   (D / S)", "", "Enter: start      H: help      Esc: quit"};
   EXPECT_EQ(menu_lines(m), expect);
   m.message = "gamepad: no gamepad connected";
   const std::vector<std::string> lines = menu_lines(m);

@@ -1,9 +1,9 @@
 // The scene the game loop builds from the haptic thread's snapshot is the one it would build
 // from the session itself: same wire, ring, target and HUD, with the gauges on the rendered wrench.
-#include "steadyhand/game/scene_from.hpp"
-#include "steadyhand/game/snapshot.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/game/scene_from.hpp"
+#include "steadyhand/game/snapshot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -48,7 +48,8 @@ TEST(SceneFromSnapshot, MatchesTheSceneOfTheSession) {
   ASSERT_EQ(a.hud.size(), b.hud.size());
   for (std::size_t i = 0; i < a.hud.size(); ++i) EXPECT_EQ(a.hud[i].value, b.hud[i].value) << a.hud[i].label;
   ASSERT_EQ(a.gauges.size(), b.gauges.size());
-  for (std::size_t i = 0; i < a.gauges.size(); ++i) EXPECT_EQ(a.gauges[i].value, b.gauges[i].value) << a.gauges[i].label;
+  for (std::size_t i = 0; i < a.gauges.size(); ++i)
+    EXPECT_EQ(a.gauges[i].value, b.gauges[i].value) << a.gauges[i].label;
 }
 
 TEST(SceneFromSnapshot, GaugesShowTheRenderedWrenchAndTheMethodOfTheSnapshot) {

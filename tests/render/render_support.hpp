@@ -5,13 +5,13 @@
 #include "steadyhand/render/renderer.hpp"
 #include "steadyhand/render/scene.hpp"
 
+#include <sys/wait.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 
 namespace sh::render::test {
 
@@ -87,7 +87,8 @@ inline std::string check_reference(const std::string& name, const Image& actual)
   write_png(a, actual);
   if (d.same_size) write_png(df, diff_image(actual, expected));
   char msg[512];
-  std::snprintf(msg, sizeof msg, "%s differs from %s: %s, %zu pixels (%.3f %%) over tolerance %d, max diff %d; see %s and %s",
+  std::snprintf(msg, sizeof msg,
+                "%s differs from %s: %s, %zu pixels (%.3f %%) over tolerance %d, max diff %d; see %s and %s",
                 name.c_str(), ref.c_str(), d.same_size ? "same size" : "different size", d.pixels_over,
                 100.0 * d.fraction_over(), kTolerance, d.max_channel_diff, a.c_str(), df.c_str());
   return msg;

@@ -27,8 +27,8 @@ int fill_pixels(const render::Image& im, int x0, int x1) {
 }
 
 TEST(BoxPlot, DrawsATallerBoxForTheWiderSpread) {
-  const render::Image im = box_plot("test", "value", {{"narrow", box(4.0, 4.5, 5.0, 5.5, 6.0), std::nullopt},
-                                              {"wide", box(1, 3, 5, 7, 9), 5.0}});
+  const render::Image im = box_plot(
+      "test", "value", {{"narrow", box(4.0, 4.5, 5.0, 5.5, 6.0), std::nullopt}, {"wide", box(1, 3, 5, 7, 9), 5.0}});
   ASSERT_EQ(im.width, 900);
   ASSERT_EQ(im.height, 520);
   // Plot area: x in [80, 870], two boxes centred at 1/4 and 3/4.

@@ -1,7 +1,7 @@
 #pragma once
 // Shared helpers of the replay tests: deterministic tick records and temporary folders.
-#include "steadyhand/replays/format.hpp"
 #include "steadyhand/engine/rng.hpp"
+#include "steadyhand/replays/format.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -34,8 +34,10 @@ inline TickRecord synthetic_record(std::uint64_t k) {
 inline bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 inline bool same_input(const TickInput& a, const TickInput& b) {
-  const double va[7] = {a.pose.p.x(), a.pose.p.y(), a.pose.p.z(), a.pose.q.w(), a.pose.q.x(), a.pose.q.y(), a.pose.q.z()};
-  const double vb[7] = {b.pose.p.x(), b.pose.p.y(), b.pose.p.z(), b.pose.q.w(), b.pose.q.x(), b.pose.q.y(), b.pose.q.z()};
+  const double va[7] = {a.pose.p.x(), a.pose.p.y(), a.pose.p.z(), a.pose.q.w(),
+                        a.pose.q.x(), a.pose.q.y(), a.pose.q.z()};
+  const double vb[7] = {b.pose.p.x(), b.pose.p.y(), b.pose.p.z(), b.pose.q.w(),
+                        b.pose.q.x(), b.pose.q.y(), b.pose.q.z()};
   for (int i = 0; i < 7; ++i)
     if (!same_bits(va[i], vb[i])) return false;
   return a.buttons == b.buttons && a.command.kind == b.command.kind &&

@@ -1,8 +1,8 @@
 // Damaged replay files: every prefix and sampled single-bit flips of a golden file are either an
 // error naming the file or a valid prefix of the original; never a crash. Also NaN inputs.
 #include "replay_test_support.hpp"
-#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/replays/reader.hpp"
 
 #include <gtest/gtest.h>
@@ -55,7 +55,8 @@ TEST(ReplayCorruption, EveryPrefixIsAnErrorOrAValidPrefix) {
   for (const ReplayChunkInfo& c : full.chunks)
     for (std::size_t d = 0; d < 48; ++d) lengths.push_back(c.offset + c.size - 24 + d);
   Rng rng(5);
-  for (int i = 0; i < 400; ++i) lengths.push_back(static_cast<std::size_t>(rng.uniform() * static_cast<double>(bytes.size())));
+  for (int i = 0; i < 400; ++i)
+    lengths.push_back(static_cast<std::size_t>(rng.uniform() * static_cast<double>(bytes.size())));
   lengths.push_back(bytes.size());
   for (const std::size_t n : lengths) {
     if (n > bytes.size()) continue;
@@ -81,7 +82,8 @@ TEST(ReplayCorruption, EverySampledBitFlipIsAnErrorOrAValidPrefix) {
   Rng rng(11);
   std::vector<std::size_t> bits;
   for (std::size_t b = 0; b < 8 * (full.chunks.front().offset + 40); b += 3) bits.push_back(b);  // header: dense
-  for (int i = 0; i < 600; ++i) bits.push_back(static_cast<std::size_t>(rng.uniform() * 8.0 * static_cast<double>(bytes.size())));
+  for (int i = 0; i < 600; ++i)
+    bits.push_back(static_cast<std::size_t>(rng.uniform() * 8.0 * static_cast<double>(bytes.size())));
   for (const std::size_t bit : bits) {
     std::string b = bytes;
     b[bit / 8] = static_cast<char>(b[bit / 8] ^ (1 << (bit % 8)));
@@ -115,18 +117,20 @@ TEST(ReplayCorruption, ANonFinitePoseIsRefusedWithItsTick) {
   const auto u64 = [&raw](std::uint64_t v) {
     for (int i = 0; i < 8; ++i) raw.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
   };
-  const auto zigzag = [](std::uint64_t v) { return (v << 1) ^ static_cast<std::uint64_t>(static_cast<std::int64_t>(v) >> 63); };
+  const auto zigzag = [](std::uint64_t v) {
+    return (v << 1) ^ static_cast<std::uint64_t>(static_cast<std::int64_t>(v) >> 63);
+  };
   // One tick: x, y, z, qx, qy, qz (order-1 predictor byte, then 8 byte planes), then qw.
   const double v[6] = {std::numeric_limits<double>::quiet_NaN(), 0, 0, 0, 0, 0};
   for (const double x : v) {
     raw.push_back(1);
     u64(zigzag(std::bit_cast<std::uint64_t>(x)));
   }
-  u64(0);  // qw = the unit-norm prediction, 1
-  raw += std::string("\0\0\0", 3);  // flags, buttons, command
-  raw.push_back(0);  // keyframe at tick 0 of the chunk
+  u64(0);                               // qw = the unit-norm prediction, 1
+  raw += std::string("\0\0\0", 3);      // flags, buttons, command
+  raw.push_back(0);                     // keyframe at tick 0 of the chunk
   for (int i = 0; i < 11; ++i) u64(0);  // hash and the 10 numbers
-  raw.push_back(0);  // phase
+  raw.push_back(0);                     // phase
   std::string z(ZSTD_compressBound(raw.size()), '\0');
   z.resize(ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), 3));
   std::string h(kChunkMagic, 4);

@@ -102,7 +102,7 @@ TEST(ReplayDriver, CounterfactualRunsTheHandInputThroughAnotherMethodUnchecked) 
   EXPECT_EQ(r.header.config.method, Method::DFC6);
   EXPECT_EQ(r.hash_checks, 0U);
   EXPECT_FALSE(r.divergence.has_value());
-  EXPECT_EQ(r.metrics.energy_absorbed_mJ, 0.0);  // UC renders nothing
+  EXPECT_EQ(r.metrics.energy_absorbed_mJ, 0.0);                     // UC renders nothing
   EXPECT_NE(r.metrics.path_length_mm, rec.metrics.path_length_mm);  // so the handle moves otherwise
 }
 

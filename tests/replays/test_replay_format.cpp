@@ -1,7 +1,7 @@
 // The replay file format: CRC32C, the header JSON, chunk encoding round trips bit for bit.
 #include "replay_test_support.hpp"
-#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/replays/header.hpp"
 #include "steadyhand/replays/reader.hpp"
 
@@ -84,8 +84,8 @@ TEST(ReplayChunk, RoundTripsInputsBitForBitIncludingOddDoublesAndFaults) {
   std::vector<TickRecord> recs;
   for (std::uint64_t k = 2000; k < 2350; ++k) recs.push_back(test::synthetic_record(k));
   recs[3].input.pose.p = Vec3(-0.0, std::numeric_limits<double>::denorm_min(), 1e300);
-  recs[4].input.pose.q = Quat(-1, 0, 0, 0);  // a sign flip of w
-  recs[5].input.pose.q = Quat(0.5, 7, -3, 1e-9);  // not a unit quaternion
+  recs[4].input.pose.q = Quat(-1, 0, 0, 0);                             // a sign flip of w
+  recs[5].input.pose.q = Quat(0.5, 7, -3, 1e-9);                        // not a unit quaternion
   recs[6].input.pose.p.x() = std::numeric_limits<double>::quiet_NaN();  // a faulted tick
   recs[7].input.buttons = 0xffffffffU;
   recs[8].input.command = Command{CommandKind::Resume, Method::DFC6};
@@ -121,7 +121,8 @@ TEST(ReplayChunk, DetectsAbsurdLengthsAndChecksums) {
   for (int i = 0; i < 4; ++i) bad[24 + i] = '\xff';
   const std::uint32_t crc = crc32c(std::string_view(bad).substr(0, 36));
   for (int i = 0; i < 4; ++i) bad[36 + i] = static_cast<char>((crc >> (8 * i)) & 0xff);
-  EXPECT_NE(message_of(decode_chunk_header(bad, h)).find("compressed length 4294967295 is out of range"), std::string::npos);
+  EXPECT_NE(message_of(decode_chunk_header(bad, h)).find("compressed length 4294967295 is out of range"),
+            std::string::npos);
   bytes[kReplayRecordHeaderSize + 3] ^= 0x10;
   ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
   DecodedChunk d;

@@ -1,19 +1,19 @@
 // The recording writer: round trip through a real file, allocation-free push, no gaps, and a
 // recording cut off by a crash keeps every complete chunk.
-#include "support/alloc_counter.hpp"
 #include "replay_test_support.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/replays/reader.hpp"
 #include "steadyhand/replays/writer.hpp"
+#include "support/alloc_counter.hpp"
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 namespace sh {
 namespace {
@@ -54,7 +54,8 @@ TEST(RecordingWriter, RoundTripsEveryTickThroughAFinishedFile) {
   EXPECT_TRUE(c.complete) << c.tail_message;
   EXPECT_EQ(c.tail_message, "");
   ASSERT_EQ(c.inputs.size(), 2500U);
-  for (std::uint64_t k = 0; k < 2500; ++k) ASSERT_TRUE(test::same_input(c.inputs[k], test::synthetic_record(k).input)) << k;
+  for (std::uint64_t k = 0; k < 2500; ++k)
+    ASSERT_TRUE(test::same_input(c.inputs[k], test::synthetic_record(k).input)) << k;
   ASSERT_EQ(c.chunks.size(), 4U);
   EXPECT_EQ(c.chunks[3].first_tick, 2250U);
   EXPECT_EQ(c.keyframes.size(), 27U);  // every 100 ticks, and the chunk ends 749 and 2249

@@ -1,6 +1,6 @@
 // ANOVA and Tukey's HSD against published table values and known results.
-#include "steadyhand/study/stats.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/study/stats.hpp"
 
 #include <gtest/gtest.h>
 
@@ -79,7 +79,7 @@ TEST(Stats, TukeyHsdOfTheKnownExample) {
   EXPECT_GT(t[2].p, 0.5);
   EXPECT_NEAR(qtukey(0.95, 3, 15), 3.673, 1.5e-3);
   // Consistency: p < α exactly when q exceeds the critical value.
-  for (const auto& p : t) EXPECT_EQ(p.p < 0.05, p.q > qtukey(0.95, 3, 15));
+  for (const auto& p : t) EXPECT_EQ(p.p<0.05, p.q> qtukey(0.95, 3, 15));
 }
 
 TEST(Stats, AnovaRejectsDegenerateInput) {
@@ -99,7 +99,6 @@ TEST(BoxStats, TukeyBoxQuartilesWhiskersAndOutliers) {
   ASSERT_EQ(b.outliers.size(), 1u);
   EXPECT_DOUBLE_EQ(b.outliers[0], 100);
 }
-
 
 }  // namespace
 }  // namespace sh::stats

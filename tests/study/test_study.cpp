@@ -71,7 +71,8 @@ TEST(Study, ShardsPartitionTheJobsAndMergeToTheWhole) {
     const auto rows = run_study(s, fake_run);
     merged.insert(merged.end(), rows.begin(), rows.end());
   }
-  std::sort(merged.begin(), merged.end(), [](const StudyRow& a, const StudyRow& b) { return a.job.index < b.job.index; });
+  std::sort(merged.begin(), merged.end(),
+            [](const StudyRow& a, const StudyRow& b) { return a.job.index < b.job.index; });
   EXPECT_EQ(runs_csv(merged), runs_csv(run_study(o, fake_run)));
 }
 

@@ -23,7 +23,8 @@ class Random {
   Vec3 normal3(double s = 1.0) { return Vec3(normal(), normal(), normal()) * s; }
   Vec3 unit3() {
     Vec3 v;
-    do v = normal3(); while (v.norm() < 1e-6);
+    do v = normal3();
+    while (v.norm() < 1e-6);
     return v.normalized();
   }
   Quat quat() {

@@ -2,11 +2,11 @@
 // Runs the real `steadyhand` binary with arguments, as a user would, and collects what it printed.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 namespace sh::test {
 

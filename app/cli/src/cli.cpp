@@ -1,7 +1,7 @@
 #include "steadyhand/cli/cli.hpp"
 
-#include "steadyhand/cli/commands.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/cli/commands.hpp"
 
 #include <cstdio>
 #include <functional>
@@ -128,8 +128,9 @@ int parse(CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int run_cli(int argc, char** argv) {
-  CLI::App app{"steadyhand: friction-based haptic active constraints (dynamic frictional constraints, DFC) "
-               "as a steady-hand game. Units: mm, N, N*mm, rad, s."};
+  CLI::App app{
+      "steadyhand: friction-based haptic active constraints (dynamic frictional constraints, DFC) "
+      "as a steady-hand game. Units: mm, N, N*mm, rad, s."};
   app.set_version_flag("--version", std::string("steadyhand ") + STEADYHAND_VERSION);
   app.require_subcommand(1);
   std::vector<std::pair<CLI::App*, BoundRun>> commands;

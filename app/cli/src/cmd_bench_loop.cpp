@@ -1,14 +1,14 @@
 // `steadyhand bench-loop`: runs the 1 kHz haptic thread against a device for a while, optionally
 // beside a busy load and/or the off-screen renderer, and prints its timing statistics.
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/busy_load.hpp"
 #include "steadyhand/cli/commands.hpp"
+#include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/devices/haptic/haptic_thread.hpp"
+#include "steadyhand/game/scene_from.hpp"
 #include "steadyhand/render/gl_context.hpp"
 #include "steadyhand/render/render_frames.hpp"
 #include "steadyhand/render/renderer.hpp"
-#include "steadyhand/game/scene_from.hpp"
-#include "steadyhand/devices/device_factory.hpp"
-#include "steadyhand/devices/haptic/haptic_thread.hpp"
-#include "steadyhand/base/number_format.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -49,7 +49,6 @@ struct RenderLoad {
   }
 };
 
-
 void print_hist(const char* label, const TimingHistogram& h) {
   std::printf("bench-loop: %-9s median %8.1f us  p99 %8.1f us  max %8.1f us  (min %.1f us, %llu samples)\n", label,
               h.quantile_ns(0.5) / 1e3, h.quantile_ns(0.99) / 1e3, static_cast<double>(h.max_ns()) / 1e3,
@@ -81,7 +80,8 @@ HapticSettings haptic_settings(const BenchLoopArgs& a) {
 // Stands in for the game loop: reads the snapshot at ~60 Hz (--render-fps) while the haptic thread
 // runs, and with --render draws it. Frames are paced on absolute deadlines; a late frame starts
 // at once (no catching up by bursts). Returns the snapshots read.
-std::uint64_t read_snapshots(const BenchLoopArgs& a, HapticThread& haptic, RenderLoad* renderer, const SessionConfig& cfg) {
+std::uint64_t read_snapshots(const BenchLoopArgs& a, HapticThread& haptic, RenderLoad* renderer,
+                             const SessionConfig& cfg) {
   const auto start = std::chrono::steady_clock::now();
   const auto end = start + std::chrono::duration<double>(a.seconds);
   const auto frame_period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -114,11 +114,14 @@ std::uint64_t read_snapshots(const BenchLoopArgs& a, HapticThread& haptic, Rende
 void print_renderer(const BenchLoopArgs& a, const RenderLoad& renderer, double wall_s) {
   std::vector<double> ms = renderer.frame_ms;
   std::sort(ms.begin(), ms.end());
-  const auto q = [&](double p) { return ms.empty() ? 0.0 : ms[std::min(ms.size() - 1, std::size_t(p * double(ms.size())))]; };
-  std::printf("bench-loop: renderer  %llu frames %dx%d in %.2f s: %.1f fps achieved (target %s); frame median %.2f ms, "
-              "p99 %.2f ms\n",
-              static_cast<unsigned long long>(renderer.frames), renderer.width, renderer.height, wall_s,
-              double(renderer.frames) / wall_s, format_double(a.render_fps).c_str(), q(0.5), q(0.99));
+  const auto q = [&](double p) {
+    return ms.empty() ? 0.0 : ms[std::min(ms.size() - 1, std::size_t(p * double(ms.size())))];
+  };
+  std::printf(
+      "bench-loop: renderer  %llu frames %dx%d in %.2f s: %.1f fps achieved (target %s); frame median %.2f ms, "
+      "p99 %.2f ms\n",
+      static_cast<unsigned long long>(renderer.frames), renderer.width, renderer.height, wall_s,
+      double(renderer.frames) / wall_s, format_double(a.render_fps).c_str(), q(0.5), q(0.99));
 }
 
 // The haptic thread's timing statistics and whether they meet the targets.
@@ -156,7 +159,8 @@ void BenchLoopArgs::add_options(CLI::App& c) {
              "Run busy threads beside it: a floating-point chain plus a 32 MB memory sweep each, without sleeping");
   c.add_option("--load-threads", load_threads, "Busy threads with --load (default: hardware threads - 1, at least 1)")
       ->check(int_range(0));
-  c.add_option("--spin-us", spin_us, "Busy-wait before each deadline, us (absorbs the wake-up latency; costs that share of a core)")
+  c.add_option("--spin-us", spin_us,
+               "Busy-wait before each deadline, us (absorbs the wake-up latency; costs that share of a core)")
       ->capture_default_str()
       ->check(real_range(0.0, 1000.0, false, true, "us"));
   c.add_option("--priority", priority, "SCHED_FIFO priority 1..99")->capture_default_str()->check(int_range(1, 99));
@@ -196,15 +200,17 @@ int run(const BenchLoopArgs& a) {
   if (render_w > 0) renderer = std::make_unique<RenderLoad>(render_w, render_h);
   HapticThread haptic(std::move(session), *device, haptic_settings(a));
 
-  std::printf("bench-loop: device %s, %s, %s s, %s\n", entry.name, std::string(method_name(cfg.method)).c_str(),
-              format_double(a.seconds).c_str(),
-              load ? ("load: " + std::to_string(load->threads()) + " busy thread(s) (FP chain + 32 MB memory sweep)").c_str()
-                   : "no load");
+  std::printf(
+      "bench-loop: device %s, %s, %s s, %s\n", entry.name, std::string(method_name(cfg.method)).c_str(),
+      format_double(a.seconds).c_str(),
+      load ? ("load: " + std::to_string(load->threads()) + " busy thread(s) (FP chain + 32 MB memory sweep)").c_str()
+           : "no load");
   const RealtimeStatus rt = haptic.start();
   std::printf("bench-loop: scheduling: %s\n", rt.describe().c_str());
   if (renderer)
-    std::printf("bench-loop: rendering %dx%d off-screen frames with read-back at up to %s fps on the main thread (%s)\n",
-                render_w, render_h, format_double(a.render_fps).c_str(), renderer->ctx->description().c_str());
+    std::printf(
+        "bench-loop: rendering %dx%d off-screen frames with read-back at up to %s fps on the main thread (%s)\n",
+        render_w, render_h, format_double(a.render_fps).c_str(), renderer->ctx->description().c_str());
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t frames = read_snapshots(a, haptic, renderer.get(), cfg);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -212,9 +218,10 @@ int run(const BenchLoopArgs& a) {
   if (load) load->stop();
 
   const LoopCounters& c = haptic.timing().counters;
-  std::printf("bench-loop: %llu ticks (%.3f s simulated), %llu deadlines skipped (not simulated), %llu snapshots read\n",
-              static_cast<unsigned long long>(c.ticks), static_cast<double>(c.ticks) * cfg.params.dt,
-              static_cast<unsigned long long>(c.skipped_deadlines), static_cast<unsigned long long>(frames));
+  std::printf(
+      "bench-loop: %llu ticks (%.3f s simulated), %llu deadlines skipped (not simulated), %llu snapshots read\n",
+      static_cast<unsigned long long>(c.ticks), static_cast<double>(c.ticks) * cfg.params.dt,
+      static_cast<unsigned long long>(c.skipped_deadlines), static_cast<unsigned long long>(frames));
   if (renderer) print_renderer(a, *renderer, wall_s);
   print_timing(haptic);
   return 0;

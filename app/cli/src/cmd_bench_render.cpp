@@ -1,18 +1,18 @@
 // `steadyhand bench-render`: frames per second of the renderer, off-screen with read-back and, with
 // a display, in a window. A benchmark command, not a test: it reports medians and asserts nothing.
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/cli/commands.hpp"
+#include "steadyhand/game/scene_from.hpp"
+#include "steadyhand/game/snapshot.hpp"
 #include "steadyhand/render/gl_context.hpp"
 #include "steadyhand/render/render_frames.hpp"
 #include "steadyhand/render/renderer.hpp"
-#include "steadyhand/game/scene_from.hpp"
 #include "steadyhand/render/window.hpp"
-#include "steadyhand/game/snapshot.hpp"
-#include "steadyhand/base/errors.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <vector>
 
 namespace sh {
@@ -21,8 +21,8 @@ namespace {
 
 struct Figures {
   double median_ms = 0, p90_ms = 0;
-  double cpu_ms = 0;       ///< median CPU time of the whole process (every llvmpipe thread) a frame
-  double draw_ms = 0;      ///< median of draw() up to glFinish (the GPU, or llvmpipe, done)
+  double cpu_ms = 0;   ///< median CPU time of the whole process (every llvmpipe thread) a frame
+  double draw_ms = 0;  ///< median of draw() up to glFinish (the GPU, or llvmpipe, done)
   long triangles = 0;
 };
 
@@ -104,7 +104,8 @@ void BenchRenderArgs::add_options(CLI::App& c) {
 
 namespace {
 
-void measure_offscreen(const BenchRenderArgs& a, const SessionConfig& cfg, const std::vector<std::pair<int, int>>& sizes) {
+void measure_offscreen(const BenchRenderArgs& a, const SessionConfig& cfg,
+                       const std::vector<std::pair<int, int>>& sizes) {
   for (int samples : a.samples) {
     for (auto [w, h] : sizes) {
       auto ctx = render::create_offscreen_context(w, h);

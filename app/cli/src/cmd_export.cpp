@@ -1,8 +1,8 @@
 // `steadyhand export`: a recording re-simulated into a per-tick CSV for other tools.
-#include "steadyhand/cli/commands.hpp"
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/cli/commands.hpp"
 #include "steadyhand/replays/driver.hpp"
 
 #include <cstdio>

@@ -1,7 +1,7 @@
 // `steadyhand info`: what a replay file holds, without re-simulating it.
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/commands.hpp"
 #include "steadyhand/engine/headless_run.hpp"
-#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/replays/reader.hpp"
 
 #include <cstdio>
@@ -24,8 +24,8 @@ int run(const InfoArgs& a) {
   std::printf("format:      steadyhand replay version %u, recorded by steadyhand %s\n",
               static_cast<unsigned>(kReplayFormatVersion), h.program_version.c_str());
   std::printf("device:      %s (%s)\n", h.device.c_str(), input_kind_name(cfg.input));
-  std::printf("session:     pathway '%s' (%zu control points), %s, theta %s rad, seed %llu\n",
-              cfg.pathway.name.c_str(), cfg.pathway.points.size(), std::string(method_name(cfg.method)).c_str(),
+  std::printf("session:     pathway '%s' (%zu control points), %s, theta %s rad, seed %llu\n", cfg.pathway.name.c_str(),
+              cfg.pathway.points.size(), std::string(method_name(cfg.method)).c_str(),
               format_double(cfg.params.theta).c_str(), static_cast<unsigned long long>(cfg.seed));
   std::printf("duration:    %llu ticks = %s s at dt %s s\n", static_cast<unsigned long long>(t.ticks),
               format_double(static_cast<double>(t.ticks) * dt).c_str(), format_double(dt).c_str());

@@ -1,9 +1,9 @@
 // `steadyhand participant`: one headless session with a scripted participant.
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/commands.hpp"
 #include "steadyhand/cli/run_json.hpp"
-#include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/devices/participant_run.hpp"
-#include "steadyhand/base/number_format.hpp"
+#include "steadyhand/engine/headless_run.hpp"
 
 #include <cstdio>
 

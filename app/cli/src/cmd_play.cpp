@@ -1,11 +1,11 @@
 // `steadyhand play`: the game, its settings file and the command-line options that override it.
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/cli/commands.hpp"
+#include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/game/game_settings.hpp"
 #include "steadyhand/game/play.hpp"
 #include "steadyhand/render/render_frames.hpp"
 #include "steadyhand/render/window.hpp"
-#include "steadyhand/devices/device_factory.hpp"
-#include "steadyhand/base/errors.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -104,7 +104,9 @@ void PlayArgs::add_options(CLI::App& c) {
   c.add_option("--seconds", play.seconds, "Quit after this much wall time, s (0: run until Esc)")
       ->capture_default_str()
       ->check(real_range(0.0, INFINITY, false, false, "s"));
-  c.add_option("--frames", play.frames, "Quit after this many frames (0: no limit)")->capture_default_str()->check(int_range(0));
+  c.add_option("--frames", play.frames, "Quit after this many frames (0: no limit)")
+      ->capture_default_str()
+      ->check(int_range(0));
   c.add_flag("--autostart", play.autostart, "Skip the menu: start the first run at once");
   c.add_option("--countdown", countdown_s, "Countdown before a run, s (settings: game.countdown_s)")
       ->check(setting_check<double>("game.countdown_s"));

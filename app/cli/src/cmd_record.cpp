@@ -1,8 +1,8 @@
 // `steadyhand record`: a headless session recorded to a replay file.
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/commands.hpp"
 #include "steadyhand/devices/record_input_source.hpp"
 #include "steadyhand/engine/headless_run.hpp"
-#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/replays/writer.hpp"
 
 #include <cmath>

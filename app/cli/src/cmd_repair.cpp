@@ -1,8 +1,8 @@
 // `steadyhand repair`: rewrite a cut-off or damaged recording as a valid file holding its longest
 // valid prefix.
-#include "steadyhand/cli/commands.hpp"
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/cli/commands.hpp"
 #include "steadyhand/replays/reader.hpp"
 
 #include <cstdio>
@@ -33,9 +33,9 @@ int run(const RepairArgs& a) {
   f.write(encode_footer(t.chunks, t.ticks, t.last_hash));
   f.commit();
   const std::uint64_t dropped = bytes.size() - (t.has_footer ? t.valid_end : t.valid_end);
-  std::printf("repair: %s -> %s: kept %u chunks (%llu ticks), dropped %llu bytes%s%s\n", a.file.c_str(),
-              target.c_str(), t.chunks, static_cast<unsigned long long>(t.ticks),
-              static_cast<unsigned long long>(dropped), t.problem.empty() ? "" : " after: ", t.problem.c_str());
+  std::printf("repair: %s -> %s: kept %u chunks (%llu ticks), dropped %llu bytes%s%s\n", a.file.c_str(), target.c_str(),
+              t.chunks, static_cast<unsigned long long>(t.ticks), static_cast<unsigned long long>(dropped),
+              t.problem.empty() ? "" : " after: ", t.problem.c_str());
   return 0;
 }
 

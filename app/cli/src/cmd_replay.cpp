@@ -1,18 +1,18 @@
 // `steadyhand replay`: re-simulate a recording and check every recorded state hash, or run its
 // inputs through another method (the counterfactual).
-#include "steadyhand/cli/commands.hpp"
-#include "steadyhand/cli/run_json.hpp"
-#include "steadyhand/render/render_frames.hpp"
-#include "steadyhand/game/scene_from.hpp"
-#include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/run_json.hpp"
+#include "steadyhand/engine/headless_run.hpp"
+#include "steadyhand/game/scene_from.hpp"
+#include "steadyhand/render/render_frames.hpp"
 #include "steadyhand/replays/driver.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 namespace sh {
 
@@ -90,14 +90,15 @@ struct ReplayFrames {
 // The hash check's verdict: every hash matched, or where the first one differed.
 void print_hash_checks(const ReplayOutcome& r) {
   if (r.divergence)
-    std::printf("replay: DIVERGED: %llu of %llu state hashes differ; first at tick %llu (%s): recorded %s, "
-                "replayed %s: %s\n",
-                static_cast<unsigned long long>(r.mismatches), static_cast<unsigned long long>(r.hash_checks),
-                static_cast<unsigned long long>(r.divergence->tick),
-                r.divergence->last_match ? ("after the match at tick " + std::to_string(*r.divergence->last_match)).c_str()
-                                         : "no earlier match",
-                hex64(r.divergence->recorded_hash).c_str(), hex64(r.divergence->replayed_hash).c_str(),
-                r.divergence->what.c_str());
+    std::printf(
+        "replay: DIVERGED: %llu of %llu state hashes differ; first at tick %llu (%s): recorded %s, "
+        "replayed %s: %s\n",
+        static_cast<unsigned long long>(r.mismatches), static_cast<unsigned long long>(r.hash_checks),
+        static_cast<unsigned long long>(r.divergence->tick),
+        r.divergence->last_match ? ("after the match at tick " + std::to_string(*r.divergence->last_match)).c_str()
+                                 : "no earlier match",
+        hex64(r.divergence->recorded_hash).c_str(), hex64(r.divergence->replayed_hash).c_str(),
+        r.divergence->what.c_str());
   else
     std::printf("replay: all %llu recorded state hashes match\n", static_cast<unsigned long long>(r.hash_checks));
 }
@@ -105,11 +106,12 @@ void print_hash_checks(const ReplayOutcome& r) {
 void print_text(const ReplayOutcome& r, const std::string& file) {
   const SessionConfig& cfg = r.config;
   if (r.counterfactual)
-    std::printf("replay: COUNTERFACTUAL: the inputs recorded with %s replayed through %s%s; hashes not checked\n",
-                std::string(method_name(r.header.config.method)).c_str(), std::string(method_name(cfg.method)).c_str(),
-                cfg.input == InputKind::ToolPose
-                    ? " (a tool-pose recording: the tool moves as recorded, only the wrench and what follows from it change)"
-                    : "");
+    std::printf(
+        "replay: COUNTERFACTUAL: the inputs recorded with %s replayed through %s%s; hashes not checked\n",
+        std::string(method_name(r.header.config.method)).c_str(), std::string(method_name(cfg.method)).c_str(),
+        cfg.input == InputKind::ToolPose
+            ? " (a tool-pose recording: the tool moves as recorded, only the wrench and what follows from it change)"
+            : "");
   std::printf("replay: %s: pathway '%s', %s, seed %llu, device %s (%s): %llu of %llu ticks, %s\n", file.c_str(),
               cfg.pathway.name.c_str(), std::string(method_name(cfg.method)).c_str(),
               static_cast<unsigned long long>(cfg.seed), r.header.device.c_str(), input_kind_name(cfg.input),
@@ -126,11 +128,13 @@ void print_text(const ReplayOutcome& r, const std::string& file) {
 
 void ReplayArgs::add_options(CLI::App& c) {
   c.add_option("file", file, "The replay file")->required();
-  c.add_flag("--json", json, "Print one JSON object (the keys of `steadyhand run --json`, plus hash_checks, diverged, ...)");
+  c.add_flag("--json", json,
+             "Print one JSON object (the keys of `steadyhand run --json`, plus hash_checks, diverged, ...)");
   c.add_option("--until", until, "Stop after this many ticks");
   c.add_option("--method,-m", method, "Counterfactual: replay the inputs through this method (hashes not checked)");
-  c.add_option("--render", render_dir, "Also render the replay off-screen (OSMesa) to PNG frames in this folder "
-                                       "(and a video when ffmpeg is on the PATH)");
+  c.add_option("--render", render_dir,
+               "Also render the replay off-screen (OSMesa) to PNG frames in this folder "
+               "(and a video when ffmpeg is on the PATH)");
   c.add_option("--fps", fps, "--render: frames per second of simulated time")
       ->capture_default_str()
       ->check(real_range(0.0, 1000.0, true, false, ""));
@@ -155,8 +159,9 @@ int run(const ReplayArgs& a) {
     print_text(r, a.file);
   std::fflush(stdout);
   if (!r.complete) {
-    std::fprintf(stderr, "steadyhand: error: %s; replayed the %llu ticks before it (`steadyhand repair %s` "
-                         "rewrites it as a valid file)\n",
+    std::fprintf(stderr,
+                 "steadyhand: error: %s; replayed the %llu ticks before it (`steadyhand repair %s` "
+                 "rewrites it as a valid file)\n",
                  r.tail_message.c_str(), static_cast<unsigned long long>(r.recorded_ticks), a.file.c_str());
     return 2;
   }

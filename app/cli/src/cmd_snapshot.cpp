@@ -1,7 +1,7 @@
 // `steadyhand snapshot`: one frame of a session, off-screen, to a PNG.
 #include "steadyhand/cli/commands.hpp"
-#include "steadyhand/render/render_frames.hpp"
 #include "steadyhand/game/snapshot.hpp"
+#include "steadyhand/render/render_frames.hpp"
 
 #include <cstdio>
 

@@ -1,28 +1,28 @@
-#include "steadyhand/engine/assets.hpp"
-#include "steadyhand/render/boxplot.hpp"
-#include "steadyhand/cli/commands.hpp"
-#include "steadyhand/study/stats.hpp"
-#include "steadyhand/study/study.hpp"
-#include "steadyhand/devices/participant.hpp"
-#include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/rng.hpp"
+#include "steadyhand/render/boxplot.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/writer.hpp"
-#include "steadyhand/engine/rng.hpp"
+#include "steadyhand/study/stats.hpp"
+#include "steadyhand/study/study.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 namespace sh {
 
@@ -90,7 +90,8 @@ void write_outputs(const StudyOptions& o, std::vector<StudyRow> rows, const fs::
     sep.push_back({std::string(method_name(m)), stats::box_stats(s), paper_sep[static_cast<int>(m)]});
     con.push_back({std::string(method_name(m)), stats::box_stats(c), paper_con[static_cast<int>(m)]});
   }
-  render::write_png((dir / "separation.png").string(), box_plot("Mean ring-pathway separation per run", "separation (mm)", sep));
+  render::write_png((dir / "separation.png").string(),
+                    box_plot("Mean ring-pathway separation per run", "separation (mm)", sep));
   render::write_png((dir / "contact.png").string(), box_plot("Contact percentage per run", "contact (%)", con));
 }
 
@@ -159,8 +160,7 @@ std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, 
   };
   fs::create_directories(out_dir / "runs");
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<StudyRow> rows =
-      run_study(s, run, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
+  const std::vector<StudyRow> rows = run_study(s, run, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
   write_outputs(s, rows, out_dir);
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("study: %zu runs in %.1f s -> %s/{runs.csv,summary.json,report.md,separation.png,contact.png}\n",
@@ -169,13 +169,15 @@ std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, 
 }
 
 // The comparison of a sweep: one row per value, one column pair per method.
-std::string sweep_md(const StudyOptions& base, const std::vector<std::pair<std::string, std::vector<StudyRow>>>& results,
-    bool theta) {
+std::string sweep_md(const StudyOptions& base,
+                     const std::vector<std::pair<std::string, std::vector<StudyRow>>>& results, bool theta) {
   std::ostringstream md;
   md << "# steadyhand study sweep: " << (theta ? "apex angle theta (DFC6)" : "deformation speed") << "\n\n";
-  md << base.participants << " participants x " << base.pathways << " pathways per study; each study's full report is in its folder.\n\n";
+  md << base.participants << " participants x " << base.pathways
+     << " pathways per study; each study's full report is in its folder.\n\n";
   md << "| " << (theta ? "theta" : "speed") << " |";
-  for (Method m : base.methods) md << " " << method_name(m) << " separation (mm) | " << method_name(m) << " contact (%) |";
+  for (Method m : base.methods)
+    md << " " << method_name(m) << " separation (mm) | " << method_name(m) << " contact (%) |";
   md << "\n|---|";
   for (std::size_t i = 0; i < base.methods.size(); ++i) md << "---|---|";
   md << "\n";
@@ -187,13 +189,14 @@ std::string sweep_md(const StudyOptions& base, const std::vector<std::pair<std::
         if (r.job.method == m) sep.push_back(r.result.mean_separation_mm), con.push_back(r.result.contact_percent);
       char b[96];
       std::snprintf(b, sizeof b, " %.2f ± %.2f | %.1f ± %.1f |", stats::mean(sep), stats::stdev(sep), stats::mean(con),
-   stats::stdev(con));
+                    stats::stdev(con));
       md << b;
     }
     md << "\n";
   }
   if (!theta)
-    md << "\nThe paper predicts that faster deformation widens the gap between FC6 and the methods with redirection (DFC3T, DFC6).\n";
+    md << "\nThe paper predicts that faster deformation widens the gap between FC6 and the methods with redirection "
+          "(DFC3T, DFC6).\n";
   return md.str();
 }
 
@@ -259,17 +262,24 @@ void merge_shard_rows(const std::string& dir, const std::string& out, std::vecto
 }  // namespace
 
 void StudyArgs::add_options(CLI::App& c) {
-  c.add_option("--participants", study.participants, "Simulated participants")->capture_default_str()->check(CLI::Range(1, 1000));
-  c.add_option("--pathways", study.pathways, "Built-in pathways 1..N")->capture_default_str()->check(CLI::Range(1, kBuiltinPathwayCount));
+  c.add_option("--participants", study.participants, "Simulated participants")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  c.add_option("--pathways", study.pathways, "Built-in pathways 1..N")
+      ->capture_default_str()
+      ->check(CLI::Range(1, kBuiltinPathwayCount));
   c.add_option("--seed", study.seed, "Study seed")->capture_default_str();
   c.add_option("--deformation-speed", study.deformation_speed_mm_s, "Control-point speed of the wire's walk, mm/s")
-      ->capture_default_str()->check(CLI::Range(0.0, 500.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 500.0));
   c.add_option("--theta", theta, "Apex angle for DFC3T, DFC3R and DFC6, rad in [0, pi/2] (default 0.4)");
   c.add_option("--speeds", speeds, "Sweep: one study per deformation speed (mm/s), e.g. --speeds 10,20,40")
       ->delimiter(',')
       ->check(real_range(0.0, 500.0, false, false, "mm/s"));
-  c.add_option("--theta-sweep", theta_sweep, "Sweep: one DFC6 study per apex angle (rad), e.g. --theta-sweep 0,0.2,0.4,0.8")
-      ->delimiter(',')->excludes("--speeds");
+  c.add_option("--theta-sweep", theta_sweep,
+               "Sweep: one DFC6 study per apex angle (rad), e.g. --theta-sweep 0,0.2,0.4,0.8")
+      ->delimiter(',')
+      ->excludes("--speeds");
   c.add_option("--jobs,-j", study.jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, 256));
   c.add_option("--shard", shard, "Run share I of N (I/N, 0-based) for a sweep over several machines");
   c.add_option("--assets", assets, "Assets folder");
@@ -311,7 +321,8 @@ int run(const StudyMergeArgs& a) {
     merge_shard_rows(d, a.out, rows);
   }
   for (std::size_t i = 0; i < seen.size(); ++i)
-    if (!seen[i]) throw InputError("study-merge: shard " + std::to_string(i) + "/" + std::to_string(seen.size()) + " is missing");
+    if (!seen[i])
+      throw InputError("study-merge: shard " + std::to_string(i) + "/" + std::to_string(seen.size()) + " is missing");
   StudyOptions whole = *base;
   whole.shard_index = 0;
   whole.shard_count = 1;

@@ -42,13 +42,14 @@ void W5dEmulatorArgs::add_options(CLI::App& c) {
 namespace {
 
 void print_stats(const W5dEmulatorStats& s) {
-  std::printf("w5d-emulator: stopped%s: %llu requests (%llu DATA_FC), %llu replies, %llu dropped, "
-              "%llu NACKed, %llu late, %llu malformed, %llu HOME\n",
-              g_quit ? " on a signal" : "", static_cast<unsigned long long>(s.requests),
-              static_cast<unsigned long long>(s.data_fc), static_cast<unsigned long long>(s.replies),
-              static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.nacked),
-              static_cast<unsigned long long>(s.late), static_cast<unsigned long long>(s.malformed),
-              static_cast<unsigned long long>(s.home_requests));
+  std::printf(
+      "w5d-emulator: stopped%s: %llu requests (%llu DATA_FC), %llu replies, %llu dropped, "
+      "%llu NACKed, %llu late, %llu malformed, %llu HOME\n",
+      g_quit ? " on a signal" : "", static_cast<unsigned long long>(s.requests),
+      static_cast<unsigned long long>(s.data_fc), static_cast<unsigned long long>(s.replies),
+      static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.nacked),
+      static_cast<unsigned long long>(s.late), static_cast<unsigned long long>(s.malformed),
+      static_cast<unsigned long long>(s.home_requests));
 }
 
 }  // namespace
@@ -57,10 +58,11 @@ int run(const W5dEmulatorArgs& a) {
   W5dEmulator emu(a.emu);
   const W5dEmulatorFaults& f = a.emu.faults;
   std::printf("w5d-emulator: listening on %s (serial %u)\n", emu.endpoint().to_string().c_str(), a.emu.serial);
-  std::printf("w5d-emulator: faults: drop every %u, drop probability %g, nack every %u, late %g us "
-              "(every %u), wrong size every %u, home failures %u, fault vector 0x%08x\n",
-              f.drop_every, f.drop_probability, f.nack_every, f.late_us, f.late_every, f.wrong_size_every,
-              f.home_failures, f.fault_vector);
+  std::printf(
+      "w5d-emulator: faults: drop every %u, drop probability %g, nack every %u, late %g us "
+      "(every %u), wrong size every %u, home failures %u, fault vector 0x%08x\n",
+      f.drop_every, f.drop_probability, f.nack_every, f.late_us, f.late_every, f.wrong_size_every, f.home_failures,
+      f.fault_vector);
   if (a.seconds > 0)
     std::printf("w5d-emulator: serving for %g s\n", a.seconds);
   else

@@ -3,10 +3,10 @@
 #include "steadyhand/cli/commands.hpp"
 #include "steadyhand/devices/w5d/w5d_device.hpp"
 
+#include <time.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <time.h>
 #include <vector>
 
 namespace sh {
@@ -59,13 +59,14 @@ ProbeTiming exchange_at_1khz(W5dDevice& dev, long long ticks) {
 }
 
 void print_counters(const W5dStats& st) {
-  std::printf("w5d-probe: %llu exchanges, %llu good, %llu timeouts, %llu resyncs, %llu nacks, "
-              "%llu bad packets, %llu fault-vector, %llu not-ready, %llu disconnected, %llu stale drained\n",
-              static_cast<unsigned long long>(st.exchanges), static_cast<unsigned long long>(st.good),
-              static_cast<unsigned long long>(st.timeouts), static_cast<unsigned long long>(st.resyncs),
-              static_cast<unsigned long long>(st.nacks), static_cast<unsigned long long>(st.bad_packets),
-              static_cast<unsigned long long>(st.fault_vectors), static_cast<unsigned long long>(st.not_ready),
-              static_cast<unsigned long long>(st.disconnected), static_cast<unsigned long long>(st.stale_drained));
+  std::printf(
+      "w5d-probe: %llu exchanges, %llu good, %llu timeouts, %llu resyncs, %llu nacks, "
+      "%llu bad packets, %llu fault-vector, %llu not-ready, %llu disconnected, %llu stale drained\n",
+      static_cast<unsigned long long>(st.exchanges), static_cast<unsigned long long>(st.good),
+      static_cast<unsigned long long>(st.timeouts), static_cast<unsigned long long>(st.resyncs),
+      static_cast<unsigned long long>(st.nacks), static_cast<unsigned long long>(st.bad_packets),
+      static_cast<unsigned long long>(st.fault_vectors), static_cast<unsigned long long>(st.not_ready),
+      static_cast<unsigned long long>(st.disconnected), static_cast<unsigned long long>(st.stale_drained));
 }
 
 }  // namespace

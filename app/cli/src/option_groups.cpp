@@ -1,6 +1,6 @@
 // Option groups that several commands share, and the range checks of option values.
-#include "steadyhand/cli/commands.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/cli/commands.hpp"
 
 #include <cmath>
 
@@ -12,7 +12,9 @@ void add_session_options(CLI::App& c, SessionOptions& o) {
   c.add_option("--seed,-s", o.seed, "Session seed (the wire's walk and the input's randomness)")->capture_default_str();
   c.add_option("--theta", o.theta, "Apex angle of the redirection cone in rad, [0, pi/2] (default 0.4)");
   c.add_option("--params", o.params, "TOML parameters file with a [constraint] table (default: Table I)");
-  c.add_option("--assets", o.assets, "Assets folder (default: $STEADYHAND_ASSETS, else the installed share/steadyhand/assets, else the source tree's assets/)");
+  c.add_option("--assets", o.assets,
+               "Assets folder (default: $STEADYHAND_ASSETS, else the installed share/steadyhand/assets, else the "
+               "source tree's assets/)");
 }
 
 void add_follower_options(CLI::App& c, FollowerSettings& f) {

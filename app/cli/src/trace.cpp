@@ -16,14 +16,12 @@ namespace sh {
 
 namespace {
 
-constexpr std::array<const char*, 15> kColumns = {"tick", "x",  "y",   "z",   "qw",  "qx",  "qy", "qz",
+constexpr std::array<const char*, 15> kColumns = {"tick", "x",  "y",  "z",   "qw",  "qx",  "qy", "qz",
                                                   "tx",   "ty", "tz", "tqw", "tqx", "tqy", "tqz"};
 
 std::string at(const std::string& name, std::size_t line) { return name + ":" + std::to_string(line) + ": "; }
 
-std::string col(std::size_t c) {
-  return "column " + std::to_string(c + 1) + " (" + kColumns[c] + ")";
-}
+std::string col(std::size_t c) { return "column " + std::to_string(c + 1) + " (" + kColumns[c] + ")"; }
 
 std::string quote(std::string_view s) {
   constexpr std::size_t kMax = 40;
@@ -110,7 +108,8 @@ TraceSummary run_trace(const TraceOptions& opt) {
   DfcParams params = opt.params_file.empty() ? DfcParams{} : load_dfc_params(opt.params_file);
   if (opt.theta) {
     if (opt.method == Method::FC6)
-      throw InputError("--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
+      throw InputError(
+          "--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
     if (opt.method == Method::UC) throw InputError("--theta: UC renders no constraint, so it has no apex angle");
     params.theta = *opt.theta;
     if (MaybeProblem e = validation_error(params)) throw InputError("--theta: " + e->message);

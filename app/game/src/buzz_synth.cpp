@@ -41,8 +41,7 @@ double clamp_intensity(double i) noexcept {
 }
 
 [[noreturn]] void invalid(const char* field, double value, const std::string& problem) {
-  throw InputError(std::string("buzz ") + field + " " + format_double(value) + " " +
-                              problem);
+  throw InputError(std::string("buzz ") + field + " " + format_double(value) + " " + problem);
 }
 
 }  // namespace

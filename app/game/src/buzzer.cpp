@@ -21,8 +21,7 @@ std::string sdl_error() {
 
 void BuzzerSettings::validate() const {
   auto fail = [](const char* field, double v, const char* range) {
-    throw InputError(std::string("buzzer ") + field + " " + format_double(v) +
-                                " is outside " + range);
+    throw InputError(std::string("buzzer ") + field + " " + format_double(v) + " is outside " + range);
   };
   if (!(volume >= 0.0 && volume <= 1.0)) fail("volume", volume, "[0, 1]");
   if (!(frequency_hz >= kBuzzMinFrequency_hz && frequency_hz <= kBuzzMaxFrequency_hz)) {
@@ -35,8 +34,7 @@ std::unique_ptr<Buzzer> Buzzer::open(const BuzzerSettings& settings) {
   return std::unique_ptr<Buzzer>(new Buzzer(settings));
 }
 
-Buzzer::Buzzer(const BuzzerSettings& settings)
-    : synth_(kBuzzerSampleRate_hz, settings.frequency_hz, settings.volume) {
+Buzzer::Buzzer(const BuzzerSettings& settings) : synth_(kBuzzerSampleRate_hz, settings.frequency_hz, settings.volume) {
   if (!settings.enabled) {
     why_ = "sound is off in the settings";
     return;
@@ -49,7 +47,8 @@ Buzzer::Buzzer(const BuzzerSettings& settings)
   audio_initialised_ = true;
   // ALSA without any sound card (no /proc/asound: a server, a container) cannot open a device,
   // and libasound would print its failure to stderr in several lines: say it in one instead.
-  if (const char* d = SDL_GetCurrentAudioDriver(); d && std::string_view(d) == "alsa" && ::access("/proc/asound", F_OK) != 0) {
+  if (const char* d = SDL_GetCurrentAudioDriver();
+      d && std::string_view(d) == "alsa" && ::access("/proc/asound", F_OK) != 0) {
     why_ = "no audio device: ALSA has no sound card (/proc/asound is missing)";
     SDL_QuitSubSystem(SDL_INIT_AUDIO);
     audio_initialised_ = false;

@@ -10,11 +10,16 @@ namespace sh {
 
 const char* game_state_name(GameState s) noexcept {
   switch (s) {
-    case GameState::Menu: return "menu";
-    case GameState::Countdown: return "countdown";
-    case GameState::Running: return "running";
-    case GameState::Results: return "results";
-    case GameState::Quit: return "quit";
+    case GameState::Menu:
+      return "menu";
+    case GameState::Countdown:
+      return "countdown";
+    case GameState::Running:
+      return "running";
+    case GameState::Results:
+      return "results";
+    case GameState::Quit:
+      return "quit";
   }
   return "?";
 }
@@ -28,9 +33,7 @@ GameFlow::GameFlow(const GameFlowSettings& s, const GameSelection& initial) : s_
   run_method_ = sel_.method;
 }
 
-std::string GameFlow::shown_method() const {
-  return sel_.blind ? "blind" : std::string(method_name(run_method_));
-}
+std::string GameFlow::shown_method() const { return sel_.blind ? "blind" : std::string(method_name(run_method_)); }
 
 std::span<const GameFlow::Transition> GameFlow::transitions() noexcept {
   using S = GameState;
@@ -102,8 +105,12 @@ Effect GameFlow::begin_countdown(Action) {
 Effect GameFlow::select(Action a) {
   const auto cycle = [](int v, int d, int n) { return ((v - 1 + d) % n + n) % n + 1; };
   switch (a) {
-    case Action::NextPathway: sel_.pathway = cycle(sel_.pathway, 1, s_.pathway_count); break;
-    case Action::PrevPathway: sel_.pathway = cycle(sel_.pathway, -1, s_.pathway_count); break;
+    case Action::NextPathway:
+      sel_.pathway = cycle(sel_.pathway, 1, s_.pathway_count);
+      break;
+    case Action::PrevPathway:
+      sel_.pathway = cycle(sel_.pathway, -1, s_.pathway_count);
+      break;
     case Action::NextMethod:
     case Action::PrevMethod: {
       const int n = static_cast<int>(kAllMethods.size());
@@ -112,10 +119,17 @@ Effect GameFlow::select(Action a) {
       sel_.blind = false;
       break;
     }
-    case Action::ToggleBlind: sel_.blind = !sel_.blind; break;
-    case Action::NextDevice: sel_.device = (sel_.device + 1) % s_.device_count; break;
-    case Action::PrevDevice: sel_.device = (sel_.device + s_.device_count - 1) % s_.device_count; break;
-    default: break;
+    case Action::ToggleBlind:
+      sel_.blind = !sel_.blind;
+      break;
+    case Action::NextDevice:
+      sel_.device = (sel_.device + 1) % s_.device_count;
+      break;
+    case Action::PrevDevice:
+      sel_.device = (sel_.device + s_.device_count - 1) % s_.device_count;
+      break;
+    default:
+      break;
   }
   return Effect::None;
 }

@@ -1,10 +1,10 @@
 #include "steadyhand/game/game_settings.hpp"
 
-#include "steadyhand/engine/assets.hpp"
-#include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/engine/assets.hpp"
 
 #include <toml++/toml.h>
 
@@ -14,8 +14,8 @@
 #include <functional>
 #include <optional>
 #include <sstream>
-#include <string_view>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 namespace sh {
@@ -99,7 +99,8 @@ void check_device(const std::string& v) {
 }
 
 void check_method(const std::string& v) {
-  if (!parse_method(v)) throw InputError("unknown method '" + v + "' (expected one of " + std::string(method_list()) + ")");
+  if (!parse_method(v))
+    throw InputError("unknown method '" + v + "' (expected one of " + std::string(method_list()) + ")");
 }
 
 void check_nonempty(const std::string& v) {
@@ -195,8 +196,8 @@ GameSettings parse_game_settings(const std::string& text, const std::string& nam
       const std::string key(k.str());
       const Field* f = find_field(table, key);
       if (!f)
-        throw InputError(where(name, v.source()) + ": unknown key " + table + "." + key + " (known: " +
-                         known_keys(table) + ")");
+        throw InputError(where(name, v.source()) + ": unknown key " + table + "." + key +
+                         " (known: " + known_keys(table) + ")");
       try {
         f->set(g, value_of(v));
       } catch (const InputError& e) {

@@ -1,11 +1,11 @@
 // The headless demo: the scripted participant plays one round as fast as the machine allows (the
 // same Session::step as the haptic thread; no real-time thread is needed without a device), the
 // run is recorded, a mid-run frame is rendered off-screen to PNG and the metrics are printed.
+#include "steadyhand/devices/record_input_source.hpp"
+#include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/game/play.hpp"
 #include "steadyhand/game/play_recording.hpp"
-#include "steadyhand/devices/record_input_source.hpp"
 #include "steadyhand/game/scene_from.hpp"
-#include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/game/snapshot.hpp"
 
 #include <cstdio>
@@ -21,7 +21,9 @@ int play_headless(const PlayOptions& opt) {
   cfg.input = source->kind();
   Session session(cfg);
   std::unique_ptr<PlayRecorder> recorder;
-  if (g.record) recorder = std::make_unique<PlayRecorder>(cfg, std::string(method_name(cfg.method)), g.record_dir, "scripted", source->settings());
+  if (g.record)
+    recorder = std::make_unique<PlayRecorder>(cfg, std::string(method_name(cfg.method)), g.record_dir, "scripted",
+                                              source->settings());
   const double dt = session.model().params.dt;
   // One round: until the far end or the rules' time-out. The frame is taken half-way along.
   render::Scene frame;
@@ -45,8 +47,9 @@ int play_headless(const PlayOptions& opt) {
               cfg.pathway.name.c_str(), std::string(method_name(cfg.method)).c_str(),
               static_cast<unsigned long long>(participant), static_cast<unsigned long long>(cfg.seed),
               phase_name(session.phase()), double(session.ticks()) * dt);
-  std::printf("play: completion %.3f s, mean separation %.3f mm, contact %.1f %%, mean power %.3f mW, absorbed %.3f mJ\n",
-              m.completion_s, m.mean_separation_mm(), m.contact_percent(), m.mean_power_mW(), m.energy_absorbed_mJ);
+  std::printf(
+      "play: completion %.3f s, mean separation %.3f mm, contact %.1f %%, mean power %.3f mW, absorbed %.3f mJ\n",
+      m.completion_s, m.mean_separation_mm(), m.contact_percent(), m.mean_power_mW(), m.energy_absorbed_mJ);
   if (recorder) std::printf("play: %s\n", rec.describe().c_str());
   std::printf("play: snapshot %s\n", opt.snapshot.c_str());
   return rec.complete ? 0 : 1;

@@ -9,6 +9,11 @@
 //
 // With --ticks-per-frame N > 0 there is no haptic thread: the main thread runs the thread's own
 // tick (HapticTick, untimed) N times a frame, so frames are reproducible (tests).
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/devices/haptic/haptic_thread.hpp"
+#include "steadyhand/devices/interactive_device.hpp"
+#include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/game/buzzer.hpp"
 #include "steadyhand/game/game_flow.hpp"
 #include "steadyhand/game/input_map.hpp"
@@ -16,15 +21,10 @@
 #include "steadyhand/game/play_recording.hpp"
 #include "steadyhand/game/play_stepped.hpp"
 #include "steadyhand/game/play_text.hpp"
-#include "steadyhand/render/renderer.hpp"
 #include "steadyhand/game/scene_from.hpp"
-#include "steadyhand/render/window.hpp"
 #include "steadyhand/game/snapshot.hpp"
-#include "steadyhand/devices/device_factory.hpp"
-#include "steadyhand/devices/haptic/haptic_thread.hpp"
-#include "steadyhand/devices/interactive_device.hpp"
-#include "steadyhand/base/errors.hpp"
-#include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/render/renderer.hpp"
+#include "steadyhand/render/window.hpp"
 
 #include <SDL.h>
 
@@ -55,12 +55,12 @@ ViewFrame view_of(const render::Camera& c) {
 struct Run {
   SessionConfig cfg;
   std::string device_name;
-  std::string method_label;               // the method's name, or "blind"
-  std::unique_ptr<Session> session;       // ours until the haptic thread takes it at BeginRun
+  std::string method_label;          // the method's name, or "blind"
+  std::unique_ptr<Session> session;  // ours until the haptic thread takes it at BeginRun
   std::unique_ptr<Device> device;
   InteractiveDevice* interactive = nullptr;
   DeviceCapabilities caps;
-  std::unique_ptr<HapticTick> stepped;    // stepped mode: the tick the main thread runs
+  std::unique_ptr<HapticTick> stepped;  // stepped mode: the tick the main thread runs
   std::unique_ptr<RecordQueueSink> sink;
   std::unique_ptr<PlayRecorder> recorder;
   std::unique_ptr<HapticThread> haptic;
@@ -184,8 +184,8 @@ class PlayLoop {
   std::string last_recording_;  // shown on the results screen
   bool printed_rt_ = false;
   std::uint64_t total_missed_ = 0, total_ticks_ = 0;
-  bool stepping_ = false;       // the run's session is being stepped
-  Command pending_;             // stepped mode: applied with the next tick
+  bool stepping_ = false;  // the run's session is being stepped
+  Command pending_;        // stepped mode: applied with the next tick
   int w_ = 0, h_ = 0;
   render::Scene scene_;  // the last frame's scene (kept while the first snapshot is awaited)
   // The haptic rate over the last ~0.5 s, from the snapshot's tick counts.
@@ -249,16 +249,23 @@ void PlayLoop::apply(Effect e) {
       }
       break;
     case Effect::Pause:
-      if (run_ && run_->haptic) run_->haptic->post(HapticCommand::pause());
-      else pending_.kind = CommandKind::Pause;
+      if (run_ && run_->haptic)
+        run_->haptic->post(HapticCommand::pause());
+      else
+        pending_.kind = CommandKind::Pause;
       break;
     case Effect::Resume:
-      if (run_ && run_->haptic) run_->haptic->post(HapticCommand::resume());
-      else pending_.kind = CommandKind::Resume;
+      if (run_ && run_->haptic)
+        run_->haptic->post(HapticCommand::resume());
+      else
+        pending_.kind = CommandKind::Resume;
       break;
-    case Effect::EndRun: end_run(); break;
+    case Effect::EndRun:
+      end_run();
+      break;
     case Effect::Quit:
-    case Effect::None: break;
+    case Effect::None:
+      break;
   }
 }
 
@@ -393,9 +400,7 @@ int PlayLoop::run() {
   return finish();
 }
 
-bool PlayLoop::live() const noexcept {
-  return flow_.state() == GameState::Running && !flow_.paused() && stepping_;
-}
+bool PlayLoop::live() const noexcept { return flow_.state() == GameState::Running && !flow_.paused() && stepping_; }
 
 void PlayLoop::frame() {
   handle_events();
@@ -572,22 +577,27 @@ int PlayLoop::finish() {
 }  // namespace
 
 std::vector<std::pair<std::string, double>> play_device_settings(const PlayOptions& opt, const std::string& device,
-                                                                  std::uint64_t device_seed) {
+                                                                 std::uint64_t device_seed) {
   const GameSettings& g = opt.settings;
   std::vector<std::pair<std::string, double>> s = {{"device_seed", static_cast<double>(device_seed)}};
   if (device == "scripted") s.emplace_back("participant", g.participant);
   if (device == "mouse")
-    s.insert(s.end(), {{"mm_per_px", g.mouse.mm_per_px}, {"wheel_mm", g.mouse.wheel_mm},
-                       {"rad_per_px", g.mouse.rad_per_px}, {"nudge_mm", g.mouse.nudge_mm},
+    s.insert(s.end(), {{"mm_per_px", g.mouse.mm_per_px},
+                       {"wheel_mm", g.mouse.wheel_mm},
+                       {"rad_per_px", g.mouse.rad_per_px},
+                       {"nudge_mm", g.mouse.nudge_mm},
                        {"depth_step_mm", g.mouse.depth_step_mm}});
   if (device == "gamepad")
-    s.insert(s.end(), {{"dead_zone", g.gamepad.dead_zone}, {"exponent", g.gamepad.exponent},
+    s.insert(s.end(), {{"dead_zone", g.gamepad.dead_zone},
+                       {"exponent", g.gamepad.exponent},
                        {"max_speed_mm_s", g.gamepad.max_speed_mm_s},
                        {"max_depth_speed_mm_s", g.gamepad.max_depth_speed_mm_s},
                        {"max_tilt_rate_rad_s", g.gamepad.max_tilt_rate_rad_s}});
   if (device == "follower" || device == "handle-follower")
-    s.insert(s.end(), {{"speed_mm_s", opt.follower.speed_mm_s}, {"lateral_offset_mm", opt.follower.lateral_offset_mm},
-                       {"wobble_mm", opt.follower.wobble_mm}, {"tilt_rad", opt.follower.tilt_rad}});
+    s.insert(s.end(), {{"speed_mm_s", opt.follower.speed_mm_s},
+                       {"lateral_offset_mm", opt.follower.lateral_offset_mm},
+                       {"wobble_mm", opt.follower.wobble_mm},
+                       {"tilt_rad", opt.follower.tilt_rad}});
   return s;
 }
 

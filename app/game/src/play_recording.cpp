@@ -21,8 +21,10 @@ std::string play_recording_name(std::time_t t, const std::string& pathway_name, 
   for (const char c : pathway_name) {
     const char l = (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
     const bool keep = (l >= 'a' && l <= 'z') || (l >= '0' && l <= '9');
-    if (keep) slug += l;
-    else if (!slug.empty() && slug.back() != '-') slug += '-';
+    if (keep)
+      slug += l;
+    else if (!slug.empty() && slug.back() != '-')
+      slug += '-';
   }
   while (!slug.empty() && slug.back() == '-') slug.pop_back();
   if (slug.empty()) slug = "pathway";
@@ -50,8 +52,8 @@ std::string RecordingSummary::describe() const {
 }
 
 PlayRecorder::PlayRecorder(const SessionConfig& config, const std::string& method_label, const std::string& dir,
-                           const std::string& device,
-                           std::vector<std::pair<std::string, double>> device_settings, std::time_t now) {
+                           const std::string& device, std::vector<std::pair<std::string, double>> device_settings,
+                           std::time_t now) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the recordings folder: " + ec.message());

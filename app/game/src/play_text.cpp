@@ -18,9 +18,7 @@ std::string hud_status(GameState state, bool paused) {
 std::vector<std::string> menu_lines(const MenuText& m) {
   std::vector<std::string> lines = {
       "pathway   <  " + std::to_string(m.pathway) + ": " + m.pathway_name + "  >   (Left/Right)",
-      "method    <  " + m.method + "  >   (Up/Down, B: blind)",
-      "device    <  " + m.device + "  >   (D / S)",
-      "",
+      "method    <  " + m.method + "  >   (Up/Down, B: blind)", "device    <  " + m.device + "  >   (D / S)", "",
       "Enter: start      H: help      Esc: quit"};
   if (!m.message.empty()) lines.push_back("! " + m.message);
   return lines;

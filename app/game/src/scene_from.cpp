@@ -113,9 +113,8 @@ Scene compose(const SessionConfig& cfg, const SceneFacts& in, const HudContext& 
 
   const Metrics& mt = *in.metrics;
   s.hud.push_back({"time", fmt("%.2f s", double(mt.traversal_ticks) * in.dt)});
-  s.hud.push_back({"separation", in.contact.beyond_range
-                                     ? "> " + fmt("%.0f mm", cfg.collision.max_separation)
-                                     : fmt("%.2f mm", in.contact.separation)});
+  s.hud.push_back({"separation", in.contact.beyond_range ? "> " + fmt("%.0f mm", cfg.collision.max_separation)
+                                                         : fmt("%.2f mm", in.contact.separation)});
   s.hud.push_back({"contact", fmt("%.1f %%", mt.contact_percent())});
   s.hud.push_back({"haptic rate", std::isfinite(hud.haptic_rate_hz) ? fmt("%.0f Hz", hud.haptic_rate_hz) : "\u2013"});
   const double f = in.wrench.force.norm(), tq = in.wrench.torque.norm();

@@ -1,9 +1,9 @@
 #include "steadyhand/game/snapshot.hpp"
 
+#include "steadyhand/engine/rng.hpp"
+#include "steadyhand/game/scene_from.hpp"
 #include "steadyhand/render/gl_context.hpp"
 #include "steadyhand/render/renderer.hpp"
-#include "steadyhand/game/scene_from.hpp"
-#include "steadyhand/engine/rng.hpp"
 
 namespace sh {
 

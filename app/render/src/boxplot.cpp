@@ -27,7 +27,8 @@ struct Canvas {
     if (!r) throw std::runtime_error(std::string("SDL software renderer: ") + SDL_GetError());
     font = TTF_OpenFont(kDefaultFont, 17);
     small = TTF_OpenFont(kDefaultFont, 13);
-    if (!font || !small) throw std::runtime_error(std::string("cannot open the font ") + kDefaultFont + ": " + TTF_GetError());
+    if (!font || !small)
+      throw std::runtime_error(std::string("cannot open the font ") + kDefaultFont + ": " + TTF_GetError());
     SDL_SetRenderDrawBlendMode(r, SDL_BLENDMODE_BLEND);
   }
   ~Canvas() {
@@ -145,15 +146,16 @@ render::Image to_image(Canvas& c, int width, int height) {
   SDL_LockSurface(c.surface);
   for (int y = 0; y < height; ++y)
     std::memcpy(img.rgba.data() + static_cast<std::size_t>(y) * width * 4,
-                static_cast<const Uint8*>(c.surface->pixels) + y * c.surface->pitch, static_cast<std::size_t>(width) * 4);
+                static_cast<const Uint8*>(c.surface->pixels) + y * c.surface->pitch,
+                static_cast<std::size_t>(width) * 4);
   SDL_UnlockSurface(c.surface);
   return img;
 }
 
 }  // namespace
 
-render::Image box_plot(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& series, int width,
-               int height) {
+render::Image box_plot(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& series,
+                       int width, int height) {
   Canvas c(width, height);
   c.color(255, 255, 255);
   SDL_RenderClear(c.r);

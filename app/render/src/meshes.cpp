@@ -137,7 +137,8 @@ MeshData build_cylinder(int sides) {
     }
   for (int k = 0; k < sides; ++k) {
     const auto a = std::uint32_t(k), b = std::uint32_t((k + 1) % sides);
-    m.indices.insert(m.indices.end(), {a, b, b + std::uint32_t(sides), a, b + std::uint32_t(sides), a + std::uint32_t(sides)});
+    m.indices.insert(m.indices.end(),
+                     {a, b, b + std::uint32_t(sides), a, b + std::uint32_t(sides), a + std::uint32_t(sides)});
   }
   return m;
 }

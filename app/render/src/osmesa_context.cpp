@@ -23,9 +23,8 @@ namespace {
 // From <GL/osmesa.h>, which is not included: it pulls in <GL/gl.h>, whose prototypes clash with
 // glad's.
 using OSMesaContext = struct osmesa_context*;
-constexpr int kOsmesaDepthBits = 0x30, kOsmesaStencilBits = 0x31, kOsmesaProfile = 0x33,
-              kOsmesaCoreProfile = 0x34, kOsmesaMajor = 0x36, kOsmesaMinor = 0x37, kOsmesaFormat = 0x22,
-              kOsmesaRgba = 0x1908 /* GL_RGBA */;
+constexpr int kOsmesaDepthBits = 0x30, kOsmesaStencilBits = 0x31, kOsmesaProfile = 0x33, kOsmesaCoreProfile = 0x34,
+              kOsmesaMajor = 0x36, kOsmesaMinor = 0x37, kOsmesaFormat = 0x22, kOsmesaRgba = 0x1908 /* GL_RGBA */;
 constexpr unsigned kGlUnsignedByte = 0x1401;
 
 struct OsMesaApi {
@@ -61,8 +60,18 @@ GlProc osmesa_get_proc(const char* name) { return osmesa().get_proc(name); }
 class OsMesaContext final : public OffscreenContext {
  public:
   OsMesaContext(int w, int h) {
-    const int attribs[] = {kOsmesaFormat,  kOsmesaRgba,        kOsmesaDepthBits, 24, kOsmesaStencilBits, 8,
-                           kOsmesaProfile, kOsmesaCoreProfile, kOsmesaMajor,     3,  kOsmesaMinor,       3,
+    const int attribs[] = {kOsmesaFormat,
+                           kOsmesaRgba,
+                           kOsmesaDepthBits,
+                           24,
+                           kOsmesaStencilBits,
+                           8,
+                           kOsmesaProfile,
+                           kOsmesaCoreProfile,
+                           kOsmesaMajor,
+                           3,
+                           kOsmesaMinor,
+                           3,
                            0};
     ctx_ = osmesa().create_attribs(attribs, nullptr);
     if (!ctx_) throw std::runtime_error("OSMesaCreateContextAttribs failed to create an OpenGL 3.3 core context");

@@ -1,9 +1,9 @@
 #include "steadyhand/render/render_frames.hpp"
 
-#include "steadyhand/render/gl_context.hpp"
-#include "steadyhand/render/renderer.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/render/gl_context.hpp"
+#include "steadyhand/render/renderer.hpp"
 
 #include <spawn.h>
 #include <sys/stat.h>

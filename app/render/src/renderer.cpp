@@ -356,8 +356,8 @@ struct Rgba {
 };
 
 // Palette.
-const V3f kWireColour(0.80f, 0.62f, 0.30f);     // brass
-const V3f kWireContact(0.92f, 0.16f, 0.10f);    // buzz: red
+const V3f kWireColour(0.80f, 0.62f, 0.30f);   // brass
+const V3f kWireContact(0.92f, 0.16f, 0.10f);  // buzz: red
 const V3f kRingColour(0.18f, 0.45f, 0.92f);
 const V3f kTargetColour(0.25f, 0.95f, 0.45f);
 const V3f kGoalColour(0.20f, 0.78f, 0.35f);
@@ -497,13 +497,13 @@ struct Renderer::Impl {
 
   /// What the passes of one frame share, worked out before the first.
   struct WorldFrame {
-    V3f light;           ///< unit, towards the key light
+    V3f light;                   ///< unit, towards the key light
     std::array<double, 4> rect;  ///< the floor rectangle, mm: x0, y0, x1, y1
-    double fz;           ///< the floor's height, mm
-    Mat4 ring_m;         ///< the ring's model matrix
-    Vec3 goal, start;    ///< the wire's ends, mm
-    double marker_r;     ///< the goal marker's radius, mm (the start's is 0.8 of it)
-    Mat4 vp;             ///< the camera's view-projection
+    double fz;                   ///< the floor's height, mm
+    Mat4 ring_m;                 ///< the ring's model matrix
+    Vec3 goal, start;            ///< the wire's ends, mm
+    double marker_r;             ///< the goal marker's radius, mm (the start's is 0.8 of it)
+    Mat4 vp;                     ///< the camera's view-projection
   };
 
   void draw_world(const Scene& s) {
@@ -738,7 +738,9 @@ struct Renderer::Impl {
     glDrawArrays(GL_TRIANGLES, 0, 6);
     return float(t.width);
   }
-  float text_width(const std::string& s, TextStyle style, int px) { return s.empty() ? 0.0f : float(text.get(s, style, px).width); }
+  float text_width(const std::string& s, TextStyle style, int px) {
+    return s.empty() ? 0.0f : float(text.get(s, style, px).width);
+  }
 
   void draw_hud(const Scene& s) {
     begin_hud(s.width, s.height);

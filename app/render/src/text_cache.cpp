@@ -12,9 +12,12 @@ namespace sh::render {
 namespace {
 const char* file_of(TextStyle s) {
   switch (s) {
-    case TextStyle::Bold: return "DejaVuSans-Bold.ttf";
-    case TextStyle::Mono: return "DejaVuSansMono.ttf";
-    case TextStyle::Regular: break;
+    case TextStyle::Bold:
+      return "DejaVuSans-Bold.ttf";
+    case TextStyle::Mono:
+      return "DejaVuSansMono.ttf";
+    case TextStyle::Regular:
+      break;
   }
   return "DejaVuSans.ttf";
 }

@@ -15,7 +15,10 @@ GlProc sdl_get_proc(const char* name) { return reinterpret_cast<GlProc>(SDL_GL_G
 
 bool display_available(std::string* why) {
   if (SDL_WasInit(SDL_INIT_VIDEO)) return true;
-  const auto set = [](const char* v) { const char* e = std::getenv(v); return e && *e; };
+  const auto set = [](const char* v) {
+    const char* e = std::getenv(v);
+    return e && *e;
+  };
   if (!set("DISPLAY") && !set("WAYLAND_DISPLAY") && !set("SDL_VIDEODRIVER")) {
     if (why) *why = "neither DISPLAY nor WAYLAND_DISPLAY is set";
     return false;

@@ -186,9 +186,9 @@ Anova one_way_anova(const std::vector<std::vector<double>>& groups) {
   a.ms_within = ssw / a.df_within;
   a.f = a.ms_within > 0 ? a.ms_between / a.ms_within : std::numeric_limits<double>::infinity();
   // The upper tail directly, I_{d2/(d2 + d1 F)}(d2/2, d1/2): 1 − cdf would round tiny p to 0.
-  a.p = std::isinf(a.f) ? 0.0
-                        : incomplete_beta(0.5 * a.df_within, 0.5 * a.df_between,
-                                          a.df_within / (a.df_within + a.df_between * a.f));
+  a.p = std::isinf(a.f)
+            ? 0.0
+            : incomplete_beta(0.5 * a.df_within, 0.5 * a.df_between, a.df_within / (a.df_within + a.df_between * a.f));
   return a;
 }
 
@@ -204,7 +204,8 @@ std::vector<TukeyPair> tukey_hsd(const std::vector<std::vector<double>>& groups)
       const auto& gi = groups[static_cast<std::size_t>(i)];
       const auto& gj = groups[static_cast<std::size_t>(j)];
       t.diff = mean(gj) - mean(gi);
-      const double se = std::sqrt(0.5 * a.ms_within * (1.0 / static_cast<double>(gi.size()) + 1.0 / static_cast<double>(gj.size())));
+      const double se =
+          std::sqrt(0.5 * a.ms_within * (1.0 / static_cast<double>(gi.size()) + 1.0 / static_cast<double>(gj.size())));
       t.q = se > 0 ? std::fabs(t.diff) / se : std::numeric_limits<double>::infinity();
       t.p = std::isinf(t.q) ? 0.0 : 1.0 - ptukey(t.q, k, a.df_within);
       out.push_back(t);

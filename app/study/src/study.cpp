@@ -1,9 +1,9 @@
 #include "steadyhand/study/study.hpp"
 
-#include "steadyhand/study/stats.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/rng.hpp"
+#include "steadyhand/study/stats.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -61,8 +61,9 @@ std::vector<StudyRow> run_study(const StudyOptions& o, const std::function<Study
   const std::vector<StudyJob> jobs = shard_jobs(o);
   std::vector<StudyRow> rows(jobs.size());
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned n_threads = std::max(1u, std::min<unsigned>(o.jobs > 0 ? static_cast<unsigned>(o.jobs) : hw,
-                                                            static_cast<unsigned>(std::max<std::size_t>(1, jobs.size()))));
+  const unsigned n_threads =
+      std::max(1u, std::min<unsigned>(o.jobs > 0 ? static_cast<unsigned>(o.jobs) : hw,
+                                      static_cast<unsigned>(std::max<std::size_t>(1, jobs.size()))));
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::mutex m;
@@ -340,8 +341,8 @@ std::string report_md(const StudyOptions& o, const std::vector<StudyRow>& rows, 
   std::size_t uc_runs = 0;
   for (std::size_t m = 0; m < o.methods.size(); ++m)
     if (o.methods[m] == Method::UC) uc_runs = pow[m].size();
-  s << "\n## Mean power\n\nThe paper reports the mean power negative for every constrained test. Here "
-    << negative << " of " << rows.size() - uc_runs << " constrained runs had negative mean power (UC renders nothing: 0).\n";
+  s << "\n## Mean power\n\nThe paper reports the mean power negative for every constrained test. Here " << negative
+    << " of " << rows.size() - uc_runs << " constrained runs had negative mean power (UC renders nothing: 0).\n";
   s << "\nBox plots: separation.png, contact.png.\n";
   return s.str();
 }

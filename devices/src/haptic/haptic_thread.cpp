@@ -26,20 +26,14 @@ namespace {
 }  // namespace
 
 HapticThread::HapticThread(std::unique_ptr<Session> session, Device& device, HapticSettings settings)
-    : session_(std::move(session)),
-      device_(device),
-      caps_(device.capabilities()),
-      s_(settings),
-      period_ns_(0) {
+    : session_(std::move(session)), device_(device), caps_(device.capabilities()), s_(settings), period_ns_(0) {
   if (!session_) throw InputError("HapticThread: no session");
   if (caps_.input != session_->config().input)
-    throw InputError(std::string("HapticThread: device '") + caps_.name + "' gives " +
-                                input_kind_name(caps_.input) + " input but the session expects " +
-                                input_kind_name(session_->config().input));
+    throw InputError(std::string("HapticThread: device '") + caps_.name + "' gives " + input_kind_name(caps_.input) +
+                     " input but the session expects " + input_kind_name(session_->config().input));
   period_ns_ = s_.period_ns > 0 ? s_.period_ns : std::llround(session_->model().params.dt * 1e9);
   if (period_ns_ <= 0) throw InputError("HapticThread: the period must be > 0");
-  if (s_.spin_ns < 0 || s_.spin_ns >= period_ns_)
-    throw InputError("HapticThread: spin_ns must be in [0, period)");
+  if (s_.spin_ns < 0 || s_.spin_ns >= period_ns_) throw InputError("HapticThread: spin_ns must be in [0, period)");
   if (s_.compute_budget_ns <= 0) throw InputError("HapticThread: compute_budget_ns must be > 0");
   if (s_.recovery_ticks < 0) throw InputError("HapticThread: recovery_ticks must be >= 0");
   if (s_.fifo && (s_.fifo_priority < 1 || s_.fifo_priority > 99))

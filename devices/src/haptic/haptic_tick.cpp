@@ -21,10 +21,7 @@ bool output_finite(const TickOutput& o) noexcept {
 }  // namespace
 
 HapticTick::HapticTick(Session& session, Device& device, std::int64_t compute_budget_ns, int recovery_ticks)
-    : session_(session),
-      device_(device),
-      caps_(device.capabilities()),
-      watchdog_(compute_budget_ns, recovery_ticks) {}
+    : session_(session), device_(device), caps_(device.capabilities()), watchdog_(compute_budget_ns, recovery_ticks) {}
 
 const HapticTickRecord& HapticTick::run(const Command& command, const TickClock& clock) noexcept {
   TickInput in;

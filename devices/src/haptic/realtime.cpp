@@ -2,23 +2,31 @@
 
 #include <sys/mman.h>
 
+#include <sched.h>
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
-#include <sched.h>
 
 namespace sh {
 
 const char* errno_name(int e) noexcept {
   switch (e) {
-    case 0: return "0";
-    case EPERM: return "EPERM";
-    case ENOMEM: return "ENOMEM";
-    case EINVAL: return "EINVAL";
-    case EAGAIN: return "EAGAIN";
-    case ESRCH: return "ESRCH";
-    case ENOTSUP: return "ENOTSUP";
-    default: break;
+    case 0:
+      return "0";
+    case EPERM:
+      return "EPERM";
+    case ENOMEM:
+      return "ENOMEM";
+    case EINVAL:
+      return "EINVAL";
+    case EAGAIN:
+      return "EAGAIN";
+    case ESRCH:
+      return "ESRCH";
+    case ENOTSUP:
+      return "ENOTSUP";
+    default:
+      break;
   }
   thread_local char buf[16];
   std::snprintf(buf, sizeof buf, "E%d", e);

@@ -6,12 +6,18 @@ namespace sh {
 
 const char* watchdog_reason_name(std::uint32_t bit) noexcept {
   switch (bit) {
-    case kWatchdogOverrun: return "overrun";
-    case kWatchdogMissedDeadline: return "missed-deadline";
-    case kWatchdogDeviceFault: return "device-fault";
-    case kWatchdogNonFinite: return "non-finite";
-    case kWatchdogRecovery: return "recovery";
-    default: return "?";
+    case kWatchdogOverrun:
+      return "overrun";
+    case kWatchdogMissedDeadline:
+      return "missed-deadline";
+    case kWatchdogDeviceFault:
+      return "device-fault";
+    case kWatchdogNonFinite:
+      return "non-finite";
+    case kWatchdogRecovery:
+      return "recovery";
+    default:
+      return "?";
   }
 }
 

@@ -14,9 +14,7 @@ void put_u32(std::uint8_t* p, std::uint32_t v) noexcept {
   for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>((v >> (8 * i)) & 0xFFu);
 }
 void put_f32(std::uint8_t* p, float v) noexcept { put_u32(p, std::bit_cast<std::uint32_t>(v)); }
-std::uint16_t get_u16(const std::uint8_t* p) noexcept {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-}
+std::uint16_t get_u16(const std::uint8_t* p) noexcept { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 std::uint32_t get_u32(const std::uint8_t* p) noexcept {
   std::uint32_t v = 0;
   for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
@@ -45,35 +43,58 @@ DecodeError expect(Bytes in, Cmd cmd, std::size_t len) noexcept {
 
 const char* decode_error_name(DecodeError e) noexcept {
   switch (e) {
-    case DecodeError::None: return "none";
-    case DecodeError::Truncated: return "truncated";
-    case DecodeError::TooLong: return "too-long";
-    case DecodeError::LengthMismatch: return "length-mismatch";
-    case DecodeError::WrongCmd: return "wrong-cmd";
-    case DecodeError::WrongSize: return "wrong-size";
-    case DecodeError::BadCode: return "bad-code";
+    case DecodeError::None:
+      return "none";
+    case DecodeError::Truncated:
+      return "truncated";
+    case DecodeError::TooLong:
+      return "too-long";
+    case DecodeError::LengthMismatch:
+      return "length-mismatch";
+    case DecodeError::WrongCmd:
+      return "wrong-cmd";
+    case DecodeError::WrongSize:
+      return "wrong-size";
+    case DecodeError::BadCode:
+      return "bad-code";
   }
   return "?";
 }
 
 const char* cmd_name(std::uint16_t cmd) noexcept {
   switch (static_cast<Cmd>(cmd)) {
-    case Cmd::Home: return "HOME";
-    case Cmd::Status: return "STATUS";
-    case Cmd::Disable: return "DISABLE";
-    case Cmd::EnableFc: return "ENABLE_FC";
-    case Cmd::DataFc: return "DATA_FC";
-    case Cmd::GetData: return "GET_DATA";
-    case Cmd::SetFreq: return "SET_FREQ";
-    case Cmd::Discover: return "DISCOVER";
-    case Cmd::EnableTc: return "ENABLE_TC";
-    case Cmd::DataTc: return "DATA_TC";
-    case Cmd::DisplayEnc: return "DISPLAY_ENC";
-    case Cmd::Data: return "DATA";
-    case Cmd::Nack: return "NACK";
-    case Cmd::StatusReply: return "STATUS";
-    case Cmd::DiscoverReply: return "DISCOVER";
-    case Cmd::Ack: return "ACK";
+    case Cmd::Home:
+      return "HOME";
+    case Cmd::Status:
+      return "STATUS";
+    case Cmd::Disable:
+      return "DISABLE";
+    case Cmd::EnableFc:
+      return "ENABLE_FC";
+    case Cmd::DataFc:
+      return "DATA_FC";
+    case Cmd::GetData:
+      return "GET_DATA";
+    case Cmd::SetFreq:
+      return "SET_FREQ";
+    case Cmd::Discover:
+      return "DISCOVER";
+    case Cmd::EnableTc:
+      return "ENABLE_TC";
+    case Cmd::DataTc:
+      return "DATA_TC";
+    case Cmd::DisplayEnc:
+      return "DISPLAY_ENC";
+    case Cmd::Data:
+      return "DATA";
+    case Cmd::Nack:
+      return "NACK";
+    case Cmd::StatusReply:
+      return "STATUS";
+    case Cmd::DiscoverReply:
+      return "DISCOVER";
+    case Cmd::Ack:
+      return "ACK";
   }
   return "unknown";
 }
@@ -87,9 +108,7 @@ DecodeError decode_header(Bytes in, Header& out) noexcept {
   return DecodeError::None;
 }
 
-std::size_t encode_empty(Cmd cmd, OutBytes out) noexcept {
-  return put_header(cmd, 0, out) ? kHeaderSize : 0;
-}
+std::size_t encode_empty(Cmd cmd, OutBytes out) noexcept { return put_header(cmd, 0, out) ? kHeaderSize : 0; }
 
 std::size_t encode_data_fc(std::span<const float> forces, OutBytes out) noexcept {
   if (forces.size() > kMaxTaskForces) return 0;

@@ -3,15 +3,15 @@
 #include "steadyhand/base/errors.hpp"
 
 #include <arpa/inet.h>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <string>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
 
 namespace sh {
 namespace {
@@ -29,7 +29,7 @@ std::string errno_text(int err) { return std::strerror(err); }
 UdpResult from_errno(int err) noexcept {
   UdpResult r;
   r.err = err;
-  r.status = (err == ECONNREFUSED) ? UdpStatus::Refused
+  r.status = (err == ECONNREFUSED)                   ? UdpStatus::Refused
              : (err == EAGAIN || err == EWOULDBLOCK) ? UdpStatus::Timeout
                                                      : UdpStatus::Error;
   return r;
@@ -49,9 +49,7 @@ const char* Ipv4Endpoint::format(char (&out)[24]) const noexcept {
 }
 
 Ipv4Endpoint parse_ipv4_endpoint(const std::string& text, std::uint16_t default_port, const char* what) {
-  const auto fail = [&](const char* problem) {
-    return InputError(std::string(what) + " '" + text + "': " + problem);
-  };
+  const auto fail = [&](const char* problem) { return InputError(std::string(what) + " '" + text + "': " + problem); };
   std::string host = text;
   std::uint16_t port = default_port;
   if (const std::size_t colon = text.find(':'); colon != std::string::npos) {
@@ -104,7 +102,8 @@ void UdpSocket::bind(const Ipv4Endpoint& at) {
 std::uint16_t UdpSocket::bind_first_free(std::uint32_t addr, std::uint16_t first_port, int count) {
   for (int i = 0; i < count && first_port + i <= 65535; ++i) {
     const sockaddr_in a = to_sockaddr({addr, static_cast<std::uint16_t>(first_port + i)});
-    if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) == 0) return static_cast<std::uint16_t>(first_port + i);
+    if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) == 0)
+      return static_cast<std::uint16_t>(first_port + i);
     if (errno != EADDRINUSE)
       throw InputError("udp bind " + Ipv4Endpoint{addr, static_cast<std::uint16_t>(first_port + i)}.to_string() + ": " +
                        errno_text(errno));
@@ -141,7 +140,8 @@ Ipv4Endpoint UdpSocket::local() const {
 
 UdpResult UdpSocket::send_to(std::span<const std::uint8_t> data, const Ipv4Endpoint& to) noexcept {
   const sockaddr_in a = to_sockaddr(to);
-  const ssize_t n = ::sendto(fd_, data.data(), data.size(), MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+  const ssize_t n =
+      ::sendto(fd_, data.data(), data.size(), MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&a), sizeof a);
   if (n < 0) return from_errno(errno);
   UdpResult r;
   r.bytes = static_cast<std::size_t>(n);
@@ -160,7 +160,8 @@ UdpResult UdpSocket::try_receive(std::span<std::uint8_t> buf) noexcept {
   sockaddr_in a{};
   socklen_t alen = sizeof a;
   // MSG_TRUNC: the return value is the datagram's real size, so an oversized packet is detected.
-  const ssize_t n = ::recvfrom(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_TRUNC, reinterpret_cast<sockaddr*>(&a), &alen);
+  const ssize_t n =
+      ::recvfrom(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_TRUNC, reinterpret_cast<sockaddr*>(&a), &alen);
   if (n < 0) return from_errno(errno);
   UdpResult r;
   r.bytes = static_cast<std::size_t>(n);

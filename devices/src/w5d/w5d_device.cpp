@@ -6,11 +6,11 @@
 
 #include <algorithm>
 
+#include <netinet/in.h>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
-#include <netinet/in.h>
 
 namespace sh {
 
@@ -53,7 +53,8 @@ void validate(const W5dConfig& c) {
   if (c.servo_hz < kMinFreqHz || c.servo_hz > kMaxFreqHz)
     bad("servo rate " + std::to_string(c.servo_hz) + " Hz: must be 100..5000 Hz");
   if (c.home_attempts < 1 || c.home_attempts > 100) bad("home attempts must be 1..100");
-  if (c.home_timeout_ms < 1 || c.setup_timeout_ms < 1 || c.setup_attempts < 1) bad("set-up timeouts and attempts must be ≥ 1");
+  if (c.home_timeout_ms < 1 || c.setup_timeout_ms < 1 || c.setup_attempts < 1)
+    bad("set-up timeouts and attempts must be ≥ 1");
   if (!(c.tick_budget_us >= 50.0 && c.tick_budget_us <= 100'000.0)) bad("tick budget must be 50..100000 us");
   if (!(c.late_horizon_ms * 1000.0 >= c.tick_budget_us && c.late_horizon_ms <= 1000.0))
     bad("late-reply horizon must be at least the tick budget and at most 1000 ms");
@@ -61,7 +62,8 @@ void validate(const W5dConfig& c) {
   if (!(c.max_force_N >= 0.0 && c.max_force_N <= 20.0)) bad("max force must be 0..20 N");
   if (!(c.max_torque_Nmm >= 0.0 && c.max_torque_Nmm <= 1000.0)) bad("max torque must be 0..1000 N*mm");
   if (!(std::abs(c.mount.norm() - 1.0) < 1e-6)) bad("the mount rotation must be a unit quaternion");
-  if (!(c.orthonormal_tolerance > 0.0 && c.orthonormal_tolerance < 0.1)) bad("orthonormal tolerance must be in (0, 0.1)");
+  if (!(c.orthonormal_tolerance > 0.0 && c.orthonormal_tolerance < 0.1))
+    bad("orthonormal tolerance must be in (0, 0.1)");
   if (c.device_index < 0 || c.device_index >= kMaxDevices) bad("device index must be 0..15");
 }
 
@@ -69,11 +71,11 @@ Quat w5d_mount_for_roll_axis(const std::string& axis) {
   // The rotation taking the tool's +z onto the handle's roll axis (tool → handle).
   const double h = std::sqrt(0.5);
   if (axis == "z" || axis == "+z") return Quat::Identity();
-  if (axis == "-z") return Quat(0, 1, 0, 0);            // 180° about x
+  if (axis == "-z") return Quat(0, 1, 0, 0);                  // 180° about x
   if (axis == "x" || axis == "+x") return Quat(h, 0, h, 0);   // +90° about y: z → x
-  if (axis == "-x") return Quat(h, 0, -h, 0);           // −90° about y: z → −x
+  if (axis == "-x") return Quat(h, 0, -h, 0);                 // −90° about y: z → −x
   if (axis == "y" || axis == "+y") return Quat(h, -h, 0, 0);  // −90° about x: z → y
-  if (axis == "-y") return Quat(h, h, 0, 0);            // +90° about x: z → −y
+  if (axis == "-y") return Quat(h, h, 0, 0);                  // +90° about x: z → −y
   throw InputError("--w5d-roll-axis '" + axis + "': must be one of x, y, z, -x, -y, -z");
 }
 
@@ -232,12 +234,12 @@ StatusPayload W5dDevice::setup_status(const char* when) {
       StatusPayload st;
       const DecodeError e = decode_status(std::span(rx_.data(), r.bytes), st);
       if (e == DecodeError::None) return st;
-      why = std::string("STATUS reply: ") + decode_error_name(e) + " (" + std::to_string(r.bytes) + " bytes, expected " +
-            std::to_string(kStatusPacketSize) + ")";
+      why = std::string("STATUS reply: ") + decode_error_name(e) + " (" + std::to_string(r.bytes) +
+            " bytes, expected " + std::to_string(kStatusPacketSize) + ")";
     }
   }
-  throw InputError(std::string("w5d ") + peer_ + ": STATUS " + when + " failed after " + std::to_string(cfg_.setup_attempts) +
-                   " attempt(s): " + why);
+  throw InputError(std::string("w5d ") + peer_ + ": STATUS " + when + " failed after " +
+                   std::to_string(cfg_.setup_attempts) + " attempt(s): " + why);
 }
 
 void W5dDevice::setup_ack(std::span<const std::uint8_t> req, AckCode want, const char* what) {
@@ -294,7 +296,8 @@ void W5dDevice::flag(DeviceSample& s, DeviceFault f, const char* fmt, ...) noexc
   const int k = std::snprintf(msg_, sizeof msg_, "w5d %s: %s: ", peer_, device_fault_name(f));
   va_list ap;
   va_start(ap, fmt);
-  if (k > 0 && static_cast<std::size_t>(k) < sizeof msg_) std::vsnprintf(msg_ + k, sizeof msg_ - static_cast<std::size_t>(k), fmt, ap);
+  if (k > 0 && static_cast<std::size_t>(k) < sizeof msg_)
+    std::vsnprintf(msg_ + k, sizeof msg_ - static_cast<std::size_t>(k), fmt, ap);
   va_end(ap);
 }
 
@@ -375,16 +378,19 @@ void W5dDevice::data_exchange(DeviceSample& s, const Wrench& wrench, std::int64_
   const UdpStatus st = receive_reply(deadline, r);
   if (st == UdpStatus::Timeout) {
     ++stats_.timeouts;
-    return flag(s, DeviceFault::Timeout, "no reply to DATA_FC within %lld us", static_cast<long long>(budget_ns_ / 1000));
+    return flag(s, DeviceFault::Timeout, "no reply to DATA_FC within %lld us",
+                static_cast<long long>(budget_ns_ / 1000));
   }
   if (st != UdpStatus::Ok) {
     ++stats_.disconnected;
-    return flag(s, DeviceFault::Disconnected, "%s", st == UdpStatus::Refused ? "port unreachable (device gone)" : "socket error");
+    return flag(s, DeviceFault::Disconnected, "%s",
+                st == UdpStatus::Refused ? "port unreachable (device gone)" : "socket error");
   }
   const std::span<const std::uint8_t> in(rx_.data(), std::min(r.bytes, rx_.size()));
   if (r.header_error != DecodeError::None) {
     ++stats_.bad_packets;
-    return flag(s, DeviceFault::BadPacket, "malformed reply of %zu bytes (%s)", r.bytes, decode_error_name(r.header_error));
+    return flag(s, DeviceFault::BadPacket, "malformed reply of %zu bytes (%s)", r.bytes,
+                decode_error_name(r.header_error));
   }
   if (r.header.cmd == static_cast<std::uint16_t>(Cmd::Nack)) {
     NackCode c{};

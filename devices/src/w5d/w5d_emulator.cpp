@@ -1,7 +1,7 @@
 #include "steadyhand/devices/w5d/w5d_emulator.hpp"
 
-#include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/constraints/so3.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -22,7 +22,8 @@ W5dEmulator::W5dEmulator(W5dEmulatorConfig config) : cfg_(std::move(config)), rn
   validate(cfg_.handle);
   if (!(cfg_.faults.drop_probability >= 0.0 && cfg_.faults.drop_probability <= 1.0))
     throw InputError("w5d emulator: drop probability must be in [0, 1]");
-  if (!(cfg_.faults.late_us >= 0.0 && cfg_.faults.late_us <= 10e6)) throw InputError("w5d emulator: late must be 0..10 s");
+  if (!(cfg_.faults.late_us >= 0.0 && cfg_.faults.late_us <= 10e6))
+    throw InputError("w5d emulator: late must be 0..10 s");
   const Ipv4Endpoint at = parse_ipv4_endpoint(cfg_.bind_address, cfg_.port, "w5d emulator bind address");
   sock_.bind(at);
   local_ = sock_.local();
@@ -262,7 +263,8 @@ void W5dEmulator::serve(const std::atomic<bool>& quit, double seconds) {
     }
     if (out.n == 0 || drop) continue;
     // Late replies hold up the requests queued behind them, as a busy device would (in order).
-    if (out.delay_us > 0.0) std::this_thread::sleep_for(std::chrono::nanoseconds(static_cast<std::int64_t>(out.delay_us * 1e3)));
+    if (out.delay_us > 0.0)
+      std::this_thread::sleep_for(std::chrono::nanoseconds(static_cast<std::int64_t>(out.delay_us * 1e3)));
     (void)sock_.send_to(std::span(out.bytes.data(), out.n), r.from);
   }
 }

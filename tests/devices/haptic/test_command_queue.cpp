@@ -10,8 +10,7 @@ namespace {
 TEST(HapticCommandQueue, CarriesEveryCommandKindWithItsMethodInOrder) {
   SpscQueue<HapticCommand, HapticThread::kCommandCapacity> q;
   const HapticCommand sent[] = {HapticCommand::pause(), HapticCommand::set_method(Method::DFC3R),
-                                HapticCommand::resume(), HapticCommand::set_method(Method::UC),
-                                HapticCommand::stop()};
+                                HapticCommand::resume(), HapticCommand::set_method(Method::UC), HapticCommand::stop()};
   for (const HapticCommand& c : sent) ASSERT_TRUE(q.push(c));
   for (const HapticCommand& c : sent) {
     HapticCommand got = HapticCommand::stop();

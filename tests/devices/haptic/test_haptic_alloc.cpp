@@ -4,8 +4,8 @@
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/devices/haptic/record_queue_sink.hpp"
 
-#include "support/alloc_counter.hpp"
 #include "haptic_test_support.hpp"
+#include "support/alloc_counter.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // non-finite values, skips ahead without bursting, applies commands at tick boundaries and
 // records them. Timing assertions are loose (CI machines are noisy); the targets are measured by
 // `steadyhand bench-loop`.
-#include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/devices/haptic/record_queue_sink.hpp"
 
 #include "haptic_test_support.hpp"
@@ -80,7 +80,8 @@ TEST(HapticThread, EveryTickIsRecordedInOrderWithItsStateHash) {
   EXPECT_EQ(rig.records.back().replay.state_hash, rig.session->state_hash());
   // Replaying the recorded inputs through a fresh session reproduces every hash.
   Session replay(haptic_config());
-  for (const HapticTickRecord& r : rig.records) ASSERT_EQ(replay.step(r.replay.input).state_hash, r.replay.state_hash) << r.replay.tick;
+  for (const HapticTickRecord& r : rig.records)
+    ASSERT_EQ(replay.step(r.replay.input).state_hash, r.replay.state_hash) << r.replay.tick;
 }
 
 TEST(HapticThread, AnOverrunZeroesThatTickAndTheNextSkipsAheadAndRecovers) {
@@ -187,8 +188,9 @@ TEST(HapticThread, CommandsApplyAtTickBoundariesInOrderAndAreRecorded) {
   const Method cycle[] = {Method::UC, Method::DFC3T, Method::DFC3R, Method::FC6, Method::DFC6};
   std::vector<HapticCommand> sent;
   for (int i = 0; i < 300; ++i) {
-    HapticCommand c = i % 7 == 3 ? HapticCommand::pause() : i % 7 == 4 ? HapticCommand::resume()
-                                                                       : HapticCommand::set_method(cycle[i % 5]);
+    HapticCommand c = i % 7 == 3   ? HapticCommand::pause()
+                      : i % 7 == 4 ? HapticCommand::resume()
+                                   : HapticCommand::set_method(cycle[i % 5]);
     while (!rig.haptic->post(c)) std::this_thread::sleep_for(std::chrono::microseconds(200));
     sent.push_back(c);
   }
@@ -213,7 +215,8 @@ TEST(HapticThread, CommandsApplyAtTickBoundariesInOrderAndAreRecorded) {
   EXPECT_EQ(rig.session->model().method, cycle[299 % 5]);
   // Replaying the records (commands included) gives the same hashes.
   Session replay(haptic_config());
-  for (const HapticTickRecord& r : rig.records) ASSERT_EQ(replay.step(r.replay.input).state_hash, r.replay.state_hash) << r.replay.tick;
+  for (const HapticTickRecord& r : rig.records)
+    ASSERT_EQ(replay.step(r.replay.input).state_hash, r.replay.state_hash) << r.replay.tick;
 }
 
 TEST(HapticThread, AStopCommandEndsTheLoopAndStopsTheDevice) {

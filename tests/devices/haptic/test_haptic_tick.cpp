@@ -3,8 +3,8 @@
 #include "steadyhand/devices/haptic/haptic_tick.hpp"
 #include "steadyhand/devices/haptic/monotonic_clock.hpp"
 
-#include "support/alloc_counter.hpp"
 #include "haptic_test_support.hpp"
+#include "support/alloc_counter.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,13 +3,13 @@
 #include "steadyhand/devices/w5d/w5d_device.hpp"
 #include "steadyhand/devices/w5d/w5d_emulator.hpp"
 
-#include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/constraints/so3.hpp"
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <netinet/in.h>
+#include <chrono>
 #include <optional>
 #include <thread>
 
@@ -43,7 +43,7 @@ bool all_zero(const std::array<float, 6>& f) {
 
 Wrench big_wrench() {
   Wrench w;
-  w.force = Vec3(6.0, -8.0, 0.0);     // 10 N: saturated to 4 N
+  w.force = Vec3(6.0, -8.0, 0.0);      // 10 N: saturated to 4 N
   w.torque = Vec3(30.0, -40.0, 90.0);  // has a component about any tool axis
   return w;
 }

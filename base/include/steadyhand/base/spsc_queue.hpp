@@ -61,13 +61,9 @@ class SpscQueue {
 
  public:
   /// A queue of the compile-time Capacity.
-  SpscQueue() noexcept
-    requires(Capacity != kRuntimeCapacity)
-  = default;
+  SpscQueue() noexcept requires(Capacity != kRuntimeCapacity) = default;
   /// A queue of `capacity` elements (a power of two ≥ 2; InputError otherwise), allocated here.
-  explicit SpscQueue(std::size_t capacity)
-    requires(Capacity == kRuntimeCapacity)
-      : slots_(capacity) {}
+  explicit SpscQueue(std::size_t capacity) requires(Capacity == kRuntimeCapacity) : slots_(capacity) {}
 
   /// Appends `v`; false (and nothing changes) when the queue is full. Producer thread only.
   bool push(const T& v) noexcept {

@@ -15,12 +15,12 @@ namespace sh {
 struct DfcModel {
   DfcParams params;
   Method method = Method::DFC6;
-  bool translate = true;   ///< render the translational part
-  bool rotate = true;      ///< render the rotational part
-  double theta = 0.4;      ///< effective apex angle, rad (0 for FC6)
-  ConeAngle cone;          ///< θ with its cosine and sine
-  double zt_css = 3.0;     ///< f_C / σ_t0, mm: radius of the translational cone
-  double zr_css = 0.2;     ///< τ_C / σ_r0, rad: radius of the rotational cone
+  bool translate = true;  ///< render the translational part
+  bool rotate = true;     ///< render the rotational part
+  double theta = 0.4;     ///< effective apex angle, rad (0 for FC6)
+  ConeAngle cone;         ///< θ with its cosine and sine
+  double zt_css = 3.0;    ///< f_C / σ_t0, mm: radius of the translational cone
+  double zr_css = 0.2;    ///< τ_C / σ_r0, rad: radius of the rotational cone
 
   /// Validates params (throws InputError naming the key) and derives the constants.
   /// FC6 uses θ = 0 whatever params.theta says.
@@ -29,10 +29,10 @@ struct DfcModel {
 
 /// Energy bookkeeping of the constraint, in mJ (= N·mm) and mW (= N·mm/s).
 struct EnergyLedger {
-  double power_mW = 0.0;      ///< P_k = f·ẋ + τ·ω delivered to the tool this tick (< 0: absorbed)
-  double stored_mJ = 0.0;     ///< ½σ_t0‖z_t‖² + ½σ_r0‖z_r‖² after this tick
-  double work_mJ = 0.0;       ///< Σ P_k Δt: cumulative work delivered to the tool
-  double dissipated_mJ = 0.0; ///< −work − stored: energy the constraint has turned into heat (≥ 0)
+  double power_mW = 0.0;       ///< P_k = f·ẋ + τ·ω delivered to the tool this tick (< 0: absorbed)
+  double stored_mJ = 0.0;      ///< ½σ_t0‖z_t‖² + ½σ_r0‖z_r‖² after this tick
+  double work_mJ = 0.0;        ///< Σ P_k Δt: cumulative work delivered to the tool
+  double dissipated_mJ = 0.0;  ///< −work − stored: energy the constraint has turned into heat (≥ 0)
 };
 
 /// The mutable state of one constraint between ticks.
@@ -47,12 +47,12 @@ struct DfcState {
 
 /// What one tick produced.
 struct DfcOutput {
-  Wrench wrench;               ///< on the tool, world frame
-  Vec3 p_t = Vec3::Zero();     ///< translational penetration x − target, mm
-  Vec3 p_r = Vec3::Zero();     ///< rotational penetration log(q ⊗ t⁻¹), rad
+  Wrench wrench;            ///< on the tool, world frame
+  Vec3 p_t = Vec3::Zero();  ///< translational penetration x − target, mm
+  Vec3 p_r = Vec3::Zero();  ///< rotational penetration log(q ⊗ t⁻¹), rad
   ConeCase case_t = ConeCase::Zero;
   ConeCase case_r = ConeCase::Zero;
-  bool fault = false;          ///< a non-finite input: the wrench is zero and the state untouched
+  bool fault = false;  ///< a non-finite input: the wrench is zero and the state untouched
 };
 
 /// One tick k: tool pose x_k (unit quaternion), target pose; updates state, returns the wrench.

@@ -8,8 +8,8 @@ namespace sh {
 
 enum class Method : unsigned char { UC = 0, DFC3T = 1, DFC3R = 2, FC6 = 3, DFC6 = 4 };
 
-inline constexpr std::array<Method, 5> kAllMethods = {Method::UC, Method::DFC3T, Method::DFC3R,
-                                                      Method::FC6, Method::DFC6};
+inline constexpr std::array<Method, 5> kAllMethods = {Method::UC, Method::DFC3T, Method::DFC3R, Method::FC6,
+                                                      Method::DFC6};
 
 /// "UC", "DFC3T", "DFC3R", "FC6" or "DFC6".
 std::string_view method_name(Method m) noexcept;

@@ -22,11 +22,7 @@ struct Wrench {
 };
 
 /// True when every component of the pose is finite.
-inline bool all_finite(const Pose& x) noexcept {
-  return x.p.allFinite() && x.q.coeffs().allFinite();
-}
-inline bool all_finite(const Wrench& w) noexcept {
-  return w.force.allFinite() && w.torque.allFinite();
-}
+inline bool all_finite(const Pose& x) noexcept { return x.p.allFinite() && x.q.coeffs().allFinite(); }
+inline bool all_finite(const Wrench& w) noexcept { return w.force.allFinite() && w.torque.allFinite(); }
 
 }  // namespace sh

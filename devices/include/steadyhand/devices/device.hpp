@@ -12,13 +12,13 @@ namespace sh {
 /// Why a device sample is not usable. Any fault makes the haptic thread render a zero wrench.
 enum class DeviceFault : std::uint8_t {
   None = 0,
-  Timeout,        ///< no reply within the tick budget
-  Nack,           ///< the device refused the request
-  BadPacket,      ///< wrong command or size in the reply
-  FaultVector,    ///< the device reported a fault vector (e.g. its safety monitor tripped)
-  Disconnected,   ///< the device is gone (socket error, SDL device removed, daemon gone)
-  NonFinite,      ///< a NaN or infinity in the pose
-  NotReady,       ///< not homed, not in force-control mode, not started
+  Timeout,       ///< no reply within the tick budget
+  Nack,          ///< the device refused the request
+  BadPacket,     ///< wrong command or size in the reply
+  FaultVector,   ///< the device reported a fault vector (e.g. its safety monitor tripped)
+  Disconnected,  ///< the device is gone (socket error, SDL device removed, daemon gone)
+  NonFinite,     ///< a NaN or infinity in the pose
+  NotReady,      ///< not homed, not in force-control mode, not started
 };
 
 /// A short lower-case name of the fault ("timeout", "nack", …).
@@ -26,13 +26,13 @@ const char* device_fault_name(DeviceFault f) noexcept;
 
 /// What a device can do.
 struct DeviceCapabilities {
-  const char* name = "";          ///< "w5d", "mouse", "gamepad", "spacenav", "scripted", "follower"
+  const char* name = "";                  ///< "w5d", "mouse", "gamepad", "spacenav", "scripted", "follower"
   InputKind input = InputKind::ToolPose;  ///< what its pose means for the session
   int sensed_dof = 6;
-  int actuated_dof = 0;           ///< 0: no force feedback (the wrench drives the simulated handle)
-  double max_force_N = 0.0;       ///< saturation of the rendered force (per vector norm)
-  double max_torque_Nmm = 0.0;    ///< saturation of the rendered torque
-  bool drops_axial_torque = false;  ///< the torque about the tool's +z cannot be rendered
+  int actuated_dof = 0;                         ///< 0: no force feedback (the wrench drives the simulated handle)
+  double max_force_N = 0.0;                     ///< saturation of the rendered force (per vector norm)
+  double max_torque_Nmm = 0.0;                  ///< saturation of the rendered torque
+  bool drops_axial_torque = false;              ///< the torque about the tool's +z cannot be rendered
   Vec3 workspace_min = Vec3::Constant(-150.0);  ///< mm, device frame
   Vec3 workspace_max = Vec3::Constant(150.0);
 };

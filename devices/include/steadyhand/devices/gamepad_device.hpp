@@ -36,12 +36,12 @@ namespace sh {
 
 /// Dead zone, curve and scales of the gamepad mapping.
 struct GamepadMapping {
-  double dead_zone = 0.15;              ///< fraction of full deflection, [0, 0.9]
-  double exponent = 2.0;                ///< response-curve exponent, [1, 4]
-  double max_speed_mm_s = 50.0;         ///< view-plane speed at full deflection, mm/s, > 0
-  double max_depth_speed_mm_s = 30.0;   ///< depth speed at a full trigger, mm/s, > 0
-  double max_tilt_rate_rad_s = 1.0;     ///< tilt rate at full deflection, rad/s, > 0
-  double max_dt_s = 0.1;                ///< a longer frame is integrated as this long, s, > 0
+  double dead_zone = 0.15;             ///< fraction of full deflection, [0, 0.9]
+  double exponent = 2.0;               ///< response-curve exponent, [1, 4]
+  double max_speed_mm_s = 50.0;        ///< view-plane speed at full deflection, mm/s, > 0
+  double max_depth_speed_mm_s = 30.0;  ///< depth speed at a full trigger, mm/s, > 0
+  double max_tilt_rate_rad_s = 1.0;    ///< tilt rate at full deflection, rad/s, > 0
+  double max_dt_s = 0.1;               ///< a longer frame is integrated as this long, s, > 0
 };
 
 /// Throws InputError naming the first setting out of its range.

@@ -23,15 +23,15 @@ enum class InputKey : std::uint8_t { Other = 0, R, Left, Right, Up, Down, PageUp
 
 struct InputEvent {
   InputEventKind kind = InputEventKind::None;
-  double dx = 0.0;       ///< px, + right
-  double dy = 0.0;       ///< px, + down
-  bool left = false;     ///< MouseMotion: left button held
-  bool right = false;    ///< MouseMotion: right button held
-  int button = 0;        ///< MouseButton: 1 left, 2 middle, 3 right (SDL_BUTTON_*)
-  bool down = false;     ///< MouseButton / Key: pressed (true) or released
-  double wheel = 0.0;    ///< MouseWheel: notches, + away from the user
+  double dx = 0.0;     ///< px, + right
+  double dy = 0.0;     ///< px, + down
+  bool left = false;   ///< MouseMotion: left button held
+  bool right = false;  ///< MouseMotion: right button held
+  int button = 0;      ///< MouseButton: 1 left, 2 middle, 3 right (SDL_BUTTON_*)
+  bool down = false;   ///< MouseButton / Key: pressed (true) or released
+  double wheel = 0.0;  ///< MouseWheel: notches, + away from the user
   InputKey key = InputKey::Other;
-  bool shift = false;    ///< Key: a shift modifier was held
+  bool shift = false;       ///< Key: a shift modifier was held
   std::int32_t which = -1;  ///< Controller*: SDL device index (added) or instance id (removed)
 };
 

@@ -30,11 +30,11 @@ namespace sh {
 
 /// The scales of the mouse and keyboard mapping.
 struct MouseMapping {
-  double mm_per_px = 0.1;       ///< view-plane (and shift-depth) motion per pixel, mm/px, > 0
-  double wheel_mm = 2.0;        ///< depth per wheel notch, mm
-  double rad_per_px = 0.005;    ///< right-drag tilt per pixel, rad/px
-  double nudge_mm = 1.0;        ///< per arrow-key press, mm
-  double depth_step_mm = 2.0;   ///< per PageUp/PageDown press, mm
+  double mm_per_px = 0.1;      ///< view-plane (and shift-depth) motion per pixel, mm/px, > 0
+  double wheel_mm = 2.0;       ///< depth per wheel notch, mm
+  double rad_per_px = 0.005;   ///< right-drag tilt per pixel, rad/px
+  double nudge_mm = 1.0;       ///< per arrow-key press, mm
+  double depth_step_mm = 2.0;  ///< per PageUp/PageDown press, mm
 };
 
 /// Throws InputError naming the first scale that is not finite and positive.

@@ -13,8 +13,8 @@
 ///  2. Decision. The aim is a point ahead along the wire that advances at `progress_speed_mm_s`,
 ///     never more than `lead_mm` ahead of the (perceived) tool, with the ring axis along the
 ///     tangent. The perceived lateral error is extrapolated by `prediction_s` along its (filtered)
-///     rate, a partial compensation of the delay. The hand velocity command is proportional to the perceived errors of the tool:
-///     lateral (tool → closest centreline point) and along-track (towards the aim) with
+///     rate, a partial compensation of the delay. The hand velocity command is proportional to the perceived errors of
+///     the tool: lateral (tool → closest centreline point) and along-track (towards the aim) with
 ///     `position_gain_per_s`, the ring-axis tilt with `orientation_gain_per_s`.
 ///  3. Attention alternates between position and orientation (the paper's section VI: a user
 ///     often does not notice an error in one while focused on the other). Each focus lasts a
@@ -41,25 +41,25 @@ namespace sh {
 
 /// One participant. Each field's documented range is what validate() accepts.
 struct ParticipantParams {
-  double reaction_delay_s = 0.2;         ///< visual reaction delay, s, [0, 0.5]
-  double bandwidth_hz = 3.0;             ///< cutoff of the low-pass on the hand command, Hz, [0.2, 20]
-  double position_gain_per_s = 5.0;      ///< hand speed per mm of perceived position error, 1/s, [0, 20]
-  double orientation_gain_per_s = 2.5;   ///< hand angular speed per rad of perceived tilt, 1/s, [0, 20]
-  double prediction_s = 0.2;             ///< look-ahead on the perceived error's rate (delay compensation), s, [0, 0.5]
-  double progress_speed_mm_s = 10.0;      ///< speed of the aim along the wire, mm/s, (0, 50]
-  double lead_mm = 8.0;                  ///< the aim stays at most this far ahead of the tool, mm, (0, 50]
-  double start_arc_mm = 4.0;             ///< where along the wire it starts (threaded), mm, [0, 15]
-  double tremor_mm = 0.1;                ///< tremor amplitude per axis in position, mm, [0, 2]
-  double tremor_rad = 0.005;             ///< tremor amplitude per axis in orientation, rad, [0, 0.1]
-  double tremor_hz = 10.0;               ///< tremor frequency, Hz, [8, 12]
-  double depth_gain = 0.7;               ///< scale of the perceived error along the view axis, [0.1, 1.5]
-  double depth_bias_mm = 0.5;            ///< bias of the perceived error along the view axis, mm, [−5, 5]
-  double depth_noise_mm = 1.0;           ///< std of the perceived depth-error noise, mm, [0, 5]
-  double depth_noise_tau_s = 0.3;        ///< correlation time of that noise, s, [0.01, 5]
-  double position_dwell_s = 2.0;         ///< mean time focused on position, s, [0.1, 20]
-  double orientation_dwell_s = 1.0;      ///< mean time focused on orientation, s, [0.1, 20]
-  double attention_suppression = 0.7;    ///< fraction of the unattended channel's correction lost, [0, 1]
-  Vec3 view_axis = Vec3::UnitY();        ///< the virtual camera's viewing direction (world), normalised on use
+  double reaction_delay_s = 0.2;        ///< visual reaction delay, s, [0, 0.5]
+  double bandwidth_hz = 3.0;            ///< cutoff of the low-pass on the hand command, Hz, [0.2, 20]
+  double position_gain_per_s = 5.0;     ///< hand speed per mm of perceived position error, 1/s, [0, 20]
+  double orientation_gain_per_s = 2.5;  ///< hand angular speed per rad of perceived tilt, 1/s, [0, 20]
+  double prediction_s = 0.2;            ///< look-ahead on the perceived error's rate (delay compensation), s, [0, 0.5]
+  double progress_speed_mm_s = 10.0;    ///< speed of the aim along the wire, mm/s, (0, 50]
+  double lead_mm = 8.0;                 ///< the aim stays at most this far ahead of the tool, mm, (0, 50]
+  double start_arc_mm = 4.0;            ///< where along the wire it starts (threaded), mm, [0, 15]
+  double tremor_mm = 0.1;               ///< tremor amplitude per axis in position, mm, [0, 2]
+  double tremor_rad = 0.005;            ///< tremor amplitude per axis in orientation, rad, [0, 0.1]
+  double tremor_hz = 10.0;              ///< tremor frequency, Hz, [8, 12]
+  double depth_gain = 0.7;              ///< scale of the perceived error along the view axis, [0.1, 1.5]
+  double depth_bias_mm = 0.5;           ///< bias of the perceived error along the view axis, mm, [−5, 5]
+  double depth_noise_mm = 1.0;          ///< std of the perceived depth-error noise, mm, [0, 5]
+  double depth_noise_tau_s = 0.3;       ///< correlation time of that noise, s, [0.01, 5]
+  double position_dwell_s = 2.0;        ///< mean time focused on position, s, [0.1, 20]
+  double orientation_dwell_s = 1.0;     ///< mean time focused on orientation, s, [0.1, 20]
+  double attention_suppression = 0.7;   ///< fraction of the unattended channel's correction lost, [0, 1]
+  Vec3 view_axis = Vec3::UnitY();       ///< the virtual camera's viewing direction (world), normalised on use
 };
 
 /// Throws InputError naming the first parameter outside its documented range.
@@ -108,12 +108,12 @@ enum class Attention : std::uint8_t { Position = 0, Orientation = 1 };
 
 /// What the participant saw at one tick (stored in the delay line).
 struct Percept {
-  Pose tool;                          ///< the tool (ring) pose
-  Vec3 closest = Vec3::Zero();        ///< closest centreline point to the tool, mm
-  Vec3 tangent = Vec3::UnitZ();       ///< unit tangent there
-  double tool_arc_mm = 0.0;           ///< arc length of that point, mm
-  double length_mm = 0.0;             ///< length of the wire then, mm
-  double aim_u = 0.0;                 ///< the aim as a fraction of the wire's length, [0, 1]
+  Pose tool;                     ///< the tool (ring) pose
+  Vec3 closest = Vec3::Zero();   ///< closest centreline point to the tool, mm
+  Vec3 tangent = Vec3::UnitZ();  ///< unit tangent there
+  double tool_arc_mm = 0.0;      ///< arc length of that point, mm
+  double length_mm = 0.0;        ///< length of the wire then, mm
+  double aim_u = 0.0;            ///< the aim as a fraction of the wire's length, [0, 1]
 };
 
 class ScriptedParticipant {
@@ -144,8 +144,8 @@ class ScriptedParticipant {
 
  private:
   void start(std::span<const Vec3> centreline, std::span<const double> arc) noexcept;
-  Pose step(std::span<const Vec3> centreline, std::span<const double> arc, const Pose& tool,
-            const ClosestPoint& cp, double dt) noexcept;
+  Pose step(std::span<const Vec3> centreline, std::span<const double> arc, const Pose& tool, const ClosestPoint& cp,
+            double dt) noexcept;
 
   ParticipantParams p_;
   double dt_;
@@ -159,8 +159,8 @@ class ScriptedParticipant {
   Vec3 v_f_ = Vec3::Zero();  // filtered hand velocity, mm/s
   Vec3 w_f_ = Vec3::Zero();  // filtered hand angular velocity, rad/s
   double aim_u_ = 0.0;
-  Vec3 e_prev_ = Vec3::Zero();   // last perceived lateral error, mm
-  Vec3 de_f_ = Vec3::Zero();     // its filtered rate, mm/s
+  Vec3 e_prev_ = Vec3::Zero();  // last perceived lateral error, mm
+  Vec3 de_f_ = Vec3::Zero();    // its filtered rate, mm/s
   double depth_noise_ = 0.0;
   Attention focus_ = Attention::Position;
   double focus_left_s_ = 0.0;

@@ -11,16 +11,16 @@ namespace sh {
 /// by the wire passing through it — counts as in contact with separation 0, as the paper's
 /// "completely pushed through the pathway" runs did (UC: 0.14 mm mean separation at 82 % contact).
 struct Metrics {
-  std::uint64_t traversal_ticks = 0;   ///< ticks while running
-  std::uint64_t contact_ticks = 0;     ///< of those, ticks with the ring touching the wire
-  std::uint64_t fault_ticks = 0;       ///< ticks whose input was not finite (wrench zeroed)
-  double separation_sum_mm = 0.0;      ///< Σ separation (each capped at the measured range)
-  double power_sum_mW = 0.0;           ///< Σ P_k, power delivered to the tool
-  double energy_absorbed_mJ = 0.0;     ///< −Σ P_k Δt: energy the constraint took from the user
-  double path_length_mm = 0.0;         ///< Σ ‖Δx‖ of the tool
+  std::uint64_t traversal_ticks = 0;  ///< ticks while running
+  std::uint64_t contact_ticks = 0;    ///< of those, ticks with the ring touching the wire
+  std::uint64_t fault_ticks = 0;      ///< ticks whose input was not finite (wrench zeroed)
+  double separation_sum_mm = 0.0;     ///< Σ separation (each capped at the measured range)
+  double power_sum_mW = 0.0;          ///< Σ P_k, power delivered to the tool
+  double energy_absorbed_mJ = 0.0;    ///< −Σ P_k Δt: energy the constraint took from the user
+  double path_length_mm = 0.0;        ///< Σ ‖Δx‖ of the tool
   double peak_force_N = 0.0;
   double peak_torque_Nmm = 0.0;
-  double completion_s = -1.0;          ///< time from the start of the run to completion; −1 if not
+  double completion_s = -1.0;  ///< time from the start of the run to completion; −1 if not
 
   /// Mean ring–pathway separation over the traversal, mm (0 with no traversal).
   double mean_separation_mm() const noexcept {

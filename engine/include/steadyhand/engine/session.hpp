@@ -84,18 +84,18 @@ const char* phase_name(Phase p) noexcept;
 
 /// What one tick produced: the wrench to render and what the game shows.
 struct TickOutput {
-  std::uint64_t tick = 0;      ///< index of the tick just stepped (0-based)
-  Wrench wrench;               ///< to render on the tool (world frame), zero on a fault
-  Pose target;                 ///< the constraint's target pose
-  ClosestPoint closest;        ///< closest centreline point to the tool
-  ContactResult contact;       ///< ring–wire closest approach
+  std::uint64_t tick = 0;  ///< index of the tick just stepped (0-based)
+  Wrench wrench;           ///< to render on the tool (world frame), zero on a fault
+  Pose target;             ///< the constraint's target pose
+  ClosestPoint closest;    ///< closest centreline point to the tool
+  ContactResult contact;   ///< ring–wire closest approach
   Phase phase = Phase::Waiting;
-  double progress = 0.0;       ///< arc length of the closest point / pathway length, [0, 1]
-  double power_mW = 0.0;       ///< power delivered to the tool this tick
+  double progress = 0.0;  ///< arc length of the closest point / pathway length, [0, 1]
+  double power_mW = 0.0;  ///< power delivered to the tool this tick
   bool threaded = false;
-  bool off_wire = false;       ///< running, with the centreline outside the ring's hole
-  Pose tool;                   ///< the tool (ring) pose this tick: the input, or the simulated handle
-  bool fault = false;          ///< the input was not finite: wrench zeroed, tick not counted
+  bool off_wire = false;  ///< running, with the centreline outside the ring's hole
+  Pose tool;              ///< the tool (ring) pose this tick: the input, or the simulated handle
+  bool fault = false;     ///< the input was not finite: wrench zeroed, tick not counted
   bool paused = false;
   std::uint64_t state_hash = 0;
 };

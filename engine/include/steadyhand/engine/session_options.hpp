@@ -16,7 +16,7 @@ Method method_option(const std::string& s);
 
 /// The session's choices as text, before any file is read.
 struct SessionOptions {
-  std::string pathway = "1";   ///< built-in pathway 1..6, or a pathway .toml file
+  std::string pathway = "1";  ///< built-in pathway 1..6, or a pathway .toml file
   std::string method = "DFC6";
   std::uint64_t seed = 1;
   std::optional<double> theta;  ///< rad, overrides the parameters file's theta

@@ -12,8 +12,8 @@ struct TickRecord {
   std::uint64_t tick = 0;
   TickInput input;
   std::uint64_t state_hash = 0;
-  Vec3 tool_p = Vec3::Zero();   ///< tool position, mm
-  Wrench wrench;                ///< N, N·mm
+  Vec3 tool_p = Vec3::Zero();  ///< tool position, mm
+  Wrench wrench;               ///< N, N·mm
   double separation_mm = 0.0;
   Phase phase = Phase::Waiting;
 };

@@ -25,11 +25,11 @@ struct ReplayOptions {
 
 /// The first keyframe whose recorded state differs from the re-simulated one.
 struct ReplayDivergence {
-  std::uint64_t tick = 0;             ///< the keyframe's tick: the divergence is in (last_match, tick]
+  std::uint64_t tick = 0;                   ///< the keyframe's tick: the divergence is in (last_match, tick]
   std::optional<std::uint64_t> last_match;  ///< the last keyframe tick that matched
   std::uint64_t recorded_hash = 0;
   std::uint64_t replayed_hash = 0;
-  std::string what;                   ///< which readable parts differ, with both values
+  std::string what;  ///< which readable parts differ, with both values
 };
 
 struct ReplayOutcome {

@@ -22,21 +22,21 @@ inline constexpr char kReplayMagic[8] = {'S', 'H', 'R', 'E', 'P', 'L', 'A', 'Y'}
 /// The format version this program writes and reads.
 inline constexpr std::uint16_t kReplayFormatVersion = 1;
 /// Caps that keep a damaged or hostile file from making the reader allocate without bound.
-inline constexpr std::uint32_t kReplayMaxConfigBytes = 1U << 20;     ///< configuration JSON
-inline constexpr std::uint32_t kReplayMaxTicksPerChunk = 4096;        ///< ticks in one chunk
-inline constexpr std::uint32_t kReplayMaxRawChunkBytes = 1U << 20;    ///< decompressed chunk payload
+inline constexpr std::uint32_t kReplayMaxConfigBytes = 1U << 20;    ///< configuration JSON
+inline constexpr std::uint32_t kReplayMaxTicksPerChunk = 4096;      ///< ticks in one chunk
+inline constexpr std::uint32_t kReplayMaxRawChunkBytes = 1U << 20;  ///< decompressed chunk payload
 inline constexpr std::uint32_t kReplayMaxCompressedChunkBytes = (1U << 20) + (1U << 16);
 
 /// The fixed file header (offset 0). Serialised field by field, little-endian, in this order with
 /// no padding; the offsets are pinned by static_asserts in replay_format.cpp.
 struct ReplayFileHeader {
-  char magic[8];                  ///< kReplayMagic
-  std::uint16_t format_version;   ///< kReplayFormatVersion
-  std::uint16_t fixed_size;       ///< kReplayFileHeaderSize
-  std::uint32_t config_length;    ///< bytes of configuration JSON after the fixed header
-  char program_version[12];       ///< e.g. "0.1.0", NUL-padded
-  std::uint32_t config_crc;       ///< CRC32C of the configuration JSON
-  std::uint32_t header_crc;       ///< CRC32C of the 32 bytes before this field
+  char magic[8];                 ///< kReplayMagic
+  std::uint16_t format_version;  ///< kReplayFormatVersion
+  std::uint16_t fixed_size;      ///< kReplayFileHeaderSize
+  std::uint32_t config_length;   ///< bytes of configuration JSON after the fixed header
+  char program_version[12];      ///< e.g. "0.1.0", NUL-padded
+  std::uint32_t config_crc;      ///< CRC32C of the configuration JSON
+  std::uint32_t header_crc;      ///< CRC32C of the 32 bytes before this field
 };
 inline constexpr std::size_t kReplayFileHeaderSize = 36;
 
@@ -47,27 +47,27 @@ inline constexpr std::size_t kReplayRecordHeaderSize = 40;
 
 /// The header of one chunk; the zstd frame of compressed_length bytes follows it.
 struct ReplayChunkHeader {
-  char magic[4];                   ///< kChunkMagic
-  std::uint32_t chunk_index;       ///< 0, 1, 2, … in file order
-  std::uint64_t first_tick;        ///< tick index of the chunk's first record (= ticks before it)
-  std::uint32_t tick_count;        ///< 1 … kReplayMaxTicksPerChunk
-  std::uint32_t raw_length;        ///< decompressed payload bytes, ≤ kReplayMaxRawChunkBytes
-  std::uint32_t compressed_length; ///< bytes of the zstd frame, ≤ kReplayMaxCompressedChunkBytes
-  std::uint16_t keyframe_count;    ///< 1 … tick_count (the last tick always has one)
-  std::uint16_t reserved;          ///< 0
-  std::uint32_t payload_crc;       ///< CRC32C of the compressed payload
-  std::uint32_t header_crc;        ///< CRC32C of the 36 bytes before this field
+  char magic[4];                    ///< kChunkMagic
+  std::uint32_t chunk_index;        ///< 0, 1, 2, … in file order
+  std::uint64_t first_tick;         ///< tick index of the chunk's first record (= ticks before it)
+  std::uint32_t tick_count;         ///< 1 … kReplayMaxTicksPerChunk
+  std::uint32_t raw_length;         ///< decompressed payload bytes, ≤ kReplayMaxRawChunkBytes
+  std::uint32_t compressed_length;  ///< bytes of the zstd frame, ≤ kReplayMaxCompressedChunkBytes
+  std::uint16_t keyframe_count;     ///< 1 … tick_count (the last tick always has one)
+  std::uint16_t reserved;           ///< 0
+  std::uint32_t payload_crc;        ///< CRC32C of the compressed payload
+  std::uint32_t header_crc;         ///< CRC32C of the 36 bytes before this field
 };
 
 /// The optional footer, after the last chunk.
 struct ReplayFooter {
-  char magic[4];                ///< kFooterMagic
+  char magic[4];  ///< kFooterMagic
   std::uint32_t chunk_count;
   std::uint64_t tick_count;
-  std::uint64_t final_hash;     ///< state hash after the last tick
-  std::uint64_t reserved0;      ///< 0
-  std::uint32_t reserved1;      ///< 0
-  std::uint32_t crc;            ///< CRC32C of the 36 bytes before this field
+  std::uint64_t final_hash;  ///< state hash after the last tick
+  std::uint64_t reserved0;   ///< 0
+  std::uint32_t reserved1;   ///< 0
+  std::uint32_t crc;         ///< CRC32C of the 36 bytes before this field
 };
 
 /// A checkpoint: the state hash after `tick` and a few readable parts of the state, so that a
@@ -83,8 +83,7 @@ struct Keyframe {
 };
 
 /// The fixed header bytes for a configuration JSON of the given length and CRC.
-std::string encode_file_header(std::string_view program_version, std::uint32_t config_length,
-                               std::uint32_t config_crc);
+std::string encode_file_header(std::string_view program_version, std::uint32_t config_length, std::uint32_t config_crc);
 
 /// Parses and checks the fixed header (magic, version, size, header CRC, config length cap).
 /// Returns nullopt and fills `h` when valid, else the problem (without file name or offset).

@@ -3,9 +3,9 @@
 /// that does not check out is an error (InputError); a chunk that does not (truncated, corrupted,
 /// out of sequence) ends the valid data there, and tail() says where and why. Memory use is
 /// bounded by one chunk (kReplayMaxTicksPerChunk ticks) whatever the file says.
+#include "steadyhand/base/file_io.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
-#include "steadyhand/base/file_io.hpp"
 
 #include <cstdint>
 #include <string>
@@ -16,8 +16,8 @@ namespace sh {
 
 /// Where a chunk lies in the file.
 struct ReplayChunkInfo {
-  std::uint64_t offset = 0;      ///< of its 40-byte header
-  std::uint64_t size = 0;        ///< header + compressed payload, bytes
+  std::uint64_t offset = 0;  ///< of its 40-byte header
+  std::uint64_t size = 0;    ///< header + compressed payload, bytes
   std::uint32_t index = 0;
   std::uint64_t first_tick = 0;
   std::uint32_t tick_count = 0;

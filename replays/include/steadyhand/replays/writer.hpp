@@ -4,9 +4,9 @@
 /// ring, compresses a chunk at most every `ticks_per_chunk` ticks or `max_chunk_age_s` seconds,
 /// and appends it (fsync'ed) to "<path>.partial"; close() adds the footer and renames the file to
 /// path. A crash keeps every complete chunk in the .partial file (at most ~1 s of input lost).
+#include "steadyhand/base/spsc_queue.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
-#include "steadyhand/base/spsc_queue.hpp"
 #include "steadyhand/replays/streaming_file.hpp"
 
 #include <atomic>

@@ -75,7 +75,7 @@ int run(const StudyArgs& a);
 /// `steadyhand study-merge`: the shard folders of `study --shard I/N` into one folder.
 struct StudyMergeArgs {
   std::vector<std::string> dirs;  ///< the shards' output folders
-  std::string out;               ///< the merged output folder
+  std::string out;                ///< the merged output folder
   void add_options(CLI::App& c);
 };
 int run(const StudyMergeArgs& a);
@@ -92,18 +92,18 @@ int run(const ParticipantArgs& a);
 /// `steadyhand bench-loop`: the 1 kHz haptic thread timed against a device.
 struct BenchLoopArgs {
   SessionOptions session;
-  double seconds = 10.0;  ///< wall time, s
+  double seconds = 10.0;            ///< wall time, s
   std::string device = "follower";  ///< a device_names() name
   bool load = false;                ///< busy threads beside the haptic thread
   int load_threads = 0;             ///< 0: default_load_threads()
-  double spin_us = 500.0;  ///< µs
+  double spin_us = 500.0;           ///< µs
   int priority = 80;
   bool no_fifo = false;
   bool no_mlock = false;
   int cpu = -1;
   std::string w5d_address;
   int participant = 0;
-  std::string render;     ///< WIDTHxHEIGHT: render off-screen frames on the main thread; empty: none
+  std::string render;  ///< WIDTHxHEIGHT: render off-screen frames on the main thread; empty: none
   double render_fps = 60.0;
   void add_options(CLI::App& c);
 };
@@ -120,7 +120,7 @@ int run(const W5dEmulatorArgs& a);
 /// `steadyhand w5d-probe`: home a W5D and time the 1 kHz exchange.
 struct W5dProbeArgs {
   W5dConfig w5d;
-  double seconds = 5.0;  ///< wall time, s
+  double seconds = 5.0;         ///< wall time, s
   std::string roll_axis = "z";  ///< x, y, z, -x, -y or -z
   void add_options(CLI::App& c);
 };

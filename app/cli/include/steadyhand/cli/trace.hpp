@@ -37,7 +37,7 @@ struct TraceSummary {
   double theta = 0.0;
   double peak_force_N = 0.0;
   double peak_torque_Nmm = 0.0;
-  double work_mJ = 0.0;         ///< cumulative work delivered to the tool
+  double work_mJ = 0.0;  ///< cumulative work delivered to the tool
   double max_stored_mJ = 0.0;
   double dissipated_mJ = 0.0;
 };

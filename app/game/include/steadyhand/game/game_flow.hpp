@@ -16,19 +16,19 @@ const char* game_state_name(GameState s) noexcept;
 /// What the player asked for (a key, a button).
 enum class Action : std::uint8_t {
   None,
-  Start,         ///< menu/results: begin a run
-  Restart,       ///< running/results: a fresh session with the same choices
-  Menu,          ///< back to the menu
+  Start,    ///< menu/results: begin a run
+  Restart,  ///< running/results: a fresh session with the same choices
+  Menu,     ///< back to the menu
   Quit,
-  TogglePause,   ///< running: pause (the wrench is zeroed) / resume
+  TogglePause,  ///< running: pause (the wrench is zeroed) / resume
   ToggleHelp,
   NextPathway,
   PrevPathway,
   NextMethod,
   PrevMethod,
-  ToggleBlind,   ///< the method is drawn at random and not shown (the paper's protocol)
-  NextDevice,    ///< menu: the next input device
-  PrevDevice,    ///< menu: the previous input device
+  ToggleBlind,  ///< the method is drawn at random and not shown (the paper's protocol)
+  NextDevice,   ///< menu: the next input device
+  PrevDevice,   ///< menu: the previous input device
 };
 
 /// What the game loop must do after a transition.
@@ -46,14 +46,14 @@ struct GameSelection {
   int pathway = 1;  ///< 1..pathway_count
   Method method = Method::DFC6;
   bool blind = false;
-  int device = 0;   ///< 0..device_count − 1: an index into the window's device list
+  int device = 0;  ///< 0..device_count − 1: an index into the window's device list
 };
 
 struct GameFlowSettings {
   double countdown_s = 3.0;  ///< ≥ 0; 0 starts the run at once
   int pathway_count = 6;
-  std::uint64_t seed = 1;    ///< draws the blind methods
-  int device_count = 1;      ///< how many devices the menu cycles through
+  std::uint64_t seed = 1;  ///< draws the blind methods
+  int device_count = 1;    ///< how many devices the menu cycles through
 };
 
 class GameFlow {

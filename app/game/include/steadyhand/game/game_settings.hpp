@@ -29,32 +29,32 @@ namespace sh {
 
 struct GameSettings {
   // [window]
-  int width = 1280;   ///< pixels
-  int height = 720;   ///< pixels
-  int samples = 0;    ///< MSAA samples; 0: auto (4 on a GPU, 1 on a software rasteriser)
+  int width = 1280;  ///< pixels
+  int height = 720;  ///< pixels
+  int samples = 0;   ///< MSAA samples; 0: auto (4 on a GPU, 1 on a software rasteriser)
   // [game]
   std::string device = "mouse";  ///< the input device of the window game (the headless demo is always scripted)
   std::string pathway = "1";
   std::string method = "DFC6";
   bool blind = false;
-  double countdown_s = 3.0;      ///< s
+  double countdown_s = 3.0;  ///< s
   std::uint64_t seed = 1;
-  int participant = 0;           ///< device "scripted": index into the default population
-  std::string w5d_address;       ///< device "w5d": a.b.c.d[:port]; empty: discover by broadcast
+  int participant = 0;      ///< device "scripted": index into the default population
+  std::string w5d_address;  ///< device "w5d": a.b.c.d[:port]; empty: discover by broadcast
   // [record]
-  bool record = true;            ///< record every run
-  std::string record_dir;        ///< empty: default_record_dir()
+  bool record = true;      ///< record every run
+  std::string record_dir;  ///< empty: default_record_dir()
   // [mouse], [gamepad]
   MouseMapping mouse;
   GamepadMapping gamepad;
   // [audio] (read and validated; used by the sound of the game)
   bool audio_enabled = true;
-  double audio_volume = 0.5;     ///< [0, 1]
+  double audio_volume = 0.5;  ///< [0, 1]
   // [haptic]
-  double haptic_spin_us = 500.0; ///< busy-wait before each deadline, µs, [0, 1000)
-  bool haptic_fifo = true;       ///< ask for SCHED_FIFO
-  int haptic_priority = 80;      ///< 1..99
-  bool haptic_lock_memory = true;///< ask for mlockall
+  double haptic_spin_us = 500.0;   ///< busy-wait before each deadline, µs, [0, 1000)
+  bool haptic_fifo = true;         ///< ask for SCHED_FIFO
+  int haptic_priority = 80;        ///< 1..99
+  bool haptic_lock_memory = true;  ///< ask for mlockall
 };
 
 /// A setting's value as given, in game.toml or on the command line, before its check.

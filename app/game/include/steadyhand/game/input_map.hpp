@@ -10,9 +10,9 @@
 namespace sh {
 
 struct KeyBinding {
-  int keycode;              ///< an SDL_Keycode (SDLK_*)
+  int keycode;  ///< an SDL_Keycode (SDLK_*)
   Action action;
-  const char* key_name;     ///< as the help overlay shows it
+  const char* key_name;  ///< as the help overlay shows it
   const char* description;
 };
 

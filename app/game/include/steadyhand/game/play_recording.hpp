@@ -29,10 +29,10 @@ std::string unique_recording_path(const std::string& dir, const std::string& nam
 
 /// What a finished recording holds.
 struct RecordingSummary {
-  std::string path;            ///< the file (renamed "-incomplete" when records were dropped)
-  std::uint64_t ticks = 0;     ///< ticks in the file
-  std::uint64_t dropped = 0;   ///< ticks lost (sink queue full), and every tick after the first loss
-  bool complete = true;        ///< every tick of the run is in the file
+  std::string path;              ///< the file (renamed "-incomplete" when records were dropped)
+  std::uint64_t ticks = 0;       ///< ticks in the file
+  std::uint64_t dropped = 0;     ///< ticks lost (sink queue full), and every tick after the first loss
+  bool complete = true;          ///< every tick of the run is in the file
   std::string describe() const;  ///< one line: "recording PATH (N ticks)" or "recording INCOMPLETE: …"
 };
 
@@ -42,8 +42,8 @@ class PlayRecorder {
   /// at `unique_recording_path(dir, play_recording_name(now, pathway name, method_label))`.
   /// InputError when the folder or the file cannot be created.
   PlayRecorder(const SessionConfig& config, const std::string& method_label, const std::string& dir,
-               const std::string& device,
-               std::vector<std::pair<std::string, double>> device_settings, std::time_t now = std::time(nullptr));
+               const std::string& device, std::vector<std::pair<std::string, double>> device_settings,
+               std::time_t now = std::time(nullptr));
   ~PlayRecorder();
   PlayRecorder(const PlayRecorder&) = delete;
   PlayRecorder& operator=(const PlayRecorder&) = delete;
@@ -69,7 +69,7 @@ class PlayRecorder {
   std::unique_ptr<RecordingWriter> writer_;
   std::optional<TickRecord> held_;  // refused by a full writer ring; retried first
   std::uint64_t next_tick_ = 0;
-  std::uint64_t lost_ = 0;          // ticks not written: dropped by the sink, or after a gap
+  std::uint64_t lost_ = 0;  // ticks not written: dropped by the sink, or after a gap
   bool gap_ = false;
   bool closed_ = false;
 };

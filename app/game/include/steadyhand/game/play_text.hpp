@@ -15,11 +15,11 @@ std::string hud_status(GameState state, bool paused);
 
 /// What the menu shows.
 struct MenuText {
-  int pathway = 1;            ///< the selected built-in pathway's number
-  std::string pathway_name;   ///< its name (or the --pathway file's)
-  std::string method;         ///< the method's name, or "blind"
-  std::string device;         ///< the device's registry name
-  std::string message;        ///< why the last run could not start; "" for none
+  int pathway = 1;           ///< the selected built-in pathway's number
+  std::string pathway_name;  ///< its name (or the --pathway file's)
+  std::string method;        ///< the method's name, or "blind"
+  std::string device;        ///< the device's registry name
+  std::string message;       ///< why the last run could not start; "" for none
 };
 
 /// The menu panel: pathway, method and device with their keys, the start/help/quit line, and the
@@ -31,12 +31,12 @@ std::string countdown_banner(double left_s);
 
 /// What the results screen shows of a finished run.
 struct ResultsText {
-  bool completed = false;      ///< reached the far end (else: timed out)
+  bool completed = false;  ///< reached the far end (else: timed out)
   Metrics metrics;
-  std::string method;          ///< as the HUD may show it (GameFlow::shown_method)
+  std::string method;  ///< as the HUD may show it (GameFlow::shown_method)
   std::string device;
-  bool recorded = true;        ///< the run was recorded (not --no-record)
-  std::string recording;       ///< the recording's path, or why it failed
+  bool recorded = true;   ///< the run was recorded (not --no-record)
+  std::string recording;  ///< the recording's path, or why it failed
 };
 
 /// "Completed in 12.34 s" or "Timed out".

@@ -1,8 +1,8 @@
 #pragma once
 /// Building the renderer's Scene from a running Session.
-#include "steadyhand/render/scene.hpp"
 #include "steadyhand/devices/haptic/haptic_snapshot.hpp"
 #include "steadyhand/engine/session.hpp"
+#include "steadyhand/render/scene.hpp"
 
 #include <limits>
 #include <string>

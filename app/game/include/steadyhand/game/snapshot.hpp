@@ -1,8 +1,8 @@
 #pragma once
 /// `steadyhand snapshot`: one frame of a session, rendered off-screen.
-#include "steadyhand/render/scene.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/session.hpp"
+#include "steadyhand/render/scene.hpp"
 
 #include <cstdint>
 #include <string>
@@ -15,7 +15,7 @@ struct SnapshotOptions {
   std::uint64_t tick = 4000;  ///< ticks stepped before the frame (1 ms each)
   int width = 1280;           ///< pixels
   int height = 720;
-  int samples = 4;            ///< MSAA samples
+  int samples = 4;  ///< MSAA samples
 };
 
 /// The follower's random stream for a session seed (the same as `steadyhand run`'s).

@@ -20,7 +20,7 @@ struct BoxSeries {
 
 /// Draws the plot. Throws std::runtime_error when SDL or the font cannot be initialised.
 render::Image box_plot(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& series,
-               int width = 900, int height = 520);
+                       int width = 900, int height = 520);
 
 /// The font the plots and the HUD use (DejaVu Sans from fonts-dejavu-core).
 inline constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";

@@ -27,10 +27,10 @@ Image read_png(const std::string& path);
 /// How far two images are apart, channel by channel (alpha ignored).
 struct ImageDiff {
   bool same_size = false;
-  int max_channel_diff = 0;            ///< 0..255
-  std::size_t pixels = 0;              ///< pixels compared
-  std::size_t pixels_over = 0;         ///< pixels with a channel differing by more than the tolerance
-  double mean_abs_diff = 0.0;          ///< over all RGB channels, 0..255
+  int max_channel_diff = 0;     ///< 0..255
+  std::size_t pixels = 0;       ///< pixels compared
+  std::size_t pixels_over = 0;  ///< pixels with a channel differing by more than the tolerance
+  double mean_abs_diff = 0.0;   ///< over all RGB channels, 0..255
   /// pixels_over / pixels (1 when the sizes differ).
   double fraction_over() const noexcept;
 };

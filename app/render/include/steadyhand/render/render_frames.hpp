@@ -9,12 +9,12 @@
 namespace sh::render {
 
 struct FramesOptions {
-  std::string dir;        ///< created if missing
-  double fps = 30.0;      ///< frames per second of simulated time (for the video), > 0
-  int width = 1280;       ///< pixels
+  std::string dir;    ///< created if missing
+  double fps = 30.0;  ///< frames per second of simulated time (for the video), > 0
+  int width = 1280;   ///< pixels
   int height = 720;
-  bool video = true;      ///< try ffmpeg after the frames
-  int samples = 4;        ///< MSAA samples
+  bool video = true;  ///< try ffmpeg after the frames
+  int samples = 4;    ///< MSAA samples
 };
 
 struct FramesResult {

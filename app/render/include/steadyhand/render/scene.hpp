@@ -29,15 +29,15 @@ struct HudLine {
 
 /// A horizontal gauge on the HUD: value/max fills it (clamped), drawn in `warn` colour past `warn_at`.
 struct HudGauge {
-  std::string label;  ///< e.g. "force"
-  std::string value;  ///< the text shown beside it, e.g. "1.21 N"
+  std::string label;      ///< e.g. "force"
+  std::string value;      ///< the text shown beside it, e.g. "1.21 N"
   double fraction = 0.0;  ///< [0, 1]
   double warn_at = 2.0;   ///< fraction above which the gauge turns red (> 1: never)
 };
 
 struct Scene {
-  int width = 1280;   ///< pixels
-  int height = 720;   ///< pixels
+  int width = 1280;  ///< pixels
+  int height = 720;  ///< pixels
 
   /// The wire: centreline points (mm) and tube radius (mm). Drawn as a lit tube.
   std::vector<Vec3> wire;

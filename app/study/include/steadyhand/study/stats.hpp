@@ -45,10 +45,10 @@ struct Anova {
 Anova one_way_anova(const std::vector<std::vector<double>>& groups);
 
 struct TukeyPair {
-  int a = 0, b = 0;        ///< group indices, a < b
-  double diff = 0.0;       ///< mean[b] − mean[a]
-  double q = 0.0;          ///< studentised range statistic
-  double p = 1.0;          ///< adjusted p-value
+  int a = 0, b = 0;   ///< group indices, a < b
+  double diff = 0.0;  ///< mean[b] − mean[a]
+  double q = 0.0;     ///< studentised range statistic
+  double p = 1.0;     ///< adjusted p-value
 };
 
 /// Tukey's HSD (Tukey–Kramer) for every pair of groups, in order (0,1), (0,2), …, (k−2, k−1).

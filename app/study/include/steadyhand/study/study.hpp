@@ -28,7 +28,7 @@ struct StudyJob {
   int participant = 0;  ///< 0-based
   int pathway = 1;      ///< 1-based built-in pathway
   Method method = Method::UC;
-  int order = 0;        ///< position in the participant's randomised sequence, 0-based
+  int order = 0;          ///< position in the participant's randomised sequence, 0-based
   std::size_t index = 0;  ///< position in the canonical job list (participant, pathway, method)
 };
 

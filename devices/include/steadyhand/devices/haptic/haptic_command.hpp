@@ -29,10 +29,14 @@ struct HapticCommand {
 /// The session command a haptic command carries (CommandKind::None for Stop).
 inline Command to_session_command(const HapticCommand& c) noexcept {
   switch (c.kind) {
-    case HapticCommandKind::Pause: return {CommandKind::Pause, Method::DFC6};
-    case HapticCommandKind::Resume: return {CommandKind::Resume, Method::DFC6};
-    case HapticCommandKind::SetMethod: return {CommandKind::SetMethod, c.method};
-    case HapticCommandKind::Stop: break;
+    case HapticCommandKind::Pause:
+      return {CommandKind::Pause, Method::DFC6};
+    case HapticCommandKind::Resume:
+      return {CommandKind::Resume, Method::DFC6};
+    case HapticCommandKind::SetMethod:
+      return {CommandKind::SetMethod, c.method};
+    case HapticCommandKind::Stop:
+      break;
   }
   return {};
 }

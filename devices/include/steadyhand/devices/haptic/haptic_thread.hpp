@@ -20,14 +20,14 @@
 ///
 /// Nothing on the 1 kHz path allocates, locks or throws: commands arrive through a wait-free SPSC
 /// queue, the snapshot leaves through a triple buffer, histograms are preallocated.
+#include "steadyhand/base/spsc_queue.hpp"
 #include "steadyhand/devices/device.hpp"
 #include "steadyhand/devices/haptic/haptic_command.hpp"
 #include "steadyhand/devices/haptic/haptic_snapshot.hpp"
 #include "steadyhand/devices/haptic/haptic_tick.hpp"
+#include "steadyhand/devices/haptic/haptic_tick_record.hpp"
 #include "steadyhand/devices/haptic/loop_timing.hpp"
 #include "steadyhand/devices/haptic/realtime.hpp"
-#include "steadyhand/base/spsc_queue.hpp"
-#include "steadyhand/devices/haptic/haptic_tick_record.hpp"
 #include "steadyhand/devices/haptic/triple_buffer.hpp"
 #include "steadyhand/devices/haptic/watchdog.hpp"
 #include "steadyhand/engine/session.hpp"
@@ -52,11 +52,11 @@ struct HapticSettings {
   std::int64_t compute_budget_ns = 900'000;
   /// Ticks held at zero wrench after an overrun or a missed deadline.
   int recovery_ticks = 1;
-  bool fifo = true;           ///< ask for SCHED_FIFO
-  int fifo_priority = 80;     ///< 1..99
-  bool lock_memory = true;    ///< ask for mlockall(MCL_CURRENT | MCL_FUTURE)
-  int cpu = -1;               ///< pin the thread to this CPU (−1: no pinning)
-  TickSink* sink = nullptr;   ///< receives every tick's record (wait-free); may be null
+  bool fifo = true;          ///< ask for SCHED_FIFO
+  int fifo_priority = 80;    ///< 1..99
+  bool lock_memory = true;   ///< ask for mlockall(MCL_CURRENT | MCL_FUTURE)
+  int cpu = -1;              ///< pin the thread to this CPU (−1: no pinning)
+  TickSink* sink = nullptr;  ///< receives every tick's record (wait-free); may be null
 };
 
 class HapticThread {

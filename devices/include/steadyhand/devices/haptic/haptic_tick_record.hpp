@@ -1,8 +1,8 @@
 #pragma once
 /// What the haptic thread hands to the recorder every tick, and the sink interface it hands it to.
 #include "steadyhand/constraints/types.hpp"
-#include "steadyhand/engine/tick_record.hpp"
 #include "steadyhand/engine/session.hpp"
+#include "steadyhand/engine/tick_record.hpp"
 
 #include <cstdint>
 
@@ -16,11 +16,11 @@ namespace sh {
 /// Not named TickRecord: that is the replay writer's record (engine/tick_record.hpp), and two
 /// different classes of one name in one program break the one-definition rule.
 struct HapticTickRecord {
-  TickRecord replay;               ///< make_tick_record(input, output): what RecordingWriter::push takes
-  Wrench rendered;                 ///< the saturated wrench sent to the device on the next tick
-  std::uint32_t watchdog = 0;      ///< WatchdogReason bits (0: the wrench was rendered)
-  std::int64_t deadline_ns = 0;    ///< CLOCK_MONOTONIC deadline of the tick, ns
-  std::int64_t wake_ns = 0;        ///< CLOCK_MONOTONIC wake-up time of the tick (≥ deadline), ns
+  TickRecord replay;             ///< make_tick_record(input, output): what RecordingWriter::push takes
+  Wrench rendered;               ///< the saturated wrench sent to the device on the next tick
+  std::uint32_t watchdog = 0;    ///< WatchdogReason bits (0: the wrench was rendered)
+  std::int64_t deadline_ns = 0;  ///< CLOCK_MONOTONIC deadline of the tick, ns
+  std::int64_t wake_ns = 0;      ///< CLOCK_MONOTONIC wake-up time of the tick (≥ deadline), ns
 };
 
 /// Receives every tick's record on the haptic thread. on_tick() must be wait-free: no locks, no

@@ -10,12 +10,12 @@ namespace sh {
 /// What the haptic thread got.
 struct RealtimeStatus {
   bool fifo_requested = false;
-  bool fifo = false;          ///< the thread runs under SCHED_FIFO
-  int priority = 0;           ///< its FIFO priority (when fifo)
-  int sched_errno = 0;        ///< why FIFO was refused (EPERM: no CAP_SYS_NICE / RLIMIT_RTPRIO)
+  bool fifo = false;    ///< the thread runs under SCHED_FIFO
+  int priority = 0;     ///< its FIFO priority (when fifo)
+  int sched_errno = 0;  ///< why FIFO was refused (EPERM: no CAP_SYS_NICE / RLIMIT_RTPRIO)
   bool lock_requested = false;
-  bool memory_locked = false; ///< mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
-  int lock_errno = 0;         ///< why it failed (EPERM, ENOMEM: RLIMIT_MEMLOCK)
+  bool memory_locked = false;  ///< mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
+  int lock_errno = 0;          ///< why it failed (EPERM, ENOMEM: RLIMIT_MEMLOCK)
 
   /// One line, e.g. "SCHED_FIFO priority 80, memory locked" or
   /// "normal priority (EPERM), memory not locked (ENOMEM)".

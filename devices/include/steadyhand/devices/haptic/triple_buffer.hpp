@@ -43,9 +43,9 @@ class TripleBuffer {
   static constexpr std::uint8_t kIndex = 3;
   static constexpr std::uint8_t kFresh = 4;
   std::array<T, 3> buf_{};
-  std::uint8_t back_ = 0;                  ///< writer-owned index
+  std::uint8_t back_ = 0;                            ///< writer-owned index
   alignas(64) std::atomic<std::uint8_t> middle_{1};  ///< shared index (+ kFresh when unread)
-  alignas(64) std::uint8_t front_ = 2;     ///< reader-owned index
+  alignas(64) std::uint8_t front_ = 2;               ///< reader-owned index
 };
 
 }  // namespace sh

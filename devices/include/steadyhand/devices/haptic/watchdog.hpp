@@ -22,10 +22,10 @@ const char* watchdog_reason_name(std::uint32_t bit) noexcept;
 /// What the watchdog sees of one tick.
 struct WatchdogInput {
   std::uint64_t tick = 0;
-  std::int64_t compute_ns = 0;         ///< wake-up to wrench ready, ns
+  std::int64_t compute_ns = 0;  ///< wake-up to wrench ready, ns
   bool missed_deadline = false;
   DeviceFault device_fault = DeviceFault::None;
-  const char* device_message = "";     ///< Device::fault_message() when device_fault
+  const char* device_message = "";  ///< Device::fault_message() when device_fault
   bool non_finite = false;
 };
 
@@ -33,10 +33,10 @@ struct WatchdogInput {
 struct WatchdogStatus {
   std::uint64_t overruns = 0;
   std::uint64_t missed_deadlines = 0;
-  std::uint64_t device_faults = 0;     ///< ticks with a device fault
-  std::uint64_t non_finite = 0;        ///< ticks with a non-finite value
-  std::uint64_t zeroed_ticks = 0;      ///< ticks whose wrench was zeroed, for any reason
-  std::uint32_t last_reasons = 0;      ///< the reasons of the last tick (0: it rendered)
+  std::uint64_t device_faults = 0;       ///< ticks with a device fault
+  std::uint64_t non_finite = 0;          ///< ticks with a non-finite value
+  std::uint64_t zeroed_ticks = 0;        ///< ticks whose wrench was zeroed, for any reason
+  std::uint32_t last_reasons = 0;        ///< the reasons of the last tick (0: it rendered)
   std::uint32_t last_fault_reasons = 0;  ///< the reasons of the last zeroed tick
   std::uint64_t last_fault_tick = 0;
   DeviceFault last_device_fault = DeviceFault::None;

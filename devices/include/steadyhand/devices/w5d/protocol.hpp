@@ -23,30 +23,30 @@ inline constexpr int kDiscoveryTimeoutMs = 100;
 /// At most this many devices are discovered.
 inline constexpr int kMaxDevices = 16;
 
-inline constexpr std::size_t kHeaderSize = 4;      ///< cmd + len, bytes
-inline constexpr std::size_t kMaxPayload = 256;    ///< largest len, bytes
+inline constexpr std::size_t kHeaderSize = 4;    ///< cmd + len, bytes
+inline constexpr std::size_t kMaxPayload = 256;  ///< largest len, bytes
 inline constexpr std::size_t kMaxPacket = kHeaderSize + kMaxPayload;
-inline constexpr std::size_t kMaxTaskForces = 8;   ///< DATA_FC carries n ≤ 8 float32
-inline constexpr std::size_t kW5dTaskForces = 6;   ///< the W5D uses 6: Fx, Fy, Fz (N), Tx, Ty, Tz (N·mm)
+inline constexpr std::size_t kMaxTaskForces = 8;  ///< DATA_FC carries n ≤ 8 float32
+inline constexpr std::size_t kW5dTaskForces = 6;  ///< the W5D uses 6: Fx, Fy, Fz (N), Tx, Ty, Tz (N·mm)
 
 /// Command codes (host → device 0x004x, device → host 0x008x).
 enum class Cmd : std::uint16_t {
-  Home = 0x0040,        ///< no payload → ACK Homed
-  Status = 0x0041,      ///< no payload → STATUS
-  Disable = 0x0042,     ///< no payload → ACK StateChanged
-  EnableFc = 0x0043,    ///< task-space force control; no payload → ACK StateChanged
-  DataFc = 0x0044,      ///< float32 task_force[n] → DATA
-  GetData = 0x0045,     ///< no payload → DATA
-  SetFreq = 0x0046,     ///< uint32 Hz → ACK FreqChanged
-  Discover = 0x0047,    ///< no payload → DISCOVER
-  EnableTc = 0x0048,    ///< joint torque control (not used by steadyhand)
-  DataTc = 0x0049,      ///< joint torques (not used by steadyhand)
-  DisplayEnc = 0x004A,  ///< no reply
-  Data = 0x0080,        ///< DataPayload
-  Nack = 0x0081,        ///< uint8 NackCode
-  StatusReply = 0x0082, ///< StatusPayload
+  Home = 0x0040,         ///< no payload → ACK Homed
+  Status = 0x0041,       ///< no payload → STATUS
+  Disable = 0x0042,      ///< no payload → ACK StateChanged
+  EnableFc = 0x0043,     ///< task-space force control; no payload → ACK StateChanged
+  DataFc = 0x0044,       ///< float32 task_force[n] → DATA
+  GetData = 0x0045,      ///< no payload → DATA
+  SetFreq = 0x0046,      ///< uint32 Hz → ACK FreqChanged
+  Discover = 0x0047,     ///< no payload → DISCOVER
+  EnableTc = 0x0048,     ///< joint torque control (not used by steadyhand)
+  DataTc = 0x0049,       ///< joint torques (not used by steadyhand)
+  DisplayEnc = 0x004A,   ///< no reply
+  Data = 0x0080,         ///< DataPayload
+  Nack = 0x0081,         ///< uint8 NackCode
+  StatusReply = 0x0082,  ///< StatusPayload
   DiscoverReply = 0x0083,
-  Ack = 0x0084,         ///< uint8 AckCode
+  Ack = 0x0084,  ///< uint8 AckCode
 };
 
 enum class NackCode : std::uint8_t { NullPacket = 0, LengthError = 1, StateChange = 2, UnknownPacket = 3 };

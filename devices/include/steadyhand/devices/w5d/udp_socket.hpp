@@ -31,16 +31,16 @@ std::int64_t monotonic_ns() noexcept;
 /// Outcome of a per-tick socket call.
 enum class UdpStatus : std::uint8_t {
   Ok = 0,
-  Timeout,   ///< nothing arrived before the deadline (or, for try_receive, nothing queued)
-  Refused,   ///< the peer's port is closed (ICMP port unreachable, connected sockets only)
-  Error,     ///< another socket error (errno in UdpResult::err)
+  Timeout,  ///< nothing arrived before the deadline (or, for try_receive, nothing queued)
+  Refused,  ///< the peer's port is closed (ICMP port unreachable, connected sockets only)
+  Error,    ///< another socket error (errno in UdpResult::err)
 };
 
 struct UdpResult {
   UdpStatus status = UdpStatus::Ok;
-  std::size_t bytes = 0;    ///< datagram size (receive; truncated datagrams report their full size)
-  int err = 0;              ///< errno on Error/Refused
-  Ipv4Endpoint from;        ///< sender (receive)
+  std::size_t bytes = 0;  ///< datagram size (receive; truncated datagrams report their full size)
+  int err = 0;            ///< errno on Error/Refused
+  Ipv4Endpoint from;      ///< sender (receive)
 };
 
 class UdpSocket {

@@ -23,8 +23,8 @@
 /// locks or allocates (fixed buffers; the fault message is formatted into a member array).
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/device.hpp"
-#include "steadyhand/devices/w5d/udp_socket.hpp"
 #include "steadyhand/devices/w5d/protocol.hpp"
+#include "steadyhand/devices/w5d/udp_socket.hpp"
 
 #include <array>
 #include <cstdint>
@@ -48,17 +48,17 @@ struct W5dConfig {
   /// Which discovered device to use (in the order their replies arrived).
   int device_index = 0;
 
-  std::uint32_t servo_hz = 1000;      ///< SET_FREQ value, [100, 5000] Hz
-  int home_attempts = 20;             ///< HOME tries before giving up (homing fails spuriously)
-  int home_timeout_ms = 5000;         ///< wait for one HOME's ACK, ms
-  int setup_timeout_ms = 100;         ///< wait for any other set-up reply, ms
-  int setup_attempts = 3;             ///< tries of each other set-up request
-  double tick_budget_us = 800.0;      ///< wait for the DATA reply within a tick, µs
+  std::uint32_t servo_hz = 1000;  ///< SET_FREQ value, [100, 5000] Hz
+  int home_attempts = 20;         ///< HOME tries before giving up (homing fails spuriously)
+  int home_timeout_ms = 5000;     ///< wait for one HOME's ACK, ms
+  int setup_timeout_ms = 100;     ///< wait for any other set-up reply, ms
+  int setup_attempts = 3;         ///< tries of each other set-up request
+  double tick_budget_us = 800.0;  ///< wait for the DATA reply within a tick, µs
   /// A reply later than this is taken as lost (the protocol cannot tell lost from late), ms;
   /// ≥ the budget. Longer: safer against very late replies; shorter: fewer flagged ticks per loss.
   double late_horizon_ms = 5.0;
-  int status_period_ticks = 100;      ///< a STATUS after the DATA exchange every N ticks (0: only after a NACK)
-  bool reenable_after_fault = true;   ///< ENABLE_FC again once the device reports no fault and disabled
+  int status_period_ticks = 100;     ///< a STATUS after the DATA exchange every N ticks (0: only after a NACK)
+  bool reenable_after_fault = true;  ///< ENABLE_FC again once the device reports no fault and disabled
 
   /// Force/torque saturation (vector norms). The defaults are well inside the firmware's safety
   /// monitor (4000 N·mm per joint): 4 N at a 0.3 m lever arm is 1200 N·mm.
@@ -100,18 +100,18 @@ std::vector<W5dInfo> discover_w5d(const W5dConfig& c);
 /// Counters of the exchange loop.
 struct W5dStats {
   std::uint64_t exchanges = 0;
-  std::uint64_t good = 0;            ///< samples without a fault
-  std::uint64_t timeouts = 0;        ///< no DATA reply within the budget
-  std::uint64_t resyncs = 0;         ///< DATA replies not trusted (after a late reply or a drain)
+  std::uint64_t good = 0;      ///< samples without a fault
+  std::uint64_t timeouts = 0;  ///< no DATA reply within the budget
+  std::uint64_t resyncs = 0;   ///< DATA replies not trusted (after a late reply or a drain)
   std::uint64_t nacks = 0;
-  std::uint64_t bad_packets = 0;     ///< wrong size, wrong cmd, bad values, non-orthonormal matrix
-  std::uint64_t fault_vectors = 0;   ///< samples flagged because STATUS reported a fault vector
-  std::uint64_t not_ready = 0;       ///< samples flagged because the device was disabled
+  std::uint64_t bad_packets = 0;    ///< wrong size, wrong cmd, bad values, non-orthonormal matrix
+  std::uint64_t fault_vectors = 0;  ///< samples flagged because STATUS reported a fault vector
+  std::uint64_t not_ready = 0;      ///< samples flagged because the device was disabled
   std::uint64_t disconnected = 0;
-  std::uint64_t stale_drained = 0;   ///< datagrams drained before a request
-  std::uint64_t written_off = 0;     ///< requests taken as lost after late_horizon_ms
+  std::uint64_t stale_drained = 0;  ///< datagrams drained before a request
+  std::uint64_t written_off = 0;    ///< requests taken as lost after late_horizon_ms
   std::uint64_t status_polls = 0;
-  std::int64_t last_rtt_ns = 0;      ///< DATA_FC send → DATA received, last good exchange
+  std::int64_t last_rtt_ns = 0;  ///< DATA_FC send → DATA received, last good exchange
 };
 
 class W5dDevice final : public Device {
@@ -181,16 +181,16 @@ class W5dDevice final : public Device {
 
   Pose pose_;
   bool have_pose_ = false;
-  bool prev_fault_ = true;       // the first force is zero
+  bool prev_fault_ = true;  // the first force is zero
   // DATA_FC requests not answered yet, and since when some have been (without a break).
   std::uint64_t pending_n_ = 0;
   std::int64_t pending_since_ = 0;
-  bool surplus_ = false;         // this tick saw a reply with no request pending
+  bool surplus_ = false;  // this tick saw a reply with no request pending
   std::int64_t horizon_ns_ = 5'000'000;
   bool status_due_ = false;
   bool status_outstanding_ = false;
   bool ack_outstanding_ = false;
-  bool state_fault_ = false;     // STATUS said fault vector or disabled: poll and recover
+  bool state_fault_ = false;  // STATUS said fault vector or disabled: poll and recover
   int ticks_since_status_ = 0;
   w5d::StatusPayload last_status_;
   std::array<float, 6> sent_{};

@@ -9,8 +9,8 @@
 /// outside force control is refused with NACK "state change request". A fault vector disables
 /// the device (like the firmware's safety monitor); clearing it leaves it disabled until ENABLE_FC.
 /// The emulator is a test and bench tool, not a 1 kHz path: it locks a mutex and allocates freely.
-#include "steadyhand/devices/w5d/udp_socket.hpp"
 #include "steadyhand/devices/w5d/protocol.hpp"
+#include "steadyhand/devices/w5d/udp_socket.hpp"
 #include "steadyhand/engine/rng.hpp"
 #include "steadyhand/engine/sim_handle.hpp"
 
@@ -45,25 +45,25 @@ struct W5dEmulatorConfig {
   std::string device_type = "W5D";
   std::string device_name = "steadyhand W5D emulator";
   std::uint32_t serial = 5001;
-  HandleSettings handle;                  ///< the simulated handle (engine defaults)
-  double hand_amplitude_mm = 15.0;        ///< scripted hand motion: a Lissajous figure, mm
-  double hand_period_s = 1.5;             ///< its period, s
-  double hand_tilt_rad = 0.2;             ///< its orientation wobble, rad
-  double home_duration_ms = 0.0;          ///< how long a HOME takes, ms
-  double force_watchdog_ms = 100.0;       ///< the force falls to zero without a DATA_FC for this long, ms
+  HandleSettings handle;             ///< the simulated handle (engine defaults)
+  double hand_amplitude_mm = 15.0;   ///< scripted hand motion: a Lissajous figure, mm
+  double hand_period_s = 1.5;        ///< its period, s
+  double hand_tilt_rad = 0.2;        ///< its orientation wobble, rad
+  double home_duration_ms = 0.0;     ///< how long a HOME takes, ms
+  double force_watchdog_ms = 100.0;  ///< the force falls to zero without a DATA_FC for this long, ms
   W5dEmulatorFaults faults;
 };
 
 /// What the emulator saw and did.
 struct W5dEmulatorStats {
-  std::uint64_t requests = 0;        ///< datagrams received
-  std::uint64_t data_requests = 0;   ///< DATA_FC and GET_DATA since the faults were last set
-  std::uint64_t data_fc = 0;         ///< DATA_FC received in total
+  std::uint64_t requests = 0;       ///< datagrams received
+  std::uint64_t data_requests = 0;  ///< DATA_FC and GET_DATA since the faults were last set
+  std::uint64_t data_fc = 0;        ///< DATA_FC received in total
   std::uint64_t replies = 0;
   std::uint64_t dropped = 0;
   std::uint64_t nacked = 0;
   std::uint64_t late = 0;
-  std::uint64_t malformed = 0;       ///< wrong-size or wrong-cmd replies injected
+  std::uint64_t malformed = 0;  ///< wrong-size or wrong-cmd replies injected
   std::uint64_t home_requests = 0;
   std::array<float, 6> last_force{};  ///< the last DATA_FC: Fx, Fy, Fz (N), Tx, Ty, Tz (N·mm)
   w5d::DataPayload last_data;         ///< the last DATA reply sent
@@ -97,7 +97,7 @@ class W5dEmulator {
  private:
   struct Out {
     std::array<std::uint8_t, w5d::kMaxPacket> bytes{};
-    std::size_t n = 0;       // 0: no reply
+    std::size_t n = 0;  // 0: no reply
     double delay_us = 0.0;
   };
   void process(std::span<const std::uint8_t> in, Out& out);
@@ -117,7 +117,7 @@ class W5dEmulator {
   Rng rng_;
   std::uint32_t home_failures_left_ = 0;
   HandleState handle_;
-  Wrench force_;             // device frame
+  Wrench force_;  // device frame
   std::int64_t force_time_ns_ = 0;
   std::int64_t sim_time_ns_ = 0;  // wall-clock time the handle has been stepped to
   std::int64_t t0_ns_ = 0;
