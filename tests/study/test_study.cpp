@@ -2,6 +2,8 @@
 // the same rows whatever the number of threads or shards, and files that round-trip.
 #include "steadyhand/study/study.hpp"
 
+#include "steadyhand/study/report.hpp"
+
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/engine/rng.hpp"
 
@@ -30,6 +32,17 @@ StudyResult fake_run(const StudyJob& j) {
   return s;
 }
 
+// The report's view of the rows (pathway w named "w<w>").
+std::vector<ReportRun> runs_of(const StudyOptions& o, const std::vector<StudyRow>& rows) {
+  std::vector<std::string> names;
+  for (int w = 1; w <= o.pathways; ++w) names.push_back("w" + std::to_string(w));
+  return report_runs_of_study(o, rows, names);
+}
+
+std::string csv_of(const StudyOptions& o, const std::vector<StudyRow>& rows) {
+  return report_runs_csv(runs_of(o, rows));
+}
+
 TEST(Study, EveryCombinationOnceWithARandomisedOrderPerParticipant) {
   StudyOptions o;
   const auto jobs = study_jobs(o);
@@ -55,9 +68,9 @@ TEST(Study, RowsDoNotDependOnTheNumberOfThreads) {
   StudyOptions o;
   o.participants = 3;
   o.jobs = 1;
-  const std::string one = runs_csv(run_study(o, fake_run));
+  const std::string one = csv_of(o, run_study(o, fake_run));
   o.jobs = 4;
-  EXPECT_EQ(runs_csv(run_study(o, fake_run)), one);
+  EXPECT_EQ(csv_of(o, run_study(o, fake_run)), one);
 }
 
 TEST(Study, ShardsPartitionTheJobsAndMergeToTheWhole) {
@@ -73,35 +86,78 @@ TEST(Study, ShardsPartitionTheJobsAndMergeToTheWhole) {
   }
   std::sort(merged.begin(), merged.end(),
             [](const StudyRow& a, const StudyRow& b) { return a.job.index < b.job.index; });
-  EXPECT_EQ(runs_csv(merged), runs_csv(run_study(o, fake_run)));
+  EXPECT_EQ(csv_of(o, merged), csv_of(o, run_study(o, fake_run)));
 }
 
 TEST(Study, RunsCsvRoundTripsExactly) {
   StudyOptions o;
   o.participants = 2;
-  const auto rows = run_study(o, fake_run);
-  const std::string csv = runs_csv(rows);
-  EXPECT_EQ(runs_csv(parse_runs_csv(csv, "runs.csv")), csv);
-  EXPECT_THAT([&] { parse_runs_csv("bad header\n", "x.csv"); },
+  const std::string csv = csv_of(o, run_study(o, fake_run));
+  EXPECT_EQ(report_runs_csv(parse_report_runs_csv(csv, "runs.csv")), csv);
+  EXPECT_THAT([&] { parse_report_runs_csv("bad header\n", "x.csv"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("x.csv:1: not a runs.csv header")));
-  EXPECT_THAT([&] { parse_runs_csv(csv.substr(0, csv.find('\n') + 1) + "1,2,DFC9,1,1,0,0,0,0,0,x\n", "x.csv"); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("x.csv:2: column 3: unknown method 'DFC9'")));
+  std::string bad = csv.substr(0, csv.find('\n', csv.find('\n') + 1) + 1);
+  bad.replace(bad.find(",UC,"), 4, ",DFC9,");
+  EXPECT_THAT([&] { parse_report_runs_csv(bad, "x.csv"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("x.csv:2: column 7: unknown method 'DFC9'")));
 }
 
 TEST(Study, ReportHasThePapersTablesBesideOurs) {
   StudyOptions o;
-  const auto rows = run_study(o, fake_run);
-  const std::string md = report_md(o, rows, "calibrated on UC only");
+  const auto runs = runs_of(o, run_study(o, fake_run));
+  const std::string md = report_markdown(runs);
   EXPECT_THAT(md, HasSubstr("## Table II"));
   EXPECT_THAT(md, HasSubstr("| UC | "));
   EXPECT_THAT(md, HasSubstr("(0.14)"));
   EXPECT_THAT(md, HasSubstr("(82.2)"));
   EXPECT_THAT(md, HasSubstr("## Table III"));
   EXPECT_THAT(md, HasSubstr("## Table IV"));
-  EXPECT_THAT(md, HasSubstr("calibrated on UC only"));
-  const std::string js = summary_json(o, rows);
+  EXPECT_THAT(md, HasSubstr("calibrated against the paper's unconstrained (UC) row only"));
+  EXPECT_THAT(md, HasSubstr("7 participants × 6 pathways × 5 methods = 210 runs in the statistics: 210 simulated"));
+  EXPECT_THAT(md, HasSubstr("## Per participant"));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("left out")));
+  const std::string js = report_summary_json(runs);
   EXPECT_THAT(js, HasSubstr("\"anova\""));
   EXPECT_THAT(js, HasSubstr("\"tukey\""));
+}
+
+// A run that is not a valid test run is listed, not counted; a second valid run of one cell is
+// an error naming both recordings.
+TEST(Report, OnlyValidTestRunsCountAndACellTwiceIsAnError) {
+  StudyOptions o;
+  o.participants = 2;
+  std::vector<ReportRun> runs = runs_of(o, run_study(o, fake_run));
+  ReportRun aborted = runs.front();
+  aborted.status = "aborted";
+  aborted.reason = "operator";
+  aborted.result.replay = "test-31.shreplay";
+  ReportRun training = runs.front();
+  training.block = "training";
+  training.pathway = "practice";
+  runs.push_back(aborted);
+  runs.push_back(training);
+  const std::vector<ReportRun> c = canonical_runs(runs);
+  const std::string md = report_markdown(c);
+  EXPECT_THAT(md, HasSubstr("= 60 runs in the statistics"));
+  EXPECT_THAT(md, HasSubstr("## Runs left out of the statistics"));
+  EXPECT_THAT(md, HasSubstr("| aborted | operator | test-31.shreplay |"));
+  ReportRun twice = runs.front();
+  twice.result.replay = "again.shreplay";
+  runs.push_back(twice);
+  EXPECT_THAT([&] { canonical_runs(runs); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("again.shreplay: a second valid run of participant S1")));
+}
+
+TEST(Report, ParticipantsSortInNaturalOrder) {
+  std::vector<ReportRun> runs(3);
+  runs[0].participant = "S10";
+  runs[1].participant = "S2";
+  runs[2].participant = "S1";
+  for (std::size_t i = 0; i < 3; ++i) runs[i].result.replay = std::to_string(i);
+  const auto c = canonical_runs(runs);
+  EXPECT_EQ(c[0].participant, "S1");
+  EXPECT_EQ(c[1].participant, "S2");
+  EXPECT_EQ(c[2].participant, "S10");
 }
 
 }  // namespace

@@ -3,14 +3,15 @@
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/report_files.hpp"
 #include "steadyhand/devices/participant.hpp"
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/rng.hpp"
-#include "steadyhand/render/boxplot.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/writer.hpp"
+#include "steadyhand/study/report.hpp"
 #include "steadyhand/study/stats.hpp"
 #include "steadyhand/study/study.hpp"
 
@@ -29,12 +30,6 @@ namespace sh {
 namespace {
 
 namespace fs = std::filesystem;
-
-const char* kCalibration =
-    "The simulated participants come from the default ParticipantPopulation "
-    "(devices/include/steadyhand/devices/participant.hpp). Its ranges were calibrated against the "
-    "paper's unconstrained (UC) row only: a realistic unassisted difficulty. The other four rows are "
-    "predictions of the model: nothing was tuned to match them.";
 
 std::string slurp(const fs::path& p) { return read_text_file(p.string(), kMaxDataFileBytes); }
 
@@ -74,27 +69,6 @@ StudyOptions parse_options_json(const std::string& text, const std::string& name
   return o;
 }
 
-void write_outputs(const StudyOptions& o, std::vector<StudyRow> rows, const fs::path& dir) {
-  fs::create_directories(dir);
-  write_text(dir / "study.json", options_json(o));
-  write_text(dir / "runs.csv", runs_csv(rows));
-  write_text(dir / "summary.json", summary_json(o, rows));
-  write_text(dir / "report.md", report_md(o, rows, kCalibration));
-  // Box plots per method, with the paper's means as markers.
-  const double paper_sep[] = {0.14, 1.20, 0.17, 1.06, 1.57}, paper_con[] = {82.2, 23.4, 82.1, 34.0, 12.8};
-  std::vector<BoxSeries> sep, con;
-  for (Method m : o.methods) {
-    std::vector<double> s, c;
-    for (const StudyRow& r : rows)
-      if (r.job.method == m) s.push_back(r.result.mean_separation_mm), c.push_back(r.result.contact_percent);
-    sep.push_back({std::string(method_name(m)), stats::box_stats(s), paper_sep[static_cast<int>(m)]});
-    con.push_back({std::string(method_name(m)), stats::box_stats(c), paper_con[static_cast<int>(m)]});
-  }
-  render::write_png((dir / "separation.png").string(),
-                    box_plot("Mean ring-pathway separation per run", "separation (mm)", sep));
-  render::write_png((dir / "contact.png").string(), box_plot("Contact percentage per run", "contact (%)", con));
-}
-
 void print_progress(std::size_t done, std::size_t total, std::chrono::steady_clock::time_point t0) {
   if (!::isatty(STDERR_FILENO)) return;
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -108,7 +82,11 @@ void print_progress(std::size_t done, std::size_t total, std::chrono::steady_clo
 
 std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, const fs::path& out_dir) {
   std::vector<PathwaySpec> specs;
-  for (int w = 1; w <= s.pathways; ++w) specs.push_back(load_pathway_spec(builtin_pathway_path(w, assets)));
+  std::vector<std::string> names;
+  for (int w = 1; w <= s.pathways; ++w) {
+    specs.push_back(load_pathway_spec(builtin_pathway_path(w, assets)));
+    names.push_back(specs.back().name);
+  }
   const ParticipantPopulation population;
   const auto run = [&](const StudyJob& j) {
     SessionConfig cfg;
@@ -161,7 +139,8 @@ std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, 
   fs::create_directories(out_dir / "runs");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<StudyRow> rows = run_study(s, run, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
-  write_outputs(s, rows, out_dir);
+  write_text(out_dir / "study.json", options_json(s));
+  write_report_files(report_runs_of_study(s, rows, names), out_dir.string());
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("study: %zu runs in %.1f s -> %s/{runs.csv,summary.json,report.md,separation.png,contact.png}\n",
               rows.size(), el, out_dir.string().c_str());
@@ -245,17 +224,17 @@ void run_sweep(const StudyArgs& a, const StudyOptions& s, const std::string& ass
   std::printf("study: sweep of %zu studies -> %s/sweep.md\n", results.size(), a.out.c_str());
 }
 
-// Adds the rows of one shard's runs.csv to `rows`, copying the recordings they name into `out`,
+// Adds the runs of one shard's runs.csv to `runs`, copying the recordings they name into `out`,
 // so that the merged runs.csv points at files that exist.
-void merge_shard_rows(const std::string& dir, const std::string& out, std::vector<StudyRow>& rows) {
-  for (StudyRow& r : parse_runs_csv(slurp(fs::path(dir) / "runs.csv"), dir + "/runs.csv")) {
+void merge_shard_runs(const std::string& dir, const std::string& out, std::vector<ReportRun>& runs) {
+  for (ReportRun& r : parse_report_runs_csv(slurp(fs::path(dir) / "runs.csv"), dir + "/runs.csv")) {
     if (!r.result.replay.empty()) {
       const fs::path from = fs::path(dir) / r.result.replay, to = fs::path(out) / r.result.replay;
       if (!fs::exists(from)) throw InputError(from.string() + ": recording named in runs.csv is missing");
       fs::create_directories(to.parent_path());
       fs::copy_file(from, to, fs::copy_options::overwrite_existing);
     }
-    rows.push_back(r);
+    runs.push_back(r);
   }
 }
 
@@ -303,7 +282,7 @@ void StudyMergeArgs::add_options(CLI::App& c) {
 
 int run(const StudyMergeArgs& a) {
   std::optional<StudyOptions> base;
-  std::vector<StudyRow> rows;
+  std::vector<ReportRun> runs;
   std::vector<bool> seen;
   for (const std::string& d : a.dirs) {
     StudyOptions so = parse_options_json(slurp(fs::path(d) / "study.json"), d + "/study.json");
@@ -318,7 +297,7 @@ int run(const StudyMergeArgs& a) {
     if (seen[static_cast<std::size_t>(so.shard_index)])
       throw InputError(d + ": shard " + std::to_string(so.shard_index) + " given twice");
     seen[static_cast<std::size_t>(so.shard_index)] = true;
-    merge_shard_rows(d, a.out, rows);
+    merge_shard_runs(d, a.out, runs);
   }
   for (std::size_t i = 0; i < seen.size(); ++i)
     if (!seen[i])
@@ -326,13 +305,9 @@ int run(const StudyMergeArgs& a) {
   StudyOptions whole = *base;
   whole.shard_index = 0;
   whole.shard_count = 1;
-  // Canonical order: (participant, pathway, method).
-  const auto key = [&](const StudyRow& r) {
-    return (r.job.participant * whole.pathways + (r.job.pathway - 1)) * 5 + static_cast<int>(r.job.method);
-  };
-  std::sort(rows.begin(), rows.end(), [&](const StudyRow& x, const StudyRow& y) { return key(x) < key(y); });
-  write_outputs(whole, rows, a.out);
-  std::printf("study-merge: %zu runs from %zu shards -> %s\n", rows.size(), a.dirs.size(), a.out.c_str());
+  write_text(fs::path(a.out) / "study.json", options_json(whole));
+  write_report_files(canonical_runs(std::move(runs)), a.out);
+  std::printf("study-merge: %zu runs from %zu shards -> %s\n", runs.size(), a.dirs.size(), a.out.c_str());
   return 0;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 /// The paper's experiment (section III-B) re-run headless: participants × pathways × methods, in a
-/// randomised order per participant, in parallel, with the tables of section IV.
+/// randomised order per participant, in parallel. Its report: report.hpp.
 #include "steadyhand/constraints/method.hpp"
 
 #include <cstdint>
@@ -60,16 +60,5 @@ std::vector<StudyJob> shard_jobs(const StudyOptions& o);
 /// order whatever the number of threads. `progress(done, total)` is called from the caller's thread.
 std::vector<StudyRow> run_study(const StudyOptions& o, const std::function<StudyResult(const StudyJob&)>& run,
                                 const std::function<void(std::size_t, std::size_t)>& progress = {});
-
-/// runs.csv text (header + one row per run, shortest round-trip numbers).
-std::string runs_csv(const std::vector<StudyRow>& rows);
-/// Parses runs.csv text; InputError naming the file and line on a bad row.
-std::vector<StudyRow> parse_runs_csv(const std::string& text, const std::string& name);
-
-/// summary.json text: per-method mean/stdev of each metric, ANOVA, Tukey HSD.
-std::string summary_json(const StudyOptions& o, const std::vector<StudyRow>& rows);
-/// report.md text: Table II, the ANOVA, Tables III and IV in the paper's layout, the paper's values
-/// beside ours, the mean power per method, and the calibration note.
-std::string report_md(const StudyOptions& o, const std::vector<StudyRow>& rows, const std::string& calibration_note);
 
 }  // namespace sh

@@ -1,0 +1,15 @@
+#pragma once
+/// The report's files, written the same way for `study`, `study-merge` and `study-report`.
+#include "steadyhand/study/report.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sh {
+
+/// Writes runs.csv, summary.json, report.md, separation.png and contact.png into `dir` (created
+/// when missing), each atomically (a reader never sees half a file). `runs` in canonical order
+/// (canonical_runs). Throws InputError on an I/O error.
+void write_report_files(const std::vector<ReportRun>& runs, const std::string& dir);
+
+}  // namespace sh

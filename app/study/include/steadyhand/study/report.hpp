@@ -1,0 +1,73 @@
+#pragma once
+/// The study's report, from any set of runs: a simulated study's (in memory, or from its
+/// recordings), experiment sessions with people, dry runs, or a mix. One code path makes
+/// runs.csv, summary.json, report.md and the box plots' data, whoever made the runs (the command
+/// line draws the plots: this library has no renderer).
+///
+/// Only valid test runs enter the statistics; training, aborted, invalid and cut-off runs are
+/// listed apart. Two valid test runs of one participant, pathway and method are an error.
+#include "steadyhand/constraints/method.hpp"
+#include "steadyhand/study/study.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sh {
+
+/// One run as the report sees it.
+struct ReportRun {
+  std::string source = "study";  ///< "study" (simulated), "experiment" (people), "dry-run"
+  std::string participant;       ///< the participant's ID ("S1" … for simulated participants)
+  std::string protocol;          ///< the experiment's protocol name ("" for a simulated study)
+  std::string block = "test";    ///< "test" or "training"
+  int run_index = 0;             ///< 1-based position in the participant's block (the drawn order)
+  std::string pathway;           ///< the pathway's name (its configuration's)
+  Method method = Method::UC;
+  bool blind = false;
+  std::string status = "valid";          ///< "valid", "aborted", "invalid", "cut-off"
+  std::string reason;                    ///< why a run is not valid ("" when valid)
+  double deformation_speed_mm_s = 20.0;  ///< the pathway's walk speed
+  double theta = 0.4;                    ///< the apex angle of the redirecting methods, rad
+  std::optional<double> study_seed;      ///< a simulated study's seed
+  StudyResult result;                    ///< the metrics; `replay` relative to the report's folder
+};
+
+/// Whether a run enters the statistics: a valid test run.
+bool counts_in_statistics(const ReportRun& r);
+
+/// The report's runs in canonical order (source, participant in natural order, pathway, method,
+/// block, run index). Throws InputError naming both recordings when two valid test runs share a
+/// participant, pathway and method.
+std::vector<ReportRun> canonical_runs(std::vector<ReportRun> runs);
+
+/// The methods the statistics compare: those of the counted runs, in the paper's order.
+std::vector<Method> report_methods(const std::vector<ReportRun>& runs);
+
+/// runs.csv text (header + one row per run, shortest round-trip numbers).
+std::string report_runs_csv(const std::vector<ReportRun>& runs);
+/// Parses runs.csv text; InputError "NAME:LINE: problem" on a bad row.
+std::vector<ReportRun> parse_report_runs_csv(const std::string& text, const std::string& name);
+
+/// summary.json text: per-method and per-participant statistics, the one-way ANOVA, Tukey HSD.
+std::string report_summary_json(const std::vector<ReportRun>& runs);
+/// report.md text: Table II, the ANOVA, Tables III and IV in the paper's layout with the paper's
+/// values beside ours, the mean power, the per-participant table, and the runs left out.
+std::string report_markdown(const std::vector<ReportRun>& runs);
+
+/// The box plots' data: per method, one metric's box over the counted runs, and the paper's mean
+/// (NaN when the method is not one of the paper's).
+struct ReportBox {
+  Method method = Method::UC;
+  std::vector<double> values;
+  double paper_mean = 0.0;
+};
+std::vector<ReportBox> report_boxes(const std::vector<ReportRun>& runs, bool separation);
+
+/// The study's runs as the report sees them: participant p is "S<p+1>", the run index its order.
+/// `pathway_names[w - 1]` names built-in pathway w.
+std::vector<ReportRun> report_runs_of_study(const StudyOptions& o, const std::vector<StudyRow>& rows,
+                                            const std::vector<std::string>& pathway_names);
+
+}  // namespace sh

@@ -1,0 +1,529 @@
+#include "steadyhand/study/report.hpp"
+
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/number_format.hpp"
+#include "steadyhand/constraints/params.hpp"
+#include "steadyhand/study/stats.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace sh {
+
+namespace {
+
+constexpr const char* kRunsHeader =
+    "source,participant,protocol,block,run,pathway,method,blind,status,reason,speed_mm_s,theta,study_seed,"
+    "completed,mean_separation_mm,contact_percent,mean_power_mW,energy_absorbed_mJ,completion_s,state_hash,"
+    "recording";
+constexpr std::size_t kRunsColumns = 21;
+
+const char* kStudyCalibration =
+    "The simulated participants come from the default ParticipantPopulation "
+    "(devices/include/steadyhand/devices/participant.hpp). Its ranges were calibrated against the "
+    "paper's unconstrained (UC) row only: a realistic unassisted difficulty. The other four rows are "
+    "predictions of the model: nothing was tuned to match them.";
+
+// The paper's Table II and the significance marks of Tables III and IV, for comparison.
+struct PaperRow {
+  Method m;
+  double sep_mean, sep_sd, contact_mean, contact_sd;
+};
+constexpr std::array<PaperRow, 5> kPaperTable2 = {{{Method::UC, 0.14, 0.09, 82.2, 9.5},
+                                                   {Method::DFC3T, 1.20, 0.50, 23.4, 22.4},
+                                                   {Method::DFC3R, 0.17, 0.11, 82.1, 10.8},
+                                                   {Method::FC6, 1.06, 0.56, 34.0, 23.9},
+                                                   {Method::DFC6, 1.57, 0.50, 12.8, 13.3}}};
+// Pairs in the order (UC,DFC3T) (UC,DFC3R) (UC,FC6) (UC,DFC6) (DFC3T,DFC3R) (DFC3T,FC6) (DFC3T,DFC6)
+// (DFC3R,FC6) (DFC3R,DFC6) (FC6,DFC6).
+constexpr std::array<const char*, 10> kPaperTable3 = {"**", "", "**", "**", "**", "", "**", "**", "**", "**"};
+constexpr std::array<const char*, 10> kPaperTable4 = {"**", "", "**", "**", "**", "*", "*", "**", "**", "**"};
+
+const PaperRow* paper_row(Method m) {
+  for (const PaperRow& r : kPaperTable2)
+    if (r.m == m) return &r;
+  return nullptr;
+}
+
+const char* mark(double p) { return p < 0.05 ? "**" : (p < 0.10 ? "*" : ""); }
+
+bool paper_methods(const std::vector<Method>& m) {
+  return m.size() == 5 && std::equal(m.begin(), m.end(), kAllMethods.begin());
+}
+
+std::string p_text(double p) { return p < 1e-300 ? std::string("< 1e-300") : fmt("%.3g", p); }
+
+// Participant IDs in natural order: "S2" before "S10", "P03" before "P11".
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])) != 0;
+    const bool db = std::isdigit(static_cast<unsigned char>(b[j])) != 0;
+    if (da && db) {
+      std::size_t ei = i, ej = j;
+      while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei]))) ++ei;
+      while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej]))) ++ej;
+      // Compare the numbers by value: strip leading zeros, then length, then digits.
+      std::string_view na(a.data() + i, ei - i), nb(b.data() + j, ej - j);
+      while (na.size() > 1 && na.front() == '0') na.remove_prefix(1);
+      while (nb.size() > 1 && nb.front() == '0') nb.remove_prefix(1);
+      if (na.size() != nb.size()) return na.size() < nb.size();
+      if (na != nb) return na < nb;
+      i = ei;
+      j = ej;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  if ((a.size() - i) != (b.size() - j)) return a.size() - i < b.size() - j;
+  return a < b;
+}
+
+int source_rank(const std::string& s) { return s == "experiment" ? 0 : (s == "dry-run" ? 1 : 2); }
+
+std::vector<std::string> split(std::string_view line) {
+  std::vector<std::string> f;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t c = line.find(',', start);
+    f.emplace_back(line.substr(start, c == std::string_view::npos ? line.npos : c - start));
+    if (c == std::string_view::npos) return f;
+    start = c + 1;
+  }
+}
+
+// A field of runs.csv: commas and line breaks would break the row, so they become ';' and ' '.
+std::string csv_field(std::string s) {
+  for (char& c : s)
+    if (c == ',')
+      c = ';';
+    else if (c == '\n' || c == '\r')
+      c = ' ';
+  return s;
+}
+
+// The counted runs' values of one metric, per method in `methods`' order.
+std::vector<std::vector<double>> by_method(const std::vector<ReportRun>& runs, const std::vector<Method>& methods,
+                                           double StudyResult::*metric) {
+  std::vector<std::vector<double>> g(methods.size());
+  for (const ReportRun& r : runs)
+    if (counts_in_statistics(r))
+      for (std::size_t m = 0; m < methods.size(); ++m)
+        if (methods[m] == r.method) g[m].push_back(r.result.*metric);
+  return g;
+}
+
+// The counted runs' participants, in natural order.
+std::vector<std::string> participants_of(const std::vector<ReportRun>& runs) {
+  std::vector<std::string> p;
+  for (const ReportRun& r : runs)
+    if (counts_in_statistics(r) && std::find(p.begin(), p.end(), r.participant) == p.end()) p.push_back(r.participant);
+  std::sort(p.begin(), p.end(), natural_less);
+  return p;
+}
+
+std::vector<std::string> pathways_of(const std::vector<ReportRun>& runs) {
+  std::set<std::string> w;
+  for (const ReportRun& r : runs)
+    if (counts_in_statistics(r)) w.insert(r.pathway);
+  return {w.begin(), w.end()};
+}
+
+// "20 mm/s", or "10, 20 mm/s" when the runs differ.
+template <class F>
+std::string distinct_values(const std::vector<ReportRun>& runs, F value) {
+  std::set<double> v;
+  for (const ReportRun& r : runs)
+    if (counts_in_statistics(r)) v.insert(value(r));
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ", ") + format_double(x);
+  return s.empty() ? "–" : s;
+}
+
+// The intro line: how many runs of which kind.
+std::string sources_line(const std::vector<ReportRun>& runs) {
+  std::map<int, std::size_t> n;
+  std::set<double> seeds;
+  for (const ReportRun& r : runs)
+    if (counts_in_statistics(r)) {
+      ++n[source_rank(r.source)];
+      if (r.study_seed) seeds.insert(*r.study_seed);
+    }
+  std::string s;
+  const char* names[] = {"with people (experiment)", "dry-run (scripted participant)", "simulated (study"};
+  for (const auto& [rank, count] : n) {
+    if (!s.empty()) s += ", ";
+    s += std::to_string(count) + " " + names[rank];
+    if (rank == 2) {
+      if (seeds.size() == 1) s += ", seed " + format_double(*seeds.begin());
+      s += ")";
+    }
+  }
+  return s.empty() ? "none" : s;
+}
+
+bool has_source(const std::vector<ReportRun>& runs, const char* source) {
+  return std::any_of(runs.begin(), runs.end(), [&](const ReportRun& r) { return r.source == source; });
+}
+
+// A Tukey table in the paper's layout: rows and columns the methods, the upper triangle marked.
+void tukey_table(std::ostringstream& s, const std::vector<Method>& methods, const std::vector<stats::TukeyPair>& t,
+                 const std::array<const char*, 10>* paper) {
+  s << "| |";
+  for (std::size_t c = 1; c < methods.size(); ++c) s << " " << method_name(methods[c]) << " |";
+  s << "\n|---|";
+  for (std::size_t c = 1; c < methods.size(); ++c) s << "---|";
+  s << "\n";
+  for (std::size_t r = 0; r + 1 < methods.size(); ++r) {
+    s << "| " << method_name(methods[r]) << " |";
+    for (std::size_t c = 1; c < methods.size(); ++c) {
+      if (c <= r) {
+        s << " |";
+        continue;
+      }
+      std::size_t idx = 0;
+      for (std::size_t i = 0; i < t.size(); ++i)
+        if (t[i].a == static_cast<int>(r) && t[i].b == static_cast<int>(c)) idx = i;
+      s << " " << mark(t[idx].p);
+      if (paper) s << " (" << ((*paper)[idx][0] ? (*paper)[idx] : "–") << ")";
+      s << " |";
+    }
+    s << "\n";
+  }
+}
+
+void table2(std::ostringstream& s, const std::vector<Method>& methods, const std::vector<ReportRun>& runs) {
+  const auto sep = by_method(runs, methods, &StudyResult::mean_separation_mm);
+  const auto con = by_method(runs, methods, &StudyResult::contact_percent);
+  const auto pow = by_method(runs, methods, &StudyResult::mean_power_mW);
+  s << "## Table II: ring–pathway separation and contact percentage\n\n";
+  s << "| | separation mean | separation stdev | contact mean | contact stdev | mean power |\n";
+  s << "|---|---|---|---|---|---|\n";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const PaperRow* pr = paper_row(methods[m]);
+    s << "| " << method_name(methods[m]) << " | " << fmt("%.2f mm", stats::mean(sep[m]));
+    if (pr) s << fmt(" (%.2f)", pr->sep_mean);
+    s << " | " << fmt("%.2f mm", stats::stdev(sep[m]));
+    if (pr) s << fmt(" (%.2f)", pr->sep_sd);
+    s << " | " << fmt("%.1f %%", stats::mean(con[m]));
+    if (pr) s << fmt(" (%.1f)", pr->contact_mean);
+    s << " | " << fmt("%.1f %%", stats::stdev(con[m]));
+    if (pr) s << fmt(" (%.1f)", pr->contact_sd);
+    s << " | " << fmt("%.2f mW", stats::mean(pow[m])) << " |\n";
+  }
+}
+
+void anova_and_tukey(std::ostringstream& s, const std::vector<Method>& methods, const std::vector<ReportRun>& runs) {
+  const auto sep = by_method(runs, methods, &StudyResult::mean_separation_mm);
+  const auto con = by_method(runs, methods, &StudyResult::contact_percent);
+  const stats::Anova as = stats::one_way_anova(sep), ac = stats::one_way_anova(con);
+  s << "\n## One-way ANOVA\n\n";
+  s << "| metric | F | df | p |\n|---|---|---|---|\n";
+  s << "| separation | " << fmt("%.2f", as.f) << " | " << as.df_between << ", " << as.df_within << " | " << p_text(as.p)
+    << " |\n";
+  s << "| contact | " << fmt("%.2f", ac.f) << " | " << ac.df_between << ", " << ac.df_within << " | " << p_text(ac.p)
+    << " |\n";
+  s << "\nThe paper found both significant at p < 1e-6.\n";
+  const bool paper = paper_methods(methods);
+  s << "\n## Table III: Tukey HSD for ring–pathway separation, 95 % (**) and 90 % (*)\n\n";
+  tukey_table(s, methods, stats::tukey_hsd(sep), paper ? &kPaperTable3 : nullptr);
+  s << "\n## Table IV: Tukey HSD for contact percentage, 95 % (**) and 90 % (*)\n\n";
+  tukey_table(s, methods, stats::tukey_hsd(con), paper ? &kPaperTable4 : nullptr);
+}
+
+void mean_power(std::ostringstream& s, const std::vector<Method>& methods, const std::vector<ReportRun>& runs) {
+  const auto pow = by_method(runs, methods, &StudyResult::mean_power_mW);
+  std::size_t negative = 0, constrained = 0;
+  for (std::size_t m = 0; m < methods.size(); ++m)
+    if (methods[m] != Method::UC) {
+      constrained += pow[m].size();
+      for (double p : pow[m]) negative += p < 0;
+    }
+  s << "\n## Mean power\n\nThe paper reports the mean power negative for every constrained test. Here " << negative
+    << " of " << constrained << " constrained runs had negative mean power (UC renders nothing: 0).\n";
+}
+
+// Each participant's mean per method: who the constraint helped, since every participant ran
+// every method.
+void per_participant(std::ostringstream& s, const std::vector<Method>& methods, const std::vector<ReportRun>& runs) {
+  s << "\n## Per participant: mean separation (mm) / contact (%) per method\n\n| participant | runs |";
+  for (Method m : methods) s << " " << method_name(m) << " |";
+  s << "\n|---|---|";
+  for (std::size_t i = 0; i < methods.size(); ++i) s << "---|";
+  s << "\n";
+  for (const std::string& p : participants_of(runs)) {
+    std::size_t n = 0;
+    std::string source;
+    for (const ReportRun& r : runs)
+      if (counts_in_statistics(r) && r.participant == p) ++n, source = r.source;
+    s << "| " << p << (source == "dry-run" ? " (dry run)" : "") << " | " << n << " |";
+    for (Method m : methods) {
+      std::vector<double> sep, con;
+      for (const ReportRun& r : runs)
+        if (counts_in_statistics(r) && r.participant == p && r.method == m)
+          sep.push_back(r.result.mean_separation_mm), con.push_back(r.result.contact_percent);
+      s << (sep.empty() ? std::string(" – |") : fmt(" %.2f", stats::mean(sep)) + fmt(" / %.1f |", stats::mean(con)));
+    }
+    s << "\n";
+  }
+}
+
+void left_out(std::ostringstream& s, const std::vector<ReportRun>& runs) {
+  std::vector<const ReportRun*> out;
+  for (const ReportRun& r : runs)
+    if (!counts_in_statistics(r)) out.push_back(&r);
+  if (out.empty()) return;
+  s << "\n## Runs left out of the statistics\n\nTraining runs, and test runs that were aborted, invalid or cut off "
+       "(each was re-run at the end of its block).\n\n";
+  s << "| participant | block | run | pathway | method | status | reason | recording |\n";
+  s << "|---|---|---|---|---|---|---|---|\n";
+  for (const ReportRun* r : out)
+    s << "| " << r->participant << (r->source == "dry-run" ? " (dry run)" : "") << " | " << r->block << " | "
+      << r->run_index << " | " << r->pathway << " | " << method_name(r->method) << " | " << r->status << " | "
+      << r->reason << " | " << r->result.replay << " |\n";
+}
+
+}  // namespace
+
+bool counts_in_statistics(const ReportRun& r) { return r.block == "test" && r.status == "valid"; }
+
+std::vector<ReportRun> canonical_runs(std::vector<ReportRun> runs) {
+  const auto key = [](const ReportRun& r) {
+    return std::tuple(source_rank(r.source), r.block != "training", static_cast<int>(r.method), r.run_index);
+  };
+  std::stable_sort(runs.begin(), runs.end(), [&](const ReportRun& a, const ReportRun& b) {
+    if (a.participant != b.participant) return natural_less(a.participant, b.participant);
+    if (source_rank(a.source) != source_rank(b.source)) return source_rank(a.source) < source_rank(b.source);
+    if (a.pathway != b.pathway) return a.pathway < b.pathway;
+    return key(a) < key(b);
+  });
+  // Two valid test runs of one cell would count a participant twice.
+  std::map<std::tuple<std::string, std::string, int>, const ReportRun*> cells;
+  for (const ReportRun& r : runs) {
+    if (!counts_in_statistics(r)) continue;
+    const auto [at, fresh] = cells.emplace(std::tuple(r.participant, r.pathway, static_cast<int>(r.method)), &r);
+    if (!fresh)
+      throw InputError(r.result.replay + ": a second valid run of participant " + r.participant + ", pathway '" +
+                       r.pathway + "', " + std::string(method_name(r.method)) + " (the first is " +
+                       at->second->result.replay + ")");
+  }
+  return runs;
+}
+
+std::vector<Method> report_methods(const std::vector<ReportRun>& runs) {
+  std::vector<Method> m;
+  for (Method k : kAllMethods)
+    if (std::any_of(runs.begin(), runs.end(),
+                    [&](const ReportRun& r) { return counts_in_statistics(r) && r.method == k; }))
+      m.push_back(k);
+  return m;
+}
+
+std::string report_runs_csv(const std::vector<ReportRun>& runs) {
+  std::string s = std::string(kRunsHeader) + "\n";
+  for (const ReportRun& r : runs) {
+    s += csv_field(r.source) + "," + csv_field(r.participant) + "," + csv_field(r.protocol) + "," + csv_field(r.block) +
+         "," + std::to_string(r.run_index) + "," + csv_field(r.pathway) + "," + std::string(method_name(r.method)) +
+         "," + (r.blind ? "1" : "0") + "," + csv_field(r.status) + "," + csv_field(r.reason) + ",";
+    append_double(s, r.deformation_speed_mm_s);
+    s += ',';
+    append_double(s, r.theta);
+    s += ',';
+    if (r.study_seed) append_double(s, *r.study_seed);
+    s += std::string(",") + (r.result.completed ? "1" : "0");
+    for (double v : {r.result.mean_separation_mm, r.result.contact_percent, r.result.mean_power_mW,
+                     r.result.energy_absorbed_mJ, r.result.completion_s}) {
+      s += ',';
+      append_double(s, v);
+    }
+    s += "," + hex64(r.result.state_hash) + "," + csv_field(r.result.replay) + "\n";
+  }
+  return s;
+}
+
+std::vector<ReportRun> parse_report_runs_csv(const std::string& text, const std::string& name) {
+  std::vector<ReportRun> runs;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (n == 1) {
+      if (line != kRunsHeader)
+        throw InputError::at_line(name, n, std::string("not a runs.csv header (expected '") + kRunsHeader + "')");
+      continue;
+    }
+    if (line.empty()) continue;
+    const std::vector<std::string> f = split(line);
+    if (f.size() != kRunsColumns)
+      throw InputError::at_line(name, n,
+                                std::to_string(f.size()) + " columns, expected " + std::to_string(kRunsColumns));
+    const auto num = [&](std::size_t c) {
+      const auto d = parse_double(f[c]);
+      if (!d)
+        throw InputError::at_line(name, n, "column " + std::to_string(c + 1) + ": '" + f[c] + "' is not a number");
+      return *d;
+    };
+    ReportRun r;
+    r.source = f[0];
+    r.participant = f[1];
+    r.protocol = f[2];
+    r.block = f[3];
+    r.run_index = static_cast<int>(num(4));
+    r.pathway = f[5];
+    const auto m = parse_method(f[6]);
+    if (!m) throw InputError::at_line(name, n, "column 7: unknown method '" + f[6] + "'");
+    r.method = *m;
+    r.blind = num(7) != 0.0;
+    r.status = f[8];
+    r.reason = f[9];
+    r.deformation_speed_mm_s = num(10);
+    r.theta = num(11);
+    if (!f[12].empty()) r.study_seed = num(12);
+    r.result.completed = num(13) != 0.0;
+    r.result.mean_separation_mm = num(14);
+    r.result.contact_percent = num(15);
+    r.result.mean_power_mW = num(16);
+    r.result.energy_absorbed_mJ = num(17);
+    r.result.completion_s = num(18);
+    char* end = nullptr;
+    r.result.state_hash = std::strtoull(f[19].c_str(), &end, 16);
+    if (f[19].size() != 16 || *end != '\0')
+      throw InputError::at_line(name, n, "column 20: '" + f[19] + "' is not 16 hex digits");
+    r.result.replay = f[20];
+    runs.push_back(r);
+  }
+  if (n == 0) throw InputError(name + ": empty file");
+  return runs;
+}
+
+std::string report_summary_json(const std::vector<ReportRun>& runs) {
+  const std::vector<Method> methods = report_methods(runs);
+  nlohmann::ordered_json j;
+  j["runs"] = runs.size();
+  std::size_t counted = 0, completed = 0;
+  for (const ReportRun& r : runs)
+    if (counts_in_statistics(r)) ++counted, completed += r.result.completed;
+  j["runs_in_statistics"] = counted;
+  j["completed_runs"] = completed;
+  j["participants"] = participants_of(runs);
+  j["pathways"] = pathways_of(runs);
+  const auto sep = by_method(runs, methods, &StudyResult::mean_separation_mm);
+  const auto con = by_method(runs, methods, &StudyResult::contact_percent);
+  const auto pow = by_method(runs, methods, &StudyResult::mean_power_mW);
+  nlohmann::ordered_json per;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    nlohmann::ordered_json e;
+    e["n"] = sep[m].size();
+    e["separation_mean_mm"] = stats::mean(sep[m]);
+    e["separation_stdev_mm"] = stats::stdev(sep[m]);
+    e["contact_mean_percent"] = stats::mean(con[m]);
+    e["contact_stdev_percent"] = stats::stdev(con[m]);
+    e["power_mean_mW"] = stats::mean(pow[m]);
+    std::size_t negative = 0;
+    for (double p : pow[m]) negative += p < 0;
+    e["runs_with_negative_power"] = negative;
+    per[std::string(method_name(methods[m]))] = e;
+  }
+  j["methods"] = per;
+  if (methods.size() >= 2 && counted > methods.size()) {
+    for (const auto& [key, groups] : {std::pair{"separation", sep}, std::pair{"contact", con}}) {
+      const stats::Anova a = stats::one_way_anova(groups);
+      nlohmann::ordered_json an;
+      an["F"] = a.f;
+      an["df_between"] = a.df_between;
+      an["df_within"] = a.df_within;
+      an["p"] = a.p;
+      nlohmann::ordered_json pairs = nlohmann::ordered_json::array();
+      for (const stats::TukeyPair& t : stats::tukey_hsd(groups)) {
+        nlohmann::ordered_json pj;
+        pj["a"] = std::string(method_name(methods[static_cast<std::size_t>(t.a)]));
+        pj["b"] = std::string(method_name(methods[static_cast<std::size_t>(t.b)]));
+        pj["diff"] = t.diff;
+        pj["q"] = t.q;
+        pj["p"] = t.p;
+        pairs.push_back(pj);
+      }
+      nlohmann::ordered_json block;
+      block["anova"] = an;
+      block["tukey"] = pairs;
+      j[key] = block;
+    }
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string report_markdown(const std::vector<ReportRun>& runs) {
+  const std::vector<Method> methods = report_methods(runs);
+  std::size_t counted = 0;
+  for (const ReportRun& r : runs) counted += counts_in_statistics(r);
+  std::ostringstream s;
+  s << "# steadyhand study\n\n";
+  s << participants_of(runs).size() << " participants × " << pathways_of(runs).size() << " pathways × "
+    << methods.size() << " methods = " << counted << " runs in the statistics: " << sources_line(runs)
+    << "; deformation speed " << distinct_values(runs, [](const ReportRun& r) { return r.deformation_speed_mm_s; })
+    << " mm/s, θ = " << distinct_values(runs, [](const ReportRun& r) { return r.theta; })
+    << " rad. Paper values (Bowyer & Rodriguez y Baena, 7 human participants) in parentheses.\n\n";
+  if (has_source(runs, "study")) s << "## Calibration\n\n" << kStudyCalibration << "\n\n";
+  if (has_source(runs, "dry-run"))
+    s << "Runs marked dry run were made by the scripted participant to check a protocol, not by a person.\n\n";
+  table2(s, methods, runs);
+  bool ok = methods.size() >= 2 && counted > methods.size();
+  if (!ok) {
+    s << "\n(too few runs for the ANOVA and Tukey tests)\n";
+  } else {
+    anova_and_tukey(s, methods, runs);
+    mean_power(s, methods, runs);
+    per_participant(s, methods, runs);
+  }
+  left_out(s, runs);
+  s << "\nBox plots: separation.png, contact.png.\n";
+  return s.str();
+}
+
+std::vector<ReportBox> report_boxes(const std::vector<ReportRun>& runs, bool separation) {
+  const std::vector<Method> methods = report_methods(runs);
+  const auto values =
+      by_method(runs, methods, separation ? &StudyResult::mean_separation_mm : &StudyResult::contact_percent);
+  std::vector<ReportBox> boxes;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const PaperRow* pr = paper_row(methods[m]);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    boxes.push_back({methods[m], values[m], pr ? (separation ? pr->sep_mean : pr->contact_mean) : nan});
+  }
+  return boxes;
+}
+
+std::vector<ReportRun> report_runs_of_study(const StudyOptions& o, const std::vector<StudyRow>& rows,
+                                            const std::vector<std::string>& pathway_names) {
+  std::vector<ReportRun> runs;
+  for (const StudyRow& row : rows) {
+    ReportRun r;
+    r.source = "study";
+    r.participant = "S" + std::to_string(row.job.participant + 1);
+    r.run_index = row.job.order + 1;
+    r.pathway = pathway_names.at(static_cast<std::size_t>(row.job.pathway - 1));
+    r.method = row.job.method;
+    r.deformation_speed_mm_s = o.deformation_speed_mm_s;
+    r.theta = o.theta.value_or(DfcParams{}.theta);
+    r.study_seed = static_cast<double>(o.seed);
+    r.result = row.result;
+    runs.push_back(r);
+  }
+  return canonical_runs(std::move(runs));
+}
+
+}  // namespace sh
