@@ -162,6 +162,16 @@ double qtukey(double p, int k, double df) {
   return 0.5 * (lo + hi);
 }
 
+namespace {
+
+// The upper tail P(F' >= f) on (d1, d2) df directly, I_{d2/(d2 + d1 F)}(d2/2, d1/2): 1 − cdf would
+// round tiny p to 0. An infinite F (no error variance) has p = 0.
+double f_upper_tail(double f, double d1, double d2) {
+  return std::isinf(f) ? 0.0 : incomplete_beta(0.5 * d2, 0.5 * d1, d2 / (d2 + d1 * f));
+}
+
+}  // namespace
+
 Anova one_way_anova(const std::vector<std::vector<double>>& groups) {
   std::size_t n = 0;
   double grand = 0.0;
@@ -185,11 +195,74 @@ Anova one_way_anova(const std::vector<std::vector<double>>& groups) {
   a.ms_between = ssb / a.df_between;
   a.ms_within = ssw / a.df_within;
   a.f = a.ms_within > 0 ? a.ms_between / a.ms_within : std::numeric_limits<double>::infinity();
-  // The upper tail directly, I_{d2/(d2 + d1 F)}(d2/2, d1/2): 1 − cdf would round tiny p to 0.
-  a.p = std::isinf(a.f)
-            ? 0.0
-            : incomplete_beta(0.5 * a.df_within, 0.5 * a.df_between, a.df_within / (a.df_within + a.df_between * a.f));
+  a.p = f_upper_tail(a.f, a.df_between, a.df_within);
   return a;
+}
+
+namespace {
+
+// One effect's row against the error's mean square.
+Anova effect_row(double ss, double df, double df_error, double ms_error) {
+  Anova a;
+  a.df_between = df;
+  a.df_within = df_error;
+  a.ms_between = ss / df;
+  a.ms_within = ms_error;
+  a.f = ms_error > 0 ? a.ms_between / ms_error : std::numeric_limits<double>::infinity();
+  a.p = f_upper_tail(a.f, df, df_error);
+  return a;
+}
+
+// The number of replicates per cell, the same in every cell; InputError otherwise.
+std::size_t replicates(const std::vector<std::vector<std::vector<double>>>& cells) {
+  if (cells.size() < 2 || cells[0].size() < 2) throw InputError("two_way_anova: needs >= 2 levels of each factor");
+  const std::size_t r = cells[0][0].size();
+  if (r == 0) throw InputError("two_way_anova: an empty cell");
+  for (const auto& row : cells) {
+    if (row.size() != cells[0].size()) throw InputError("two_way_anova: unbalanced (rows of different lengths)");
+    for (const auto& cell : row)
+      if (cell.size() != r) throw InputError("two_way_anova: unbalanced (cells with different numbers of values)");
+  }
+  return r;
+}
+
+}  // namespace
+
+TwoWayAnova two_way_anova(const std::vector<std::vector<std::vector<double>>>& cells) {
+  const std::size_t r = replicates(cells), na = cells.size(), nb = cells[0].size();
+  // The cell means, the marginal means and the grand mean of the balanced layout.
+  std::vector<double> ma(na, 0.0), mb(nb, 0.0);
+  std::vector<std::vector<double>> mc(na, std::vector<double>(nb));
+  double grand = 0.0;
+  for (std::size_t i = 0; i < na; ++i)
+    for (std::size_t j = 0; j < nb; ++j) {
+      mc[i][j] = mean(cells[i][j]);
+      ma[i] += mc[i][j] / static_cast<double>(nb);
+      mb[j] += mc[i][j] / static_cast<double>(na);
+      grand += mc[i][j] / static_cast<double>(na * nb);
+    }
+  double ss_a = 0.0, ss_b = 0.0, ss_ab = 0.0, ss_within = 0.0;
+  for (std::size_t i = 0; i < na; ++i) ss_a += (ma[i] - grand) * (ma[i] - grand);
+  for (std::size_t j = 0; j < nb; ++j) ss_b += (mb[j] - grand) * (mb[j] - grand);
+  for (std::size_t i = 0; i < na; ++i)
+    for (std::size_t j = 0; j < nb; ++j) {
+      const double d = mc[i][j] - ma[i] - mb[j] + grand;
+      ss_ab += d * d;
+      for (double v : cells[i][j]) ss_within += (v - mc[i][j]) * (v - mc[i][j]);
+    }
+  const double rr = static_cast<double>(r), df_a = static_cast<double>(na - 1), df_b = static_cast<double>(nb - 1);
+  ss_a *= rr * static_cast<double>(nb);
+  ss_b *= rr * static_cast<double>(na);
+  ss_ab *= rr;
+  TwoWayAnova t;
+  t.has_interaction = r >= 2;
+  // With one value per cell the interaction is all the error there is (the additive model).
+  t.df_error = t.has_interaction ? static_cast<double>(na * nb * (r - 1)) : df_a * df_b;
+  t.ms_error = (t.has_interaction ? ss_within : ss_ab) / t.df_error;
+  t.a = effect_row(ss_a, df_a, t.df_error, t.ms_error);
+  t.b = effect_row(ss_b, df_b, t.df_error, t.ms_error);
+  if (t.has_interaction) t.interaction = effect_row(ss_ab, df_a * df_b, t.df_error, t.ms_error);
+  return t;
 }
 
 std::vector<TukeyPair> tukey_hsd(const std::vector<std::vector<double>>& groups) {
