@@ -1,0 +1,299 @@
+#include "steadyhand/study/protocol.hpp"
+
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
+#include "steadyhand/base/number_format.hpp"
+#include "steadyhand/engine/pathway_spec.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <system_error>
+
+namespace sh {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A setter reads one TOML value into the protocol; it throws InputError with the problem alone
+// ("must be an integer"), and the parser says where the value came from (file, line, key).
+using Setter = std::function<void(Protocol&, const toml::node&, const fs::path& folder)>;
+
+struct Field {
+  const char* key;  ///< dotted: "seed", "training.runs"
+  Setter set;
+};
+
+double number(const toml::node& v, double lo, double hi, bool lo_open, const char* unit) {
+  if (!(v.is_floating_point() || v.is_integer())) throw InputError(std::string("must be a number (") + unit + ")");
+  const double d = *v.value<double>();
+  if (!std::isfinite(d) || (lo_open ? d <= lo : d < lo) || d > hi)
+    throw InputError("must be in " + std::string(lo_open ? "(" : "[") + format_double(lo) + ", " + format_double(hi) +
+                     "] (" + unit + "), not " + format_double(d));
+  return d;
+}
+
+int integer(const toml::node& v, std::int64_t lo, std::int64_t hi) {
+  if (!v.is_integer()) throw InputError("must be an integer");
+  const std::int64_t i = *v.value<std::int64_t>();
+  if (i < lo || i > hi)
+    throw InputError("must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", not " + std::to_string(i));
+  return static_cast<int>(i);
+}
+
+std::string string(const toml::node& v) {
+  if (!v.is_string()) throw InputError("must be a string");
+  return *v.value<std::string>();
+}
+
+bool boolean(const toml::node& v) {
+  if (!v.is_boolean()) throw InputError("must be true or false");
+  return *v.value<bool>();
+}
+
+Method method(const toml::node& v) {
+  const std::string s = string(v);
+  const std::optional<Method> m = parse_method(s);
+  if (!m) throw InputError("unknown method '" + s + "' (expected one of " + std::string(method_list()) + ")");
+  return *m;
+}
+
+bool all_digits(const std::string& s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos; }
+
+// A pathway as SessionOptions takes it: a built-in number (a TOML integer or a string of digits),
+// "practice", or a pathway file, made absolute against the protocol file's folder and checked to exist.
+std::string pathway(const toml::node& v, const fs::path& folder) {
+  std::string s = v.is_integer() ? std::to_string(*v.value<std::int64_t>()) : string(v);
+  if (s.empty()) throw InputError("must not be empty");
+  if (v.is_integer() || all_digits(s)) {
+    if (s.size() > 6 || std::stoi(s) < 1 || std::stoi(s) > kBuiltinPathwayCount)
+      throw InputError("no built-in pathway " + s + " (1.." + std::to_string(kBuiltinPathwayCount) +
+                       ", \"practice\", or a pathway .toml file)");
+    return std::to_string(std::stoi(s));
+  }
+  if (s == kPracticePathway) return s;
+  const fs::path file = fs::absolute(folder / s).lexically_normal();
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw InputError("no pathway file '" + s + "' (looked for " + file.string() + ")");
+  return file.string();
+}
+
+void check_name(const std::string& s) {
+  const bool ok =
+      !s.empty() && s.size() <= 64 &&
+      s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") == std::string::npos;
+  if (!ok) throw InputError("'" + s + "' is not a protocol name ([A-Za-z0-9_-]{1,64}: it names the session folder)");
+}
+
+OrderMode order(const toml::node& v) {
+  const std::string s = string(v);
+  if (s == "random") return OrderMode::Random;
+  if (s == "williams") return OrderMode::Williams;
+  throw InputError("unknown order '" + s + "' (expected random or williams)");
+}
+
+const std::vector<Field>& fields() {
+  using P = Protocol;
+  using F = fs::path;
+  // Every key of the format, with its type and range (assets/protocols/paper.toml documents them).
+  static const std::vector<Field> f = {
+      {"name",
+       [](P& p, const toml::node& v, const F&) {
+         p.name = string(v);
+         check_name(p.name);
+       }},
+      {"title", [](P& p, const toml::node& v, const F&) { p.title = string(v); }},
+      {"instructions", [](P& p, const toml::node& v, const F&) { p.instructions = string(v); }},
+      {"order", [](P& p, const toml::node& v, const F&) { p.order = order(v); }},
+      {"seed",
+       [](P& p, const toml::node& v, const F&) {
+         if (!v.is_integer() || *v.value<std::int64_t>() < 0) throw InputError("must be an integer >= 0");
+         p.seed = static_cast<std::uint64_t>(*v.value<std::int64_t>());
+       }},
+      {"blind", [](P& p, const toml::node& v, const F&) { p.blind = boolean(v); }},
+      {"countdown_s", [](P& p, const toml::node& v, const F&) { p.countdown_s = number(v, 0, 3600, false, "s"); }},
+      {"training.pathway", [](P& p, const toml::node& v, const F& d) { p.training.pathway = pathway(v, d); }},
+      {"training.method", [](P& p, const toml::node& v, const F&) { p.training.method = method(v); }},
+      {"training.runs", [](P& p, const toml::node& v, const F&) { p.training.runs = integer(v, 0, 10000); }},
+      {"training.seconds",
+       [](P& p, const toml::node& v, const F&) { p.training.seconds = number(v, 0, 86400, false, "s"); }},
+      {"training.timeout_s",
+       [](P& p, const toml::node& v, const F&) { p.training.timeout_s = number(v, 0, 86400, true, "s"); }},
+      {"test.pathways", nullptr},  // an array: read element by element (ProtocolParser::test_pathways)
+      {"test.methods", nullptr},   // an array: read element by element (ProtocolParser::test_methods)
+      {"test.timeout_s",
+       [](P& p, const toml::node& v, const F&) { p.test.timeout_s = number(v, 0, 86400, true, "s"); }},
+      {"breaks.every", [](P& p, const toml::node& v, const F&) { p.break_every = integer(v, 0, 10000); }},
+      {"breaks.seconds", [](P& p, const toml::node& v, const F&) { p.break_s = number(v, 0, 3600, false, "s"); }},
+  };
+  return f;
+}
+
+const Field* find_field(const std::string& key) {
+  for (const Field& f : fields())
+    if (key == f.key) return &f;
+  return nullptr;
+}
+
+// The keys of one table ("" for the top level, which also lists the tables), for messages.
+std::string known_keys(const std::string& table) {
+  std::string s;
+  const auto add = [&](const std::string& k) { s += (s.empty() ? "" : ", ") + k; };
+  for (const Field& f : fields()) {
+    const std::string key = f.key;
+    const std::size_t dot = key.find('.');
+    if (table.empty() && dot == std::string::npos) add(key);
+    if (!table.empty() && dot != std::string::npos && key.compare(0, dot, table) == 0) add(key.substr(dot + 1));
+  }
+  if (table.empty()) add("[training], [test], [breaks]");
+  return s;
+}
+
+// One pass over the TOML tree: every key through its setter, each error with the file, line and key.
+class ProtocolParser {
+ public:
+  explicit ProtocolParser(const std::string& file) : file_(file), folder_(fs::path(file).parent_path()) {}
+
+  Protocol parse(std::string_view text) {
+    toml::table root;
+    try {
+      root = toml::parse(text, file_);
+    } catch (const toml::parse_error& e) {
+      throw InputError::at_line(file_, line_of(e.source()), "TOML syntax: " + std::string(e.description()));
+    }
+    for (auto&& [k, v] : root) {
+      const std::string key(k.str());
+      if (key == "training" || key == "test" || key == "breaks")
+        table(key, v);
+      else
+        value(key, v);
+    }
+    check_whole();
+    p_.hash = protocol_hash(text);
+    p_.path = file_;
+    return p_;
+  }
+
+ private:
+  static std::uint64_t line_of(const toml::source_region& r) { return r.begin.line > 0 ? r.begin.line : 1; }
+
+  [[noreturn]] void fail(const toml::source_region& r, const std::string& key, const std::string& problem) const {
+    throw InputError::at_line(file_, line_of(r), "key '" + key + "': " + problem);
+  }
+
+  void table(const std::string& name, const toml::node& n) {
+    const toml::table* t = n.as_table();
+    if (!t) fail(n.source(), name, "must be a table ([" + name + "])");
+    for (auto&& [k, v] : *t) value(name + "." + std::string(k.str()), v);
+  }
+
+  void value(const std::string& key, const toml::node& v) {
+    seen_[key] = v.source();
+    if (key == "test.pathways") return test_pathways(v);
+    if (key == "test.methods") return test_methods(v);
+    const Field* f = find_field(key);
+    if (!f) {
+      const std::size_t dot = key.find('.');
+      const std::string table = dot == std::string::npos ? "" : key.substr(0, dot);
+      fail(v.source(), key,
+           "unknown key (known" + (table.empty() ? "" : " in [" + table + "]") + ": " + known_keys(table) + ")");
+    }
+    try {
+      f->set(p_, v, folder_);
+    } catch (const InputError& e) {
+      fail(v.source(), key, e.what());
+    }
+  }
+
+  const toml::array& array(const std::string& key, const toml::node& v) const {
+    const toml::array* a = v.as_array();
+    if (!a) fail(v.source(), key, "must be an array");
+    if (a->empty()) fail(v.source(), key, "must not be empty");
+    return *a;
+  }
+
+  void test_pathways(const toml::node& v) {
+    const toml::array& a = array("test.pathways", v);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string key = "test.pathways[" + std::to_string(i) + "]";
+      std::string w;
+      try {
+        w = pathway(a[i], folder_);
+      } catch (const InputError& e) {
+        fail(a[i].source(), key, e.what());
+      }
+      for (const std::string& earlier : p_.test.pathways)
+        if (earlier == w) fail(a[i].source(), key, "duplicate pathway '" + w + "' (each pathway once)");
+      p_.test.pathways.push_back(w);
+    }
+  }
+
+  void test_methods(const toml::node& v) {
+    const toml::array& a = array("test.methods", v);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string key = "test.methods[" + std::to_string(i) + "]";
+      Method m{};
+      try {
+        m = method(a[i]);
+      } catch (const InputError& e) {
+        fail(a[i].source(), key, e.what());
+      }
+      for (Method earlier : p_.test.methods)
+        if (earlier == m)
+          fail(a[i].source(), key, "duplicate method '" + std::string(method_name(m)) + "' (each method once)");
+      p_.test.methods.push_back(m);
+    }
+  }
+
+  // What no single key can say: the required keys, and training by count or by time, not both.
+  void check_whole() const {
+    const toml::source_region top{};
+    for (const char* k : {"name", "test.pathways", "test.methods"})
+      if (!seen_.count(k)) fail(top, k, "missing (a required key)");
+    if (p_.training.runs > 0 && p_.training.seconds > 0) {
+      // Named at whichever of the two comes later in the file.
+      const toml::source_region& runs = seen_.at("training.runs");
+      const toml::source_region& seconds = seen_.at("training.seconds");
+      const bool runs_later = runs.begin.line > seconds.begin.line;
+      fail(runs_later ? runs : seconds, runs_later ? "training.runs" : "training.seconds",
+           "runs and seconds are both > 0: train by count (runs) or by time (seconds), not both");
+    }
+  }
+
+  std::string file_;
+  fs::path folder_;
+  Protocol p_;
+  std::map<std::string, toml::source_region> seen_;
+};
+
+}  // namespace
+
+std::string_view order_mode_name(OrderMode m) noexcept { return m == OrderMode::Williams ? "williams" : "random"; }
+
+std::string protocol_hash(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64: offset basis, then xor and multiply by the prime
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return hex64(h);
+}
+
+Protocol parse_protocol(std::string_view text, const std::string& name) { return ProtocolParser(name).parse(text); }
+
+Protocol load_protocol(const std::string& path) {
+  return parse_protocol(read_text_file(path, kMaxSettingsFileBytes, "the protocol file"), path);
+}
+
+std::string protocol_pathway_file(const std::string& pathway, const std::string& assets) {
+  if (pathway == kPracticePathway) return assets + "/pathways/practice.toml";
+  return pathway;
+}
+
+}  // namespace sh
