@@ -94,6 +94,7 @@ ReplayOutcome replay_session(std::string_view bytes, const std::string& name, co
   r.complete = reader.complete();
   r.tail_message = reader.tail_message();
   r.recorded_ticks = r.tail.ticks;
+  r.summary = reader.summary();
   return r;
 }
 

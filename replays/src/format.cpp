@@ -37,7 +37,17 @@ static_assert(offsetof(ReplayChunkHeader, header_crc) == 36);
 static_assert(sizeof(ReplayFooter) == kReplayRecordHeaderSize);
 static_assert(offsetof(ReplayFooter, tick_count) == 8);
 static_assert(offsetof(ReplayFooter, final_hash) == 16);
+static_assert(offsetof(ReplayFooter, summary_size) == 24);
+static_assert(offsetof(ReplayFooter, reserved1) == 32);
 static_assert(offsetof(ReplayFooter, crc) == 36);
+static_assert(sizeof(ReplaySummaryHeader) == kReplayRecordHeaderSize);
+static_assert(offsetof(ReplaySummaryHeader, json_length) == 4);
+static_assert(offsetof(ReplaySummaryHeader, json_crc) == 8);
+static_assert(offsetof(ReplaySummaryHeader, chunk_count) == 12);
+static_assert(offsetof(ReplaySummaryHeader, tick_count) == 16);
+static_assert(offsetof(ReplaySummaryHeader, reserved0) == 24);
+static_assert(offsetof(ReplaySummaryHeader, reserved1) == 32);
+static_assert(offsetof(ReplaySummaryHeader, header_crc) == 36);
 static_assert(kReplayMaxCompressedChunkBytes >= ZSTD_COMPRESSBOUND(kReplayMaxRawChunkBytes));
 
 namespace {
@@ -237,10 +247,10 @@ std::string finish_record_header(std::string s) {
 
 }  // namespace
 
-std::string encode_file_header(std::string_view program_version, std::uint32_t config_length,
-                               std::uint32_t config_crc) {
+std::string encode_file_header(std::string_view program_version, std::uint32_t config_length, std::uint32_t config_crc,
+                               std::uint16_t format_version) {
   std::string s(kReplayMagic, sizeof kReplayMagic);
-  put_u16(s, kReplayFormatVersion);
+  put_u16(s, format_version);
   put_u16(s, static_cast<std::uint16_t>(kReplayFileHeaderSize));
   put_u32(s, config_length);
   char v[12] = {};
@@ -264,9 +274,10 @@ MaybeProblem decode_file_header(std::string_view b, ReplayFileHeader& h) {
   h.config_crc = get_u32(b.data() + 28);
   h.header_crc = get_u32(b.data() + 32);
   if (h.header_crc != crc32c(b.substr(0, 32))) return problem("header checksum mismatch");
-  if (h.format_version != kReplayFormatVersion)
+  if (h.format_version < kReplayOldestFormatVersion || h.format_version > kReplayFormatVersion)
     return problem("format version " + std::to_string(h.format_version) +
-                   " is not supported (this program reads version " + std::to_string(kReplayFormatVersion) + ")");
+                   " is not supported (this program reads versions " + std::to_string(kReplayOldestFormatVersion) +
+                   " to " + std::to_string(kReplayFormatVersion) + ")");
   if (h.fixed_size != kReplayFileHeaderSize)
     return problem("header size " + std::to_string(h.fixed_size) + " is not 36");
   if (h.config_length == 0 || h.config_length > kReplayMaxConfigBytes)
@@ -342,14 +353,50 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
   return s;
 }
 
-std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, std::uint64_t final_hash) {
+std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, std::uint64_t final_hash,
+                          std::uint64_t summary_size) {
   std::string s(kFooterMagic, sizeof kFooterMagic);
   put_u32(s, chunk_count);
   put_u64(s, tick_count);
   put_u64(s, final_hash);
-  put_u64(s, 0);
+  put_u64(s, summary_size);
   put_u32(s, 0);
   return finish_record_header(std::move(s));
+}
+
+std::string encode_summary_record(std::uint32_t chunk_count, std::uint64_t tick_count, std::string_view json) {
+  if (json.empty() || json.size() > kReplayMaxSummaryBytes)
+    throw InputError("encode_summary_record: the summary JSON must be 1.." + std::to_string(kReplayMaxSummaryBytes) +
+                     " bytes");
+  std::string s(kSummaryMagic, sizeof kSummaryMagic);
+  put_u32(s, static_cast<std::uint32_t>(json.size()));
+  put_u32(s, crc32c(json));
+  put_u32(s, chunk_count);
+  put_u64(s, tick_count);
+  put_u64(s, 0);
+  put_u32(s, 0);
+  s = finish_record_header(std::move(s));
+  s += json;
+  return s;
+}
+
+MaybeProblem decode_summary_header(std::string_view b, ReplaySummaryHeader& h) {
+  if (b.size() < kReplayRecordHeaderSize) return problem("incomplete summary record header");
+  if (std::memcmp(b.data(), kSummaryMagic, 4) != 0) return problem("not a summary record (wrong magic bytes)");
+  if (get_u32(b.data() + 36) != crc32c(b.substr(0, 36))) return problem("summary record header checksum mismatch");
+  std::memcpy(h.magic, b.data(), 4);
+  h.json_length = get_u32(b.data() + 4);
+  h.json_crc = get_u32(b.data() + 8);
+  h.chunk_count = get_u32(b.data() + 12);
+  h.tick_count = get_u64(b.data() + 16);
+  h.reserved0 = get_u64(b.data() + 24);
+  h.reserved1 = get_u32(b.data() + 32);
+  h.header_crc = get_u32(b.data() + 36);
+  if (h.json_length == 0 || h.json_length > kReplayMaxSummaryBytes)
+    return problem("summary length " + std::to_string(h.json_length) + " is out of range (1.." +
+                   std::to_string(kReplayMaxSummaryBytes) + ")");
+  if (h.reserved0 != 0 || h.reserved1 != 0) return problem("summary record reserved fields are not zero");
+  return std::nullopt;
 }
 
 MaybeProblem decode_chunk_header(std::string_view b, ReplayChunkHeader& h) {
@@ -387,10 +434,13 @@ MaybeProblem decode_footer(std::string_view b, ReplayFooter& f) {
   f.chunk_count = get_u32(b.data() + 4);
   f.tick_count = get_u64(b.data() + 8);
   f.final_hash = get_u64(b.data() + 16);
-  f.reserved0 = get_u64(b.data() + 24);
+  f.summary_size = get_u64(b.data() + 24);
   f.reserved1 = get_u32(b.data() + 32);
   f.crc = get_u32(b.data() + 36);
-  if (f.reserved0 != 0 || f.reserved1 != 0) return problem("footer reserved fields are not zero");
+  if (f.reserved1 != 0) return problem("footer reserved fields are not zero");
+  if (f.summary_size != 0 &&
+      (f.summary_size <= kReplayRecordHeaderSize || f.summary_size > kReplayRecordHeaderSize + kReplayMaxSummaryBytes))
+    return problem("footer: summary size " + std::to_string(f.summary_size) + " is out of range");
   return std::nullopt;
 }
 

@@ -3,83 +3,83 @@
 #include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/constraints/params.hpp"
+#include "strict_json.hpp"
 
-#include <nlohmann/json.hpp>
-
+#include <algorithm>
 #include <cmath>
-#include <set>
 
 namespace sh {
 
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-/// Thrown inside the parser only; turned into the returned message.
-struct Bad {
-  std::string what;
-};
-
-// Reading one JSON object strictly: every key must be read exactly once, nothing else present.
-class Obj {
- public:
-  Obj(const Json& j, std::string path) : j_(j), path_(std::move(path)) {
-    if (!j_.is_object()) throw Bad{path_ + ": expected an object"};
-  }
-  ~Obj() = default;
-  const Json& at(const char* key) {
-    const auto it = j_.find(key);
-    if (it == j_.end()) throw Bad{where(key) + ": missing"};
-    seen_.insert(key);
-    return *it;
-  }
-  double num(const char* key) {
-    const Json& v = at(key);
-    if (!v.is_number()) throw Bad{where(key) + ": expected a number"};
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) throw Bad{where(key) + ": not finite"};
-    return d;
-  }
-  std::uint64_t u64(const char* key) {
-    const Json& v = at(key);
-    if (!v.is_number_unsigned()) throw Bad{where(key) + ": expected an integer >= 0"};
-    return v.get<std::uint64_t>();
-  }
-  int int_in(const char* key, int lo, int hi) {
-    const std::uint64_t v = u64(key);
-    if (v < static_cast<std::uint64_t>(lo) || v > static_cast<std::uint64_t>(hi))
-      throw Bad{where(key) + ": out of range " + std::to_string(lo) + ".." + std::to_string(hi)};
-    return static_cast<int>(v);
-  }
-  std::string str(const char* key) {
-    const Json& v = at(key);
-    if (!v.is_string()) throw Bad{where(key) + ": expected a string"};
-    return v.get<std::string>();
-  }
-  void done() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it)
-      if (!seen_.count(it.key())) throw Bad{where(it.key().c_str()) + ": unknown key"};
-  }
-  std::string where(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
-
- private:
-  const Json& j_;
-  std::string path_;
-  std::set<std::string> seen_;
-};
+using replay_json::Bad;
+using replay_json::Json;
+using replay_json::Obj;
 
 Json vec3(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 // A problem in the configuration JSON (the reader gives its offset).
 Problem problem(std::string message) { return {std::move(message), std::nullopt}; }
 
+Json run_json(const RunInfo& r) {
+  return Json{{"origin", r.origin},       {"participant_id", r.participant_id},
+              {"protocol", r.protocol},   {"protocol_hash", r.protocol_hash},
+              {"block", r.block},         {"run_index", r.run_index},
+              {"run_count", r.run_count}, {"blind", r.blind},
+              {"utc_start", r.utc_start}};
+}
+
+RunInfo parse_run(const Json& j) {
+  Obj o(j, "run");
+  RunInfo r;
+  r.origin = o.str("origin");
+  r.participant_id = o.str("participant_id");
+  r.protocol = o.str("protocol");
+  r.protocol_hash = o.str("protocol_hash");
+  r.block = o.str("block");
+  r.run_index = o.int_in("run_index", 0, kRunInfoMaxRuns);
+  r.run_count = o.int_in("run_count", 0, kRunInfoMaxRuns);
+  r.blind = o.boolean("blind");
+  r.utc_start = o.str("utc_start");
+  o.done();
+  if (MaybeProblem e = run_info_error(r)) throw Bad{e->message};
+  return r;
+}
+
+bool is_hex(char c) noexcept { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
+
 }  // namespace
+
+bool is_utc_iso8601(std::string_view s) noexcept {
+  constexpr std::string_view form = "dddd-dd-ddTdd:dd:ddZ";
+  if (s.size() != form.size()) return false;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (form[i] == 'd' ? (s[i] < '0' || s[i] > '9') : s[i] != form[i]) return false;
+  return true;
+}
+
+MaybeProblem run_info_error(const RunInfo& r) {
+  const auto fail = [](const std::string& m) -> MaybeProblem { return problem("run." + m); };
+  for (const auto* t : {&r.origin, &r.participant_id, &r.protocol, &r.block, &r.utc_start})
+    if (t->size() > kRunInfoMaxText) return fail("a text field is longer than " + std::to_string(kRunInfoMaxText));
+  if (!r.protocol_hash.empty() &&
+      (r.protocol_hash.size() != 16 || !std::all_of(r.protocol_hash.begin(), r.protocol_hash.end(), is_hex)))
+    return fail("protocol_hash: expected 16 hex digits or \"\"");
+  if (r.block != "" && r.block != "training" && r.block != "test")
+    return fail("block: expected \"training\", \"test\" or \"\", not '" + r.block + "'");
+  if (r.run_index < 0 || r.run_index > kRunInfoMaxRuns || r.run_count < 0 || r.run_count > kRunInfoMaxRuns)
+    return fail("run_index, run_count: out of range 0.." + std::to_string(kRunInfoMaxRuns));
+  if (!r.utc_start.empty() && !is_utc_iso8601(r.utc_start))
+    return fail("utc_start: expected \"YYYY-MM-DDTHH:MM:SSZ\" or \"\", not '" + r.utc_start + "'");
+  return std::nullopt;
+}
 
 std::string replay_header_json(const ReplayHeader& h) {
   const SessionConfig& c = h.config;
   Json j;
   j["format"] = "steadyhand-replay";
   j["program_version"] = h.program_version;
+  if (h.format_version >= 2) j["run"] = run_json(h.run);
   Json dev;
   dev["kind"] = h.device;
   Json settings = Json::object();
@@ -135,7 +135,7 @@ std::string replay_header_json(const ReplayHeader& h) {
   return j.dump();
 }
 
-MaybeProblem parse_replay_header_json(std::string_view text, ReplayHeader& out) {
+MaybeProblem parse_replay_header_json(std::string_view text, ReplayHeader& out, std::uint16_t format_version) {
   const Json j = Json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return problem("the configuration is not valid JSON");
   try {
@@ -143,6 +143,8 @@ MaybeProblem parse_replay_header_json(std::string_view text, ReplayHeader& out) 
     Obj top(j, "");
     if (top.str("format") != "steadyhand-replay") throw Bad{"format: not \"steadyhand-replay\""};
     h.program_version = top.str("program_version");
+    h.format_version = format_version;
+    if (format_version >= 2) h.run = parse_run(top.at("run"));
     {
       Obj dev(top.at("device"), "device");
       h.device = dev.str("kind");

@@ -12,6 +12,8 @@ RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions o
     : opt_(std::move(options)), file_(opt_.path, opt_.sync_chunks), ring_(opt_.ring_capacity) {
   ReplayHeader& h = opt_.header;
   h.config = config;
+  h.format_version = kReplayFormatVersion;
+  if (MaybeProblem e = run_info_error(h.run)) throw InputError("recording: " + e->message);
   if (h.ticks_per_chunk == 0 || h.ticks_per_chunk > kReplayMaxTicksPerChunk)
     throw InputError("recording: ticks per chunk must be in 1.." + std::to_string(kReplayMaxTicksPerChunk));
   if (h.keyframe_interval == 0) throw InputError("recording: the keyframe interval must be >= 1");
@@ -55,13 +57,22 @@ void RecordingWriter::stop_thread() {
   if (thread_.joinable()) thread_.join();
 }
 
-void RecordingWriter::close() {
+void RecordingWriter::close(const std::optional<RunSummary>& summary) {
   if (closed_) return;
   closed_ = true;
   stop_thread();
   if (!error_.empty()) throw InputError(error_);
-  const std::string footer = encode_footer(chunk_index_, ticks_written_.load(), last_hash_);
-  file_.append(footer);
+  const std::uint64_t ticks = ticks_written_.load();
+  // The summary record and the footer in one append: a crash leaves both or neither.
+  std::string tail;
+  if (summary) {
+    const std::string json = run_summary_json(*summary);
+    if (RunSummary back; parse_run_summary_json(json, back))
+      throw InputError(file_.partial_path() + ": the run summary cannot be stored (a field out of range)");
+    tail = encode_summary_record(chunk_index_, ticks, json);
+  }
+  tail += encode_footer(chunk_index_, ticks, last_hash_, tail.size());
+  file_.append(tail);
   bytes_written_ = file_.size();
   file_.commit();
 }

@@ -136,12 +136,16 @@ TEST(ReplayFileHeader, NamesWrongMagicVersionAndLength) {
   std::string b = encode_file_header("0.1.0", 100, 0);
   b[0] = 'X';
   EXPECT_EQ(message_of(decode_file_header(b, h)), "not a steadyhand replay (wrong magic bytes)");
-  // Version 2 with a correct header CRC: refused by version, not by checksum.
-  b = encode_file_header("0.1.0", 100, 0);
-  b[8] = 2;
-  const std::uint32_t crc = crc32c(std::string_view(b).substr(0, 32));
-  for (int i = 0; i < 4; ++i) b[32 + i] = static_cast<char>((crc >> (8 * i)) & 0xff);
-  EXPECT_EQ(message_of(decode_file_header(b, h)), "format version 2 is not supported (this program reads version 1)");
+  // Version 3 (and 0) with a correct header CRC: refused by version, not by checksum.
+  for (const std::uint16_t v : {0, 3}) {
+    b = encode_file_header("0.1.0", 100, 0, v);
+    EXPECT_EQ(message_of(decode_file_header(b, h)),
+              "format version " + std::to_string(v) + " is not supported (this program reads versions 1 to 2)");
+  }
+  for (const std::uint16_t v : {1, 2}) {
+    EXPECT_EQ(message_of(decode_file_header(encode_file_header("0.1.0", 100, 0, v), h)), "");
+    EXPECT_EQ(h.format_version, v);
+  }
   b = encode_file_header("0.1.0", kReplayMaxConfigBytes + 1, 0);
   EXPECT_NE(message_of(decode_file_header(b, h)).find("configuration length"), std::string::npos);
   b = encode_file_header("0.1.0", 100, 0);

@@ -8,6 +8,62 @@
 
 namespace sh {
 
+namespace {
+
+std::string or_none(const std::string& s) { return s.empty() ? "none" : s; }
+
+// The header's run information (format version 2).
+void print_run(const ReplayHeader& h) {
+  if (h.format_version < 2) {
+    std::printf("run:         format version 1 (no run information)\n");
+    return;
+  }
+  const RunInfo& r = h.run;
+  std::printf("run:         origin %s, participant %s, utc start %s\n", or_none(r.origin).c_str(),
+              or_none(r.participant_id).c_str(), r.utc_start.empty() ? "none (no wall clock)" : r.utc_start.c_str());
+  if (!r.protocol.empty() || !r.block.empty() || r.run_index > 0) {
+    std::string where = "protocol " + or_none(r.protocol);
+    if (!r.protocol_hash.empty()) where += " (hash " + r.protocol_hash + ")";
+    if (!r.block.empty()) where += ", " + r.block + " block";
+    if (r.run_index > 0) where += ", run " + std::to_string(r.run_index);
+    if (r.run_count > 0) where += " of " + std::to_string(r.run_count);
+    std::printf("experiment:  %s, %s\n", where.c_str(), r.blind ? "blind" : "not blind");
+  } else if (r.blind) {
+    std::printf("experiment:  blind\n");
+  }
+}
+
+// The summary record (format version 2, a file closed with one).
+void print_summary(const ReplayReader& r) {
+  const std::optional<RunSummary>& s = r.summary();
+  if (r.header().format_version < 2) return;
+  if (!s) {
+    std::printf("summary:     none%s\n",
+                r.complete() ? "" : " (no footer: the run was cut off; `steadyhand repair` recomputes the metrics)");
+    return;
+  }
+  std::printf("summary:     %s after %llu ticks%s%s%s\n", s->phase.c_str(), static_cast<unsigned long long>(s->ticks),
+              s->recomputed ? ", recomputed by re-simulation (the run was cut off)" : "",
+              s->utc_end.empty() ? "" : ", utc end ", s->utc_end.c_str());
+  std::printf(
+      "metrics:     mean separation %s mm, contact %s %%, mean power %s mW, energy absorbed %s mJ, "
+      "completion %s\n",
+      fmt("%.4f", s->mean_separation_mm).c_str(), fmt("%.2f", s->contact_percent).c_str(),
+      fmt("%.4f", s->mean_power_mW).c_str(), fmt("%.4f", s->energy_absorbed_mJ).c_str(),
+      s->completion_s < 0 ? "none" : fmt("%.3f s", s->completion_s).c_str());
+  if (!s->timing) {
+    std::printf("timing:      none (no haptic loop clock)\n");
+    return;
+  }
+  const LoopTimingSummary& t = *s->timing;
+  std::printf("timing:      %llu ticks, %llu missed deadlines, lateness p99 %s us, max %s us%s\n",
+              static_cast<unsigned long long>(t.ticks), static_cast<unsigned long long>(t.missed_deadlines),
+              fmt("%.1f", t.lateness_p99_us).c_str(), fmt("%.1f", t.lateness_max_us).c_str(),
+              t.device_lost ? ", the device was lost" : "");
+}
+
+}  // namespace
+
 void InfoArgs::add_options(CLI::App& c) { c.add_option("file", file, "The replay file")->required(); }
 
 int run(const InfoArgs& a) {
@@ -22,7 +78,8 @@ int run(const InfoArgs& a) {
   const double dt = cfg.params.dt;
   std::printf("file:        %s (%zu bytes)\n", a.file.c_str(), bytes.size());
   std::printf("format:      steadyhand replay version %u, recorded by steadyhand %s\n",
-              static_cast<unsigned>(kReplayFormatVersion), h.program_version.c_str());
+              static_cast<unsigned>(h.format_version), h.program_version.c_str());
+  print_run(h);
   std::printf("device:      %s (%s)\n", h.device.c_str(), input_kind_name(cfg.input));
   std::printf("session:     pathway '%s' (%zu control points), %s, theta %s rad, seed %llu\n", cfg.pathway.name.c_str(),
               cfg.pathway.points.size(), std::string(method_name(cfg.method)).c_str(),
@@ -37,6 +94,7 @@ int run(const InfoArgs& a) {
                 hex64(t.footer.final_hash).c_str());
   else
     std::printf("footer:      none\n");
+  print_summary(r);
   if (r.complete()) {
     std::printf("status:      complete\n");
     return 0;

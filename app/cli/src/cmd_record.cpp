@@ -1,5 +1,6 @@
 // `steadyhand record`: a headless session recorded to a replay file.
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/base/utc_time.hpp"
 #include "steadyhand/cli/commands.hpp"
 #include "steadyhand/devices/record_input_source.hpp"
 #include "steadyhand/engine/headless_run.hpp"
@@ -43,6 +44,8 @@ int run(const RecordArgs& a) {
   ro.header.program_version = STEADYHAND_VERSION;
   ro.header.ticks_per_chunk = a.chunk_ticks;
   ro.header.keyframe_interval = a.keyframe_interval;
+  ro.header.run.origin = "record";
+  ro.header.run.utc_start = utc_now_iso8601();
   RecordingWriter writer(cfg, ro);
 
   const double dt = session.model().params.dt;
@@ -53,7 +56,10 @@ int run(const RecordArgs& a) {
     const TickRecord rec = make_tick_record(in, session.step(in));
     if (!writer.push_waiting(rec)) break;  // close() reports a failure
   }
-  writer.close();
+  // A headless run has no loop clock: the summary has no timing.
+  RunSummary summary = run_summary(session);
+  summary.utc_end = utc_now_iso8601();
+  writer.close(summary);
   std::printf("record: %llu ticks (%s s) of %s on '%s' (%s, seed %llu, %s) -> %s\n",
               static_cast<unsigned long long>(session.ticks()),
               format_double(static_cast<double>(session.ticks()) * dt).c_str(),

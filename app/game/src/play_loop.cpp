@@ -382,7 +382,13 @@ void PlayLoop::stop_haptic_thread() {
 
 void PlayLoop::close_recording() {
   try {
-    const RecordingSummary r = run_->recorder->close(run_->sink.get());
+    // What the run measured, and how well the haptic loop (if one ran) kept time.
+    std::optional<RunSummary> summary;
+    if (run_->haptic || run_->session) {
+      summary = run_summary(run_->session_view());
+      if (run_->haptic) summary->timing = loop_timing_summary(run_->haptic->timing());
+    }
+    const RecordingSummary r = run_->recorder->close(run_->sink.get(), summary);
     last_recording_ = r.complete ? r.path : r.describe();
     std::printf("play: %s\n", r.describe().c_str());
   } catch (const InputError& e) {

@@ -1,6 +1,7 @@
 #include "steadyhand/game/play_recording.hpp"
 
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/utc_time.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -45,6 +46,16 @@ std::string unique_recording_path(const std::string& dir, const std::string& nam
   }
 }
 
+LoopTimingSummary loop_timing_summary(const LoopTiming& t, bool device_lost) {
+  LoopTimingSummary s;
+  s.ticks = t.counters.ticks;
+  s.missed_deadlines = t.counters.missed_deadlines;
+  s.lateness_p99_us = t.lateness.quantile_ns(0.99) / 1e3;
+  s.lateness_max_us = static_cast<double>(t.lateness.max_ns()) / 1e3;
+  s.device_lost = device_lost;
+  return s;
+}
+
 std::string RecordingSummary::describe() const {
   if (complete) return "recording " + path + " (" + std::to_string(ticks) + " ticks)";
   return "recording INCOMPLETE: " + std::to_string(dropped) + " ticks lost (the record queue was full); " + path +
@@ -63,6 +74,8 @@ PlayRecorder::PlayRecorder(const SessionConfig& config, const std::string& metho
   ro.header.device = device;
   ro.header.device_settings = std::move(device_settings);
   ro.header.program_version = STEADYHAND_VERSION;
+  ro.header.run.origin = "play";
+  ro.header.run.utc_start = utc_iso8601(now);
   // 16384 records: as much slack as the haptic thread's queue, so a slow disk never drops first.
   ro.ring_capacity = 1u << 14;
   writer_ = std::make_unique<RecordingWriter>(config, ro);
@@ -107,7 +120,7 @@ void PlayRecorder::push_waiting(const TickRecord& r) {
   }
 }
 
-RecordingSummary PlayRecorder::close(RecordQueueSink* sink) {
+RecordingSummary PlayRecorder::close(RecordQueueSink* sink, std::optional<RunSummary> summary) {
   RecordingSummary s;
   if (closed_) return s;
   closed_ = true;
@@ -120,7 +133,8 @@ RecordingSummary PlayRecorder::close(RecordQueueSink* sink) {
     HapticTickRecord h;
     while (sink->pop(h)) push_waiting(h.replay);
   }
-  writer_->close();
+  if (summary && summary->utc_end.empty()) summary->utc_end = utc_now_iso8601();
+  writer_->close(summary);
   s.ticks = writer_->ticks_pushed();
   // Ticks the sink dropped at the very end leave no later record to reveal the gap: count them.
   const std::uint64_t sink_dropped = sink ? sink->dropped() : 0;

@@ -52,6 +52,8 @@ struct ReplayOutcome {
   std::string tail_message;
   /// Ticks the file holds (the valid prefix), even when `until` stopped earlier.
   std::uint64_t recorded_ticks = 0;
+  /// Version 2: the summary the file was closed with (ReplayReader::summary()).
+  std::optional<RunSummary> summary;
 };
 
 /// Replays `bytes` (named `name` in messages). Throws InputError for a header that does not check

@@ -19,19 +19,22 @@ namespace sh {
 
 /// The 8 bytes every replay file starts with.
 inline constexpr char kReplayMagic[8] = {'S', 'H', 'R', 'E', 'P', 'L', 'A', 'Y'};
-/// The format version this program writes and reads.
-inline constexpr std::uint16_t kReplayFormatVersion = 1;
+/// The format version this program writes. It reads this one and every earlier one.
+inline constexpr std::uint16_t kReplayFormatVersion = 2;
+/// The oldest format version this program reads (version 1: no run information, no summary).
+inline constexpr std::uint16_t kReplayOldestFormatVersion = 1;
 /// Caps that keep a damaged or hostile file from making the reader allocate without bound.
 inline constexpr std::uint32_t kReplayMaxConfigBytes = 1U << 20;    ///< configuration JSON
 inline constexpr std::uint32_t kReplayMaxTicksPerChunk = 4096;      ///< ticks in one chunk
 inline constexpr std::uint32_t kReplayMaxRawChunkBytes = 1U << 20;  ///< decompressed chunk payload
 inline constexpr std::uint32_t kReplayMaxCompressedChunkBytes = (1U << 20) + (1U << 16);
+inline constexpr std::uint32_t kReplayMaxSummaryBytes = 1U << 16;  ///< summary JSON (version 2)
 
 /// The fixed file header (offset 0). Serialised field by field, little-endian, in this order with
 /// no padding; the offsets are pinned by static_asserts in replay_format.cpp.
 struct ReplayFileHeader {
   char magic[8];                 ///< kReplayMagic
-  std::uint16_t format_version;  ///< kReplayFormatVersion
+  std::uint16_t format_version;  ///< kReplayOldestFormatVersion … kReplayFormatVersion
   std::uint16_t fixed_size;      ///< kReplayFileHeaderSize
   std::uint32_t config_length;   ///< bytes of configuration JSON after the fixed header
   char program_version[12];      ///< e.g. "0.1.0", NUL-padded
@@ -43,6 +46,7 @@ inline constexpr std::size_t kReplayFileHeaderSize = 36;
 /// Kinds of the 40-byte records that follow the configuration.
 inline constexpr char kChunkMagic[4] = {'S', 'H', 'R', 'C'};
 inline constexpr char kFooterMagic[4] = {'S', 'H', 'R', 'F'};
+inline constexpr char kSummaryMagic[4] = {'S', 'H', 'R', 'S'};  ///< version 2: the run summary, before the footer
 inline constexpr std::size_t kReplayRecordHeaderSize = 40;
 
 /// The header of one chunk; the zstd frame of compressed_length bytes follows it.
@@ -59,15 +63,30 @@ struct ReplayChunkHeader {
   std::uint32_t header_crc;         ///< CRC32C of the 36 bytes before this field
 };
 
-/// The optional footer, after the last chunk.
+/// Version 2: the header of the run summary record, after the last chunk and right before the
+/// footer; the summary JSON of json_length bytes follows it.
+struct ReplaySummaryHeader {
+  char magic[4];              ///< kSummaryMagic
+  std::uint32_t json_length;  ///< 1 … kReplayMaxSummaryBytes
+  std::uint32_t json_crc;     ///< CRC32C of the JSON
+  std::uint32_t chunk_count;  ///< as in the footer: the chunks before the summary
+  std::uint64_t tick_count;   ///< as in the footer
+  std::uint64_t reserved0;    ///< 0
+  std::uint32_t reserved1;    ///< 0
+  std::uint32_t header_crc;   ///< CRC32C of the 36 bytes before this field
+};
+
+/// The optional footer, after the last chunk (and, version 2, after the summary record).
 struct ReplayFooter {
   char magic[4];  ///< kFooterMagic
   std::uint32_t chunk_count;
   std::uint64_t tick_count;
   std::uint64_t final_hash;  ///< state hash after the last tick
-  std::uint64_t reserved0;   ///< 0
-  std::uint32_t reserved1;   ///< 0
-  std::uint32_t crc;         ///< CRC32C of the 36 bytes before this field
+  /// Version 2: bytes of the summary record (40-byte header + JSON) right before the footer, 0 =
+  /// none, so that a reader finds the summary from the end of the file. Version 1: reserved, 0.
+  std::uint64_t summary_size;
+  std::uint32_t reserved1;  ///< 0
+  std::uint32_t crc;        ///< CRC32C of the 36 bytes before this field
 };
 
 /// A checkpoint: the state hash after `tick` and a few readable parts of the state, so that a
@@ -82,10 +101,12 @@ struct Keyframe {
   Phase phase = Phase::Waiting;
 };
 
-/// The fixed header bytes for a configuration JSON of the given length and CRC.
-std::string encode_file_header(std::string_view program_version, std::uint32_t config_length, std::uint32_t config_crc);
+/// The fixed header bytes for a configuration JSON of the given length and CRC. `format_version`
+/// other than kReplayFormatVersion is for tests (a version-1 file).
+std::string encode_file_header(std::string_view program_version, std::uint32_t config_length, std::uint32_t config_crc,
+                               std::uint16_t format_version = kReplayFormatVersion);
 
-/// Parses and checks the fixed header (magic, version, size, header CRC, config length cap).
+/// Parses and checks the fixed header (magic, version 1 or 2, size, header CRC, config length cap).
 /// Returns nullopt and fills `h` when valid, else the problem (without file name or offset).
 MaybeProblem decode_file_header(std::string_view bytes, ReplayFileHeader& h);
 
@@ -95,8 +116,16 @@ MaybeProblem decode_file_header(std::string_view bytes, ReplayFileHeader& h);
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level);
 
-/// The footer bytes.
-std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, std::uint64_t final_hash);
+/// The footer bytes (`summary_size` 0 = no summary record before it; always 0 in version 1).
+std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, std::uint64_t final_hash,
+                          std::uint64_t summary_size = 0);
+
+/// Version 2: the summary record (40-byte header + `json`) for a file of the given chunks and
+/// ticks. Throws InputError when the JSON is empty or longer than kReplayMaxSummaryBytes.
+std::string encode_summary_record(std::uint32_t chunk_count, std::uint64_t tick_count, std::string_view json);
+/// Parses and checks a 40-byte summary record header (magic, CRC, length cap, reserved fields).
+/// nullopt when valid, else the problem.
+MaybeProblem decode_summary_header(std::string_view bytes, ReplaySummaryHeader& h);
 
 /// Parses and checks a 40-byte chunk header. nullopt when valid, else the problem.
 MaybeProblem decode_chunk_header(std::string_view bytes, ReplayChunkHeader& h);

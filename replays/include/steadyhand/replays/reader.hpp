@@ -6,8 +6,10 @@
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
+#include "steadyhand/replays/summary.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,6 +32,9 @@ struct ReplayTail {
   ReplayFooter footer{};
   /// Offset just past the last valid chunk (or the footer): the valid prefix is [0, valid_end).
   std::uint64_t valid_end = 0;
+  /// Offset just past the last valid chunk (== valid_end unless a footer was read): where a
+  /// repaired file puts its summary record and footer.
+  std::uint64_t chunks_end = 0;
   /// Valid chunks and the ticks they hold.
   std::uint32_t chunks = 0;
   std::uint64_t ticks = 0;
@@ -64,6 +69,9 @@ class ReplayReader {
   bool next(DecodedChunk& out, ReplayChunkInfo* info = nullptr);
 
   const ReplayTail& tail() const noexcept { return tail_; }
+  /// Version 2: the run summary of the summary record before the footer; set only when that
+  /// record and the footer after it check out (valid once at_end()).
+  const std::optional<RunSummary>& summary() const noexcept { return summary_; }
   /// Whether the valid data has ended (next() returned false).
   bool at_end() const noexcept { return ended_; }
   /// The file ends with a footer that matches the chunks, and nothing after it.
@@ -75,6 +83,8 @@ class ReplayReader {
 
  private:
   void stop(std::uint64_t at, Problem problem);
+  bool read_footer(std::uint64_t at, std::string_view rest);
+  bool read_summary(std::uint64_t at, std::string_view rest);
 
   std::string_view bytes_;
   std::string name_;
@@ -83,6 +93,10 @@ class ReplayReader {
   std::uint64_t pos_ = 0;
   bool ended_ = false;
   ReplayTail tail_;
+  // A summary record read and waiting for the footer that must follow it.
+  std::optional<RunSummary> pending_summary_;
+  std::uint64_t summary_size_ = 0;
+  std::optional<RunSummary> summary_;
 };
 
 /// A whole file in memory: for tests, tools and small files.
@@ -94,9 +108,40 @@ struct ReplayContents {
   ReplayTail tail;
   bool complete = false;
   std::string tail_message;
+  /// Version 2: the summary record's contents (a complete file closed with a summary).
+  std::optional<RunSummary> summary;
 };
 
 /// Reads every valid chunk. Throws InputError for a bad header (as ReplayReader).
 ReplayContents read_replay(std::string_view bytes, const std::string& name);
+
+/// Checks the fixed header and parses the configuration at the start of `bytes` (at least the
+/// header and the configuration; more is ignored) into `out`; returns the offset of the first
+/// chunk. Throws InputError "NAME: offset N: problem" (what ReplayReader's constructor does).
+std::uint64_t read_replay_header(std::string_view bytes, const std::string& name, ReplayHeader& out);
+
+/// What a recording says about itself, from its header and its tail only.
+struct RecordingMeta {
+  ReplayHeader header;
+  bool has_footer = false;  ///< the file ends with a valid footer (complete as far as the tail says)
+  ReplayFooter footer{};
+  std::optional<RunSummary> summary;  ///< v2 files closed with a summary
+  std::uint64_t file_size = 0;
+  /// Why the tail does not check out ("" when it does, or when the file simply has no footer: a
+  /// cut-off run): a footer or summary record that fails its checksum or its ranges. With a bad
+  /// summary record has_footer stays true and summary is empty.
+  std::string tail_problem;
+  std::uint64_t tail_problem_offset = 0;
+};
+
+/// Bounded memory, without reading the chunks: opens the file, reads the fixed header and the
+/// configuration, then the footer at the end of the file and the summary record before it. It
+/// trusts the footer (its chunk and tick counts are not checked against the chunks, which are
+/// not read): to know that the chunks are intact, read them (ReplayReader) or re-simulate them
+/// (replay_session, the `--verify` paths). Throws InputError "FILE: offset N: problem" for a bad
+/// header, like ReplayReader, or "FILE: cannot open …".
+RecordingMeta read_recording_meta(const std::string& path);
+/// read_recording_meta of a file already in memory (tests, the fuzzer).
+RecordingMeta read_recording_meta(std::string_view bytes, const std::string& name);
 
 }  // namespace sh

@@ -8,6 +8,7 @@
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
 #include "steadyhand/replays/streaming_file.hpp"
+#include "steadyhand/replays/summary.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -23,8 +24,9 @@ namespace sh {
 struct RecordingOptions {
   /// The finished file; "<path>.partial" while recording.
   std::string path;
-  /// The header's device, settings, program version, keyframe interval and chunk size are taken
-  /// from here (its config is replaced by the session's).
+  /// The header's device, settings, program version, keyframe interval, chunk size and run
+  /// information are taken from here (its config is replaced by the session's, its format
+  /// version by kReplayFormatVersion: the writer writes version 2 only).
   ReplayHeader header;
   /// Records the ring holds (power of two): 8192 = 8 s at 1 kHz of slack for the writer thread.
   std::size_t ring_capacity = 8192;
@@ -60,9 +62,10 @@ class RecordingWriter {
   /// (a gap) or the writer failed (close() then says why). Never on the 1 kHz thread.
   bool push_waiting(const TickRecord& r);
 
-  /// Writes the remaining ticks and the footer, syncs and renames to path. Throws InputError on
-  /// an I/O error (the .partial file then keeps what was written).
-  void close();
+  /// Writes the remaining ticks, then (with a summary) the summary record, then the footer, syncs
+  /// and renames to path. Throws InputError on an I/O error (the .partial file then keeps what was
+  /// written) or a summary that cannot be stored (then nothing more is written).
+  void close(const std::optional<RunSummary>& summary = std::nullopt);
 
   /// Ticks accepted by push().
   std::uint64_t ticks_pushed() const noexcept { return next_tick_; }

@@ -7,6 +7,7 @@
 /// main loop drains into the RecordingWriter once a frame. A record the sink had to drop (queue
 /// full) leaves a gap: the recording then ends at the last tick before it (a replay file never
 /// has a hole), the file is renamed `…-incomplete.shreplay`, and the summary says so.
+#include "steadyhand/devices/haptic/loop_timing.hpp"
 #include "steadyhand/devices/haptic/record_queue_sink.hpp"
 #include "steadyhand/replays/writer.hpp"
 
@@ -36,6 +37,10 @@ struct RecordingSummary {
   std::string describe() const;  ///< one line: "recording PATH (N ticks)" or "recording INCOMPLETE: …"
 };
 
+/// The recording's summary of a haptic loop's timing (read after the thread has stopped):
+/// its ticks, missed deadlines and lateness p99 and maximum in µs.
+LoopTimingSummary loop_timing_summary(const LoopTiming& t, bool device_lost = false);
+
 class PlayRecorder {
  public:
   /// Creates `dir` (and parents) when missing and starts the recording of a session with `config`
@@ -55,10 +60,10 @@ class PlayRecorder {
   /// writer rather than lose it.
   void push_waiting(const TickRecord& r);
 
-  /// Drains what is left (the haptic thread has stopped), writes the footer and renames the file.
-  /// `sink` (the haptic thread's, if any) is drained first and its dropped() count taken.
-  /// InputError on an I/O error.
-  RecordingSummary close(RecordQueueSink* sink = nullptr);
+  /// Drains what is left (the haptic thread has stopped), writes the summary (when given; its
+  /// utc_end set to now when empty) and the footer, and renames the file. `sink` (the haptic
+  /// thread's, if any) is drained first and its dropped() count taken. InputError on an I/O error.
+  RecordingSummary close(RecordQueueSink* sink = nullptr, std::optional<RunSummary> summary = std::nullopt);
 
   const std::string& path() const noexcept { return path_; }
 

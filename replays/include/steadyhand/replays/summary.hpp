@@ -1,0 +1,56 @@
+#pragma once
+/// The run summary of a replay file (format version 2): how well the haptic loop kept time and
+/// what the run measured, written as JSON in the summary record before the footer at the close.
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/engine/session.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace sh {
+
+/// How well the 1 kHz loop kept time during the run (absent for headless runs, which have no clock).
+struct LoopTimingSummary {
+  std::uint64_t ticks = 0;             ///< haptic loop iterations
+  std::uint64_t missed_deadlines = 0;  ///< iterations that started after their deadline
+  double lateness_p99_us = 0.0;        ///< 99th percentile of the start lateness, µs
+  double lateness_max_us = 0.0;        ///< largest start lateness, µs
+  bool device_lost = false;            ///< the device stopped answering during the run
+
+  bool operator==(const LoopTimingSummary&) const = default;
+};
+
+/// What a run measured (the paper's section IV metrics), written in the footer at the close.
+struct RunSummary {
+  std::optional<LoopTimingSummary> timing;
+  std::string phase;  ///< "completed", "timed-out", "running", "waiting" (engine Phase names)
+  std::uint64_t ticks = 0;
+  double mean_separation_mm = 0.0;  ///< mean ring–pathway separation over the traversal, mm
+  double contact_percent = 0.0;     ///< traversal ticks in contact, %
+  double mean_power_mW = 0.0;       ///< mean power delivered to the tool, mW (negative: absorbed)
+  double energy_absorbed_mJ = 0.0;  ///< energy the constraint took from the user, mJ
+  double completion_s = -1.0;       ///< time to completion, s; −1 if not completed
+  std::string utc_end;              ///< "YYYY-MM-DDTHH:MM:SSZ"; "" = no wall clock
+  bool recomputed = false;          ///< true when `repair` re-simulated the run to get these (a cut-off run)
+
+  bool operator==(const RunSummary&) const = default;
+};
+
+/// The summary of a finished or stopped session (metrics from Session::metrics(), phase, ticks);
+/// no timing, no utc_end.
+RunSummary run_summary(const Session& s);
+/// The same from the parts (a re-simulation's outcome): phase, ticks and the section IV metrics.
+RunSummary run_summary(const Metrics& m, Phase phase, std::uint64_t ticks);
+
+/// The summary as compact JSON with a fixed key order ("timing" null when absent); every double
+/// in the shortest form that reads back exactly, so equal summaries give equal bytes.
+std::string run_summary_json(const RunSummary& s);
+
+/// Parses run_summary_json's form: every key required, unknown keys rejected, numbers finite, the
+/// phase an engine Phase name, utc_end "" or "YYYY-MM-DDTHH:MM:SSZ". nullopt and `out` filled
+/// when valid, else the problem (one line, "summary: KEY: …").
+MaybeProblem parse_run_summary_json(std::string_view text, RunSummary& out);
+
+}  // namespace sh
