@@ -1,6 +1,7 @@
 #include "steadyhand/engine/pathway_spec.hpp"
 
 #include "steadyhand/base/errors.hpp"
+#include "support/bad_lines.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -47,27 +48,8 @@ TEST(PathwaySpec, Defaults) {
   EXPECT_EQ(s.walk.seed, 1u);
 }
 
-// Replaces line `line` (1-based) of kGood with `text`.
-std::string with_line(int line, const std::string& text) {
-  std::string out;
-  std::size_t pos = 0;
-  for (int l = 1; pos < kGood.size(); ++l) {
-    const std::size_t end = kGood.find('\n', pos);
-    out += (l == line ? text : kGood.substr(pos, end - pos)) + "\n";
-    pos = end + 1;
-  }
-  return out;
-}
-
-struct BadCase {
-  int line;
-  std::string text;
-  std::string where;  // expected "FILE:LINE: key"
-  std::string problem;
-};
-
 TEST(PathwaySpec, ErrorsNameFileLineAndKey) {
-  const BadCase cases[] = {
+  const std::vector<test::BadLine> cases = {
       {3, "segmnts = 120", "bad.toml:3: segmnts", "unknown key"},
       {7, "bound_mn = 4", "bad.toml:7: walk.bound_mn", "unknown key"},
       {1, "name = 3", "bad.toml:1: name", "must be a string"},
@@ -91,18 +73,7 @@ TEST(PathwaySpec, ErrorsNameFileLineAndKey) {
       {4, "", "bad.toml:1: points", "missing key"},
       {3, "segments = = 3", "bad.toml:3: syntax", ""},
   };
-  for (const BadCase& c : cases) {
-    const std::string text = with_line(c.line, c.text);
-    try {
-      parse_pathway_spec(text, "bad.toml");
-      ADD_FAILURE() << "no error for line " << c.line << ": " << c.text;
-    } catch (const InputError& e) {
-      const std::string msg = e.what();
-      EXPECT_THAT(msg, HasSubstr(c.where)) << c.text;
-      EXPECT_THAT(msg, HasSubstr(c.problem)) << c.text;
-      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-    }
-  }
+  test::expect_bad_lines(kGood, cases, [](const std::string& text) { parse_pathway_spec(text, "bad.toml"); });
 }
 
 TEST(PathwaySpec, WalkMustBeATable) {

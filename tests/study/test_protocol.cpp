@@ -5,6 +5,7 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "support/bad_lines.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -47,16 +48,7 @@ const std::string kGood =
     "seconds = 20\n";                 // 19
 
 // kGood with line `line` (1-based) replaced by `text`.
-std::string with_line(int line, const std::string& text) {
-  std::string out;
-  std::size_t pos = 0;
-  for (int l = 1; pos < kGood.size(); ++l) {
-    const std::size_t end = kGood.find('\n', pos);
-    out += (l == line ? text : kGood.substr(pos, end - pos)) + "\n";
-    pos = end + 1;
-  }
-  return out;
-}
+std::string with_line(int line, const std::string& text) { return test::with_line(kGood, line, text); }
 
 TEST(Protocol, ThePaperProtocolLoads) {
   const Protocol p = load_protocol(kPaper);
@@ -155,15 +147,8 @@ TEST(Protocol, TrainingByTimeIsOneRunTheRunnerRepeats) {
   EXPECT_EQ(s[1].block, "test");
 }
 
-struct BadCase {
-  int line;
-  std::string text;
-  std::string where;  // expected "FILE:LINE: key 'k'"
-  std::string problem;
-};
-
 TEST(Protocol, ErrorsNameFileLineAndKey) {
-  const BadCase cases[] = {
+  const std::vector<test::BadLine> cases = {
       {4, "ordr = \"random\"", "bad.toml:4: key 'ordr'", "unknown key"},
       {11, "rnus = 2", "bad.toml:11: key 'training.rnus'", "unknown key (known in [training]"},
       {13, "[tset]", "bad.toml:13: key 'tset'", "unknown key"},
@@ -196,17 +181,7 @@ TEST(Protocol, ErrorsNameFileLineAndKey) {
       {19, "secs = 1", "bad.toml:19: key 'breaks.secs'", "unknown key"},
       {2, "title = ", "bad.toml:2: ", "TOML syntax"},
   };
-  for (const BadCase& c : cases) {
-    try {
-      parse_protocol(with_line(c.line, c.text), "bad.toml");
-      ADD_FAILURE() << "no error for line " << c.line << ": " << c.text;
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), StartsWith(c.where)) << c.text;
-      EXPECT_THAT(e.what(), HasSubstr(c.problem)) << c.text;
-      EXPECT_EQ(e.file(), "bad.toml");
-      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
-    }
-  }
+  test::expect_bad_lines(kGood, cases, [](const std::string& text) { parse_protocol(text, "bad.toml"); });
 }
 
 TEST(Protocol, ATableGivenAsAValueIsRefused) {
@@ -247,6 +222,17 @@ TEST(Protocol, RelativePathwayFilesAreResolvedAgainstTheProtocolsFolder) {
   EXPECT_EQ(p.test.pathways, (std::vector<std::string>{expected, "2"}));
   EXPECT_TRUE(fs::path(p.training.pathway).is_absolute());
   fs::remove_all(dir);
+}
+
+TEST(Protocol, BreaksComeAfterEveryNRunsButNotAfterTheLast) {
+  const Protocol p = load_protocol(kPaper);
+  std::vector<int> after;
+  for (int done = 0; done <= 30; ++done)
+    if (break_after(p, done, 30)) after.push_back(done);
+  EXPECT_EQ(after, (std::vector<int>{10, 20}));
+  Protocol none = p;
+  none.break_every = 0;
+  EXPECT_FALSE(break_after(none, 10, 30));
 }
 
 TEST(Protocol, TheRandomOrderDependsOnTheSeedAndTheEnrolmentNumberAlone) {

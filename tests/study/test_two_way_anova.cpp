@@ -15,6 +15,14 @@ using Cells = std::vector<std::vector<std::vector<double>>>;
 // P(F > f) for d1 = 2, in closed form: (1 + 2f/d2)^(−d2/2).
 double upper_tail_d1_2(double f, double d2) { return std::pow(1.0 + 2.0 * f / d2, -0.5 * d2); }
 
+// One effect's row: its df and F, tested against the error's df and mean square.
+void expect_effect(const Anova& row, double df, double f, const TwoWayAnova& t) {
+  EXPECT_EQ(row.df_between, df);
+  EXPECT_NEAR(row.f, f, 1e-12 * f);
+  EXPECT_EQ(row.df_within, t.df_error);
+  EXPECT_EQ(row.ms_within, t.ms_error);
+}
+
 TEST(TwoWayAnova, ReplicatedDesignMatchesMontgomerysBatteryExample) {
   // Montgomery, Design and Analysis of Experiments, Example 5.1 (battery life, h): material type
   // (A, 3 levels) × temperature 15/70/125 °F (B, 3 levels), 4 replicates. The book's Table 5.5:
@@ -30,19 +38,12 @@ TEST(TwoWayAnova, ReplicatedDesignMatchesMontgomerysBatteryExample) {
   ASSERT_TRUE(t.has_interaction);
   EXPECT_EQ(t.df_error, 27);
   EXPECT_NEAR(t.ms_error, 72923.0 / 108, 1e-9);
-  EXPECT_EQ(t.a.df_between, 2);
-  EXPECT_EQ(t.b.df_between, 2);
-  EXPECT_EQ(t.interaction.df_between, 4);
+  expect_effect(t.a, 2, 576921.0 / 72923, t);
+  expect_effect(t.b, 2, 2112411.0 / 72923, t);
+  expect_effect(t.interaction, 4, 259572.0 / 72923, t);
   EXPECT_NEAR(t.a.ms_between * 2, 10683.72, 5e-3);
   EXPECT_NEAR(t.b.ms_between * 2, 39118.72, 5e-3);
   EXPECT_NEAR(t.interaction.ms_between * 4, 9613.78, 5e-3);
-  EXPECT_NEAR(t.a.f, 576921.0 / 72923, 1e-12);
-  EXPECT_NEAR(t.b.f, 2112411.0 / 72923, 1e-12);
-  EXPECT_NEAR(t.interaction.f, 259572.0 / 72923, 1e-12);
-  for (const Anova* row : {&t.a, &t.b, &t.interaction}) {
-    EXPECT_EQ(row->df_within, 27);
-    EXPECT_EQ(row->ms_within, t.ms_error);
-  }
   // The book's p-values (4 decimals), and the closed form where d1 = 2.
   EXPECT_NEAR(t.a.p, 0.0020, 5e-5);
   EXPECT_NEAR(t.a.p, upper_tail_d1_2(t.a.f, 27), 1e-12);
@@ -65,10 +66,8 @@ TEST(TwoWayAnova, OneValuePerCellIsTheAdditiveModel) {
   EXPECT_FALSE(t.has_interaction);
   EXPECT_EQ(t.df_error, 6);
   EXPECT_NEAR(t.ms_error, 23.0 / 36, 1e-14);
-  EXPECT_EQ(t.a.df_between, 2);
-  EXPECT_EQ(t.b.df_between, 3);
-  EXPECT_NEAR(t.a.f, 819.0 / 23, 1e-12);
-  EXPECT_NEAR(t.b.f, 467.0 / 23, 1e-12);
+  expect_effect(t.a, 2, 819.0 / 23, t);
+  expect_effect(t.b, 3, 467.0 / 23, t);
   // P(F(2, 6) > f) = (1 + f/3)^−3 = (69/888)³.
   EXPECT_NEAR(t.a.p, std::pow(69.0 / 888, 3), 1e-14);
   // P(F(3, 6) > f) = 1 − I_y(3/2, 3) with y = 3f/(6 + 3f), and for the integer b = 3,

@@ -70,4 +70,8 @@ std::vector<ScheduledRun> draw_schedule(const Protocol& p, int enrolment) {
   return runs;
 }
 
+bool break_after(const Protocol& p, int done, int total) noexcept {
+  return p.break_every > 0 && done > 0 && done < total && done % p.break_every == 0;
+}
+
 }  // namespace sh

@@ -99,4 +99,8 @@ std::vector<ScheduledRun> draw_schedule(const Protocol& p, int enrolment);
 /// The test block alone.
 std::vector<ScheduledRun> draw_test_order(const Protocol& p, int enrolment);
 
+/// Whether a break comes after `done` test runs of a block of `total`: after every break_every
+/// runs, never after the last one (nor with break_every = 0).
+bool break_after(const Protocol& p, int done, int total) noexcept;
+
 }  // namespace sh
