@@ -169,6 +169,8 @@ TEST(Protocol, ErrorsNameFileLineAndKey) {
       {14, "pathways = [\"1\", \"7\"]", "bad.toml:14: key 'test.pathways[1]'", "no built-in pathway 7"},
       {14, "pathways = [\"1\", 1]", "bad.toml:14: key 'test.pathways[1]'", "duplicate pathway '1'"},
       {14, "pathways = [\"nosuch.toml\"]", "bad.toml:14: key 'test.pathways[0]'", "no pathway file 'nosuch.toml'"},
+      {14, "pathways = [1.5]", "bad.toml:14: key 'test.pathways[0]'", "must be a built-in pathway number or a string"},
+      {9, "pathway = true", "bad.toml:9: key 'training.pathway'", "must be a built-in pathway number or a string"},
       {14, "pathways = []", "bad.toml:14: key 'test.pathways'", "must not be empty"},
       {14, "pathways = \"1\"", "bad.toml:14: key 'test.pathways'", "must be an array"},
       {15, "methods = [\"UC\", \"DFC6\", \"uc\"]", "bad.toml:15: key 'test.methods[2]'", "duplicate method 'UC'"},

@@ -15,6 +15,13 @@ using Cells = std::vector<std::vector<std::vector<double>>>;
 // P(F > f) for d1 = 2, in closed form: (1 + 2f/d2)^(−d2/2).
 double upper_tail_d1_2(double f, double d2) { return std::pow(1.0 + 2.0 * f / d2, -0.5 * d2); }
 
+// The error row: whether there is an interaction row, and the error's df and mean square.
+void expect_error(const TwoWayAnova& t, bool interaction, double df, double ms) {
+  EXPECT_EQ(t.has_interaction, interaction);
+  EXPECT_EQ(t.df_error, df);
+  EXPECT_NEAR(t.ms_error, ms, 1e-12 * ms);
+}
+
 // One effect's row: its df and F, tested against the error's df and mean square.
 void expect_effect(const Anova& row, double df, double f, const TwoWayAnova& t) {
   EXPECT_EQ(row.df_between, df);
@@ -35,9 +42,7 @@ TEST(TwoWayAnova, ReplicatedDesignMatchesMontgomerysBatteryExample) {
       {{138, 110, 168, 160}, {174, 120, 150, 139}, {96, 104, 82, 60}},
   };
   const TwoWayAnova t = two_way_anova(cells);
-  ASSERT_TRUE(t.has_interaction);
-  EXPECT_EQ(t.df_error, 27);
-  EXPECT_NEAR(t.ms_error, 72923.0 / 108, 1e-9);
+  expect_error(t, true, 27, 72923.0 / 108);
   expect_effect(t.a, 2, 576921.0 / 72923, t);
   expect_effect(t.b, 2, 2112411.0 / 72923, t);
   expect_effect(t.interaction, 4, 259572.0 / 72923, t);
@@ -63,9 +68,7 @@ TEST(TwoWayAnova, OneValuePerCellIsTheAdditiveModel) {
   // (3 − 1)(4 − 1) = 6 df: MS_E = 23/36, F_A = (91/4)/(23/36) = 819/23, F_B = (467/36)/(23/36) = 467/23.
   const Cells cells = {{{3}, {5}, {4}, {8}}, {{6}, {7}, {5}, {10}}, {{9}, {8}, {9}, {13}}};
   const TwoWayAnova t = two_way_anova(cells);
-  EXPECT_FALSE(t.has_interaction);
-  EXPECT_EQ(t.df_error, 6);
-  EXPECT_NEAR(t.ms_error, 23.0 / 36, 1e-14);
+  expect_error(t, false, 6, 23.0 / 36);
   expect_effect(t.a, 2, 819.0 / 23, t);
   expect_effect(t.b, 3, 467.0 / 23, t);
   // P(F(2, 6) > f) = (1 + f/3)^−3 = (69/888)³.

@@ -68,7 +68,9 @@ bool all_digits(const std::string& s) { return !s.empty() && s.find_first_not_of
 // A pathway as SessionOptions takes it: a built-in number (a TOML integer or a string of digits),
 // "practice", or a pathway file, made absolute against the protocol file's folder and checked to exist.
 std::string pathway(const toml::node& v, const fs::path& folder) {
-  std::string s = v.is_integer() ? std::to_string(*v.value<std::int64_t>()) : string(v);
+  if (!v.is_integer() && !v.is_string())
+    throw InputError("must be a built-in pathway number or a string (\"1\"..\"6\", \"practice\" or a pathway file)");
+  std::string s = v.is_integer() ? std::to_string(*v.value<std::int64_t>()) : *v.value<std::string>();
   if (s.empty()) throw InputError("must not be empty");
   if (v.is_integer() || all_digits(s)) {
     if (s.size() > 6 || std::stoi(s) < 1 || std::stoi(s) > kBuiltinPathwayCount)
