@@ -29,7 +29,7 @@ steadyhand_test_folder(devices steadyhand::devices)
 steadyhand_test_folder(render steadyhand::render)
 steadyhand_test_folder(game steadyhand::game)
 steadyhand_test_folder(study steadyhand::study)
-steadyhand_test_folder(cli steadyhand::cli)
+steadyhand_test_folder(cli steadyhand::cli nlohmann_json::nlohmann_json)
 
 # The bundled trajectory through the real binary gives the bundled expected output, bit for bit.
 foreach(m UC DFC3T DFC3R FC6 DFC6)

@@ -49,6 +49,15 @@ const Subcommand kCommands[] = {
     {"study-merge",
      "Combine the output folders of `study --shard I/N` runs into the files one machine would have written.",
      add<StudyMergeArgs>},
+    {"experiment",
+     "Run one participant's session of a protocol (instructions, training, the test runs in the drawn order, "
+     "breaks) in the game window on any device, recorded into OUT/<protocol>/<participant>/ with a manifest; "
+     "--resume continues after a crash; --dry-run runs it with the scripted participant and no window.",
+     add<ExperimentArgs>},
+    {"study-report",
+     "Build runs.csv, summary.json, report.md and the box plots from any recordings: experiment sessions, a "
+     "study's runs/, or a mix (--verify re-simulates every run and checks its hashes).",
+     add<StudyReportArgs>},
     {"participant",
      "Run one session headless with participant I of the default scripted-participant population (it steers the "
      "simulated handle and reacts to the constraint), and print the section IV metrics.",

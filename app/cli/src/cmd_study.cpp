@@ -109,8 +109,15 @@ std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, 
     RecordingOptions ro;
     ro.path = (out_dir / rel).string();
     ro.header.device = "scripted";
-    ro.header.device_settings = {{"participant", static_cast<double>(j.participant)}};
+    ro.header.device_settings = {{"participant", static_cast<double>(j.participant)},
+                                 {"study_seed", static_cast<double>(s.seed)}};
     ro.header.program_version = STEADYHAND_VERSION;
+    // Who and where in the study; no wall-clock time, so that a seed gives the same bytes.
+    ro.header.run.origin = "study";
+    ro.header.run.participant_id = "S" + std::to_string(j.participant + 1);
+    ro.header.run.block = "test";
+    ro.header.run.run_index = j.order + 1;
+    ro.header.run.run_count = s.pathways * static_cast<int>(s.methods.size());
     ro.zstd_level = 3;  // many files at once: fast compression
     // A batch run is re-run, not recovered, after a crash: sync once at close, not every chunk,
     // and give the writer a 32 s ring so the session (~10x faster than real time) rarely waits.
@@ -123,7 +130,7 @@ std::vector<StudyRow> execute(const StudyOptions& s, const std::string& assets, 
       const TickRecord rec = make_tick_record(in, session.step(in));
       if (!writer.push_waiting(rec)) throw InputError(ro.path + ": recording failed");
     }
-    writer.close();
+    writer.close(run_summary(session));
     const Metrics& m = session.metrics();
     StudyResult res;
     res.completed = session.phase() == Phase::Completed;

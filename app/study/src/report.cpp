@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -280,6 +281,64 @@ void per_participant(std::ostringstream& s, const std::vector<Method>& methods, 
   }
 }
 
+// The cells of the two-way analysis: cells[method][participant] holds that participant's runs of
+// that method (one per pathway).
+std::vector<std::vector<std::vector<double>>> method_participant_cells(const std::vector<ReportRun>& runs,
+                                                                       const std::vector<Method>& methods,
+                                                                       double StudyResult::*metric) {
+  const std::vector<std::string> people = participants_of(runs);
+  std::vector<std::vector<std::vector<double>>> cells(methods.size(), std::vector<std::vector<double>>(people.size()));
+  for (const ReportRun& r : runs)
+    if (counts_in_statistics(r)) {
+      const auto m = std::find(methods.begin(), methods.end(), r.method) - methods.begin();
+      const auto p = std::find(people.begin(), people.end(), r.participant) - people.begin();
+      cells[static_cast<std::size_t>(m)][static_cast<std::size_t>(p)].push_back(r.result.*metric);
+    }
+  return cells;
+}
+
+// The two-way analysis, or why there is none: it needs every participant to have run every
+// method equally often (a balanced design), and at least two participants.
+std::optional<stats::TwoWayAnova> two_way(const std::vector<ReportRun>& runs, const std::vector<Method>& methods,
+                                          double StudyResult::*metric, std::string* why) {
+  const auto cells = method_participant_cells(runs, methods, metric);
+  if (methods.size() < 2 || cells.front().size() < 2) {
+    *why = "fewer than two methods or two participants";
+    return std::nullopt;
+  }
+  try {
+    return stats::two_way_anova(cells);
+  } catch (const InputError& e) {
+    *why = e.what();
+    return std::nullopt;
+  }
+}
+
+void two_way_row(std::ostringstream& s, const char* metric, const char* effect, const stats::Anova& a) {
+  s << "| " << metric << " | " << effect << " | " << fmt("%.2f", a.f) << " | " << a.df_between << ", " << a.df_within
+    << " | " << p_text(a.p) << " |\n";
+}
+
+// Each participant ran every method, so participant is a factor: the method effect is then
+// tested against the variation within participants, not between them.
+void two_way_section(std::ostringstream& s, const std::vector<Method>& methods, const std::vector<ReportRun>& runs) {
+  s << "\n## Two-way ANOVA: method × participant\n\n";
+  std::string why;
+  const auto sep = two_way(runs, methods, &StudyResult::mean_separation_mm, &why);
+  const auto con = two_way(runs, methods, &StudyResult::contact_percent, &why);
+  if (!sep || !con) {
+    s << "Not computed: " << why << ".\n";
+    return;
+  }
+  s << "| metric | effect | F | df | p |\n|---|---|---|---|---|\n";
+  for (const auto& [name, a] : {std::pair{"separation", *sep}, std::pair{"contact", *con}}) {
+    two_way_row(s, name, "method", a.a);
+    two_way_row(s, name, "participant", a.b);
+    if (a.has_interaction) two_way_row(s, name, "method × participant", a.interaction);
+  }
+  s << "\nThe runs of one participant and method (one per pathway) are the replicates of a cell.\n";
+}
+
 void left_out(std::ostringstream& s, const std::vector<ReportRun>& runs) {
   std::vector<const ReportRun*> out;
   for (const ReportRun& r : runs)
@@ -291,8 +350,8 @@ void left_out(std::ostringstream& s, const std::vector<ReportRun>& runs) {
   s << "|---|---|---|---|---|---|---|---|\n";
   for (const ReportRun* r : out)
     s << "| " << r->participant << (r->source == "dry-run" ? " (dry run)" : "") << " | " << r->block << " | "
-      << r->run_index << " | " << r->pathway << " | " << method_name(r->method) << " | " << r->status << " | "
-      << r->reason << " | " << r->result.replay << " |\n";
+      << r->run_index << " | " << r->pathway << " | " << method_name(r->method) << " | "
+      << (r->block == "training" ? "practice" : r->status) << " | " << r->reason << " | " << r->result.replay << " |\n";
 }
 
 }  // namespace
@@ -460,6 +519,25 @@ std::string report_summary_json(const std::vector<ReportRun>& runs) {
       nlohmann::ordered_json block;
       block["anova"] = an;
       block["tukey"] = pairs;
+      std::string why;
+      const auto metric =
+          std::string(key) == "separation" ? &StudyResult::mean_separation_mm : &StudyResult::contact_percent;
+      if (const auto tw = two_way(runs, methods, metric, &why)) {
+        nlohmann::ordered_json two;
+        const auto row = [](const stats::Anova& x) {
+          nlohmann::ordered_json r;
+          r["F"] = x.f;
+          r["df"] = {x.df_between, x.df_within};
+          r["p"] = x.p;
+          return r;
+        };
+        two["method"] = row(tw->a);
+        two["participant"] = row(tw->b);
+        if (tw->has_interaction) two["interaction"] = row(tw->interaction);
+        block["two_way"] = two;
+      } else {
+        block["two_way"] = why;
+      }
       j[key] = block;
     }
   }
@@ -472,8 +550,9 @@ std::string report_markdown(const std::vector<ReportRun>& runs) {
   for (const ReportRun& r : runs) counted += counts_in_statistics(r);
   std::ostringstream s;
   s << "# steadyhand study\n\n";
-  s << participants_of(runs).size() << " participants × " << pathways_of(runs).size() << " pathways × "
-    << methods.size() << " methods = " << counted << " runs in the statistics: " << sources_line(runs)
+  const auto count = [](std::size_t n, const char* one) { return std::to_string(n) + " " + one + (n == 1 ? "" : "s"); };
+  s << count(participants_of(runs).size(), "participant") << " × " << count(pathways_of(runs).size(), "pathway")
+    << " × " << count(methods.size(), "method") << " = " << counted << " runs in the statistics: " << sources_line(runs)
     << "; deformation speed " << distinct_values(runs, [](const ReportRun& r) { return r.deformation_speed_mm_s; })
     << " mm/s, θ = " << distinct_values(runs, [](const ReportRun& r) { return r.theta; })
     << " rad. Paper values (Bowyer & Rodriguez y Baena, 7 human participants) in parentheses.\n\n";
@@ -488,6 +567,7 @@ std::string report_markdown(const std::vector<ReportRun>& runs) {
     anova_and_tukey(s, methods, runs);
     mean_power(s, methods, runs);
     per_participant(s, methods, runs);
+    two_way_section(s, methods, runs);
   }
   left_out(s, runs);
   s << "\nBox plots: separation.png, contact.png.\n";

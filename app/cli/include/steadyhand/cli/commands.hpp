@@ -10,6 +10,7 @@
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/session_options.hpp"
 #include "steadyhand/game/play.hpp"
+#include "steadyhand/study/experiment.hpp"
 #include "steadyhand/study/study.hpp"
 
 #include <CLI/CLI.hpp>
@@ -199,6 +200,29 @@ struct PlayArgs {
   void add_options(CLI::App& c);
 };
 int run(const PlayArgs& a);
+
+/// `steadyhand experiment`: one participant's session of a protocol (the window, or --dry-run).
+struct ExperimentArgs {
+  std::string protocol;
+  ExperimentOptions options;
+  std::optional<std::string> device, w5d_address, size;
+  std::optional<int> participant;
+  std::string settings, screenshot;
+  int ticks_per_frame = 0;
+  bool no_sound = false;
+  void add_options(CLI::App& c);
+};
+int run(const ExperimentArgs& a);
+
+/// `steadyhand study-report`: the report from any recordings (sessions, a study's runs/, a mix).
+struct StudyReportArgs {
+  std::vector<std::string> inputs;
+  std::string out;
+  bool verify = false;
+  int jobs = 0;
+  void add_options(CLI::App& c);
+};
+int run(const StudyReportArgs& a);
 
 /// `steadyhand bench-render`: the renderer's frame rate.
 struct BenchRenderArgs {

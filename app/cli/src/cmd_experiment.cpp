@@ -1,0 +1,107 @@
+// `steadyhand experiment`: one participant's session of a protocol, in the game window on any
+// device, or as a dry run with the scripted participant and no window.
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/utc_time.hpp"
+#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/game/game_settings.hpp"
+#include "steadyhand/render/render_frames.hpp"
+#include "steadyhand/render/window.hpp"
+#include "steadyhand/study/experiment.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace sh {
+
+namespace {
+
+GameSettings experiment_settings(const ExperimentArgs& a) {
+  std::string file = a.settings;
+  if (file.empty()) {
+    file = default_settings_path(a.options.assets);
+    if (!std::filesystem::exists(file)) file.clear();
+  }
+  GameSettings g = file.empty() ? GameSettings{} : load_game_settings(file);
+  if (a.device) set_game_setting(g, "game.device", *a.device);
+  if (a.participant) set_game_setting(g, "game.participant", std::int64_t{*a.participant});
+  if (a.w5d_address) set_game_setting(g, "game.w5d_address", *a.w5d_address);
+  if (a.size) {
+    int w = 0, h = 0;
+    render::parse_size("--size", *a.size, &w, &h);
+    set_game_setting(g, "window.width", std::int64_t{w});
+    set_game_setting(g, "window.height", std::int64_t{h});
+  }
+  if (a.no_sound) set_game_setting(g, "audio.enabled", false);
+  return g;
+}
+
+void print_outcome(const ExperimentSession& s, bool done) {
+  std::size_t finished = 0, other = 0;
+  for (const ManifestRun& r : s.manifest().runs) (r.status == RunStatus::Finished ? finished : other) += 1;
+  std::printf("experiment: %s: %zu runs finished, %zu not (kept and marked) -> %s/manifest.json\n",
+              done ? "session complete" : "session stopped (continue with --resume)", finished, other,
+              s.folder().c_str());
+  if (done) std::printf("experiment: report: steadyhand study-report %s --out REPORT_DIR\n", s.folder().c_str());
+}
+
+}  // namespace
+
+void ExperimentArgs::add_options(CLI::App& c) {
+  c.add_option("--protocol", protocol, "The protocol file (TOML), e.g. assets/protocols/paper.toml")->required();
+  c.add_option("--participant-id", options.participant_id, "The participant's ID: 1 to 32 of A-Z a-z 0-9 _ -")
+      ->required();
+  c.add_option("--out", options.out, "The sessions folder: the session is written to OUT/<protocol>/<participant>/")
+      ->capture_default_str();
+  c.add_option("--enrolment", options.enrolment,
+               "The participant's enrolment number (0, 1, 2 ...): their row of the drawn order; required for a new "
+               "session")
+      ->check(int_range(0, 1000000));
+  c.add_flag("--resume", options.resume, "Continue the participant's session at its first unfinished run");
+  c.add_flag("--dry-run", options.dry_run,
+             "No window: the scripted participant (--participant) runs the whole protocol as fast as it can (checks a "
+             "protocol; the folder is marked dry-run)");
+  c.add_option("--device,-D", device, "Input device: " + device_names() + " (settings: game.device)");
+  c.add_option("--participant", participant, "The scripted participant's index (--dry-run, --device scripted)")
+      ->check(int_range(0, 1000000));
+  c.add_option("--w5d-address", w5d_address, "--device w5d: a.b.c.d[:port] (default: discover by broadcast)");
+  c.add_option("--settings", settings, "Game settings TOML (default: <assets>/game.toml)");
+  c.add_option("--size", size, "Window size, WIDTHxHEIGHT pixels");
+  c.add_flag("--no-sound", no_sound, "No buzz while the ring touches the wire");
+  c.add_option("--ticks-per-frame", ticks_per_frame,
+               "No haptic thread: step this many 1 ms ticks per frame on the main thread (reproducible, for tests)")
+      ->capture_default_str()
+      ->check(int_range(0, 1000));
+  c.add_option("--screenshot", screenshot, "Write the participant's screen between runs to this PNG (the last one)");
+  c.add_option("--assets", options.assets, "Assets folder");
+}
+
+int run(const ExperimentArgs& a) {
+  Protocol protocol = load_protocol(a.protocol);
+  ExperimentOptions o = a.options;
+  if (o.dry_run) {
+    if (a.device && *a.device != "scripted")
+      throw InputError("--dry-run: runs the scripted participant; --device " + *a.device +
+                       " is refused (a dry run never drives a device)");
+    o.device = "scripted";
+    const int who = a.participant.value_or(0);
+    ExperimentSession session(std::move(protocol), o, utc_now_iso8601);
+    DryRunFrontEnd front_end(who, session.protocol().seed);
+    std::printf("experiment: dry run of %s for %s (scripted participant %d) -> %s\n", session.protocol().name.c_str(),
+                o.participant_id.c_str(), who, session.folder().c_str());
+    const bool done = session.run(front_end, stdout);
+    print_outcome(session, done);
+    return done ? 0 : 3;
+  }
+  std::string why;
+  if (!render::display_available(&why))
+    throw InputError("experiment: no display (" + why +
+                     "): a session with people needs the window; check a protocol with --dry-run");
+  const GameSettings g = experiment_settings(a);
+  o.device = g.device;
+  // The scripted device in a window is a rehearsal, not a person: its session is a dry run.
+  if (g.device == "scripted") o.dry_run = true;
+  throw InputError("experiment: the window session is not merged yet");
+}
+
+}  // namespace sh

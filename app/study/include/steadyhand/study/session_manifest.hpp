@@ -1,0 +1,75 @@
+#pragma once
+/// A participant's session folder and its manifest: `<out>/<protocol>/<participant>/manifest.json`
+/// beside every run's recording. The manifest holds the protocol and its hash, the drawn order,
+/// and for each run its status, its recording and its UTC start and end. It is rewritten
+/// atomically when each run starts and when it ends, so after a crash it says which run was cut
+/// off, and `--resume` continues at the first unfinished run of the same order.
+#include "steadyhand/constraints/method.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sh {
+
+enum class RunStatus : std::uint8_t {
+  Pending,   ///< not started
+  Running,   ///< started; on resume this means the session stopped during it (cut off)
+  Finished,  ///< ran to the far end or to its time-out: a valid run
+  Aborted,   ///< the operator aborted it (kept; re-run at the end of its block)
+  Invalid,   ///< the device was lost or the haptic loop missed > 0.1 % of its deadlines (kept; re-run)
+  CutOff,    ///< the session stopped during it (kept as it is; re-run)
+};
+const char* run_status_name(RunStatus s) noexcept;
+std::optional<RunStatus> parse_run_status(std::string_view s) noexcept;
+
+/// One run of the drawn order.
+struct ManifestRun {
+  std::string block;  ///< "training" or "test"
+  int index = 0;      ///< 1-based position in its block (re-runs continue the numbering)
+  int rerun_of = 0;   ///< the index of the run this one repeats, 0 for none
+  std::string pathway;
+  Method method = Method::UC;
+  double timeout_s = 0.0;
+  RunStatus status = RunStatus::Pending;
+  std::string reason;     ///< why it is not valid
+  std::string recording;  ///< file name in the folder ("" before it starts)
+  std::string utc_start;  ///< "2026-12-16T17:02:13Z"
+  std::string utc_end;
+  double duration_s = 0.0;  ///< the run's simulated time when it ended, s
+};
+
+struct Manifest {
+  std::string protocol;       ///< its name: the folder above the participant's
+  std::string protocol_path;  ///< the file as given when the session began
+  std::string protocol_hash;  ///< 16 hex digits
+  std::string participant_id;
+  int enrolment = 0;
+  std::string order;  ///< "random" or "williams"
+  bool dry_run = false;
+  std::string device;
+  std::string created_utc;
+  std::string program_version;
+  std::vector<ManifestRun> runs;  ///< the drawn order; re-runs inserted at the end of their block
+};
+
+/// The manifest as JSON (indented, fixed key order).
+std::string manifest_json(const Manifest& m);
+/// Parses a manifest; InputError "NAME: problem" (the key and its value) on anything else.
+Manifest parse_manifest(std::string_view text, const std::string& name);
+
+/// Whether `id` is a participant ID: [A-Za-z0-9_-]{1,32}.
+bool valid_participant_id(std::string_view id) noexcept;
+
+/// "run 7 of 30": the run's place among the runs of its block (re-runs included).
+std::string run_label(const Manifest& m, std::size_t i);
+
+/// Appends a re-run of runs[i] at the end of its block, numbered after the block's last run.
+void schedule_rerun(Manifest& m, std::size_t i);
+
+/// The first run not yet done (Pending or Running), or nullopt when the session is over.
+std::optional<std::size_t> next_run(const Manifest& m);
+
+}  // namespace sh
