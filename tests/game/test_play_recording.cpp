@@ -114,6 +114,23 @@ TEST(PlayRecording, ALostRecordEndsTheFileBeforeTheGapAndSaysItIsIncomplete) {
   EXPECT_EQ(r.mismatches, 0u);
 }
 
+TEST(PlayRecording, AnExactPathIsWrittenAsGivenAndNeverOverAnotherFile) {
+  TempDir d;
+  const SessionConfig cfg = follower_config();
+  Session s(cfg);
+  auto sink = std::make_unique<RecordQueueSink>();
+  const std::string path = (d.path / "run-07.shreplay").string();
+  PlayRecorder rec(cfg, path, "follower", {});
+  EXPECT_EQ(rec.path(), path);
+  produce(s, *sink, 300);
+  const RecordingSummary sum = rec.close(sink.get());
+  EXPECT_EQ(sum.path, path);
+  EXPECT_EQ(replay_session(read_file_bytes(path), path).ticks, 300u);
+  EXPECT_THROW(PlayRecorder(cfg, path, "follower", {}), InputError);
+  std::ofstream(d.path / "cut.shreplay.partial") << "x";
+  EXPECT_THROW(PlayRecorder(cfg, (d.path / "cut.shreplay").string(), "follower", {}), InputError);
+}
+
 TEST(PlayRecording, AFolderThatCannotBeCreatedIsAnError) {
   EXPECT_THROW(PlayRecorder(follower_config(), "DFC6", "/proc/no/such", "follower", {}), InputError);
 }

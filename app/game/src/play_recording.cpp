@@ -51,13 +51,32 @@ std::string RecordingSummary::describe() const {
          " holds the first " + std::to_string(ticks) + " ticks only";
 }
 
-PlayRecorder::PlayRecorder(const SessionConfig& config, const std::string& method_label, const std::string& dir,
-                           const std::string& device, std::vector<std::pair<std::string, double>> device_settings,
-                           std::time_t now) {
+namespace {
+
+/// Creates `dir` when missing; the unique path of the run's file in it.
+std::string recording_path_in(const std::string& dir, const std::string& pathway_name, const std::string& method_label,
+                              std::time_t now) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the recordings folder: " + ec.message());
-  path_ = unique_recording_path(dir, play_recording_name(now, config.pathway.name, method_label));
+  return unique_recording_path(dir, play_recording_name(now, pathway_name, method_label));
+}
+
+}  // namespace
+
+PlayRecorder::PlayRecorder(const SessionConfig& config, const std::string& method_label, const std::string& dir,
+                           const std::string& device, std::vector<std::pair<std::string, double>> device_settings,
+                           std::time_t now)
+    : PlayRecorder(config, recording_path_in(dir, config.pathway.name, method_label, now), device,
+                   std::move(device_settings)) {}
+
+PlayRecorder::PlayRecorder(const SessionConfig& config, std::string path, const std::string& device,
+                           std::vector<std::pair<std::string, double>> device_settings)
+    : path_(std::move(path)) {
+  // Never over another run's file, finished or cut off.
+  std::error_code ec;
+  if (fs::exists(path_, ec) || fs::exists(path_ + ".partial", ec))
+    throw InputError(path_ + ": a recording is already there");
   RecordingOptions ro;
   ro.path = path_;
   ro.header.device = device;

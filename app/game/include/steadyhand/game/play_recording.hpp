@@ -44,6 +44,11 @@ class PlayRecorder {
   PlayRecorder(const SessionConfig& config, const std::string& method_label, const std::string& dir,
                const std::string& device, std::vector<std::pair<std::string, double>> device_settings,
                std::time_t now = std::time(nullptr));
+  /// Starts the recording at exactly `path` (its parent folder must exist; the experiment names
+  /// its runs' files). InputError when the file (or its .partial) is already there or cannot be
+  /// created.
+  PlayRecorder(const SessionConfig& config, std::string path, const std::string& device,
+               std::vector<std::pair<std::string, double>> device_settings);
   ~PlayRecorder();
   PlayRecorder(const PlayRecorder&) = delete;
   PlayRecorder& operator=(const PlayRecorder&) = delete;

@@ -1,0 +1,255 @@
+#include "run_controller.hpp"
+
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/game/play_stepped.hpp"
+#include "steadyhand/game/play_text.hpp"
+
+#include <SDL.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace sh {
+
+ViewFrame view_of(const render::Camera& c) {
+  ViewFrame v;
+  v.forward = (c.centre - c.eye).normalized();
+  v.right = v.forward.cross(c.up).normalized();
+  v.up = v.right.cross(v.forward);
+  return v;
+}
+
+std::unique_ptr<Buzzer> open_buzzer(const GameSettings& g, const char* prefix) {
+  BuzzerSettings bs;
+  bs.enabled = g.audio_enabled;
+  bs.volume = g.audio_volume;
+  std::unique_ptr<Buzzer> buzzer = Buzzer::open(bs);
+  if (buzzer->available())
+    std::printf("%s: sound: %s\n", prefix, buzzer->driver().c_str());
+  else if (g.audio_enabled)
+    std::printf("%s: no sound: %s\n", prefix, buzzer->why().c_str());
+  return buzzer;
+}
+
+render::RendererOptions renderer_options(const GameSettings& g, const render::Window& win) {
+  render::RendererOptions ro;
+  // Auto (0): 4× MSAA on a GPU; none on Mesa's software rasterisers, where 4× MSAA costs about 2.5×
+  // the frame time (bench-render) and the display rate matters more.
+  const std::string gl = win.description();
+  const bool software = gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos;
+  ro.samples = g.samples > 0 ? g.samples : (software ? 1 : 4);
+  return ro;
+}
+
+/// One run. The members are declared so that destruction stops the haptic thread first, before
+/// the recorder, the sink and the device it uses go.
+struct RunController::Run {
+  SessionConfig cfg;
+  std::string device_name;
+  std::string method_label;          // the method's name, or "blind"
+  std::unique_ptr<Session> session;  // ours until the haptic thread takes it at begin()
+  std::unique_ptr<Device> device;
+  InteractiveDevice* interactive = nullptr;
+  DeviceCapabilities caps;
+  std::unique_ptr<HapticTick> stepped;  // stepped mode: the tick the main thread runs
+  std::unique_ptr<RecordQueueSink> sink;
+  std::unique_ptr<PlayRecorder> recorder;
+  std::unique_ptr<HapticThread> haptic;
+
+  /// The session while no thread steps it.
+  const Session& session_view() const { return haptic ? haptic->session() : *session; }
+};
+
+RunController::RunController(const GameSettings& g, int ticks_per_frame, std::string prefix)
+    : g_(g), ticks_per_frame_(ticks_per_frame), prefix_(std::move(prefix)) {}
+
+RunController::~RunController() = default;
+
+void RunController::reset() noexcept { run_.reset(); }
+
+std::string RunController::prepare(const std::string& device, const std::string& method_label,
+                                   const std::function<SessionConfig()>& config,
+                                   const std::function<DeviceOptions(const SessionConfig&)>& options) {
+  run_.reset();
+  auto r = std::make_unique<Run>();
+  r->device_name = device;
+  r->method_label = method_label;
+  try {
+    r->cfg = config();
+    r->cfg.input = find_device(r->device_name).input;
+    r->session = std::make_unique<Session>(r->cfg);
+    DeviceOptions d = options(r->cfg);
+    d.session = r->session.get();
+    // The W5D connects and homes in its constructor (seconds): say so before the window stalls.
+    if (r->device_name == "w5d") {
+      std::printf("%s: w5d: connecting and homing...\n", prefix_.c_str());
+      std::fflush(stdout);
+    }
+    r->device = make_device(r->device_name, d);
+  } catch (const std::exception& e) {
+    // "--device NAME: why" from the factory: in the window the device is named once.
+    std::string why = e.what();
+    const std::string prefix = "--device " + r->device_name + ": ";
+    if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+    return r->device_name + ": " + why;
+  }
+  r->interactive = dynamic_cast<InteractiveDevice*>(r->device.get());
+  r->caps = r->device->capabilities();
+  run_ = std::move(r);
+  return "";
+}
+
+std::string RunController::begin(int number, const RunRecording* recording, render::Scene& scene, int width,
+                                 int height) {
+  if (!run_) return "no run to begin";
+  try {
+    if (recording) start_recording(number, *recording);
+    if (ticks_per_frame_ > 0)
+      run_->stepped = std::make_unique<HapticTick>(*run_->session, *run_->device);
+    else
+      start_haptic_thread(scene, width, height);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  stepping_ = true;
+  return "";
+}
+
+void RunController::start_recording(int number, const RunRecording& rec) {
+  Run& r = *run_;
+  if (rec.path.empty())
+    r.recorder = std::make_unique<PlayRecorder>(r.cfg, r.method_label, rec.dir, rec.device_label, rec.device_settings);
+  else
+    r.recorder = std::make_unique<PlayRecorder>(r.cfg, rec.path, rec.device_label, rec.device_settings);
+  std::printf("%s: run %d: %s, recording to %s\n", prefix_.c_str(), number, r.device_name.c_str(),
+              r.recorder->path().c_str());
+}
+
+void RunController::start_haptic_thread(render::Scene& scene, int width, int height) {
+  HapticSettings hs;
+  hs.spin_ns = std::llround(g_.haptic_spin_us * 1e3);
+  hs.fifo = g_.haptic_fifo;
+  hs.fifo_priority = g_.haptic_priority;
+  hs.lock_memory = g_.haptic_lock_memory;
+  if (run_->recorder) {
+    run_->sink = std::make_unique<RecordQueueSink>();
+    hs.sink = run_->sink.get();
+  }
+  // The frame until the thread's first snapshot: the session as it starts.
+  scene = render::scene_from(*run_->session, run_->session->last(), {}, width, height);
+  rate_t_ = RunClock::now();
+  rate_tick_ = 0;
+  rate_hz_ = std::numeric_limits<double>::quiet_NaN();
+  run_->haptic = std::make_unique<HapticThread>(std::move(run_->session), *run_->device, hs);
+  const RealtimeStatus rt = run_->haptic->start();
+  if (!printed_rt_) std::printf("%s: haptic thread: %s\n", prefix_.c_str(), rt.describe().c_str());
+  printed_rt_ = true;
+}
+
+void RunController::post(CommandKind kind) {
+  if (run_ && run_->haptic)
+    run_->haptic->post(kind == CommandKind::Pause ? HapticCommand::pause() : HapticCommand::resume());
+  else
+    pending_.kind = kind;
+}
+
+ClosedRecording RunController::end(int number) {
+  stepping_ = false;
+  if (!run_) return {};
+  if (run_->haptic) stop_haptic_thread(number);
+  if (run_->recorder) return close_recording();
+  return {};
+}
+
+void RunController::stop_haptic_thread(int number) {
+  run_->haptic->stop();
+  const LoopCounters& c = run_->haptic->timing().counters;
+  total_missed_ += c.missed_deadlines;
+  total_ticks_ += c.ticks;
+  std::printf("%s: run %d: %llu haptic ticks, missed deadlines %llu (%.4f %%), overruns %llu\n", prefix_.c_str(),
+              number, static_cast<unsigned long long>(c.ticks), static_cast<unsigned long long>(c.missed_deadlines),
+              run_->haptic->timing().missed_percent(), static_cast<unsigned long long>(c.overruns));
+}
+
+ClosedRecording RunController::close_recording() {
+  ClosedRecording closed;
+  closed.closed = true;
+  try {
+    // The lead adds the RunSummary footer here (replay format v2).
+    closed.summary = run_->recorder->close(run_->sink.get());
+    std::printf("%s: %s\n", prefix_.c_str(), closed.summary.describe().c_str());
+  } catch (const InputError& e) {
+    closed.error = e.what();
+  }
+  run_->recorder.reset();
+  return closed;
+}
+
+bool RunController::threaded() const noexcept { return stepping_ && run_ && run_->haptic; }
+
+Touch RunController::thread_frame(render::Scene& scene, render::HudContext hc, RunClock::time_point now, int width,
+                                  int height, bool* finished) {
+  const HapticSnapshot& snap = run_->haptic->snapshot();
+  if (const double span = std::chrono::duration<double>(now - rate_t_).count(); span >= 0.5 && snap.valid) {
+    rate_hz_ = double(snap.tick - std::min(rate_tick_, snap.tick)) / span;
+    rate_t_ = now;
+    rate_tick_ = snap.tick;
+  }
+  if (run_->recorder) run_->recorder->drain(*run_->sink);
+  Touch touch;
+  *finished = false;
+  if (snap.valid) {
+    hc.haptic_rate_hz = rate_hz_;
+    // A device without actuators renders nothing: the constraint's wrench acts on the simulated
+    // handle inside the step, and that is what the gauges show.
+    const HapticSnapshot* shown = &snap;
+    if (run_->caps.actuated_dof == 0) {
+      *handle_snap_ = snap;
+      handle_snap_->rendered_wrench = snap.constraint_wrench;
+      shown = handle_snap_.get();
+    }
+    scene = render::scene_from(*shown, run_->cfg, hc, width, height);
+    scene.hud.push_back({"missed", missed_deadlines_text(snap.timing.missed_deadlines)});
+    touch = {snap.contact.contact, snap.contact.penetration};
+    *finished = snap.phase == Phase::Completed || snap.phase == Phase::TimedOut;
+  }
+  if (!run_->haptic->running()) *finished = true;
+  return touch;
+}
+
+bool RunController::step_frame() {
+  if (!stepping_ || !run_ || !run_->session) return false;
+  Run& r = *run_;
+  run_stepped_frame(*r.stepped, ticks_per_frame_, pending_, [&r](const HapticTickRecord& rec) {
+    if (r.recorder) r.recorder->push_waiting(rec.replay);
+  });
+  return r.session->finished();
+}
+
+const Session& RunController::session() const { return run_->session_view(); }
+const SessionConfig& RunController::config() const { return run_->cfg; }
+const std::string& RunController::device_name() const { return run_->device_name; }
+InteractiveDevice* RunController::interactive() const noexcept { return run_ ? run_->interactive : nullptr; }
+
+RunOutcome RunController::outcome() {
+  RunOutcome o;
+  const Session& s = run_->session_view();
+  o.phase = s.phase();
+  o.ticks = s.ticks();
+  o.metrics = s.metrics();
+  WatchdogStatus w;
+  if (run_->haptic) {
+    const LoopTiming& t = run_->haptic->timing();
+    o.counters = t.counters;
+    o.lateness_p99_us = t.lateness.quantile_ns(0.99) * 1e-3;
+    o.lateness_max_us = static_cast<double>(t.counters.max_lateness_ns) * 1e-3;
+    w = run_->haptic->snapshot().watchdog;
+  } else if (run_->stepped) {
+    w = run_->stepped->watchdog().status();
+  }
+  o.device_fault_ticks = w.device_faults;
+  o.watchdog_message = w.message;
+  return o;
+}
+
+}  // namespace sh

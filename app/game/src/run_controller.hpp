@@ -1,0 +1,147 @@
+#pragma once
+// The window's run machinery, shared by the game (PlayLoop) and the experiment (ExperimentWindow):
+// one run at a time — its session, its device (make_device), its recording, and the HapticThread
+// that owns the session and steps it at 1 kHz against the device, or, in stepped mode
+// (ticks per frame > 0), the thread's own tick (HapticTick, untimed) run by the main thread N times
+// a frame so frames are reproducible. The window drives it: prepare, begin, one frame's scene at a
+// time, pause/resume, end.
+#include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/devices/haptic/haptic_thread.hpp"
+#include "steadyhand/devices/haptic/record_queue_sink.hpp"
+#include "steadyhand/devices/interactive_device.hpp"
+#include "steadyhand/game/buzzer.hpp"
+#include "steadyhand/game/game_settings.hpp"
+#include "steadyhand/game/play_recording.hpp"
+#include "steadyhand/game/scene_from.hpp"
+#include "steadyhand/render/renderer.hpp"
+#include "steadyhand/render/window.hpp"
+
+#include <chrono>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sh {
+
+using RunClock = std::chrono::steady_clock;
+
+/// The camera's frame as the interactive devices map screen directions through it.
+ViewFrame view_of(const render::Camera& c);
+
+/// The sound. No audio device is not an error: says why, as "<prefix>: no sound: …".
+std::unique_ptr<Buzzer> open_buzzer(const GameSettings& g, const char* prefix);
+
+/// The renderer's options for this window: the settings' MSAA, or auto (4× on a GPU, none on
+/// Mesa's software rasterisers).
+render::RendererOptions renderer_options(const GameSettings& g, const render::Window& win);
+
+/// What the frame shows of the ring on the wire, for the buzz.
+struct Touch {
+  bool contact = false;         // the ring touches the wire this frame
+  double penetration_mm = 0.0;  // how deep, for the buzz's loudness
+};
+
+/// Where a run is recorded.
+struct RunRecording {
+  std::string dir;           ///< a folder: the game's name (time, pathway, method label) in it, made unique
+  std::string path;          ///< or, when not empty, this exact file (its parent folder exists)
+  std::string device_label;  ///< the header's device
+  std::vector<std::pair<std::string, double>> device_settings;  ///< the header's device settings
+};
+
+/// A run's closed recording, as end() leaves it.
+struct ClosedRecording {
+  bool closed = false;  ///< there was a recording to close
+  RecordingSummary summary;
+  std::string error;  ///< the I/O error that stopped it; "" when it closed
+};
+
+/// What a run came to, read after end().
+struct RunOutcome {
+  Phase phase = Phase::Waiting;
+  std::uint64_t ticks = 0;  ///< session ticks
+  Metrics metrics;
+  LoopCounters counters;  ///< the haptic thread's (zero in stepped mode)
+  double lateness_p99_us = 0.0, lateness_max_us = 0.0;
+  std::uint64_t device_fault_ticks = 0;  ///< ticks on which the device reported a fault
+  std::string watchdog_message;          ///< the watchdog's last fault, "" for none
+};
+
+class RunController {
+ public:
+  /// `ticks_per_frame` > 0: stepped mode. `prefix` starts every line printed ("play").
+  RunController(const GameSettings& g, int ticks_per_frame, std::string prefix);
+  ~RunController();
+  RunController(const RunController&) = delete;
+  RunController& operator=(const RunController&) = delete;
+
+  /// Drops the current run (end() it first), then builds the next one's session from `config()` (its input set to
+  /// the device's) and its device from `options(config)` (the session filled in). Returns "" or
+  /// the one line saying why it could not ("<device>: why"); then there is no run.
+  std::string prepare(const std::string& device, const std::string& method_label,
+                      const std::function<SessionConfig()>& config,
+                      const std::function<DeviceOptions(const SessionConfig&)>& options);
+  /// Starts run `number`: its recording (when `recording` is given), then the haptic thread (or
+  /// the stepped mode's tick). `scene` is set to the session as it starts (the frame until the
+  /// thread's first snapshot). Returns "" or why it could not start.
+  std::string begin(int number, const RunRecording* recording, render::Scene& scene, int width, int height);
+  /// A pause or resume: to the haptic thread, or with the next stepped tick.
+  void post(CommandKind kind);
+  /// Stops the run's stepping (the haptic thread) and closes its recording.
+  /// The ticks and missed deadlines are printed as run `number`'s.
+  ClosedRecording end(int number);
+
+  /// Drops the run (end() it first).
+  void reset() noexcept;
+  bool has_run() const noexcept { return run_ != nullptr; }
+  /// The run's session is being stepped (begun and not ended).
+  bool stepping() const noexcept { return stepping_; }
+  /// The run is stepped by the haptic thread.
+  bool threaded() const noexcept;
+  /// The haptic thread's frame: `scene` from its latest snapshot (kept as it is until the first),
+  /// the haptic rate measured, the records drained into the recording. `*finished` is set when the
+  /// session finished or the thread stopped.
+  Touch thread_frame(render::Scene& scene, render::HudContext hc, RunClock::time_point now, int width, int height,
+                     bool* finished);
+  /// Stepped mode: this frame's ticks, on this thread, each recorded as the haptic thread's would
+  /// be. True when the session has finished.
+  bool step_frame();
+
+  /// The run's session (its state when no thread steps it). Needs has_run().
+  const Session& session() const;
+  const SessionConfig& config() const;
+  const std::string& device_name() const;
+  InteractiveDevice* interactive() const noexcept;
+  /// The current run's outcome (after end()). Needs has_run().
+  RunOutcome outcome();
+
+  /// Over every run: haptic ticks and missed deadlines.
+  std::uint64_t total_ticks() const noexcept { return total_ticks_; }
+  std::uint64_t total_missed() const noexcept { return total_missed_; }
+
+ private:
+  struct Run;
+  void start_recording(int number, const RunRecording& rec);
+  void start_haptic_thread(render::Scene& scene, int width, int height);
+  void stop_haptic_thread(int number);
+  ClosedRecording close_recording();
+
+  const GameSettings& g_;
+  const int ticks_per_frame_;
+  const std::string prefix_;
+  std::unique_ptr<Run> run_;
+  bool stepping_ = false;  // the run's session is being stepped
+  Command pending_;        // stepped mode: applied with the next tick
+  bool printed_rt_ = false;
+  std::uint64_t total_missed_ = 0, total_ticks_ = 0;
+  // The haptic rate over the last ~0.5 s, from the snapshot's tick counts.
+  RunClock::time_point rate_t_ = RunClock::now();
+  std::uint64_t rate_tick_ = 0;
+  double rate_hz_ = std::numeric_limits<double>::quiet_NaN();
+  std::unique_ptr<HapticSnapshot> handle_snap_ = std::make_unique<HapticSnapshot>();  // ~25 kB: not on the stack
+};
+
+}  // namespace sh
