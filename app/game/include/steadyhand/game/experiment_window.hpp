@@ -1,0 +1,110 @@
+#pragma once
+/// The experiment's window: the participant's screen and the operator's keys. A blocking API that
+/// the experiment runner drives, one call per screen (instructions, "next: run 7 of 30", a break)
+/// and one per run.
+///
+/// The operator's keys (also on the help overlay, H / F1):
+///   Space     the participant: continue from a screen that waits
+///   P         pause / resume the run (the wrench is zeroed while paused)
+///   A         abort the current run
+///   S         skip the break
+///   Q / Esc   quit the session
+/// Abort, skip and quit each ask on screen first ("Abort this run?  Y / N"): Y confirms, N or Esc
+/// cancels. While a question is asked the run is paused (the pause command zeroes the wrench);
+/// it resumes on cancel. The flow is experiment_flow.hpp's state machine.
+#include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/devices/haptic/loop_timing.hpp"
+#include "steadyhand/engine/metrics.hpp"
+#include "steadyhand/engine/session.hpp"
+#include "steadyhand/game/game_settings.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sh {
+
+/// A screen: a title and its lines (instructions, "next: run 7 of 30 · pathway 3", a break).
+struct ScreenText {
+  std::string title;
+  std::vector<std::string> lines;
+};
+
+/// How a screen ended. Continue: the participant pressed Space, or the countdown ran out;
+/// Skipped: the operator skipped a break (confirmed); Quit: the operator quit (confirmed) or the
+/// window was closed.
+enum class ScreenEnd : std::uint8_t { Continue, Skipped, Quit };
+
+/// One run as the runner asks for it.
+struct WindowRun {
+  SessionConfig config;  ///< the run's session (pathway, method, seed, time-out in config.rules.timeout_s)
+  std::string device;    ///< a device registry name (device_factory.hpp)
+  /// As the game builds them (seed, participant, w5d address, mappings); the window fills in the
+  /// session and the view (its camera).
+  DeviceOptions device_options;
+  std::string recording_path;          ///< the exact file to write ("" = do not record); its parent folder exists
+  std::string recording_device_label;  ///< the header's device
+  std::vector<std::pair<std::string, double>> device_settings;  ///< the header's device settings
+  /// e.g. "run 7 of 30 · pathway 3", the HUD's title during the countdown and the run (followed by
+  /// the method when not blind)
+  std::string hud_title;
+  bool blind = true;         ///< hide the method everywhere on screen
+  double countdown_s = 3.0;  ///< s before the run begins
+};
+
+/// How a run ended. Aborted: by the operator (confirmed); Quit: the operator quit (confirmed)
+/// or closed the window mid-run; Failed: the device or the recording could not start (message).
+enum class RunEnd : std::uint8_t { Finished, TimedOut, Aborted, Quit, Failed };
+const char* run_end_name(RunEnd e) noexcept;
+
+struct WindowRunResult {
+  RunEnd end = RunEnd::Failed;
+  std::string message;  ///< Failed: why; a recording that failed on close: why; else ""
+  // From the run's session at its end.
+  Phase phase = Phase::Waiting;
+  std::uint64_t ticks = 0;
+  Metrics metrics;
+  // From the haptic thread's LoopTiming (zero in stepped mode).
+  LoopCounters counters;
+  double lateness_p99_us = 0, lateness_max_us = 0;
+  /// The device reported a fault (lost, timed out, refused…) on at least one tick of the run.
+  bool device_lost = false;
+  std::uint64_t device_fault_ticks = 0;  ///< how many ticks
+  std::string device_fault;              ///< the watchdog's last fault in words; "" for none
+  std::string recording;                 ///< the file written, or ""
+};
+
+class ExperimentWindow {
+ public:
+  /// Opens the window (std::runtime_error without a display or a GL 3.3 context).
+  /// `ticks_per_frame` > 0: stepped mode as `play --ticks-per-frame` (no haptic thread; every
+  /// countdown advances 1 ms a tick, so frames are reproducible). `screenshot_between_runs`: write
+  /// the last frame of every show() there as a PNG (the last one wins); "" for none.
+  explicit ExperimentWindow(const GameSettings& settings, int ticks_per_frame = 0,
+                            std::string screenshot_between_runs = "");
+  ~ExperimentWindow();
+  ExperimentWindow(const ExperimentWindow&) = delete;
+  ExperimentWindow& operator=(const ExperimentWindow&) = delete;
+
+  /// Shows a screen until it ends. countdown_s > 0: a countdown is shown on it and it ends with
+  /// Continue when that runs out; `skippable`: the operator's skip key ends it early (with
+  /// confirmation) → Skipped. countdown_s == 0: waits for Space → Continue.
+  ScreenEnd show(const ScreenText& screen, double countdown_s = 0.0, bool skippable = false);
+  /// One run: the countdown, then the session on the 1 kHz haptic thread (or stepped), drawn with
+  /// a HUD titled hud_title (the method hidden when blind), until it finishes, times out, or the
+  /// operator aborts or quits. Records to recording_path. Returns what happened.
+  WindowRunResult run(const WindowRun& r);
+
+  /// Tests: called at the start of every frame of show() and run() with the frame's index in
+  /// that call (0, 1, …), e.g. to push key events (SDL_PushEvent).
+  void set_frame_hook(std::function<void(long frame)> hook);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sh

@@ -1,0 +1,328 @@
+// The experiment's window: every call (a screen, a run) is a loop of frames — the test hook, the
+// events (operator keys to the ExperimentFlow, the rest to the interactive device of a live run),
+// the countdown, the scene, the buzz, the drawing — until the flow has ended. The run machinery
+// (session, device, recording, haptic thread or stepped mode) is the game's RunController.
+#include "steadyhand/game/experiment_window.hpp"
+
+#include "run_controller.hpp"
+#include "steadyhand/game/buzz_synth.hpp"
+#include "steadyhand/game/experiment_flow.hpp"
+#include "steadyhand/game/play_text.hpp"
+#include "steadyhand/render/image.hpp"
+
+#include <SDL.h>
+
+#include <algorithm>
+#include <cstdio>
+
+namespace sh {
+
+const char* run_end_name(RunEnd e) noexcept {
+  switch (e) {
+    case RunEnd::Finished:
+      return "finished";
+    case RunEnd::TimedOut:
+      return "timed-out";
+    case RunEnd::Aborted:
+      return "aborted";
+    case RunEnd::Quit:
+      return "quit";
+    case RunEnd::Failed:
+      return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+/// The word under the title: "GET READY" in the countdown, "PAUSED" while paused or asked.
+std::string experiment_status(const ExperimentFlow& f) {
+  if (f.state() == ExperimentState::Countdown) return "GET READY";
+  if (f.state() == ExperimentState::Paused || (f.begun() && !f.question().empty())) return "PAUSED";
+  return "";
+}
+
+/// The panels over a frame: the question being asked, else the keys (help), else the screen's own.
+void add_flow_panels(render::Scene& scene, const ExperimentFlow& f) {
+  if (const std::string q = f.question(); !q.empty()) {
+    scene.overlay_title = q;
+    scene.overlay = {"Y: yes          N / Esc: no"};
+    scene.banner.clear();
+  } else if (f.help_visible()) {
+    scene.overlay_title = "Keys";
+    scene.overlay = operator_help_lines();
+    scene.banner.clear();
+  }
+}
+
+/// The floor under the default camera, and nothing on it (the ring, at zero size, behind the camera
+/// with its drop line).
+render::Scene empty_floor() {
+  render::Scene s;
+  s.ring_inner_radius_mm = 0.0;
+  s.ring_tube_radius_mm = 0.0;
+  s.ring.p = s.camera.eye - 1000.0 * (s.camera.centre - s.camera.eye).normalized();
+  s.show_target = false;
+  s.show_end_markers = false;
+  const double rect[4] = {-300.0, -250.0, 500.0, 300.0};
+  std::copy(rect, rect + 4, s.floor_rect);
+  return s;
+}
+
+ScreenEnd screen_end(ExperimentOutcome o) {
+  if (o == ExperimentOutcome::Skipped) return ScreenEnd::Skipped;
+  if (o == ExperimentOutcome::Quit) return ScreenEnd::Quit;
+  return ScreenEnd::Continue;
+}
+
+}  // namespace
+
+struct ExperimentWindow::Impl {
+  Impl(const GameSettings& settings, int ticks_per_frame, std::string screenshot);
+
+  ScreenEnd show(const ScreenText& screen, double countdown_s, bool skippable);
+  WindowRunResult run(const WindowRun& r);
+
+  // One frame's parts.
+  void begin_frame(long frame);
+  void handle_events(ExperimentFlow& f);
+  void apply(ExperimentEffect e);
+  double frame_dt();
+  void update_mouse_mode(bool live);
+  Touch run_scene(ExperimentFlow& f, const WindowRun& r);
+  void present(render::Scene& scene, bool screenshot);
+
+  // A run's start and end.
+  std::string begin_run(const WindowRun& r);
+  WindowRunResult end_run(ExperimentOutcome o);
+
+  const GameSettings g_;  // the RunController keeps a reference: before it
+  const int ticks_per_frame_;
+  const std::string screenshot_;
+  render::Window win_;
+  std::unique_ptr<Buzzer> buzzer_;  // after the window, so it closes first
+  render::Renderer renderer_;
+  RunController runs_;
+  std::function<void(long)> hook_;
+  int runs_begun_ = 0;
+  int w_ = 0, h_ = 0;
+  render::Scene scene_;  // the last frame's (kept while the first snapshot is awaited)
+  RunClock::time_point last_;
+  render::Image shot_;
+  bool relative_mouse_ = false;
+};
+
+ExperimentWindow::Impl::Impl(const GameSettings& settings, int ticks_per_frame, std::string screenshot)
+    : g_(settings),
+      ticks_per_frame_(ticks_per_frame),
+      screenshot_(std::move(screenshot)),
+      win_("steadyhand experiment", g_.width, g_.height),
+      buzzer_(open_buzzer(g_, "experiment")),
+      renderer_(renderer_options(g_, win_)),
+      runs_(g_, ticks_per_frame, "experiment") {
+  std::printf("experiment: %s\n", win_.description().c_str());
+  win_.drawable_size(&w_, &h_);
+  last_ = RunClock::now();
+}
+
+ScreenEnd ExperimentWindow::Impl::show(const ScreenText& screen, double countdown_s, bool skippable) {
+  ExperimentFlow f = ExperimentFlow::screen(countdown_s, skippable);
+  // The screen's background: the last run's wire and ring, without its HUD; before the first, the
+  // floor alone.
+  render::Scene base = scene_.wire.empty() ? empty_floor() : scene_;
+  base.title.clear();
+  base.status.clear();
+  base.hud.clear();
+  base.gauges.clear();
+  base.banner.clear();
+  base.hint = "H: keys";
+  base.show_target = false;
+  base.contact = false;
+  last_ = RunClock::now();
+  for (long frame = 0;; ++frame) {
+    begin_frame(frame);
+    handle_events(f);
+    apply(f.advance(frame_dt()));
+    render::Scene s = base;
+    s.overlay_title = screen.title;
+    s.overlay = screen.lines;
+    s.overlay.emplace_back("");
+    s.overlay.push_back(countdown_s > 0 ? "The next part starts in " + countdown_banner(f.countdown_left()) + " s"
+                                        : "Press Space to continue");
+    add_flow_panels(s, f);
+    buzzer_->set_contact(false, 0.0);
+    const bool done = f.ended();
+    present(s, done && !screenshot_.empty());
+    if (done) break;
+  }
+  return screen_end(f.outcome());
+}
+
+WindowRunResult ExperimentWindow::Impl::run(const WindowRun& r) {
+  win_.drawable_size(&w_, &h_);
+  const std::string method_label = r.blind ? "blind" : std::string(method_name(r.config.method));
+  const std::string why = runs_.prepare(
+      r.device, method_label, [&r] { return r.config; },
+      [&r, this](const SessionConfig& cfg) {
+        DeviceOptions d = r.device_options;
+        d.view = view_of(render::default_camera(cfg.pathway, w_, h_));
+        return d;
+      });
+  WindowRunResult failed;
+  if (!why.empty()) {
+    failed.message = why;
+    std::printf("experiment: %s\n", why.c_str());
+    return failed;
+  }
+  ExperimentFlow f = ExperimentFlow::run(r.countdown_s);
+  last_ = RunClock::now();
+  for (long frame = 0; !f.ended(); ++frame) {
+    begin_frame(frame);
+    handle_events(f);
+    const double dt = frame_dt();
+    if (f.advance(dt) == ExperimentEffect::BeginRun) {
+      if (const std::string e = begin_run(r); !e.empty()) {
+        failed.message = e;
+        std::printf("experiment: %s\n", e.c_str());
+        runs_.end(runs_begun_);
+        runs_.reset();
+        return failed;
+      }
+    }
+    if (runs_.interactive() && f.live()) runs_.interactive()->update(dt);
+    update_mouse_mode(f.live() && runs_.device_name() == "mouse");
+    const Touch touch = run_scene(f, r);
+    // The buzz sounds while the ring touches the wire in a live run, louder the deeper.
+    const bool buzz = touch.contact && f.live();
+    buzzer_->set_contact(buzz, buzz ? buzz_intensity_from_penetration(touch.penetration_mm) : 0.0);
+    present(scene_, false);
+  }
+  update_mouse_mode(false);
+  buzzer_->set_contact(false, 0.0);
+  return end_run(f.outcome());
+}
+
+// The countdown's frames show the session as it starts; the run's, its latest state.
+Touch ExperimentWindow::Impl::run_scene(ExperimentFlow& f, const WindowRun& r) {
+  render::HudContext hc;
+  hc.blind = r.blind;
+  hc.status = experiment_status(f);
+  Touch touch;
+  if (runs_.threaded()) {
+    bool finished = false;
+    touch = runs_.thread_frame(scene_, hc, RunClock::now(), w_, h_, &finished);
+    if (finished) f.session_finished();
+  } else {
+    if (runs_.step_frame()) f.session_finished();
+    const Session& s = runs_.session();
+    scene_ = render::scene_from(s, s.last(), hc, w_, h_);
+    touch = {s.last().contact.contact, s.last().contact.penetration};
+  }
+  // The runner's title; the method after it only when the run is not blind (training runs).
+  scene_.title = r.blind ? r.hud_title : r.hud_title + "  \u00b7  " + std::string(method_name(r.config.method));
+  scene_.overlay.clear();
+  scene_.overlay_title.clear();
+  scene_.banner = f.state() == ExperimentState::Countdown ? countdown_banner(f.countdown_left()) : "";
+  add_flow_panels(scene_, f);
+  return touch;
+}
+
+std::string ExperimentWindow::Impl::begin_run(const WindowRun& r) {
+  RunRecording rec;
+  rec.path = r.recording_path;
+  rec.device_label = r.recording_device_label.empty() ? r.device : r.recording_device_label;
+  rec.device_settings = r.device_settings;
+  return runs_.begin(++runs_begun_, r.recording_path.empty() ? nullptr : &rec, scene_, w_, h_);
+}
+
+WindowRunResult ExperimentWindow::Impl::end_run(ExperimentOutcome o) {
+  WindowRunResult res;
+  const ClosedRecording closed = runs_.end(runs_begun_);
+  const RunOutcome out = runs_.outcome();
+  runs_.reset();
+  res.phase = out.phase;
+  res.ticks = out.ticks;
+  res.metrics = out.metrics;
+  res.counters = out.counters;
+  res.lateness_p99_us = out.lateness_p99_us;
+  res.lateness_max_us = out.lateness_max_us;
+  res.device_fault_ticks = out.device_fault_ticks;
+  res.device_lost = out.device_fault_ticks > 0;
+  if (res.device_lost) res.device_fault = out.watchdog_message;
+  if (closed.closed && closed.error.empty()) res.recording = closed.summary.path;
+  if (!closed.error.empty()) res.message = "recording failed: " + closed.error;
+  if (o == ExperimentOutcome::Aborted)
+    res.end = RunEnd::Aborted;
+  else if (o == ExperimentOutcome::Quit)
+    res.end = RunEnd::Quit;
+  else
+    res.end = res.phase == Phase::Completed ? RunEnd::Finished : RunEnd::TimedOut;
+  std::printf("experiment: run %d: %s after %llu ticks\n", runs_begun_, run_end_name(res.end),
+              static_cast<unsigned long long>(res.ticks));
+  return res;
+}
+
+void ExperimentWindow::Impl::begin_frame(long frame) {
+  if (hook_) hook_(frame);
+  win_.drawable_size(&w_, &h_);
+}
+
+void ExperimentWindow::Impl::handle_events(ExperimentFlow& f) {
+  const bool was_live = f.live();
+  SDL_Event ev;
+  while (SDL_PollEvent(&ev)) {
+    if (ev.type == SDL_QUIT) f.window_closed();
+    if (ev.type == SDL_KEYDOWN && !ev.key.repeat) apply(f.handle(operator_key_for(ev.key.keysym.sym)));
+    // The interactive device gets the events of a live run (arrows, PageUp/PageDown, the mouse…).
+    if (was_live && runs_.interactive()) runs_.interactive()->feed(ev);
+  }
+}
+
+void ExperimentWindow::Impl::apply(ExperimentEffect e) {
+  if (e == ExperimentEffect::Pause) runs_.post(CommandKind::Pause);
+  if (e == ExperimentEffect::Resume) runs_.post(CommandKind::Resume);
+}
+
+// Stepped mode: a frame is its ticks' time, so countdowns are reproducible; else the wall clock.
+double ExperimentWindow::Impl::frame_dt() {
+  const auto now = RunClock::now();
+  const double dt = std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  return ticks_per_frame_ > 0 ? ticks_per_frame_ * 0.001 : dt;
+}
+
+// Relative mouse mode while the mouse drives a live run.
+void ExperimentWindow::Impl::update_mouse_mode(bool live) {
+  if (live != relative_mouse_) {
+    SDL_SetRelativeMouseMode(live ? SDL_TRUE : SDL_FALSE);
+    relative_mouse_ = live;
+  }
+}
+
+// Draws the frame; `screenshot`: the back buffer, before the swap, to the PNG; then swaps.
+void ExperimentWindow::Impl::present(render::Scene& scene, bool screenshot) {
+  scene.width = w_;
+  scene.height = h_;
+  renderer_.draw(scene);
+  if (screenshot) {
+    renderer_.read_pixels(w_, h_, shot_);
+    render::write_png(screenshot_, shot_);
+  }
+  win_.swap();
+}
+
+ExperimentWindow::ExperimentWindow(const GameSettings& settings, int ticks_per_frame,
+                                   std::string screenshot_between_runs)
+    : impl_(std::make_unique<Impl>(settings, ticks_per_frame, std::move(screenshot_between_runs))) {}
+
+ExperimentWindow::~ExperimentWindow() = default;
+
+ScreenEnd ExperimentWindow::show(const ScreenText& screen, double countdown_s, bool skippable) {
+  return impl_->show(screen, countdown_s, skippable);
+}
+
+WindowRunResult ExperimentWindow::run(const WindowRun& r) { return impl_->run(r); }
+
+void ExperimentWindow::set_frame_hook(std::function<void(long frame)> hook) { impl_->hook_ = std::move(hook); }
+
+}  // namespace sh

@@ -1,0 +1,201 @@
+// The experiment's window with the scripted participant in stepped mode (deterministic frames):
+// screens, runs, the operator's keys pushed as SDL events by the frame hook, the recordings, the
+// screenshot between runs. Needs a display: CTest runs these under xvfb-run
+// (game.experiment_window_xvfb); elsewhere they skip, unless STEADYHAND_REQUIRE_DISPLAY is set.
+#include "steadyhand/engine/session_options.hpp"
+#include "steadyhand/game/experiment_window.hpp"
+#include "steadyhand/render/image.hpp"
+#include "steadyhand/render/window.hpp"
+#include "steadyhand/replays/driver.hpp"
+#include "steadyhand/replays/reader.hpp"
+
+#include <SDL.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace sh {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string out_dir() {
+  const fs::path d = fs::temp_directory_path() / "sh-experiment-window";
+  fs::create_directories(d);
+  return d.string();
+}
+
+/// Skips without a display, unless the test must have one (under xvfb-run).
+bool no_display() {
+  std::string why;
+  if (render::display_available(&why)) return false;
+  if (std::getenv("STEADYHAND_REQUIRE_DISPLAY")) ADD_FAILURE() << "no display: " << why;
+  return true;
+}
+
+GameSettings small_window() {
+  GameSettings g;
+  g.width = 640;
+  g.height = 360;
+  g.samples = 1;
+  g.audio_enabled = false;
+  return g;
+}
+
+WindowRun scripted_run(int k, const std::string& recording) {
+  SessionOptions so;
+  so.pathway = "3";
+  so.method = "DFC6";
+  so.seed = 11;
+  WindowRun r;
+  r.config = so.build();
+  r.config.rules.timeout_s = 1.0;
+  r.device = "scripted";
+  r.device_options.seed = 11 + static_cast<std::uint64_t>(k);
+  r.device_options.participant = 2;
+  r.recording_path = recording;
+  r.recording_device_label = "scripted";
+  r.device_settings = {{"participant", 2.0}};
+  r.hud_title = "run " + std::to_string(k) + " of 30  \u00b7  pathway 3";
+  r.countdown_s = 0.2;
+  return r;
+}
+
+void press(SDL_Keycode key) {
+  SDL_Event ev{};
+  ev.type = SDL_KEYDOWN;
+  ev.key.keysym.sym = key;
+  ev.key.repeat = 0;
+  SDL_PushEvent(&ev);
+}
+
+/// A hook that presses keys at given frames.
+std::function<void(long)> keys_at(std::map<long, SDL_Keycode> keys) {
+  return [keys = std::move(keys)](long frame) {
+    if (const auto it = keys.find(frame); it != keys.end()) press(it->second);
+  };
+}
+
+// The must-show: the window experiment reaches run 2 with the scripted device, with a
+// screenshot of the participant's screen between runs.
+TEST(ExperimentWindowUnderXvfb, AScreenThenTwoRunsRecordedWithAScreenshotBetween) {
+  if (no_display()) GTEST_SKIP() << "no display";
+  const std::string dir = out_dir();
+  const std::string shot = dir + "/between-runs.png";
+  const std::string rec1 = dir + "/run-01.shreplay", rec2 = dir + "/run-02.shreplay";
+  for (const std::string& f : {shot, rec1, rec2, dir + "/instructions.png"}) fs::remove(f);
+  ExperimentWindow w(small_window(), 50, shot);
+
+  w.set_frame_hook(keys_at({{3, SDLK_SPACE}}));
+  EXPECT_EQ(w.show({"Instructions", {"Move the ring along the wire.", "Avoid contact between the ring and the wire."}}),
+            ScreenEnd::Continue);
+  fs::copy_file(shot, dir + "/instructions.png", fs::copy_options::overwrite_existing);
+
+  w.set_frame_hook(nullptr);
+  const WindowRunResult a = w.run(scripted_run(1, rec1));
+  EXPECT_TRUE(a.end == RunEnd::Finished || a.end == RunEnd::TimedOut) << run_end_name(a.end) << " " << a.message;
+  EXPECT_EQ(a.recording, rec1);
+  EXPECT_GT(a.ticks, 0u);
+  EXPECT_FALSE(a.device_lost);
+  const ReplayOutcome ra = replay_session(read_file_bytes(rec1), rec1);
+  EXPECT_EQ(ra.ticks, a.ticks);
+  EXPECT_EQ(ra.mismatches, 0u);
+
+  // The break between the runs: its countdown runs out (10 frames of 50 ticks).
+  EXPECT_EQ(
+      w.show({"Next: run 2 of 30  \u00b7  pathway 3", {"Take a short break.", "The method stays hidden."}}, 0.5, true),
+      ScreenEnd::Continue);
+  const render::Image img = render::read_png(shot);
+  EXPECT_EQ(img.width, 640);
+  EXPECT_EQ(img.height, 360);
+
+  const WindowRunResult b = w.run(scripted_run(2, rec2));
+  EXPECT_TRUE(b.end == RunEnd::Finished || b.end == RunEnd::TimedOut) << run_end_name(b.end);
+  EXPECT_EQ(b.recording, rec2);
+  EXPECT_EQ(b.counters.ticks, 0u);  // stepped mode: no haptic thread
+}
+
+TEST(ExperimentWindowUnderXvfb, AbortingARunAsksAndKeepsItsRecording) {
+  if (no_display()) GTEST_SKIP() << "no display";
+  const std::string rec = out_dir() + "/aborted.shreplay";
+  fs::remove(rec);
+  ExperimentWindow w(small_window(), 50);
+  // The countdown takes 4 frames; A at frame 8, Y at frame 10: the run stopped at 200 ms of it.
+  w.set_frame_hook(keys_at({{8, SDLK_a}, {10, SDLK_y}}));
+  const WindowRunResult r = w.run(scripted_run(1, rec));
+  EXPECT_EQ(r.end, RunEnd::Aborted);
+  EXPECT_EQ(r.recording, rec);
+  EXPECT_TRUE(fs::exists(rec));
+  EXPECT_GT(r.ticks, 0u);
+  EXPECT_LT(r.ticks, 1000u);
+  EXPECT_EQ(replay_session(read_file_bytes(rec), rec).mismatches, 0u);
+}
+
+TEST(ExperimentWindowUnderXvfb, ACancelledAbortAndAQuitDuringItLeaveTheRunToFinish) {
+  if (no_display()) GTEST_SKIP() << "no display";
+  ExperimentWindow w(small_window(), 50);
+  // A asks; Q during the question is nothing; N cancels: the run goes on to its time-out.
+  w.set_frame_hook(keys_at({{6, SDLK_a}, {7, SDLK_q}, {9, SDLK_n}}));
+  const WindowRunResult r = w.run(scripted_run(1, ""));
+  EXPECT_TRUE(r.end == RunEnd::Finished || r.end == RunEnd::TimedOut) << run_end_name(r.end);
+  EXPECT_EQ(r.recording, "");
+}
+
+TEST(ExperimentWindowUnderXvfb, TheOperatorSkipsABreakAndQuitsAScreen) {
+  if (no_display()) GTEST_SKIP() << "no display";
+  ExperimentWindow w(small_window(), 50);
+  w.set_frame_hook(keys_at({{1, SDLK_s}, {3, SDLK_y}}));
+  EXPECT_EQ(w.show({"Break", {"Rest your hand."}}, 60.0, true), ScreenEnd::Skipped);
+  w.set_frame_hook(keys_at({{1, SDLK_ESCAPE}, {2, SDLK_y}}));
+  EXPECT_EQ(w.show({"Instructions", {"..."}}), ScreenEnd::Quit);
+  w.set_frame_hook(keys_at({{1, SDLK_q}, {2, SDLK_y}}));
+  EXPECT_EQ(w.run(scripted_run(1, "")).end, RunEnd::Quit);
+}
+
+// The real architecture: the run on the 1 kHz haptic thread; its timing comes back with the result.
+TEST(ExperimentWindowUnderXvfb, AHapticThreadRunReportsItsLoopTiming) {
+  if (no_display()) GTEST_SKIP() << "no display";
+  const std::string rec = out_dir() + "/threaded.shreplay";
+  fs::remove(rec);
+  ExperimentWindow w(small_window());
+  WindowRun run = scripted_run(1, rec);
+  run.config.rules.timeout_s = 0.5;
+  run.countdown_s = 0.0;
+  const WindowRunResult r = w.run(run);
+  EXPECT_TRUE(r.end == RunEnd::Finished || r.end == RunEnd::TimedOut) << run_end_name(r.end);
+  EXPECT_GT(r.counters.ticks, 0u);
+  EXPECT_EQ(r.counters.ticks, r.ticks);
+  EXPECT_GE(r.lateness_max_us, r.lateness_p99_us);
+  const ReplayOutcome o = replay_session(read_file_bytes(rec), rec);
+  EXPECT_EQ(o.ticks, r.ticks);
+  EXPECT_EQ(o.mismatches, 0u);
+}
+
+TEST(ExperimentWindowUnderXvfb, ARecordingIsNeverWrittenOverAnotherFile) {
+  if (no_display()) GTEST_SKIP() << "no display";
+  const std::string rec = out_dir() + "/taken.shreplay";
+  std::ofstream(rec) << "a finished run";
+  ExperimentWindow w(small_window(), 50);
+  WindowRun run = scripted_run(1, rec);
+  run.countdown_s = 0.0;
+  const WindowRunResult r = w.run(run);
+  EXPECT_EQ(r.end, RunEnd::Failed);
+  EXPECT_NE(r.message.find("already there"), std::string::npos) << r.message;
+  EXPECT_EQ(read_file_bytes(rec).size(), 14u);
+}
+
+TEST(ExperimentWindowUnderXvfb, ADeviceThatCannotBeBuiltFailsTheRunWithItsReason) {
+  if (no_display()) GTEST_SKIP() << "no display";
+  ExperimentWindow w(small_window(), 50);
+  WindowRun r = scripted_run(1, "");
+  r.device = "no-such-device";
+  const WindowRunResult res = w.run(r);
+  EXPECT_EQ(res.end, RunEnd::Failed);
+  EXPECT_NE(res.message.find("no-such-device"), std::string::npos) << res.message;
+}
+
+}  // namespace
+}  // namespace sh
