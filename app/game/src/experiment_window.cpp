@@ -4,11 +4,12 @@
 // (session, device, recording, haptic thread or stepped mode) is the game's RunController.
 #include "steadyhand/game/experiment_window.hpp"
 
-#include "run_controller.hpp"
 #include "steadyhand/game/buzz_synth.hpp"
 #include "steadyhand/game/experiment_flow.hpp"
 #include "steadyhand/game/play_text.hpp"
+#include "steadyhand/game/run_controller.hpp"
 #include "steadyhand/render/image.hpp"
+#include "window_setup.hpp"
 
 #include <SDL.h>
 

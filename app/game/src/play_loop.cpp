@@ -9,13 +9,14 @@
 //
 // With --ticks-per-frame N > 0 there is no haptic thread: the main thread runs the thread's own
 // tick (HapticTick, untimed) N times a frame, so frames are reproducible (tests).
-#include "run_controller.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/game/game_flow.hpp"
 #include "steadyhand/game/input_map.hpp"
 #include "steadyhand/game/play.hpp"
 #include "steadyhand/game/play_text.hpp"
+#include "steadyhand/game/run_controller.hpp"
 #include "steadyhand/game/snapshot.hpp"
+#include "window_setup.hpp"
 
 #include <SDL.h>
 

@@ -1,10 +1,8 @@
-#include "run_controller.hpp"
+#include "steadyhand/game/run_controller.hpp"
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/game/play_stepped.hpp"
 #include "steadyhand/game/play_text.hpp"
-
-#include <SDL.h>
 
 #include <cmath>
 #include <cstdio>
@@ -17,28 +15,6 @@ ViewFrame view_of(const render::Camera& c) {
   v.right = v.forward.cross(c.up).normalized();
   v.up = v.right.cross(v.forward);
   return v;
-}
-
-std::unique_ptr<Buzzer> open_buzzer(const GameSettings& g, const char* prefix) {
-  BuzzerSettings bs;
-  bs.enabled = g.audio_enabled;
-  bs.volume = g.audio_volume;
-  std::unique_ptr<Buzzer> buzzer = Buzzer::open(bs);
-  if (buzzer->available())
-    std::printf("%s: sound: %s\n", prefix, buzzer->driver().c_str());
-  else if (g.audio_enabled)
-    std::printf("%s: no sound: %s\n", prefix, buzzer->why().c_str());
-  return buzzer;
-}
-
-render::RendererOptions renderer_options(const GameSettings& g, const render::Window& win) {
-  render::RendererOptions ro;
-  // Auto (0): 4× MSAA on a GPU; none on Mesa's software rasterisers, where 4× MSAA costs about 2.5×
-  // the frame time (bench-render) and the display rate matters more.
-  const std::string gl = win.description();
-  const bool software = gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos;
-  ro.samples = g.samples > 0 ? g.samples : (software ? 1 : 4);
-  return ro;
 }
 
 /// One run. The members are declared so that destruction stops the haptic thread first, before
@@ -55,6 +31,8 @@ struct RunController::Run {
   std::unique_ptr<RecordQueueSink> sink;
   std::unique_ptr<PlayRecorder> recorder;
   std::unique_ptr<HapticThread> haptic;
+  bool ended = false;  // end() has stopped it and taken its outcome
+  RunOutcome outcome;
 
   /// The session while no thread steps it.
   const Session& session_view() const { return haptic ? haptic->session() : *session; }
@@ -155,8 +133,10 @@ void RunController::post(CommandKind kind) {
 
 ClosedRecording RunController::end(int number) {
   stepping_ = false;
-  if (!run_) return {};
+  if (!run_ || run_->ended) return {};
+  run_->ended = true;
   if (run_->haptic) stop_haptic_thread(number);
+  take_outcome();
   if (run_->recorder) return close_recording();
   return {};
 }
@@ -175,7 +155,8 @@ ClosedRecording RunController::close_recording() {
   ClosedRecording closed;
   closed.closed = true;
   try {
-    // The lead adds the RunSummary footer here (replay format v2).
+    // The lead adds the RunSummary footer here (replay format v2): run_->outcome holds the run's
+    // timing and metrics.
     closed.summary = run_->recorder->close(run_->sink.get());
     std::printf("%s: %s\n", prefix_.c_str(), closed.summary.describe().c_str());
   } catch (const InputError& e) {
@@ -231,8 +212,9 @@ const SessionConfig& RunController::config() const { return run_->cfg; }
 const std::string& RunController::device_name() const { return run_->device_name; }
 InteractiveDevice* RunController::interactive() const noexcept { return run_ ? run_->interactive : nullptr; }
 
-RunOutcome RunController::outcome() {
-  RunOutcome o;
+// The run's state at its end: the session's, the haptic thread's timing, the watchdog's faults.
+void RunController::take_outcome() {
+  RunOutcome& o = run_->outcome;
   const Session& s = run_->session_view();
   o.phase = s.phase();
   o.ticks = s.ticks();
@@ -249,7 +231,8 @@ RunOutcome RunController::outcome() {
   }
   o.device_fault_ticks = w.device_faults;
   o.watchdog_message = w.message;
-  return o;
 }
+
+const RunOutcome& RunController::outcome() const { return run_->outcome; }
 
 }  // namespace sh

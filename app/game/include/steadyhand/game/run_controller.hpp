@@ -1,20 +1,17 @@
 #pragma once
-// The window's run machinery, shared by the game (PlayLoop) and the experiment (ExperimentWindow):
-// one run at a time — its session, its device (make_device), its recording, and the HapticThread
-// that owns the session and steps it at 1 kHz against the device, or, in stepped mode
-// (ticks per frame > 0), the thread's own tick (HapticTick, untimed) run by the main thread N times
-// a frame so frames are reproducible. The window drives it: prepare, begin, one frame's scene at a
-// time, pause/resume, end.
+/// The window's run machinery, shared by the game (PlayLoop) and the experiment (ExperimentWindow):
+/// one run at a time — its session, its device (make_device), its recording, and the HapticThread
+/// that owns the session and steps it at 1 kHz against the device, or, in stepped mode
+/// (ticks per frame > 0), the thread's own tick (HapticTick, untimed) run by the main thread N times
+/// a frame so frames are reproducible. The window drives it: prepare, begin, one frame's scene at a
+/// time, pause/resume, end. It needs no window itself.
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/devices/haptic/record_queue_sink.hpp"
 #include "steadyhand/devices/interactive_device.hpp"
-#include "steadyhand/game/buzzer.hpp"
 #include "steadyhand/game/game_settings.hpp"
 #include "steadyhand/game/play_recording.hpp"
 #include "steadyhand/game/scene_from.hpp"
-#include "steadyhand/render/renderer.hpp"
-#include "steadyhand/render/window.hpp"
 
 #include <chrono>
 #include <functional>
@@ -30,13 +27,6 @@ using RunClock = std::chrono::steady_clock;
 
 /// The camera's frame as the interactive devices map screen directions through it.
 ViewFrame view_of(const render::Camera& c);
-
-/// The sound. No audio device is not an error: says why, as "<prefix>: no sound: …".
-std::unique_ptr<Buzzer> open_buzzer(const GameSettings& g, const char* prefix);
-
-/// The renderer's options for this window: the settings' MSAA, or auto (4× on a GPU, none on
-/// Mesa's software rasterisers).
-render::RendererOptions renderer_options(const GameSettings& g, const render::Window& win);
 
 /// What the frame shows of the ring on the wire, for the buzz.
 struct Touch {
@@ -90,8 +80,9 @@ class RunController {
   std::string begin(int number, const RunRecording* recording, render::Scene& scene, int width, int height);
   /// A pause or resume: to the haptic thread, or with the next stepped tick.
   void post(CommandKind kind);
-  /// Stops the run's stepping (the haptic thread) and closes its recording.
-  /// The ticks and missed deadlines are printed as run `number`'s.
+  /// Stops the run's stepping (the haptic thread; its ticks and missed deadlines are printed as
+  /// run `number`'s and counted once), takes its outcome, and closes its recording. Again on the
+  /// same run: nothing more.
   ClosedRecording end(int number);
 
   /// Drops the run (end() it first).
@@ -115,8 +106,8 @@ class RunController {
   const SessionConfig& config() const;
   const std::string& device_name() const;
   InteractiveDevice* interactive() const noexcept;
-  /// The current run's outcome (after end()). Needs has_run().
-  RunOutcome outcome();
+  /// The current run's outcome, as end() found it. Needs has_run().
+  const RunOutcome& outcome() const;
 
   /// Over every run: haptic ticks and missed deadlines.
   std::uint64_t total_ticks() const noexcept { return total_ticks_; }
@@ -124,6 +115,7 @@ class RunController {
 
  private:
   struct Run;
+  void take_outcome();
   void start_recording(int number, const RunRecording& rec);
   void start_haptic_thread(render::Scene& scene, int width, int height);
   void stop_haptic_thread(int number);
