@@ -8,17 +8,27 @@
 
 namespace sh {
 
-RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions options)
-    : opt_(std::move(options)), file_(opt_.path, opt_.sync_chunks), ring_(opt_.ring_capacity) {
-  ReplayHeader& h = opt_.header;
-  h.config = config;
-  h.format_version = kReplayFormatVersion;
+namespace {
+
+// The options checked before anything is created on disk (a refused recording leaves no file).
+RecordingOptions checked(RecordingOptions o) {
+  const ReplayHeader& h = o.header;
   if (MaybeProblem e = run_info_error(h.run)) throw InputError("recording: " + e->message);
   if (h.ticks_per_chunk == 0 || h.ticks_per_chunk > kReplayMaxTicksPerChunk)
     throw InputError("recording: ticks per chunk must be in 1.." + std::to_string(kReplayMaxTicksPerChunk));
   if (h.keyframe_interval == 0) throw InputError("recording: the keyframe interval must be >= 1");
-  if (!(opt_.max_chunk_age_s > 0) || !(opt_.poll_interval_s > 0))
+  if (!(o.max_chunk_age_s > 0) || !(o.poll_interval_s > 0))
     throw InputError("recording: the chunk age and poll interval must be > 0");
+  return o;
+}
+
+}  // namespace
+
+RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions options)
+    : opt_(checked(std::move(options))), file_(opt_.path, opt_.sync_chunks), ring_(opt_.ring_capacity) {
+  ReplayHeader& h = opt_.header;
+  h.config = config;
+  h.format_version = kReplayFormatVersion;
   const std::string json = replay_header_json(h);
   file_.append(encode_file_header(h.program_version, static_cast<std::uint32_t>(json.size()), crc32c(json)) + json);
   bytes_written_ = file_.size();

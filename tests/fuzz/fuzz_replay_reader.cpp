@@ -1,5 +1,6 @@
 // libFuzzer entry: any bytes through the replay reader must give a header error (InputError) or a
-// valid prefix, without a crash, a sanitizer report, a hang or an unbounded allocation.
+// valid prefix, without a crash, a sanitizer report, a hang or an unbounded allocation. The same
+// bytes through read_recording_meta (header and tail only) must agree with it on the header.
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/replays/reader.hpp"
 
@@ -19,6 +20,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     if (ticks != r.tail().ticks || r.tail().valid_end > size) std::abort();
     if (!r.complete() && r.tail_message().empty()) std::abort();
+    if (r.summary() && !r.complete()) std::abort();  // a summary only with the footer after it
+    // The header parsed, so the meta reader must parse it too; a complete file's tail checks out.
+    const sh::RecordingMeta m = sh::read_recording_meta(bytes, "fuzz");
+    if (m.header.format_version != r.header().format_version) std::abort();
+    if (r.complete() && (!m.has_footer || !m.tail_problem.empty() || m.summary != r.summary())) std::abort();
+  } catch (const sh::InputError&) {
+  }
+  try {
+    (void)sh::read_recording_meta(bytes, "fuzz");
   } catch (const sh::InputError&) {
   }
   return 0;
