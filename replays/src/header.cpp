@@ -48,6 +48,120 @@ RunInfo parse_run(const Json& j) {
 
 bool is_hex(char c) noexcept { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
 
+// The "device" object: what produced the inputs and its settings.
+void parse_device(const Json& j, ReplayHeader& h) {
+  Obj dev(j, "device");
+  h.device = dev.str("kind");
+  const Json& set = dev.at("settings");
+  if (!set.is_object()) throw Bad{"device.settings: expected an object"};
+  for (auto it = set.begin(); it != set.end(); ++it) {
+    if (!it->is_number() || !std::isfinite(it->get<double>()))
+      throw Bad{"device.settings." + it.key() + ": expected a finite number"};
+    h.device_settings.emplace_back(it.key(), it->get<double>());
+  }
+  dev.done();
+}
+
+PathwaySpec parse_pathway(const Json& j) {
+  PathwaySpec c;
+  Obj p(j, "session.pathway");
+  c.name = p.str("name");
+  c.tension = p.num("tension");
+  c.segments = p.int_in("segments", 1, 100000);
+  Obj w(p.at("walk"), "session.pathway.walk");
+  c.walk.speed_mm_s = w.num("speed_mm_s");
+  c.walk.bound_mm = w.num("bound_mm");
+  c.walk.turn_rate = w.num("turn_rate");
+  c.walk.seed = w.u64("seed");
+  w.done();
+  const Json& pts = p.at("points");
+  if (!pts.is_array() || pts.size() > 10000)
+    throw Bad{"session.pathway.points: expected an array of at most 10000 points"};
+  for (const Json& q : pts) {
+    if (!q.is_array() || q.size() != 3 || !q[0].is_number() || !q[1].is_number() || !q[2].is_number())
+      throw Bad{"session.pathway.points: expected [x, y, z] numbers"};
+    c.points.emplace_back(q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
+  }
+  p.done();
+  if (MaybeProblem e = pathway_spec_error(c)) throw Bad{"session.pathway: " + e->message};
+  return c;
+}
+
+DfcParams parse_params(const Json& j) {
+  DfcParams c;
+  Obj p(j, "session.params");
+  std::size_t n = 0;
+  const DfcParamField* f = dfc_param_fields(&n);
+  for (std::size_t i = 0; i < n; ++i) c.*(f[i].member) = p.num(std::string(f[i].key).c_str());
+  p.done();
+  if (MaybeProblem e = validation_error(c)) throw Bad{"session.params: " + e->message};
+  return c;
+}
+
+CollisionSettings parse_collision(const Json& j) {
+  CollisionSettings c;
+  Obj k(j, "session.collision");
+  c.ring_inner_radius = k.num("ring_inner_radius");
+  c.ring_tube_radius = k.num("ring_tube_radius");
+  c.wire_radius = k.num("wire_radius");
+  c.max_separation = k.num("max_separation");
+  c.chord_count = k.int_in("chord_count", 3, 4096);
+  c.max_segments = k.int_in("max_segments", 1, 100000);
+  k.done();
+  return c;
+}
+
+RulesSettings parse_rules(const Json& j) {
+  RulesSettings c;
+  Obj r(j, "session.rules");
+  c.start_zone_mm = r.num("start_zone_mm");
+  c.finish_zone_mm = r.num("finish_zone_mm");
+  c.thread_max_tilt_rad = r.num("thread_max_tilt_rad");
+  c.timeout_s = r.num("timeout_s");
+  r.done();
+  return c;
+}
+
+HandleSettings parse_handle(const Json& j) {
+  Obj hs(j, "session.handle");
+  HandleSettings x;
+  x.mass_kg = hs.num("mass_kg");
+  x.inertia_kgmm2 = hs.num("inertia_kgmm2");
+  x.damping_Ns_mm = hs.num("damping_Ns_mm");
+  x.rot_damping_Nmm_s = hs.num("rot_damping_Nmm_s");
+  x.coupling_N_mm = hs.num("coupling_N_mm");
+  x.coupling_damping_Ns_mm = hs.num("coupling_damping_Ns_mm");
+  x.rot_coupling_Nmm_rad = hs.num("rot_coupling_Nmm_rad");
+  x.rot_coupling_damping = hs.num("rot_coupling_damping");
+  hs.done();
+  return x;
+}
+
+// The "session" object: the whole SessionConfig.
+SessionConfig parse_session(const Json& j) {
+  SessionConfig c;
+  Obj s(j, "session");
+  c.seed = s.u64("seed");
+  const std::string m = s.str("method");
+  const auto method = parse_method(m);
+  if (!method) throw Bad{"session.method: unknown method '" + m + "'"};
+  c.method = *method;
+  const std::string in = s.str("input");
+  if (in == input_kind_name(InputKind::ToolPose))
+    c.input = InputKind::ToolPose;
+  else if (in == input_kind_name(InputKind::HandTarget))
+    c.input = InputKind::HandTarget;
+  else
+    throw Bad{"session.input: unknown input kind '" + in + "'"};
+  c.pathway = parse_pathway(s.at("pathway"));
+  c.params = parse_params(s.at("params"));
+  c.collision = parse_collision(s.at("collision"));
+  c.rules = parse_rules(s.at("rules"));
+  c.handle = parse_handle(s.at("handle"));
+  s.done();
+  return c;
+}
+
 }  // namespace
 
 bool is_utc_iso8601(std::string_view s) noexcept {
@@ -145,97 +259,10 @@ MaybeProblem parse_replay_header_json(std::string_view text, ReplayHeader& out, 
     h.program_version = top.str("program_version");
     h.format_version = format_version;
     if (format_version >= 2) h.run = parse_run(top.at("run"));
-    {
-      Obj dev(top.at("device"), "device");
-      h.device = dev.str("kind");
-      const Json& set = dev.at("settings");
-      if (!set.is_object()) throw Bad{"device.settings: expected an object"};
-      for (auto it = set.begin(); it != set.end(); ++it) {
-        if (!it->is_number() || !std::isfinite(it->get<double>()))
-          throw Bad{"device.settings." + it.key() + ": expected a finite number"};
-        h.device_settings.emplace_back(it.key(), it->get<double>());
-      }
-      dev.done();
-    }
+    parse_device(top.at("device"), h);
     h.keyframe_interval = static_cast<std::uint32_t>(top.int_in("keyframe_interval", 1, 1000000));
     h.ticks_per_chunk = static_cast<std::uint32_t>(top.int_in("ticks_per_chunk", 1, 4096));
-
-    SessionConfig& c = h.config;
-    Obj s(top.at("session"), "session");
-    c.seed = s.u64("seed");
-    const std::string m = s.str("method");
-    const auto method = parse_method(m);
-    if (!method) throw Bad{"session.method: unknown method '" + m + "'"};
-    c.method = *method;
-    const std::string in = s.str("input");
-    if (in == input_kind_name(InputKind::ToolPose))
-      c.input = InputKind::ToolPose;
-    else if (in == input_kind_name(InputKind::HandTarget))
-      c.input = InputKind::HandTarget;
-    else
-      throw Bad{"session.input: unknown input kind '" + in + "'"};
-    {
-      Obj p(s.at("pathway"), "session.pathway");
-      c.pathway.name = p.str("name");
-      c.pathway.tension = p.num("tension");
-      c.pathway.segments = p.int_in("segments", 1, 100000);
-      Obj w(p.at("walk"), "session.pathway.walk");
-      c.pathway.walk.speed_mm_s = w.num("speed_mm_s");
-      c.pathway.walk.bound_mm = w.num("bound_mm");
-      c.pathway.walk.turn_rate = w.num("turn_rate");
-      c.pathway.walk.seed = w.u64("seed");
-      w.done();
-      const Json& pts = p.at("points");
-      if (!pts.is_array() || pts.size() > 10000)
-        throw Bad{"session.pathway.points: expected an array of at most 10000 points"};
-      for (const Json& q : pts) {
-        if (!q.is_array() || q.size() != 3 || !q[0].is_number() || !q[1].is_number() || !q[2].is_number())
-          throw Bad{"session.pathway.points: expected [x, y, z] numbers"};
-        c.pathway.points.emplace_back(q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
-      }
-      p.done();
-      if (MaybeProblem e = pathway_spec_error(c.pathway)) throw Bad{"session.pathway: " + e->message};
-    }
-    {
-      Obj p(s.at("params"), "session.params");
-      std::size_t n = 0;
-      const DfcParamField* f = dfc_param_fields(&n);
-      for (std::size_t i = 0; i < n; ++i) c.params.*(f[i].member) = p.num(std::string(f[i].key).c_str());
-      p.done();
-      if (MaybeProblem e = validation_error(c.params)) throw Bad{"session.params: " + e->message};
-    }
-    {
-      Obj k(s.at("collision"), "session.collision");
-      c.collision.ring_inner_radius = k.num("ring_inner_radius");
-      c.collision.ring_tube_radius = k.num("ring_tube_radius");
-      c.collision.wire_radius = k.num("wire_radius");
-      c.collision.max_separation = k.num("max_separation");
-      c.collision.chord_count = k.int_in("chord_count", 3, 4096);
-      c.collision.max_segments = k.int_in("max_segments", 1, 100000);
-      k.done();
-    }
-    {
-      Obj r(s.at("rules"), "session.rules");
-      c.rules.start_zone_mm = r.num("start_zone_mm");
-      c.rules.finish_zone_mm = r.num("finish_zone_mm");
-      c.rules.thread_max_tilt_rad = r.num("thread_max_tilt_rad");
-      c.rules.timeout_s = r.num("timeout_s");
-      r.done();
-    }
-    {
-      Obj hs(s.at("handle"), "session.handle");
-      HandleSettings& x = c.handle;
-      x.mass_kg = hs.num("mass_kg");
-      x.inertia_kgmm2 = hs.num("inertia_kgmm2");
-      x.damping_Ns_mm = hs.num("damping_Ns_mm");
-      x.rot_damping_Nmm_s = hs.num("rot_damping_Nmm_s");
-      x.coupling_N_mm = hs.num("coupling_N_mm");
-      x.coupling_damping_Ns_mm = hs.num("coupling_damping_Ns_mm");
-      x.rot_coupling_Nmm_rad = hs.num("rot_coupling_Nmm_rad");
-      x.rot_coupling_damping = hs.num("rot_coupling_damping");
-      hs.done();
-    }
-    s.done();
+    h.config = parse_session(top.at("session"));
     top.done();
     out = std::move(h);
     return std::nullopt;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 #include <sys/wait.h>
 #include <algorithm>
@@ -30,15 +31,7 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-struct Dir {
-  fs::path path;
-  Dir() {
-    std::string t = (fs::temp_directory_path() / "sh-replay-app-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~Dir() { fs::remove_all(path); }
-  std::string operator/(const std::string& n) const { return (path / n).string(); }
-};
+using Dir = sh::test::TempDir;
 
 TEST(RecordCommand, AFollowerRecordingReplaysToTheMetricsOfRun) {
   Dir d;

@@ -7,6 +7,7 @@
 #include "steadyhand/replays/reader.hpp"
 #include "steadyhand/replays/writer.hpp"
 #include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -22,15 +23,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 namespace fs = std::filesystem;
 
-struct Dir {
-  fs::path path;
-  Dir() {
-    std::string t = (fs::temp_directory_path() / "sh-replay-v2-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~Dir() { fs::remove_all(path); }
-  std::string operator/(const std::string& n) const { return (path / n).string(); }
-};
+using Dir = sh::test::TempDir;
 
 TEST(InfoCommand, ARecordingSaysWhoMadeItWhenAndWhatItMeasured) {
   Dir d;

@@ -94,6 +94,26 @@ TEST(PlayRecording, DrainedQueueRecordsReplayWithEveryHashMatching) {
   EXPECT_EQ(r.header.device, "follower");
 }
 
+TEST(PlayRecording, SaysItCameFromPlayWhenItStartedAndWhatItMeasured) {
+  TempDir d;
+  const SessionConfig cfg = follower_config();
+  Session s(cfg);
+  auto sink = std::make_unique<RecordQueueSink>();
+  PlayRecorder rec(cfg, "DFC6", d.path.string(), "follower", {}, std::time_t{1797267733});
+  produce(s, *sink, 300);
+  RunSummary summary = run_summary(s);
+  summary.timing = LoopTimingSummary{300, 1, 20.5, 80.0, false};
+  const RecordingSummary sum = rec.close(sink.get(), summary);
+  ASSERT_TRUE(sum.complete);
+  const RecordingMeta m = read_recording_meta(sum.path);
+  EXPECT_EQ(m.header.run.origin, "play");
+  EXPECT_EQ(m.header.run.utc_start, "2026-12-14T17:02:13Z");
+  ASSERT_TRUE(m.summary.has_value());
+  EXPECT_EQ(m.summary->ticks, 300u);
+  EXPECT_EQ(m.summary->timing, summary.timing);
+  EXPECT_EQ(m.summary->utc_end.size(), 20u);  // set at the close
+}
+
 TEST(PlayRecording, ALostRecordEndsTheFileBeforeTheGapAndSaysItIsIncomplete) {
   TempDir d;
   const SessionConfig cfg = follower_config();

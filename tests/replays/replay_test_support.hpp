@@ -2,6 +2,7 @@
 // Shared helpers of the replay tests: deterministic tick records and temporary folders.
 #include "steadyhand/engine/rng.hpp"
 #include "steadyhand/replays/format.hpp"
+#include "support/temp_dir.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -43,16 +44,5 @@ inline bool same_input(const TickInput& a, const TickInput& b) {
   return a.buttons == b.buttons && a.command.kind == b.command.kind &&
          (a.command.kind != CommandKind::SetMethod || a.command.method == b.command.method);
 }
-
-/// A fresh empty folder under the system temp dir, removed on destruction.
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "sh-replay-XXXXXX").string();
-    path = ::mkdtemp(tmpl.data());
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 }  // namespace sh::test
