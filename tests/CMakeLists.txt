@@ -14,7 +14,12 @@ function(steadyhand_test_folder folder lib)
     STEADYHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEADYHAND_BINARY="$<TARGET_FILE:steadyhand>")
   add_dependencies(${exe} steadyhand)
-  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  # STEADYHAND_TEST_FILTER_<folder>: tests left to an entry of their own (e.g. run under Xvfb).
+  set(filter "")
+  if(STEADYHAND_TEST_FILTER_${folder})
+    set(filter TEST_FILTER ${STEADYHAND_TEST_FILTER_${folder}})
+  endif()
+  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 ${filter} PROPERTIES LABELS ${folder})
 endfunction()
 
 # The allocation counter replaces the global operator new: one copy, in the binaries that count.
@@ -27,9 +32,10 @@ steadyhand_test_folder(engine steadyhand::engine)
 steadyhand_test_folder(replays steadyhand::replays)
 steadyhand_test_folder(devices steadyhand::devices)
 steadyhand_test_folder(render steadyhand::render)
+set(STEADYHAND_TEST_FILTER_game "-ExperimentWindowUnderXvfb.*")
 steadyhand_test_folder(game steadyhand::game)
 # The experiment's window needs a display: its tests in the game binary under xvfb-run (skipped,
-# exit 77, where xvfb-run is not installed). Without a display the discovered copies skip.
+# exit 77, where xvfb-run is not installed); they are left out of the folder's discovered tests.
 # -noreset: the tests open one window after another, and a window opened while Xvfb resets
 # (its last client gone) falls back to SDL's offscreen driver.
 add_test(NAME game.experiment_window_xvfb

@@ -223,3 +223,53 @@ TEST(StudyReportCommand, BadInputsAreOneLineErrors) {
 }
 
 }  // namespace
+
+namespace {
+
+bool have_xvfb() { return shell("command -v xvfb-run").code == 0; }
+
+// The window session with the scripted device under Xvfb, stepped (reproducible frames), its
+// screens going on by themselves: it reaches run 2 and beyond, writes the participant's screen
+// between runs, and its folder is marked dry-run (a scripted device is not a person).
+TEST(ExperimentWindowCommand, TheWindowSessionReachesRunTwoWithTheScriptedDevice) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
+  Dir d;
+  const fs::path protocol = d.path / "window.toml";
+  spit(protocol, R"(name = "window"
+title = "Window rehearsal"
+instructions = "Avoid contact between the ring and the wire."
+countdown_s = 0.5
+[training]
+runs = 1
+timeout_s = 0.5
+[test]
+pathways = ["1", "3"]
+methods = ["UC", "DFC6"]
+timeout_s = 1.0
+)");
+  const fs::path shot = d.path / "between.png";
+  const Output o = shell("xvfb-run -a -s '-screen 0 1280x720x24 -noreset' " + std::string(STEADYHAND_BINARY) +
+                         " experiment --protocol " + protocol.string() + " --participant-id W01 --enrolment 0 --out " +
+                         (d.path / "sessions").string() +
+                         " --device scripted --ticks-per-frame 20 --auto-continue 0.3 --no-sound --size 960x540"
+                         " --screenshot " +
+                         shot.string());
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("session complete"));
+  const fs::path session = d.path / "sessions" / "window" / "W01";
+  const nlohmann::json m = manifest(session);
+  EXPECT_TRUE(m["dry_run"].get<bool>());
+  EXPECT_EQ(m["device"], "scripted");
+  int finished_tests = 0;
+  for (const auto& r : m["runs"]) finished_tests += r["block"] == "test" && r["status"] == "finished";
+  EXPECT_GE(finished_tests, 2);
+  const Output info = run("info " + (session / "test-02.shreplay").string());
+  EXPECT_THAT(info.text, HasSubstr("W01"));
+  EXPECT_THAT(info.text, HasSubstr("run 2 of 4"));
+  ASSERT_TRUE(fs::exists(shot));
+  EXPECT_GT(fs::file_size(shot), 10000u);
+  fs::copy_file(shot, fs::temp_directory_path() / "steadyhand-experiment-between-runs.png",
+                fs::copy_options::overwrite_existing);
+}
+
+}  // namespace

@@ -4,6 +4,7 @@
 #include "steadyhand/base/utc_time.hpp"
 #include "steadyhand/cli/commands.hpp"
 #include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/game/experiment_window.hpp"
 #include "steadyhand/game/game_settings.hpp"
 #include "steadyhand/render/render_frames.hpp"
 #include "steadyhand/render/window.hpp"
@@ -15,6 +16,75 @@
 namespace sh {
 
 namespace {
+
+// The game window as the experiment's front end: the runner's screens and runs, the operator's
+// keys (ExperimentWindow).
+class WindowFrontEnd : public ExperimentFrontEnd {
+ public:
+  WindowFrontEnd(ExperimentWindow& window, const GameSettings& g, std::string device, double auto_continue_s)
+      : window_(window), g_(g), device_(std::move(device)), auto_continue_s_(auto_continue_s) {}
+
+  ScreenAnswer show(const ExperimentScreen& s, double countdown_s, bool skippable) override {
+    // A rehearsal without anyone at the keys: the screens that wait for Space time out instead.
+    if (countdown_s == 0.0 && auto_continue_s_ > 0.0) countdown_s = auto_continue_s_;
+    switch (window_.show({s.title, s.lines}, countdown_s, skippable)) {
+      case ScreenEnd::Continue:
+        return ScreenAnswer::Continue;
+      case ScreenEnd::Skipped:
+        return ScreenAnswer::Skipped;
+      case ScreenEnd::Quit:
+        break;
+    }
+    return ScreenAnswer::Quit;
+  }
+
+  ExperimentRunResult run(const ExperimentRun& r) override {
+    WindowRun w;
+    w.config = r.config;
+    w.config.input = find_device(device_).input;
+    w.device = device_;
+    w.device_options.seed = r.config.seed;
+    w.device_options.participant = g_.participant;
+    w.device_options.w5d.address = g_.w5d_address;
+    w.device_options.mouse = g_.mouse;
+    w.device_options.gamepad = g_.gamepad;
+    w.recording_path = r.recording_path;
+    w.recording_device_label = device_;
+    w.device_settings = {{"device_seed", static_cast<double>(r.config.seed)}};
+    if (device_ == "scripted") w.device_settings.emplace_back("participant", g_.participant);
+    w.run_info = r.info;
+    w.hud_title = r.title;
+    w.blind = r.blind;
+    w.countdown_s = r.countdown_s;
+    const WindowRunResult wr = window_.run(w);
+    ExperimentRunResult res;
+    res.message = wr.message;
+    res.summary = wr.summary;
+    res.dt_s = r.config.params.dt;
+    switch (wr.end) {
+      case RunEnd::Finished:
+      case RunEnd::TimedOut:
+        res.ending = RunEnding::Finished;
+        break;
+      case RunEnd::Aborted:
+        res.ending = RunEnding::Aborted;
+        break;
+      case RunEnd::Quit:
+        res.ending = RunEnding::Quit;
+        break;
+      case RunEnd::Failed:
+        res.ending = RunEnding::Failed;
+        break;
+    }
+    return res;
+  }
+
+ private:
+  ExperimentWindow& window_;
+  const GameSettings& g_;
+  std::string device_;
+  double auto_continue_s_;
+};
 
 GameSettings experiment_settings(const ExperimentArgs& a) {
   std::string file = a.settings;
@@ -73,6 +143,10 @@ void ExperimentArgs::add_options(CLI::App& c) {
       ->capture_default_str()
       ->check(int_range(0, 1000));
   c.add_option("--screenshot", screenshot, "Write the participant's screen between runs to this PNG (the last one)");
+  c.add_option("--auto-continue", auto_continue_s,
+               "Screens that wait for the participant's Space go on by themselves after this long, s (rehearsals "
+               "with --device scripted, tests; 0: wait)")
+      ->check(real_range(0.0, 3600.0, false, false, "s"));
   c.add_option("--assets", options.assets, "Assets folder");
 }
 
@@ -101,7 +175,14 @@ int run(const ExperimentArgs& a) {
   o.device = g.device;
   // The scripted device in a window is a rehearsal, not a person: its session is a dry run.
   if (g.device == "scripted") o.dry_run = true;
-  throw InputError("experiment: the window session is not merged yet");
+  ExperimentSession session(std::move(protocol), o, utc_now_iso8601);
+  ExperimentWindow window(g, a.ticks_per_frame, a.screenshot);
+  WindowFrontEnd front_end(window, g, g.device, a.auto_continue_s);
+  std::printf("experiment: %s for %s on %s -> %s\n", session.protocol().name.c_str(), o.participant_id.c_str(),
+              g.device.c_str(), session.folder().c_str());
+  const bool done = session.run(front_end, stdout);
+  print_outcome(session, done);
+  return done ? 0 : 3;
 }
 
 }  // namespace sh

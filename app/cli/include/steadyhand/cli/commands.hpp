@@ -209,6 +209,7 @@ struct ExperimentArgs {
   std::optional<int> participant;
   std::string settings, screenshot;
   int ticks_per_frame = 0;
+  double auto_continue_s = 0.0;
   bool no_sound = false;
   void add_options(CLI::App& c);
 };
