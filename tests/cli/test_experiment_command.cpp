@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 #include <sys/wait.h>
 #include <cstdlib>
@@ -37,14 +38,7 @@ void spit(const fs::path& path, const std::string& text) {
   f << text;
 }
 
-struct Dir {
-  fs::path path;
-  Dir() {
-    std::string t = (fs::temp_directory_path() / "sh-experiment-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~Dir() { fs::remove_all(path); }
-};
+using Dir = sh::test::TempDir;
 
 // The shipped paper protocol with short time-outs (2 s practice, 3 s test runs), so that the 33
 // runs of a dry run take seconds. Everything else is the paper's.

@@ -6,6 +6,8 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 
+#include "support/temp_dir.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -36,12 +38,7 @@ every = 2
 seconds = 30.0
 )";
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("sh-experiment-" + std::to_string(::getpid()) + "-" +
-                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  TempDir() { fs::remove_all(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
+using TempDir = test::TempDir;
 
 // Runs nothing: each run ends as `ending(run)` says, with a summary of 50 ticks, and writes a
 // stand-in recording so the folder looks as a real front end leaves it.
