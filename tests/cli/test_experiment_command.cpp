@@ -87,6 +87,7 @@ TEST(ExperimentCommand, ThePaperProtocolRunsAsADryRunAndItsReportHasSixRunsPerMe
   EXPECT_EQ(m["participant_id"], "P03");
   EXPECT_EQ(m["enrolment"], 3);
   EXPECT_TRUE(m["dry_run"].get<bool>());
+  EXPECT_TRUE(fs::exists(session / "DRY-RUN"));
   // The manifest lists every run: 3 practice runs and the 30 test runs, each finished and recorded.
   int training = 0, test = 0;
   for (const auto& r : m["runs"]) {

@@ -114,6 +114,12 @@ ExperimentSession::ExperimentSession(Protocol protocol, const ExperimentOptions&
     manifest_ = new_manifest(protocol_, options_, utc_or_empty(utc_));
     fs::create_directories(dir);
     save();
+    // A dry run's folder says so to whoever opens it, not only in its manifest.
+    if (manifest_.dry_run) {
+      AtomicFile marker((dir / "DRY-RUN").string());
+      marker.write("This session was run by the scripted participant (a dry run of the protocol), not by a person.\n");
+      marker.commit();
+    }
   }
 }
 
