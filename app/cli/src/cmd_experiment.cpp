@@ -173,8 +173,9 @@ int run(const ExperimentArgs& a) {
                      "): a session with people needs the window; check a protocol with --dry-run");
   const GameSettings g = experiment_settings(a);
   o.device = g.device;
-  // The scripted device in a window is a rehearsal, not a person: its session is a dry run.
-  if (g.device == "scripted") o.dry_run = true;
+  // A simulated device in a window (the scripted participant, the path followers) is a
+  // rehearsal, not a person: its session is a dry run.
+  if (g.device == "scripted" || g.device == "follower" || g.device == "handle-follower") o.dry_run = true;
   ExperimentSession session(std::move(protocol), o, utc_now_iso8601);
   ExperimentWindow window(g, a.ticks_per_frame, a.screenshot);
   WindowFrontEnd front_end(window, g, g.device, a.auto_continue_s);
