@@ -14,6 +14,7 @@ option(STEADYHAND_WERROR "Treat warnings as errors" OFF)
 option(STEADYHAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STEADYHAND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEADYHAND_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(STEADYHAND_PYTHON "Build the Python module (pybind11; python/); OFF with the sanitizer preset" ON)
 
 include(cmake/Warnings.cmake)
 include(GNUInstallDirs)
@@ -27,6 +28,9 @@ add_subdirectory(engine)
 add_subdirectory(replays)
 add_subdirectory(devices)
 add_subdirectory(app)
+if(STEADYHAND_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The include-direction test (tests/layout) reads each library's declared dependencies from here.
 set(STEADYHAND_LAYOUT_FILE ${PROJECT_BINARY_DIR}/steadyhand_layout.cmake)

@@ -11,6 +11,7 @@ packages=(
   libspnav-dev libsdl2-ttf-dev fonts-dejavu-core libpng-dev python3-glad
   clang libfuzzer-14-dev libclang-rt-14-dev clang-format
   xvfb xauth
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-mypy python3-pandas
 )
 
 missing=()

@@ -102,3 +102,17 @@ endif()
 # The include direction of every library (layout/) and the installed package (install/).
 add_subdirectory(layout)
 add_subdirectory(install)
+
+# The Python module (python/): each tests/python/test_*.py under /usr/bin/python3 -m pytest, with
+# the built package on PYTHONPATH and the steadyhand binary to compare with.
+if(STEADYHAND_PYTHON)
+  file(GLOB py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t ${py_tests})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${name} PROPERTIES LABELS python
+      ENVIRONMENT "PYTHONPATH=${STEADYHAND_PYTHON_DIR};STEADYHAND_BIN=$<TARGET_FILE:steadyhand>;STEADYHAND_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -4,6 +4,7 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/engine/dfc_trace.hpp"
 #include "steadyhand/engine/params_file.hpp"
 
 #include <algorithm>
@@ -29,15 +30,16 @@ std::string quote(std::string_view s) {
 }
 
 Quat checked_quat(const std::array<double, 15>& v, std::size_t c0, const std::string& where) {
-  const double n = std::sqrt(v[c0] * v[c0] + v[c0 + 1] * v[c0 + 1] + v[c0 + 2] * v[c0 + 2] + v[c0 + 3] * v[c0 + 3]);
-  if (!(std::fabs(n - 1.0) <= 1e-6)) {
+  double n = 0.0;
+  const std::optional<Quat> q = trace_quat(v[c0], v[c0 + 1], v[c0 + 2], v[c0 + 3], &n);
+  if (!q) {
     std::ostringstream s;
     s.precision(17);
     s << where << "columns " << c0 + 1 << "-" << c0 + 4 << " (" << kColumns[c0] << ".." << kColumns[c0 + 3]
       << "): quaternion norm " << n << " is off from 1 by more than 1e-6";
     throw InputError(s.str());
   }
-  return Quat(v[c0] / n, v[c0 + 1] / n, v[c0 + 2] / n, v[c0 + 3] / n);
+  return *q;
 }
 
 }  // namespace
@@ -105,16 +107,8 @@ std::vector<TraceRow> parse_trace_csv(const std::string& text, const std::string
 }
 
 TraceSummary run_trace(const TraceOptions& opt) {
-  DfcParams params = opt.params_file.empty() ? DfcParams{} : load_dfc_params(opt.params_file);
-  if (opt.theta) {
-    if (opt.method == Method::FC6)
-      throw InputError(
-          "--theta: FC6 is the frictional constraint with theta = 0 by definition; use DFC6 for another angle");
-    if (opt.method == Method::UC) throw InputError("--theta: UC renders no constraint, so it has no apex angle");
-    params.theta = *opt.theta;
-    if (MaybeProblem e = validation_error(params)) throw InputError("--theta: " + e->message);
-  }
-  const DfcModel model = DfcModel::make(opt.method, params);
+  const DfcParams params = opt.params_file.empty() ? DfcParams{} : load_dfc_params(opt.params_file);
+  const DfcModel model = trace_model(opt.method, params, opt.theta);
 
   const std::vector<TraceRow> rows =
       parse_trace_csv(read_text_file(opt.input, kMaxDataFileBytes, "the input file"), opt.input);
@@ -125,23 +119,26 @@ TraceSummary run_trace(const TraceOptions& opt) {
   out.reserve(64 + rows.size() * 200);
   out += kTraceOutputHeader;
   out += '\n';
-  DfcState state;
-  for (const TraceRow& r : rows) {
-    const DfcOutput o = dfc_step(model, state, r.tool, r.target);
-    out += std::to_string(r.tick);
-    for (const Vec3* v : std::array<const Vec3*, 4>{&o.wrench.force, &o.wrench.torque, &state.z_t, &state.z_r})
-      for (int i = 0; i < 3; ++i) {
-        out += ',';
-        append_double(out, (*v)[i]);
-      }
-    out += '\n';
-    sum.peak_force_N = std::max(sum.peak_force_N, o.wrench.force.norm());
-    sum.peak_torque_Nmm = std::max(sum.peak_torque_Nmm, o.wrench.torque.norm());
-    sum.max_stored_mJ = std::max(sum.max_stored_mJ, state.energy.stored_mJ);
-  }
+  std::vector<Pose> tool(rows.size()), target(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) tool[k] = rows[k].tool, target[k] = rows[k].target;
+  DfcState last;
+  dfc_trace_run(
+      model, tool.data(), target.data(), rows.size(), [&](std::size_t k, const DfcOutput& o, const DfcState& state) {
+        out += std::to_string(rows[k].tick);
+        for (const Vec3* v : std::array<const Vec3*, 4>{&o.wrench.force, &o.wrench.torque, &state.z_t, &state.z_r})
+          for (int i = 0; i < 3; ++i) {
+            out += ',';
+            append_double(out, (*v)[i]);
+          }
+        out += '\n';
+        sum.peak_force_N = std::max(sum.peak_force_N, o.wrench.force.norm());
+        sum.peak_torque_Nmm = std::max(sum.peak_torque_Nmm, o.wrench.torque.norm());
+        sum.max_stored_mJ = std::max(sum.max_stored_mJ, state.energy.stored_mJ);
+        last = state;
+      });
   sum.ticks = rows.size();
-  sum.work_mJ = state.energy.work_mJ;
-  sum.dissipated_mJ = state.energy.dissipated_mJ;
+  sum.work_mJ = last.energy.work_mJ;
+  sum.dissipated_mJ = last.energy.dissipated_mJ;
 
   AtomicFile file(opt.output);
   file.write(out);

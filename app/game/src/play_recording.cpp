@@ -73,13 +73,21 @@ std::string recording_path_in(const std::string& dir, const std::string& pathway
   return unique_recording_path(dir, play_recording_name(now, pathway_name, method_label));
 }
 
+// The game's runs: made by `play`, at `now`.
+RunInfo play_run_info(std::time_t now) {
+  RunInfo r;
+  r.origin = "play";
+  r.utc_start = utc_iso8601(now);
+  return r;
+}
+
 }  // namespace
 
 PlayRecorder::PlayRecorder(const SessionConfig& config, const std::string& method_label, const std::string& dir,
                            const std::string& device, std::vector<std::pair<std::string, double>> device_settings,
                            std::time_t now)
     : PlayRecorder(config, recording_path_in(dir, config.pathway.name, method_label, now), device,
-                   std::move(device_settings), RunInfo{.origin = "play", .utc_start = utc_iso8601(now)}) {}
+                   std::move(device_settings), play_run_info(now)) {}
 
 PlayRecorder::PlayRecorder(const SessionConfig& config, std::string path, const std::string& device,
                            std::vector<std::pair<std::string, double>> device_settings, RunInfo run)

@@ -1,0 +1,61 @@
+#pragma once
+// The classes behind the Python module (python/steadyhand/__init__.py re-exports them).
+#include "steadyhand/engine/session.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace sh::python {
+
+/// A damaged recording: the reader's one-line message and the byte offset where the valid data
+/// ends (raised in Python as steadyhand.RecordingError, a ValueError with an `offset`).
+class RecordingError : public std::runtime_error {
+ public:
+  RecordingError(const std::string& what, std::uint64_t offset) : std::runtime_error(what), offset_(offset) {}
+  std::uint64_t offset() const noexcept { return offset_; }
+
+ private:
+  std::uint64_t offset_;
+};
+
+class Recording {
+ public:
+  /// `bytes`: the whole file, `name` its path (for messages).
+  Recording(const std::string& name, std::string bytes, bool allow_partial);
+  pybind11::dict replay(const std::optional<std::string>& method, std::optional<std::uint64_t> until) const;
+
+  const std::string& name() const noexcept { return name_; }
+  pybind11::dict header() const { return header_; }
+  pybind11::object summary() const { return summary_; }
+  pybind11::dict inputs() const { return inputs_; }
+  bool complete() const noexcept { return complete_; }
+  const std::string& tail_message() const noexcept { return tail_message_; }
+  std::uint64_t valid_end() const noexcept { return valid_end_; }
+  std::uint64_t ticks() const noexcept { return ticks_; }
+
+ private:
+  std::string name_;
+  std::string bytes_;
+  pybind11::dict header_;
+  pybind11::object summary_ = pybind11::none();
+  pybind11::dict inputs_;
+  bool complete_ = false;
+  std::string tail_message_;
+  std::uint64_t valid_end_ = 0;
+  std::uint64_t ticks_ = 0;
+  bool hand_ = false;
+  double dt_ = 0.001;
+};
+
+void bind_recording(pybind11::module_& m);
+void bind_session(pybind11::module_& m);
+void bind_trace(pybind11::module_& m);
+
+}  // namespace sh::python

@@ -1,0 +1,140 @@
+// steadyhand.Session: the same Session::step the haptic thread runs, one tick or a whole array.
+#include "bindings.hpp"
+#include "columns.hpp"
+
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/engine/session_options.hpp"
+#include "steadyhand/replays/header.hpp"
+
+namespace sh::python {
+
+namespace {
+
+using Poses = pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>;
+
+// The configuration of a recording's header dict (Recording.header): its JSON through the replay
+// header parser, so that every key is checked as when reading a file.
+SessionConfig config_from_header(pybind11::dict header) {
+  // A copy: the caller's dict stays as it is.
+  pybind11::dict h = header.attr("copy")().cast<pybind11::dict>();
+  std::uint16_t version = kReplayFormatVersion;
+  if (h.contains("format_version")) version = h["format_version"].cast<std::uint16_t>();
+  if (h.contains("format_version")) PyDict_DelItemString(h.ptr(), "format_version");
+  const std::string text = pybind11::module_::import("json").attr("dumps")(h).cast<std::string>();
+  ReplayHeader out;
+  if (MaybeProblem p = parse_replay_header_json(text, out, version)) throw InputError("config: " + p->message);
+  return out.config;
+}
+
+// A 7-vector pose x y z (mm) qw qx qy qz from a row of `a`.
+Pose pose_at(const double* v) {
+  Pose p;
+  p.p = Vec3(v[0], v[1], v[2]);
+  p.q = Quat(v[3], v[4], v[5], v[6]);
+  return p;
+}
+
+const Poses& checked_poses(const Poses& a, const char* what) {
+  if (a.ndim() != 2 || a.shape(1) != 7)
+    throw pybind11::value_error(std::string(what) + ": expected shape (N, 7) (x, y, z in mm, qw, qx, qy, qz), got " +
+                                pybind11::str(pybind11::getattr(a, "shape")).cast<std::string>());
+  return a;
+}
+
+class PySession {
+ public:
+  explicit PySession(SessionConfig c) : s_(std::move(c)) {}
+
+  pybind11::dict step(const Poses& a, std::uint32_t buttons) {
+    if (a.ndim() != 1 || a.shape(0) != 7)
+      throw pybind11::value_error("pose: expected 7 numbers (x, y, z in mm, qw, qx, qy, qz)");
+    TickInput in;
+    in.pose = pose_at(a.data());
+    in.buttons = buttons;
+    const TickOutput& out = s_.step(in);
+    return tick_dict(s_, in, out);
+  }
+
+  pybind11::dict run(const Poses& poses, const std::optional<pybind11::array_t<std::uint32_t>>& buttons) {
+    const Poses& a = checked_poses(poses, "inputs");
+    const auto n = static_cast<std::size_t>(a.shape(0));
+    if (buttons && (buttons->ndim() != 1 || static_cast<std::size_t>(buttons->shape(0)) != n))
+      throw pybind11::value_error("buttons: expected shape (N,) matching the inputs");
+    const double* v = a.data();
+    const std::uint32_t* b = buttons ? buttons->data() : nullptr;
+    TickColumns cols(s_.config().params.dt, s_.config().input == InputKind::HandTarget, n);
+    {
+      pybind11::gil_scoped_release release;
+      // Check for Ctrl-C every 4096 ticks (4 s of simulated time), with the GIL only then.
+      for (std::size_t k = 0; k < n; ++k) {
+        if ((k & 4095U) == 4095U) check_signals();
+        TickInput in;
+        in.pose = pose_at(v + 7 * k);
+        if (b) in.buttons = b[k];
+        cols.append(s_, in, s_.step(in));
+      }
+    }
+    return cols.to_dict();
+  }
+
+  const Session& session() const noexcept { return s_; }
+
+ private:
+  Session s_;
+};
+
+std::unique_ptr<PySession> make_session(const std::optional<pybind11::dict>& config, const std::string& pathway,
+                                        const std::string& method, std::uint64_t seed, std::optional<double> theta,
+                                        const std::string& params, const std::string& input) {
+  if (config) return std::make_unique<PySession>(config_from_header(*config));
+  SessionOptions o;
+  o.pathway = pathway, o.method = method, o.seed = seed, o.theta = theta, o.params = params;
+  SessionConfig c = o.build();
+  if (input == "hand-target")
+    c.input = InputKind::HandTarget;
+  else if (input != "tool-pose")
+    throw pybind11::value_error("input: expected 'tool-pose' or 'hand-target', got '" + input + "'");
+  return std::make_unique<PySession>(std::move(c));
+}
+
+}  // namespace
+
+void bind_session(pybind11::module_& m) {
+  namespace a = pybind11;
+  using namespace pybind11::literals;
+  a::class_<PySession>(m, "Session",
+                       "A steadyhand session: the deterministic 1 kHz step (Session::step in C++) of the game, "
+                       "the haptic thread and replays.")
+      .def(a::init(&make_session), "config"_a = a::none(), "pathway"_a = "1", "method"_a = "DFC6", "seed"_a = 1,
+           "theta"_a = a::none(), "params"_a = "", "input"_a = "tool-pose",
+           "Builds a session from a recording's header dict (Recording.header: every key checked as when "
+           "reading a file), or from names: pathway '1'..'6' or a pathway .toml file, method "
+           "UC/DFC3T/DFC3R/FC6/DFC6, seed, theta (rad, overrides the parameters), params (a TOML parameters "
+           "file, '' = Table I), input 'tool-pose' or 'hand-target'. ValueError on a bad value.")
+      .def("step", &PySession::step, "pose"_a, "buttons"_a = 0,
+           "Steps one 1 ms tick with `pose` (7 numbers: x, y, z in mm, qw, qx, qy, qz; the tool pose, or the "
+           "hand target of a hand-target session). Returns the tick's values by name (the columns of "
+           "Recording.replay(), as numbers; phase as its name).")
+      .def("run", &PySession::run, "inputs"_a, "buttons"_a = a::none(),
+           "Steps one tick per row of `inputs` (shape (N, 7): x, y, z in mm, qw, qx, qy, qz) in one C++ loop "
+           "with the GIL released (Ctrl-C raises KeyboardInterrupt). `buttons`: optional (N,) uint32. Returns "
+           "the per-tick arrays of Recording.replay(). ValueError for a wrongly shaped array.")
+      .def_property_readonly(
+          "state_hash", [](const PySession& s) { return s.session().state_hash(); },
+          "Digest of the full simulation state after the last tick (the hash `steadyhand replay` prints).")
+      .def_property_readonly(
+          "ticks", [](const PySession& s) { return s.session().ticks(); }, "Ticks stepped so far.")
+      .def_property_readonly(
+          "phase", [](const PySession& s) { return std::string(phase_name(s.session().phase())); },
+          "'waiting', 'running', 'completed' or 'timed-out'.")
+      .def_property_readonly(
+          "finished", [](const PySession& s) { return s.session().finished(); }, "Completed or timed out.")
+      .def_property_readonly(
+          "metrics", [](const PySession& s) { return metrics_dict(s.session().metrics()); },
+          "The run's metrics so far (section IV), mean separation (mm), contact (%), mean power (mW), "
+          "energy absorbed (mJ), completion time (s, -1 if not completed), ...")
+      .def_property_readonly(
+          "dt", [](const PySession& s) { return s.session().config().params.dt; }, "Tick length, s.");
+}
+
+}  // namespace sh::python

@@ -1,0 +1,126 @@
+"""steadyhand.Recording: the header, the inputs, replay() against `steadyhand export --csv`, damaged files."""
+
+import json
+
+import numpy
+import pytest
+
+import steadyhand
+from conftest import GOLDEN, read_csv, run_cli, same_bits
+
+
+@pytest.mark.parametrize("path", GOLDEN, ids=lambda p: p.stem)
+def test_replay_equals_export_csv_bit_for_bit(path, binary, tmp_path):
+    csv = tmp_path / "export.csv"
+    assert run_cli(binary, "export", str(path), "--csv", str(csv)).returncode == 0
+    expected = read_csv(csv)
+    r = steadyhand.Recording(path).replay()
+    n = len(expected["tick"])
+    assert r["ticks"] == n
+    for name, text in expected.items():
+        got = r[name]
+        assert len(got) == n, name
+        if name == "tick":
+            assert numpy.array_equal(got, numpy.array([int(v) for v in text], dtype=numpy.int64))
+        elif name == "contact":
+            assert got.dtype == numpy.bool_
+            assert numpy.array_equal(got, numpy.array([v == "1" for v in text]))
+        else:
+            assert same_bits(got, numpy.array([float(v) for v in text])), name
+    assert r["mismatches"] == 0 and r["hash_checks"] > 0 and not r["diverged"]
+
+
+@pytest.mark.parametrize("path", GOLDEN[:3], ids=lambda p: p.stem)
+def test_replay_final_hash_is_the_one_steadyhand_replay_prints(path, binary):
+    out = run_cli(binary, "replay", str(path), "--json")
+    assert out.returncode == 0, out.stderr
+    printed = json.loads(out.stdout)
+    r = steadyhand.Recording(path).replay()
+    assert f"{r['final_state_hash']:016x}" == printed["final_state_hash"]
+    assert r["hash_checks"] == printed["hash_checks"]
+
+
+def test_header_holds_the_configuration_and_format_version():
+    rec = steadyhand.Recording(GOLDEN[0])
+    h = rec.header
+    assert h["format_version"] in (1, 2)
+    assert h["format"] == "steadyhand-replay"
+    assert "pathway" in h["session"] and "params" in h["session"]
+    assert rec.complete and rec.tail_message == ""
+
+
+def test_inputs_are_arrays_of_the_recorded_ticks():
+    rec = steadyhand.Recording(GOLDEN[0])
+    i = rec.inputs
+    assert i["pose"].shape == (rec.ticks, 7) and i["pose"].dtype == numpy.float64
+    assert numpy.array_equal(i["tick"], numpy.arange(rec.ticks))
+    assert numpy.array_equal(i["qw"], i["pose"][:, 3])
+    r = rec.replay()
+    # A tool-pose recording: the tool is the input pose, as normalised by the session.
+    if rec.header["session"]["input"] == "tool-pose":
+        assert numpy.allclose(r["x"], i["x"])
+
+
+def test_counterfactual_replay_through_another_method_changes_the_wrench():
+    rec = steadyhand.Recording(GOLDEN[-1])
+    a = rec.replay()
+    b = rec.replay(method="UC")
+    assert b["counterfactual"] and not a["counterfactual"]
+    assert numpy.all(b["fx"] == 0.0)
+
+
+def test_replay_until_stops_early():
+    assert steadyhand.Recording(GOLDEN[0]).replay(until=10)["ticks"] == 10
+
+
+def test_an_unknown_method_raises_value_error():
+    with pytest.raises(ValueError, match="method"):
+        steadyhand.Recording(GOLDEN[0]).replay(method="XYZ")
+
+
+def test_a_truncated_file_raises_naming_the_offset(tmp_path):
+    data = GOLDEN[0].read_bytes()
+    cut = tmp_path / "cut.shreplay"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(steadyhand.RecordingError, match="offset") as e:
+        steadyhand.Recording(cut)
+    assert isinstance(e.value, ValueError)
+    assert str(cut) in str(e.value)
+    assert 0 < e.value.offset <= len(data) // 2
+    assert str(e.value.offset) in str(e.value)
+
+
+def test_the_valid_prefix_reads_when_asked(tmp_path):
+    data = GOLDEN[0].read_bytes()
+    cut = tmp_path / "cut.shreplay"
+    cut.write_bytes(data[: len(data) // 2])
+    rec = steadyhand.Recording(cut, allow_partial=True)
+    full = steadyhand.Recording(GOLDEN[0])
+    assert not rec.complete and "offset" in rec.tail_message
+    assert 0 < rec.ticks < full.ticks
+    r = rec.replay()
+    assert r["ticks"] == rec.ticks
+    assert same_bits(r["fx"], full.replay()["fx"][: rec.ticks])
+
+
+def test_a_damaged_header_raises_with_its_offset(tmp_path):
+    data = bytearray(GOLDEN[0].read_bytes())
+    data[40] ^= 0xFF
+    bad = tmp_path / "bad.shreplay"
+    bad.write_bytes(bytes(data))
+    with pytest.raises(steadyhand.RecordingError, match="offset"):
+        steadyhand.Recording(bad, allow_partial=True)
+
+
+def test_a_missing_file_raises_os_error(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        steadyhand.Recording(tmp_path / "none.shreplay")
+
+
+def test_to_pandas_gives_one_row_per_tick():
+    pandas = pytest.importorskip("pandas")
+    rec = steadyhand.Recording(GOLDEN[0])
+    df = rec.to_pandas()
+    assert isinstance(df, pandas.DataFrame)
+    assert len(df) == rec.ticks
+    assert {"t_s", "fx", "separation_mm", "ztx", "phase"} <= set(df.columns)
