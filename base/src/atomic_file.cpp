@@ -35,6 +35,19 @@ AtomicFile::~AtomicFile() {
   if (!committed_) ::unlink(tmp_.c_str());
 }
 
+void AtomicFile::copy_permissions_from(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError(path + ": cannot examine: " + std::strerror(errno));
+  const int fd = ::fileno(f_);
+  // The owner first: a change of owner may clear the set-id bits that fchmod then restores. Not
+  // being allowed to give the file away (an ordinary user) is no error: it stays the caller's.
+  if (::fchown(fd, st.st_uid, st.st_gid) != 0 && ::fchown(fd, static_cast<uid_t>(-1), st.st_gid) != 0) {
+    // Neither: the file stays the caller's, with the original's mode.
+  }
+  if (::fchmod(fd, st.st_mode & 07777) != 0)
+    throw InputError(path_ + ": cannot set the file's mode: " + std::strerror(errno));
+}
+
 void AtomicFile::write(std::string_view bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), f_) != bytes.size())
     throw InputError(path_ + ": write failed: " + std::strerror(errno));

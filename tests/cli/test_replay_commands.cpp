@@ -110,9 +110,9 @@ TEST(ReplayCommand, ACutOffFileIsReplayedAsFarAsItGoesThenRepaired) {
   const Output ok = run("replay " + (d / "fixed.shr"));
   EXPECT_EQ(ok.code, 0) << ok.text;
   // In place, then a second repair has nothing to do.
-  EXPECT_EQ(run("repair " + cut).code, 0);
+  EXPECT_EQ(run("repair --in-place " + cut).code, 0);
   EXPECT_EQ(slurp(cut), slurp(d / "fixed.shr"));
-  EXPECT_THAT(run("repair " + cut).text, HasSubstr("is already complete"));
+  EXPECT_THAT(run("repair --in-place " + cut).text, HasSubstr("is already complete"));
 }
 
 TEST(ReplayCommand, BadFilesAreOneLineErrorsNamingFileAndOffset) {

@@ -122,7 +122,7 @@ TEST(RepairCommand, AVersion1FileStaysVersion1) {
   const Output rep = run("repair " + cut);
   EXPECT_EQ(rep.code, 0) << rep.text;
   EXPECT_THAT(rep.text, Not(HasSubstr("recomputed")));
-  EXPECT_EQ(read_file_bytes(cut), golden);  // the footer it had, rebuilt
+  EXPECT_EQ(read_file_bytes(cut + ".repaired"), golden);  // the footer it had, rebuilt
 }
 
 }  // namespace

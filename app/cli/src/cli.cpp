@@ -93,9 +93,9 @@ const Subcommand kCommands[] = {
      "cut-off file exports its valid part and exits 2.",
      add<ExportArgs>},
     {"repair",
-     "Rewrite a cut-off or damaged replay file (e.g. a FILE.partial left by a crash) as a valid file: its header, "
-     "every valid chunk and a footer. The new file is written under a temporary name and renamed only when "
-     "complete, so the original survives any failure.",
+     "Write a cut-off or damaged replay file (e.g. a FILE.partial left by a crash) as a valid file: its header, "
+     "every valid chunk and a footer, to FILE.repaired (or --out), leaving FILE untouched. --in-place replaces FILE "
+     "(kept as FILE.orig) only when no intact chunk is lost. Exit 2 when nothing could be kept.",
      add<RepairArgs>},
     {"snapshot",
      "Render one frame of a session off-screen (OSMesa, no display needed) to a PNG: the session is stepped --tick "

@@ -1,12 +1,19 @@
-// `steadyhand repair`: rewrite a cut-off or damaged recording as a valid file holding its longest
-// valid prefix.
+// `steadyhand repair`: write a cut-off or damaged recording's longest valid prefix as a valid file.
+// It never destroys: by default the result goes to FILE.repaired (or --out) and FILE is left as it
+// is; --in-place replaces FILE only when nothing valid would be lost, keeping it as FILE.orig.
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/cli/commands.hpp"
 #include "steadyhand/replays/driver.hpp"
 #include "steadyhand/replays/reader.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 
 namespace sh {
 
@@ -27,41 +34,154 @@ std::string recomputed_tail(const std::string& bytes, const std::string& name, c
   return summary + encode_footer(t.chunks, t.ticks, t.last_hash, summary.size());
 }
 
+// What lies beyond the valid prefix: the chunks that can still be recognised there (their header
+// checks out), how many of them are intact (their payload too), and how far the recording went
+// (the last such chunk, or a footer at the very end).
+struct Beyond {
+  std::uint32_t intact = 0;
+  std::uint32_t chunks_end = 0;  ///< index after the last chunk known to exist
+  std::uint64_t ticks_end = 0;   ///< tick after the last tick known to exist
+};
+
+Beyond scan_beyond(std::string_view bytes, const ReplayTail& t) {
+  Beyond b;
+  b.chunks_end = t.chunks;
+  b.ticks_end = t.ticks;
+  const std::string_view magic(kChunkMagic, sizeof kChunkMagic);
+  DecodedChunk scratch;
+  for (std::size_t p = bytes.find(magic, t.valid_end); p != std::string_view::npos; p = bytes.find(magic, p + 1)) {
+    ReplayChunkHeader h{};
+    if (decode_chunk_header(bytes.substr(p), h) || h.chunk_index < t.chunks || h.first_tick < t.ticks) continue;
+    b.chunks_end = std::max(b.chunks_end, h.chunk_index + 1);
+    b.ticks_end = std::max(b.ticks_end, h.first_tick + h.tick_count);
+    const std::string_view rest = bytes.substr(p + kReplayRecordHeaderSize);
+    if (rest.size() >= h.compressed_length && !decode_chunk_payload(h, rest.substr(0, h.compressed_length), scratch))
+      ++b.intact;
+  }
+  ReplayFooter f{};
+  if (!t.has_footer && bytes.size() >= t.valid_end + kReplayRecordHeaderSize &&
+      !decode_footer(bytes.substr(bytes.size() - kReplayRecordHeaderSize), f) && f.chunk_count >= t.chunks &&
+      f.tick_count >= t.ticks) {
+    b.chunks_end = std::max(b.chunks_end, f.chunk_count);
+    b.ticks_end = std::max(b.ticks_end, f.tick_count);
+  }
+  return b;
+}
+
+// One repair: the file read and checked, where the result goes, and what is kept and lost.
+class Repair {
+ public:
+  explicit Repair(const RepairArgs& a)
+      : args_(a), bytes_(read_file_bytes(a.file)), reader_(bytes_, a.file), target_(target_of(a)) {
+    DecodedChunk d;
+    while (reader_.next(d)) {
+    }
+    beyond_ = scan_beyond(bytes_, reader_.tail());
+  }
+
+  int run() {
+    const ReplayTail& t = reader_.tail();
+    if (reader_.complete() && args_.out.empty()) {
+      std::printf("repair: %s is already complete (%u chunks, %llu ticks): nothing to do\n", args_.file.c_str(),
+                  t.chunks, static_cast<unsigned long long>(t.ticks));
+      return 0;
+    }
+    if (t.chunks == 0 && !reader_.complete())
+      throw InputError(reader_.tail_message() + "; nothing could be kept: " + lost_text() + ", nothing written");
+    if (args_.in_place) check_in_place();
+    // Header and chunks are copied byte for byte: they were checked. A valid footer (and the
+    // summary before it) is kept; otherwise the footer, and in version 2 the summary, are new.
+    std::string tail;
+    if (!t.has_footer)
+      tail = reader_.header().format_version >= 2 ? recomputed_tail(bytes_, args_.file, t)
+                                                  : encode_footer(t.chunks, t.ticks, t.last_hash);
+    AtomicFile f(target_);
+    f.copy_permissions_from(args_.file);
+    f.write(std::string_view(bytes_).substr(0, t.has_footer ? t.valid_end : t.chunks_end));
+    f.write(tail);
+    if (args_.in_place)
+      commit_keeping_original(f);
+    else
+      f.commit();
+    report();
+    return 0;
+  }
+
+ private:
+  static std::string target_of(const RepairArgs& a) {
+    if (a.in_place && !a.out.empty()) throw InputError("repair: --in-place and --out exclude each other");
+    if (a.in_place) return a.file;
+    if (a.out.empty()) return a.file + ".repaired";
+    std::error_code ec;
+    if (std::filesystem::equivalent(a.out, a.file, ec))
+      throw InputError(a.out + ": --out is the file being repaired (use --in-place to replace it)");
+    return a.out;
+  }
+
+  // In place only when the result keeps every chunk that is still valid, and never through a link.
+  void check_in_place() const {
+    struct stat st {};
+    if (::lstat(args_.file.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
+      throw InputError(args_.file + ": a symbolic link: not repaired in place (repair its target, or use --out)");
+    if (::lstat((args_.file + ".orig").c_str(), &st) == 0)
+      throw InputError(args_.file + ".orig: already exists: not repaired in place (remove it first)");
+    if (beyond_.intact > 0)
+      throw InputError(args_.file + ": not repaired in place: " + std::to_string(beyond_.intact) +
+                       " intact chunk(s) after the damage at offset " + std::to_string(reader_.tail().problem_offset) +
+                       " would be lost (write the repair beside it: drop --in-place)");
+  }
+
+  // The original stays as FILE.orig (a second name for it: nothing is copied), then the repaired
+  // file takes its name. A failure leaves FILE as it was.
+  void commit_keeping_original(AtomicFile& f) const {
+    const std::string orig = args_.file + ".orig";
+    if (::link(args_.file.c_str(), orig.c_str()) != 0) {
+      if (errno == EEXIST) throw InputError(orig + ": already exists: not repaired in place (remove it first)");
+      AtomicFile copy(orig);
+      copy.copy_permissions_from(args_.file);
+      copy.write(bytes_);
+      copy.commit();
+    }
+    try {
+      f.commit();
+    } catch (...) {
+      ::unlink(orig.c_str());
+      throw;
+    }
+  }
+
+  std::string lost_text() const {
+    const ReplayTail& t = reader_.tail();
+    return "lost " + std::to_string(beyond_.chunks_end - t.chunks) + " chunks (" +
+           std::to_string(beyond_.ticks_end - t.ticks) + " ticks, " + std::to_string(beyond_.intact) + " intact)";
+  }
+
+  void report() const {
+    const ReplayTail& t = reader_.tail();
+    const std::uint64_t dropped = bytes_.size() - (t.has_footer ? t.valid_end : t.chunks_end);
+    std::printf("repair: %s -> %s: kept %u chunks (%llu ticks), %s, dropped %llu bytes%s%s\n", args_.file.c_str(),
+                target_.c_str(), t.chunks, static_cast<unsigned long long>(t.ticks), lost_text().c_str(),
+                static_cast<unsigned long long>(dropped), t.problem.empty() ? "" : " after: ", t.problem.c_str());
+    if (args_.in_place) std::printf("repair: the original is kept as %s.orig\n", args_.file.c_str());
+  }
+
+  const RepairArgs& args_;
+  std::string bytes_;
+  ReplayReader reader_;
+  std::string target_;
+  Beyond beyond_;
+};
+
 }  // namespace
 
 void RepairArgs::add_options(CLI::App& c) {
-  c.add_option("file", file, "The replay file")->required();
-  c.add_option("--out,-o", out, "Write the repaired file here (default: replace FILE)");
+  c.add_option("file", file, "The replay file (never changed unless --in-place)")->required();
+  c.add_option("--out,-o", out, "Write the repaired file here (default: FILE.repaired)");
+  c.add_flag("--in-place", in_place,
+             "Replace FILE, keeping the original as FILE.orig; refused when an intact chunk would be lost or FILE is "
+             "a symbolic link");
 }
 
-int run(const RepairArgs& a) {
-  const std::string bytes = read_file_bytes(a.file);
-  ReplayReader r(bytes, a.file);
-  DecodedChunk d;
-  while (r.next(d)) {
-  }
-  const ReplayTail& t = r.tail();
-  const std::string target = a.out.empty() ? a.file : a.out;
-  if (r.complete() && target == a.file) {
-    std::printf("repair: %s is already complete (%u chunks, %llu ticks): nothing to do\n", a.file.c_str(), t.chunks,
-                static_cast<unsigned long long>(t.ticks));
-    return 0;
-  }
-  // Header and chunks are copied byte for byte: they were checked. A valid footer (and the
-  // summary before it) is kept; otherwise the footer, and in version 2 the summary, are new.
-  std::string tail;
-  if (!t.has_footer)
-    tail = r.header().format_version >= 2 ? recomputed_tail(bytes, a.file, t)
-                                          : encode_footer(t.chunks, t.ticks, t.last_hash);
-  AtomicFile f(target);
-  f.write(std::string_view(bytes).substr(0, t.has_footer ? t.valid_end : t.chunks_end));
-  f.write(tail);
-  f.commit();
-  const std::uint64_t dropped = bytes.size() - (t.has_footer ? t.valid_end : t.chunks_end);
-  std::printf("repair: %s -> %s: kept %u chunks (%llu ticks), dropped %llu bytes%s%s\n", a.file.c_str(), target.c_str(),
-              t.chunks, static_cast<unsigned long long>(t.ticks), static_cast<unsigned long long>(dropped),
-              t.problem.empty() ? "" : " after: ", t.problem.c_str());
-  return 0;
-}
+int run(const RepairArgs& a) { return Repair(a).run(); }
 
 }  // namespace sh

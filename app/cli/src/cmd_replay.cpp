@@ -161,8 +161,9 @@ int run(const ReplayArgs& a) {
   if (!r.complete) {
     std::fprintf(stderr,
                  "steadyhand: error: %s; replayed the %llu ticks before it (`steadyhand repair %s` "
-                 "rewrites it as a valid file)\n",
-                 r.tail_message.c_str(), static_cast<unsigned long long>(r.recorded_ticks), a.file.c_str());
+                 "writes them to %s.repaired as a valid file)\n",
+                 r.tail_message.c_str(), static_cast<unsigned long long>(r.recorded_ticks), a.file.c_str(),
+                 a.file.c_str());
     return 2;
   }
   return r.divergence ? 1 : 0;

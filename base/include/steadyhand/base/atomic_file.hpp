@@ -15,6 +15,10 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
+  /// Gives the file the permission bits of the file at `path` and, where the process may, its
+  /// owner and group (a repaired file keeps the original's). Throws InputError when `path` cannot
+  /// be examined.
+  void copy_permissions_from(const std::string& path);
   /// Appends bytes. Throws InputError on a write error (disk full, …).
   void write(std::string_view bytes);
   /// Flushes, fsyncs and renames over the target. Throws InputError on failure.

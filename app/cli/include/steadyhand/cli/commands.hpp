@@ -168,10 +168,11 @@ struct ExportArgs {
 };
 int run(const ExportArgs& a);
 
-/// `steadyhand repair`: a cut-off recording rewritten as a valid file.
+/// `steadyhand repair`: a cut-off recording's valid part written as a valid file, beside it.
 struct RepairArgs {
   std::string file;
-  std::string out;  ///< empty: replace `file`
+  std::string out;        ///< empty: FILE.repaired
+  bool in_place = false;  ///< replace FILE (kept as FILE.orig) when no intact chunk is lost
   void add_options(CLI::App& c);
 };
 int run(const RepairArgs& a);
