@@ -20,6 +20,12 @@ constexpr DfcParamField kFields[] = {
     {"dt", &DfcParams::dt, "s"},
 };
 
+// The time step's documented range, s: from 10 kHz … 100 kHz rates down to 100 Hz. Below it a run
+// of any length is billions of ticks (dt = 1e-300 never ends); above it the explicit friction
+// update is no longer the paper's 1 kHz model.
+constexpr double kMinDt = 1e-5;
+constexpr double kMaxDt = 0.01;
+
 Problem bad(std::string_view key, double v, std::string_view why) {
   std::ostringstream s;
   s.precision(17);
@@ -52,6 +58,7 @@ MaybeProblem validation_error(const DfcParams& p) {
         nonneg("sigma_r1", p.sigma_r1), nonneg("sigma_r2", p.sigma_r2), positive("dt", p.dt, "the time step")}) {
     if (e) return e;
   }
+  if (p.dt < kMinDt || p.dt > kMaxDt) return bad("dt", p.dt, "the time step must be in [1e-05, 0.01] s");
   if (p.theta < 0.0 || p.theta > std::numbers::pi / 2)
     return bad("theta", p.theta, "must lie in [0, pi/2] rad so that the cone stays convex");
   return std::nullopt;

@@ -11,7 +11,18 @@ namespace sh {
 
 namespace {
 
+// The documented limits of a pathway (pathway_spec.hpp), checked in one place each: the file's
+// parser and pathway_spec_error (a recording's configuration) call these. 1,000 points keep a
+// recording's configuration far below the reader's 1 MiB cap (at most ~80 bytes of JSON a point).
 constexpr int kMaxSegments = 100000;
+constexpr std::size_t kMaxPoints = 1000;
+
+const char* segments_problem(std::int64_t n) { return n < 1 || n > kMaxSegments ? "must be in [1, 100000]" : nullptr; }
+
+const char* point_count_problem(std::size_t n) {
+  if (n < 4) return "needs at least 4 control points";
+  return n > kMaxPoints ? "at most 1000 control points" : nullptr;
+}
 
 [[noreturn]] void fail(const std::string& file, const toml::source_region& r, const std::string& key,
                        const std::string& problem) {
@@ -65,8 +76,8 @@ void parse_points(const std::string& file, const toml::node& v, std::vector<Vec3
     for (std::size_t c = 0; c < 3; ++c) q[static_cast<Eigen::Index>(c)] = number(file, key, (*p)[c]);
     out.push_back(q);
   }
-  if (out.size() < 4)
-    fail(file, v.source(), "points", "needs at least 4 control points, got " + std::to_string(out.size()));
+  if (const char* why = point_count_problem(out.size()))
+    fail(file, v.source(), "points", std::string(why) + ", got " + std::to_string(out.size()));
 }
 
 }  // namespace
@@ -75,14 +86,15 @@ MaybeProblem pathway_spec_error(const PathwaySpec& s) {
   const auto problem = [](const char* message) { return Problem{message, std::nullopt}; };
   if (s.name.empty()) return problem("name: must not be empty");
   if (!std::isfinite(s.tension) || s.tension < 0.0 || s.tension >= 1.0) return problem("tension: must be in [0, 1)");
-  if (s.segments < 1 || s.segments > kMaxSegments) return problem("segments: must be in [1, 100000]");
+  if (const char* why = segments_problem(s.segments)) return Problem{std::string("segments: ") + why, std::nullopt};
   if (!std::isfinite(s.walk.speed_mm_s) || s.walk.speed_mm_s < 0.0)
     return problem("walk.speed_mm_s: must be finite and >= 0");
   if (!std::isfinite(s.walk.bound_mm) || s.walk.bound_mm < 0.0)
     return problem("walk.bound_mm: must be finite and >= 0");
   if (!std::isfinite(s.walk.turn_rate) || s.walk.turn_rate < 0.0)
     return problem("walk.turn_rate: must be finite and >= 0");
-  if (s.points.size() < 4) return problem("points: needs at least 4 control points");
+  if (const char* why = point_count_problem(s.points.size()))
+    return Problem{std::string("points: ") + why, std::nullopt};
   for (const Vec3& p : s.points)
     if (!p.allFinite()) return problem("points: must be finite");
   return std::nullopt;
@@ -109,7 +121,7 @@ PathwaySpec parse_pathway_spec(const std::string& text, const std::string& file)
       if (s.tension < 0.0 || s.tension >= 1.0) fail(file, v.source(), key, "must be in [0, 1)");
     } else if (key == "segments") {
       const std::int64_t n = integer(file, key, v);
-      if (n < 1 || n > kMaxSegments) fail(file, v.source(), key, "must be in [1, 100000]");
+      if (const char* why = segments_problem(n)) fail(file, v.source(), key, why);
       s.segments = static_cast<int>(n);
     } else if (key == "points") {
       parse_points(file, v, s.points);

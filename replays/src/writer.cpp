@@ -10,9 +10,15 @@ namespace sh {
 
 namespace {
 
-// The options checked before anything is created on disk (a refused recording leaves no file).
-RecordingOptions checked(RecordingOptions o) {
-  const ReplayHeader& h = o.header;
+// The options checked before anything is created on disk (a refused recording leaves no file),
+// with the reader's limits: a configuration the reader would refuse is never written.
+RecordingOptions checked(const SessionConfig& config, RecordingOptions o) {
+  ReplayHeader h = o.header;
+  h.config = config;
+  h.format_version = kReplayFormatVersion;
+  if (const std::size_t n = replay_header_json(h).size(); n > kReplayMaxConfigBytes)
+    throw InputError("recording: the configuration is " + std::to_string(n) + " bytes of JSON, over the cap of " +
+                     std::to_string(kReplayMaxConfigBytes) + " bytes a reader accepts");
   if (MaybeProblem e = run_info_error(h.run)) throw InputError("recording: " + e->message);
   if (h.ticks_per_chunk == 0 || h.ticks_per_chunk > kReplayMaxTicksPerChunk)
     throw InputError("recording: ticks per chunk must be in 1.." + std::to_string(kReplayMaxTicksPerChunk));
@@ -25,7 +31,7 @@ RecordingOptions checked(RecordingOptions o) {
 }  // namespace
 
 RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions options)
-    : opt_(checked(std::move(options))), file_(opt_.path, opt_.sync_chunks), ring_(opt_.ring_capacity) {
+    : opt_(checked(config, std::move(options))), file_(opt_.path, opt_.sync_chunks), ring_(opt_.ring_capacity) {
   ReplayHeader& h = opt_.header;
   h.config = config;
   h.format_version = kReplayFormatVersion;

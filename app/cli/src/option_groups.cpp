@@ -28,7 +28,7 @@ void add_follower_options(CLI::App& c, FollowerSettings& f) {
 void add_duration_option(CLI::App& c, double& duration_s) {
   c.add_option("--duration,-d", duration_s, "Stop after this much simulated time, s (or at completion)")
       ->capture_default_str()
-      ->check(real_range(0.0, INFINITY, true, false, "s"));
+      ->check(real_range(0.0, kMaxSessionDurationS, true, false, "s"));
 }
 
 CLI::Validator real_range(double lo, double hi, bool lo_open, bool hi_open, const char* unit) {

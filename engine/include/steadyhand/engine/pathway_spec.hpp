@@ -7,7 +7,7 @@
 ///     tension  = 0.0                # optional, 0 ≤ tension < 1 (0 = Catmull–Rom), default 0
 ///     segments = 240                # optional integer in [1, 100000]: centreline segments, default 240
 ///     points   = [[0, 0, 0], [40, 10, -5], [80, 0, 10], [120, -10, 0]]
-///                                   # required: ≥ 4 rest control points [x, y, z], mm, finite
+///                                   # required: 4 … 1000 rest control points [x, y, z], mm, finite
 ///     [walk]                        # optional table; every key optional
 ///     speed_mm_s = 20.0             # control-point speed, mm/s, ≥ 0, default 20
 ///     bound_mm   = 15.0             # half-width of the box each point stays in around its rest

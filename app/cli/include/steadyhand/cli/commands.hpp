@@ -30,7 +30,10 @@ void add_session_options(CLI::App& c, SessionOptions& o);
 /// Adds --follow-speed, --follow-offset, --follow-lag, --follow-wobble, --follow-tilt (the
 /// kinematic path follower's settings; run() still calls validate(FollowerSettings)).
 void add_follower_options(CLI::App& c, FollowerSettings& f);
-/// Adds --duration,-d: the simulated time to stop after, s, > 0.
+/// The longest simulated time a command runs a session for, s (a day: the protocol's longest
+/// time-out); with dt ≥ 1e-5 s a session is at most 8.64e9 ticks.
+inline constexpr double kMaxSessionDurationS = 86400.0;
+/// Adds --duration,-d: the simulated time to stop after, s, in (0, kMaxSessionDurationS].
 void add_duration_option(CLI::App& c, double& duration_s);
 
 // ---- Range checks of option values (CLI11 validators) ----

@@ -1,0 +1,75 @@
+// The documented limits on a session's inputs through the real binary: the time step, the
+// pathway's points, the duration, and a configuration `record` may write (never one its own
+// reader refuses). Each is a one-line error before anything is simulated or written.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace sh {
+namespace {
+
+using test::one_line_error;
+using test::Output;
+using test::run;
+namespace fs = std::filesystem;
+
+using Dir = sh::test::TempDir;
+
+// A pathway file of `n` control points along x, named `name`.
+std::string pathway_file(const Dir& d, std::size_t n, const std::string& name = "long") {
+  const std::string f = d / "p.toml";
+  std::ofstream o(f);
+  o << "name = \"" << name << "\"\npoints = [";
+  for (std::size_t i = 0; i < n; ++i) o << (i ? ", " : "") << "[" << i * 10 << ".5, 1.25, -3.125]";
+  o << "]\n";
+  return f;
+}
+
+TEST(InputLimits, ATimeStepOutsideItsRangeIsAOneLineError) {
+  Dir d;
+  const std::string params = d / "params.toml";
+  for (const char* dt : {"1e-300", "0.5", "1e-6"}) {
+    std::ofstream(params) << "[constraint]\ndt = " << dt << "\n";
+    EXPECT_TRUE(one_line_error(run("run --duration 1 --params " + params), "the time step must be in [1e-05, 0.01] s"))
+        << dt;
+    EXPECT_TRUE(one_line_error(run("record --duration 1 --params " + params + " --out " + (d / "a.shr")),
+                               "the time step must be in [1e-05, 0.01] s"));
+    EXPECT_FALSE(fs::exists(d / "a.shr.partial"));
+  }
+  std::ofstream(params) << "[constraint]\ndt = 0.002\n";
+  EXPECT_EQ(run("run --duration 0.1 --params " + params).code, 0);
+}
+
+TEST(InputLimits, APathwayOfTooManyPointsIsAOneLineError) {
+  Dir d;
+  const std::string f = pathway_file(d, 100000);
+  EXPECT_TRUE(one_line_error(run("record --duration 1 --pathway " + f + " --out " + (d / "a.shr")),
+                             "points: at most 1000 control points, got 100000"));
+  EXPECT_FALSE(fs::exists(d / "a.shr.partial"));
+  EXPECT_EQ(run("run --duration 0.01 --pathway " + pathway_file(d, 1000)).code, 0);
+}
+
+TEST(InputLimits, RecordRefusesAConfigurationItsReaderWouldRefuseBeforeSimulating) {
+  Dir d;
+  const std::string f = pathway_file(d, 8, std::string(1100000, 'n'));
+  // A day of simulation would be hours of work: the refusal comes before any.
+  const Output o = run("record --duration 86400 --pathway " + f + " --out " + (d / "a.shr"));
+  EXPECT_TRUE(one_line_error(o, "over the cap of 1048576 bytes a reader accepts"));
+  EXPECT_TRUE(one_line_error(o, "recording: the configuration is 11"));
+  EXPECT_FALSE(fs::exists(d / "a.shr"));
+  EXPECT_FALSE(fs::exists(d / "a.shr.partial"));
+}
+
+TEST(InputLimits, ADurationOverADayIsAOneLineError) {
+  EXPECT_TRUE(one_line_error(run("run --duration 1e9"), "--duration: must be in (0, 86400] (s)"));
+  EXPECT_TRUE(one_line_error(run("record --duration 86401 --out /tmp/never.shr"), "must be in (0, 86400] (s)"));
+}
+
+}  // namespace
+}  // namespace sh
