@@ -40,7 +40,7 @@ void append_row(std::string& buf, const TickOutput& t, double dt) {
 
 void ExportArgs::add_options(CLI::App& c) {
   c.add_option("file", file, "The replay file")->required();
-  c.add_option("--csv", csv, "The CSV file to write")->required();
+  c.add_option("--csv", csv, "The CSV file to write")->required()->check(output_file());
 }
 
 int run(const ExportArgs& a) {

@@ -20,7 +20,7 @@ void RecordArgs::add_options(CLI::App& c) {
   c.add_option("--participant", participant, "--device scripted: participant index in the default population")
       ->capture_default_str();
   add_duration_option(c, duration);
-  c.add_option("--out,-o", out, "The replay file to write")->required();
+  c.add_option("--out,-o", out, "The replay file to write")->required()->check(output_file());
   c.add_option("--chunk-ticks", chunk_ticks, "Ticks per chunk, 1..4096 (1000 = 1 s: the most a crash loses)")
       ->capture_default_str()
       ->check(int_range(1, kReplayMaxTicksPerChunk));

@@ -176,7 +176,7 @@ class Repair {
 
 void RepairArgs::add_options(CLI::App& c) {
   c.add_option("file", file, "The replay file (never changed unless --in-place)")->required();
-  c.add_option("--out,-o", out, "Write the repaired file here (default: FILE.repaired)");
+  c.add_option("--out,-o", out, "Write the repaired file here (default: FILE.repaired)")->check(output_file());
   c.add_flag("--in-place", in_place,
              "Replace FILE, keeping the original as FILE.orig; refused when an intact chunk would be lost or FILE is "
              "a symbolic link");

@@ -14,7 +14,7 @@ void SnapshotArgs::add_options(CLI::App& c) {
   c.add_option("--samples", samples, "Multisample anti-aliasing samples (1 = off)")
       ->capture_default_str()
       ->check(int_range(1, 16));
-  c.add_option("--out,-o", out, "Output PNG file (written atomically)")->required();
+  c.add_option("--out,-o", out, "Output PNG file (written atomically)")->required()->check(output_file());
 }
 
 int run(const SnapshotArgs& a) {

@@ -11,7 +11,9 @@ void TraceArgs::add_options(CLI::App& c) {
   c.add_option("--theta", theta, "Apex angle of the redirection cone in rad, [0, pi/2] (default 0.4; FC6 is 0)");
   c.add_option("--params", params, "TOML parameters file with a [constraint] table (default: Table I)");
   c.add_option("--input,-i", input, "Input CSV: tick,x,y,z,qw,qx,qy,qz,tx,ty,tz,tqw,tqx,tqy,tqz")->required();
-  c.add_option("--output,-o", output, "Output CSV: tick,fx,fy,fz,mx,my,mz,ztx,zty,ztz,zrx,zry,zrz")->required();
+  c.add_option("--output,-o", output, "Output CSV: tick,fx,fy,fz,mx,my,mz,ztx,zty,ztz,zrx,zry,zrz")
+      ->required()
+      ->check(output_file());
 }
 
 int run(const TraceArgs& a) {

@@ -3,6 +3,7 @@
 #include "steadyhand/cli/commands.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 namespace sh {
 
@@ -55,6 +56,22 @@ CLI::Validator int_range(long long lo, long long hi) {
         long long v = 0;
         if (!CLI::detail::lexical_cast(text, v)) return "";
         return v >= lo && v <= hi ? "" : want + ", not " + std::to_string(v);
+      },
+      "");
+}
+
+CLI::Validator output_file() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        namespace fs = std::filesystem;
+        if (path.empty()) return "an empty file name";
+        const fs::path p(path);
+        std::error_code ec;
+        if (!p.has_filename() || fs::is_directory(p, ec)) return "'" + path + "' is a folder, not a file";
+        const fs::path folder = p.parent_path();
+        if (!folder.empty() && !fs::is_directory(folder, ec))
+          return "'" + path + "': the folder '" + folder.string() + "' does not exist";
+        return "";
       },
       "");
 }

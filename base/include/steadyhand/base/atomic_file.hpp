@@ -1,6 +1,7 @@
 #pragma once
 /// Writing a file so that it either appears whole or not at all: a temporary name beside the
-/// target, fsync, then rename. An unfinished AtomicFile removes its temporary on destruction.
+/// target, fsync, then rename. An unfinished AtomicFile removes its temporary on destruction, and
+/// on SIGINT or SIGTERM when the program leaves those signals their default action.
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -9,7 +10,8 @@ namespace sh {
 
 class AtomicFile {
  public:
-  /// Creates "<path>.tmp-XXXXXX" beside path. Throws InputError when it cannot.
+  /// Creates "<path>.tmp-XXXXXX" beside path, mode 0666 less the umask, as any new file. Throws
+  /// InputError when it cannot.
   explicit AtomicFile(std::string path);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;

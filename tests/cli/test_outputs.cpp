@@ -1,0 +1,94 @@
+// The files a command writes, through the real binary: the output path is checked before any work
+// starts, a temporary file does not outlive SIGTERM, and new files follow the umask.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+namespace sh {
+namespace {
+
+using test::one_line_error;
+using test::run;
+namespace fs = std::filesystem;
+
+using Dir = sh::test::TempDir;
+
+bool has_temp_file(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) return true;
+  return false;
+}
+
+TEST(OutputPath, AFolderAnEmptyNameOrAMissingFolderIsAOneLineErrorBeforeAnyWork) {
+  Dir d;
+  const std::string dir = d / "folder";
+  fs::create_directory(dir);
+  // A day of simulation would take hours: each refusal comes before any.
+  EXPECT_TRUE(one_line_error(run("record --duration 86400 --out " + dir), "--out: '" + dir + "' is a folder"));
+  EXPECT_FALSE(fs::exists(dir + ".partial"));
+  EXPECT_TRUE(one_line_error(run("record --duration 86400 --out ''"), "--out: an empty file name"));
+  EXPECT_FALSE(fs::exists(".partial"));
+  EXPECT_TRUE(one_line_error(run("record --duration 86400 --out " + dir + "/"), "is a folder"));
+  EXPECT_TRUE(one_line_error(run("record --duration 86400 --out " + (d / "missing/a.shr")),
+                             "the folder '" + (d / "missing") + "' does not exist"));
+  ASSERT_EQ(run("record --duration 0.1 --out " + (d / "a.shr")).code, 0);
+  EXPECT_TRUE(one_line_error(run("export " + (d / "a.shr") + " --csv " + dir), "--csv: '" + dir + "' is a folder"));
+  EXPECT_TRUE(one_line_error(run("repair " + (d / "a.shr") + " --out ''"), "--out: an empty file name"));
+  EXPECT_TRUE(one_line_error(run("snapshot --out " + dir), "--out: '" + dir + "' is a folder"));
+  EXPECT_TRUE(one_line_error(run("trace --input x.csv --output ''"), "--output: an empty file name"));
+}
+
+TEST(OutputPath, SigtermDuringExportLeavesNoTemporaryFile) {
+  Dir d;
+  const std::string rec = d / "long.shr";
+  ASSERT_EQ(run("record --device scripted --duration 60 --out " + rec).code, 0);
+  const std::string csv = d / "long.csv";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(STEADYHAND_BINARY, STEADYHAND_BINARY, "export", rec.c_str(), "--csv", csv.c_str(), nullptr);
+    ::_exit(127);
+  }
+  // Wait for the temporary file to appear, then stop the export while it is being written.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!has_temp_file(d.path) && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  ASSERT_TRUE(has_temp_file(d.path)) << "the export never created its temporary file";
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+  EXPECT_FALSE(has_temp_file(d.path));
+  EXPECT_FALSE(fs::exists(csv));
+}
+
+TEST(OutputPath, WrittenFilesFollowTheUmask) {
+  Dir d;
+  const std::string rec = d / "a.shr";
+  ASSERT_EQ(run("record --duration 0.1 --out " + rec).code, 0);
+  const mode_t old = ::umask(027);
+  const auto o = run("export " + rec + " --csv " + (d / "a.csv"));
+  ::umask(old);
+  ASSERT_EQ(o.code, 0) << o.text;
+  struct stat st {};
+  ASSERT_EQ(::stat((d / "a.csv").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0640U);
+}
+
+}  // namespace
+}  // namespace sh
