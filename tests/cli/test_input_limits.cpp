@@ -71,5 +71,15 @@ TEST(InputLimits, ADurationOverADayIsAOneLineError) {
   EXPECT_TRUE(one_line_error(run("record --duration 86401 --out /tmp/never.shr"), "must be in (0, 86400] (s)"));
 }
 
+TEST(InputLimits, ASeedOutsideZeroTo2To64IsAOneLineError) {
+  for (const char* cmd : {"run --duration 0.01", "study --participants 1 --pathways 1 --out /tmp/never"}) {
+    EXPECT_TRUE(one_line_error(run(std::string(cmd) + " --seed -1"),
+                               "--seed: must be an integer in 0..18446744073709551615, not -1"));
+    EXPECT_TRUE(one_line_error(run(std::string(cmd) + " --seed 18446744073709551616"), "not 18446744073709551616"));
+  }
+  const Output o = run("run --duration 0.01 --seed 18446744073709551615 --json");
+  EXPECT_EQ(o.code, 0) << o.text;
+}
+
 }  // namespace
 }  // namespace sh

@@ -254,7 +254,7 @@ void StudyArgs::add_options(CLI::App& c) {
   c.add_option("--pathways", study.pathways, "Built-in pathways 1..N")
       ->capture_default_str()
       ->check(CLI::Range(1, kBuiltinPathwayCount));
-  c.add_option("--seed", study.seed, "Study seed")->capture_default_str();
+  c.add_option("--seed", study.seed, "Study seed")->capture_default_str()->check(seed_range());
   c.add_option("--deformation-speed", study.deformation_speed_mm_s, "Control-point speed of the wire's walk, mm/s")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 500.0));

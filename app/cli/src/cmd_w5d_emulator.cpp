@@ -25,7 +25,7 @@ void W5dEmulatorArgs::add_options(CLI::App& c) {
   c.add_option("--seconds", seconds, "Stop after this many seconds (0: until a signal)")
       ->capture_default_str()
       ->check(real_range(0.0, INFINITY, false, false, "s"));
-  c.add_option("--seed", emu.seed, "Seed of the random reply drops")->capture_default_str();
+  c.add_option("--seed", emu.seed, "Seed of the random reply drops")->capture_default_str()->check(seed_range());
   c.add_option("--drop-every", f.drop_every, "Drop the reply to every Nth data request (0: never)");
   c.add_option("--drop-probability", f.drop_probability, "Drop each data reply with this probability, [0, 1]");
   c.add_option("--nack-every", f.nack_every, "NACK every Nth data request (0: never)");

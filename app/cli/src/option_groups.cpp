@@ -2,6 +2,7 @@
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/commands.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 
@@ -10,7 +11,9 @@ namespace sh {
 void add_session_options(CLI::App& c, SessionOptions& o) {
   c.add_option("--pathway,-p", o.pathway, "Built-in pathway 1..6, or a pathway .toml file")->capture_default_str();
   c.add_option("--method,-m", o.method, "Constraint method: UC, DFC3T, DFC3R, FC6 or DFC6")->capture_default_str();
-  c.add_option("--seed,-s", o.seed, "Session seed (the wire's walk and the input's randomness)")->capture_default_str();
+  c.add_option("--seed,-s", o.seed, "Session seed (the wire's walk and the input's randomness)")
+      ->capture_default_str()
+      ->check(seed_range());
   c.add_option("--theta", o.theta, "Apex angle of the redirection cone in rad, [0, pi/2] (default 0.4)");
   c.add_option("--params", o.params, "TOML parameters file with a [constraint] table (default: Table I)");
   c.add_option("--assets", o.assets,
@@ -56,6 +59,20 @@ CLI::Validator int_range(long long lo, long long hi) {
         long long v = 0;
         if (!CLI::detail::lexical_cast(text, v)) return "";
         return v >= lo && v <= hi ? "" : want + ", not " + std::to_string(v);
+      },
+      "");
+}
+
+CLI::Validator seed_range() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc() || ptr != end)
+          return "must be an integer in 0.." + std::to_string(std::numeric_limits<std::uint64_t>::max()) + ", not " +
+                 text;
+        return "";
       },
       "");
 }

@@ -45,6 +45,8 @@ void add_duration_option(CLI::App& c, double& duration_s);
 CLI::Validator real_range(double lo, double hi, bool lo_open, bool hi_open, const char* unit);
 /// An integer interval lo..hi; `hi` = the largest long long for "must be >= lo".
 CLI::Validator int_range(long long lo, long long hi = std::numeric_limits<long long>::max());
+/// A seed: a decimal integer in 0 … 2^64 − 1 (CLI11 alone would wrap -1 and 2^64 around).
+CLI::Validator seed_range();
 /// A file the command will write, checked before any work starts: not an empty name, not a
 /// folder (nor a name ending in '/'), in a folder that exists.
 CLI::Validator output_file();
