@@ -72,8 +72,14 @@ int create_temp(const std::string& path, std::string& tmp) {
     x = x * 6364136223846793005ULL + 1442695040888963407ULL + counter.fetch_add(1);
     tmp = path + ".tmp-";
     for (int i = 0; i < 6; ++i) tmp += kChars[(x >> (10 + 6 * i)) % (sizeof(kChars) - 1)];
+    // Registered before it exists: a signal right after the open still finds it.
+    register_temp(tmp.c_str());
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd >= 0 || errno != EEXIST) return fd;
+    if (fd >= 0) return fd;
+    const int e = errno;
+    unregister_temp(tmp.c_str());
+    errno = e;
+    if (e != EEXIST) return -1;
   }
   errno = EEXIST;
   return -1;
@@ -85,7 +91,6 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   install_signal_handlers();
   const int fd = create_temp(path_, tmp_);
   if (fd < 0) throw InputError(path_ + ": cannot create the output file: " + std::strerror(errno));
-  register_temp(tmp_.c_str());
   f_ = ::fdopen(fd, "wb");
   if (!f_) {
     const int e = errno;
