@@ -2,14 +2,18 @@
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/commands.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <filesystem>
 
 namespace sh {
 
 void add_session_options(CLI::App& c, SessionOptions& o) {
   c.add_option("--pathway,-p", o.pathway, "Built-in pathway 1..6, or a pathway .toml file")->capture_default_str();
   c.add_option("--method,-m", o.method, "Constraint method: UC, DFC3T, DFC3R, FC6 or DFC6")->capture_default_str();
-  c.add_option("--seed,-s", o.seed, "Session seed (the wire's walk and the input's randomness)")->capture_default_str();
+  c.add_option("--seed,-s", o.seed, "Session seed (the wire's walk and the input's randomness)")
+      ->capture_default_str()
+      ->check(seed_range());
   c.add_option("--theta", o.theta, "Apex angle of the redirection cone in rad, [0, pi/2] (default 0.4)");
   c.add_option("--params", o.params, "TOML parameters file with a [constraint] table (default: Table I)");
   c.add_option("--assets", o.assets,
@@ -28,7 +32,7 @@ void add_follower_options(CLI::App& c, FollowerSettings& f) {
 void add_duration_option(CLI::App& c, double& duration_s) {
   c.add_option("--duration,-d", duration_s, "Stop after this much simulated time, s (or at completion)")
       ->capture_default_str()
-      ->check(real_range(0.0, INFINITY, true, false, "s"));
+      ->check(real_range(0.0, kMaxSessionDurationS, true, false, "s"));
 }
 
 CLI::Validator real_range(double lo, double hi, bool lo_open, bool hi_open, const char* unit) {
@@ -55,6 +59,36 @@ CLI::Validator int_range(long long lo, long long hi) {
         long long v = 0;
         if (!CLI::detail::lexical_cast(text, v)) return "";
         return v >= lo && v <= hi ? "" : want + ", not " + std::to_string(v);
+      },
+      "");
+}
+
+CLI::Validator seed_range() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc() || ptr != end)
+          return "must be an integer in 0.." + std::to_string(std::numeric_limits<std::uint64_t>::max()) + ", not " +
+                 text;
+        return "";
+      },
+      "");
+}
+
+CLI::Validator output_file() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        namespace fs = std::filesystem;
+        if (path.empty()) return "an empty file name";
+        const fs::path p(path);
+        std::error_code ec;
+        if (!p.has_filename() || fs::is_directory(p, ec)) return "'" + path + "' is a folder, not a file";
+        const fs::path folder = p.parent_path();
+        if (!folder.empty() && !fs::is_directory(folder, ec))
+          return "'" + path + "': the folder '" + folder.string() + "' does not exist";
+        return "";
       },
       "");
 }

@@ -30,7 +30,10 @@ void add_session_options(CLI::App& c, SessionOptions& o);
 /// Adds --follow-speed, --follow-offset, --follow-lag, --follow-wobble, --follow-tilt (the
 /// kinematic path follower's settings; run() still calls validate(FollowerSettings)).
 void add_follower_options(CLI::App& c, FollowerSettings& f);
-/// Adds --duration,-d: the simulated time to stop after, s, > 0.
+/// The longest simulated time a command runs a session for, s (a day: the protocol's longest
+/// time-out); with dt ≥ 1e-5 s a session is at most 8.64e9 ticks.
+inline constexpr double kMaxSessionDurationS = 86400.0;
+/// Adds --duration,-d: the simulated time to stop after, s, in (0, kMaxSessionDurationS].
 void add_duration_option(CLI::App& c, double& duration_s);
 
 // ---- Range checks of option values (CLI11 validators) ----
@@ -42,6 +45,11 @@ void add_duration_option(CLI::App& c, double& duration_s);
 CLI::Validator real_range(double lo, double hi, bool lo_open, bool hi_open, const char* unit);
 /// An integer interval lo..hi; `hi` = the largest long long for "must be >= lo".
 CLI::Validator int_range(long long lo, long long hi = std::numeric_limits<long long>::max());
+/// A seed: a decimal integer in 0 … 2^64 − 1 (CLI11 alone would wrap -1 and 2^64 around).
+CLI::Validator seed_range();
+/// A file the command will write, checked before any work starts: not an empty name, not a
+/// folder (nor a name ending in '/'), in a folder that exists.
+CLI::Validator output_file();
 
 // ---- The commands' arguments and run functions, in the order of `steadyhand --help` ----
 
@@ -168,10 +176,11 @@ struct ExportArgs {
 };
 int run(const ExportArgs& a);
 
-/// `steadyhand repair`: a cut-off recording rewritten as a valid file.
+/// `steadyhand repair`: a cut-off recording's valid part written as a valid file, beside it.
 struct RepairArgs {
   std::string file;
-  std::string out;  ///< empty: replace `file`
+  std::string out;        ///< empty: FILE.repaired
+  bool in_place = false;  ///< replace FILE (kept as FILE.orig) when no intact chunk is lost
   void add_options(CLI::App& c);
 };
 int run(const RepairArgs& a);
