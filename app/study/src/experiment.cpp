@@ -68,6 +68,12 @@ void check_resume(const Manifest& m, const Protocol& p, const ExperimentOptions&
                                        : ": a session with people: it cannot be resumed as a dry run"));
 }
 
+// The recording as it is on disk: the file, or its .partial when the writer never closed it.
+fs::path file_on_disk(const fs::path& rec) {
+  const fs::path partial = rec.string() + ".partial";
+  return !fs::exists(rec) && fs::exists(partial) ? partial : rec;
+}
+
 bool folder_has_files(const fs::path& d) {
   std::error_code ec;
   return fs::exists(d, ec) && fs::is_directory(d, ec) && !fs::is_empty(d, ec);
@@ -139,7 +145,7 @@ void ExperimentSession::mark_cut_off_runs() {
     r.status = RunStatus::CutOff;
     r.reason = "cut off: the session stopped during the run";
     const fs::path rec = fs::path(folder_) / r.recording;
-    if (!r.recording.empty() && !fs::exists(rec) && fs::exists(rec.string() + ".partial")) r.recording += ".partial";
+    if (!r.recording.empty()) r.recording = file_on_disk(rec).filename().string();
     schedule_rerun(manifest_, i);
     changed = true;
   }
@@ -272,8 +278,7 @@ void ExperimentSession::end_run(std::size_t i, const ExperimentRunResult& res) {
       r.reason = "could not start: " + res.message;
       break;
   }
-  if (!fs::exists(fs::path(folder_) / r.recording) && fs::exists(fs::path(folder_) / (r.recording + ".partial")))
-    r.recording += ".partial";
+  r.recording = file_on_disk(fs::path(folder_) / r.recording).filename().string();
   if (r.block == "test") ++test_runs_ended_here_;
   const bool done = r.status == RunStatus::Finished;
   if (!done) schedule_rerun(manifest_, i);
