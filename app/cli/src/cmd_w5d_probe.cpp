@@ -18,7 +18,9 @@ void W5dProbeArgs::add_options(CLI::App& c) {
       ->check(real_range(0.0, 3600.0, true, false, "s"));
   c.add_option("--budget-us", w5d.tick_budget_us, "Wait for each DATA reply this long, us")->capture_default_str();
   c.add_option("--host-port", w5d.host_port, "First host port tried (0: any free port)")->capture_default_str();
-  c.add_option("--broadcast", w5d.broadcast_address, "Discovery broadcast address")->capture_default_str();
+  c.add_option("--broadcast", w5d.broadcast_address,
+               "Where discovery asks: a broadcast address, or a list of device addresses A,B,... (a.b.c.d[:port])")
+      ->capture_default_str();
   c.add_option("--home-attempts", w5d.home_attempts, "HOME tries")->capture_default_str();
   c.add_option("--servo-hz", w5d.servo_hz, "Firmware servo rate to set, Hz")->capture_default_str();
   c.add_option("--w5d-roll-axis", roll_axis, "The handle's unactuated roll axis: x, y, z, -x, -y, -z")

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include <ifaddrs.h>
+#include <net/if.h>
 #include <netinet/in.h>
 #include <cmath>
 #include <cstdarg>
@@ -64,7 +66,6 @@ void validate(const W5dConfig& c) {
   if (!(std::abs(c.mount.norm() - 1.0) < 1e-6)) bad("the mount rotation must be a unit quaternion");
   if (!(c.orthonormal_tolerance > 0.0 && c.orthonormal_tolerance < 0.1))
     bad("orthonormal tolerance must be in (0, 0.1)");
-  if (c.device_index < 0 || c.device_index >= kMaxDevices) bad("device index must be 0..15");
 }
 
 Quat w5d_mount_for_roll_axis(const std::string& axis) {
@@ -79,22 +80,77 @@ Quat w5d_mount_for_roll_axis(const std::string& axis) {
   throw InputError("--w5d-roll-axis '" + axis + "': must be one of x, y, z, -x, -y, -z");
 }
 
+namespace {
+
+// The discovery targets of "A[,B...]"; InputError naming the bad one.
+std::vector<Ipv4Endpoint> discovery_targets(const W5dConfig& c) {
+  std::vector<Ipv4Endpoint> targets;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t comma = c.broadcast_address.find(',', at);
+    const std::string one = c.broadcast_address.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    targets.push_back(parse_ipv4_endpoint(one, c.device_port, "w5d discovery address"));
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  if (targets.size() > static_cast<std::size_t>(kMaxDevices))
+    throw InputError("w5d discovery address '" + c.broadcast_address + "': at most " + std::to_string(kMaxDevices) +
+                     " addresses");
+  return targets;
+}
+
+// Whether any host may answer a request sent to `addr`: the limited broadcast, the loopback
+// network's broadcast, or the broadcast address of one of this host's interfaces.
+bool is_broadcast(std::uint32_t addr) {
+  if (addr == 0xFFFFFFFFu || addr == 0x7FFFFFFFu) return true;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return false;
+  bool found = false;
+  for (const ifaddrs* i = list; i != nullptr && !found; i = i->ifa_next) {
+    if (i->ifa_broadaddr == nullptr || i->ifa_broadaddr->sa_family != AF_INET || (i->ifa_flags & IFF_BROADCAST) == 0)
+      continue;
+    sockaddr_in b{};
+    std::memcpy(&b, i->ifa_broadaddr, sizeof b);
+    found = ntohl(b.sin_addr.s_addr) == addr;
+  }
+  freeifaddrs(list);
+  return found;
+}
+
+// Whether a datagram from `from` can be a target's answer.
+bool answers_a_target(const Ipv4Endpoint& from, const std::vector<Ipv4Endpoint>& targets, bool any_host) {
+  for (const Ipv4Endpoint& t : targets)
+    if (from.port == t.port && (any_host || from.addr == t.addr)) return true;
+  return false;
+}
+
+}  // namespace
+
 std::vector<W5dInfo> discover_w5d(const W5dConfig& c) {
-  const Ipv4Endpoint target = parse_ipv4_endpoint(c.broadcast_address, c.device_port, "w5d broadcast address");
+  const std::vector<Ipv4Endpoint> targets = discovery_targets(c);
+  bool any_host = false;
+  for (const Ipv4Endpoint& t : targets) any_host = any_host || is_broadcast(t.addr);
   UdpSocket s;
   s.set_broadcast(true);
   s.bind({INADDR_ANY, c.discovery_port});
+  std::array<std::uint8_t, kMaxPacket + 4> rx{};
+  // Whatever reached the port before our request cannot answer it.
+  while (s.try_receive(rx).status != UdpStatus::Timeout) {
+  }
   std::array<std::uint8_t, kMaxPacket> tx{};
   const std::size_t n = encode_empty(Cmd::Status, tx);
-  const UdpResult sr = s.send_to(std::span(tx.data(), n), target);
-  if (sr.status != UdpStatus::Ok)
-    throw InputError("w5d discovery: sending STATUS to " + target.to_string() + ": " + std::strerror(sr.err));
+  for (const Ipv4Endpoint& target : targets) {
+    const UdpResult sr = s.send_to(std::span(tx.data(), n), target);
+    if (sr.status != UdpStatus::Ok)
+      throw InputError("w5d discovery: sending STATUS to " + target.to_string() + ": " + std::strerror(sr.err));
+  }
+  // One window from the request: a stream of other traffic cannot extend it.
+  const std::int64_t deadline = monotonic_ns() + kDiscoveryTimeoutMs * kMs;
   std::vector<W5dInfo> found;
-  std::array<std::uint8_t, kMaxPacket + 4> rx{};
   while (static_cast<int>(found.size()) < kMaxDevices) {
-    const UdpResult r = s.receive(rx, monotonic_ns() + kDiscoveryTimeoutMs * kMs);
+    const UdpResult r = s.receive(rx, deadline);
     if (r.status == UdpStatus::Timeout) break;
-    if (r.status != UdpStatus::Ok) continue;
+    if (r.status != UdpStatus::Ok || !answers_a_target(r.from, targets, any_host)) continue;
     StatusPayload st;
     if (decode_status(std::span(rx.data(), std::min(r.bytes, rx.size())), st) != DecodeError::None) continue;
     bool dup = false;
@@ -120,13 +176,17 @@ W5dDevice::W5dDevice(W5dConfig config) : cfg_(std::move(config)) {
   if (cfg_.address.empty()) {
     const std::vector<W5dInfo> found = discover_w5d(cfg_);
     if (found.empty())
-      throw InputError("w5d: no device answered the discovery STATUS broadcast to " + cfg_.broadcast_address + ":" +
-                       std::to_string(cfg_.device_port) + " within 100 ms (give --w5d-address?)");
+      throw InputError("w5d: no device answered the discovery STATUS sent to " + cfg_.broadcast_address + " (port " +
+                       std::to_string(cfg_.device_port) + ") within 100 ms (give --w5d-address?)");
     for (const W5dInfo& i : found) log("w5d: discovered " + i.endpoint.to_string() + ": " + describe(i));
-    if (cfg_.device_index >= static_cast<int>(found.size()))
-      throw InputError("w5d: device index " + std::to_string(cfg_.device_index) + " but only " +
-                       std::to_string(found.size()) + " device(s) answered");
-    peer = found[static_cast<std::size_t>(cfg_.device_index)].endpoint;
+    // Which of several is the participant's cannot be guessed: the user names it.
+    if (found.size() > 1) {
+      std::string list;
+      for (const W5dInfo& i : found) list += (list.empty() ? "" : "; ") + i.endpoint.to_string() + " " + describe(i);
+      throw InputError("w5d: " + std::to_string(found.size()) + " devices answered discovery (" + list +
+                       "): choose one with --w5d-address");
+    }
+    peer = found.front().endpoint;
   } else {
     peer = parse_ipv4_endpoint(cfg_.address, cfg_.device_port, "--w5d-address");
   }

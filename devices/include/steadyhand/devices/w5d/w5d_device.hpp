@@ -39,14 +39,14 @@ struct W5dConfig {
   /// "a.b.c.d" or "a.b.c.d:port" (port default device_port); empty: discover by broadcast.
   std::string address;
   std::uint16_t device_port = w5d::kDevicePort;
-  /// Where the discovery STATUS goes (a broadcast address, or any address for tests).
+  /// Where the discovery STATUS goes: "A[,B...]", each a.b.c.d[:port] (port default device_port). A
+  /// broadcast address (255.255.255.255, an interface's broadcast, 127.255.255.255) lets any host
+  /// answer; a list of unicast addresses only those hosts.
   std::string broadcast_address = "255.255.255.255";
   /// The host's discovery socket port (0: ephemeral).
   std::uint16_t discovery_port = w5d::kDiscoveryPort;
   /// First port tried for the per-device host socket, upward over 16 ports (0: ephemeral).
   std::uint16_t host_port = w5d::kHostPortBase;
-  /// Which discovered device to use (in the order their replies arrived).
-  int device_index = 0;
 
   std::uint32_t servo_hz = 1000;  ///< SET_FREQ value, [100, 5000] Hz
   int home_attempts = 20;         ///< HOME tries before giving up (homing fails spuriously)
@@ -93,8 +93,12 @@ struct W5dInfo {
   std::uint32_t faultvector = 0;
 };
 
-/// Broadcasts STATUS to broadcast_address:device_port from discovery_port and collects the replies
-/// until none came for 100 ms (at most 16 devices; duplicates by address dropped). Blocks ≥ 100 ms.
+/// Sends STATUS to each target of broadcast_address from discovery_port and collects the replies
+/// that arrive within the 100 ms discovery window after the request (at most 16 devices; duplicates
+/// by address dropped). STATUS carries no nonce, so a reply counts only when it is a well-formed
+/// STATUS, comes from a target's device port (and, unless a target is a broadcast address, from a
+/// target's address) and arrives within the window; anything queued before the request is
+/// discarded. Blocks for the whole window, however much traffic arrives.
 std::vector<W5dInfo> discover_w5d(const W5dConfig& c);
 
 /// Counters of the exchange loop.
