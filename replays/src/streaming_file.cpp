@@ -40,13 +40,29 @@ void StreamingFile::append(std::string_view bytes) {
     const ssize_t w = ::write(fd_, p, left);
     if (w < 0) {
       if (errno == EINTR) continue;
-      throw InputError(partial_ + ": write failed: " + std::strerror(errno));
+      fail("write failed");
     }
     p += w;
     left -= static_cast<std::size_t>(w);
   }
-  if (sync_each_append_ && ::fdatasync(fd_) != 0) throw InputError(partial_ + ": sync failed: " + std::strerror(errno));
+  if (sync_each_append_ && ::fdatasync(fd_) != 0) fail("sync failed");
   size_ += bytes.size();
+}
+
+void StreamingFile::fail(const char* what) {
+  const int err = errno;
+  // A full disk (ENOSPC, EFBIG, EDQUOT) can take part of an append: cut it off, so that the file
+  // ends with whole appends, as after a crash between two of them.
+  while (::ftruncate(fd_, static_cast<off_t>(size_)) != 0 && errno == EINTR) {
+  }
+  throw InputError(partial_ + ": " + what + ": " + std::strerror(err));
+}
+
+void StreamingFile::discard() noexcept {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  fd_ = -1;
+  ::unlink(partial_.c_str());
 }
 
 void StreamingFile::commit() {

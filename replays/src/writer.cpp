@@ -36,7 +36,12 @@ RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions o
   h.config = config;
   h.format_version = kReplayFormatVersion;
   const std::string json = replay_header_json(h);
-  file_.append(encode_file_header(h.program_version, static_cast<std::uint32_t>(json.size()), crc32c(json)) + json);
+  try {
+    file_.append(encode_file_header(h.program_version, static_cast<std::uint32_t>(json.size()), crc32c(json)) + json);
+  } catch (const InputError&) {
+    file_.discard();  // not even the header fits: no recording to keep
+    throw;
+  }
   bytes_written_ = file_.size();
   pending_.reserve(h.ticks_per_chunk);
   thread_ = std::thread([this] { run(); });
@@ -73,11 +78,18 @@ void RecordingWriter::stop_thread() {
   if (thread_.joinable()) thread_.join();
 }
 
+std::string RecordingWriter::kept() const {
+  const std::uint64_t ticks = ticks_written_.load();
+  return "; the recording stopped there, and its first " + std::to_string(ticks) + " ticks (" +
+         std::to_string(chunks_written_.load()) + " chunks) are kept in " + file_.partial_path() +
+         " (`steadyhand repair` makes a recording of them)";
+}
+
 void RecordingWriter::close(const std::optional<RunSummary>& summary) {
   if (closed_) return;
   closed_ = true;
   stop_thread();
-  if (!error_.empty()) throw InputError(error_);
+  if (!error_.empty()) throw InputError(error_ + kept());
   const std::uint64_t ticks = ticks_written_.load();
   // The summary record and the footer in one append: a crash leaves both or neither.
   std::string tail;
@@ -88,7 +100,11 @@ void RecordingWriter::close(const std::optional<RunSummary>& summary) {
     tail = encode_summary_record(chunk_index_, ticks, json);
   }
   tail += encode_footer(chunk_index_, ticks, last_hash_, tail.size());
-  file_.append(tail);
+  try {
+    file_.append(tail);
+  } catch (const InputError& e) {
+    throw InputError(e.what() + kept());
+  }
   bytes_written_ = file_.size();
   file_.commit();
 }

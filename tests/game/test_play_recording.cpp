@@ -10,10 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <regex>
 
 namespace sh {
 namespace {
@@ -149,6 +153,64 @@ TEST(PlayRecording, AnExactPathIsWrittenAsGivenAndNeverOverAnotherFile) {
   EXPECT_THROW(PlayRecorder(cfg, path, "follower", {}), InputError);
   std::ofstream(d.path / "cut.shreplay.partial") << "x";
   EXPECT_THROW(PlayRecorder(cfg, (d.path / "cut.shreplay").string(), "follower", {}), InputError);
+}
+
+// A file-size limit (RLIMIT_FSIZE, SIGXFSZ ignored) fails a write past it as a full disk does.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) : old_signal_(std::signal(SIGXFSZ, SIG_IGN)) {
+    ::getrlimit(RLIMIT_FSIZE, &old_);
+    rlimit l = old_;
+    l.rlim_cur = bytes;
+    ::setrlimit(RLIMIT_FSIZE, &l);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &old_);
+    std::signal(SIGXFSZ, old_signal_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  rlimit old_{};
+  void (*old_signal_)(int);
+};
+
+TEST(PlayRecording, AFullDiskEndsTheRecordingWithAMessageKeepsWhatWasWrittenAndTheRunGoesOn) {
+  TempDir d;
+  const SessionConfig cfg = follower_config();
+  Session s(cfg);
+  auto sink = std::make_unique<RecordQueueSink>();
+  const std::string path = (d.path / "full.shreplay").string();
+  std::optional<FileSizeLimit> full(std::in_place, 100'000);  // about three chunks
+  PlayRecorder rec(cfg, path, "follower", {});
+  // 20 s of frames: the run goes on, and the frame's drain never waits for the stopped writer.
+  for (int frame = 0; frame < 40; ++frame) {
+    produce(s, *sink, 500);
+    rec.drain(*sink);
+  }
+  std::string message;
+  try {
+    rec.close(sink.get());
+    ADD_FAILURE() << "a recording past the file-size limit closed without an error";
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  full.reset();
+  EXPECT_EQ(s.ticks(), 20'000u);
+  EXPECT_NE(message.find("File too large"), std::string::npos) << message;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(message, m, std::regex("first (\\d+) ticks \\((\\d+) chunks\\) are kept in (\\S+)")))
+      << message;
+  EXPECT_EQ(m[3].str(), path + ".partial");
+  EXPECT_FALSE(fs::exists(path));
+  // What was written is whole chunks, and it re-simulates with every hash matching.
+  const std::uint64_t kept = std::stoull(m[1].str());
+  EXPECT_GT(kept, 0u);
+  const ReplayOutcome r = replay_session(read_file_bytes(path + ".partial"), path + ".partial");
+  EXPECT_EQ(r.ticks, kept);
+  EXPECT_EQ(r.mismatches, 0u);
+  EXPECT_LE(fs::file_size(path + ".partial"), 100'000u);
 }
 
 TEST(PlayRecording, AFolderThatCannotBeCreatedIsAnError) {

@@ -133,7 +133,10 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
     while (!session.finished()) {
       in.pose = participant.next(session, dt);
       const TickRecord rec = make_tick_record(in, session.step(in));
-      if (!writer.push_waiting(rec)) throw InputError(ro.path + ": recording failed");
+      if (!writer.push_waiting(rec)) {
+        writer.close();  // throws the writer's error (a full disk?) and what it kept
+        throw InputError(ro.path + ": recording failed");
+      }
     }
     writer.close(run_summary(session));
     const Metrics& m = session.metrics();

@@ -343,7 +343,10 @@ ExperimentRunResult DryRunFrontEnd::run(const ExperimentRun& r) {
   TickInput in;
   while (!session.finished()) {
     in.pose = participant.next(session, dt);
-    if (!writer.push_waiting(make_tick_record(in, session.step(in)))) throw InputError(ro.path + ": recording failed");
+    if (!writer.push_waiting(make_tick_record(in, session.step(in)))) {
+      writer.close();  // throws the writer's error (a full disk?) and what it kept
+      throw InputError(ro.path + ": recording failed");
+    }
     if (kill_here && session.ticks() == kill_->tick) {
       while (writer.chunks_written() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       ::raise(SIGKILL);

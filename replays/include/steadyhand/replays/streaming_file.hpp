@@ -19,8 +19,11 @@ class StreamingFile {
   StreamingFile(const StreamingFile&) = delete;
   StreamingFile& operator=(const StreamingFile&) = delete;
 
-  /// Appends and syncs the bytes to disk. Throws InputError on a write error.
+  /// Appends and syncs the bytes to disk. Throws InputError on a write error (a full disk: ENOSPC),
+  /// after cutting the file back to its earlier appends: it never ends in part of an append.
   void append(std::string_view bytes);
+  /// Closes and removes the partial file (nothing in it is worth keeping).
+  void discard() noexcept;
   /// Syncs, closes, renames over path and syncs the directory. Throws InputError on failure.
   void commit();
 
@@ -30,6 +33,8 @@ class StreamingFile {
   unsigned long long size() const noexcept { return size_; }
 
  private:
+  [[noreturn]] void fail(const char* what);
+
   std::string path_;
   std::string partial_;
   int fd_ = -1;

@@ -63,8 +63,10 @@ class RecordingWriter {
   bool push_waiting(const TickRecord& r);
 
   /// Writes the remaining ticks, then (with a summary) the summary record, then the footer, syncs
-  /// and renames to path. Throws InputError on an I/O error (the .partial file then keeps what was
-  /// written) or a summary that cannot be stored (then nothing more is written).
+  /// and renames to path. Throws InputError on an I/O error, e.g. a full disk, whenever it came
+  /// (the writer stops at the error; the message says how many ticks the .partial file keeps, in
+  /// whole chunks, as a crash would leave it), or on a summary that cannot be stored (then nothing
+  /// more is written).
   void close(const std::optional<RunSummary>& summary = std::nullopt);
 
   /// Ticks accepted by push().
@@ -84,6 +86,8 @@ class RecordingWriter {
   void drain_and_write(bool final_flush);
   void write_chunk();
   void stop_thread();
+  // "; the recording stopped there, and its first N ticks (K chunks) are kept in PATH.partial ...".
+  std::string kept() const;
 
   RecordingOptions opt_;
   StreamingFile file_;

@@ -1,0 +1,84 @@
+// A full disk while recording (issue 14, failure 9): a real ENOSPC, from a 256 KiB tmpfs mounted
+// in a private user and mount namespace (`unshare -rm`; the test is skipped where that is not
+// allowed). The recording ends with one line that says what was kept, and what was kept is whole
+// chunks that `repair` turns into a recording that replays.
+#include <gtest/gtest.h>
+
+#include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
+
+#include <filesystem>
+#include <regex>
+#include <string>
+
+namespace sh {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Output;
+using test::run;
+
+// Runs the shell `prelude`, then `command` (a steadyhand command line), where FULL is a folder on a
+// 256 KiB tmpfs, inside a new namespace; then copies FULL's files into `keep`. The output and the
+// exit code are the command's.
+Output on_a_small_disk(const test::TempDir& d, const std::string& prelude, const std::string& command,
+                       const std::string& keep) {
+  const std::string mnt = d / "mnt";
+  fs::create_directories(mnt);
+  fs::create_directories(keep);
+  const auto in_full = [&](std::string s) {
+    for (std::size_t at; (at = s.find("FULL")) != std::string::npos;) s.replace(at, 4, mnt);
+    return s;
+  };
+  const std::string script = "mount -t tmpfs -o size=256k tmpfs '" + mnt + "' || exit 77; " + in_full(prelude) + " " +
+                             STEADYHAND_BINARY + " " + in_full(command) + " 2>&1; rc=\\$?; cp -a '" + mnt + "'/. '" +
+                             keep + "'/; exit \\$rc";
+  const std::string line = "unshare -rm sh -c \"" + script + "\"";
+  FILE* p = popen((line + " 2>&1").c_str(), "r");
+  std::string s;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) s.append(buf, n);
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), s};
+}
+
+TEST(DiskFull, RecordOnAFullDiskStopsWithOneLineAndKeepsWholeChunksThatRepairRecovers) {
+  test::TempDir d;
+  const std::string keep = d / "kept";
+  const Output o = on_a_small_disk(d, "", "record --pathway 1 --duration 60 --out FULL/r.shreplay", keep);
+  if (o.code == 77 || o.text.find("unshare") != std::string::npos) GTEST_SKIP() << "no private mount here: " << o.text;
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << o.text;
+  EXPECT_NE(o.text.find("No space left on device"), std::string::npos) << o.text;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(o.text, m, std::regex("first (\\d+) ticks \\((\\d+) chunks\\) are kept in"))) << o.text;
+  const std::string ticks = m[1].str();
+  EXPECT_GT(std::stoull(ticks), 0u);
+  EXPECT_FALSE(fs::exists(keep + "/r.shreplay"));
+  const std::string partial = keep + "/r.shreplay.partial";
+  ASSERT_TRUE(fs::exists(partial));
+  const Output info = run("info " + partial);
+  EXPECT_NE(info.text.find(ticks + " ticks"), std::string::npos) << info.text;
+  const std::string fixed = d / "fixed.shreplay";
+  const Output rep = run("repair " + partial + " --out " + fixed);
+  EXPECT_EQ(rep.code, 0) << rep.text;
+  const Output replay = run("replay " + fixed);
+  EXPECT_EQ(replay.code, 0) << replay.text;
+  EXPECT_NE(replay.text.find(ticks + " ticks"), std::string::npos) << replay.text;
+}
+
+TEST(DiskFull, ADiskTooFullForTheHeaderLeavesNoFile) {
+  test::TempDir d;
+  const std::string keep = d / "kept";
+  // Fill the disk first, then ask for a recording on it.
+  const Output o = on_a_small_disk(d, "dd if=/dev/zero of=FULL/filler bs=1k count=300 2>/dev/null;",
+                                   "record --pathway 1 --duration 5 --out FULL/r.shreplay", keep);
+  if (o.code == 77 || o.text.find("unshare") != std::string::npos) GTEST_SKIP() << "no private mount here: " << o.text;
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("No space left on device"), std::string::npos) << o.text;
+  EXPECT_FALSE(fs::exists(keep + "/r.shreplay"));
+  EXPECT_FALSE(fs::exists(keep + "/r.shreplay.partial"));
+}
+
+}  // namespace
+}  // namespace sh
