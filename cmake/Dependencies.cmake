@@ -27,6 +27,16 @@ steadyhand_require_cmake(Eigen3 libeigen3-dev NO_MODULE)
 # Double precision: every Bullet type is a double (BT_USE_DOUBLE_PRECISION comes with the cflags).
 steadyhand_require_pkg(BULLET bullet-float64 libbullet-dev)
 steadyhand_require_pkg(TOMLPP tomlplusplus libtomlplusplus-dev)
+# Debian's toml++ is a shared library. A fuzzer sees no coverage inside it, so the fuzz build
+# (STEADYHAND_FUZZ) compiles toml++ header-only into every file that parses TOML instead.
+if(STEADYHAND_FUZZ)
+  set(STEADYHAND_TOML_DEFINITIONS "TOML_HEADER_ONLY=1")
+  set_target_properties(PkgConfig::TOMLPP PROPERTIES INTERFACE_COMPILE_OPTIONS "" INTERFACE_LINK_LIBRARIES ""
+                                                     INTERFACE_LINK_OPTIONS "" INTERFACE_COMPILE_DEFINITIONS
+                                                     "${STEADYHAND_TOML_DEFINITIONS}")
+else()
+  set(STEADYHAND_TOML_DEFINITIONS "TOML_HEADER_ONLY=0;TOML_SHARED_LIB=1")
+endif()
 steadyhand_require_pkg(ZSTD libzstd libzstd-dev)
 steadyhand_require_cmake(CLI11 libcli11-dev CONFIG)
 steadyhand_require_cmake(nlohmann_json nlohmann-json3-dev CONFIG)

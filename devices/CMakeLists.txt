@@ -6,4 +6,4 @@ steadyhand_library(devices
   PUBLIC steadyhand::engine Threads::Threads PkgConfig::SDL2
   PRIVATE PkgConfig::SPNAV PkgConfig::TOMLPP)
 # toml++ (population files): as in app/game, only this file needs the shared library's definitions.
-set_source_files_properties(src/participant_population.cpp PROPERTIES COMPILE_DEFINITIONS "TOML_HEADER_ONLY=0;TOML_SHARED_LIB=1")
+set_source_files_properties(src/participant_population.cpp PROPERTIES COMPILE_DEFINITIONS "${STEADYHAND_TOML_DEFINITIONS}")

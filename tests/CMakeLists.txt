@@ -1,5 +1,6 @@
 # Tests mirror the source folders: tests/<library>/*.cpp links that library.
 include(GoogleTest)
+set(STEADYHAND_TESTS_RUNNING_THE_BINARY render cli)
 
 function(steadyhand_test_folder folder lib)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -13,7 +14,11 @@ function(steadyhand_test_folder folder lib)
   target_compile_definitions(${exe} PRIVATE
     STEADYHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEADYHAND_BINARY="$<TARGET_FILE:steadyhand>")
-  add_dependencies(${exe} steadyhand)
+  # Only the folders whose tests run the program need it built first (the tsan preset builds the
+  # threaded folders without the program).
+  if(folder IN_LIST STEADYHAND_TESTS_RUNNING_THE_BINARY)
+    add_dependencies(${exe} steadyhand)
+  endif()
   # STEADYHAND_TEST_FILTER_<folder>: tests left to an entry of their own (e.g. run under Xvfb).
   set(filter "")
   if(STEADYHAND_TEST_FILTER_${folder})
@@ -99,7 +104,7 @@ foreach(g ${golden_replays})
 endforeach()
 
 # The libFuzzer target of the replay reader: only in a clang build configured with
-# -DSTEADYHAND_FUZZ=ON (scripts/fuzz-replay.sh does that in its own build folder).
+# -DSTEADYHAND_FUZZ=ON (scripts/fuzz.sh does that in its own build folder).
 option(STEADYHAND_FUZZ "Build the libFuzzer target of the replay reader (clang only)" OFF)
 if(STEADYHAND_FUZZ)
   add_subdirectory(fuzz)

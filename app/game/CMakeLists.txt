@@ -5,4 +5,4 @@ steadyhand_library(game
   PRIVATE PkgConfig::SDL2 PkgConfig::TOMLPP)
 # toml++ (the game's settings file): the engine links the library; only this file needs its
 # definitions, so the other sources keep their flags.
-set_source_files_properties(src/game_settings.cpp PROPERTIES COMPILE_DEFINITIONS "TOML_HEADER_ONLY=0;TOML_SHARED_LIB=1")
+set_source_files_properties(src/game_settings.cpp PROPERTIES COMPILE_DEFINITIONS "${STEADYHAND_TOML_DEFINITIONS}")

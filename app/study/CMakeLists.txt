@@ -4,4 +4,4 @@ steadyhand_library(study
   PUBLIC steadyhand::devices steadyhand::replays
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
 # toml++ (the protocol file): as in app/game, only this file needs the shared library's definitions.
-set_source_files_properties(src/protocol.cpp PROPERTIES COMPILE_DEFINITIONS "TOML_HEADER_ONLY=0;TOML_SHARED_LIB=1")
+set_source_files_properties(src/protocol.cpp PROPERTIES COMPILE_DEFINITIONS "${STEADYHAND_TOML_DEFINITIONS}")

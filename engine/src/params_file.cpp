@@ -2,6 +2,7 @@
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
+#include "steadyhand/base/toml_text.hpp"
 
 #include <toml++/toml.h>
 
@@ -15,11 +16,12 @@ InputError at(const std::string& name, const toml::source_region& r, std::string
 }  // namespace
 
 DfcParams parse_dfc_params(const std::string& text, const std::string& name, DfcParams p) {
+  check_toml_text(text, name);  // before toml++: see toml_text.hpp
   toml::table root;
   try {
     root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw at(name, e.source(), std::string(e.description()));
+    throw at(name, e.source(), toml_error_text(e.description()));
   }
   std::size_t n = 0;
   const DfcParamField* fields = dfc_param_fields(&n);

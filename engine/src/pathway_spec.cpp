@@ -2,6 +2,7 @@
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
+#include "steadyhand/base/toml_text.hpp"
 
 #include <toml++/toml.h>
 
@@ -111,11 +112,12 @@ MaybeProblem pathway_spec_error(const PathwaySpec& s) {
 }
 
 PathwaySpec parse_pathway_spec(const std::string& text, const std::string& file) {
+  check_toml_text(text, file);  // before toml++: see toml_text.hpp
   toml::table root;
   try {
     root = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    fail(file, e.source(), "syntax", std::string(e.description()));
+    fail(file, e.source(), "syntax", toml_error_text(e.description()));
   }
   PathwaySpec s;
   bool have_name = false, have_points = false;

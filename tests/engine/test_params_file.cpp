@@ -37,6 +37,17 @@ TEST(ParamsFile, BundledTableOneFileIsTheDefault) {
   EXPECT_EQ(p.theta, d.theta);
 }
 
+TEST(ParamsFile, ANonAsciiCharacterBetweenTokensIsRefusedBeforeTomlSeesIt) {
+  // fuzz_params_toml's finding: toml++ 3.3.0 reached __builtin_unreachable on this.
+  const std::string found("fma_t0 \xef\xba\xbf.0= 0\x01\x00a = 0\x01\x00\x00\n.t5\n", 30);
+  try {
+    (void)parse_dfc_params(found, "p.toml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "p.toml:1: a non-ASCII character outside a string or a comment");
+  }
+}
+
 TEST(ParamsFile, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(error_of("[constraint]\nf_c = 3.0\nsigma_x = 1\n"),
               HasSubstr("p.toml:3: unknown key constraint.sigma_x (known: f_c,"));

@@ -3,6 +3,7 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/base/toml_text.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 
 #include <toml++/toml.h>
@@ -163,11 +164,12 @@ class ProtocolParser {
   explicit ProtocolParser(const std::string& file) : file_(file), folder_(fs::path(file).parent_path()) {}
 
   Protocol parse(std::string_view text) {
+    check_toml_text(text, file_);  // before toml++: see toml_text.hpp
     toml::table root;
     try {
       root = toml::parse(text, file_);
     } catch (const toml::parse_error& e) {
-      throw InputError::at_line(file_, line_of(e.source()), "TOML syntax: " + std::string(e.description()));
+      throw InputError::at_line(file_, line_of(e.source()), "TOML syntax: " + toml_error_text(e.description()));
     }
     for (auto&& [k, v] : root) {
       const std::string key(k.str());

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Fuzzes the parsers with libFuzzer for a bounded time, each from its seed corpus: the files in
+# tests/fuzz/corpus/TARGET/ and the matching files of the tree (golden replays and their
+# truncations, assets' TOML files, the bundled trajectory). Builds in its own folder with clang
+# (ASan + UBSan + fuzzer, toml++ header-only).
+#   scripts/fuzz.sh TARGET|all [SECONDS (default 60)] [BUILD_DIR (default build/fuzz)]
+# Prints each target's final line (runs, coverage, exec/s). A crash stops with the reproducer
+# BUILD_DIR/TARGET/crash-*: turn it into a test. Exit code: libFuzzer's (0: nothing found).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+which="${1:?usage: scripts/fuzz.sh TARGET|all [SECONDS] [BUILD_DIR]}"
+seconds="${2:-60}"
+dir="${3:-build/fuzz}"
+all=(fuzz_replay_reader fuzz_params_toml fuzz_pathway_toml fuzz_population_toml fuzz_game_settings_toml
+  fuzz_protocol_toml fuzz_manifest_json fuzz_trace_csv fuzz_w5d_packet)
+if [ "$which" = all ]; then targets=("${all[@]}"); else targets=("$which"); fi
+for t in "${targets[@]}"; do
+  [[ " ${all[*]} " == *" $t "* ]] || { echo "fuzz.sh: unknown target '$t' (one of: ${all[*]}, all)" >&2; exit 2; }
+done
+
+cmake -S . -B "$dir" -G Ninja -DSTEADYHAND_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined" -DSTEADYHAND_FUZZ=ON \
+  -DSTEADYHAND_BUILD_BENCH=OFF >/dev/null
+cmake --build "$dir" -j "$(nproc)" --target "${targets[@]}"
+
+# The seeds of one target from the tree, into a fresh working corpus.
+seed() {
+  local t=$1 c=$2
+  rm -rf "$c"
+  mkdir -p "$c"
+  if [ -d "tests/fuzz/corpus/$t" ]; then cp tests/fuzz/corpus/"$t"/* "$c"/ 2>/dev/null || true; fi
+  case $t in
+    fuzz_replay_reader)
+      for g in replays/golden/*.shreplay tests/fuzz/corpus/fuzz_replay_reader/*; do
+        local n size
+        n=$(basename "$g")
+        size=$(stat -c %s "$g")
+        cp "$g" "$c/$n"
+        for cut in 30 36 200 1300 $((size / 3)) $((size / 2)) $((size - 41)) $((size - 1)); do
+          if [ "$cut" -gt 0 ] && [ "$cut" -lt "$size" ]; then head -c "$cut" "$g" >"$c/$n.cut$cut"; fi
+        done
+      done
+      ;;
+    fuzz_params_toml) cp assets/params/*.toml "$c"/ ;;
+    fuzz_pathway_toml) cp assets/pathways/*.toml "$c"/ ;;
+    fuzz_population_toml) cp assets/participants/*.toml docs/participant-variants/*.toml "$c"/ ;;
+    fuzz_game_settings_toml) cp assets/game.toml "$c"/ ;;
+    fuzz_protocol_toml) cp assets/protocols/*.toml "$c"/ ;;
+    fuzz_trace_csv) head -n 40 assets/trajectories/demo_poses.csv >"$c/demo_poses_head.csv" ;;
+  esac
+}
+
+status=0
+for t in "${targets[@]}"; do
+  work="$dir/$t"
+  mkdir -p "$work"
+  seed "$t" "$work/corpus"
+  echo "fuzz.sh: $t for ${seconds} s ($(ls "$work/corpus" | wc -l) seeds)"
+  if ! (cd "$work" && "$root/$dir/bin/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=200000 \
+      -print_final_stats=1 corpus >log.txt 2>&1); then
+    status=1
+    tail -n 40 "$work/log.txt"
+    echo "fuzz.sh: $t FOUND A PROBLEM: reproducer in $work (crash-*, leak-*, timeout-*, oom-*)" >&2
+    break
+  fi
+  { grep -E "^#[0-9]+[[:space:]]+DONE" "$work/log.txt" || true; } | tail -n 1 | sed "s/^/fuzz.sh: $t: /"
+  grep -E "^stat::average_exec_per_sec" "$work/log.txt" | sed "s/^/fuzz.sh: $t: /" || true
+done
+exit $status

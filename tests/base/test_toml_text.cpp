@@ -1,0 +1,46 @@
+// The check before toml++ (toml_text.hpp): non-ASCII bytes are fine inside strings and comments
+// and refused, with their line, anywhere else.
+#include "steadyhand/base/toml_text.hpp"
+
+#include "steadyhand/base/errors.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sh {
+namespace {
+
+TEST(TomlText, NonAsciiInsideStringsAndCommentsIsFine) {
+  EXPECT_EQ(toml_non_ascii_line("# caf\xc3\xa9\nname = \"caf\xc3\xa9\"\ncite = 'M\xc3\xbcller'\n"), 0u);
+  EXPECT_EQ(toml_non_ascii_line("a = \"\"\"one\n\xc3\xa9 \\\"\"\" still\n\"\"\"\nb = '''x\n\xc3\xa9'''\n"), 0u);
+  EXPECT_EQ(toml_non_ascii_line("a = \"esc \\\" \xc3\xa9\"  # \xe2\x80\x94\n"), 0u);
+  EXPECT_EQ(toml_non_ascii_line("\"k\xc3\xa9y\" = 1\n"), 0u);  // a quoted key is a string
+}
+
+TEST(TomlText, NonAsciiBetweenTokensIsFoundWithItsLine) {
+  EXPECT_EQ(toml_non_ascii_line("a = 1\nb =\xc2\xa1 2\n"), 2u);
+  EXPECT_EQ(toml_non_ascii_line("a = \"x\"\xc3\xa9\n"), 1u);  // after the string closed
+  EXPECT_EQ(toml_non_ascii_line("a = '''\n\n'''\n\xef\xba\xbf = 1\n"), 4u);
+  EXPECT_EQ(toml_non_ascii_line("a = \"open\n\xc3\xa9\n"), 2u);  // a line end ends a one-line string
+}
+
+TEST(TomlText, TheFuzzersInputIsAnInputErrorNamingTheLine) {
+  // What fuzz_params_toml found: U+FEBF where a key may start sent toml++ 3.3.0 into
+  // __builtin_unreachable.
+  const std::string found = "fma_t0 \xef\xba\xbf.0= 0\x01";
+  try {
+    check_toml_text(found, "p.toml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "p.toml:1: a non-ASCII character outside a string or a comment");
+  }
+}
+
+TEST(TomlText, AnErrorDescriptionBecomesOneLine) {
+  // toml++ quotes what it saw as it is, e.g. "expected 'true', saw 't<line end>'".
+  EXPECT_EQ(toml_error_text("saw 't\n'"), "saw 't\\n'");
+  EXPECT_EQ(toml_error_text(std::string("a\0b\tc\x7f", 6)), "a\\x00b\\tc\\x7f");
+  EXPECT_EQ(toml_error_text("caf\xc3\xa9"), "caf\xc3\xa9");
+}
+
+}  // namespace
+}  // namespace sh
