@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <string_view>
 
 namespace sh {
 
@@ -37,6 +39,8 @@ std::string RealtimeStatus::describe() const {
   std::string s;
   if (fifo) {
     s = "SCHED_FIFO priority " + std::to_string(priority);
+  } else if (fifo_requested && switched_off) {
+    s = "normal priority (STEADYHAND_REALTIME=off)";
   } else if (fifo_requested) {
     s = std::string("normal priority (") + errno_name(sched_errno) + ")";
   } else {
@@ -44,6 +48,8 @@ std::string RealtimeStatus::describe() const {
   }
   if (memory_locked)
     s += ", memory locked";
+  else if (lock_requested && switched_off)
+    s += ", memory not locked (STEADYHAND_REALTIME=off)";
   else if (lock_requested)
     s += std::string(", memory not locked (") + errno_name(lock_errno) + ")";
   else
@@ -55,6 +61,11 @@ RealtimeStatus make_realtime(pthread_t thread, bool want_fifo, int priority, boo
   RealtimeStatus r;
   r.fifo_requested = want_fifo;
   r.lock_requested = lock_memory;
+  // Under ThreadSanitizer neither can be had: its shadow memory cannot be locked, and a FIFO
+  // thread that spins starves the runtime's own threads. The tsan preset switches both off.
+  const char* env = std::getenv("STEADYHAND_REALTIME");
+  r.switched_off = env != nullptr && std::string_view(env) == "off";
+  if (r.switched_off) return r;
   if (want_fifo) {
     sched_param sp{};
     sp.sched_priority = std::clamp(priority, sched_get_priority_min(SCHED_FIFO), sched_get_priority_max(SCHED_FIFO));
