@@ -2,7 +2,9 @@
 
 #include "steadyhand/base/errors.hpp"
 
+#include <sys/stat.h>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -27,11 +29,18 @@ struct FileCloser {
 std::string read_text_file(const std::string& path, std::size_t max_bytes, std::string_view what) {
   const std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) throw InputError(path, "cannot open " + std::string(what) + " (" + std::strerror(errno) + ")");
+  const auto too_large = [&] {
+    return InputError(path, "larger than " + size_text(max_bytes) + ": too large for " + std::string(what));
+  };
+  // A regular file says its size: one too large is refused before any of it is read. Others (a
+  // pipe, a device) are read up to the cap.
+  struct stat st {};
+  if (::fstat(::fileno(f.get()), &st) == 0 && S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > max_bytes)
+    throw too_large();
   std::string s;
   char buf[1 << 16];
   while (const std::size_t n = std::fread(buf, 1, sizeof buf, f.get())) {
-    if (s.size() + n > max_bytes)
-      throw InputError(path, "larger than " + size_text(max_bytes) + ": too large for " + std::string(what));
+    if (s.size() + n > max_bytes) throw too_large();
     s.append(buf, n);
   }
   if (std::ferror(f.get()) != 0)

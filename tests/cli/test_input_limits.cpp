@@ -17,6 +17,7 @@ namespace {
 using test::one_line_error;
 using test::Output;
 using test::run;
+using test::run_measuring_memory;
 namespace fs = std::filesystem;
 
 using Dir = sh::test::TempDir;
@@ -48,20 +49,26 @@ TEST(InputLimits, ATimeStepOutsideItsRangeIsAOneLineError) {
 
 TEST(InputLimits, APathwayOfTooManyPointsIsAOneLineError) {
   Dir d;
-  const std::string f = pathway_file(d, 100000);
+  const std::string f = pathway_file(d, 1001);
   EXPECT_TRUE(one_line_error(run("record --duration 1 --pathway " + f + " --out " + (d / "a.shr")),
-                             "points: at most 1000 control points, got 100000"));
+                             "points: at most 1000 control points, got 1001"));
+  // 100,000 points (2.5 MB) do not get that far: the file is over the settings cap.
+  EXPECT_TRUE(
+      one_line_error(run("record --duration 1 --pathway " + pathway_file(d, 100000) + " --out " + (d / "a.shr")),
+                     "larger than 1 MiB: too large for the pathway file"));
   EXPECT_FALSE(fs::exists(d / "a.shr.partial"));
   EXPECT_EQ(run("run --duration 0.01 --pathway " + pathway_file(d, 1000)).code, 0);
 }
 
 TEST(InputLimits, RecordRefusesAConfigurationItsReaderWouldRefuseBeforeSimulating) {
   Dir d;
-  const std::string f = pathway_file(d, 8, std::string(1100000, 'n'));
+  // A file just under the settings cap (1 MiB) whose configuration, with everything else a
+  // recording holds, is over the same cap.
+  const std::string f = pathway_file(d, 8, std::string(1048200, 'n'));
   // A day of simulation would be hours of work: the refusal comes before any.
   const Output o = run("record --duration 86400 --pathway " + f + " --out " + (d / "a.shr"));
   EXPECT_TRUE(one_line_error(o, "over the cap of 1048576 bytes a reader accepts"));
-  EXPECT_TRUE(one_line_error(o, "recording: the configuration is 11"));
+  EXPECT_TRUE(one_line_error(o, "recording: the configuration is 10"));
   EXPECT_FALSE(fs::exists(d / "a.shr"));
   EXPECT_FALSE(fs::exists(d / "a.shr.partial"));
 }
@@ -79,6 +86,45 @@ TEST(InputLimits, ASeedOutsideZeroTo2To64IsAOneLineError) {
   }
   const Output o = run("run --duration 0.01 --seed 18446744073709551615 --json");
   EXPECT_EQ(o.code, 0) << o.text;
+}
+
+// /dev/zero never ends: without a cap the reader grows until memory runs out.
+TEST(InputLimits, AnEndlessSettingsFileIsRefusedAtTheOneMiBCap) {
+  Dir d;
+  const struct {
+    std::string args, what;
+  } cases[] = {
+      {"run --duration 0.01 --pathway /dev/zero", "the pathway file"},
+      {"run --duration 0.01 --params /dev/zero", "the parameters file"},
+      {"participant --population /dev/zero", "the population file"},
+      {"play --headless --frames 1 --settings /dev/zero --snapshot " + (d / "s.png"), "the settings file"},
+      {"experiment --dry-run --participant-id a --enrolment 0 --out " + (d / "x") + " --protocol /dev/zero",
+       "the protocol file"},
+  };
+  for (const auto& c : cases) {
+    const test::MeasuredOutput m = run_measuring_memory(c.args);
+    EXPECT_TRUE(one_line_error(m.output, "/dev/zero: larger than 1 MiB: too large for " + c.what)) << c.args;
+    EXPECT_LT(m.max_rss_kb, 64 * 1024) << c.args;
+  }
+}
+
+TEST(InputLimits, ASettingsFileOverTheCapIsRefusedBeforeItIsRead) {
+  Dir d;
+  const std::string f = d / "big.toml";
+  std::ofstream(f).close();
+  fs::resize_file(f, (std::uintmax_t{1} << 20) + 1);  // sparse: no disk
+  EXPECT_TRUE(one_line_error(run("run --duration 0.01 --params " + f),
+                             f + ": larger than 1 MiB: too large for the parameters file"));
+}
+
+// The data cap (256 MiB) bounds what a refused trace input costs; today's 2 GiB cap let it take
+// gigabytes.
+TEST(InputLimits, AnEndlessTraceInputIsRefusedAtTheDataCap) {
+  Dir d;
+  const test::MeasuredOutput m = run_measuring_memory("trace -i /dev/zero -o " + (d / "o.csv"));
+  EXPECT_TRUE(one_line_error(m.output, "/dev/zero: larger than 256 MiB: too large for the input file"));
+  EXPECT_LT(m.max_rss_kb, 640 * 1024);
+  EXPECT_FALSE(fs::exists(d / "o.csv"));
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // Runs the real `steadyhand` binary with arguments, as a user would, and collects what it printed.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -23,6 +25,41 @@ inline Output run(const std::string& args) {
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) s.append(buf.data(), n);
   const int status = pclose(p);
   return {WEXITSTATUS(status), s};
+}
+
+/// What run() gives, and the peak resident set of the command, kB.
+struct MeasuredOutput {
+  Output output;
+  long max_rss_kb = 0;
+};
+
+/// run() in a child process of its own, so that getrusage(RUSAGE_CHILDREN) there counts only the
+/// command (the test process's other children do not mix in): a memory count, not a time.
+inline MeasuredOutput run_measuring_memory(const std::string& args) {
+  int fds[2];
+  if (::pipe(fds) != 0) return {{-1, "pipe failed"}, 0};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    const Output o = run(args);
+    rusage ru{};
+    ::getrusage(RUSAGE_CHILDREN, &ru);
+    const long head[2] = {o.code, ru.ru_maxrss};
+    if (::write(fds[1], head, sizeof head) != sizeof head) ::_exit(1);
+    if (!o.text.empty() && ::write(fds[1], o.text.data(), o.text.size()) < 0) ::_exit(1);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  long head[2] = {-1, 0};
+  std::string text;
+  if (::read(fds[0], head, sizeof head) == sizeof head) {
+    char buf[4096];
+    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return {{static_cast<int>(head[0]), text}, head[1]};
 }
 
 /// Bad input as the program must answer it: exit code 2 and one line of text that contains `part`.

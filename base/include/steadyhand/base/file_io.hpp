@@ -6,9 +6,15 @@
 
 namespace sh {
 
-/// Caps for read_text_file: a settings or parameters file, a data file (CSV, JSON), a replay.
-inline constexpr std::size_t kMaxSettingsFileBytes = std::size_t{64} << 20;  ///< 64 MiB
-inline constexpr std::size_t kMaxDataFileBytes = std::size_t{2} << 30;       ///< 2 GiB
+/// The cap on a settings file (every TOML input: parameters, pathway, game settings, protocol,
+/// manifest, population), 1 MiB. It is also a recording's cap on its configuration
+/// (kReplayMaxConfigBytes), which embeds the same settings: one limit for both.
+inline constexpr std::size_t kMaxSettingsFileBytes = std::size_t{1} << 20;
+/// The cap on a data file (the `trace -i` CSV, a study's runs.csv and study.json), 256 MiB: about
+/// 1.7 million trace rows (29 minutes at 1 kHz, longer than any session), which `trace` holds in
+/// about 3 times their size (rows, poses, the output), so a refused file never costs more than that
+/// and an accepted one stays under 1 GB of memory.
+inline constexpr std::size_t kMaxDataFileBytes = std::size_t{256} << 20;
 
 /// The whole of the file at `path`, bytes as they are (binary-safe). `what` names the file in
 /// messages ("the settings file", "the replay"). Throws InputError naming the file when it cannot

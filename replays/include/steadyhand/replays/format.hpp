@@ -5,6 +5,7 @@
 /// This file holds the byte layout and the encoding of one chunk; replay_header.hpp holds the
 /// configuration JSON, replay_reader.hpp / replay_writer.hpp read and write whole files.
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/file_io.hpp"
 #include "steadyhand/engine/session.hpp"
 #include "steadyhand/engine/tick_record.hpp"
 
@@ -24,7 +25,8 @@ inline constexpr std::uint16_t kReplayFormatVersion = 2;
 /// The oldest format version this program reads (version 1: no run information, no summary).
 inline constexpr std::uint16_t kReplayOldestFormatVersion = 1;
 /// Caps that keep a damaged or hostile file from making the reader allocate without bound.
-inline constexpr std::uint32_t kReplayMaxConfigBytes = 1U << 20;    ///< configuration JSON
+/// The configuration JSON: the cap on the settings files it is made from (kMaxSettingsFileBytes).
+inline constexpr auto kReplayMaxConfigBytes = static_cast<std::uint32_t>(kMaxSettingsFileBytes);
 inline constexpr std::uint32_t kReplayMaxTicksPerChunk = 4096;      ///< ticks in one chunk
 inline constexpr std::uint32_t kReplayMaxRawChunkBytes = 1U << 20;  ///< decompressed chunk payload
 inline constexpr std::uint32_t kReplayMaxCompressedChunkBytes = (1U << 20) + (1U << 16);

@@ -49,7 +49,7 @@ struct ReplayTail {
 /// The whole replay file at `path` in memory (read_text_file with the data-file cap). Throws
 /// InputError ("FILE: problem") when it cannot, or when it is larger than 2 GiB.
 inline std::string read_file_bytes(const std::string& path) {
-  return read_text_file(path, kMaxDataFileBytes, "the replay");
+  return read_text_file(path, std::size_t{2} << 30, "the replay");
 }
 
 class ReplayReader {
