@@ -27,8 +27,8 @@ class RecordingError : public std::runtime_error {
 
 class Recording {
  public:
-  /// `bytes`: the whole file, `name` its path (for messages).
-  Recording(const std::string& name, std::string bytes, bool allow_partial);
+  /// Reads the file at `path` one chunk at a time (replay() reads it again).
+  Recording(const std::string& path, bool allow_partial);
   pybind11::dict replay(const std::optional<std::string>& method, std::optional<std::uint64_t> until) const;
 
   const std::string& name() const noexcept { return name_; }
@@ -42,7 +42,6 @@ class Recording {
 
  private:
   std::string name_;
-  std::string bytes_;
   pybind11::dict header_;
   pybind11::object summary_ = pybind11::none();
   pybind11::dict inputs_;

@@ -46,11 +46,10 @@ pybind11::dict inputs_dict(const ReplayContents& c) {
 
 }  // namespace
 
-Recording::Recording(const std::string& name, std::string bytes, bool allow_partial)
-    : name_(name), bytes_(std::move(bytes)) {
+Recording::Recording(const std::string& path, bool allow_partial) : name_(path) {
   ReplayContents c;
   try {
-    c = read_replay(bytes_, name_);
+    c = read_replay(ReplaySource::open(name_), name_);
   } catch (const InputError& e) {
     throw RecordingError(e.what(), e.offset().value_or(0));
   }
@@ -80,7 +79,7 @@ pybind11::dict Recording::replay(const std::optional<std::string>& method, std::
   ReplayOutcome r;
   {
     pybind11::gil_scoped_release release;
-    r = replay_session(bytes_, name_, opt);
+    r = replay_session(ReplaySource::open(name_), name_, opt);
   }
   pybind11::dict d = cols.to_dict();
   d["ticks"] = r.ticks;
@@ -101,14 +100,16 @@ namespace sh::python {
 
 namespace {
 
-// Reads the file through Python's open(), so that a missing or unreadable file raises the OSError
-// Python users expect (FileNotFoundError, PermissionError).
+// Opens the file through Python's os.open() first, so that a missing or unreadable file raises
+// the OSError Python users expect (FileNotFoundError, PermissionError); non-blocking, so that a
+// FIFO is refused (RecordingError) instead of waited on. The reader then streams the file.
 std::unique_ptr<Recording> open_recording(const pybind11::object& path, bool allow_partial) {
-  const std::string name = pybind11::module_::import("os").attr("fspath")(path).cast<std::string>();
-  pybind11::object f = pybind11::module_::import("builtins").attr("open")(name, "rb");
-  pybind11::bytes data = f.attr("read")();
-  f.attr("close")();
-  return std::make_unique<Recording>(name, std::string(data), allow_partial);
+  const pybind11::module_ os = pybind11::module_::import("os");
+  const std::string name = os.attr("fspath")(path).cast<std::string>();
+  const pybind11::object fd =
+      os.attr("open")(name, os.attr("O_RDONLY").cast<int>() | os.attr("O_NONBLOCK").cast<int>());
+  os.attr("close")(fd);
+  return std::make_unique<Recording>(name, allow_partial);
 }
 
 }  // namespace

@@ -37,7 +37,11 @@ std::string differences(const Keyframe& k, const TickOutput& o) {
 }  // namespace
 
 ReplayOutcome replay_session(std::string_view bytes, const std::string& name, const ReplayOptions& opt) {
-  ReplayReader reader(bytes, name);
+  return replay_session(ReplaySource::memory(bytes), name, opt);
+}
+
+ReplayOutcome replay_session(ReplaySource source, const std::string& name, const ReplayOptions& opt) {
+  ReplayReader reader(std::move(source), name);
   ReplayOutcome r;
   r.header = reader.header();
   r.config = r.header.config;
@@ -79,7 +83,7 @@ ReplayOutcome replay_session(std::string_view bytes, const std::string& name, co
           r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, out.state_hash, differences(kf, out)};
       }
     }
-    if (opt.progress) opt.progress(info.offset + info.size, bytes.size());
+    if (opt.progress) opt.progress(info.offset + info.size, reader.size());
     if (stopped) break;
   }
   // Read to the end even after --until, so that the tail (and its message) is about the whole file.

@@ -3,30 +3,23 @@
 #include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/replays/reader.hpp"
 
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
-#include <functional>
-#include <memory>
 
 namespace sh {
 
 namespace {
 
-// Bytes [offset, offset + n) of the recording (fewer at its end).
-using ReadAt = std::function<std::string(std::uint64_t offset, std::size_t n)>;
-
 // Reads the footer at the end and the summary record its summary_size points at.
 class TailReader {
  public:
-  TailReader(RecordingMeta& m, const ReadAt& read, std::uint64_t header_end)
-      : m_(m), read_(read), header_end_(header_end) {}
+  TailReader(RecordingMeta& m, ReplaySource& source, std::uint64_t header_end)
+      : m_(m), source_(source), header_end_(header_end) {}
 
   void run() {
     const std::uint64_t size = m_.file_size;
     if (size < header_end_ + kReplayRecordHeaderSize) return;
     const std::uint64_t at = size - kReplayRecordHeaderSize;
-    const std::string f = read_(at, kReplayRecordHeaderSize);
+    const std::string_view f = source_.read(at, kReplayRecordHeaderSize);
     // Not a footer: the run was cut off (or the tail is damaged; the forward reader says which).
     if (f.size() < kReplayRecordHeaderSize || std::memcmp(f.data(), kFooterMagic, 4) != 0) return;
     if (MaybeProblem e = decode_footer(f, m_.footer)) return fail(at, e->message);
@@ -47,14 +40,14 @@ class TailReader {
     if (size > footer_at - header_end_)
       return fail(footer_at, "the footer's summary size " + std::to_string(size) + " reaches into the header");
     const std::uint64_t at = footer_at - size;
-    const std::string rec = read_(at, static_cast<std::size_t>(size));
+    const std::string_view rec = source_.read(at, static_cast<std::size_t>(size));
     ReplaySummaryHeader h{};
     if (MaybeProblem e = decode_summary_header(rec, h)) return fail(at, e->message);
     if (kReplayRecordHeaderSize + std::uint64_t{h.json_length} != size)
       return fail(at, "the summary record's length does not match the footer's summary size");
     if (h.chunk_count != m_.footer.chunk_count || h.tick_count != m_.footer.tick_count)
       return fail(at, "the summary record does not match the footer");
-    const std::string_view json = std::string_view(rec).substr(kReplayRecordHeaderSize);
+    const std::string_view json = rec.substr(kReplayRecordHeaderSize);
     if (crc32c(json) != h.json_crc) return fail(at + kReplayRecordHeaderSize, "summary checksum mismatch");
     RunSummary s;
     if (MaybeProblem e = parse_run_summary_json(json, s)) return fail(at + kReplayRecordHeaderSize, e->message);
@@ -62,52 +55,28 @@ class TailReader {
   }
 
   RecordingMeta& m_;
-  const ReadAt& read_;
+  ReplaySource& source_;
   std::uint64_t header_end_;
 };
 
-RecordingMeta read_meta(const ReadAt& read, std::uint64_t file_size, const std::string& name) {
+RecordingMeta read_meta(ReplaySource& source, const std::string& name) {
   RecordingMeta m;
-  m.file_size = file_size;
-  // The fixed header says how long the configuration is; read exactly that much more.
-  std::string head = read(0, kReplayFileHeaderSize);
-  ReplayFileHeader fh{};
-  if (MaybeProblem e = decode_file_header(head, fh)) throw InputError(name, 0, *e);
-  head = read(0, kReplayFileHeaderSize + std::size_t{fh.config_length});
-  const std::uint64_t header_end = read_replay_header(head, name, m.header);
-  TailReader(m, read, header_end).run();
+  m.file_size = source.size();
+  const std::uint64_t header_end = read_replay_header(source, name, m.header);
+  TailReader(m, source, header_end).run();
   return m;
 }
-
-struct FileCloser {
-  void operator()(std::FILE* f) const noexcept { std::fclose(f); }
-};
 
 }  // namespace
 
 RecordingMeta read_recording_meta(std::string_view bytes, const std::string& name) {
-  const ReadAt read = [bytes](std::uint64_t offset, std::size_t n) {
-    return offset >= bytes.size() ? std::string() : std::string(bytes.substr(offset, n));
-  };
-  return read_meta(read, bytes.size(), name);
+  ReplaySource source = ReplaySource::memory(bytes);
+  return read_meta(source, name);
 }
 
 RecordingMeta read_recording_meta(const std::string& path) {
-  const std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
-  if (!f) throw InputError(path, std::string("cannot open the replay (") + std::strerror(errno) + ")");
-  if (std::fseek(f.get(), 0, SEEK_END) != 0) throw InputError(path, "cannot seek in the replay");
-  const long size = std::ftell(f.get());
-  if (size < 0) throw InputError(path, "cannot seek in the replay");
-  const ReadAt read = [&](std::uint64_t offset, std::size_t n) {
-    std::string s(n, '\0');
-    if (std::fseek(f.get(), static_cast<long>(offset), SEEK_SET) != 0)
-      throw InputError(path, "cannot seek in the replay");
-    s.resize(std::fread(s.data(), 1, n, f.get()));
-    if (std::ferror(f.get()) != 0)
-      throw InputError(path, std::string("cannot read the replay (") + std::strerror(errno) + ")");
-    return s;
-  };
-  return read_meta(read, static_cast<std::uint64_t>(size), path);
+  ReplaySource source = ReplaySource::open(path);
+  return read_meta(source, path);
 }
 
 }  // namespace sh

@@ -3,9 +3,89 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/replays/crc32c.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
+#include <utility>
 
 namespace sh {
+
+namespace {
+
+// What a file that is not a regular file is, for the message.
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a file";
+}
+
+}  // namespace
+
+ReplaySource ReplaySource::open(const std::string& path) {
+  ReplaySource s;
+  s.name_ = path;
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
+  s.fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (s.fd_ < 0) throw InputError(path, std::string("cannot open the replay (") + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(s.fd_, &st) != 0)
+    throw InputError(path, std::string("cannot open the replay (") + std::strerror(errno) + ")");
+  if (!S_ISREG(st.st_mode))
+    throw InputError(path, std::string("not a regular file (") + file_kind(st.st_mode) + "): not a replay");
+  s.size_ = static_cast<std::uint64_t>(st.st_size);
+  return s;
+}
+
+ReplaySource ReplaySource::memory(std::string_view bytes) noexcept {
+  ReplaySource s;
+  s.memory_ = bytes;
+  s.size_ = bytes.size();
+  return s;
+}
+
+ReplaySource::ReplaySource(ReplaySource&& o) noexcept
+    : name_(std::move(o.name_)),
+      fd_(std::exchange(o.fd_, -1)),
+      size_(o.size_),
+      memory_(o.memory_),
+      buffer_(std::move(o.buffer_)) {}
+
+ReplaySource& ReplaySource::operator=(ReplaySource&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    name_ = std::move(o.name_);
+    fd_ = std::exchange(o.fd_, -1);
+    size_ = o.size_;
+    memory_ = o.memory_;
+    buffer_ = std::move(o.buffer_);
+  }
+  return *this;
+}
+
+ReplaySource::~ReplaySource() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::string_view ReplaySource::read(std::uint64_t offset, std::size_t n) {
+  if (offset >= size_) return {};
+  n = static_cast<std::size_t>(std::min<std::uint64_t>(n, size_ - offset));
+  if (fd_ < 0) return memory_.substr(static_cast<std::size_t>(offset), n);
+  buffer_.resize(n);
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::pread(fd_, buffer_.data() + got, n - got, static_cast<off_t>(offset + got));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw InputError(name_, std::string("cannot read the replay (") + std::strerror(errno) + ")");
+    if (r == 0) break;  // the file shrank since it was opened
+    got += static_cast<std::size_t>(r);
+  }
+  return std::string_view(buffer_).substr(0, got);
+}
 
 std::uint64_t read_replay_header(std::string_view bytes, const std::string& name, ReplayHeader& out) {
   ReplayFileHeader fh{};
@@ -24,8 +104,15 @@ std::uint64_t read_replay_header(std::string_view bytes, const std::string& name
   return end;
 }
 
-ReplayReader::ReplayReader(std::string_view bytes, std::string name) : bytes_(bytes), name_(std::move(name)) {
-  header_end_ = pos_ = read_replay_header(bytes_, name_, header_);
+std::uint64_t read_replay_header(ReplaySource& source, const std::string& name, ReplayHeader& out) {
+  // The fixed header says how long the configuration is (capped); read exactly that much more.
+  ReplayFileHeader fh{};
+  if (MaybeProblem e = decode_file_header(source.read(0, kReplayFileHeaderSize), fh)) throw InputError(name, 0, *e);
+  return read_replay_header(source.read(0, kReplayFileHeaderSize + std::size_t{fh.config_length}), name, out);
+}
+
+ReplayReader::ReplayReader(ReplaySource source, std::string name) : source_(std::move(source)), name_(std::move(name)) {
+  header_end_ = pos_ = read_replay_header(source_, name_, header_);
   tail_.valid_end = tail_.chunks_end = header_end_;
 }
 
@@ -35,23 +122,32 @@ void ReplayReader::stop(std::uint64_t at, Problem problem) {
   tail_.problem_offset = at + problem.offset.value_or(0);
 }
 
+// Each record is read as its 40-byte header, then (a chunk, a summary) its capped payload: memory
+// is bounded by one chunk whatever the file's size.
 bool ReplayReader::next(DecodedChunk& out, ReplayChunkInfo* info) {
   if (ended_) return false;
   const std::uint64_t at = pos_;
-  if (at == bytes_.size()) {
+  const std::uint64_t left = source_.size() - std::min(at, source_.size());
+  if (left == 0) {
     ended_ = true;  // a clean end after a whole chunk: cut off, or repaired without a footer
     return false;
   }
-  const std::string_view rest = bytes_.substr(at);
-  if (rest.size() < kReplayRecordHeaderSize) {
-    stop(at, {"truncated: " + std::to_string(rest.size()) + " bytes, too short for a chunk header", std::nullopt});
+  if (left < kReplayRecordHeaderSize) {
+    stop(at, {"truncated: " + std::to_string(left) + " bytes, too short for a chunk header", std::nullopt});
     return false;
   }
-  if (std::memcmp(rest.data(), kFooterMagic, 4) == 0) return read_footer(at, rest);
+  const std::string_view head = source_.read(at, kReplayRecordHeaderSize);
+  if (head.size() < kReplayRecordHeaderSize)
+    return stop(at, {"the file shrank while it was read", std::nullopt}), false;
+  if (std::memcmp(head.data(), kFooterMagic, 4) == 0) return read_footer(at, head);
   if (pending_summary_) return stop(at, {"expected the footer after the summary record", std::nullopt}), false;
-  if (header_.format_version >= 2 && std::memcmp(rest.data(), kSummaryMagic, 4) == 0) return read_summary(at, rest);
+  if (header_.format_version >= 2 && std::memcmp(head.data(), kSummaryMagic, 4) == 0) return read_summary(at, head);
+  return read_chunk(at, head, out, info);
+}
+
+bool ReplayReader::read_chunk(std::uint64_t at, std::string_view head, DecodedChunk& out, ReplayChunkInfo* info) {
   ReplayChunkHeader h{};
-  if (MaybeProblem e = decode_chunk_header(rest, h)) return stop(at, std::move(*e)), false;
+  if (MaybeProblem e = decode_chunk_header(head, h)) return stop(at, std::move(*e)), false;
   if (h.chunk_index != tail_.chunks)
     return stop(at, {"chunk index " + std::to_string(h.chunk_index) + " out of sequence (expected " +
                          std::to_string(tail_.chunks) + ")",
@@ -62,12 +158,13 @@ bool ReplayReader::next(DecodedChunk& out, ReplayChunkInfo* info) {
                          std::to_string(tail_.ticks) + ")",
                      std::nullopt}),
            false;
-  if (rest.size() - kReplayRecordHeaderSize < h.compressed_length)
-    return stop(at, {"truncated: the chunk's payload has " + std::to_string(rest.size() - kReplayRecordHeaderSize) +
-                         " of " + std::to_string(h.compressed_length) + " bytes",
+  const std::uint64_t left = source_.size() - at - kReplayRecordHeaderSize;
+  if (left < h.compressed_length)
+    return stop(at, {"truncated: the chunk's payload has " + std::to_string(left) + " of " +
+                         std::to_string(h.compressed_length) + " bytes",
                      std::nullopt}),
            false;
-  const std::string_view payload = rest.substr(kReplayRecordHeaderSize, h.compressed_length);
+  const std::string_view payload = source_.read(at + kReplayRecordHeaderSize, h.compressed_length);
   if (MaybeProblem e = decode_chunk_payload(h, payload, out)) return stop(at, std::move(*e)), false;
   const std::uint64_t size = kReplayRecordHeaderSize + std::uint64_t{h.compressed_length};
   if (info) *info = {at, size, h.chunk_index, h.first_tick, h.tick_count, h.keyframe_count};
@@ -80,9 +177,9 @@ bool ReplayReader::next(DecodedChunk& out, ReplayChunkInfo* info) {
 }
 
 // Always false (the footer ends the data), after checking it against the chunks and the summary.
-bool ReplayReader::read_footer(std::uint64_t at, std::string_view rest) {
+bool ReplayReader::read_footer(std::uint64_t at, std::string_view head) {
   ReplayFooter f{};
-  if (MaybeProblem e = decode_footer(rest, f)) return stop(at, std::move(*e)), false;
+  if (MaybeProblem e = decode_footer(head, f)) return stop(at, std::move(*e)), false;
   // Version 1 had no summary: the field was reserved, 0.
   if (header_.format_version < 2 && f.summary_size != 0)
     return stop(at, {"footer reserved fields are not zero", std::nullopt}), false;
@@ -98,27 +195,28 @@ bool ReplayReader::read_footer(std::uint64_t at, std::string_view rest) {
   tail_.valid_end = at + kReplayRecordHeaderSize;
   summary_ = std::move(pending_summary_);
   pending_summary_.reset();
-  if (rest.size() > kReplayRecordHeaderSize)
-    return stop(tail_.valid_end,
-                {std::to_string(rest.size() - kReplayRecordHeaderSize) + " unexpected bytes after the footer",
-                 std::nullopt}),
+  if (source_.size() > tail_.valid_end)
+    return stop(
+               tail_.valid_end,
+               {std::to_string(source_.size() - tail_.valid_end) + " unexpected bytes after the footer", std::nullopt}),
            false;
   ended_ = true;
   return false;
 }
 
 // Reads the summary record at `at`, then the footer that must follow it.
-bool ReplayReader::read_summary(std::uint64_t at, std::string_view rest) {
+bool ReplayReader::read_summary(std::uint64_t at, std::string_view head) {
   ReplaySummaryHeader h{};
-  if (MaybeProblem e = decode_summary_header(rest, h)) return stop(at, std::move(*e)), false;
+  if (MaybeProblem e = decode_summary_header(head, h)) return stop(at, std::move(*e)), false;
   if (h.chunk_count != tail_.chunks || h.tick_count != tail_.ticks)
     return stop(at, {"the summary record does not match the chunks before it", std::nullopt}), false;
-  if (rest.size() - kReplayRecordHeaderSize < h.json_length)
-    return stop(at, {"truncated: the summary has " + std::to_string(rest.size() - kReplayRecordHeaderSize) + " of " +
-                         std::to_string(h.json_length) + " bytes",
+  const std::uint64_t left = source_.size() - at - kReplayRecordHeaderSize;
+  if (left < h.json_length)
+    return stop(at, {"truncated: the summary has " + std::to_string(left) + " of " + std::to_string(h.json_length) +
+                         " bytes",
                      std::nullopt}),
            false;
-  const std::string_view json = rest.substr(kReplayRecordHeaderSize, h.json_length);
+  const std::string_view json = source_.read(at + kReplayRecordHeaderSize, h.json_length);
   if (crc32c(json) != h.json_crc) return stop(at, {"summary checksum mismatch", kReplayRecordHeaderSize}), false;
   RunSummary s;
   if (MaybeProblem e = parse_run_summary_json(json, s)) return stop(at, {e->message, kReplayRecordHeaderSize}), false;
@@ -140,7 +238,11 @@ std::string ReplayReader::tail_message() const {
 }
 
 ReplayContents read_replay(std::string_view bytes, const std::string& name) {
-  ReplayReader r(bytes, name);
+  return read_replay(ReplaySource::memory(bytes), name);
+}
+
+ReplayContents read_replay(ReplaySource source, const std::string& name) {
+  ReplayReader r(std::move(source), name);
   ReplayContents c;
   c.header = r.header();
   DecodedChunk d;

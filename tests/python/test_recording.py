@@ -1,6 +1,7 @@
 """steadyhand.Recording: the header, the inputs, replay() against `steadyhand export --csv`, damaged files."""
 
 import json
+import os
 
 import numpy
 import pytest
@@ -115,6 +116,22 @@ def test_a_damaged_header_raises_with_its_offset(tmp_path):
 def test_a_missing_file_raises_os_error(tmp_path):
     with pytest.raises(FileNotFoundError):
         steadyhand.Recording(tmp_path / "none.shreplay")
+
+
+def test_a_huge_file_is_streamed_and_a_device_refused_at_once(tmp_path):
+    import resource
+
+    padded = tmp_path / "padded.shreplay"
+    padded.write_bytes(GOLDEN[0].read_bytes())
+    os.truncate(padded, padded.stat().st_size + 200_000_000)  # sparse: no disk
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    rec = steadyhand.Recording(padded, allow_partial=True)
+    assert not rec.complete and "200000000 unexpected bytes after the footer" in rec.tail_message
+    assert rec.replay()["mismatches"] == 0
+    # The file was never read whole (it would have taken 200 MB more).
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 64 * 1024
+    with pytest.raises(steadyhand.RecordingError, match="not a regular file"):
+        steadyhand.Recording("/dev/zero")
 
 
 def test_to_pandas_gives_one_row_per_tick():

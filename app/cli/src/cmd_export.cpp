@@ -6,6 +6,7 @@
 #include "steadyhand/replays/export_columns.hpp"
 
 #include <cstdio>
+#include <utility>
 
 namespace sh {
 
@@ -15,11 +16,13 @@ void ExportArgs::add_options(CLI::App& c) {
 }
 
 int run(const ExportArgs& a) {
-  const std::string bytes = read_file_bytes(a.file);
+  // dt comes from the recorded configuration: read the header first.
+  ReplayHeader header;
+  ReplaySource source = ReplaySource::open(a.file);
+  read_replay_header(source, a.file, header);
+  const double dt = header.config.params.dt;
   AtomicFile f(a.csv);
   std::string buf = export_csv_header() + "\n";
-  // dt comes from the recorded configuration: read the header first.
-  const double dt = ReplayReader(bytes, a.file).header().config.params.dt;
   ReplayOptions opt;
   opt.on_tick = [&](const TickInput&, const TickOutput& t) {
     append_export_row(buf, t, dt);
@@ -28,7 +31,7 @@ int run(const ExportArgs& a) {
       buf.clear();
     }
   };
-  const ReplayOutcome r = replay_session(bytes, a.file, opt);
+  const ReplayOutcome r = replay_session(std::move(source), a.file, opt);
   f.write(buf);
   f.commit();
   std::printf("export: %llu ticks -> %s\n", static_cast<unsigned long long>(r.ticks), a.csv.c_str());

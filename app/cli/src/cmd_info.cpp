@@ -67,8 +67,7 @@ void print_summary(const ReplayReader& r) {
 void InfoArgs::add_options(CLI::App& c) { c.add_option("file", file, "The replay file")->required(); }
 
 int run(const InfoArgs& a) {
-  const std::string bytes = read_file_bytes(a.file);
-  ReplayReader r(bytes, a.file);
+  ReplayReader r(ReplaySource::open(a.file), a.file);
   DecodedChunk d;
   std::uint64_t keyframes = 0;
   while (r.next(d)) keyframes += d.keyframes.size();
@@ -76,7 +75,7 @@ int run(const InfoArgs& a) {
   const SessionConfig& cfg = h.config;
   const ReplayTail& t = r.tail();
   const double dt = cfg.params.dt;
-  std::printf("file:        %s (%zu bytes)\n", a.file.c_str(), bytes.size());
+  std::printf("file:        %s (%llu bytes)\n", a.file.c_str(), static_cast<unsigned long long>(r.size()));
   std::printf("format:      steadyhand replay version %u, recorded by steadyhand %s\n",
               static_cast<unsigned>(h.format_version), h.program_version.c_str());
   print_run(h);

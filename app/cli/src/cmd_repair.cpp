@@ -21,8 +21,8 @@ namespace {
 
 // A cut-off version-2 file has no summary: its metrics come from re-simulating the valid chunks.
 // The summary record and the footer that end the repaired file.
-std::string recomputed_tail(const std::string& bytes, const std::string& name, const ReplayTail& t) {
-  const ReplayOutcome o = replay_session(bytes, name);
+std::string recomputed_tail(const std::string& name, const ReplayTail& t) {
+  const ReplayOutcome o = replay_session(ReplaySource::open(name), name);
   RunSummary s = run_summary(o.metrics, o.phase, o.ticks);
   s.recomputed = true;
   std::printf("repair: %s: no footer: the run was cut off; metrics recomputed by re-simulation (%s after %llu ticks)\n",
@@ -43,40 +43,75 @@ struct Beyond {
   std::uint64_t ticks_end = 0;   ///< tick after the last tick known to exist
 };
 
-Beyond scan_beyond(std::string_view bytes, const ReplayTail& t) {
-  Beyond b;
-  b.chunks_end = t.chunks;
-  b.ticks_end = t.ticks;
-  const std::string_view magic(kChunkMagic, sizeof kChunkMagic);
-  DecodedChunk scratch;
-  for (std::size_t p = bytes.find(magic, t.valid_end); p != std::string_view::npos; p = bytes.find(magic, p + 1)) {
+// Scans for chunk headers in windows of 1 MiB: memory stays bounded whatever the file's size.
+class BeyondScan {
+ public:
+  BeyondScan(ReplaySource& source, const ReplayTail& t) : source_(source), t_(t) {
+    b_.chunks_end = t.chunks;
+    b_.ticks_end = t.ticks;
+  }
+
+  Beyond run() {
+    constexpr std::size_t kWindow = std::size_t{1} << 20;
+    const std::string_view magic(kChunkMagic, sizeof kChunkMagic);
+    std::string window;  // a copy: reading a candidate's payload reuses the source's buffer
+    for (std::uint64_t base = t_.valid_end; base < source_.size(); base += kWindow) {
+      // Each window reaches 3 bytes into the next, so that a magic across the border is found.
+      window = source_.read(base, kWindow + magic.size() - 1);
+      for (std::size_t p = window.find(magic); p != std::string::npos && p < kWindow; p = window.find(magic, p + 1))
+        candidate(base + p);
+    }
+    end_footer();
+    return b_;
+  }
+
+ private:
+  void candidate(std::uint64_t at) {
     ReplayChunkHeader h{};
-    if (decode_chunk_header(bytes.substr(p), h) || h.chunk_index < t.chunks || h.first_tick < t.ticks) continue;
-    b.chunks_end = std::max(b.chunks_end, h.chunk_index + 1);
-    b.ticks_end = std::max(b.ticks_end, h.first_tick + h.tick_count);
-    const std::string_view rest = bytes.substr(p + kReplayRecordHeaderSize);
-    if (rest.size() >= h.compressed_length && !decode_chunk_payload(h, rest.substr(0, h.compressed_length), scratch))
-      ++b.intact;
+    if (decode_chunk_header(source_.read(at, kReplayRecordHeaderSize), h) || h.chunk_index < t_.chunks ||
+        h.first_tick < t_.ticks)
+      return;
+    b_.chunks_end = std::max(b_.chunks_end, h.chunk_index + 1);
+    b_.ticks_end = std::max(b_.ticks_end, h.first_tick + h.tick_count);
+    const std::uint64_t payload_at = at + kReplayRecordHeaderSize;
+    if (source_.size() - payload_at >= h.compressed_length &&
+        !decode_chunk_payload(h, source_.read(payload_at, h.compressed_length), scratch_))
+      ++b_.intact;
   }
-  ReplayFooter f{};
-  if (!t.has_footer && bytes.size() >= t.valid_end + kReplayRecordHeaderSize &&
-      !decode_footer(bytes.substr(bytes.size() - kReplayRecordHeaderSize), f) && f.chunk_count >= t.chunks &&
-      f.tick_count >= t.ticks) {
-    b.chunks_end = std::max(b.chunks_end, f.chunk_count);
-    b.ticks_end = std::max(b.ticks_end, f.tick_count);
+
+  // A footer at the very end counts the chunks the recording had.
+  void end_footer() {
+    const std::uint64_t size = source_.size();
+    ReplayFooter f{};
+    if (!t_.has_footer && size >= t_.valid_end + kReplayRecordHeaderSize &&
+        !decode_footer(source_.read(size - kReplayRecordHeaderSize, kReplayRecordHeaderSize), f) &&
+        f.chunk_count >= t_.chunks && f.tick_count >= t_.ticks) {
+      b_.chunks_end = std::max(b_.chunks_end, f.chunk_count);
+      b_.ticks_end = std::max(b_.ticks_end, f.tick_count);
+    }
   }
-  return b;
+
+  ReplaySource& source_;
+  const ReplayTail& t_;
+  Beyond b_;
+  DecodedChunk scratch_;
+};
+
+// Copies bytes [0, end) of `source` to `out` a block at a time.
+void copy_prefix(ReplaySource& source, std::uint64_t end, AtomicFile& out) {
+  constexpr std::size_t kBlock = std::size_t{1} << 20;
+  for (std::uint64_t at = 0; at < end; at += kBlock)
+    out.write(source.read(at, static_cast<std::size_t>(std::min<std::uint64_t>(kBlock, end - at))));
 }
 
 // One repair: the file read and checked, where the result goes, and what is kept and lost.
 class Repair {
  public:
-  explicit Repair(const RepairArgs& a)
-      : args_(a), bytes_(read_file_bytes(a.file)), reader_(bytes_, a.file), target_(target_of(a)) {
+  explicit Repair(const RepairArgs& a) : args_(a), reader_(ReplaySource::open(a.file), a.file), target_(target_of(a)) {
     DecodedChunk d;
     while (reader_.next(d)) {
     }
-    beyond_ = scan_beyond(bytes_, reader_.tail());
+    beyond_ = BeyondScan(reader_.source(), reader_.tail()).run();
   }
 
   int run() {
@@ -93,11 +128,11 @@ class Repair {
     // summary before it) is kept; otherwise the footer, and in version 2 the summary, are new.
     std::string tail;
     if (!t.has_footer)
-      tail = reader_.header().format_version >= 2 ? recomputed_tail(bytes_, args_.file, t)
+      tail = reader_.header().format_version >= 2 ? recomputed_tail(args_.file, t)
                                                   : encode_footer(t.chunks, t.ticks, t.last_hash);
     AtomicFile f(target_);
     f.copy_permissions_from(args_.file);
-    f.write(std::string_view(bytes_).substr(0, t.has_footer ? t.valid_end : t.chunks_end));
+    copy_prefix(reader_.source(), t.has_footer ? t.valid_end : t.chunks_end, f);
     f.write(tail);
     if (args_.in_place)
       commit_keeping_original(f);
@@ -133,13 +168,13 @@ class Repair {
 
   // The original stays as FILE.orig (a second name for it: nothing is copied), then the repaired
   // file takes its name. A failure leaves FILE as it was.
-  void commit_keeping_original(AtomicFile& f) const {
+  void commit_keeping_original(AtomicFile& f) {
     const std::string orig = args_.file + ".orig";
     if (::link(args_.file.c_str(), orig.c_str()) != 0) {
       if (errno == EEXIST) throw InputError(orig + ": already exists: not repaired in place (remove it first)");
       AtomicFile copy(orig);
       copy.copy_permissions_from(args_.file);
-      copy.write(bytes_);
+      copy_prefix(reader_.source(), reader_.size(), copy);
       copy.commit();
     }
     try {
@@ -158,7 +193,7 @@ class Repair {
 
   void report() const {
     const ReplayTail& t = reader_.tail();
-    const std::uint64_t dropped = bytes_.size() - (t.has_footer ? t.valid_end : t.chunks_end);
+    const std::uint64_t dropped = reader_.size() - (t.has_footer ? t.valid_end : t.chunks_end);
     std::printf("repair: %s -> %s: kept %u chunks (%llu ticks), %s, dropped %llu bytes%s%s\n", args_.file.c_str(),
                 target_.c_str(), t.chunks, static_cast<unsigned long long>(t.ticks), lost_text().c_str(),
                 static_cast<unsigned long long>(dropped), t.problem.empty() ? "" : " after: ", t.problem.c_str());
@@ -166,7 +201,6 @@ class Repair {
   }
 
   const RepairArgs& args_;
-  std::string bytes_;
   ReplayReader reader_;
   std::string target_;
   Beyond beyond_;

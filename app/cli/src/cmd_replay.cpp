@@ -142,7 +142,7 @@ void ReplayArgs::add_options(CLI::App& c) {
 }
 
 int run(const ReplayArgs& a) {
-  const std::string bytes = read_file_bytes(a.file);
+  ReplaySource source = ReplaySource::open(a.file);
   ReplayOptions opt;
   ReplayFrames frames;
   if (!a.render_dir.empty()) frames.keep_scenes(a, opt);
@@ -150,7 +150,7 @@ int run(const ReplayArgs& a) {
   opt.until = a.until;
   Progress progress;
   opt.progress = [&progress](std::uint64_t d, std::uint64_t t) { progress(d, t); };
-  const ReplayOutcome r = replay_session(bytes, a.file, opt);
+  const ReplayOutcome r = replay_session(std::move(source), a.file, opt);
   progress.finish();
   if (!a.render_dir.empty()) frames.render(a);
   if (a.json)

@@ -97,8 +97,7 @@ struct Measured {
 };
 
 Measured resimulate(const fs::path& p, const RecordingMeta& meta) {
-  const std::string bytes = read_file_bytes(p.string());
-  const ReplayOutcome o = replay_session(bytes, p.string());
+  const ReplayOutcome o = replay_session(ReplaySource::open(p.string()), p.string());
   Measured m;
   m.summary = run_summary(o.metrics, o.phase, o.ticks);
   m.hash = o.final_state_hash;

@@ -59,5 +59,8 @@ struct ReplayOutcome {
 /// Replays `bytes` (named `name` in messages). Throws InputError for a header that does not check
 /// out or a configuration the Session rejects; a bad chunk ends the replay there (see tail).
 ReplayOutcome replay_session(std::string_view bytes, const std::string& name, const ReplayOptions& opt = {});
+/// The same, reading from `source` one chunk at a time (ReplaySource::open(path) for a file:
+/// memory bounded by one chunk whatever the file's size).
+ReplayOutcome replay_session(ReplaySource source, const std::string& name, const ReplayOptions& opt = {});
 
 }  // namespace sh

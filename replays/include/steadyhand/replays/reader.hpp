@@ -46,23 +46,61 @@ struct ReplayTail {
   std::uint64_t problem_offset = 0;
 };
 
-/// The whole replay file at `path` in memory (read_text_file with the data-file cap). Throws
-/// InputError ("FILE: problem") when it cannot, or when it is larger than 2 GiB.
+/// The whole replay file at `path` in memory (tests and small tools; the commands stream it
+/// through ReplaySource instead). Throws InputError ("FILE: problem") when it cannot, or when it is
+/// larger than 2 GiB.
 inline std::string read_file_bytes(const std::string& path) {
   return read_text_file(path, std::size_t{2} << 30, "the replay");
 }
 
+/// The bytes a reader reads, piece by piece: a regular file read with pread (memory bounded by the
+/// largest piece asked for, one chunk), or bytes in memory (tests, the fuzzer). Move-only.
+class ReplaySource {
+ public:
+  /// Opens the file at `path`. Throws InputError "FILE: cannot open the replay (reason)", or
+  /// "FILE: not a regular file (…)" at once for a folder, a device or a FIFO (never read).
+  static ReplaySource open(const std::string& path);
+  /// Bytes the caller keeps alive while the source lives.
+  static ReplaySource memory(std::string_view bytes) noexcept;
+
+  ReplaySource(ReplaySource&& o) noexcept;
+  ReplaySource& operator=(ReplaySource&& o) noexcept;
+  ReplaySource(const ReplaySource&) = delete;
+  ReplaySource& operator=(const ReplaySource&) = delete;
+  ~ReplaySource();
+
+  /// The file's size, bytes (at open).
+  std::uint64_t size() const noexcept { return size_; }
+  /// Bytes [offset, offset + n), fewer at the end of the file; valid until the next read. Throws
+  /// InputError "FILE: cannot read the replay (reason)" on a read error.
+  std::string_view read(std::uint64_t offset, std::size_t n);
+
+ private:
+  ReplaySource() = default;
+
+  std::string name_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+  std::string_view memory_;
+  std::string buffer_;
+};
+
 class ReplayReader {
  public:
-  /// Checks the fixed header and parses the configuration of `bytes` (the whole file, kept by the
-  /// caller while the reader lives). Throws InputError "NAME: offset N: problem".
-  ReplayReader(std::string_view bytes, std::string name);
+  /// Checks the fixed header and parses the configuration read from `source`. Throws InputError
+  /// "NAME: offset N: problem".
+  ReplayReader(ReplaySource source, std::string name);
+  /// The same over `bytes` (the whole file, kept by the caller while the reader lives).
+  ReplayReader(std::string_view bytes, std::string name) : ReplayReader(ReplaySource::memory(bytes), std::move(name)) {}
 
   const ReplayHeader& header() const noexcept { return header_; }
   /// Offset of the first chunk.
   std::uint64_t header_end() const noexcept { return header_end_; }
   const std::string& name() const noexcept { return name_; }
-  std::string_view bytes() const noexcept { return bytes_; }
+  /// The file's size, bytes.
+  std::uint64_t size() const noexcept { return source_.size(); }
+  /// Where the reader reads (for tools that copy or scan beyond the valid data).
+  ReplaySource& source() noexcept { return source_; }
 
   /// Decodes the next valid chunk into `out` (reusing its storage) and its place into `info`.
   /// false at the end of the valid data; then tail() is final. Never throws for bad data.
@@ -83,10 +121,11 @@ class ReplayReader {
 
  private:
   void stop(std::uint64_t at, Problem problem);
-  bool read_footer(std::uint64_t at, std::string_view rest);
-  bool read_summary(std::uint64_t at, std::string_view rest);
+  bool read_chunk(std::uint64_t at, std::string_view head, DecodedChunk& out, ReplayChunkInfo* info);
+  bool read_footer(std::uint64_t at, std::string_view head);
+  bool read_summary(std::uint64_t at, std::string_view head);
 
-  std::string_view bytes_;
+  ReplaySource source_;
   std::string name_;
   ReplayHeader header_;
   std::uint64_t header_end_ = 0;
@@ -114,11 +153,15 @@ struct ReplayContents {
 
 /// Reads every valid chunk. Throws InputError for a bad header (as ReplayReader).
 ReplayContents read_replay(std::string_view bytes, const std::string& name);
+/// The same from `source` (a file read one chunk at a time: memory for the contents only).
+ReplayContents read_replay(ReplaySource source, const std::string& name);
 
 /// Checks the fixed header and parses the configuration at the start of `bytes` (at least the
 /// header and the configuration; more is ignored) into `out`; returns the offset of the first
 /// chunk. Throws InputError "NAME: offset N: problem" (what ReplayReader's constructor does).
 std::uint64_t read_replay_header(std::string_view bytes, const std::string& name, ReplayHeader& out);
+/// The same, reading only the fixed header and the configuration from `source`.
+std::uint64_t read_replay_header(ReplaySource& source, const std::string& name, ReplayHeader& out);
 
 /// What a recording says about itself, from its header and its tail only.
 struct RecordingMeta {
@@ -134,7 +177,8 @@ struct RecordingMeta {
   std::uint64_t tail_problem_offset = 0;
 };
 
-/// Bounded memory, without reading the chunks: opens the file, reads the fixed header and the
+/// Bounded memory, without reading the chunks: opens the file (refusing at once one that is not a
+/// regular file, as ReplaySource::open), reads the fixed header and the
 /// configuration, then the footer at the end of the file and the summary record before it. It
 /// trusts the footer (its chunk and tick counts are not checked against the chunks, which are
 /// not read): to know that the chunks are intact, read them (ReplayReader) or re-simulate them
