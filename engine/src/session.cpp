@@ -4,6 +4,7 @@
 #include "steadyhand/engine/rng.hpp"
 #include "steadyhand/engine/state_hash.hpp"
 #include "steadyhand/engine/target_pose.hpp"
+#include "steadyhand/engine/workspace.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -80,7 +81,9 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
   pathway_.step(dt);
 
   Pose input = in.pose;
-  o.fault = !all_finite(input) || input.q.norm() < 1e-6;
+  // A non-finite or absurd pose (far outside any device's reach, a quaternion far from unit) would
+  // give absurd forces: it is a fault.
+  o.fault = !in_workspace(input);
   if (o.fault) {
     // A faulted input renders nothing and leaves the constraint and the metrics as they were.
     o.wrench = Wrench{};

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 namespace sh {
@@ -181,6 +183,54 @@ TEST(Session, NonFiniteInputZeroesTheWrenchAndIsCounted) {
   TickInput zero_q;
   zero_q.pose.q.coeffs().setZero();
   EXPECT_TRUE(s.step(zero_q).fault);
+}
+
+// Poses beyond any device's reach (a hand-crafted recording's 1e300 mm, a 1e300 quaternion) gave
+// absurd wrenches (1e299 N, -inf power): outside the workspace they are faults like NaN.
+TEST(Session, APoseOutsideTheWorkspaceIsAFaultWithAZeroWrench) {
+  for (const InputKind kind : {InputKind::ToolPose, InputKind::HandTarget}) {
+    SessionConfig c = config(1, Method::DFC6);
+    c.input = kind;
+    Session s(c);
+    PathFollower f(FollowerSettings{}, 1);
+    Pose last;
+    for (int k = 0; k < 100; ++k) {
+      TickInput in;
+      in.pose = last = f.next(s.pathway(), 0.001);
+      s.step(in);
+    }
+    const auto with = [&](Vec3 p, Quat q) {
+      TickInput in;
+      in.pose.p = p;
+      in.pose.q = q;
+      return in;
+    };
+    const Quat q = last.q;
+    const TickInput outside[] = {
+        with(Vec3(1e300, -1e300, 0), q),
+        with(Vec3(-1e300, 1e300, 1e300), q),
+        with(Vec3(0, 0, 1.0001e4), q),
+        with(last.p, Quat(1e300, 0, 0, 0)),
+        with(last.p, Quat(q.coeffs() * 1.002)),
+        with(last.p, Quat(q.coeffs() * 0.998)),
+        with(Vec3(0, std::numeric_limits<double>::infinity(), 0), q),
+    };
+    std::uint64_t faults = 0;
+    for (const TickInput& in : outside) {
+      const TickOutput& o = s.step(in);
+      EXPECT_TRUE(o.fault) << in.pose.p.transpose() << " " << in.pose.q.coeffs().transpose();
+      EXPECT_EQ(o.wrench.force, Vec3::Zero());
+      EXPECT_EQ(o.wrench.torque, Vec3::Zero());
+      EXPECT_EQ(o.power_mW, 0.0);
+      EXPECT_EQ(s.metrics().fault_ticks, ++faults);
+      EXPECT_TRUE(std::isfinite(s.metrics().energy_absorbed_mJ));
+      EXPECT_TRUE(std::isfinite(s.metrics().peak_force_N));
+    }
+    // Just inside: 10 m from the origin, a norm off by less than 1e-3.
+    EXPECT_FALSE(s.step(with(Vec3(0, 0, 0.9999e4), q)).fault);
+    EXPECT_FALSE(s.step(with(last.p, Quat(q.coeffs() * 1.0009))).fault);
+    EXPECT_EQ(s.metrics().fault_ticks, faults);
+  }
 }
 
 TEST(Session, StepAllocatesNothing) {

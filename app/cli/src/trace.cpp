@@ -6,6 +6,7 @@
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/dfc_trace.hpp"
 #include "steadyhand/engine/params_file.hpp"
+#include "steadyhand/engine/workspace.hpp"
 
 #include <algorithm>
 #include <array>
@@ -40,6 +41,17 @@ Quat checked_quat(const std::array<double, 15>& v, std::size_t c0, const std::st
     throw InputError(s.str());
   }
   return *q;
+}
+
+// A position far outside any workspace gives absurd forces (1e300 mm: an infinite peak force).
+Vec3 checked_position(const std::array<double, 15>& v, std::size_t c0, const std::string& where) {
+  const Vec3 p(v[c0], v[c0 + 1], v[c0 + 2]);
+  if (!position_in_workspace(p))
+    throw InputError(where + "columns " + std::to_string(c0 + 1) + "-" + std::to_string(c0 + 3) + " (" + kColumns[c0] +
+                     ".." + kColumns[c0 + 2] + "): the position (" + format_double(p.x()) + ", " +
+                     format_double(p.y()) + ", " + format_double(p.z()) + ") mm is outside the workspace (at most " +
+                     format_double(kWorkspaceRadiusMm) + " mm from the origin)");
+  return p;
 }
 
 }  // namespace
@@ -96,9 +108,9 @@ std::vector<TraceRow> parse_trace_csv(const std::string& text, const std::string
     if (!rows.empty() && r.tick != rows.back().tick + 1)
       throw InputError(at(name, line_no) + col(0) + ": tick " + std::to_string(r.tick) + " does not follow tick " +
                        std::to_string(rows.back().tick) + " (ticks must be consecutive)");
-    r.tool.p = Vec3(v[1], v[2], v[3]);
+    r.tool.p = checked_position(v, 1, at(name, line_no));
     r.tool.q = checked_quat(v, 4, at(name, line_no));
-    r.target.p = Vec3(v[8], v[9], v[10]);
+    r.target.p = checked_position(v, 8, at(name, line_no));
     r.target.q = checked_quat(v, 11, at(name, line_no));
     rows.push_back(r);
   }

@@ -98,7 +98,7 @@ struct TickOutput {
   bool threaded = false;
   bool off_wire = false;  ///< running, with the centreline outside the ring's hole
   Pose tool;              ///< the tool (ring) pose this tick: the input, or the simulated handle
-  bool fault = false;     ///< the input was not finite: wrench zeroed, tick not counted
+  bool fault = false;     ///< the input was outside the workspace (in_workspace): wrench zeroed, tick not counted
   bool paused = false;
   std::uint64_t state_hash = 0;
 };
