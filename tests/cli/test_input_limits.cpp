@@ -117,13 +117,13 @@ TEST(InputLimits, ASettingsFileOverTheCapIsRefusedBeforeItIsRead) {
                              f + ": larger than 1 MiB: too large for the parameters file"));
 }
 
-// The data cap (256 MiB) bounds what a refused trace input costs; today's 2 GiB cap let it take
+// The data cap (64 MiB) bounds what a refused trace input costs; today's 2 GiB cap let it take
 // gigabytes.
 TEST(InputLimits, AnEndlessTraceInputIsRefusedAtTheDataCap) {
   Dir d;
   const test::MeasuredOutput m = run_measuring_memory("trace -i /dev/zero -o " + (d / "o.csv"));
-  EXPECT_TRUE(one_line_error(m.output, "/dev/zero: larger than 256 MiB: too large for the input file"));
-  EXPECT_LT(m.max_rss_kb, 640 * 1024);
+  EXPECT_TRUE(one_line_error(m.output, "/dev/zero: larger than 64 MiB: too large for the input file"));
+  EXPECT_LT(m.max_rss_kb, 200 * 1024);
   EXPECT_FALSE(fs::exists(d / "o.csv"));
 }
 
