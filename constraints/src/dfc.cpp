@@ -1,5 +1,6 @@
 #include "steadyhand/constraints/dfc.hpp"
 
+#include "steadyhand/constraints/coupled.hpp"
 #include "steadyhand/constraints/so3.hpp"
 
 namespace sh {
@@ -15,8 +16,26 @@ DfcModel DfcModel::make(Method method, const DfcParams& params) {
   m.cone = ConeAngle::of(m.theta);
   m.zt_css = params.f_c / params.sigma_t0;
   m.zr_css = params.tau_c / params.sigma_r0;
+  m.coupled = method_couples(method) && params.coupling > 0.0;
   return m;
 }
+
+namespace {
+// DFC6C's tick: both blocks projected together in the energy metric (coupled.hpp).
+CoupledProjection project_both(const DfcModel& m, const Vec3& zt_c, const Vec3& zr_c, const DfcOutput& out) noexcept {
+  CoupledSet k;
+  k.p_t = out.p_t;
+  k.p_r = out.p_r;
+  k.cone = m.cone;
+  k.zt_css = m.zt_css;
+  k.zr_css = m.zr_css;
+  k.sigma_t0 = m.params.sigma_t0;
+  k.sigma_r0 = m.params.sigma_r0;
+  k.coupling = m.params.coupling;
+  k.length = m.params.coupling_length;
+  return project_coupled(zt_c, zr_c, k);
+}
+}  // namespace
 
 DfcOutput dfc_step(const DfcModel& m, DfcState& s, const Pose& tool, const Pose& target) noexcept {
   DfcOutput out;
@@ -36,19 +55,30 @@ DfcOutput dfc_step(const DfcModel& m, DfcState& s, const Pose& tool, const Pose&
   out.p_r = rotation_penetration(tool.q, target.q);
 
   Vec3 zt = Vec3::Zero();
-  if (m.translate) {
-    const ConeProjection pr = project_cone(s.z_t + dx, out.p_t, m.cone, m.zt_css);
-    zt = pr.z;
-    out.case_t = pr.branch;
-    out.wrench.force = -(g.sigma_t0 * zt + g.sigma_t1 * (zt - s.z_t) * inv_dt + g.sigma_t2 * dx * inv_dt);
-  }
   Vec3 zr = Vec3::Zero();
-  if (m.rotate) {
-    const ConeProjection pr = project_cone(rotation_candidate(dq, s.z_r), out.p_r, m.cone, m.zr_css);
-    zr = pr.z;
-    out.case_r = pr.branch;
-    out.wrench.torque = -(g.sigma_r0 * zr + g.sigma_r1 * (zr - s.z_r) * inv_dt + g.sigma_r2 * omega_dt * inv_dt);
+  if (m.coupled) {
+    const CoupledProjection pr = project_both(m, s.z_t + dx, rotation_candidate(dq, s.z_r), out);
+    zt = pr.z_t;
+    zr = pr.z_r;
+    out.case_t = pr.case_t;
+    out.case_r = pr.case_r;
+    out.coupled = pr.coupled;
+  } else {
+    if (m.translate) {
+      const ConeProjection pr = project_cone(s.z_t + dx, out.p_t, m.cone, m.zt_css);
+      zt = pr.z;
+      out.case_t = pr.branch;
+    }
+    if (m.rotate) {
+      const ConeProjection pr = project_cone(rotation_candidate(dq, s.z_r), out.p_r, m.cone, m.zr_css);
+      zr = pr.z;
+      out.case_r = pr.branch;
+    }
   }
+  if (m.translate)
+    out.wrench.force = -(g.sigma_t0 * zt + g.sigma_t1 * (zt - s.z_t) * inv_dt + g.sigma_t2 * dx * inv_dt);
+  if (m.rotate)
+    out.wrench.torque = -(g.sigma_r0 * zr + g.sigma_r1 * (zr - s.z_r) * inv_dt + g.sigma_r2 * omega_dt * inv_dt);
 
   // Energy: P_k Δt = f·Δx + τ·ωΔt.
   const double work_tick = out.wrench.force.dot(dx) + out.wrench.torque.dot(omega_dt);

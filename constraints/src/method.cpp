@@ -16,12 +16,14 @@ std::string_view method_name(Method m) noexcept {
       return "FC6";
     case Method::DFC6:
       return "DFC6";
+    case Method::DFC6C:
+      return "DFC6C";
   }
   return "?";
 }
 
 std::optional<Method> parse_method(std::string_view name) noexcept {
-  for (Method m : kAllMethods) {
+  for (Method m : kEveryMethod) {
     const std::string_view n = method_name(m);
     if (n.size() != name.size()) continue;
     bool same = true;
@@ -31,10 +33,17 @@ std::optional<Method> parse_method(std::string_view name) noexcept {
   return std::nullopt;
 }
 
-bool method_translates(Method m) noexcept { return m == Method::DFC3T || m == Method::FC6 || m == Method::DFC6; }
-bool method_rotates(Method m) noexcept { return m == Method::DFC3R || m == Method::FC6 || m == Method::DFC6; }
-bool method_redirects(Method m) noexcept { return m == Method::DFC3T || m == Method::DFC3R || m == Method::DFC6; }
+bool method_translates(Method m) noexcept {
+  return m == Method::DFC3T || m == Method::FC6 || m == Method::DFC6 || m == Method::DFC6C;
+}
+bool method_rotates(Method m) noexcept {
+  return m == Method::DFC3R || m == Method::FC6 || m == Method::DFC6 || m == Method::DFC6C;
+}
+bool method_redirects(Method m) noexcept {
+  return m == Method::DFC3T || m == Method::DFC3R || m == Method::DFC6 || m == Method::DFC6C;
+}
+bool method_couples(Method m) noexcept { return m == Method::DFC6C; }
 
-std::string_view method_list() noexcept { return "UC, DFC3T, DFC3R, FC6, DFC6"; }
+std::string_view method_list() noexcept { return "UC, DFC3T, DFC3R, FC6, DFC6, DFC6C"; }
 
 }  // namespace sh

@@ -19,6 +19,13 @@ constexpr DfcParamField kFields[] = {
     {"theta", &DfcParams::theta, "rad"},
     {"dt", &DfcParams::dt, "s"},
 };
+constexpr DfcParamField kCouplingFields[] = {
+    {"coupling", &DfcParams::coupling, "1"},
+    {"coupling_length", &DfcParams::coupling_length, "mm/rad"},
+};
+// The characteristic length's range, mm/rad: the ring's size is tens of mm; beyond 1 m per radian the
+// wedge is a translation-only rule.
+constexpr double kMaxCouplingLength = 1000.0;
 
 // The time step's documented range, s: from 10 kHz … 100 kHz rates down to 100 Hz. Below it a run
 // of any length is billions of ticks (dt = 1e-300 never ends); above it the explicit friction
@@ -39,8 +46,27 @@ const DfcParamField* dfc_param_fields(std::size_t* count) noexcept {
   return kFields;
 }
 
+const DfcParamField* dfc_coupling_fields(std::size_t* count) noexcept {
+  *count = sizeof(kCouplingFields) / sizeof(kCouplingFields[0]);
+  return kCouplingFields;
+}
+
+namespace {
+MaybeProblem coupling_error(const DfcParams& p) {
+  // At κ = 1 the wedge is a line, beyond it only the origin: the set would stop mixing and start locking.
+  if (p.coupling < 0.0 || p.coupling >= 1.0) return bad("coupling", p.coupling, "must lie in [0, 1)");
+  if (p.coupling_length <= 0.0 || p.coupling_length > kMaxCouplingLength)
+    return bad("coupling_length", p.coupling_length, "the characteristic length must be in (0, 1000] mm/rad");
+  return std::nullopt;
+}
+}  // namespace
+
 MaybeProblem validation_error(const DfcParams& p) {
   for (const auto& f : kFields) {
+    const double v = p.*f.member;
+    if (!std::isfinite(v)) return bad(f.key, v, "must be a finite number");
+  }
+  for (const auto& f : kCouplingFields) {
     const double v = p.*f.member;
     if (!std::isfinite(v)) return bad(f.key, v, "must be a finite number");
   }
@@ -61,7 +87,7 @@ MaybeProblem validation_error(const DfcParams& p) {
   if (p.dt < kMinDt || p.dt > kMaxDt) return bad("dt", p.dt, "the time step must be in [1e-05, 0.01] s");
   if (p.theta < 0.0 || p.theta > std::numbers::pi / 2)
     return bad("theta", p.theta, "must lie in [0, pi/2] rad so that the cone stays convex");
-  return std::nullopt;
+  return coupling_error(p);
 }
 
 void validate(const DfcParams& p) {

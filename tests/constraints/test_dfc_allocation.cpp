@@ -1,4 +1,5 @@
 // The 6-DOF step allocates nothing: counted by replacing the global operator new in this binary.
+#include "steadyhand/constraints/coupled.hpp"
 #include "steadyhand/constraints/dfc.hpp"
 #include "steadyhand/constraints/so3.hpp"
 
@@ -7,6 +8,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <utility>
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -23,17 +25,28 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace sh {
 namespace {
 
-TEST(DfcAllocation, SixDofStepAllocatesNothing) {
-  const DfcModel model = DfcModel::make(Method::DFC6);
+long allocations_of_steps(Method m) {
+  const DfcModel model = DfcModel::make(m);
   DfcState s;
   Pose tool, target;
+  long coupled = 0;
   const long before = g_allocations.load();
   for (int k = 0; k < 10000; ++k) {
     tool.p = Vec3(std::sin(k * 0.01), 0.5 * k * 0.001, 1.0);
     tool.q = exp_map(Vec3(0.1 * std::sin(k * 0.003), 0.05, 0.0));
-    dfc_step(model, s, tool, target);
+    coupled += dfc_step(model, s, tool, target).coupled;
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  const long n = g_allocations.load() - before;
+  if (m == Method::DFC6C) EXPECT_GT(coupled, 1000) << "the coupled projection ran";
+  return n;
+}
+
+TEST(DfcAllocation, SixDofStepAllocatesNothing) { EXPECT_EQ(allocations_of_steps(Method::DFC6), 0); }
+
+TEST(DfcAllocation, CoupledStepAllocatesNothing) {
+  EXPECT_EQ(allocations_of_steps(Method::DFC6C), 0);
+  static_assert(noexcept(dfc_step(std::declval<const DfcModel&>(), std::declval<DfcState&>(), Pose{}, Pose{})));
+  static_assert(noexcept(project_coupled(Vec3{}, Vec3{}, CoupledSet{})));
 }
 
 }  // namespace

@@ -53,8 +53,37 @@ TEST(Params, RejectsNegativeGainsZeroStiffnessAndBadTheta) {
   EXPECT_EQ(error_of([](DfcParams& p) { p.theta = 1.5707963267948966; }), "");
 }
 
+TEST(Params, RejectsACouplingOutsideZeroToOneAndABadCharacteristicLength) {
+  EXPECT_EQ(error_of([](DfcParams& p) { p.coupling = 1.0; }), "invalid parameter coupling = 1: must lie in [0, 1)");
+  EXPECT_EQ(error_of([](DfcParams& p) { p.coupling = -0.5; }), "invalid parameter coupling = -0.5: must lie in [0, 1)");
+  EXPECT_EQ(error_of([](DfcParams& p) { p.coupling_length = 0.0; }),
+            "invalid parameter coupling_length = 0: the characteristic length must be in (0, 1000] mm/rad");
+  EXPECT_THAT(error_of([](DfcParams& p) { p.coupling_length = std::nan(""); }),
+              HasSubstr("coupling_length = nan: must be a finite number"));
+  EXPECT_EQ(error_of([](DfcParams& p) { p.coupling = 0.0; }), "");
+  EXPECT_EQ(error_of([](DfcParams& p) { p.coupling = 0.99; }), "");
+}
+
+TEST(Params, CouplingDefaultsAndFieldsAreApartFromTableOne) {
+  const DfcParams p;
+  EXPECT_EQ(p.coupling, 0.2);
+  EXPECT_EQ(p.coupling_length, 10.0);
+  std::size_t n = 0, nc = 0;
+  const DfcParamField* f = dfc_param_fields(&n);
+  const DfcParamField* c = dfc_coupling_fields(&nc);
+  EXPECT_EQ(n, 10u) << "Table I and dt: what recordings list";
+  ASSERT_EQ(nc, 2u);
+  EXPECT_EQ(c[0].key, "coupling");
+  EXPECT_EQ(c[1].key, "coupling_length");
+  for (std::size_t i = 0; i < n; ++i) EXPECT_NE(f[i].key, "coupling");
+  EXPECT_FALSE(DfcModel::make(Method::DFC6, p).coupled) << "only DFC6C reads the coupling";
+  EXPECT_TRUE(DfcModel::make(Method::DFC6C, p).coupled);
+}
+
 TEST(Methods, ParseAndNameRoundTrip) {
-  for (Method m : kAllMethods) EXPECT_EQ(parse_method(method_name(m)), m);
+  for (Method m : kEveryMethod) EXPECT_EQ(parse_method(method_name(m)), m);
+  EXPECT_EQ(parse_method("dfc6c"), Method::DFC6C);
+  EXPECT_EQ(kAllMethods.size(), 5u) << "the paper's five stay the default";
   EXPECT_EQ(parse_method("dfc6"), Method::DFC6);
   EXPECT_FALSE(parse_method("DFC7").has_value());
   EXPECT_FALSE(parse_method("").has_value());

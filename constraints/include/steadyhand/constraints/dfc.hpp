@@ -21,9 +21,10 @@ struct DfcModel {
   ConeAngle cone;         ///< θ with its cosine and sine
   double zt_css = 3.0;    ///< f_C / σ_t0, mm: radius of the translational cone
   double zr_css = 0.2;    ///< τ_C / σ_r0, rad: radius of the rotational cone
+  bool coupled = false;   ///< DFC6C with κ > 0: the two blocks are projected together (coupled.hpp)
 
   /// Validates params (throws InputError naming the key) and derives the constants.
-  /// FC6 uses θ = 0 whatever params.theta says.
+  /// FC6 uses θ = 0 whatever params.theta says; only DFC6C reads the coupling parameters.
   static DfcModel make(Method method, const DfcParams& params = {});
 };
 
@@ -52,7 +53,8 @@ struct DfcOutput {
   Vec3 p_r = Vec3::Zero();  ///< rotational penetration log(q ⊗ t⁻¹), rad
   ConeCase case_t = ConeCase::Zero;
   ConeCase case_r = ConeCase::Zero;
-  bool fault = false;  ///< a non-finite input: the wrench is zero and the state untouched
+  bool fault = false;    ///< a non-finite input: the wrench is zero and the state untouched
+  bool coupled = false;  ///< DFC6C: the coupling wedge was active this tick
 };
 
 /// One tick k: tool pose x_k (unit quaternion), target pose; updates state, returns the wrench.
