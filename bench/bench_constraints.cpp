@@ -1,6 +1,7 @@
-// Speed of the constraint core: the DFC6 6-DOF step and each projection.
+// Speed of the constraint core: the DFC6 6-DOF step (and DFC6C's, at most 1.5x DFC6's) and each projection.
 // Run: build/release/bin/bench_constraints --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include "steadyhand/constraints/cone.hpp"
+#include "steadyhand/constraints/coupled.hpp"
 #include "steadyhand/constraints/dfc.hpp"
 #include "steadyhand/constraints/so3.hpp"
 
@@ -42,6 +43,7 @@ void BM_DfcStep(benchmark::State& st, Method m) {
   }
 }
 BENCHMARK_CAPTURE(BM_DfcStep, DFC6, Method::DFC6);
+BENCHMARK_CAPTURE(BM_DfcStep, DFC6C, Method::DFC6C);
 BENCHMARK_CAPTURE(BM_DfcStep, FC6, Method::FC6);
 BENCHMARK_CAPTURE(BM_DfcStep, DFC3T, Method::DFC3T);
 BENCHMARK_CAPTURE(BM_DfcStep, UC, Method::UC);
@@ -66,6 +68,22 @@ void BM_ProjectCone(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_ProjectCone);
+
+// DFC6C's projection where its wedge is always active (the coupled branch: its worst case).
+void BM_ProjectCoupledActive(benchmark::State& st) {
+  const auto zc = candidates();
+  CoupledSet set;
+  set.p_t = Vec3(0.3, -0.2, 1.0);
+  set.p_r = Vec3(0.05, 0.1, -0.02);
+  set.cone = ConeAngle::of(0.4);
+  set.coupling = 0.2;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(project_coupled(zc[k], Vec3::Zero(), set));
+    k = (k + 1) & 1023;
+  }
+}
+BENCHMARK(BM_ProjectCoupledActive);
 
 void BM_ClampBall(benchmark::State& st) {
   const auto zc = candidates();

@@ -20,7 +20,7 @@ constexpr DfcParamField kFields[] = {
     {"dt", &DfcParams::dt, "s"},
 };
 constexpr DfcParamField kCouplingFields[] = {
-    {"coupling", &DfcParams::coupling, "1"},
+    {"coupling", &DfcParams::coupling, "dimensionless"},
     {"coupling_length", &DfcParams::coupling_length, "mm/rad"},
 };
 // The characteristic length's range, mm/rad: the ring's size is tens of mm; beyond 1 m per radian the

@@ -21,8 +21,14 @@ DfcParams parse_dfc_params(const std::string& text, const std::string& name, Dfc
   } catch (const toml::parse_error& e) {
     throw at(name, e.source(), std::string(e.description()));
   }
-  std::size_t n = 0;
-  const DfcParamField* fields = dfc_param_fields(&n);
+  // Table I's keys, then DFC6C's coupling keys: one list for lookup and for the message.
+  std::size_t n_table = 0, n_coupling = 0;
+  const DfcParamField* table = dfc_param_fields(&n_table);
+  const DfcParamField* coupling = dfc_coupling_fields(&n_coupling);
+  const std::size_t n = n_table + n_coupling;
+  const auto field = [&](std::size_t i) -> const DfcParamField& {
+    return i < n_table ? table[i] : coupling[i - n_table];
+  };
   for (auto&& [key, node] : root) {
     if (key.str() != "constraint")
       throw at(name, node.source(), "unknown table '" + std::string(key.str()) + "' (expected [constraint])");
@@ -31,10 +37,10 @@ DfcParams parse_dfc_params(const std::string& text, const std::string& name, Dfc
     for (auto&& [k, v] : *t) {
       const DfcParamField* f = nullptr;
       for (std::size_t i = 0; i < n; ++i)
-        if (fields[i].key == k.str()) f = &fields[i];
+        if (field(i).key == k.str()) f = &field(i);
       if (!f) {
         std::string known;
-        for (std::size_t i = 0; i < n; ++i) known += (i ? ", " : "") + std::string(fields[i].key);
+        for (std::size_t i = 0; i < n; ++i) known += (i ? ", " : "") + std::string(field(i).key);
         throw at(name, v.source(), "unknown key constraint." + std::string(k.str()) + " (known: " + known + ")");
       }
       const std::optional<double> d = v.value<double>();

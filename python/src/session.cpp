@@ -110,7 +110,7 @@ void bind_session(pybind11::module_& m) {
            "theta"_a = a::none(), "params"_a = "", "input"_a = "tool-pose", "tangent"_a = "",
            "Builds a session from a recording's header dict (Recording.header: every key checked as when "
            "reading a file), or from names: pathway '1'..'6' or a pathway .toml file, method "
-           "UC/DFC3T/DFC3R/FC6/DFC6, seed, theta (rad, overrides the parameters), params (a TOML parameters "
+           "UC/DFC3T/DFC3R/FC6/DFC6/DFC6C, seed, theta (rad, overrides the parameters), params (a TOML parameters "
            "file, '' = Table I), input 'tool-pose' or 'hand-target', tangent 'segment' or 'spline' (overrides the "
            "pathway file's tangent mode; '' = the file's). ValueError on a bad value.")
       .def("step", &PySession::step, "pose"_a, "buttons"_a = 0,

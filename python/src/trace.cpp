@@ -74,12 +74,13 @@ pybind11::dict dfc_trace(const std::string& method, const Poses& tool_poses, con
 
 void bind_trace(pybind11::module_& m) {
   using namespace pybind11::literals;
-  m.def("dfc_trace", &dfc_trace, "method"_a, "tool_poses"_a, "target_poses"_a, "params"_a = "",
-        "theta"_a = pybind11::none(),
-        "Runs the constraint `method` (UC, DFC3T, DFC3R, FC6, DFC6) alone over tool and target poses (two (N, 7) "
-        "arrays: x, y, z in mm, qw, qx, qy, qz; quaternions within 1e-6 of unit norm, normalised), as "
-        "`steadyhand trace`. params: a TOML parameters file ('' = Table I); theta: the apex angle, rad. Returns "
-        "tick (0..N-1), fx fy fz (N), mx my mz (N*mm), ztx zty ztz (mm), zrx zry zrz (rad) as arrays, and theta.");
+  m.def(
+      "dfc_trace", &dfc_trace, "method"_a, "tool_poses"_a, "target_poses"_a, "params"_a = "",
+      "theta"_a = pybind11::none(),
+      "Runs the constraint `method` (UC, DFC3T, DFC3R, FC6, DFC6, DFC6C) alone over tool and target poses (two (N, 7) "
+      "arrays: x, y, z in mm, qw, qx, qy, qz; quaternions within 1e-6 of unit norm, normalised), as "
+      "`steadyhand trace`. params: a TOML parameters file ('' = Table I); theta: the apex angle, rad. Returns "
+      "tick (0..N-1), fx fy fz (N), mx my mz (N*mm), ztx zty ztz (mm), zrx zry zrz (rad) as arrays, and theta.");
 }
 
 }  // namespace sh::python

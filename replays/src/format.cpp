@@ -495,7 +495,7 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
   for (std::size_t i = 0; i < n; ++i) {
     if (out.inputs[i].command.kind != CommandKind::SetMethod) continue;
     const std::uint8_t m = c.u8();
-    if (m > static_cast<std::uint8_t>(Method::DFC6))
+    if (m > static_cast<std::uint8_t>(Method::DFC6C))
       return problem("tick " + std::to_string(h.first_tick + i) + ": unknown method " + std::to_string(m));
     out.inputs[i].command.method = static_cast<Method>(m);
   }

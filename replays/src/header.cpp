@@ -101,6 +101,10 @@ DfcParams parse_params(const Json& j) {
   std::size_t n = 0;
   const DfcParamField* f = dfc_param_fields(&n);
   for (std::size_t i = 0; i < n; ++i) c.*(f[i].member) = p.num(std::string(f[i].key).c_str());
+  // DFC6C's coupling keys are optional: files of the paper's five methods do not have them.
+  f = dfc_coupling_fields(&n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.find(std::string(f[i].key).c_str())) c.*(f[i].member) = p.num(std::string(f[i].key).c_str());
   p.done();
   if (MaybeProblem e = validation_error(c)) throw Bad{"session.params: " + e->message};
   return c;
@@ -232,6 +236,13 @@ std::string replay_header_json(const ReplayHeader& h) {
   std::size_t n = 0;
   const DfcParamField* f = dfc_param_fields(&n);
   for (std::size_t i = 0; i < n; ++i) params[std::string(f[i].key)] = c.params.*(f[i].member);
+  // The coupling keys only where they matter (DFC6C, or changed from their defaults), so that the
+  // files of the paper's five methods stay as they were, byte for byte.
+  f = dfc_coupling_fields(&n);
+  const DfcParams defaults;
+  bool coupling = c.method == Method::DFC6C;
+  for (std::size_t i = 0; i < n; ++i) coupling = coupling || c.params.*(f[i].member) != defaults.*(f[i].member);
+  for (std::size_t i = 0; coupling && i < n; ++i) params[std::string(f[i].key)] = c.params.*(f[i].member);
   s["params"] = params;
   const CollisionSettings& k = c.collision;
   s["collision"] = Json{{"ring_inner_radius", k.ring_inner_radius},

@@ -127,8 +127,9 @@ TEST_F(TraceBinary, UnknownMethodAndBadThetaAndMissingFileAreUsageErrors) {
   const std::string out = (dir / "o.csv").string();
   ProcessResult r = run_binary("trace --method DFC7 --input " + in + " --output " + out);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err,
-            "steadyhand: error: --method 'DFC7': unknown method (expected one of UC, DFC3T, DFC3R, FC6, DFC6)\n");
+  EXPECT_EQ(
+      r.err,
+      "steadyhand: error: --method 'DFC7': unknown method (expected one of UC, DFC3T, DFC3R, FC6, DFC6, DFC6C)\n");
   r = run_binary("trace --method DFC6 --theta 2 --input " + in + " --output " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--theta: invalid parameter theta = 2"));

@@ -37,7 +37,9 @@ long allocations_of_steps(Method m) {
     coupled += dfc_step(model, s, tool, target).coupled;
   }
   const long n = g_allocations.load() - before;
-  if (m == Method::DFC6C) EXPECT_GT(coupled, 1000) << "the coupled projection ran";
+  if (m == Method::DFC6C) {
+    EXPECT_GT(coupled, 1000) << "the coupled projection ran";
+  }
   return n;
 }
 
@@ -45,8 +47,10 @@ TEST(DfcAllocation, SixDofStepAllocatesNothing) { EXPECT_EQ(allocations_of_steps
 
 TEST(DfcAllocation, CoupledStepAllocatesNothing) {
   EXPECT_EQ(allocations_of_steps(Method::DFC6C), 0);
-  static_assert(noexcept(dfc_step(std::declval<const DfcModel&>(), std::declval<DfcState&>(), Pose{}, Pose{})));
-  static_assert(noexcept(project_coupled(Vec3{}, Vec3{}, CoupledSet{})));
+  static_assert(noexcept(dfc_step(std::declval<const DfcModel&>(), std::declval<DfcState&>(),
+                                  std::declval<const Pose&>(), std::declval<const Pose&>())));
+  static_assert(noexcept(
+      project_coupled(std::declval<const Vec3&>(), std::declval<const Vec3&>(), std::declval<const CoupledSet&>())));
 }
 
 }  // namespace

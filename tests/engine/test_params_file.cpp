@@ -49,6 +49,22 @@ TEST(ParamsFile, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(error_of("[constraint]\nf_c = nan\n"), HasSubstr("p.toml:2: invalid parameter f_c = nan"));
 }
 
+TEST(ParamsFile, CouplingKeysAreReadAndValidated) {
+  const DfcParams p = parse_dfc_params("[constraint]\ncoupling = 0.5\ncoupling_length = 7\n", "p.toml");
+  EXPECT_EQ(p.coupling, 0.5);
+  EXPECT_EQ(p.coupling_length, 7.0);
+  EXPECT_EQ(error_of("[constraint]\ncoupling = 1.5\n"),
+            "p.toml:2: invalid parameter coupling = 1.5: must lie in [0, 1)");
+  EXPECT_EQ(error_of("[constraint]\n\ncoupling_length = -2\n"),
+            "p.toml:3: invalid parameter coupling_length = -2: the characteristic length must be in (0, 1000] mm/rad");
+  EXPECT_EQ(error_of("[constraint]\ncoupling = \"strong\"\n"),
+            "p.toml:2: constraint.coupling must be a number (dimensionless)");
+  EXPECT_THAT(error_of("[constraint]\ncouple = 1\n"), HasSubstr("dt, coupling, coupling_length)"));
+  const DfcParams table1 = load_dfc_params(std::string(STEADYHAND_SOURCE_DIR) + "/assets/params/table1.toml");
+  EXPECT_EQ(table1.coupling, DfcParams{}.coupling);
+  EXPECT_EQ(table1.coupling_length, DfcParams{}.coupling_length);
+}
+
 TEST(ParamsFile, MissingFileIsNamed) {
   try {
     load_dfc_params("/nonexistent/p.toml");

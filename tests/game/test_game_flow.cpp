@@ -82,6 +82,27 @@ TEST(GameFlow, MenuCyclesPathwaysAndMethodsBothWays) {
   EXPECT_EQ(f.selection().pathway, 2);
 }
 
+TEST(GameFlow, MenuOffersDfc6cOnlyWhenThePlayerStartedWithIt) {
+  GameSelection dfc6c;
+  dfc6c.method = Method::DFC6C;
+  GameFlow f(GameFlowSettings{3.0, 6, 7}, dfc6c);
+  f.handle(Action::NextMethod);
+  EXPECT_EQ(f.selection().method, Method::UC);
+  f.handle(Action::PrevMethod);
+  EXPECT_EQ(f.selection().method, Method::DFC6C);
+  f.handle(Action::PrevMethod);
+  EXPECT_EQ(f.selection().method, Method::DFC6);
+  f.handle(Action::Start);
+  EXPECT_EQ(f.run_method(), Method::DFC6);
+  // The blind draw keeps to the paper's five.
+  GameFlow b(GameFlowSettings{0.0, 6, 7}, dfc6c);
+  b.handle(Action::ToggleBlind);
+  for (int i = 0; i < 50; ++i) {
+    b.handle(i == 0 ? Action::Start : Action::Restart);
+    EXPECT_NE(b.run_method(), Method::DFC6C);
+  }
+}
+
 TEST(GameFlow, BlindDrawsAHiddenMethodReproduciblyFromTheSeed) {
   auto draws = [] {
     GameFlow f = flow(0.0);

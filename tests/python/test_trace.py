@@ -25,6 +25,18 @@ def test_dfc_trace_equals_the_bundled_trace_output(method):
             assert same_bits(got[name], numpy.array([float(v) for v in text])), name
 
 
+def test_dfc6c_with_coupling_zero_is_dfc6_bit_for_bit(tmp_path):
+    tool, target = demo_poses()
+    params = tmp_path / "uncoupled.toml"
+    params.write_text("[constraint]\ncoupling = 0\n")
+    dfc6 = steadyhand.dfc_trace("DFC6", tool, target)
+    uncoupled = steadyhand.dfc_trace("DFC6C", tool, target, params=str(params))
+    coupled = steadyhand.dfc_trace("DFC6C", tool, target)
+    for name in ("fx", "fy", "fz", "mx", "my", "mz", "ztx", "zty", "ztz", "zrx", "zry", "zrz"):
+        assert same_bits(uncoupled[name], dfc6[name]), name
+    assert not numpy.array_equal(coupled["mx"], dfc6["mx"]), "the default coupling mixes the blocks"
+
+
 def test_theta_overrides_the_apex_angle():
     tool, target = demo_poses()
     assert steadyhand.dfc_trace("DFC6", tool, target, theta=0.3)["theta"] == 0.3

@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -87,6 +89,19 @@ TEST(Protocol, ThePaperProtocolLoads) {
   }
   EXPECT_EQ(all[3].pathway, test[0].pathway);
   EXPECT_EQ(all[3].method, test[0].method);
+}
+
+TEST(Protocol, TheCoupledProtocolAddsDfc6cAndThePaperProtocolKeepsFive) {
+  const Protocol c = load_protocol(std::string(STEADYHAND_SOURCE_DIR) + "/assets/protocols/coupled.toml");
+  EXPECT_EQ(c.name, "coupled");
+  EXPECT_EQ(c.order, OrderMode::Williams);
+  EXPECT_EQ(c.test.methods, (std::vector<Method>{kEveryMethod.begin(), kEveryMethod.end()}));
+  const std::vector<ScheduledRun> test = draw_test_order(c, 0);
+  EXPECT_EQ(test.size(), 36u);
+  EXPECT_EQ(std::count_if(test.begin(), test.end(), [](const ScheduledRun& r) { return r.method == Method::DFC6C; }),
+            6);
+  const Protocol paper = load_protocol(kPaper);
+  EXPECT_EQ(std::count(paper.test.methods.begin(), paper.test.methods.end(), Method::DFC6C), 0);
 }
 
 TEST(Protocol, ThePracticePathwayLoadsAndIsNoTestPathway) {

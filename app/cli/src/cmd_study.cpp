@@ -231,9 +231,9 @@ StudyOptions study_options(const StudyArgs& a) {
         throw InputError("--methods: '" + name + "' given twice");
       s.methods.push_back(*m);
     }
-    // The paper's order, whatever order they were given in.
+    // The paper's order (DFC6C after its five), whatever order they were given in.
     std::vector<Method> ordered;
-    for (Method m : kAllMethods)
+    for (Method m : kEveryMethod)
       if (std::find(s.methods.begin(), s.methods.end(), m) != s.methods.end()) ordered.push_back(m);
     s.methods = ordered;
   }

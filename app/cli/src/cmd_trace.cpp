@@ -7,7 +7,7 @@
 namespace sh {
 
 void TraceArgs::add_options(CLI::App& c) {
-  c.add_option("--method,-m", method, "Constraint method: UC, DFC3T, DFC3R, FC6 or DFC6")->capture_default_str();
+  c.add_option("--method,-m", method, "Constraint method: UC, DFC3T, DFC3R, FC6, DFC6 or DFC6C")->capture_default_str();
   c.add_option("--theta", theta, "Apex angle of the redirection cone in rad, [0, pi/2] (default 0.4; FC6 is 0)");
   c.add_option("--params", params, "TOML parameters file with a [constraint] table (default: Table I)");
   c.add_option("--input,-i", input, "Input CSV: tick,x,y,z,qw,qx,qy,qz,tx,ty,tz,tqw,tqx,tqy,tqz")->required();

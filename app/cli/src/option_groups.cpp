@@ -10,7 +10,8 @@ namespace sh {
 
 void add_session_options(CLI::App& c, SessionOptions& o) {
   c.add_option("--pathway,-p", o.pathway, "Built-in pathway 1..6, or a pathway .toml file")->capture_default_str();
-  c.add_option("--method,-m", o.method, "Constraint method: UC, DFC3T, DFC3R, FC6 or DFC6")->capture_default_str();
+  c.add_option("--method,-m", o.method, "Constraint method: UC, DFC3T, DFC3R, FC6, DFC6 or DFC6C")
+      ->capture_default_str();
   c.add_option("--seed,-s", o.seed, "Session seed (the wire's walk and the input's randomness)")
       ->capture_default_str()
       ->check(seed_range());

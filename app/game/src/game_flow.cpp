@@ -31,6 +31,7 @@ GameFlow::GameFlow(const GameFlowSettings& s, const GameSelection& initial) : s_
   if (sel_.pathway < 1 || sel_.pathway > s.pathway_count) sel_.pathway = 1;
   if (sel_.device < 0 || sel_.device >= s.device_count) sel_.device = 0;
   run_method_ = sel_.method;
+  menu_offers_dfc6c_ = sel_.method == Method::DFC6C;
 }
 
 std::string GameFlow::shown_method() const { return sel_.blind ? "blind" : std::string(method_name(run_method_)); }
@@ -113,9 +114,11 @@ Effect GameFlow::select(Action a) {
       break;
     case Action::NextMethod:
     case Action::PrevMethod: {
-      const int n = static_cast<int>(kAllMethods.size());
+      // The menu cycles through the paper's five; DFC6C too (last) when the player opted in by
+      // starting with it (play --method DFC6C, game.method). The blind draw keeps to the five.
+      const int n = static_cast<int>(menu_offers_dfc6c_ ? kEveryMethod.size() : kAllMethods.size());
       const int i = (static_cast<int>(sel_.method) + (a == Action::NextMethod ? 1 : n - 1)) % n;
-      sel_.method = kAllMethods[static_cast<std::size_t>(i)];
+      sel_.method = kEveryMethod[static_cast<std::size_t>(i)];
       sel_.blind = false;
       break;
     }

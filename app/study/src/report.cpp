@@ -442,7 +442,8 @@ std::vector<ReportRun> canonical_runs(std::vector<ReportRun> runs) {
 
 std::vector<Method> report_methods(const std::vector<ReportRun>& runs) {
   std::vector<Method> m;
-  for (Method k : kAllMethods)
+  // Every method with runs, DFC6C (opt-in) after the paper's five: the tables grow to match.
+  for (Method k : kEveryMethod)
     if (std::any_of(runs.begin(), runs.end(),
                     [&](const ReportRun& r) { return counts_in_statistics(r) && r.method == k; }))
       m.push_back(k);

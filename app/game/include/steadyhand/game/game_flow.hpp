@@ -109,6 +109,7 @@ class GameFlow {
   GameSelection sel_;
   GameState state_ = GameState::Menu;
   Method run_method_ = Method::DFC6;
+  bool menu_offers_dfc6c_ = false;  ///< opt-in: the initial selection was DFC6C
   double countdown_ = 0.0;
   bool paused_ = false;
   bool help_ = false;

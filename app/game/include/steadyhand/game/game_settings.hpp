@@ -4,7 +4,7 @@
 ///
 ///   [window]  width, height (pixels, 16..8192), samples (MSAA 0..16; 0 = auto)
 ///   [game]    device (a --device name), pathway ("1".."6" or a pathway .toml file), method (UC,
-///             DFC3T, DFC3R, FC6, DFC6), blind (bool), countdown_s (s, [0, 3600]), seed (>= 0),
+///             DFC3T, DFC3R, FC6, DFC6, DFC6C), blind (bool), countdown_s (s, [0, 3600]), seed (>= 0),
 ///             participant (scripted participant index, 0..1000000), w5d_address ("" = discover)
 ///   [record]  enabled (bool), dir ("" = $XDG_DATA_HOME/steadyhand/recordings, else
 ///             ~/.local/share/steadyhand/recordings; a leading "~/" is the home folder)
