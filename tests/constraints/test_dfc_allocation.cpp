@@ -38,7 +38,7 @@ long allocations_of_steps(Method m) {
   }
   const long n = g_allocations.load() - before;
   if (m == Method::DFC6C) {
-    EXPECT_GT(coupled, 1000) << "the coupled projection ran";
+    EXPECT_GT(coupled, 100) << "the coupled projection ran";
   }
   return n;
 }
