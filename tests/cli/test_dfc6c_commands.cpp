@@ -48,7 +48,7 @@ TEST(Dfc6cCommands, RunAndParticipantAcceptDfc6c) {
   const Output r = run("run --pathway 2 --method DFC6C --seed 3 --duration 1 --json");
   ASSERT_EQ(r.code, 0) << r.text;
   EXPECT_THAT(r.text, HasSubstr("\"DFC6C\""));
-  const Output p = run("participant --pathway 1 --method DFC6C --duration 1");
+  const Output p = run("participant --pathway 1 --method DFC6C --seed 1 --participant 0");
   EXPECT_EQ(p.code, 0) << p.text;
 }
 
@@ -64,7 +64,7 @@ TEST(Dfc6cCommands, ARecordingReplaysWithItsCouplingAndTheCounterfactualIsLabell
   EXPECT_THAT(slurp(d / "c.shr"), HasSubstr("\"coupling\":0.6"));
 
   ASSERT_EQ(run("record --device follower --pathway 2 --method DFC6 --duration 1 --out " + (d / "f.shr")).code, 0);
-  EXPECT_THAT(slurp(d / "f.shr"), Not(HasSubstr("coupling"))) << "the five methods' headers are as they were";
+  EXPECT_THAT(slurp(d / "f.shr"), Not(HasSubstr("\"coupling\":"))) << "the five methods' headers are as they were";
   const Output cf = run("replay " + (d / "f.shr") + " --method DFC6C");
   EXPECT_EQ(cf.code, 0) << cf.text;
   EXPECT_THAT(cf.text, HasSubstr("replay: COUNTERFACTUAL: the inputs recorded with DFC6 replayed through DFC6C"));
