@@ -33,13 +33,7 @@ Output on_a_small_disk(const test::TempDir& d, const std::string& prelude, const
   const std::string script = "mount -t tmpfs -o size=256k tmpfs '" + mnt + "' || exit 77; " + in_full(prelude) + " " +
                              STEADYHAND_BINARY + " " + in_full(command) + " 2>&1; rc=\\$?; cp -a '" + mnt + "'/. '" +
                              keep + "'/; exit \\$rc";
-  const std::string line = "unshare -rm sh -c \"" + script + "\"";
-  FILE* p = popen((line + " 2>&1").c_str(), "r");
-  std::string s;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) s.append(buf, n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), s};
+  return test::shell("unshare -rm sh -c \"" + script + "\"");
 }
 
 TEST(DiskFull, RecordOnAFullDiskStopsWithOneLineAndKeepsWholeChunksThatRepairRecovers) {

@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 using sh::test::one_line_error;
 using sh::test::Output;
 using sh::test::run;
+using sh::test::shell;
 
 std::string slurp(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);
@@ -49,16 +50,6 @@ fs::path short_paper_protocol(const fs::path& dir) {
   const fs::path p = dir / "paper-short.toml";
   spit(p, t);
   return p;
-}
-
-// A shell command line (not only the binary's arguments), stdout and stderr together.
-Output shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string s;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) s.append(buf, n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), s};
 }
 
 nlohmann::json manifest(const fs::path& session) { return nlohmann::json::parse(slurp(session / "manifest.json")); }

@@ -17,15 +17,17 @@ struct Output {
   std::string text;  // stdout and stderr together
 };
 
-inline Output run(const std::string& args) {
-  const std::string cmd = std::string(STEADYHAND_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
+/// A shell command line (not only the binary's arguments), stdout and stderr together.
+inline Output shell(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   std::string s;
   std::array<char, 4096> buf;
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) s.append(buf.data(), n);
   const int status = pclose(p);
   return {WEXITSTATUS(status), s};
 }
+
+inline Output run(const std::string& args) { return shell(std::string(STEADYHAND_BINARY) + " " + args); }
 
 /// What run() gives, and the peak resident set of the command, kB.
 struct MeasuredOutput {
