@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libzstd-dev
   libspnav-dev libsdl2-ttf-dev fonts-dejavu-core libpng-dev python3-glad
-  clang libfuzzer-14-dev libclang-rt-14-dev clang-format
+  clang libfuzzer-14-dev libclang-rt-14-dev clang-format ccache
   xvfb xauth
   pybind11-dev python3-dev python3-numpy python3-pytest python3-mypy python3-pandas
 )
