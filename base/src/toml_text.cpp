@@ -4,6 +4,26 @@
 
 namespace sh {
 
+namespace {
+
+// The code points that send toml++ 3.3.0's is_non_ascii_horizontal_whitespace into
+// __builtin_unreachable (its table's children 0, 11 and 63 less the three it knows). Its error
+// paths test characters anywhere, inside strings too, so these are refused wherever they are.
+bool unreadable(char32_t c) noexcept {
+  return (c >= 0xA1 && c <= 0x499) || (c >= 0x2C5E && c <= 0x3057 && c != 0x3000) || (c >= 0xFB26 && c <= 0xFEFE);
+}
+
+// The code point of the two- or three-byte UTF-8 sequence at t[i] (0 for anything else).
+char32_t code_point(std::string_view t, std::size_t i) noexcept {
+  const auto b = [&](std::size_t k) { return static_cast<char32_t>(static_cast<unsigned char>(t[k])); };
+  if ((b(i) & 0xE0) == 0xC0 && i + 1 < t.size()) return (b(i) & 0x1F) << 6 | (b(i + 1) & 0x3F);
+  if ((b(i) & 0xF0) == 0xE0 && i + 2 < t.size())
+    return (b(i) & 0x0F) << 12 | (b(i + 1) & 0x3F) << 6 | (b(i + 2) & 0x3F);
+  return 0;
+}
+
+}  // namespace
+
 std::size_t toml_non_ascii_line(std::string_view t) noexcept {
   enum class In { Code, Comment, Basic, Literal, MultiBasic, MultiLiteral };
   In in = In::Code;
@@ -12,6 +32,7 @@ std::size_t toml_non_ascii_line(std::string_view t) noexcept {
   for (std::size_t i = 0; i < t.size(); ++i) {
     const char c = t[i];
     if (c == '\n') ++line;
+    if (static_cast<unsigned char>(c) >= 0xC0 && unreadable(code_point(t, i))) return line;
     switch (in) {
       case In::Code:
         if (static_cast<unsigned char>(c) >= 0x80) return line;

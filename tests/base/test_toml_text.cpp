@@ -10,17 +10,24 @@ namespace sh {
 namespace {
 
 TEST(TomlText, NonAsciiInsideStringsAndCommentsIsFine) {
-  EXPECT_EQ(toml_non_ascii_line("# caf\xc3\xa9\nname = \"caf\xc3\xa9\"\ncite = 'M\xc3\xbcller'\n"), 0u);
-  EXPECT_EQ(toml_non_ascii_line("a = \"\"\"one\n\xc3\xa9 \\\"\"\" still\n\"\"\"\nb = '''x\n\xc3\xa9'''\n"), 0u);
-  EXPECT_EQ(toml_non_ascii_line("a = \"esc \\\" \xc3\xa9\"  # \xe2\x80\x94\n"), 0u);
-  EXPECT_EQ(toml_non_ascii_line("\"k\xc3\xa9y\" = 1\n"), 0u);  // a quoted key is a string
+  EXPECT_EQ(toml_non_ascii_line("# caf\xe2\x82\xac\nname = \"caf\xe2\x82\xac\"\ncite = 'M\xe2\x80\x93ller'\n"), 0u);
+  EXPECT_EQ(toml_non_ascii_line("a = \"\"\"one\n\xe2\x82\xac \\\"\"\" still\n\"\"\"\nb = '''x\n\xe2\x82\xac'''\n"), 0u);
+  EXPECT_EQ(toml_non_ascii_line("a = \"esc \\\" \xe2\x82\xac\"  # \xe2\x80\x94\n"), 0u);
+  EXPECT_EQ(toml_non_ascii_line("\"k\xe2\x82\xacy\" = 1\n"), 0u);  // a quoted key is a string
+}
+
+TEST(TomlText, ACharacterTomlCannotReadSafelyIsRefusedEvenInAString) {
+  // fuzz_params_toml's second finding: toml++'s error path tested U+00E1 inside a string.
+  EXPECT_EQ(toml_non_ascii_line("a = 1\nb = \"caf\xc3\xa1\"\n"), 2u);
+  EXPECT_EQ(toml_non_ascii_line("# M\xc3\xbcller\n"), 1u);
+  EXPECT_EQ(toml_non_ascii_line("a = 'x\xe3\x80\x80'\n"), 0u);  // U+3000, which it knows
 }
 
 TEST(TomlText, NonAsciiBetweenTokensIsFoundWithItsLine) {
   EXPECT_EQ(toml_non_ascii_line("a = 1\nb =\xc2\xa1 2\n"), 2u);
-  EXPECT_EQ(toml_non_ascii_line("a = \"x\"\xc3\xa9\n"), 1u);  // after the string closed
+  EXPECT_EQ(toml_non_ascii_line("a = \"x\"\xe2\x82\xac\n"), 1u);  // after the string closed
   EXPECT_EQ(toml_non_ascii_line("a = '''\n\n'''\n\xef\xba\xbf = 1\n"), 4u);
-  EXPECT_EQ(toml_non_ascii_line("a = \"open\n\xc3\xa9\n"), 2u);  // a line end ends a one-line string
+  EXPECT_EQ(toml_non_ascii_line("a = \"open\n\xe2\x82\xac\n"), 2u);  // a line end ends a one-line string
 }
 
 TEST(TomlText, TheFuzzersInputIsAnInputErrorNamingTheLine) {
@@ -39,7 +46,7 @@ TEST(TomlText, AnErrorDescriptionBecomesOneLine) {
   // toml++ quotes what it saw as it is, e.g. "expected 'true', saw 't<line end>'".
   EXPECT_EQ(toml_error_text("saw 't\n'"), "saw 't\\n'");
   EXPECT_EQ(toml_error_text(std::string("a\0b\tc\x7f", 6)), "a\\x00b\\tc\\x7f");
-  EXPECT_EQ(toml_error_text("caf\xc3\xa9"), "caf\xc3\xa9");
+  EXPECT_EQ(toml_error_text("caf\xe2\x82\xac"), "caf\xe2\x82\xac");
 }
 
 }  // namespace
