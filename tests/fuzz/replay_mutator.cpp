@@ -174,12 +174,18 @@ bool mutate_sections(std::vector<Section>& v, Pick& p) {
       if (chunks.empty()) return false;
       nudge_chunk_header(v[chunks[p.below(static_cast<std::uint32_t>(chunks.size()))]], p);
       return true;
-    case 4:
-      if (Section* s = any('S')) mutate(s->body);
-      return any('S') != nullptr;
-    case 5:
-      if (Section* f = any('F')) put64(f->head, 8 * (p.below(2) + 1), get64(f->head, 8 * (p.below(2) + 1)) + 1);
-      return any('F') != nullptr;
+    case 4: {
+      Section* summary = any('S');
+      if (summary) mutate(summary->body);
+      return summary != nullptr;
+    }
+    case 5: {
+      // The footer's tick count (offset 8) or final hash (offset 16), one more than it says.
+      Section* footer = any('F');
+      const std::size_t at = 8 * (p.below(2) + 1);
+      if (footer) put64(footer->head, at, get64(footer->head, at) + 1);
+      return footer != nullptr;
+    }
     default:
       // Drop or repeat a chunk: the index and first-tick sequence checks.
       if (chunks.empty()) return false;
