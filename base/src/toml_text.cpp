@@ -29,10 +29,13 @@ std::size_t toml_non_ascii_line(std::string_view t) noexcept {
   In in = In::Code;
   std::size_t line = 1;
   const auto at = [&](std::size_t i, std::string_view s) { return t.substr(i, s.size()) == s; };
+  const auto unreadable_at = [&](std::size_t i) {
+    return static_cast<unsigned char>(t[i]) >= 0xC0 && unreadable(code_point(t, i));
+  };
   for (std::size_t i = 0; i < t.size(); ++i) {
     const char c = t[i];
     if (c == '\n') ++line;
-    if (static_cast<unsigned char>(c) >= 0xC0 && unreadable(code_point(t, i))) return line;
+    if (unreadable_at(i)) return line;
     switch (in) {
       case In::Code:
         if (static_cast<unsigned char>(c) >= 0x80) return line;
@@ -51,9 +54,10 @@ std::size_t toml_non_ascii_line(std::string_view t) noexcept {
         break;
       case In::Basic:
         // An escape takes the next byte with it; a line end ends the (then invalid) string.
-        if (c == '\\' && i + 1 < t.size() && t[i + 1] != '\n')
-          ++i;
-        else if (c == '"' || c == '\n')
+        if (c == '\\' && i + 1 < t.size() && t[i + 1] != '\n') {
+          // The escaped character is still read by toml++ (a `\` before whitespace is tested).
+          if (unreadable_at(++i)) return line;
+        } else if (c == '"' || c == '\n')
           in = In::Code;
         break;
       case In::Literal:
@@ -62,7 +66,7 @@ std::size_t toml_non_ascii_line(std::string_view t) noexcept {
       case In::MultiBasic:
         if (c == '\\' && i + 1 < t.size()) {
           if (t[i + 1] == '\n') ++line;
-          ++i;
+          if (unreadable_at(++i)) return line;
         } else if (at(i, "\"\"\"")) {
           in = In::Code, i += 2;
         }

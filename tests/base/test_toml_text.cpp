@@ -23,6 +23,15 @@ TEST(TomlText, ACharacterTomlCannotReadSafelyIsRefusedEvenInAString) {
   EXPECT_EQ(toml_non_ascii_line("a = 'x\xe3\x80\x80'\n"), 0u);  // U+3000, which it knows
 }
 
+TEST(TomlText, AnEscapedCharacterTomlCannotReadSafelyIsRefusedToo) {
+  // fuzz_params_toml's third finding: a backslash before U+FEFE in a multi-line string (toml++
+  // tests whether the escaped character is whitespace); the check skipped the escaped byte.
+  EXPECT_EQ(toml_non_ascii_line("a = 1\nb = \"\"\"x\\\xef\xbb\xbe\"\"\"\n"), 2u);
+  EXPECT_EQ(toml_non_ascii_line("b = \"x\\\xef\xbb\xbe\"\n"), 1u);
+  EXPECT_EQ(toml_non_ascii_line("b = \"x\\\xc3\xa1\"\n"), 1u);
+  EXPECT_EQ(toml_non_ascii_line("b = \"x\\\xe2\x82\xac\"\n"), 0u);  // the euro sign is readable
+}
+
 TEST(TomlText, NonAsciiBetweenTokensIsFoundWithItsLine) {
   EXPECT_EQ(toml_non_ascii_line("a = 1\nb =\xc2\xa1 2\n"), 2u);
   EXPECT_EQ(toml_non_ascii_line("a = \"x\"\xe2\x82\xac\n"), 1u);  // after the string closed
