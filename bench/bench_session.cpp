@@ -6,6 +6,7 @@
 #include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/session.hpp"
+#include "steadyhand/engine/tick_work.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -58,6 +59,45 @@ void BM_SessionTick(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * kTicks);
 }
 BENCHMARK(BM_SessionTick)->Args({1, 0})->Args({2, 0})->Args({3, 1000})->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The most work a tick can do (tick_work.hpp): a ring 1 mm from a pathway folded over itself, of
+// range(0) control points and range(1) segments, where the query prunes nothing and the collider
+// reaches its caps. At the pathway limits this is the slowest tick any accepted pathway can take.
+void BM_WorstCaseTick(benchmark::State& st) {
+  SessionConfig c;
+  c.pathway = folded_pathway(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
+  c.rules.timeout_s = 1e9;
+  const int ticks = 2000;
+  std::vector<double> us(static_cast<std::size_t>(ticks));
+  std::vector<double> all_median, all_p99;
+  TickWork work;
+  for (auto _ : st) {
+    Session s(c);
+    for (int k = 0; k < ticks; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(s.step({Pose{}, 0, {}}));
+      const auto t1 = std::chrono::steady_clock::now();
+      us[static_cast<std::size_t>(k)] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    }
+    work = s.last().work;
+    std::sort(us.begin(), us.end());
+    all_median.push_back(us[static_cast<std::size_t>(ticks / 2)]);
+    all_p99.push_back(us[static_cast<std::size_t>(ticks * 99 / 100)]);
+  }
+  std::sort(all_median.begin(), all_median.end());
+  std::sort(all_p99.begin(), all_p99.end());
+  st.counters["tick_median_us"] = all_median[all_median.size() / 2];
+  st.counters["tick_p99_us"] = all_p99[all_p99.size() / 2];
+  st.counters["query_segments"] = work.query.segments;
+  st.counters["narrowphase_pairs"] = work.narrowphase_pairs;
+  st.SetItemsProcessed(st.iterations() * ticks);
+}
+BENCHMARK(BM_WorstCaseTick)
+    ->Args({kMaxPathwayPoints, kMaxPathwaySegments})
+    ->Args({kMaxPathwayPoints, 240})
+    ->Args({4, kMaxPathwaySegments})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 // `steadyhand run` end to end: ticks per second as items per second.
 void BM_HeadlessRun(benchmark::State& st) {

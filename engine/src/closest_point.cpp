@@ -207,11 +207,21 @@ void ClosestPointIndex::rebuild_stored(std::size_t n) noexcept {
   }
 }
 
-ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
+QueryWork ClosestPointIndex::max_query_work() const noexcept {
   if (n_points_ < 2) return {};
-  // The pruning argument needs finite distances; a non-finite query takes the plain path.
-  if (!x.allFinite()) return closest_point_exhaustive(points(), x);
+  return {2 * leaf_base_ - 1, 3 + kLeafSegments * n_leaves_};
+}
+
+ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint, QueryWork* work) const noexcept {
+  if (n_points_ < 2) return {};
   const int nseg = n_points_ - 1;
+  // The pruning argument needs finite distances; a non-finite query takes the plain path.
+  if (!x.allFinite()) {
+    if (work != nullptr) work->segments += nseg;
+    return closest_point_exhaustive(points(), x);
+  }
+  int boxes = 1;
+  int segments = 0;
   int best = std::numeric_limits<int>::max();
   double best_d2 = kInf;
   auto take = [&](int i, double d2) noexcept {
@@ -226,6 +236,7 @@ ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
     for (int i = std::max(hint - 1, 0); i <= std::min(hint + 1, nseg - 1); ++i) {
       const auto u = static_cast<std::size_t>(i);
       take(i, seg_closest(pts_[u], pts_[u + 1], x).d2);
+      ++segments;
     }
   }
 
@@ -245,12 +256,14 @@ ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
       const int end = std::min(first + kLeafSegments, nseg);
       std::array<double, kLeafSegments> d2;
       leaf_d2(&seg_[static_cast<std::size_t>(kSegStride * kLeafSegments * leaf)], x, d2.data());
+      segments += kLeafSegments;
       for (int i = first; i < end; ++i) take(i, d2[static_cast<std::size_t>(i - first)]);
       continue;
     }
     const int c0 = 2 * e.node, c1 = c0 + 1;
     const double b0 = box_d2(nodes_[static_cast<std::size_t>(c0)].lo, nodes_[static_cast<std::size_t>(c0)].hi, x);
     const double b1 = box_d2(nodes_[static_cast<std::size_t>(c1)].lo, nodes_[static_cast<std::size_t>(c1)].hi, x);
+    boxes += 2;
     // Nearer child on top of the stack, so it is searched first and tightens the bound.
     if (b0 <= b1) {
       stack[top++] = {c1, b1};
@@ -259,6 +272,10 @@ ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint) const noexcept {
       stack[top++] = {c0, b0};
       stack[top++] = {c1, b1};
     }
+  }
+  if (work != nullptr) {
+    work->boxes += boxes;
+    work->segments += segments;
   }
   const auto b = static_cast<std::size_t>(best);
   return finish(pts_[b], pts_[b + 1], best, arc_[b], x);

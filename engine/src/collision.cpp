@@ -132,7 +132,7 @@ void validate(const CollisionSettings& s) {
   need(std::isfinite(s.ring_tube_radius) && s.ring_tube_radius > 0.0, "ring_tube_radius must be > 0");
   need(std::isfinite(s.wire_radius) && s.wire_radius > 0.0, "wire_radius must be > 0");
   need(std::isfinite(s.max_separation) && s.max_separation > 0.0, "max_separation must be > 0");
-  need(s.chord_count >= 3 && s.chord_count <= 4096, "chord_count must be in [3, 4096]");
+  need(s.chord_count >= 3 && s.chord_count <= kMaxChordCount, "chord_count must be in [3, 64]");
   need(s.max_segments >= 1, "max_segments must be >= 1");
 }
 
@@ -233,7 +233,9 @@ struct RingWireCollider::Impl {
     std::size_t nc = 0;
     std::size_t first = 0;
     const double cut_sq = core_cut * core_cut;
+    int looked = 0;
     for (std::size_t i = 0; i < segments;) {
+      ++looked;
       const double d_sq = (points[i] - c).squaredNorm();
       if (d_sq > near_sq) {
         const double skip = longest > 0.0 ? std::floor((std::sqrt(d_sq) - near) * inv_step) : 1e18;
@@ -252,6 +254,7 @@ struct RingWireCollider::Impl {
     }
 
     stats = {};
+    stats.broadphase_points = looked;
     bool found = false;
     btVector3 best_normal(0.0, 0.0, 0.0);
     btVector3 best_point(0.0, 0.0, 0.0);
@@ -261,11 +264,15 @@ struct RingWireCollider::Impl {
     // The candidate with the smallest bound first (lowest index among equals), so that `best`
     // shrinks at once and prunes the rest; then the others in index order. The order, and hence
     // the tie-breaking (first pair found wins), is fixed by the inputs alone.
-    for (std::size_t jj = 0; jj <= nc && nc > 0; ++jj) {
+    for (std::size_t jj = 0; jj <= nc && nc > 0 && !stats.truncated; ++jj) {
       const std::size_t j = jj == 0 ? first : jj - 1;
       if (jj > 0 && j == first) continue;
       const Candidate& cand = candidates[j];
       if (cand.bound_sq >= (best + rsum) * (best + rsum)) continue;
+      if (stats.tested_segments == kMaxTestedSegments) {
+        stats.truncated = true;
+        break;
+      }
       const auto i = static_cast<std::size_t>(cand.segment);
       ++stats.tested_segments;
       // The narrowphase runs in the ring frame: the chord transforms are then constants.

@@ -13,16 +13,23 @@ namespace sh {
 namespace {
 
 // The documented limits of a pathway (pathway_spec.hpp), checked in one place each: the file's
-// parser and pathway_spec_error (a recording's configuration) call these. 1,000 points keep a
-// recording's configuration far below the reader's 1 MiB cap (at most ~80 bytes of JSON a point).
-constexpr int kMaxSegments = 100000;
-constexpr std::size_t kMaxPoints = 1000;
+// parser and pathway_spec_error (a recording's configuration) call these.
+const std::string& segments_problem_text() {
+  static const std::string text = "must be in [1, " + std::to_string(kMaxPathwaySegments) + "]";
+  return text;
+}
+const std::string& points_problem_text() {
+  static const std::string text = "at most " + std::to_string(kMaxPathwayPoints) + " control points";
+  return text;
+}
 
-const char* segments_problem(std::int64_t n) { return n < 1 || n > kMaxSegments ? "must be in [1, 100000]" : nullptr; }
+const char* segments_problem(std::int64_t n) {
+  return n < 1 || n > kMaxPathwaySegments ? segments_problem_text().c_str() : nullptr;
+}
 
 const char* point_count_problem(std::size_t n) {
   if (n < 4) return "needs at least 4 control points";
-  return n > kMaxPoints ? "at most 1000 control points" : nullptr;
+  return n > static_cast<std::size_t>(kMaxPathwayPoints) ? points_problem_text().c_str() : nullptr;
 }
 
 [[noreturn]] void fail(const std::string& file, const toml::source_region& r, const std::string& key,

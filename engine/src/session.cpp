@@ -68,6 +68,9 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
       break;
   }
   o.paused = paused_;
+  o.work = TickWork{};
+  // The state hash reads every control point, paused or not.
+  o.work.control_points = static_cast<int>(pathway_.control_points().size());
   if (paused_) {
     o.wrench = Wrench{};
     last_wrench_ = Wrench{};
@@ -79,6 +82,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
 
   // 1. The wire walks.
   pathway_.step(dt);
+  o.work.samples = static_cast<int>(pathway_.centreline_points().size());
 
   Pose input = in.pose;
   // A non-finite or absurd pose (far outside any device's reach, a quaternion far from unit) would
@@ -98,7 +102,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     o.tool = tool;
     // 2. Target pose: closest centreline point, ring axis along the nearer tangent (the
     //    pathway's tangent mode: the segment's direction, or the spline's own tangent there).
-    o.closest = pathway_.closest_point(tool.p, o.closest.segment);
+    o.closest = pathway_.closest_point(tool.p, o.closest.segment, &o.work.query);
     o.closest.tangent = pathway_.tangent_at(o.closest);
     o.target = target_pose(o.closest, tool.q);
     // 3. The constraint.
@@ -108,6 +112,10 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     o.power_mW = dfc_.energy.power_mW;
     // 4. Collision against the moved wire.
     o.contact = collider_.step(pathway_.centreline_points(), tool);
+    const CollisionQueryStats cs = collider_.last_query_stats();
+    o.work.broadphase_points = cs.broadphase_points;
+    o.work.tested_segments = cs.tested_segments;
+    o.work.narrowphase_pairs = cs.narrowphase_pairs;
 
     // 5. Rules.
     const double len = pathway_.length();

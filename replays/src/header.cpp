@@ -117,7 +117,7 @@ CollisionSettings parse_collision(const Json& j) {
   c.ring_tube_radius = k.num("ring_tube_radius");
   c.wire_radius = k.num("wire_radius");
   c.max_separation = k.num("max_separation");
-  c.chord_count = k.int_in("chord_count", 3, 4096);
+  c.chord_count = k.int_in("chord_count", 3, kMaxChordCount);
   c.max_segments = k.int_in("max_segments", 1, 100000);
   k.done();
   return c;

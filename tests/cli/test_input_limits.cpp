@@ -23,10 +23,12 @@ namespace fs = std::filesystem;
 using Dir = sh::test::TempDir;
 
 // A pathway file of `n` control points along x, named `name`.
-std::string pathway_file(const Dir& d, std::size_t n, const std::string& name = "long") {
+std::string pathway_file(const Dir& d, std::size_t n, const std::string& name = "long", int segments = 0) {
   const std::string f = d / "p.toml";
   std::ofstream o(f);
-  o << "name = \"" << name << "\"\npoints = [";
+  o << "name = \"" << name << "\"\n";
+  if (segments > 0) o << "segments = " << segments << "\n";
+  o << "points = [";
   for (std::size_t i = 0; i < n; ++i) o << (i ? ", " : "") << "[" << i * 10 << ".5, 1.25, -3.125]";
   o << "]\n";
   return f;
@@ -49,15 +51,24 @@ TEST(InputLimits, ATimeStepOutsideItsRangeIsAOneLineError) {
 
 TEST(InputLimits, APathwayOfTooManyPointsIsAOneLineError) {
   Dir d;
-  const std::string f = pathway_file(d, 1001);
+  const std::string f = pathway_file(d, 201);
   EXPECT_TRUE(one_line_error(run("record --duration 1 --pathway " + f + " --out " + (d / "a.shr")),
-                             "points: at most 1000 control points, got 1001"));
+                             "points: at most 200 control points, got 201"));
   // 100,000 points (2.5 MB) do not get that far: the file is over the settings cap.
   EXPECT_TRUE(
       one_line_error(run("record --duration 1 --pathway " + pathway_file(d, 100000) + " --out " + (d / "a.shr")),
                      "larger than 1 MiB: too large for the pathway file"));
   EXPECT_FALSE(fs::exists(d / "a.shr.partial"));
-  EXPECT_EQ(run("run --duration 0.01 --pathway " + pathway_file(d, 1000)).code, 0);
+  EXPECT_EQ(run("run --duration 0.01 --pathway " + pathway_file(d, 200)).code, 0);
+}
+
+TEST(InputLimits, APathwayOfMoreSegmentsThanATickCanAffordIsAOneLineError) {
+  // The crafted pathway (10,000 points and 100,000 segments) took 4.6 ms a tick; at most
+  // 200 points and 5,000 segments bound a tick's work (tick_work.hpp).
+  Dir d;
+  const std::string f = pathway_file(d, 200, "long", 5001);
+  EXPECT_TRUE(one_line_error(run("run --duration 1 --pathway " + f), "segments: must be in [1, 5000]"));
+  EXPECT_EQ(run("run --duration 0.01 --pathway " + pathway_file(d, 200, "long", 5000)).code, 0);
 }
 
 TEST(InputLimits, RecordRefusesAConfigurationItsReaderWouldRefuseBeforeSimulating) {

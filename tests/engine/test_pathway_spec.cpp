@@ -68,7 +68,7 @@ TEST(PathwaySpec, ErrorsNameFileLineAndKey) {
       {2, "tension = \"x\"", "bad.toml:2: tension", "must be a number"},
       {2, "tension = 1.0", "bad.toml:2: tension", "[0, 1)"},
       {3, "segments = 1.5", "bad.toml:3: segments", "must be an integer"},
-      {3, "segments = 0", "bad.toml:3: segments", "[1, 100000]"},
+      {3, "segments = 0", "bad.toml:3: segments", "[1, 5000]"},
       {4, "points = [[0, 0, 0], [10, 0, 0], [20, 5, 1]]", "bad.toml:4: points", "at least 4"},
       {4, "points = [[0, 0, 0], [10, 0], [20, 5, 1], [1, 2, 3]]", "bad.toml:4: points[1]", "3 numbers"},
       {4, "points = [[0, 0, 0], [10, 0, nan], [20, 5, 1], [1, 2, 3]]", "bad.toml:4: points[1]", "finite"},

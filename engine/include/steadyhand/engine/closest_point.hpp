@@ -31,6 +31,14 @@ struct ClosestPoint {
   double arc_length = 0.0;
 };
 
+/// The work of one ClosestPointIndex::query, item by item (tick_work.hpp bounds it).
+struct QueryWork {
+  /// Boxes of the tree whose distance to the query point was computed.
+  int boxes = 0;
+  /// Segments whose distance to the query point was computed (a leaf counts all its lanes).
+  int segments = 0;
+};
+
 /// Writes the cumulative arc lengths, mm: out[0] = 0, out[j+1] = out[j] + ‖P_{j+1} − P_j‖
 /// (the summation order every function of this header uses). out.size() == pts.size().
 void cumulative_arc_length(std::span<const Vec3> pts, std::span<double> out) noexcept;
@@ -58,8 +66,13 @@ class ClosestPointIndex {
 
   /// The same result as closest_point_exhaustive(points(), x), bit for bit. `hint` (a segment,
   /// e.g. the previous answer's; ignored when out of range) is searched first so that the bound
-  /// is tight from the start; it never changes the result. No allocation.
-  ClosestPoint query(const Vec3& x, int hint = -1) const noexcept;
+  /// is tight from the start; it never changes the result. No allocation. When `work` is given,
+  /// the query adds what it did to it: at most max_query_work().
+  ClosestPoint query(const Vec3& x, int hint = -1, QueryWork* work = nullptr) const noexcept;
+
+  /// The most work one query can do over the current polyline: every box and every leaf lane, and
+  /// the hint's three segments.
+  QueryWork max_query_work() const noexcept;
 
   std::span<const Vec3> points() const noexcept { return {pts_.data(), static_cast<std::size_t>(n_points_)}; }
   /// Cumulative arc lengths of points(), mm (see cumulative_arc_length).

@@ -36,14 +36,30 @@ struct ContactResult {
   int chord = -1;
 };
 
+/// Most wire segments one query re-poses and tests against the ring's chord tree (each then
+/// gives at most chord_count pairs to Bullet's narrowphase). A wire coiled within reach of the
+/// ring all round could otherwise have every segment tested; the query then stops here, with the
+/// closest pair found so far (the candidate with the smallest lower bound is tested first), and
+/// says so in CollisionQueryStats::truncated. The built-in pathways test at most 18 (tested), so
+/// the cap changes none of their results.
+inline constexpr int kMaxTestedSegments = 64;
+
+/// Most chords a ring may have (CollisionSettings::chord_count): 64 chords are within 0.005 mm of
+/// the torus. With kMaxTestedSegments it bounds the narrowphase pairs of a query.
+inline constexpr int kMaxChordCount = 64;
+
 /// Work done by the last query, for profiling and tests.
 struct CollisionQueryStats {
+  /// Centreline points the broadphase pass looked at (it jumps over far parts): ≤ segments.
+  int broadphase_points = 0;
   /// Wire segments whose lower bound put them within range.
   int candidate_segments = 0;
-  /// Segments whose capsule was re-posed and tested against the ring's chord tree.
+  /// Segments whose capsule was re-posed and tested against the ring's chord tree: ≤ kMaxTestedSegments.
   int tested_segments = 0;
-  /// Chord–segment capsule pairs handed to Bullet's narrowphase.
+  /// Chord–segment capsule pairs handed to Bullet's narrowphase: ≤ chord_count per tested segment.
   int narrowphase_pairs = 0;
+  /// The query stopped at kMaxTestedSegments with segments left to test.
+  bool truncated = false;
 };
 
 /// Ring–wire collider. Per-tick calls are noexcept, allocation-free and deterministic: the answer

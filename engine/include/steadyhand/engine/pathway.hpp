@@ -58,7 +58,11 @@ class Pathway {
   /// The closest centreline point to x (mm): identical to closest_point_exhaustive over
   /// centreline_points(), found through the AABB tree; `hint` as in ClosestPointIndex::query.
   /// Its tangent is the SEGMENT's direction whatever the mode; tangent_at gives the mode's.
-  ClosestPoint closest_point(const Vec3& x, int hint = -1) const noexcept { return index_.query(x, hint); }
+  ClosestPoint closest_point(const Vec3& x, int hint = -1, QueryWork* work = nullptr) const noexcept {
+    return index_.query(x, hint, work);
+  }
+  /// The most work closest_point can do over the current centreline.
+  QueryWork max_query_work() const noexcept { return index_.max_query_work(); }
 
   /// The unit tangent of the pathway at cp (a closest point of the current centreline), in the
   /// spec's tangent mode:

@@ -5,11 +5,11 @@
 ///
 ///     name     = "S-curve"          # required, non-empty string
 ///     tension  = 0.0                # optional, 0 ≤ tension < 1 (0 = Catmull–Rom), default 0
-///     segments = 240                # optional integer in [1, 100000]: centreline segments, default 240
+///     segments = 240                # optional integer in [1, 5000]: centreline segments, default 240
 ///     tangent  = "spline"           # optional, "spline" or "segment": the tangent the target
 ///                                   # orientation and the threading rule use, default "spline"
 ///     points   = [[0, 0, 0], [40, 10, -5], [80, 0, 10], [120, -10, 0]]
-///                                   # required: 4 … 1000 rest control points [x, y, z], mm, finite
+///                                   # required: 4 … 200 rest control points [x, y, z], mm, finite
 ///     [walk]                        # optional table; every key optional
 ///     speed_mm_s = 20.0             # control-point speed, mm/s, ≥ 0, default 20
 ///     bound_mm   = 15.0             # half-width of the box each point stays in around its rest
@@ -69,6 +69,16 @@ struct PathwaySpec {
   /// Rest positions of the control points, mm, at least 4.
   std::vector<Vec3> points;
 };
+
+/// Most control points a pathway may have (5 m of wire at the built-in pathways' spacing). With
+/// kMaxPathwaySegments it bounds the work of every tick (tick_work.hpp): the walk moves every
+/// control point each tick, at about 0.2 µs a point. It also keeps a recording's configuration far
+/// below the reader's 1 MiB cap (at most ~80 bytes of JSON a point).
+inline constexpr int kMaxPathwayPoints = 200;
+/// Most centreline segments a pathway may have (24 per point at kMaxPathwayPoints, the built-in
+/// pathways' density): each tick samples, indexes and, at worst, searches every one, at about
+/// 35 ns a segment. The slowest tick of a pathway at both limits is in docs/performance.md.
+inline constexpr int kMaxPathwaySegments = 5000;
 
 /// Number of built-in pathways (assets/pathways/01.toml … 06.toml).
 inline constexpr int kBuiltinPathwayCount = 6;

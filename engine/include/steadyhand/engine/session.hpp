@@ -9,6 +9,7 @@
 #include "steadyhand/engine/pathway.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/sim_handle.hpp"
+#include "steadyhand/engine/tick_work.hpp"
 
 #include <cstdint>
 
@@ -100,6 +101,8 @@ struct TickOutput {
   Pose tool;              ///< the tool (ring) pose this tick: the input, or the simulated handle
   bool fault = false;     ///< the input was outside the workspace (in_workspace): wrench zeroed, tick not counted
   bool paused = false;
+  /// What the tick did, item by item: within max_tick_work of the pathway's size (tick_work.hpp).
+  TickWork work;
   std::uint64_t state_hash = 0;
 };
 
