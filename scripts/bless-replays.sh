@@ -25,6 +25,8 @@ goldens=(
   "spline-follower-p2-DFC3T follower        2 DFC3T 14 spline"
   "spline-handle-p4-DFC6    handle-follower 4 DFC6  15 spline"
   "spline-scripted-p5-DFC6  scripted        5 DFC6  16 spline"
+  "spline-scripted-p3-DFC6C scripted        3 DFC6C 17 spline"
+  "spline-handle-p6-DFC6C   handle-follower 6 DFC6C 18 spline"
 )
 mkdir -p replays/golden replays/expected
 blessed=0

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${1:-build/release/bin/steadyhand}"
-for m in UC DFC3T DFC3R FC6 DFC6; do
+for m in UC DFC3T DFC3R FC6 DFC6 DFC6C; do
   "$bin" trace --method "$m" --input assets/trajectories/demo_poses.csv --output "assets/trajectories/demo_wrench_$m.csv" >/dev/null
 done
-echo "blessed assets/trajectories/demo_wrench_{UC,DFC3T,DFC3R,FC6,DFC6}.csv with $bin"
+echo "blessed assets/trajectories/demo_wrench_{UC,DFC3T,DFC3R,FC6,DFC6,DFC6C}.csv with $bin"

@@ -51,8 +51,9 @@ set_tests_properties(game.experiment_window_xvfb PROPERTIES
 steadyhand_test_folder(study steadyhand::study)
 steadyhand_test_folder(cli steadyhand::cli nlohmann_json::nlohmann_json)
 
-# The bundled trajectory through the real binary gives the bundled expected output, bit for bit.
-foreach(m UC DFC3T DFC3R FC6 DFC6)
+# The bundled trajectory through the real binary gives the bundled expected output, bit for bit
+# (DFC6C, the coupled method, has no independent Python reference: only this pin).
+foreach(m UC DFC3T DFC3R FC6 DFC6 DFC6C)
   add_test(NAME trace.golden.${m}
     COMMAND ${CMAKE_COMMAND}
       -DBIN=$<TARGET_FILE:steadyhand> -DMETHOD=${m}
