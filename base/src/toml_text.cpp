@@ -84,27 +84,6 @@ void check_toml_text(std::string_view text, const std::string& name) {
     throw InputError::at_line(name, line, "a non-ASCII character outside a string or a comment");
 }
 
-std::string toml_error_text(std::string_view d) {
-  std::string out;
-  out.reserve(d.size());
-  for (const char c : d) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (u < 0x20 || u == 0x7F) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+std::string toml_error_text(std::string_view d) { return one_line(d); }
 
 }  // namespace sh

@@ -37,5 +37,20 @@ TEST(InputError, ADecoderProblemGetsItsOffsetFromTheStartOfTheFile) {
   EXPECT_STREQ(at_start.what(), "g.shreplay: offset 0: not a steadyhand replay");
 }
 
+TEST(InputError, QuotedUserTextCannotBreakTheLine) {
+  // Every constructor escapes control characters: a name with a line end in it, quoted in a
+  // message, stays on the message's one line.
+  const InputError option("unknown method 'a\nb\x01' (expected UC)");
+  EXPECT_STREQ(option.what(), "unknown method 'a\\nb\\x01' (expected UC)");
+  const InputError file("x\ty.toml", "name 'c\rd'");
+  EXPECT_STREQ(file.what(), "x\\ty.toml: name 'c\\rd'");
+  EXPECT_EQ(file.problem(), "name 'c\\rd'");
+  const InputError line = InputError::at_line("p.toml", 3, "'e\nf'");
+  EXPECT_STREQ(line.what(), "p.toml:3: 'e\\nf'");
+  // Escaping twice changes nothing: an escape is printable.
+  EXPECT_EQ(InputError(option.what()).what(), std::string(option.what()));
+  EXPECT_EQ(one_line("caf\xc3\xa9 \x7f"), "caf\xc3\xa9 \\x7f");
+}
+
 }  // namespace
 }  // namespace sh

@@ -201,6 +201,20 @@ TEST(Protocol, ErrorsNameFileLineAndKey) {
   test::expect_bad_lines(kGood, cases, [](const std::string& text) { parse_protocol(text, "bad.toml"); });
 }
 
+TEST(Protocol, ANameWithALineEndIsRefusedOnOneLineNamingTheFile) {
+  // fuzz_protocol_toml's 10-minute run: a multi-line string as the name was quoted as it was, so
+  // the message spanned three lines (and did not name the file).
+  try {
+    parse_protocol("name = \"\"\"\nMove the ring.\nThe wire.\n\"\"\"\n[test]\npathways = [1]\nmethods = [\"UC\"]\n",
+                   "p.toml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "p.toml:1: key 'name': 'Move the ring.\\nThe wire.\\n' is not a protocol name ([A-Za-z0-9_-]{1,64}: it "
+              "names the session folder)");
+  }
+}
+
 TEST(Protocol, ATableGivenAsAValueIsRefused) {
   try {
     parse_protocol("name = \"t\"\ntraining = 3\n[test]\npathways = [1]\nmethods = [\"UC\"]\n", "bad.toml");

@@ -8,8 +8,13 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace sh {
+
+/// `text` with its control characters written as escapes (a line end as \n, a NUL as \x00), so
+/// that quoting any user text keeps a message on one line. Other bytes are kept as they are.
+std::string one_line(std::string_view text);
 
 /// What a decoder or validator found wrong, without a file name: the edge that knows the file
 /// adds it. `offset` is the byte offset of the problem from the start of what the helper was
@@ -22,7 +27,8 @@ struct Problem {
 /// nullopt when all is well, otherwise the (first) problem.
 using MaybeProblem = std::optional<Problem>;
 
-/// A problem with user input. what() is one line:
+/// A problem with user input. what() is one line (the constructors escape control characters, so a
+/// quoted user string with a line end in it cannot break it):
 ///   "FILE:LINE: problem"         (a text file, 1-based line)
 ///   "FILE: offset N: problem"    (a binary file, bytes from its start)
 ///   "FILE: problem"              (a whole file)
@@ -30,10 +36,11 @@ using MaybeProblem = std::optional<Problem>;
 class InputError : public std::runtime_error {
  public:
   /// A problem with no file: `problem` names the option or setting itself ("--theta: …").
-  explicit InputError(const std::string& problem) : std::runtime_error(problem), problem_(problem) {}
+  explicit InputError(const std::string& problem)
+      : std::runtime_error(one_line(problem)), problem_(one_line(problem)) {}
   /// A problem with the file as a whole: "FILE: problem".
   InputError(std::string file, std::string problem)
-      : std::runtime_error(file + ": " + problem), file_(std::move(file)), problem_(std::move(problem)) {}
+      : std::runtime_error(one_line(file + ": " + problem)), file_(std::move(file)), problem_(one_line(problem)) {}
   /// The problem a helper found, in `file`, its offset `base` bytes further: "FILE: offset N: problem".
   InputError(std::string file, std::uint64_t base, const Problem& p)
       : InputError(at_offset(std::move(file), base + p.offset.value_or(0), p.message)) {}
@@ -61,7 +68,11 @@ class InputError : public std::runtime_error {
  private:
   InputError(const std::string& what, std::string file, std::optional<std::uint64_t> line,
              std::optional<std::uint64_t> offset, std::string problem)
-      : std::runtime_error(what), file_(std::move(file)), line_(line), offset_(offset), problem_(std::move(problem)) {}
+      : std::runtime_error(one_line(what)),
+        file_(std::move(file)),
+        line_(line),
+        offset_(offset),
+        problem_(one_line(problem)) {}
 
   std::string file_;
   std::optional<std::uint64_t> line_;
