@@ -68,22 +68,32 @@ ParticipantExplanation ParticipantProbe::result(double dt) const noexcept {
   return r;
 }
 
+ParticipantRun::ParticipantRun(Session& session, const ParticipantParams& params, std::uint64_t seed, bool explain)
+    : session_(session),
+      dt_(session.model().params.dt),
+      participant_(params, seed, dt_, session.config().handle),
+      explain_(explain) {}
+
+const TickOutput& ParticipantRun::step() noexcept {
+  in_.pose = participant_.next(session_, dt_);
+  const TickOutput& o = session_.step(in_);
+  if (explain_) probe_.observe(o, participant_, in_.pose);
+  return o;
+}
+
+ParticipantRunResult ParticipantRun::result() const noexcept {
+  ParticipantRunResult r{session_.ticks(), session_.phase(), session_.metrics(), session_.state_hash(), {}};
+  if (explain_) r.explanation = probe_.result(dt_);
+  return r;
+}
+
 ParticipantRunResult run_participant(SessionConfig config, const ParticipantParams& params, std::uint64_t seed,
                                      bool explain) {
   config.input = InputKind::HandTarget;
   Session session(std::move(config));
-  const double dt = session.model().params.dt;
-  ScriptedParticipant participant(params, seed, dt, session.config().handle);
-  ParticipantProbe probe;
-  TickInput in;
-  while (!session.finished()) {
-    in.pose = participant.next(session, dt);
-    const TickOutput& o = session.step(in);
-    if (explain) probe.observe(o, participant, in.pose);
-  }
-  ParticipantRunResult r{session.ticks(), session.phase(), session.metrics(), session.state_hash(), {}};
-  if (explain) r.explanation = probe.result(dt);
-  return r;
+  ParticipantRun run(session, params, seed, explain);
+  while (!run.finished()) run.step();
+  return run.result();
 }
 
 }  // namespace sh

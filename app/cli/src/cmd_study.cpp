@@ -14,6 +14,7 @@
 #include "steadyhand/study/report.hpp"
 #include "steadyhand/study/stats.hpp"
 #include "steadyhand/study/study.hpp"
+#include "steadyhand/study/study_run.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -85,30 +86,16 @@ void print_progress(std::size_t done, std::size_t total, std::chrono::steady_clo
 
 std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation& population, const std::string& assets,
                               const fs::path& out_dir) {
-  std::vector<PathwaySpec> specs;
+  const std::vector<PathwaySpec> specs = study_pathways(s, assets);
   std::vector<std::string> names;
-  for (int w = 1; w <= s.pathways; ++w) {
-    specs.push_back(load_pathway_spec(builtin_pathway_path(w, assets)));
-    names.push_back(specs.back().name);
-  }
+  for (const PathwaySpec& p : specs) names.push_back(p.name);
   const auto run = [&](const StudyJob& j) {
-    SessionConfig cfg;
-    cfg.pathway = specs[static_cast<std::size_t>(j.pathway - 1)];
-    cfg.pathway.walk.speed_mm_s = s.deformation_speed_mm_s;
-    cfg.method = j.method;
-    if (s.theta) cfg.params.theta = *s.theta;
-    if (s.arm_stiffness_N_mm) cfg.handle.coupling_N_mm = *s.arm_stiffness_N_mm;
-    // The same wire walk for every method of a (participant, pathway): a paired design.
-    cfg.seed = Rng::derive(s.seed, 1000u * static_cast<std::uint64_t>(j.participant) + j.pathway);
-    cfg.rules.timeout_s = 120.0;
-    const ParticipantParams params = population.sample(s.seed, static_cast<std::uint64_t>(j.participant));
-    cfg.input = InputKind::HandTarget;
+    const StudyRunSetup setup = study_run_setup(s, population, j, specs);
+    const SessionConfig& cfg = setup.config;
     // The same loop as run_participant, with every tick recorded so that any run can be replayed
     // and rendered: runs/p<P>-w<W>-<METHOD>.shreplay beside runs.csv.
     Session session(cfg);
-    const double dt = session.model().params.dt;
-    ScriptedParticipant participant(params, participant_seed(s.seed, static_cast<std::uint64_t>(j.participant)), dt,
-                                    cfg.handle);
+    ParticipantRun participant(session, setup.params, setup.seed);
     const std::string rel = "runs/p" + std::to_string(j.participant + 1) + "-w" + std::to_string(j.pathway) + "-" +
                             std::string(method_name(j.method)) + ".shreplay";
     RecordingOptions ro;
@@ -129,26 +116,17 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
     ro.sync_chunks = false;
     ro.ring_capacity = 1u << 15;
     RecordingWriter writer(cfg, ro);
-    TickInput in;
-    while (!session.finished()) {
-      in.pose = participant.next(session, dt);
-      const TickRecord rec = make_tick_record(in, session.step(in));
+    while (!participant.finished()) {
+      const TickOutput& out = participant.step();
+      const TickRecord rec = make_tick_record(participant.input(), out);
       if (!writer.push_waiting(rec)) {
         writer.close();  // throws the writer's error (a full disk?) and what it kept
         throw InputError(ro.path + ": recording failed");
       }
     }
     writer.close(run_summary(session));
-    const Metrics& m = session.metrics();
-    StudyResult res;
-    res.completed = session.phase() == Phase::Completed;
-    res.mean_separation_mm = m.mean_separation_mm();
-    res.contact_percent = m.contact_percent();
-    res.mean_power_mW = m.mean_power_mW();
-    res.energy_absorbed_mJ = m.energy_absorbed_mJ;
-    res.completion_s = m.completion_s;
+    StudyResult res = study_result(session);
     res.replay = rel;
-    res.state_hash = session.state_hash();
     return res;
   };
   fs::create_directories(out_dir / "runs");
@@ -224,21 +202,11 @@ StudyOptions study_options(const StudyArgs& a) {
     s.shard_count = n;
   }
   if (!a.methods.empty()) {
-    s.methods.clear();
-    for (const std::string& name : a.methods) {
-      const std::optional<Method> m = parse_method(name);
-      if (!m)
-        throw InputError("--methods: unknown method '" + name + "' (expected one of " + std::string(method_list()) +
-                         ")");
-      if (std::find(s.methods.begin(), s.methods.end(), *m) != s.methods.end())
-        throw InputError("--methods: '" + name + "' given twice");
-      s.methods.push_back(*m);
+    try {
+      s.methods = parse_study_methods(a.methods);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--methods: ") + e.what());
     }
-    // The paper's order (DFC6C after its five), whatever order they were given in.
-    std::vector<Method> ordered;
-    for (Method m : kEveryMethod)
-      if (std::find(s.methods.begin(), s.methods.end(), m) != s.methods.end()) ordered.push_back(m);
-    s.methods = ordered;
   }
   return s;
 }

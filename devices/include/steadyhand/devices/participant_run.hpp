@@ -61,6 +61,32 @@ struct ParticipantRunResult {
   ParticipantExplanation explanation;  ///< filled when asked for
 };
 
+/// The closed loop of run_participant over a session the caller owns, one tick at a time (to
+/// record the ticks, keep their arrays or stop between them). The session must be driven by a
+/// hand target (InputKind::HandTarget) and must outlive the run. No allocation per tick.
+class ParticipantRun {
+ public:
+  /// A participant of `params` and `seed` on `session` (InputError for invalid parameters).
+  ParticipantRun(Session& session, const ParticipantParams& params, std::uint64_t seed, bool explain = false);
+
+  bool finished() const noexcept { return session_.finished(); }
+  /// One tick: the participant's next hand target, then the session's step with it.
+  const TickOutput& step() noexcept;
+  /// The input of the last tick (its pose is the hand target).
+  const TickInput& input() const noexcept { return in_; }
+  const ScriptedParticipant& participant() const noexcept { return participant_; }
+  /// The run so far (the explanation when asked for in the constructor).
+  ParticipantRunResult result() const noexcept;
+
+ private:
+  Session& session_;
+  double dt_;
+  ScriptedParticipant participant_;
+  ParticipantProbe probe_;
+  bool explain_;
+  TickInput in_;
+};
+
 /// Runs `config` (its input forced to InputKind::HandTarget) with a participant of `params` and
 /// `seed` until it completes or times out (config.rules.timeout_s); with `explain`, also measures
 /// the run's ParticipantExplanation. Throws InputError for an invalid configuration or parameters.
