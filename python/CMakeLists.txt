@@ -10,7 +10,8 @@ file(GLOB py_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(steadyhand_python MODULE NO_EXTRAS ${py_srcs})
 set_target_properties(steadyhand_python PROPERTIES OUTPUT_NAME _steadyhand
   LIBRARY_OUTPUT_DIRECTORY ${STEADYHAND_PYTHON_DIR}/steadyhand)
-target_link_libraries(steadyhand_python PRIVATE steadyhand::replays steadyhand_flags)
+# The module sits on top of the libraries: recordings, participants (devices) and the study runner.
+target_link_libraries(steadyhand_python PRIVATE steadyhand::replays steadyhand::devices steadyhand::study steadyhand_flags)
 
 # The pure-Python part, copied beside the extension whenever it changes.
 set(py_files __init__.py _steadyhand.pyi py.typed)

@@ -1,5 +1,6 @@
 #pragma once
 // The classes behind the Python module (python/steadyhand/__init__.py re-exports them).
+#include "steadyhand/devices/participant.hpp"
 #include "steadyhand/engine/session.hpp"
 
 #include <pybind11/numpy.h>
@@ -53,7 +54,25 @@ class Recording {
   double dt_ = 0.001;
 };
 
+/// A member of the simulated-participant population (steadyhand.Participant).
+struct Participant {
+  std::uint64_t index = 0;
+  std::uint64_t seed = 1;
+  std::optional<std::string> population;  ///< the population file, or the built-in population
+  ParticipantParams params;
+};
+
+/// The path `path` (str or os.PathLike) names, opened once through Python's os.open() so that a
+/// missing or unreadable file raises the OSError Python users expect (FileNotFoundError,
+/// PermissionError); non-blocking, so that a FIFO is not waited on.
+std::string readable_path(const pybind11::object& path);
+
+/// The population file `path` names (None: the built-in population). OSError, ValueError.
+ParticipantPopulation population_of(const pybind11::object& path);
+
 void bind_recording(pybind11::module_& m);
+void bind_participant(pybind11::module_& m);
+void bind_study(pybind11::module_& m);
 void bind_session(pybind11::module_& m);
 void bind_trace(pybind11::module_& m);
 

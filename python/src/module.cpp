@@ -28,6 +28,20 @@ void bind_errors(pybind11::module_& m) {
 
 }  // namespace
 
+std::string readable_path(const pybind11::object& path) {
+  const pybind11::module_ os = pybind11::module_::import("os");
+  const std::string name = os.attr("fspath")(path).cast<std::string>();
+  const pybind11::object fd =
+      os.attr("open")(name, os.attr("O_RDONLY").cast<int>() | os.attr("O_NONBLOCK").cast<int>());
+  os.attr("close")(fd);
+  return name;
+}
+
+ParticipantPopulation population_of(const pybind11::object& path) {
+  if (path.is_none()) return ParticipantPopulation{};
+  return load_participant_population(readable_path(path));
+}
+
 }  // namespace sh::python
 
 PYBIND11_MODULE(_steadyhand, m) {
@@ -36,4 +50,6 @@ PYBIND11_MODULE(_steadyhand, m) {
   sh::python::bind_recording(m);
   sh::python::bind_session(m);
   sh::python::bind_trace(m);
+  sh::python::bind_participant(m);
+  sh::python::bind_study(m);
 }

@@ -100,15 +100,10 @@ namespace sh::python {
 
 namespace {
 
-// Opens the file through Python's os.open() first, so that a missing or unreadable file raises
-// the OSError Python users expect (FileNotFoundError, PermissionError); non-blocking, so that a
-// FIFO is refused (RecordingError) instead of waited on. The reader then streams the file.
+// A missing or unreadable file raises OSError; a FIFO is refused (RecordingError) instead of waited
+// on. The reader then streams the file.
 std::unique_ptr<Recording> open_recording(const pybind11::object& path, bool allow_partial) {
-  const pybind11::module_ os = pybind11::module_::import("os");
-  const std::string name = os.attr("fspath")(path).cast<std::string>();
-  const pybind11::object fd =
-      os.attr("open")(name, os.attr("O_RDONLY").cast<int>() | os.attr("O_NONBLOCK").cast<int>());
-  os.attr("close")(fd);
+  const std::string name = readable_path(path);
   return std::make_unique<Recording>(name, allow_partial);
 }
 

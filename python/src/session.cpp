@@ -3,6 +3,7 @@
 #include "columns.hpp"
 
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/engine/session_options.hpp"
 #include "steadyhand/replays/header.hpp"
 
@@ -41,9 +42,29 @@ const Poses& checked_poses(const Poses& a, const char* what) {
   return a;
 }
 
+// The measures of `steadyhand participant --explain` by name (mm, N, N*mm, deg, s, Hz, mm/s).
+pybind11::dict explanation_dict(const ParticipantExplanation& e) {
+  pybind11::dict d;
+  d["traversal_s"] = e.traversal_s;
+  d["growth_from_tool_mm"] = e.growth_from_tool_mm;
+  d["growth_from_wire_mm"] = e.growth_from_wire_mm;
+  d["force_offset_cosine"] = e.force_offset_cosine;
+  d["force_ticks"] = e.force_ticks;
+  d["mean_force_N"] = e.mean_force_N;
+  d["mean_torque_Nmm"] = e.mean_torque_Nmm;
+  d["peak_torque_Nmm"] = e.peak_torque_Nmm;
+  d["mean_tilt_deg"] = e.mean_tilt_deg;
+  d["mean_hand_tool_mm"] = e.mean_hand_tool_mm;
+  d["submovement_rate_hz"] = e.submovement_rate_hz;
+  d["mean_give_way_mm_s"] = e.mean_give_way_mm_s;
+  d["mean_submove_mm_s"] = e.mean_submove_mm_s;
+  d["target_jumps_over_5deg"] = e.target_jumps_over_5deg;
+  return d;
+}
+
 class PySession {
  public:
-  explicit PySession(SessionConfig c) : s_(std::move(c)) {}
+  explicit PySession(SessionConfig c) : s_(std::make_unique<Session>(std::move(c))) {}
 
   pybind11::dict step(const Poses& a, std::uint32_t buttons) {
     if (a.ndim() != 1 || a.shape(0) != 7)
@@ -51,8 +72,8 @@ class PySession {
     TickInput in;
     in.pose = pose_at(a.data());
     in.buttons = buttons;
-    const TickOutput& out = s_.step(in);
-    return tick_dict(s_, in, out);
+    const TickOutput& out = s_->step(in);
+    return tick_dict(*s_, in, out);
   }
 
   pybind11::dict run(const Poses& poses, const std::optional<pybind11::array_t<std::uint32_t>>& buttons) {
@@ -62,7 +83,7 @@ class PySession {
       throw pybind11::value_error("buttons: expected shape (N,) matching the inputs");
     const double* v = a.data();
     const std::uint32_t* b = buttons ? buttons->data() : nullptr;
-    TickColumns cols(s_.config().params.dt, s_.config().input == InputKind::HandTarget, n);
+    TickColumns cols(s_->config().params.dt, s_->config().input == InputKind::HandTarget, n);
     {
       pybind11::gil_scoped_release release;
       // Check for Ctrl-C every 4096 ticks (4 s of simulated time), with the GIL only then.
@@ -71,16 +92,47 @@ class PySession {
         TickInput in;
         in.pose = pose_at(v + 7 * k);
         if (b) in.buttons = b[k];
-        cols.append(s_, in, s_.step(in));
+        cols.append(*s_, in, s_->step(in));
       }
     }
     return cols.to_dict();
   }
 
-  const Session& session() const noexcept { return s_; }
+  pybind11::dict run_participant(const Participant& p, bool explain) {
+    if (s_->ticks() != 0)
+      throw pybind11::value_error("run_participant: the session has stepped " + std::to_string(s_->ticks()) +
+                                  " ticks; a participant starts a fresh session");
+    // As run_participant in C++: the participant drives the simulated handle.
+    if (s_->config().input != InputKind::HandTarget) {
+      SessionConfig c = s_->config();
+      c.input = InputKind::HandTarget;
+      s_ = std::make_unique<Session>(std::move(c));
+    }
+    ParticipantRun run(*s_, p.params, participant_seed(p.seed, p.index), explain);
+    TickColumns cols(s_->config().params.dt, true, 0);
+    {
+      pybind11::gil_scoped_release release;
+      // Check for Ctrl-C every 4096 ticks, as run() does.
+      for (std::size_t k = 0; !run.finished(); ++k) {
+        if ((k & 4095U) == 4095U) check_signals();
+        const TickOutput& out = run.step();
+        cols.append(*s_, run.input(), out);
+      }
+    }
+    pybind11::dict d = cols.to_dict();
+    const ParticipantRunResult r = run.result();
+    d["ticks"] = r.ticks;
+    d["final_state_hash"] = r.final_state_hash;
+    d["final_phase"] = phase_name(r.phase);
+    d["metrics"] = metrics_dict(r.metrics);
+    if (explain) d["explanation"] = explanation_dict(r.explanation);
+    return d;
+  }
+
+  const Session& session() const noexcept { return *s_; }
 
  private:
-  Session s_;
+  std::unique_ptr<Session> s_;
 };
 
 std::unique_ptr<PySession> make_session(const std::optional<pybind11::dict>& config, const std::string& pathway,
@@ -121,6 +173,15 @@ void bind_session(pybind11::module_& m) {
            "Steps one tick per row of `inputs` (shape (N, 7): x, y, z in mm, qw, qx, qy, qz) in one C++ loop "
            "with the GIL released (Ctrl-C raises KeyboardInterrupt). `buttons`: optional (N,) uint32. Returns "
            "the per-tick arrays of Recording.replay(). ValueError for a wrongly shaped array.")
+      .def("run_participant", &PySession::run_participant, "participant"_a, "explain"_a = false,
+           "Runs the closed loop in C++ (the GIL released; Ctrl-C raises KeyboardInterrupt): `participant` "
+           "(a Participant) steers the simulated handle of this fresh session (its input becomes 'hand-target') "
+           "until it completes or times out. Returns the per-tick arrays of run() (with the hand target hx..hqz) "
+           "and the scalars ticks, final_state_hash, final_phase and metrics; with explain=True also "
+           "`explanation`, the measures of `steadyhand participant --explain` (mm, N, N*mm, deg, s, Hz, mm/s). "
+           "Session(pathway=P, method=M, seed=S).run_participant(Participant(I, seed=S)) is `steadyhand "
+           "participant --pathway P --method M --participant I --seed S`. ValueError when the session has "
+           "already stepped.")
       .def_property_readonly(
           "state_hash", [](const PySession& s) { return s.session().state_hash(); },
           "Digest of the full simulation state after the last tick (the hash `steadyhand replay` prints).")

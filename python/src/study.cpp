@@ -1,0 +1,166 @@
+// steadyhand.study(): the simulated study of `steadyhand study`, its runs as arrays, no files.
+#include "bindings.hpp"
+
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/number_format.hpp"
+#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/engine/assets.hpp"
+#include "steadyhand/study/report.hpp"
+#include "steadyhand/study/study_run.hpp"
+
+#include <atomic>
+#include <cmath>
+
+namespace sh::python {
+
+namespace {
+
+// Thrown by a run that saw the stop flag; the runner stops the others and rethrows it.
+struct Cancelled {};
+
+// The study's options from study()'s arguments, checked as `steadyhand study` checks its own.
+StudyOptions study_options(int participants, int pathways, const std::optional<std::vector<std::string>>& methods,
+                           std::uint64_t seed, double speed, std::optional<double> theta, int jobs) {
+  if (participants < 1 || participants > 1000)
+    throw pybind11::value_error("participants: expected 1..1000, got " + std::to_string(participants));
+  if (pathways < 1 || pathways > kBuiltinPathwayCount)
+    throw pybind11::value_error("pathways: expected 1.." + std::to_string(kBuiltinPathwayCount) + ", got " +
+                                std::to_string(pathways));
+  if (!(speed >= 0.0 && speed <= 500.0))
+    throw pybind11::value_error("deformation_speed: expected 0..500 mm/s, got " + format_double(speed));
+  if (jobs < 0 || jobs > 256) throw pybind11::value_error("jobs: expected 0..256, got " + std::to_string(jobs));
+  StudyOptions o;
+  o.participants = participants, o.pathways = pathways, o.seed = seed, o.deformation_speed_mm_s = speed;
+  o.jobs = jobs;
+  if (theta) {
+    DfcParams p;
+    p.theta = *theta;
+    if (MaybeProblem e = validation_error(p)) throw pybind11::value_error("theta: " + e->message);
+    o.theta = theta;
+  }
+  if (methods) {
+    try {
+      o.methods = parse_study_methods(*methods);
+    } catch (const InputError& e) {
+      throw pybind11::value_error(std::string("methods: ") + e.what());
+    }
+    if (o.methods.empty()) throw pybind11::value_error("methods: expected at least one method");
+  }
+  return o;
+}
+
+// One run without a recording: the loop of run_participant, stopping when `stop` is set.
+StudyResult run_job(const StudyRunSetup& setup, const std::atomic<bool>& stop) {
+  Session session(setup.config);
+  ParticipantRun run(session, setup.params, setup.seed);
+  for (std::size_t k = 0; !run.finished(); ++k) {
+    if ((k & 4095U) == 0 && stop.load(std::memory_order_relaxed)) throw Cancelled{};
+    run.step();
+  }
+  return study_result(session);
+}
+
+template <class T, class F>
+pybind11::array_t<T> column(const std::vector<ReportRun>& runs, F get) {
+  pybind11::array_t<T> a(static_cast<pybind11::ssize_t>(runs.size()));
+  T* out = a.mutable_data();
+  for (const ReportRun& r : runs) *out++ = static_cast<T>(get(r));
+  return a;
+}
+
+template <class F>
+pybind11::object text_column(const std::vector<ReportRun>& runs, F get) {
+  pybind11::list l;
+  for (const ReportRun& r : runs) l.append(std::string(get(r)));
+  return pybind11::module_::import("numpy").attr("array")(l, pybind11::arg("dtype") = "str");
+}
+
+// The runs by runs.csv's column names, in its order: text as str arrays, flags as bool, the run
+// index as int64, the state hash as uint64, the study seed as float64 (NaN when absent).
+pybind11::dict runs_dict(const std::vector<ReportRun>& runs) {
+  pybind11::dict d;
+  d["source"] = text_column(runs, [](const ReportRun& r) { return r.source; });
+  d["participant"] = text_column(runs, [](const ReportRun& r) { return r.participant; });
+  d["protocol"] = text_column(runs, [](const ReportRun& r) { return r.protocol; });
+  d["block"] = text_column(runs, [](const ReportRun& r) { return r.block; });
+  d["run"] = column<std::int64_t>(runs, [](const ReportRun& r) { return r.run_index; });
+  d["pathway"] = text_column(runs, [](const ReportRun& r) { return r.pathway; });
+  d["method"] = text_column(runs, [](const ReportRun& r) { return method_name(r.method); });
+  d["blind"] = column<bool>(runs, [](const ReportRun& r) { return r.blind; });
+  d["status"] = text_column(runs, [](const ReportRun& r) { return r.status; });
+  d["reason"] = text_column(runs, [](const ReportRun& r) { return r.reason; });
+  d["speed_mm_s"] = column<double>(runs, [](const ReportRun& r) { return r.deformation_speed_mm_s; });
+  d["theta"] = column<double>(runs, [](const ReportRun& r) { return r.theta; });
+  d["study_seed"] = column<double>(runs, [](const ReportRun& r) { return r.study_seed.value_or(std::nan("")); });
+  d["completed"] = column<bool>(runs, [](const ReportRun& r) { return r.result.completed; });
+  d["mean_separation_mm"] = column<double>(runs, [](const ReportRun& r) { return r.result.mean_separation_mm; });
+  d["contact_percent"] = column<double>(runs, [](const ReportRun& r) { return r.result.contact_percent; });
+  d["mean_power_mW"] = column<double>(runs, [](const ReportRun& r) { return r.result.mean_power_mW; });
+  d["energy_absorbed_mJ"] = column<double>(runs, [](const ReportRun& r) { return r.result.energy_absorbed_mJ; });
+  d["completion_s"] = column<double>(runs, [](const ReportRun& r) { return r.result.completion_s; });
+  d["state_hash"] = column<std::uint64_t>(runs, [](const ReportRun& r) { return r.result.state_hash; });
+  d["recording"] = text_column(runs, [](const ReportRun& r) { return r.result.replay; });
+  return d;
+}
+
+// Runs the study over its worker threads with the GIL released. The runner calls `progress` from
+// this thread about every 200 ms: there the GIL is taken to check for Ctrl-C, and a pending signal
+// sets the flag every run checks. The signal's exception is kept and raised once the workers stop.
+std::vector<StudyRow> run_cancellable(const StudyOptions& o, const ParticipantPopulation& population,
+                                      const std::vector<PathwaySpec>& specs) {
+  std::atomic<bool> stop{false};
+  PyObject *type = nullptr, *value = nullptr, *trace = nullptr;
+  const auto progress = [&](std::size_t, std::size_t) {
+    if (stop.load()) return;
+    pybind11::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return;
+    PyErr_Fetch(&type, &value, &trace);
+    stop.store(true);
+  };
+  const auto run = [&](const StudyJob& j) { return run_job(study_run_setup(o, population, j, specs), stop); };
+  std::vector<StudyRow> rows;
+  try {
+    pybind11::gil_scoped_release release;
+    rows = run_study(o, run, progress);
+  } catch (const Cancelled&) {
+  }
+  if (stop.load()) {
+    PyErr_Restore(type, value, trace);
+    throw pybind11::error_already_set();
+  }
+  return rows;
+}
+
+pybind11::dict study(int participants, int pathways, const std::optional<std::vector<std::string>>& methods,
+                     std::uint64_t seed, double deformation_speed, std::optional<double> theta,
+                     const pybind11::object& population, int jobs) {
+  const StudyOptions o = study_options(participants, pathways, methods, seed, deformation_speed, theta, jobs);
+  const ParticipantPopulation pop = population_of(population);
+  const std::vector<PathwaySpec> specs = study_pathways(o, assets_dir());
+  std::vector<std::string> names;
+  for (const PathwaySpec& p : specs) names.push_back(p.name);
+  return runs_dict(report_runs_of_study(o, run_cancellable(o, pop, specs), names));
+}
+
+}  // namespace
+
+void bind_study(pybind11::module_& m) {
+  namespace a = pybind11;
+  using namespace pybind11::literals;
+  m.def("study", &study, "participants"_a = 7, "pathways"_a = 6, "methods"_a = a::none(), "seed"_a = 1,
+        "deformation_speed"_a = 20.0, "theta"_a = a::none(), "population"_a = a::none(), "jobs"_a = 0,
+        "The paper's experiment with simulated participants, as `steadyhand study` runs it (the same runs, "
+        "metrics and state hashes; no recordings, no files): `participants` (1..1000) x built-in pathways "
+        "1..`pathways` (1..6) x `methods` (names, e.g. ['UC', 'DFC6']; None = UC, DFC3T, DFC3R, FC6, DFC6), "
+        "in each participant's randomised order, over `jobs` threads (0 = all cores) with the GIL released "
+        "(Ctrl-C raises KeyboardInterrupt). `deformation_speed`: the wire walk's control-point speed, mm/s "
+        "(0..500); `theta`: the apex angle, rad in [0, pi/2] (None = 0.4); `population`: a population file "
+        "(None = the built-in one). Returns the runs in runs.csv's order as arrays keyed by its columns: "
+        "source, participant, protocol, block, run (int64), pathway, method, blind (bool), status, reason, "
+        "speed_mm_s (mm/s), theta (rad), study_seed, completed (bool), mean_separation_mm (mm), "
+        "contact_percent (%), mean_power_mW (mW), energy_absorbed_mJ (mJ), completion_s (s, -1 if not "
+        "completed), state_hash (uint64), recording (''). ValueError for a bad value, OSError for an "
+        "unreadable population file.");
+}
+
+}  // namespace sh::python
