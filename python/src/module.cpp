@@ -48,8 +48,9 @@ PYBIND11_MODULE(_steadyhand, m) {
   m.doc() = "steadyhand: read, re-simulate and step steadyhand sessions from Python (numpy arrays).";
   sh::python::bind_errors(m);
   sh::python::bind_recording(m);
+  // Before the session, whose run_participant takes a Participant (so that its signature names it).
+  sh::python::bind_participant(m);
   sh::python::bind_session(m);
   sh::python::bind_trace(m);
-  sh::python::bind_participant(m);
   sh::python::bind_study(m);
 }

@@ -3,19 +3,20 @@
 The compiled part (steadyhand._steadyhand, pybind11) runs the same C++ as the ``steadyhand``
 command: ``Recording.replay()`` gives the columns of ``steadyhand export --csv`` bit for bit,
 ``Session`` steps the same ``Session::step`` as the haptic thread, ``dfc_trace`` is
-``steadyhand trace``. Units: mm, rad, s, N, N*mm, mW, mJ.
+``steadyhand trace``, ``Session.run_participant(Participant(i, seed))`` is ``steadyhand participant``
+and ``study()`` is ``steadyhand study`` (its runs.csv as arrays). Units: mm, rad, s, N, N*mm, mW, mJ.
 """
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any, Optional, Sequence
 
 import numpy
 
 from . import _steadyhand
-from ._steadyhand import RecordingError, Session, dfc_trace
+from ._steadyhand import Participant, RecordingError, Session, dfc_trace
 
-__all__ = ["PHASES", "Recording", "RecordingError", "Session", "dfc_trace"]
+__all__ = ["PHASES", "Participant", "Recording", "RecordingError", "Session", "dfc_trace", "study"]
 
 #: The names of the phase codes in Recording.replay()["phase"] and Session.run()["phase"].
 PHASES = ("waiting", "running", "completed", "timed-out")
@@ -29,9 +30,27 @@ class Recording(_steadyhand.Recording):
 
         Raises ImportError when pandas is not installed.
         """
-        import pandas
+        import pandas  # type: ignore
 
         r = self.replay(method)
         n = r["ticks"]
         cols = {k: v for k, v in r.items() if isinstance(v, numpy.ndarray) and v.ndim == 1 and len(v) == n}
         return pandas.DataFrame(cols)
+
+
+def study(participants: int = 7, pathways: int = 6, methods: Optional[Sequence[str]] = None, seed: int = 1,
+          deformation_speed: float = 20.0, theta: Optional[float] = None, population: Any = None, jobs: int = 0,
+          as_frame: bool = False) -> Any:
+    """The simulated study of ``steadyhand study`` (the same runs, metrics and state hashes; no files).
+
+    Returns the runs as a dict of numpy arrays keyed by runs.csv's columns (see
+    _steadyhand.study for the arguments, units and columns), or with ``as_frame=True`` a pandas
+    DataFrame of them (ImportError when pandas is not installed). Ctrl-C raises KeyboardInterrupt.
+    """
+    runs = _steadyhand.study(participants, pathways, None if methods is None else list(methods), seed,
+                             deformation_speed, theta, population, jobs)
+    if not as_frame:
+        return runs
+    import pandas  # type: ignore
+
+    return pandas.DataFrame(runs)
