@@ -15,7 +15,8 @@ namespace sh::python {
 
 namespace {
 
-// Thrown by a run that saw the stop flag; the runner stops the others and rethrows it.
+// Thrown by a run that saw the stop flag; the runner's failure path (it stops handing out jobs and
+// rethrows the first exception once its workers are joined) is the cancellation: no hook needed.
 struct Cancelled {};
 
 // The study's options from study()'s arguments, checked as `steadyhand study` checks its own.
@@ -122,7 +123,9 @@ std::vector<StudyRow> run_cancellable(const StudyOptions& o, const ParticipantPo
   try {
     pybind11::gil_scoped_release release;
     rows = run_study(o, run, progress);
-  } catch (const Cancelled&) {
+  } catch (...) {
+    // A run that saw the flag threw Cancelled; after Ctrl-C any failure gives way to the signal.
+    if (!stop.load()) throw;
   }
   if (stop.load()) {
     PyErr_Restore(type, value, trace);
