@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""Tables of docs/predictions.md from the runs.csv files of `steadyhand study` sweeps.
+
+  scripts/predictions.py speeds SWEEP_DIR                # a `study --speeds` folder: speed-*/runs.csv
+  scripts/predictions.py theta DIR ...    # `study --deformation-speed V --theta-sweep` folders (any speeds)
+
+The unit of analysis is the participant: each participant's mean over the pathways, as the paper
+averages. Intervals are 95 % t-intervals of the mean over participants; a difference between two
+methods is paired by participant. Only valid runs count.
+"""
+import csv
+import math
+import statistics
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+# Two-sided 95 % Student t quantiles by degrees of freedom (1..30); beyond 30 the normal's 1.96 is
+# within 2 %.
+T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+       2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+       2.052, 2.048, 2.045, 2.042]
+
+
+def t95(df):
+    return T95[df - 1] if 1 <= df <= len(T95) else 1.96
+
+
+def interval(values):
+    """(mean, half-width of the 95 % interval) of the values."""
+    n = len(values)
+    m = statistics.fmean(values)
+    if n < 2:
+        return m, float("nan")
+    return m, t95(n - 1) * statistics.stdev(values) / math.sqrt(n)
+
+
+def read_runs(path):
+    """{(participant, key): [rows]} of the valid runs in runs.csv; key is the method or theta."""
+    with open(path, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["status"] == "valid"]
+    if not rows:
+        sys.exit(f"{path}: no valid runs")
+    return rows
+
+
+def participant_means(rows, key, metric):
+    """{key value: {participant: mean of metric over its runs}}."""
+    acc = defaultdict(lambda: defaultdict(list))
+    for r in rows:
+        acc[r[key]][r["participant"]].append(float(r[metric]))
+    return {k: {p: statistics.fmean(v) for p, v in ps.items()} for k, ps in acc.items()}
+
+
+def paired(a, b):
+    """Mean and interval of a − b over the participants both have."""
+    common = sorted(set(a) & set(b))
+    return interval([a[p] - b[p] for p in common])
+
+
+def fmt(m, h, digits=2):
+    return f"{m:.{digits}f} ± {h:.{digits}f}"
+
+
+def speeds(sweep):
+    dirs = sorted(Path(sweep).glob("speed-*"), key=lambda d: float(d.name.split("-", 1)[1]))
+    if not dirs:
+        sys.exit(f"{sweep}: no speed-* folders (the output of `study --speeds`)")
+    order = ["UC", "DFC3T", "DFC3R", "FC6", "DFC6", "DFC6C"]
+    for metric, unit, digits in (("mean_separation_mm", "mm", 2), ("contact_percent", "%", 1)):
+        print(f"\n### {metric} ({unit}), mean ± 95 % interval over participants\n")
+        rows_by_speed = {d: read_runs(d / "runs.csv") for d in dirs}
+        methods = [m for m in order if any(r["method"] == m for rs in rows_by_speed.values() for r in rs)]
+        n = len({r["participant"] for r in next(iter(rows_by_speed.values()))})
+        print("| speed (mm/s) | " + " | ".join(methods) + " |")
+        print("|---" * (len(methods) + 1) + "|")
+        means = {}
+        for d, rows in rows_by_speed.items():
+            pm = participant_means(rows, "method", metric)
+            means[d] = pm
+            cells = [fmt(*interval(list(pm[m].values())), digits) for m in methods]
+            print(f"| {d.name.split('-', 1)[1]} | " + " | ".join(cells) + " |")
+        print(f"\n{n} participants. Paired differences (mean ± 95 % interval):\n")
+        pairs = [("DFC6", "FC6"), ("DFC3T", "FC6"), ("DFC6C", "FC6"), ("DFC6C", "DFC6"), ("FC6", "UC")]
+        pairs = [p for p in pairs if p[0] in methods and p[1] in methods]
+        print("| speed (mm/s) | " + " | ".join(f"{a} − {b}" for a, b in pairs) + " |")
+        print("|---" * (len(pairs) + 1) + "|")
+        for d, pm in means.items():
+            cells = [fmt(*paired(pm[a], pm[b]), digits) for a, b in pairs]
+            print(f"| {d.name.split('-', 1)[1]} | " + " | ".join(cells) + " |")
+    completion(dirs, methods)
+
+
+def completion(sweep_dirs, methods):
+    print("\n### Runs completed before the time-out (%)\n")
+    print("| speed (mm/s) | " + " | ".join(methods) + " |")
+    print("|---" * (len(methods) + 1) + "|")
+    for d in sweep_dirs:
+        rows = read_runs(d / "runs.csv")
+        cells = []
+        for m in methods:
+            done = [int(r["completed"]) for r in rows if r["method"] == m]
+            cells.append(f"{100.0 * sum(done) / len(done):.0f}" if done else "")
+        print(f"| {d.name.split('-', 1)[1]} | " + " | ".join(cells) + " |")
+
+
+def theta(dirs):
+    print("\n### DFC6 separation (mm) by apex angle θ, mean ± 95 % interval over participants\n")
+    table = {}
+    thetas = set()
+    for d in dirs:
+        d = Path(d)
+        subs = sorted(d.glob("theta-*"), key=lambda s: float(s.name.split("-", 1)[1]))
+        if not subs:
+            sys.exit(f"{d}: no theta-* folders (the output of `study --theta-sweep`)")
+        rows = [r for s in subs for r in read_runs(s / "runs.csv")]
+        speed = rows[0]["speed_mm_s"]
+        pm = participant_means(rows, "theta", "mean_separation_mm")
+        # Several folders of one speed (sweeps run apart) make one row.
+        table.setdefault(speed, {}).update(pm)
+        thetas |= set(pm)
+    thetas = sorted(thetas, key=float)
+    print("| speed (mm/s) | " + " | ".join(f"θ = {t}" for t in thetas) + " | best θ | best − next |")
+    print("|---" * (len(thetas) + 3) + "|")
+    for speed, pm in table.items():
+        cells = [fmt(*interval(list(pm[t].values()))) if t in pm else "" for t in thetas]
+        ranked = sorted(pm, key=lambda t: -statistics.fmean(pm[t].values()))
+        best, nxt = ranked[0], ranked[1]
+        print(f"| {speed} | " + " | ".join(cells) + f" | {best} | {fmt(*paired(pm[best], pm[nxt]))} (vs {nxt}) |")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 3 or sys.argv[1] not in ("speeds", "theta"):
+        sys.exit(__doc__)
+    speeds(sys.argv[2]) if sys.argv[1] == "speeds" else theta(sys.argv[2:])
