@@ -132,6 +132,7 @@ void validate(const CollisionSettings& s) {
   need(std::isfinite(s.ring_tube_radius) && s.ring_tube_radius > 0.0, "ring_tube_radius must be > 0");
   need(std::isfinite(s.wire_radius) && s.wire_radius > 0.0, "wire_radius must be > 0");
   need(std::isfinite(s.max_separation) && s.max_separation > 0.0, "max_separation must be > 0");
+  static_assert(kMaxChordCount == 64, "the message below names the chord limit");
   need(s.chord_count >= 3 && s.chord_count <= kMaxChordCount, "chord_count must be in [3, 64]");
   need(s.max_segments >= 1, "max_segments must be >= 1");
 }
