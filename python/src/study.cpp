@@ -22,14 +22,17 @@ struct Cancelled {};
 // The study's options from study()'s arguments, checked as `steadyhand study` checks its own.
 StudyOptions study_options(int participants, int pathways, const std::optional<std::vector<std::string>>& methods,
                            std::uint64_t seed, double speed, std::optional<double> theta, int jobs) {
-  if (participants < 1 || participants > 1000)
-    throw pybind11::value_error("participants: expected 1..1000, got " + std::to_string(participants));
+  if (participants < 1 || participants > kMaxStudyParticipants)
+    throw pybind11::value_error("participants: expected 1.." + std::to_string(kMaxStudyParticipants) + ", got " +
+                                std::to_string(participants));
   if (pathways < 1 || pathways > kBuiltinPathwayCount)
     throw pybind11::value_error("pathways: expected 1.." + std::to_string(kBuiltinPathwayCount) + ", got " +
                                 std::to_string(pathways));
-  if (!(speed >= 0.0 && speed <= 500.0))
-    throw pybind11::value_error("deformation_speed: expected 0..500 mm/s, got " + format_double(speed));
-  if (jobs < 0 || jobs > 256) throw pybind11::value_error("jobs: expected 0..256, got " + std::to_string(jobs));
+  if (!(speed >= 0.0 && speed <= kMaxDeformationSpeedMmS))
+    throw pybind11::value_error("deformation_speed: expected 0.." + format_double(kMaxDeformationSpeedMmS) +
+                                " mm/s, got " + format_double(speed));
+  if (jobs < 0 || jobs > kMaxStudyJobs)
+    throw pybind11::value_error("jobs: expected 0.." + std::to_string(kMaxStudyJobs) + ", got " + std::to_string(jobs));
   StudyOptions o;
   o.participants = participants, o.pathways = pathways, o.seed = seed, o.deformation_speed_mm_s = speed;
   o.jobs = jobs;

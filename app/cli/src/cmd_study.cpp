@@ -256,20 +256,20 @@ void merge_shard_runs(const std::string& dir, const std::string& out, std::vecto
 void StudyArgs::add_options(CLI::App& c) {
   c.add_option("--participants", study.participants, "Simulated participants")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
+      ->check(CLI::Range(1, kMaxStudyParticipants));
   c.add_option("--pathways", study.pathways, "Built-in pathways 1..N")
       ->capture_default_str()
       ->check(CLI::Range(1, kBuiltinPathwayCount));
   c.add_option("--seed", study.seed, "Study seed")->capture_default_str()->check(seed_range());
   c.add_option("--deformation-speed", study.deformation_speed_mm_s, "Control-point speed of the wire's walk, mm/s")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 500.0));
+      ->check(CLI::Range(0.0, kMaxDeformationSpeedMmS));
   c.add_option("--theta", theta, "Apex angle for DFC3T, DFC3R and DFC6, rad in [0, pi/2] (default 0.4)");
   c.add_option("--arm-stiffness", arm_stiffness,
                "The simulated arm's stiffness: the handle's hand-tool coupling, N/mm (default 0.4)");
   c.add_option("--speeds", speeds, "Sweep: one study per deformation speed (mm/s), e.g. --speeds 10,20,40")
       ->delimiter(',')
-      ->check(real_range(0.0, 500.0, false, false, "mm/s"));
+      ->check(real_range(0.0, kMaxDeformationSpeedMmS, false, false, "mm/s"));
   c.add_option("--theta-sweep", theta_sweep,
                "Sweep: one DFC6 study per apex angle (rad), e.g. --theta-sweep 0,0.2,0.4,0.8")
       ->delimiter(',')
@@ -277,7 +277,7 @@ void StudyArgs::add_options(CLI::App& c) {
   c.add_option("--methods", methods, "Methods to run, e.g. --methods UC (default: UC,DFC3T,DFC3R,FC6,DFC6)")
       ->delimiter(',');
   add_population_option(c, population);
-  c.add_option("--jobs,-j", study.jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, 256));
+  c.add_option("--jobs,-j", study.jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, kMaxStudyJobs));
   c.add_option("--shard", shard, "Run share I of N (I/N, 0-based) for a sweep over several machines");
   c.add_option("--assets", assets, "Assets folder");
   c.add_option("--out", out, "Output folder")->required();

@@ -11,6 +11,11 @@
 
 namespace sh {
 
+/// The ranges of StudyOptions that `steadyhand study` and the Python module's study() accept.
+inline constexpr int kMaxStudyParticipants = 1000;
+inline constexpr double kMaxDeformationSpeedMmS = 500.0;  ///< mm/s
+inline constexpr int kMaxStudyJobs = 256;
+
 struct StudyOptions {
   int participants = 7;
   int pathways = 6;
