@@ -56,12 +56,14 @@ enum class Search { Exhaustive, Index };
 void BM_ClosestPoint(benchmark::State& st, Search search, Queries queries) {
   const sh::Pathway p = make_pathway();
   const auto q = queries == Queries::Random ? random_queries(p, 4096) : tracking_queries(p, 4096);
+  sh::ClosestPointIndex index(static_cast<int>(p.centreline_points().size()));
+  index.rebuild(p.centreline_points());
   std::size_t i = 0;
   int hint = -1;
   for (auto _ : st) {
     const sh::ClosestPoint cp = search == Search::Exhaustive
                                     ? sh::closest_point_exhaustive(p.centreline_points(), q[i])
-                                    : p.closest_point(q[i], queries == Queries::Tracking ? hint : -1);
+                                    : index.query(q[i], queries == Queries::Tracking ? hint : -1);
     benchmark::DoNotOptimize(cp);
     hint = cp.segment;
     i = (i + 1) & 4095;
@@ -72,15 +74,29 @@ BENCHMARK_CAPTURE(BM_ClosestPoint, IndexCold, Search::Index, Queries::Random);
 BENCHMARK_CAPTURE(BM_ClosestPoint, IndexTracking, Search::Index, Queries::Tracking);
 BENCHMARK_CAPTURE(BM_ClosestPoint, ExhaustiveTracking, Search::Exhaustive, Queries::Tracking);
 
-// The per-tick cost of the pathway itself: walk, spline resampling, arc lengths, tree rebuild.
+// The per-tick cost of the pathway itself with the whole centreline: walk, every sample, arc lengths.
 void BM_PathwayStep1000(benchmark::State& st) {
   sh::Pathway p = make_pathway();
   for (auto _ : st) {
     p.step(1e-3);
-    benchmark::DoNotOptimize(p.centreline_points().data());
+    benchmark::DoNotOptimize(p.arc_lengths().data());
   }
 }
 BENCHMARK(BM_PathwayStep1000);
+
+// What a session tick asks of the pathway: the walk and the closest point to a tool tracing the
+// wire, sampling only the pieces near it (Pathway::nearest).
+void BM_PathwayStepNearest1000(benchmark::State& st) {
+  sh::Pathway p = make_pathway();
+  const auto q = tracking_queries(p, 4096);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    p.step(1e-3);
+    benchmark::DoNotOptimize(p.nearest(q[i]));
+    i = (i + 1) & 4095;
+  }
+}
+BENCHMARK(BM_PathwayStepNearest1000);
 
 }  // namespace
 

@@ -197,7 +197,10 @@ Pose ScriptedParticipant::next(const Session& s, double dt) noexcept {
   }
   // The session's last tick already found the closest point to its tool on this very centreline
   // (the wire walks at the start of a tick, so it has not moved since).
-  return step(pw.arc_lengths(), s.last().tool, s.last().closest, dt);
+  // Its arc length is left to whoever needs it: this participant does (the whole wire's sum).
+  ClosestPoint cp = s.last().closest;
+  cp.arc_length = pw.arc_length_at(cp);
+  return step(pw.arc_lengths(), s.last().tool, cp, dt);
 }
 
 ScriptedParticipant::Felt ScriptedParticipant::pull_of(const Pose& tool) const noexcept {

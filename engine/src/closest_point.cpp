@@ -1,5 +1,7 @@
 #include "steadyhand/engine/closest_point.hpp"
 
+#include "segment_math.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,31 +10,7 @@
 namespace sh {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct SegHit {
-  double t;
-  double d2;
-};
-
-// The one ranking function both searches use, in explicit scalar arithmetic so that its bits do
-// not depend on how Eigen or the compiler vectorise it in a given context.
-inline SegHit seg_closest(const Vec3& a, const Vec3& b, const Vec3& x) noexcept {
-  const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
-  const double wx = x.x() - a.x(), wy = x.y() - a.y(), wz = x.z() - a.z();
-  const double dd = dx * dx + dy * dy + dz * dz;
-  double t = 0.0;
-  if (dd > 0.0) {
-    t = (wx * dx + wy * dy + wz * dz) / dd;
-    if (!(t > 0.0)) t = 0.0;
-    if (t > 1.0) t = 1.0;
-  }
-  const double ex = x.x() - (a.x() + t * dx);
-  const double ey = x.y() - (a.y() + t * dy);
-  const double ez = x.z() - (a.z() + t * dz);
-  return {t, ex * ex + ey * ey + ez * ez};
-}
+using namespace detail;
 
 // seg_closest's d² for the kLeafSegments segments of one leaf, from their precomputed start,
 // direction and squared length stored component by component. The same operations in the same
@@ -55,41 +33,6 @@ inline void leaf_d2(const double* g, const Vec3& x, double* out) noexcept {
     out[k] = ex * ex + ey * ey + ez * ez;
   }
 }
-
-inline double seg_length(const Vec3& a, const Vec3& b) noexcept {
-  const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
-}
-
-// The full answer for the chosen segment; arc0 is the arc length at its start point.
-ClosestPoint finish(const Vec3& a, const Vec3& b, int seg, double arc0, const Vec3& x) noexcept {
-  const SegHit h = seg_closest(a, b, x);
-  const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
-  const double len = seg_length(a, b);
-  ClosestPoint cp;
-  cp.segment = seg;
-  cp.t = h.t;
-  cp.point = Vec3(a.x() + h.t * dx, a.y() + h.t * dy, a.z() + h.t * dz);
-  cp.tangent = len > 0.0 ? Vec3(dx / len, dy / len, dz / len) : Vec3::UnitZ();
-  cp.distance = std::sqrt(h.d2);
-  cp.arc_length = arc0 + h.t * len;
-  return cp;
-}
-
-// Lower bound of the squared distance from x to anything inside the box.
-inline double box_d2(const Vec3& lo, const Vec3& hi, const Vec3& x) noexcept {
-  double s = 0.0;
-  for (int a = 0; a < 3; ++a) {
-    const double e = std::max({lo[a] - x[a], x[a] - hi[a], 0.0});
-    s += e * e;
-  }
-  return s;
-}
-
-// A box may be skipped only when its bound exceeds the best d² by more than rounding could
-// explain (relative 1e-9 plus 1e-12 mm²: far above the ~1e-13 mm errors of coordinates below
-// 1e6 mm), so no segment that could equal or beat the best is ever skipped.
-inline double prune_threshold(double best_d2) noexcept { return best_d2 * (1.0 + 1e-9) + 1e-12; }
 
 }  // namespace
 

@@ -195,21 +195,23 @@ struct RingWireCollider::Impl {
       return false;
     }
     const std::size_t n = std::min(centreline.size() - 1, capacity);
-    double longest_sq = 0.0;
-    points[0] = centreline[0];
-    for (std::size_t i = 1; i <= n; ++i) {
-      points[i] = centreline[i];
-      longest_sq = std::max(longest_sq, (points[i] - points[i - 1]).squaredNorm());
-    }
-    longest = std::sqrt(longest_sq);
+    std::copy(centreline.begin(), centreline.begin() + static_cast<std::ptrdiff_t>(n + 1), points.begin());
     segments = n;
     return n == centreline.size() - 1;
   }
 
   ContactResult query(const Pose& ring) noexcept {
+    if (segments == 0) return query_runs({}, ring);
+    const WireRun whole{0, {points.data(), segments + 1}};
+    return query_runs({&whole, 1}, ring);
+  }
+
+  double reach() const noexcept { return r_out + s.max_separation + s.ring_tube_radius + s.wire_radius; }
+
+  ContactResult query_runs(std::span<const WireRun> runs, const Pose& ring) noexcept {
     ContactResult out;
     out.separation = s.max_separation;
-    if (segments == 0) {
+    if (runs.empty()) {
       stats = {};
       return out;
     }
@@ -221,37 +223,44 @@ struct RingWireCollider::Impl {
     // best: surface distance every new pair must beat (starts at the measuring range).
     double best = s.max_separation;
     const double core_cut = best + rsum;
-
-    // Broadphase: a pass along the centreline that jumps over the far parts. Any point within
-    // core_cut of the chord polygon is within `reach` of the ring centre, so segment i matters
-    // only if |p_i − c| ≤ reach + L (L: the longest segment); and if |p_i − c| = d exceeds that,
-    // the next floor((d − reach − L) / L) points do too, as each step moves at most L. Keeping a
-    // tree of all segments current instead would mean re-posing every capsule every tick.
-    const double reach = r_out + core_cut;
-    const double near = reach + longest + 1e-9 * (1.0 + reach);
-    const double near_sq = near * near;
-    const double inv_step = longest > 0.0 ? 1.0 / longest : 0.0;
+    const double cut_sq = core_cut * core_cut;
     std::size_t nc = 0;
     std::size_t first = 0;
-    const double cut_sq = core_cut * core_cut;
     int looked = 0;
-    for (std::size_t i = 0; i < segments;) {
-      ++looked;
-      const double d_sq = (points[i] - c).squaredNorm();
-      if (d_sq > near_sq) {
-        const double skip = longest > 0.0 ? std::floor((std::sqrt(d_sq) - near) * inv_step) : 1e18;
-        i += 1 + (skip < 1e9 ? static_cast<std::size_t>(std::max(skip, 0.0)) : segments);
-        continue;
+    for (const WireRun& run : runs) {
+      const std::size_t n = run.points.size() < 2 ? 0 : run.points.size() - 1;
+      const std::size_t base = static_cast<std::size_t>(std::max(run.first_segment, 0));
+      if (n == 0 || base + n > capacity) continue;
+      double longest_sq = 0.0;
+      for (std::size_t i = 1; i <= n; ++i)
+        longest_sq = std::max(longest_sq, (run.points[i] - run.points[i - 1]).squaredNorm());
+      const double longest_run = std::sqrt(longest_sq);
+      // Broadphase: a pass along the run that jumps over the far parts. Any point within core_cut
+      // of the chord polygon is within `reach` of the ring centre, so segment i matters only if
+      // |p_i − c| ≤ reach + L (L: the run's longest segment); and if |p_i − c| = d exceeds that,
+      // the next floor((d − reach − L) / L) points do too, as each step moves at most L.
+      const double reach = r_out + core_cut;
+      const double near = reach + longest_run + 1e-9 * (1.0 + reach);
+      const double near_sq = near * near;
+      const double inv_step = longest_run > 0.0 ? 1.0 / longest_run : 0.0;
+      for (std::size_t i = 0; i < n;) {
+        ++looked;
+        const double d_sq = (run.points[i] - c).squaredNorm();
+        if (d_sq > near_sq) {
+          const double skip = longest_run > 0.0 ? std::floor((std::sqrt(d_sq) - near) * inv_step) : 1e18;
+          i += 1 + (skip < 1e9 ? static_cast<std::size_t>(std::max(skip, 0.0)) : n);
+          continue;
+        }
+        Candidate& cand = candidates[nc];
+        cand.a = rot_t * (run.points[i] - c);
+        cand.b = rot_t * (run.points[i + 1] - c);
+        cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out);
+        cand.segment = static_cast<int>(base + i);
+        ++i;
+        if (cand.bound_sq >= cut_sq) continue;
+        if (nc == 0 || cand.bound_sq < candidates[first].bound_sq) first = nc;
+        ++nc;
       }
-      Candidate& cand = candidates[nc];
-      cand.a = rot_t * (points[i] - c);
-      cand.b = rot_t * (points[i + 1] - c);
-      cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out);
-      cand.segment = static_cast<int>(i);
-      ++i;
-      if (cand.bound_sq >= cut_sq) continue;
-      if (nc == 0 || cand.bound_sq < candidates[first].bound_sq) first = nc;
-      ++nc;
     }
 
     stats = {};
@@ -342,7 +351,6 @@ struct RingWireCollider::Impl {
   btNodeStack stack;
   std::size_t capacity = 0;
   std::size_t segments = 0;
-  double longest = 0.0;  // longest segment of the current centreline (mm)
   std::vector<Vec3> points;
   std::vector<Candidate> candidates;
   std::vector<int> chord_hits;
@@ -362,6 +370,12 @@ RingWireCollider& RingWireCollider::operator=(RingWireCollider&&) noexcept = def
 bool RingWireCollider::update_wire(std::span<const Vec3> centreline) noexcept { return impl_->update_wire(centreline); }
 
 ContactResult RingWireCollider::query(const Pose& ring) noexcept { return impl_->query(ring); }
+
+ContactResult RingWireCollider::query(std::span<const WireRun> runs, const Pose& ring) noexcept {
+  return impl_->query_runs(runs, ring);
+}
+
+double RingWireCollider::reach() const noexcept { return impl_->reach(); }
 
 ContactResult RingWireCollider::step(std::span<const Vec3> centreline, const Pose& ring) noexcept {
   impl_->update_wire(centreline);

@@ -29,20 +29,16 @@ std::uint64_t mix(std::uint64_t h, const Vec3& v) noexcept {
 
 }  // namespace
 
-Pathway::Pathway(PathwaySpec spec) : spec_(checked(spec)), walk_(spec_.points, spec_.walk), index_(spec_.segments + 1) {
-  update_centreline();
+Pathway::Pathway(PathwaySpec spec)
+    : spec_(checked(spec)),
+      walk_(spec_.points, spec_.walk),
+      line_(static_cast<int>(spec_.points.size()), spec_.segments, spec_.tension) {
+  line_.update(walk_.points());
 }
 
 void Pathway::step(double dt) noexcept {
   walk_.step(dt);
-  update_centreline();
-}
-
-void Pathway::update_centreline() noexcept {
-  // Sampled straight into the index's storage: the centreline is the index's point array.
-  const auto n = static_cast<std::size_t>(spec_.segments) + 1;
-  spline_sample(walk_.points(), spec_.tension, index_.storage(n));
-  index_.rebuild_stored(n);
+  line_.update(walk_.points());
 }
 
 Vec3 Pathway::tangent_at(const ClosestPoint& cp) const noexcept {

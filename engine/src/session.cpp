@@ -38,7 +38,8 @@ Session::Session(SessionConfig config)
     : config_(std::move(config)),
       model_(DfcModel::make(config_.method, config_.params)),
       pathway_(seeded(config_.pathway, config_.seed)),
-      collider_(config_.collision, pathway_.centreline_points()) {
+      collider_(config_.collision, pathway_.centreline_points()),
+      runs_(static_cast<std::size_t>(pathway_.centreline().run_capacity())) {
   const RulesSettings& r = config_.rules;
   if (!(r.start_zone_mm > 0) || !(r.finish_zone_mm > 0) || !(r.timeout_s > 0) ||
       !(r.thread_max_tilt_rad > 0 && r.thread_max_tilt_rad <= 1.5707963267948966))
@@ -80,9 +81,8 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     return o;
   }
 
-  // 1. The wire walks.
+  // 1. The wire walks (its samples are computed below, only where the ring is).
   pathway_.step(dt);
-  o.work.samples = static_cast<int>(pathway_.centreline_points().size());
 
   Pose input = in.pose;
   // A non-finite or absurd pose (far outside any device's reach, a quaternion far from unit) would
@@ -102,7 +102,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     o.tool = tool;
     // 2. Target pose: closest centreline point, ring axis along the nearer tangent (the
     //    pathway's tangent mode: the segment's direction, or the spline's own tangent there).
-    o.closest = pathway_.closest_point(tool.p, o.closest.segment, &o.work.query);
+    o.closest = pathway_.nearest(tool.p, &o.work.query);
     o.closest.tangent = pathway_.tangent_at(o.closest);
     o.target = target_pose(o.closest, tool.q);
     // 3. The constraint.
@@ -110,22 +110,22 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     o.wrench = c.wrench;
     last_wrench_ = c.wrench;
     o.power_mW = dfc_.energy.power_mW;
-    // 4. Collision against the moved wire.
-    o.contact = collider_.step(pathway_.centreline_points(), tool);
+    // 4. Collision against the moved wire, near the ring.
+    const Centreline& line = pathway_.centreline();
+    const int runs = line.runs_near(tool.p, collider_.reach(), runs_, &o.work.query);
+    o.contact = collider_.query(std::span<const WireRun>(runs_.data(), static_cast<std::size_t>(runs)), tool);
     const CollisionQueryStats cs = collider_.last_query_stats();
     o.work.broadphase_points = cs.broadphase_points;
     o.work.tested_segments = cs.tested_segments;
     o.work.narrowphase_pairs = cs.narrowphase_pairs;
 
-    // 5. Rules.
-    const double len = pathway_.length();
-    o.progress = len > 0 ? std::clamp(o.closest.arc_length / len, 0.0, 1.0) : 0.0;
+    // 5. Rules. The arc-length tests sum the wire only near its ends (Centreline).
     const Vec3 axis = tool.q * Vec3::UnitZ();
     const double cos_tilt = std::fabs(axis.dot(o.closest.tangent));
     o.threaded = o.closest.distance < config_.collision.ring_inner_radius &&
                  cos_tilt >= std::cos(config_.rules.thread_max_tilt_rad);
     const double t_now = static_cast<double>(ticks_ + 1) * dt;
-    if (o.phase == Phase::Waiting && o.threaded && o.closest.arc_length <= config_.rules.start_zone_mm) {
+    if (o.phase == Phase::Waiting && o.threaded && line.arc_length_at_most(o.closest, config_.rules.start_zone_mm)) {
       o.phase = Phase::Running;
       run_start_tick_ = ticks_;
       last_tool_ = tool.p;
@@ -145,7 +145,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
       m.peak_force_N = std::max(m.peak_force_N, o.wrench.force.norm());
       m.peak_torque_Nmm = std::max(m.peak_torque_Nmm, o.wrench.torque.norm());
       last_tool_ = tool.p;
-      if (o.threaded && o.closest.arc_length >= len - config_.rules.finish_zone_mm) {
+      if (o.threaded && line.within_of_end(o.closest, config_.rules.finish_zone_mm)) {
         o.phase = Phase::Completed;
         m.completion_s = static_cast<double>(ticks_ + 1 - run_start_tick_) * dt;
       }
@@ -153,9 +153,16 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     if ((o.phase == Phase::Waiting || o.phase == Phase::Running) && t_now >= config_.rules.timeout_s)
       o.phase = Phase::TimedOut;
   }
+  o.work.samples = pathway_.centreline().samples_computed();
   ++ticks_;
   o.state_hash = compute_hash();
   return o;
+}
+
+double Session::progress() const noexcept {
+  if (out_.closest.segment < 0) return 0.0;
+  const double len = pathway_.length();
+  return len > 0 ? std::clamp(pathway_.arc_length_at(out_.closest) / len, 0.0, 1.0) : 0.0;
 }
 
 std::uint64_t Session::compute_hash() const noexcept {

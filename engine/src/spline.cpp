@@ -38,20 +38,25 @@ Piece piece_at(std::span<const Vec3> c, double tension, double u) noexcept {
 
 }  // namespace
 
-// The piece as a cubic in s, a + b s + c s² + d s³ (the Hermite form expanded), evaluated by
-// Horner's rule: spline_position and spline_sample share this arithmetic, so they agree bit for bit.
-struct Cubic {
-  Vec3 a, b, c, d;
-};
-
-static Cubic cubic_of(const Vec3& p0, const Vec3& p1, const Vec3& m0, const Vec3& m1) noexcept {
-  return {p0, m0, 3.0 * (p1 - p0) - 2.0 * m0 - m1, 2.0 * (p0 - p1) + m0 + m1};
+// The piece as a cubic in s, evaluated by Horner's rule: spline_position, spline_sample and
+// spline_sample_at share this arithmetic, so they agree bit for bit.
+static SplinePiece cubic_of(const Vec3& p0, const Vec3& p1, const Vec3& m0, const Vec3& m1) noexcept {
+  return {p0, m0, 3.0 * (p1 - p0) - 2.0 * m0 - m1, 2.0 * (p0 - p1) + m0 + m1, p1};
 }
 
 // At s = 1 the expanded form rounds; the Hermite form is exactly the end point there.
-static Vec3 horner(const Cubic& k, const Vec3& p1, double s) noexcept {
+static Vec3 horner(const SplinePiece& k, const Vec3& p1, double s) noexcept {
   return s == 1.0 ? p1 : Vec3(((k.d * s + k.c) * s + k.b) * s + k.a);
 }
+
+SplinePiece spline_piece(std::span<const Vec3> ctrl, double tension, int i) noexcept {
+  const double kt = 0.5 * (1.0 - tension);
+  const Vec3& p0 = ctrl[static_cast<std::size_t>(i)];
+  const Vec3& p1 = ctrl[static_cast<std::size_t>(i) + 1];
+  return cubic_of(p0, p1, kt * (p1 - padded(ctrl, i - 1)), kt * (padded(ctrl, i + 2) - p0));
+}
+
+Vec3 spline_piece_at(const SplinePiece& piece, double s) noexcept { return horner(piece, piece.p1, s); }
 
 Vec3 spline_position(std::span<const Vec3> ctrl, double tension, double u) noexcept {
   const Piece p = piece_at(ctrl, tension, u);
@@ -86,6 +91,21 @@ inline long piece_of(double u, long last) noexcept {
 
 }  // namespace
 
+double spline_sample_u(int j, int control_points, int n) noexcept {
+  return sample_u(static_cast<std::size_t>(j), static_cast<double>(control_points - 1), static_cast<double>(n - 1));
+}
+
+int spline_piece_of(double u, int control_points) noexcept {
+  return static_cast<int>(piece_of(u, static_cast<long>(control_points) - 1));
+}
+
+Vec3 spline_sample_at(std::span<const Vec3> ctrl, const SplinePiece& piece, int i, int j, int n) noexcept {
+  if (j == 0) return ctrl[0];
+  if (j == n - 1) return ctrl[ctrl.size() - 1];
+  const int k = static_cast<int>(ctrl.size());
+  return horner(piece, piece.p1, spline_sample_u(j, k, n) - static_cast<double>(i));
+}
+
 void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> out) noexcept {
   const std::size_t n = out.size();
   const long last = static_cast<long>(ctrl.size()) - 1;
@@ -99,7 +119,7 @@ void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> o
     const long i = piece_of(sample_u(j, span_u, denom), last);
     const Vec3& p0 = ctrl[static_cast<std::size_t>(i)];
     const Vec3& p1 = ctrl[static_cast<std::size_t>(i + 1)];
-    const Cubic k = cubic_of(p0, p1, kt * (p1 - padded(ctrl, i - 1)), kt * (padded(ctrl, i + 2) - p0));
+    const SplinePiece k = cubic_of(p0, p1, kt * (p1 - padded(ctrl, i - 1)), kt * (padded(ctrl, i + 2) - p0));
     // The first sample of the next piece: guessed from u_j = j·(K−1)/(n−1), then confirmed with
     // the exact per-sample test (two or three evaluations per piece instead of one per sample).
     std::size_t end = n;

@@ -20,13 +20,12 @@ TickWork max_tick_work(int control_points, int segments, int chord_count) noexce
   const int s = std::max(segments, 0);
   if (s == 0) return w;
   w.samples = s + 1;
-  // The index's shape (ClosestPointIndex): leaves of kLeafSegments segments under a complete
-  // binary tree of a power-of-two number of leaves.
-  const int leaves = (s + ClosestPointIndex::kLeafSegments - 1) / ClosestPointIndex::kLeafSegments;
-  int base = 1;
-  while (base < leaves) base *= 2;
-  w.query.boxes = 2 * base - 1;
-  w.query.segments = 3 + ClosestPointIndex::kLeafSegments * leaves;
+  // The lazy centreline (Centreline): one group of segments per spline piece that starts one; the
+  // closest-point query looks at each group's box twice at most (2G − 1), the search for the
+  // collider's runs once, and each sample and segment at most once.
+  const int groups = std::min(std::max(control_points, 2) - 1, s);
+  w.query.boxes = 3 * groups - 1;
+  w.query.segments = s;
   w.broadphase_points = s;
   w.tested_segments = std::min(s, kMaxTestedSegments);
   w.narrowphase_pairs = w.tested_segments * std::max(chord_count, 0);

@@ -5,14 +5,14 @@ namespace sh::python {
 namespace {
 
 // The real values after the export columns, in kExtraColumns then kHandColumns order.
-std::size_t extra_values(const Session& s, const TickInput& in, const TickOutput& out, bool hand,
+std::size_t extra_values(const Session& s, const TickInput& in, bool hand,
                          std::array<double, kExtraColumns.size() + kHandColumns.size()>& v) {
   const DfcState& d = s.constraint_state();
   std::size_t k = 0;
   for (int i = 0; i < 3; ++i) v[k++] = d.z_t[i];
   for (int i = 0; i < 3; ++i) v[k++] = d.z_r[i];
   v[k++] = d.energy.work_mJ, v[k++] = d.energy.stored_mJ, v[k++] = d.energy.dissipated_mJ;
-  v[k++] = out.progress;
+  v[k++] = s.progress();
   if (hand) {
     const Pose& p = in.pose;
     v[k++] = p.p.x(), v[k++] = p.p.y(), v[k++] = p.p.z();
@@ -49,7 +49,7 @@ void TickColumns::append(const Session& s, const TickInput& in, const TickOutput
   phase_.push_back(static_cast<std::uint8_t>(out.phase));
   hash_.push_back(out.state_hash);
   std::array<double, kExtraColumns.size() + kHandColumns.size()> x{};
-  const std::size_t n = extra_values(s, in, out, hand_, x);
+  const std::size_t n = extra_values(s, in, hand_, x);
   for (std::size_t k = 0; k < n; ++k) real_[r++].push_back(x[k]);
 }
 
@@ -86,7 +86,7 @@ pybind11::dict tick_dict(const Session& s, const TickInput& in, const TickOutput
   }
   const bool hand = s.config().input == InputKind::HandTarget;
   std::array<double, kExtraColumns.size() + kHandColumns.size()> x{};
-  extra_values(s, in, out, hand, x);
+  extra_values(s, in, hand, x);
   std::size_t r = 0;
   for (const char* name : kExtraColumns) d[name] = x[r++];
   if (hand)

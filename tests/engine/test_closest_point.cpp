@@ -64,9 +64,10 @@ TEST(ClosestPoint, TieGoesToTheLowestSegment) {
   expect_identical(idx.query(Vec3(5, 2, 0), 2), b);
 }
 
-TEST(ClosestPoint, IndexMatchesExhaustiveOnDeformedPathways) {
+TEST(ClosestPoint, IndexAndLazyCentrelineMatchExhaustiveOnDeformedPathways) {
   // Random deformed pathways (two segment counts, so the tree has both full and padded leaves)
-  // and thousands of queries: near the wire, far away, exactly on sample points.
+  // and thousands of queries: near the wire, far away, exactly on sample points. The lazy
+  // pathway is stepped before every query, so each query starts with no sample computed.
   Rng r(2024);
   int queries = 0;
   for (int trial = 0; trial < 12; ++trial) {
@@ -77,11 +78,15 @@ TEST(ClosestPoint, IndexMatchesExhaustiveOnDeformedPathways) {
     s.walk.seed = 1000 + static_cast<std::uint64_t>(trial);
     s.walk.speed_mm_s = 200.0;  // deform quickly
     for (int i = 0; i < 8; ++i) s.points.emplace_back(30.0 * i, r.uniform(-40, 40), r.uniform(-40, 40));
-    Pathway p(s);
-    for (int n = 0; n < 200; ++n) p.step(1e-2);
-    const auto pts = p.centreline_points();
+    Pathway lazy(s), full(s);
+    for (int n = 0; n < 200; ++n) lazy.step(1e-2), full.step(1e-2);
+    ClosestPointIndex index(s.segments + 1);
     int hint = -1;
     for (int q = 0; q < 400; ++q) {
+      lazy.step(1e-4);
+      full.step(1e-4);
+      const auto pts = full.centreline_points();
+      index.rebuild(pts);
       Vec3 x;
       if (q % 10 == 0) {
         x = pts[static_cast<std::size_t>(r.next_u64() % pts.size())];  // exactly on the polyline
@@ -92,16 +97,21 @@ TEST(ClosestPoint, IndexMatchesExhaustiveOnDeformedPathways) {
         x = c + Vec3(r.normal(), r.normal(), r.normal()) * 6.0;
       }
       const ClosestPoint e = closest_point_exhaustive(pts, x);
-      const ClosestPoint f = p.closest_point(x);
-      const ClosestPoint w = p.closest_point(x, hint);
-      const ClosestPoint bad = p.closest_point(x, static_cast<int>(r.next_u64() % pts.size()));
-      ASSERT_EQ(e.segment, f.segment) << "trial " << trial << " query " << q;
-      expect_identical(f, e);
-      expect_identical(w, e);
-      expect_identical(bad, e);
-      hint = f.segment;
+      ClosestPoint n = lazy.nearest(x);
+      EXPECT_TRUE(std::isnan(n.arc_length));
+      ASSERT_EQ(e.segment, n.segment) << "trial " << trial << " query " << q;
+      n.arc_length = lazy.arc_length_at(n);
+      expect_identical(n, e);
+      expect_identical(lazy.closest_point(x), e);
+      expect_identical(index.query(x), e);
+      expect_identical(index.query(x, hint), e);
+      expect_identical(index.query(x, static_cast<int>(r.next_u64() % pts.size())), e);
+      hint = e.segment;
       ++queries;
     }
+    // Computed piece by piece, the centreline has the bits of the whole sampling.
+    for (std::size_t j = 0; j < full.centreline_points().size(); ++j)
+      ASSERT_EQ(lazy.centreline_points()[j], full.centreline_points()[j]) << j;
   }
   EXPECT_EQ(queries, 4800);
 }

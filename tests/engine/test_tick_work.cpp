@@ -72,13 +72,14 @@ TEST(TickWork, EveryTickOfEveryBuiltinPathwayIsWithinItsBoundAndBelowTheCollider
   }
 }
 
-TEST(TickWork, TheBoundMatchesTheClosestPointIndexForEverySize) {
-  for (const int segments : {1, 2, 15, 16, 17, 31, 33, 240, 1000, 1023, 1025, kMaxPathwaySegments}) {
+TEST(TickWork, TheBoundMatchesTheLazyCentrelineForEverySize) {
+  for (const int segments : {1, 2, 7, 8, 9, 15, 16, 17, 31, 33, 240, 1000, 1023, 1025, kMaxPathwaySegments}) {
     PathwaySpec spec = builtin(1);
     spec.segments = segments;
     const Pathway p(spec);
     const QueryWork q = max_tick_work(static_cast<int>(spec.points.size()), segments, 24).query;
-    EXPECT_EQ(q.boxes, p.max_query_work().boxes) << segments;
+    // The query's boxes (2G − 1) and the collider's run search's (G).
+    EXPECT_EQ(q.boxes, p.max_query_work().boxes + p.centreline().group_count()) << segments;
     EXPECT_EQ(q.segments, p.max_query_work().segments) << segments;
   }
 }
@@ -108,11 +109,9 @@ TEST(TickWork, AFoldedPathwayAtTheLimitsReachesTheBound) {
     EXPECT_EQ(o.work.control_points, bound.control_points);
     EXPECT_EQ(o.work.samples, bound.samples);
     EXPECT_EQ(o.work.broadphase_points, bound.broadphase_points);
-    // Every leaf (all but the hint's three segments), and every box above them (the bound also
-    // counts the empty leaves that pad the tree to a power of two).
-    const int leaves = (kMaxPathwaySegments + 15) / 16;
-    EXPECT_GE(o.work.query.segments, bound.query.segments - 3);
-    EXPECT_GE(o.work.query.boxes, 2 * leaves - 1);
+    // Every group box (each is as near as the nearest) and every segment.
+    EXPECT_EQ(o.work.query.segments, bound.query.segments);
+    EXPECT_EQ(o.work.query.boxes, bound.query.boxes);
     // The collider stops at its cap.
     EXPECT_EQ(o.work.tested_segments, kMaxTestedSegments);
     EXPECT_GT(o.work.narrowphase_pairs, kMaxTestedSegments);

@@ -33,7 +33,7 @@ int play_headless(const PlayOptions& opt) {
     in.pose = source->next(session, dt);
     const TickOutput& out = session.step(in);
     if (recorder) recorder->push_waiting(make_tick_record(in, out));
-    if (!have_frame && out.progress >= 0.5) {
+    if (!have_frame && session.progress() >= 0.5) {
       frame = render::scene_from(session, out, {}, g.width, g.height);
       have_frame = true;
     }

@@ -139,7 +139,7 @@ Scene scene_from(const Session& session, const TickOutput& out, const HudContext
   f.contact = out.contact;
   f.phase = out.phase;
   f.paused = out.paused;
-  f.progress = out.progress;
+  f.progress = session.progress();
   f.wrench = out.wrench;
   f.metrics = &session.metrics();
   f.dt = session.model().params.dt;

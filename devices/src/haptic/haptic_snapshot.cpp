@@ -12,7 +12,7 @@ void fill_from_session(HapticSnapshot& s, const Session& session) noexcept {
   s.contact = out.contact;
   s.phase = out.phase;
   s.method = session.model().method;
-  s.progress = out.progress;
+  s.progress = session.progress();
   s.has_target = out.closest.segment >= 0;
   s.threaded = out.threaded;
   s.paused = out.paused;

@@ -14,8 +14,8 @@ bool state_finite(const DfcState& s) noexcept {
 }
 
 bool output_finite(const TickOutput& o) noexcept {
-  return all_finite(o.wrench) && all_finite(o.tool) && all_finite(o.target) && std::isfinite(o.progress) &&
-         std::isfinite(o.power_mW) && std::isfinite(o.contact.separation) && std::isfinite(o.contact.penetration);
+  return all_finite(o.wrench) && all_finite(o.tool) && all_finite(o.target) && std::isfinite(o.power_mW) &&
+         std::isfinite(o.contact.separation) && std::isfinite(o.contact.penetration);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <span>
 
 #include <steadyhand/constraints/types.hpp>
+#include <steadyhand/engine/centreline.hpp>
 #include <steadyhand/engine/collision_settings.hpp>
 
 namespace sh {
@@ -86,6 +87,16 @@ class RingWireCollider {
 
   /// update_wire(centreline) then query(ring).
   ContactResult step(std::span<const Vec3> centreline, const Pose& ring) noexcept;
+
+  /// The same answer as query(ring) over a wire of which only `runs` are given: runs of segments in
+  /// increasing segment order (their indices as in the whole wire, below capacity()) that hold
+  /// every segment within reach() of the ring's centre, such as Centreline::runs_near gives. The
+  /// stored wire is neither used nor changed.
+  ContactResult query(std::span<const WireRun> runs, const Pose& ring) noexcept;
+
+  /// The distance from the ring's centre beyond which no wire segment can matter, mm: the chord
+  /// polygon's circumradius plus max_separation, the tube and the wire radius.
+  double reach() const noexcept;
 
   /// Work done by the last query().
   CollisionQueryStats last_query_stats() const noexcept;

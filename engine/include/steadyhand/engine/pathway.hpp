@@ -17,10 +17,13 @@
 ///                                   # autocorrelation decays as exp(−turn_rate²·t)
 ///     seed       = 1                # integer ≥ 0
 ///
-/// Each tick: step(dt) moves every control point (BoundedWalk), resamples the spline into
-/// `segments` segments (segments + 1 points, evenly spaced in the spline parameter; ends padded by
-/// reflection, see spline.hpp), recomputes cumulative arc lengths and rebuilds the closest-point
-/// index. Nothing in step() or the accessors allocates.
+/// Each tick: step(dt) moves every control point (BoundedWalk) and updates the spline's pieces. The
+/// centreline (the spline sampled into `segments` segments, segments + 1 points evenly spaced in
+/// the spline parameter; ends padded by reflection, see spline.hpp) is sampled lazily
+/// (centreline.hpp): a query computes the samples near its point only, the whole centreline and
+/// its arc lengths are computed when asked for. Nothing in step() or the accessors allocates.
+/// The sample cache sits behind const accessors: a Pathway is used from one thread at a time.
+#include "steadyhand/engine/centreline.hpp"
 #include "steadyhand/engine/closest_point.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/walk.hpp"
@@ -48,21 +51,30 @@ class Pathway {
   /// Simulated time since construction, s.
   double time() const noexcept { return walk_.state().time_s; }
 
-  /// The centreline polyline: segments + 1 points, mm.
-  std::span<const Vec3> centreline_points() const noexcept { return index_.points(); }
+  /// The centreline polyline: segments + 1 points, mm (computes every sample not yet computed).
+  std::span<const Vec3> centreline_points() const noexcept { return line_.points(); }
   /// Cumulative arc length at each centreline point, mm (first 0, last == length()).
-  std::span<const double> arc_lengths() const noexcept { return index_.arc_lengths(); }
+  std::span<const double> arc_lengths() const noexcept { return line_.arc_lengths(); }
   /// Total centreline length, mm.
-  double length() const noexcept { return index_.arc_lengths().back(); }
+  double length() const noexcept { return line_.length(); }
+  /// The lazily sampled centreline itself (runs near a point, the rules' arc-length tests).
+  const Centreline& centreline() const noexcept { return line_; }
 
   /// The closest centreline point to x (mm): identical to closest_point_exhaustive over
-  /// centreline_points(), found through the AABB tree; `hint` as in ClosestPointIndex::query.
-  /// Its tangent is the SEGMENT's direction whatever the mode; tangent_at gives the mode's.
-  ClosestPoint closest_point(const Vec3& x, int hint = -1, QueryWork* work = nullptr) const noexcept {
-    return index_.query(x, hint, work);
+  /// centreline_points(), arc length included (which computes the whole centreline; nearest()
+  /// does not). Its tangent is the SEGMENT's direction whatever the mode; tangent_at gives the
+  /// mode's.
+  ClosestPoint closest_point(const Vec3& x, QueryWork* work = nullptr) const noexcept {
+    ClosestPoint cp = line_.nearest(x, work);
+    cp.arc_length = line_.arc_length_at(cp);
+    return cp;
   }
+  /// closest_point without the arc length (NaN): computes only the samples near x.
+  ClosestPoint nearest(const Vec3& x, QueryWork* work = nullptr) const noexcept { return line_.nearest(x, work); }
+  /// The arc length at a closest point of the current centreline, mm (computes the whole centreline).
+  double arc_length_at(const ClosestPoint& cp) const noexcept { return line_.arc_length_at(cp); }
   /// The most work closest_point can do over the current centreline.
-  QueryWork max_query_work() const noexcept { return index_.max_query_work(); }
+  QueryWork max_query_work() const noexcept { return {2 * line_.group_count() - 1, line_.segment_count()}; }
 
   /// The unit tangent of the pathway at cp (a closest point of the current centreline), in the
   /// spec's tangent mode:
@@ -81,11 +93,9 @@ class Pathway {
   std::uint64_t state_hash() const noexcept;
 
  private:
-  void update_centreline() noexcept;
-
   PathwaySpec spec_;
   BoundedWalk walk_;
-  ClosestPointIndex index_;
+  Centreline line_;
 };
 
 }  // namespace sh

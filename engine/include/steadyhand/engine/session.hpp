@@ -12,6 +12,7 @@
 #include "steadyhand/engine/tick_work.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace sh {
 
@@ -90,11 +91,12 @@ struct TickOutput {
   Pose target;             ///< the constraint's target pose
   /// Closest centreline point to the tool. Its tangent is the pathway's in the spec's tangent
   /// mode (Pathway::tangent_at): the segment's direction (Segment) or the spline's own unit
-  /// tangent at the point (Spline); the target orientation and the threading rule use it.
+  /// tangent at the point (Spline); the target orientation and the threading rule use it. Its
+  /// arc_length is NaN: the tick does not sum the whole wire's length (Session::progress and
+  /// Pathway::arc_length_at give it on demand).
   ClosestPoint closest;
   ContactResult contact;  ///< ring–wire closest approach
   Phase phase = Phase::Waiting;
-  double progress = 0.0;  ///< arc length of the closest point / pathway length, [0, 1]
   double power_mW = 0.0;  ///< power delivered to the tool this tick
   bool threaded = false;
   bool off_wire = false;  ///< running, with the centreline outside the ring's hole
@@ -132,6 +134,10 @@ class Session {
   const TickOutput& last() const noexcept { return out_; }
   /// Digest of the full simulation state after the last tick.
   std::uint64_t state_hash() const noexcept { return out_.state_hash; }
+  /// Arc length of the last tick's closest point over the pathway's length, [0, 1] (0 before the
+  /// first tick or without a closest point). Computed on demand: it sums the whole centreline,
+  /// which the tick itself does not (so call it off the 1 kHz path, at the render rate).
+  double progress() const noexcept;
 
  private:
   std::uint64_t compute_hash() const noexcept;
@@ -140,6 +146,7 @@ class Session {
   DfcModel model_;
   Pathway pathway_;
   RingWireCollider collider_;
+  std::vector<WireRun> runs_;  // the wire near the ring this tick (preallocated)
   DfcState dfc_;
   Metrics metrics_;
   TickOutput out_;

@@ -25,4 +25,30 @@ Vec3 spline_derivative(std::span<const Vec3> ctrl, double tension, double u) noe
 /// (u_j = j·(K−1)/(n−1)); out.size() ≥ 2. Writes into `out` only: no allocation.
 void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> out) noexcept;
 
+/// Piece i of the spline as a cubic in its local parameter s ∈ [0, 1], a + b s + c s² + d s³ (the
+/// Hermite form expanded; b = m_i), with its end point p1 = P_{i+1}. Every function of this header
+/// evaluates a piece through it, so a sample computed alone has the bits spline_sample gives it.
+struct SplinePiece {
+  Vec3 a, b, c, d;  ///< mm
+  Vec3 p1;          ///< P_{i+1}, mm: the value at s = 1, exactly
+};
+
+/// Piece i ∈ [0, K−2] of the spline through ctrl (K ≥ 2).
+SplinePiece spline_piece(std::span<const Vec3> ctrl, double tension, int i) noexcept;
+
+/// The piece at local parameter s (Horner's rule; exactly p1 at s = 1), mm.
+Vec3 spline_piece_at(const SplinePiece& piece, double s) noexcept;
+
+/// The parameter of sample j of an n-sample sampling of a K-point spline, as spline_sample
+/// computes it: u_j = j·(K−1)/(n−1), clamped to [0, K−1].
+double spline_sample_u(int j, int control_points, int n) noexcept;
+
+/// The piece that holds u (clamped as spline_position clamps it): floor(u), at most K−2.
+int spline_piece_of(double u, int control_points) noexcept;
+
+/// Sample j of an n-sample sampling, with the bits spline_sample writes at out[j]: the end control
+/// points at j = 0 and j = n−1, else `piece` (which must be piece spline_piece_of(u_j)) at
+/// u_j − its index `i`.
+Vec3 spline_sample_at(std::span<const Vec3> ctrl, const SplinePiece& piece, int i, int j, int n) noexcept;
+
 }  // namespace sh

@@ -1,0 +1,205 @@
+#include "steadyhand/engine/centreline.hpp"
+
+#include "segment_math.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sh {
+
+using namespace detail;
+
+namespace {
+
+double l1(const Vec3& v) noexcept { return std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z()); }
+
+}  // namespace
+
+Centreline::Centreline(int control_points, int segments, double tension)
+    : k_(std::max(control_points, 2)), n_(std::max(segments, 1) + 1), tension_(tension) {
+  ctrl_.resize(static_cast<std::size_t>(k_));
+  pieces_.resize(static_cast<std::size_t>(k_ - 1));
+  piece_lo_.resize(pieces_.size());
+  piece_hi_.resize(pieces_.size());
+  // Segment j belongs to the piece of its first sample; the pieces of the samples never decrease
+  // along the polyline (u_j grows with j), so each group is one run of segments.
+  for (int j = 0; j + 1 < n_; ++j) {
+    const int piece = spline_piece_of(spline_sample_u(j, k_, n_), k_);
+    if (groups_.empty() || groups_.back().piece != piece) {
+      if (!groups_.empty()) groups_.back().end_segment = j;
+      groups_.push_back(Group{piece, j, j + 1, Vec3::Zero(), Vec3::Zero()});
+    }
+  }
+  groups_.back().end_segment = n_ - 1;
+  pts_.resize(static_cast<std::size_t>(n_));
+  arc_.resize(static_cast<std::size_t>(n_));
+  ready_.assign(groups_.size(), 0);
+}
+
+void Centreline::update(std::span<const Vec3> ctrl) noexcept {
+  std::copy(ctrl.begin(), ctrl.begin() + std::min<std::ptrdiff_t>(k_, std::ssize(ctrl)), ctrl_.begin());
+  length_bound_ = 0.0;
+  max_abs_ = 0.0;
+  // Each piece's Bézier control points a, a + b/3, a + (2b + c)/3 and p1 bound it (convex hull).
+  // Its box is widened by far more than the rounding of those points and of Horner's rule (a few
+  // ulps of the coefficients' size), so it holds every computed sample of the piece.
+  for (int i = 0; i + 1 < k_; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    SplinePiece& p = pieces_[u];
+    p = spline_piece(ctrl_, tension_, i);
+    const Vec3 b1 = p.a + p.b / 3.0;
+    const Vec3 b2 = p.a + (2.0 * p.b + p.c) / 3.0;
+    length_bound_ += l1(b1 - p.a) + l1(b2 - b1) + l1(p.p1 - b2);
+    const double size = p.a.cwiseAbs().maxCoeff() + p.b.cwiseAbs().maxCoeff() + p.c.cwiseAbs().maxCoeff() +
+                        p.d.cwiseAbs().maxCoeff() + p.p1.cwiseAbs().maxCoeff();
+    max_abs_ = std::max(max_abs_, size);
+    const Vec3 pad = Vec3::Constant(1e-9 * (1.0 + size));
+    piece_lo_[u] = p.a.cwiseMin(b1).cwiseMin(b2).cwiseMin(p.p1) - pad;
+    piece_hi_[u] = p.a.cwiseMax(b1).cwiseMax(b2).cwiseMax(p.p1) + pad;
+  }
+  // The groups' first samples, and the last point: every group's box holds its last sample, the
+  // next group's first, which lies on the next piece.
+  for (const Group& g : groups_)
+    pts_[static_cast<std::size_t>(g.first_segment)] =
+        spline_sample_at(ctrl_, pieces_[static_cast<std::size_t>(g.piece)], g.piece, g.first_segment, n_);
+  pts_[static_cast<std::size_t>(n_ - 1)] = ctrl_[static_cast<std::size_t>(k_ - 1)];
+  samples_computed_ = static_cast<int>(groups_.size()) + 1;
+  for (Group& g : groups_) {
+    const Vec3& end = pts_[static_cast<std::size_t>(g.end_segment)];
+    g.lo = piece_lo_[static_cast<std::size_t>(g.piece)].cwiseMin(end);
+    g.hi = piece_hi_[static_cast<std::size_t>(g.piece)].cwiseMax(end);
+  }
+  std::fill(ready_.begin(), ready_.end(), 0);
+  all_ready_ = false;
+  arc_ready_ = false;
+}
+
+void Centreline::materialise(int gi) const noexcept {
+  unsigned char& ready = ready_[static_cast<std::size_t>(gi)];
+  if (ready != 0) return;
+  const Group& g = groups_[static_cast<std::size_t>(gi)];
+  const SplinePiece& p = pieces_[static_cast<std::size_t>(g.piece)];
+  for (int j = g.first_segment + 1; j < g.end_segment; ++j)
+    pts_[static_cast<std::size_t>(j)] = spline_sample_at(ctrl_, p, g.piece, j, n_);
+  samples_computed_ += g.end_segment - g.first_segment - 1;
+  ready = 1;
+}
+
+void Centreline::materialise_all() const noexcept {
+  if (all_ready_) return;
+  for (int g = 0; g < static_cast<int>(groups_.size()); ++g) materialise(g);
+  all_ready_ = true;
+}
+
+std::span<const Vec3> Centreline::points() const noexcept {
+  materialise_all();
+  return {pts_.data(), pts_.size()};
+}
+
+std::span<const double> Centreline::arc_lengths() const noexcept {
+  materialise_all();
+  if (!arc_ready_) {
+    cumulative_arc_length(pts_, arc_);
+    arc_ready_ = true;
+  }
+  return {arc_.data(), arc_.size()};
+}
+
+ClosestPoint Centreline::nearest(const Vec3& x, QueryWork* work) const noexcept {
+  const int ng = static_cast<int>(groups_.size());
+  if (!x.allFinite()) {
+    // The pruning argument needs finite distances; a non-finite query takes the plain path.
+    ClosestPoint cp = closest_point_exhaustive(points(), x);
+    cp.arc_length = std::numeric_limits<double>::quiet_NaN();
+    if (work != nullptr) work->segments += n_ - 1;
+    return cp;
+  }
+  int segments = 0;
+  int best = std::numeric_limits<int>::max();
+  double best_d2 = kInf;
+  auto rank = [&](int gi) noexcept {
+    materialise(gi);
+    const Group& g = groups_[static_cast<std::size_t>(gi)];
+    for (int i = g.first_segment; i < g.end_segment; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      const double d2 = seg_closest(pts_[u], pts_[u + 1], x).d2;
+      // (d², index) order: the exhaustive scan's winner whatever the visiting order.
+      if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
+        best_d2 = d2;
+        best = i;
+      }
+    }
+    segments += g.end_segment - g.first_segment;
+  };
+  // The group of the nearest box first, so that the bound is tight; then every group whose box
+  // could hold a segment as near as the best, in index order.
+  int first = 0;
+  double first_lb = kInf;
+  for (int g = 0; g < ng; ++g) {
+    const double lb = box_d2(groups_[static_cast<std::size_t>(g)].lo, groups_[static_cast<std::size_t>(g)].hi, x);
+    if (lb < first_lb) first_lb = lb, first = g;
+  }
+  rank(first);
+  for (int g = 0; g < ng; ++g) {
+    if (g == first) continue;
+    const Group& gr = groups_[static_cast<std::size_t>(g)];
+    if (box_d2(gr.lo, gr.hi, x) <= prune_threshold(best_d2)) rank(g);
+  }
+  if (work != nullptr) {
+    work->boxes += 2 * ng - 1;
+    work->segments += segments;
+  }
+  const auto b = static_cast<std::size_t>(best);
+  ClosestPoint cp = finish(pts_[b], pts_[b + 1], best, 0.0, x);
+  cp.arc_length = std::numeric_limits<double>::quiet_NaN();
+  return cp;
+}
+
+double Centreline::arc_length_at(const ClosestPoint& cp) const noexcept {
+  if (cp.segment < 0 || cp.segment + 1 >= n_) return 0.0;
+  const std::span<const double> arc = arc_lengths();
+  const auto s = static_cast<std::size_t>(cp.segment);
+  // finish()'s expression, so the bits of the searches' arc_length.
+  return arc[s] + cp.t * seg_length(pts_[s], pts_[s + 1]);
+}
+
+// The computed arc length of a point is its polyline length to within a relative 1e-12 (n ≤ 5001
+// roundings of ε = 1.1e-16 each), and that length is never below the chord; the chord itself is
+// computed to within a few ulps of the coordinates. So a chord longer than the limit by the
+// margin decides the comparison without the sum.
+bool Centreline::arc_length_at_most(const ClosestPoint& cp, double limit) const noexcept {
+  const double margin = 1e-9 * (1.0 + length_bound_ + max_abs_);
+  if (cp.segment >= 0 && (cp.point - pts_[0]).norm() > limit + margin) return false;
+  return arc_length_at(cp) <= limit;
+}
+
+bool Centreline::within_of_end(const ClosestPoint& cp, double zone) const noexcept {
+  const double margin = 1e-9 * (1.0 + length_bound_ + max_abs_);
+  if (cp.segment >= 0 && (pts_[static_cast<std::size_t>(n_ - 1)] - cp.point).norm() > zone + margin) return false;
+  return arc_length_at(cp) >= length() - zone;
+}
+
+int Centreline::runs_near(const Vec3& x, double radius, std::span<WireRun> out, QueryWork* work) const noexcept {
+  int count = 0;
+  if (!x.allFinite()) return 0;
+  if (work != nullptr) work->boxes += static_cast<int>(groups_.size());
+  const double r2 = radius * radius * (1.0 + 1e-9) + 1e-12;
+  for (int gi = 0; gi < static_cast<int>(groups_.size()) && count < static_cast<int>(out.size()); ++gi) {
+    const Group& g = groups_[static_cast<std::size_t>(gi)];
+    if (box_d2(g.lo, g.hi, x) > r2) continue;
+    materialise(gi);
+    const int n_seg = g.end_segment - g.first_segment;
+    WireRun* prev = count > 0 ? &out[static_cast<std::size_t>(count - 1)] : nullptr;
+    if (prev != nullptr && prev->first_segment + static_cast<int>(prev->points.size()) - 1 == g.first_segment) {
+      // Adjacent to the previous run: one longer run over the same contiguous samples.
+      prev->points = {prev->points.data(), prev->points.size() + static_cast<std::size_t>(n_seg)};
+    } else {
+      out[static_cast<std::size_t>(count++)] = {
+          g.first_segment, {&pts_[static_cast<std::size_t>(g.first_segment)], static_cast<std::size_t>(n_seg) + 1}};
+    }
+  }
+  return count;
+}
+
+}  // namespace sh
