@@ -5,12 +5,16 @@
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/rng.hpp"
 #include "steadyhand/engine/session.hpp"
+#include "steadyhand/engine/target_pose.hpp"
 #include "steadyhand/engine/tick_work.hpp"
+#include "steadyhand/engine/walk.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <vector>
 
@@ -40,13 +44,19 @@ void BM_SessionTick(benchmark::State& st) {
   }
   std::vector<double> us(kTicks);
   std::vector<double> all_median, all_p99;
+  // The mean work of a tick (tick_work.hpp), from the last repetition.
+  double samples = 0, query_segments = 0, tested = 0, pairs = 0;
   for (auto _ : st) {
     Session s(c);
+    samples = query_segments = tested = pairs = 0;
     for (int k = 0; k < kTicks; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      benchmark::DoNotOptimize(s.step({inputs[static_cast<std::size_t>(k)], 0, {}}));
+      const TickOutput& o = s.step({inputs[static_cast<std::size_t>(k)], 0, {}});
+      benchmark::DoNotOptimize(o);
       const auto t1 = std::chrono::steady_clock::now();
       us[static_cast<std::size_t>(k)] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      samples += o.work.samples, query_segments += o.work.query.segments;
+      tested += o.work.tested_segments, pairs += o.work.narrowphase_pairs;
     }
     std::sort(us.begin(), us.end());
     all_median.push_back(us[kTicks / 2]);
@@ -56,9 +66,83 @@ void BM_SessionTick(benchmark::State& st) {
   std::sort(all_p99.begin(), all_p99.end());
   st.counters["tick_median_us"] = all_median[all_median.size() / 2];
   st.counters["tick_p99_us"] = all_p99[all_p99.size() / 2];
+  st.counters["samples"] = samples / kTicks;
+  st.counters["query_segments"] = query_segments / kTicks;
+  st.counters["tested_segments"] = tested / kTicks;
+  st.counters["narrowphase_pairs"] = pairs / kTicks;
   st.SetItemsProcessed(st.iterations() * kTicks);
 }
 BENCHMARK(BM_SessionTick)->Args({1, 0})->Args({2, 0})->Args({3, 1000})->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The stages of a tick, timed one by one: the session step's own calls, in its order, on objects of
+// its own (a walk, a pathway, a constraint, a collider) fed the follower's poses. Reports each
+// stage's median in µs; `clock` is the cost of one reading of the clock, included in each.
+void BM_TickStages(benchmark::State& st) {
+  const SessionConfig c = config(static_cast<int>(st.range(0)), Method::DFC6, static_cast<int>(st.range(1)));
+  constexpr int kTicks = 20000;
+  std::vector<Pose> inputs;
+  {
+    Session probe(c);
+    PathFollower f(FollowerSettings{}, 1);
+    for (int k = 0; k < kTicks; ++k)
+      inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0, {}});
+  }
+  enum Stage { kWalk, kPieces, kNearest, kTangent, kConstraint, kRuns, kCollide, kHash, kClock, kStages };
+  static constexpr std::array<const char*, kStages> kNames = {
+      "walk_us", "pieces_us", "nearest_us", "tangent_us", "constraint_us", "runs_us", "collide_us", "hash_us", "clock_us"};
+  std::array<std::vector<double>, kStages> us;
+  for (auto& v : us) v.resize(kTicks);
+  for (auto _ : st) {
+    PathwaySpec spec = c.pathway;
+    spec.walk.seed = Rng::derive(c.seed, spec.walk.seed);
+    Pathway pathway(spec);
+    BoundedWalk walk(spec.points, spec.walk);
+    Centreline line(static_cast<int>(spec.points.size()), spec.segments, spec.tension);
+    line.update(walk.points());
+    const DfcModel model = DfcModel::make(c.method, c.params);
+    DfcState dfc;
+    RingWireCollider collider(c.collision, pathway.centreline_points());
+    std::vector<WireRun> runs(static_cast<std::size_t>(line.run_capacity()));
+    for (int k = 0; k < kTicks; ++k) {
+      using clock = std::chrono::steady_clock;
+      std::array<clock::time_point, kStages + 1> t;
+      Pose tool = inputs[static_cast<std::size_t>(k)];
+      tool.q.normalize();
+      t[0] = clock::now();
+      walk.step(0.001);
+      t[1] = clock::now();
+      line.update(walk.points());
+      t[2] = clock::now();
+      ClosestPoint cp = line.nearest(tool.p);
+      t[3] = clock::now();
+      pathway.step(0.001);  // for tangent_at over the same walked points (untimed)
+      const auto t3b = clock::now();
+      cp.tangent = pathway.tangent_at(cp);
+      t[4] = clock::now();
+      benchmark::DoNotOptimize(dfc_step(model, dfc, tool, target_pose(cp, tool.q)));
+      t[5] = clock::now();
+      const int n = line.runs_near(tool.p, collider.reach(), runs);
+      t[6] = clock::now();
+      benchmark::DoNotOptimize(
+          collider.query(std::span<const WireRun>(runs.data(), static_cast<std::size_t>(n)), tool, cp.segment));
+      t[7] = clock::now();
+      benchmark::DoNotOptimize(pathway.state_hash());
+      t[8] = clock::now();
+      t[9] = clock::now();
+      for (int i = 0; i < kStages; ++i) {
+        const auto from = i == kTangent ? t3b : t[static_cast<std::size_t>(i)];
+        us[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] =
+            std::chrono::duration<double, std::micro>(t[static_cast<std::size_t>(i) + 1] - from).count();
+      }
+    }
+  }
+  for (int i = 0; i < kStages; ++i) {
+    auto& v = us[static_cast<std::size_t>(i)];
+    std::nth_element(v.begin(), v.begin() + kTicks / 2, v.end());
+    st.counters[kNames[static_cast<std::size_t>(i)]] = v[kTicks / 2];
+  }
+}
+BENCHMARK(BM_TickStages)->Args({1, 0})->Args({3, 1000})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The most work a tick can do (tick_work.hpp): a ring 1 mm from a pathway folded over itself, of
 // range(0) control points and range(1) segments, where the query prunes nothing and the collider

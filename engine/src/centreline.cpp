@@ -80,8 +80,7 @@ void Centreline::materialise(int gi) const noexcept {
   if (ready != 0) return;
   const Group& g = groups_[static_cast<std::size_t>(gi)];
   const SplinePiece& p = pieces_[static_cast<std::size_t>(g.piece)];
-  for (int j = g.first_segment + 1; j < g.end_segment; ++j)
-    pts_[static_cast<std::size_t>(j)] = spline_sample_at(ctrl_, p, g.piece, j, n_);
+  spline_sample_interior(k_, p, g.piece, g.first_segment + 1, g.end_segment, n_, pts_);
   samples_computed_ += g.end_segment - g.first_segment - 1;
   ready = 1;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -76,6 +77,42 @@ double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_o
     if (rho_min2 > r_out * r_out) gap = std::sqrt(rho_min2) - r_out;
   }
   return gap * gap + dz * dz;
+}
+
+// A segment [p, p + d] with |d|² and its reciprocal, for segment_distance_sq.
+struct SegmentProbe {
+  Vec3 p, d;
+  double dd = 0.0, inv_dd = 0.0;
+  SegmentProbe() = default;
+  SegmentProbe(const Vec3& a, const Vec3& b) noexcept : p(a), d(b - a), dd(d.squaredNorm()) {
+    inv_dd = dd > 0.0 ? 1.0 / dd : 0.0;
+  }
+};
+
+// Squared distance between a chord core (|d| > 0) and a wire segment (mm²): the closest points'
+// parameters, clamped in turn (Ericson, Real-Time Collision Detection, 5.1.9), which holds for
+// parallel and zero-length wire segments too. Accurate to a few ulps of the coordinates, far
+// below the 1e-6 mm margin the collider gives it.
+double segment_distance_sq(const SegmentProbe& chord, const SegmentProbe& wire) noexcept {
+  const Vec3 r = chord.p - wire.p;
+  const double c = chord.d.dot(r);
+  double s = 0.0, t = 0.0;
+  if (wire.dd <= 0.0) {
+    s = std::clamp(-c * chord.inv_dd, 0.0, 1.0);
+  } else {
+    const double f = wire.d.dot(r), b = chord.d.dot(wire.d);
+    const double denom = chord.dd * wire.dd - b * b;
+    s = denom > 0.0 ? std::clamp((b * f - c * wire.dd) / denom, 0.0, 1.0) : 0.0;
+    t = (b * s + f) * wire.inv_dd;
+    if (t < 0.0) {
+      t = 0.0;
+      s = std::clamp(-c * chord.inv_dd, 0.0, 1.0);
+    } else if (t > 1.0) {
+      t = 1.0;
+      s = std::clamp((b - c) * chord.inv_dd, 0.0, 1.0);
+    }
+  }
+  return (r + s * chord.d - t * wire.d).squaredNorm();
 }
 
 /// Keeps the closest point Bullet reports for one chord–segment pair (Bullet gives at most one
@@ -153,6 +190,7 @@ struct RingWireCollider::Impl {
     chord_tf.resize(static_cast<std::size_t>(s.chord_count));
     for (int k = 0; k < s.chord_count; ++k) {
       const ChordSegment seg = chord_segment(major, s.chord_count, k);
+      chord_core.emplace_back(seg.a, seg.b);
       const double half = capsule_transform(seg.a, seg.b, chord_tf[static_cast<std::size_t>(k)]);
       chord_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.ring_tube_radius, 2.0 * half));
       ring_shape->addChildShape(chord_tf[static_cast<std::size_t>(k)], chord_shapes.back().get());
@@ -208,7 +246,7 @@ struct RingWireCollider::Impl {
 
   double reach() const noexcept { return r_out + s.max_separation + s.ring_tube_radius + s.wire_radius; }
 
-  ContactResult query_runs(std::span<const WireRun> runs, const Pose& ring) noexcept {
+  ContactResult query_runs(std::span<const WireRun> runs, const Pose& ring, int hint = -1) noexcept {
     ContactResult out;
     out.separation = s.max_separation;
     if (runs.empty()) {
@@ -222,7 +260,10 @@ struct RingWireCollider::Impl {
     const double rsum = s.ring_tube_radius + s.wire_radius;
     // best: surface distance every new pair must beat (starts at the measuring range).
     double best = s.max_separation;
-    const double core_cut = best + rsum;
+    // A bound on the answer from the hint's segment, when it is in the runs: the broadphase then
+    // keeps only segments that could come nearer (the first candidate stays the same, see below).
+    const double hinted = prefilter ? hint_bound(runs, hint, rot_t, c) - rsum + 1e-6 : best;
+    const double core_cut = std::min(best, hinted) + rsum;
     const double cut_sq = core_cut * core_cut;
     std::size_t nc = 0;
     std::size_t first = 0;
@@ -243,6 +284,8 @@ struct RingWireCollider::Impl {
       const double near = reach + longest_run + 1e-9 * (1.0 + reach);
       const double near_sq = near * near;
       const double inv_step = longest_run > 0.0 ? 1.0 / longest_run : 0.0;
+      std::size_t prev_end = 0;
+      Vec3 prev_b = Vec3::Zero();
       for (std::size_t i = 0; i < n;) {
         ++looked;
         const double d_sq = (run.points[i] - c).squaredNorm();
@@ -252,8 +295,11 @@ struct RingWireCollider::Impl {
           continue;
         }
         Candidate& cand = candidates[nc];
-        cand.a = rot_t * (run.points[i] - c);
+        // The previous segment's end, when it was the one before: the same bits, computed once.
+        cand.a = i > 0 && prev_end == i ? prev_b : Vec3(rot_t * (run.points[i] - c));
         cand.b = rot_t * (run.points[i + 1] - c);
+        prev_b = cand.b;
+        prev_end = i + 1;
         cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out);
         cand.segment = static_cast<int>(base + i);
         ++i;
@@ -265,20 +311,86 @@ struct RingWireCollider::Impl {
 
     stats = {};
     stats.broadphase_points = looked;
+    stats.candidate_segments = static_cast<int>(nc);
+    if (nc == 0) return out;
+    // An upper bound on the answer before Bullet runs: the exact distance of the first candidate
+    // to its nearest chord, plus far more than the rounding between that and Bullet's value of the
+    // same pair. Bullet then reports only pairs below it, which every pair that could be the
+    // answer is, so the answer (and the first pair found among equals) is the same; fewer chords
+    // are handed to Bullet. Should Bullet find none (it disagreeing with the bound), the query
+    // runs again from the measuring range.
+    // Every pair that could be the answer, or equal it, lies in a segment whose bound is below the
+    // answer plus rsum, hence below core_cut: so the candidate with the smallest bound, tested
+    // first, is the one a search from the measuring range would test first.
+    // The hint's bound when there is one, else the first candidate's.
+    const double seed =
+        !prefilter ? best : hinted < best ? hinted : first_pair_bound(candidates[first]) - rsum + 1e-6;
+    const Narrow r = narrowphase(nc, first, std::min(seed, best), rsum);
+    if (!r.found && seed < best) {
+      // Bullet disagreed with the bound (it never has): the whole query again, unbounded.
+      prefilter = false;
+      out = query_runs(runs, ring, hint);
+      prefilter = true;
+      return out;
+    }
+    if (!r.found) return out;
+    best = r.best;
+
+    out.beyond_range = false;
+    out.contact = best <= 0.0;
+    out.separation = std::max(best, 0.0);
+    out.penetration = std::max(-best, 0.0);
+    out.normal = rot * to_vec(r.normal);
+    out.point_on_wire = rot * to_vec(r.point) + c;
+    out.point_on_ring = out.point_on_wire + best * out.normal;
+    out.segment = r.segment;
+    out.chord = r.chord;
+    return out;
+  }
+
+  // The nearest chord core's distance to segment `hint` of the runs (infinity when it is in none), mm.
+  double hint_bound(std::span<const WireRun> runs, int hint, const Eigen::Matrix3d& rot_t, const Vec3& c) const noexcept {
+    for (const WireRun& run : runs) {
+      const int local = hint - run.first_segment;
+      if (hint < 0 || local < 0 || local + 1 >= static_cast<int>(run.points.size())) continue;
+      Candidate cand;
+      cand.a = rot_t * (run.points[static_cast<std::size_t>(local)] - c);
+      cand.b = rot_t * (run.points[static_cast<std::size_t>(local) + 1] - c);
+      return first_pair_bound(cand);
+    }
+    return std::numeric_limits<double>::infinity();
+  }
+
+  // The nearest chord core's distance to the candidate's segment (both in the ring frame), mm.
+  double first_pair_bound(const Candidate& cand) const noexcept {
+    double d2 = std::numeric_limits<double>::infinity();
+    const SegmentProbe wire(cand.a, cand.b);
+    for (const SegmentProbe& chord : chord_core) d2 = std::min(d2, segment_distance_sq(chord, wire));
+    return std::sqrt(d2);
+  }
+
+  struct Narrow {
     bool found = false;
-    btVector3 best_normal(0.0, 0.0, 0.0);
-    btVector3 best_point(0.0, 0.0, 0.0);
-    int best_segment = -1;
-    int best_chord = -1;
+    double best = 0.0;
+    btVector3 normal{0.0, 0.0, 0.0};
+    btVector3 point{0.0, 0.0, 0.0};
+    int segment = -1;
+    int chord = -1;
+  };
+
+  // Bullet's closest pair below `best` over the candidates: the one with the smallest bound first
+  // (lowest index among equals), so that `best` shrinks at once and prunes the rest; then the
+  // others in index order. The order, and hence the tie-breaking (first pair found wins), is
+  // fixed by the inputs alone.
+  Narrow narrowphase(std::size_t nc, std::size_t first, double best, double rsum) noexcept {
+    Narrow r;
+    r.best = best;
     const btDbvt* tree = ring_shape->getDynamicAabbTree();
-    // The candidate with the smallest bound first (lowest index among equals), so that `best`
-    // shrinks at once and prunes the rest; then the others in index order. The order, and hence
-    // the tie-breaking (first pair found wins), is fixed by the inputs alone.
-    for (std::size_t jj = 0; jj <= nc && nc > 0 && !stats.truncated; ++jj) {
+    for (std::size_t jj = 0; jj <= nc && !stats.truncated; ++jj) {
       const std::size_t j = jj == 0 ? first : jj - 1;
       if (jj > 0 && j == first) continue;
       const Candidate& cand = candidates[j];
-      if (cand.bound_sq >= (best + rsum) * (best + rsum)) continue;
+      if (cand.bound_sq >= (r.best + rsum) * (r.best + rsum)) continue;
       if (stats.tested_segments == kMaxTestedSegments) {
         stats.truncated = true;
         break;
@@ -294,42 +406,36 @@ struct RingWireCollider::Impl {
       btVector3 box_min;
       btVector3 box_max;
       capsule.getAabb(wire_tf, box_min, box_max);
-      const btVector3 grow(best, best, best);
+      const btVector3 grow(r.best, r.best, r.best);
       ChordCollector collector(chord_hits.data());
       tree->collideTVNoStackAlloc(tree->m_root, btDbvtVolume::FromMM(box_min - grow, box_max + grow), stack, collector);
 
       btCollisionObjectWrapper w1(nullptr, &capsule, &wire_object, wire_tf, -1, static_cast<int>(i));
+      const SegmentProbe wire(cand.a, cand.b);
       for (int h = 0; h < collector.count; ++h) {
         const int k = chord_hits[static_cast<std::size_t>(h)];
+        // A pair whose exact core distance leaves it above the best by more than any rounding
+        // could not be reported: Bullet is not asked.
+        const double cut = r.best + rsum + 1e-6;
+        if (prefilter && cut > 0.0 && segment_distance_sq(chord_core[static_cast<std::size_t>(k)], wire) >= cut * cut)
+          continue;
         btCollisionObjectWrapper w0(nullptr, chord_shapes[static_cast<std::size_t>(k)].get(), &ring_object,
                                     chord_tf[static_cast<std::size_t>(k)], -1, k);
         // Only pairs strictly closer than the best so far are reported.
-        ClosestPointResult result(&w0, &w1, best);
+        ClosestPointResult result(&w0, &w1, r.best);
         ++stats.narrowphase_pairs;
         algorithm->processCollision(&w0, &w1, dispatch_info, &result);
-        if (result.found && result.distance < best) {
-          found = true;
-          best = result.distance;
-          best_normal = result.normal;
-          best_point = result.point;
-          best_segment = static_cast<int>(i);
-          best_chord = k;
+        if (result.found && result.distance < r.best) {
+          r.found = true;
+          r.best = result.distance;
+          r.normal = result.normal;
+          r.point = result.point;
+          r.segment = static_cast<int>(i);
+          r.chord = k;
         }
       }
     }
-    stats.candidate_segments = static_cast<int>(nc);
-    if (!found) return out;
-
-    out.beyond_range = false;
-    out.contact = best <= 0.0;
-    out.separation = std::max(best, 0.0);
-    out.penetration = std::max(-best, 0.0);
-    out.normal = rot * to_vec(best_normal);
-    out.point_on_wire = rot * to_vec(best_point) + c;
-    out.point_on_ring = out.point_on_wire + best * out.normal;
-    out.segment = best_segment;
-    out.chord = best_chord;
-    return out;
+    return r;
   }
 
   CollisionSettings s;
@@ -341,6 +447,8 @@ struct RingWireCollider::Impl {
   btCollisionDispatcher dispatcher;
   std::vector<std::unique_ptr<btCapsuleShapeZ>> chord_shapes;
   std::vector<btTransform> chord_tf;
+  std::vector<SegmentProbe> chord_core;  // the chords' cores, ring frame (mm)
+  bool prefilter = true;
   std::unique_ptr<btCompoundShape> ring_shape;
   std::vector<std::unique_ptr<btCapsuleShapeZ>> wire_shapes;
   btCollisionObject ring_object;
@@ -371,11 +479,13 @@ bool RingWireCollider::update_wire(std::span<const Vec3> centreline) noexcept { 
 
 ContactResult RingWireCollider::query(const Pose& ring) noexcept { return impl_->query(ring); }
 
-ContactResult RingWireCollider::query(std::span<const WireRun> runs, const Pose& ring) noexcept {
-  return impl_->query_runs(runs, ring);
+ContactResult RingWireCollider::query(std::span<const WireRun> runs, const Pose& ring, int hint) noexcept {
+  return impl_->query_runs(runs, ring, hint);
 }
 
 double RingWireCollider::reach() const noexcept { return impl_->reach(); }
+
+void RingWireCollider::set_exact_prefilter(bool on) noexcept { impl_->prefilter = on; }
 
 ContactResult RingWireCollider::step(std::span<const Vec3> centreline, const Pose& ring) noexcept {
   impl_->update_wire(centreline);

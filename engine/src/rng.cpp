@@ -1,5 +1,7 @@
 #include "steadyhand/engine/rng.hpp"
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -14,6 +16,8 @@ std::uint64_t splitmix64(std::uint64_t& x) noexcept {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
 }
+
+inline double log_of(double x) noexcept;
 
 constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
 
@@ -40,13 +44,29 @@ double Rng::uniform() noexcept { return static_cast<double>(next_u64() >> 11) * 
 
 double Rng::uniform(double a, double b) noexcept { return a + (b - a) * uniform(); }
 
-double Rng::normal() noexcept {
+void Rng::polar_draw(double* u_out, double* s_out) noexcept {
   for (;;) {
     const double u = 2.0 * uniform() - 1.0;
     const double v = 2.0 * uniform() - 1.0;
     const double s = u * u + v * v;
-    if (s > 0.0 && s < 1.0) return u * std::sqrt(-2.0 * deterministic_log(s) / s);
+    if (s > 0.0 && s < 1.0) {
+      *u_out = u;
+      *s_out = s;
+      return;
+    }
   }
+}
+
+double Rng::polar_normal(double u, double s) noexcept { return u * std::sqrt(-2.0 * log_of(s) / s); }
+
+void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
+  for (int i = 0; i < n; ++i) out[i] = u[i] * std::sqrt(-2.0 * log_of(s[i]) / s[i]);
+}
+
+double Rng::normal() noexcept {
+  double u = 0.0, s = 0.0;
+  polar_draw(&u, &s);
+  return polar_normal(u, s);
 }
 
 std::uint64_t Rng::derive(std::uint64_t seed, std::uint64_t stream) noexcept {
@@ -57,13 +77,26 @@ std::uint64_t Rng::derive(std::uint64_t seed, std::uint64_t stream) noexcept {
   return splitmix64(y);
 }
 
-double deterministic_log(double x) noexcept {
+double deterministic_log(double x) noexcept { return log_of(x); }
+
+namespace {
+
+inline double log_of(double x) noexcept {
   if (std::isnan(x) || x < 0.0) return std::numeric_limits<double>::quiet_NaN();
   if (x == 0.0) return -std::numeric_limits<double>::infinity();
   if (std::isinf(x)) return x;
-  // x = m·2^e with m in [1/√2, √2): frexp and ldexp are exact operations.
+  // x = m·2^e with m in [1/√2, √2): frexp is exact. For a normal x it is read off the bits (the
+  // same m and e, without the call).
   int e = 0;
-  double m = std::frexp(x, &e);  // m in [0.5, 1)
+  double m = 0.0;
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  const auto biased = static_cast<int>((bits >> 52) & 0x7FF);
+  if (biased != 0) {
+    e = biased - 1022;
+    m = std::bit_cast<double>((bits & 0x800FFFFFFFFFFFFFull) | (std::uint64_t{1022} << 52));  // m in [0.5, 1)
+  } else {
+    m = std::frexp(x, &e);
+  }
   if (m < 0.70710678118654752440) {
     m *= 2.0;
     e -= 1;
@@ -72,8 +105,11 @@ double deterministic_log(double x) noexcept {
   // bring the truncation error below 1e-19.
   const double s = (m - 1.0) / (m + 1.0);
   const double s2 = s * s;
+  // The reciprocals 1/23, 1/21, …, 1/1, rounded as the division rounds them (correctly), once.
+  static constexpr std::array<double, 12> kInverse = {1.0 / 23, 1.0 / 21, 1.0 / 19, 1.0 / 17, 1.0 / 15, 1.0 / 13,
+                                                      1.0 / 11, 1.0 / 9,  1.0 / 7,  1.0 / 5,  1.0 / 3,  1.0};
   double series = 0.0;
-  for (int k = 23; k >= 1; k -= 2) series = series * s2 + 1.0 / static_cast<double>(k);
+  for (const double inv : kInverse) series = series * s2 + inv;
   const double log_m = 2.0 * s * series;
   // ln 2 split into a part exact in a product with any int exponent and a small remainder.
   constexpr double ln2_hi = 6.93147180369123816490e-01;
@@ -81,5 +117,7 @@ double deterministic_log(double x) noexcept {
   const double de = static_cast<double>(e);
   return de * ln2_hi + (log_m + de * ln2_lo);
 }
+
+}  // namespace
 
 }  // namespace sh

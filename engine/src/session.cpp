@@ -77,7 +77,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     last_wrench_ = Wrench{};
     o.power_mW = 0.0;
     ++ticks_;
-    o.state_hash = compute_hash();
+    o.state_hash = hash_every_tick_ ? compute_hash() : 0;
     return o;
   }
 
@@ -113,7 +113,8 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     // 4. Collision against the moved wire, near the ring.
     const Centreline& line = pathway_.centreline();
     const int runs = line.runs_near(tool.p, collider_.reach(), runs_, &o.work.query);
-    o.contact = collider_.query(std::span<const WireRun>(runs_.data(), static_cast<std::size_t>(runs)), tool);
+    o.contact =
+        collider_.query(std::span<const WireRun>(runs_.data(), static_cast<std::size_t>(runs)), tool, o.closest.segment);
     const CollisionQueryStats cs = collider_.last_query_stats();
     o.work.broadphase_points = cs.broadphase_points;
     o.work.tested_segments = cs.tested_segments;
@@ -155,7 +156,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
   }
   o.work.samples = pathway_.centreline().samples_computed();
   ++ticks_;
-  o.state_hash = compute_hash();
+  o.state_hash = hash_every_tick_ ? compute_hash() : 0;
   return o;
 }
 

@@ -14,7 +14,11 @@ Vec3 normalized_or(const Vec3& v, const Vec3& fallback) noexcept {
 
 Vec3 random_unit(Rng& r) noexcept {
   for (;;) {
-    const Vec3 g(r.normal(), r.normal(), r.normal());
+    // z first, then y, then x (see step()): explicit, where argument order is unspecified.
+    const double z = r.normal();
+    const double y = r.normal();
+    const double x = r.normal();
+    const Vec3 g(x, y, z);
     const double n2 = g.x() * g.x() + g.y() * g.y() + g.z() * g.z();
     if (n2 > 1e-12) return normalized_or(g, Vec3::UnitX());
   }
@@ -37,6 +41,9 @@ BoundedWalk::BoundedWalk(std::span<const Vec3> rest, const WalkParams& params)
     state_.rng.emplace_back(Rng::derive(params.seed, i));
     state_.direction.push_back(random_unit(state_.rng.back()));
   }
+  draw_u_.resize(3 * k);
+  draw_s_.resize(3 * k);
+  normals_.resize(3 * k);
 }
 
 void BoundedWalk::step(double dt) noexcept {
@@ -44,13 +51,21 @@ void BoundedWalk::step(double dt) noexcept {
   const double b = params_.bound_mm;
   const double ds = params_.speed_mm_s * dt;
   const double sigma = params_.turn_rate * std::sqrt(dt);
-  for (std::size_t i = 0; i < rest_.size(); ++i) {
+  // Three normals per point, as three calls of Rng::normal would give them: each point's draws in
+  // its own stream's order, then every finish at once (independent logarithms overlap in time).
+  const std::size_t k = rest_.size();
+  for (std::size_t i = 0; i < k; ++i)
+    for (std::size_t c = 0; c < 3; ++c) state_.rng[i].polar_draw(&draw_u_[3 * i + c], &draw_s_[3 * i + c]);
+  Rng::polar_normals(draw_u_.data(), draw_s_.data(), normals_.data(), static_cast<int>(3 * k));
+  for (std::size_t i = 0; i < k; ++i) {
     Vec3& d = state_.direction[i];
     Vec3& o = state_.offset[i];
-    Rng& r = state_.rng[i];
     // Rotational diffusion: a Gaussian kick perpendicular to d, then back onto the sphere. The
     // normals are drawn even when sigma = 0 so that the stream does not depend on turn_rate.
-    Vec3 g(r.normal(), r.normal(), r.normal());
+    // The first normal drawn is z, then y, then x: the order in which GCC evaluated the three
+    // calls of Vec3(r.normal(), r.normal(), r.normal()) that this replaced (C++ leaves it
+    // unspecified), so that every recording replays as it was made.
+    Vec3 g(normals_[3 * i + 2], normals_[3 * i + 1], normals_[3 * i]);
     const double along = g.x() * d.x() + g.y() * d.y() + g.z() * d.z();
     g -= along * d;
     d = normalized_or(d + sigma * g, d);

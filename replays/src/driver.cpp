@@ -60,6 +60,9 @@ ReplayOutcome replay_session(ReplaySource source, const std::string& name, const
   DecodedChunk chunk;
   ReplayChunkInfo info;
   bool stopped = false;
+  // Without callbacks nobody looks at a tick's hash but at the keyframes.
+  const bool hash_keyframes_only = !opt.on_tick && !opt.on_step;
+  session->set_hash_every_tick(!hash_keyframes_only);
   while (reader.next(chunk, &info)) {
     std::size_t k = 0;  // next keyframe of this chunk
     for (const TickInput& in : chunk.inputs) {
@@ -74,13 +77,14 @@ ReplayOutcome replay_session(ReplaySource source, const std::string& name, const
         const Keyframe& kf = chunk.keyframes[k++];
         if (r.counterfactual) continue;
         ++r.hash_checks;
-        if (kf.state_hash == out.state_hash) {
+        const std::uint64_t hash = session->state_hash();
+        if (kf.state_hash == hash) {
           if (!r.divergence) last_match = out.tick;
           continue;
         }
         ++r.mismatches;
         if (!r.divergence)
-          r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, out.state_hash, differences(kf, out)};
+          r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, hash, differences(kf, out)};
       }
     }
     if (opt.progress) opt.progress(info.offset + info.size, reader.size());

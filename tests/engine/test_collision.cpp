@@ -386,6 +386,53 @@ TEST(RingWireCollider, DeterministicRepeatIsBitIdentical) {
   EXPECT_EQ(a, b);
 }
 
+// The exact prefilter (a bound from the first candidate, pairs skipped by their exact core
+// distance) and the query over the runs near the ring change no answer, bit for bit, while Bullet
+// sees fewer pairs: random poses in contact, near and far from a deforming helix.
+TEST(RingWireCollider, ThePrefilterAndTheRunsChangeNoAnswer) {
+  const sh::CollisionSettings s;
+  auto wire = helix_wire(400);
+  sh::RingWireCollider filtered(s, wire), plain(s, wire), by_runs(s, wire);
+  plain.set_exact_prefilter(false);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  long pairs_filtered = 0, pairs_plain = 0;
+  int in_contact = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const double w = 0.01 * n;
+    for (std::size_t i = 0; i < wire.size(); ++i) {
+      const double t = 6.0 * kPi * static_cast<double>(i) / 400.0;
+      wire[i] = helix(t) + Vec3(std::sin(t + w), 0.0, std::cos(2 * t - w));
+    }
+    sh::Pose pose;
+    pose.q = random_quat(rng);
+    pose.p = helix(6.0 * kPi * uni(rng)) + 12.0 * uni(rng) * random_unit(rng);
+    const sh::ContactResult a = filtered.step(wire, pose);
+    pairs_filtered += filtered.last_query_stats().narrowphase_pairs;
+    const sh::ContactResult b = plain.step(wire, pose);
+    pairs_plain += plain.last_query_stats().narrowphase_pairs;
+    // The same wire given as two runs.
+    const std::vector<sh::WireRun> runs = {{0, {wire.data(), 201}}, {200, {wire.data() + 200, 201}}};
+    const sh::ContactResult c = by_runs.query(runs, pose, static_cast<int>(rng() % 400));
+    for (const sh::ContactResult* r : {&b, &c}) {
+      ASSERT_EQ(a.contact, r->contact) << n;
+      ASSERT_EQ(a.beyond_range, r->beyond_range) << n;
+      ASSERT_EQ(a.segment, r->segment) << n;
+      ASSERT_EQ(a.chord, r->chord) << n;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.separation), std::bit_cast<std::uint64_t>(r->separation)) << n;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.penetration), std::bit_cast<std::uint64_t>(r->penetration)) << n;
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(a.point_on_wire[k], r->point_on_wire[k]) << n;
+        ASSERT_EQ(a.point_on_ring[k], r->point_on_ring[k]) << n;
+        ASSERT_EQ(a.normal[k], r->normal[k]) << n;
+      }
+    }
+    in_contact += a.contact ? 1 : 0;
+  }
+  EXPECT_GT(in_contact, 100);
+  EXPECT_LT(pairs_filtered * 3, pairs_plain);
+}
+
 }  // namespace
 
 namespace {

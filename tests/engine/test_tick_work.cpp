@@ -114,7 +114,8 @@ TEST(TickWork, AFoldedPathwayAtTheLimitsReachesTheBound) {
     EXPECT_EQ(o.work.query.boxes, bound.query.boxes);
     // The collider stops at its cap.
     EXPECT_EQ(o.work.tested_segments, kMaxTestedSegments);
-    EXPECT_GT(o.work.narrowphase_pairs, kMaxTestedSegments);
+    // The prefilter leaves Bullet one pair a segment: its nearest chord.
+    EXPECT_GE(o.work.narrowphase_pairs, kMaxTestedSegments);
     EXPECT_TRUE(o.contact.contact);
   }
 }

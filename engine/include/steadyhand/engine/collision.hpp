@@ -91,8 +91,15 @@ class RingWireCollider {
   /// The same answer as query(ring) over a wire of which only `runs` are given: runs of segments in
   /// increasing segment order (their indices as in the whole wire, below capacity()) that hold
   /// every segment within reach() of the ring's centre, such as Centreline::runs_near gives. The
-  /// stored wire is neither used nor changed.
-  ContactResult query(std::span<const WireRun> runs, const Pose& ring) noexcept;
+  /// stored wire is neither used nor changed. `hint`, a segment likely near the ring (the session
+  /// gives the centreline's closest to the ring's centre), only narrows the search: the answer is
+  /// the same for every hint.
+  ContactResult query(std::span<const WireRun> runs, const Pose& ring, int hint = -1) noexcept;
+
+  /// Whether a query bounds its answer and skips chord–segment pairs by their exact core distance
+  /// before Bullet sees them (on by default). The answer is the same either way, bit for bit; off,
+  /// every pair the chord tree yields goes to Bullet, for tests and benchmarks that compare.
+  void set_exact_prefilter(bool on) noexcept;
 
   /// The distance from the ring's centre beyond which no wire segment can matter, mm: the chord
   /// polygon's circumradius plus max_separation, the tube and the wire radius.

@@ -29,6 +29,16 @@ class Rng {
   /// Uses sqrt (exact in IEEE 754) and our own deterministic logarithm, never std::log.
   double normal() noexcept;
 
+  /// The polar method's draw for one normal, without its finishing arithmetic: the accepted u in
+  /// (−1, 1) and s = u² + v² in (0, 1). normal() is polar_normal(u, s) of this draw, so a batch of
+  /// draws finished together (polar_normals) gives the same numbers and the same state.
+  void polar_draw(double* u, double* s) noexcept;
+
+  /// The polar method's finish: u·√(−2 ln s / s), with deterministic_log.
+  static double polar_normal(double u, double s) noexcept;
+  /// polar_normal over a batch, out[i] from u[i] and s[i] (independent, so they overlap in time).
+  static void polar_normals(const double* u, const double* s, double* out, int n) noexcept;
+
   /// The four state words, e.g. for hashing a simulation state.
   const std::array<std::uint64_t, 4>& state() const noexcept { return s_; }
 

@@ -132,8 +132,14 @@ class Session {
   std::uint64_t ticks() const noexcept { return ticks_; }
   /// The output of the last tick (all zero before the first).
   const TickOutput& last() const noexcept { return out_; }
-  /// Digest of the full simulation state after the last tick.
-  std::uint64_t state_hash() const noexcept { return out_.state_hash; }
+  /// Digest of the full simulation state after the last tick (0 before the first).
+  std::uint64_t state_hash() const noexcept {
+    return hash_every_tick_ || ticks_ == 0 ? out_.state_hash : compute_hash();
+  }
+  /// Whether step() fills TickOutput::state_hash (on by default). A caller that reads the hash only
+  /// now and then (a replay checking keyframes) turns it off and asks state_hash(), which then
+  /// computes it: the digest reads every control point, about a tenth of a tick's time.
+  void set_hash_every_tick(bool on) noexcept { hash_every_tick_ = on; }
   /// Arc length of the last tick's closest point over the pathway's length, [0, 1] (0 before the
   /// first tick or without a closest point). Computed on demand: it sums the whole centreline,
   /// which the tick itself does not (so call it off the 1 kHz path, at the render rate).
@@ -155,6 +161,7 @@ class Session {
   HandleState handle_;
   Wrench last_wrench_;
   bool paused_ = false;
+  bool hash_every_tick_ = true;
   Vec3 last_tool_ = Vec3::Zero();
 };
 

@@ -51,4 +51,9 @@ int spline_piece_of(double u, int control_points) noexcept;
 /// u_j − its index `i`.
 Vec3 spline_sample_at(std::span<const Vec3> ctrl, const SplinePiece& piece, int i, int j, int n) noexcept;
 
+/// Samples j0 … j1 − 1 of an n-sample sampling, all on `piece` (index i) and none an end sample
+/// (0 < j0, j1 < n), into out[j0 … j1 − 1]: spline_sample_at for each, in one loop.
+void spline_sample_interior(int control_points, const SplinePiece& piece, int i, int j0, int j1, int n,
+                            std::span<Vec3> out) noexcept;
+
 }  // namespace sh

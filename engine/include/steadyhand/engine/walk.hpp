@@ -58,6 +58,8 @@ class BoundedWalk {
   WalkParams params_;
   std::vector<Vec3> rest_;
   WalkState state_;
+  // The tick's polar draws (u, s) and normals, three per point: preallocated.
+  std::vector<double> draw_u_, draw_s_, normals_;
 };
 
 }  // namespace sh
