@@ -3,6 +3,8 @@
 
 #include "steadyhand/replays/crc32c.hpp"
 
+#include "pose_codec.hpp"
+
 #include <zstd.h>
 
 #include <algorithm>
@@ -52,6 +54,9 @@ static_assert(kReplayMaxCompressedChunkBytes >= ZSTD_COMPRESSBOUND(kReplayMaxRaw
 
 namespace {
 
+using pose_codec::Cursor;
+using pose_codec::PoseBits;
+
 void put_u8(std::string& s, std::uint8_t v) { s.push_back(static_cast<char>(v)); }
 void put_u16(std::string& s, std::uint16_t v) {
   for (int i = 0; i < 2; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xffU));
@@ -80,45 +85,6 @@ std::uint16_t get_u16(const char* p) noexcept { return static_cast<std::uint16_t
 std::uint32_t get_u32(const char* p) noexcept { return static_cast<std::uint32_t>(get_le(p, 4)); }
 std::uint64_t get_u64(const char* p) noexcept { return get_le(p, 8); }
 
-/// Bounds-checked reading of a decompressed payload.
-struct Cursor {
-  const char* p;
-  const char* end;
-  bool ok = true;
-  std::uint8_t u8() noexcept {
-    if (p >= end) return ok = false, 0;
-    return static_cast<std::uint8_t>(*p++);
-  }
-  std::uint64_t u64() noexcept {
-    if (end - p < 8) return ok = false, 0;
-    const std::uint64_t v = get_u64(p);
-    p += 8;
-    return v;
-  }
-  double f64() noexcept { return std::bit_cast<double>(u64()); }
-  std::uint64_t varint() noexcept {
-    std::uint64_t v = 0;
-    for (int shift = 0; shift < 64; shift += 7) {
-      if (p >= end) return ok = false, 0;
-      const auto b = static_cast<std::uint8_t>(*p++);
-      v |= static_cast<std::uint64_t>(b & 0x7fU) << shift;
-      if (!(b & 0x80U)) {
-        // The tenth byte may carry only the top bit of a 64-bit value.
-        if (shift == 63 && b > 1) ok = false;
-        return v;
-      }
-    }
-    ok = false;
-    return 0;
-  }
-};
-
-std::uint64_t zigzag(std::uint64_t v) noexcept {
-  const auto s = static_cast<std::int64_t>(v);
-  return (v << 1) ^ static_cast<std::uint64_t>(s >> 63);
-}
-std::uint64_t unzigzag(std::uint64_t v) noexcept { return (v >> 1) ^ (0 - (v & 1U)); }
-
 // The pose of a tick as 7 bit patterns (x, y, z, qw, qx, qy, qz).
 void pose_bits(const Pose& p, std::uint64_t out[7]) noexcept {
   const double v[7] = {p.p.x(), p.p.y(), p.p.z(), p.q.w(), p.q.x(), p.q.y(), p.q.z()};
@@ -130,111 +96,6 @@ constexpr std::uint8_t kFlagFault = 1;  // the pose was not finite: stored as ze
 bool pose_finite(const Pose& p) noexcept {
   return std::isfinite(p.p.x()) && std::isfinite(p.p.y()) && std::isfinite(p.p.z()) && std::isfinite(p.q.w()) &&
          std::isfinite(p.q.x()) && std::isfinite(p.q.y()) && std::isfinite(p.q.z());
-}
-
-// Pose columns. Each coordinate's bit pattern u is stored as the zigzagged integer difference
-// from a prediction (wrapping integer arithmetic, so lossless for any double, NaN included):
-//  - x, y, z, qx, qy, qz: polynomial extrapolation of order 1, 2 or 3 from the ticks before,
-//    the order chosen per column and chunk (one byte) as the one needing the fewest bytes;
-//  - qw: sqrt(1 − qx² − qy² − qz²) with the sign of the previous qw, which is within a few ulps
-//    for the unit quaternions devices deliver.
-// The residuals are then written as 8 byte planes (all least significant bytes first), so that
-// zstd sees long runs of the zero high bytes.
-constexpr int kPoseOrder[7] = {0, 1, 2, 4, 5, 6, 3};  // column order: qw last, after qx, qy, qz
-
-std::uint64_t predict(int order, std::uint64_t u1, std::uint64_t u2, std::uint64_t u3) noexcept {
-  switch (order) {
-    case 1:
-      return u1;
-    case 2:
-      return 2 * u1 - u2;
-    default:
-      return 3 * u1 - 3 * u2 + u3;
-  }
-}
-
-std::uint64_t predict_w(const std::array<std::uint64_t, 7>& b, std::uint64_t prev_w) noexcept {
-  const double x = std::bit_cast<double>(b[4]), y = std::bit_cast<double>(b[5]), z = std::bit_cast<double>(b[6]);
-  const double s = 1.0 - x * x - y * y - z * z;
-  const double w = s > 0 ? std::sqrt(s) : 0.0;
-  const double signed_w = (prev_w >> 63) ? -w : w;
-  return std::bit_cast<std::uint64_t>(signed_w);
-}
-
-void put_planes(std::string& raw, const std::vector<std::uint64_t>& r) {
-  for (int byte = 0; byte < 8; ++byte)
-    for (const std::uint64_t v : r) raw.push_back(static_cast<char>((v >> (8 * byte)) & 0xffU));
-}
-
-int width_bytes(std::uint64_t v) noexcept { return (std::bit_width(v) + 7) / 8; }
-
-void encode_pose_columns(const std::vector<std::array<std::uint64_t, 7>>& bits, std::string& raw) {
-  const std::size_t n = bits.size();
-  std::vector<std::uint64_t> r(n), best(n);
-  for (const int f : kPoseOrder) {
-    const auto col = static_cast<std::size_t>(f);
-    if (f == 3) {
-      std::uint64_t prev = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        best[i] = zigzag(bits[i][3] - predict_w(bits[i], prev));
-        prev = bits[i][3];
-      }
-      put_planes(raw, best);
-      continue;
-    }
-    long best_cost = -1;
-    int best_order = 1;
-    for (int order = 1; order <= 3; ++order) {
-      std::uint64_t u1 = 0, u2 = 0, u3 = 0;
-      long cost = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::uint64_t u = bits[i][col];
-        r[i] = zigzag(u - predict(order, u1, u2, u3));
-        cost += width_bytes(r[i]);
-        u3 = u2, u2 = u1, u1 = u;
-      }
-      if (best_cost < 0 || cost < best_cost) best_cost = cost, best_order = order, best.swap(r);
-    }
-    put_u8(raw, static_cast<std::uint8_t>(best_order));
-    put_planes(raw, best);
-  }
-}
-
-// Reads one column of byte planes into `col` of bits (as residuals).
-bool get_planes(Cursor& c, std::vector<std::array<std::uint64_t, 7>>& bits, std::size_t col) {
-  const std::size_t n = bits.size();
-  if (static_cast<std::size_t>(c.end - c.p) < 8 * n) return c.ok = false, false;
-  for (std::size_t i = 0; i < n; ++i) bits[i][col] = 0;
-  for (int byte = 0; byte < 8; ++byte)
-    for (std::size_t i = 0; i < n; ++i)
-      bits[i][col] |= static_cast<std::uint64_t>(static_cast<unsigned char>(*c.p++)) << (8 * byte);
-  return true;
-}
-
-bool decode_pose_columns(Cursor& c, std::vector<std::array<std::uint64_t, 7>>& bits) {
-  const std::size_t n = bits.size();
-  for (const int f : kPoseOrder) {
-    const auto col = static_cast<std::size_t>(f);
-    if (f == 3) {
-      if (!get_planes(c, bits, 3)) return false;
-      std::uint64_t prev = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        bits[i][3] = unzigzag(bits[i][3]) + predict_w(bits[i], prev);
-        prev = bits[i][3];
-      }
-      continue;
-    }
-    const int order = c.u8();
-    if (!c.ok || order < 1 || order > 3) return c.ok = false, false;
-    if (!get_planes(c, bits, col)) return false;
-    std::uint64_t u1 = 0, u2 = 0, u3 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint64_t u = unzigzag(bits[i][col]) + predict(order, u1, u2, u3);
-      bits[i][col] = u;
-      u3 = u2, u2 = u1, u1 = u;
-    }
-  }
-  return true;
 }
 
 // A decoder's problem, at the start of what it was given.
@@ -287,7 +148,7 @@ MaybeProblem decode_file_header(std::string_view b, ReplayFileHeader& h) {
 }
 
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
-                         std::uint32_t keyframe_interval, int zstd_level) {
+                         std::uint32_t keyframe_interval, int zstd_level, std::uint16_t format_version) {
   if (records.empty() || records.size() > kReplayMaxTicksPerChunk)
     throw InputError("encode_chunk: 1.." + std::to_string(kReplayMaxTicksPerChunk) + " records per chunk");
   if (keyframe_interval == 0) throw InputError("encode_chunk: keyframe interval must be >= 1");
@@ -296,12 +157,12 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
     if (records[i].tick != first + i) throw InputError("encode_chunk: ticks are not consecutive");
 
   // Columns, one field of every tick after another, so that zstd sees similar bytes together
-  // (the pose columns as described at encode_pose_columns).
+  // (the pose columns as described in pose_codec.hpp).
   std::string raw;
   raw.reserve(records.size() * 40 + 256);
   const std::size_t n = records.size();
   std::vector<std::uint8_t> flags(n);
-  std::vector<std::array<std::uint64_t, 7>> bits(n);
+  std::vector<PoseBits> bits(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (pose_finite(records[i].input.pose)) {
       pose_bits(records[i].input.pose, bits[i].data());
@@ -310,7 +171,10 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
       bits[i].fill(0);
     }
   }
-  encode_pose_columns(bits, raw);
+  if (format_version >= 3)
+    pose_codec::encode_v3(bits, raw);
+  else
+    pose_codec::encode_v2(bits, raw);
   for (std::size_t i = 0; i < n; ++i) put_u8(raw, flags[i]);
   std::uint32_t prev_buttons = 0;
   for (const TickRecord& r : records) {
@@ -444,7 +308,8 @@ MaybeProblem decode_footer(std::string_view b, ReplayFooter& f) {
   return std::nullopt;
 }
 
-MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out) {
+MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out,
+                                  std::uint16_t format_version) {
   if (payload.size() != h.compressed_length) return problem("incomplete payload");
   if (crc32c(payload) != h.payload_crc) return problem("payload checksum mismatch");
   const unsigned long long content = ZSTD_getFrameContentSize(payload.data(), payload.size());
@@ -457,9 +322,10 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
 
   const std::size_t n = h.tick_count;
   Cursor c{raw.data(), raw.data() + raw.size()};
-  thread_local std::vector<std::array<std::uint64_t, 7>> bits;
+  thread_local std::vector<PoseBits> bits;
   bits.resize(n);
-  if (!decode_pose_columns(c, bits)) return problem("payload ends inside the poses or names an unknown predictor");
+  if (!(format_version >= 3 ? pose_codec::decode_v3(c, bits) : pose_codec::decode_v2(c, bits)))
+    return problem("payload ends inside the poses or names an unknown predictor");
   if (!c.ok) return problem("payload ends inside the poses");
   out.inputs.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -511,7 +377,7 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
     kf.tick = h.first_tick + i;
     kf.state_hash = c.u64();
     double v[10];
-    for (double& x : v) x = c.f64();
+    for (double& x : v) x = std::bit_cast<double>(c.u64());
     kf.tool_p = Vec3(v[0], v[1], v[2]);
     kf.force = Vec3(v[3], v[4], v[5]);
     kf.torque = Vec3(v[6], v[7], v[8]);

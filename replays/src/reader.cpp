@@ -165,7 +165,8 @@ bool ReplayReader::read_chunk(std::uint64_t at, std::string_view head, DecodedCh
                      std::nullopt}),
            false;
   const std::string_view payload = source_.read(at + kReplayRecordHeaderSize, h.compressed_length);
-  if (MaybeProblem e = decode_chunk_payload(h, payload, out)) return stop(at, std::move(*e)), false;
+  if (MaybeProblem e = decode_chunk_payload(h, payload, out, header_.format_version))
+    return stop(at, std::move(*e)), false;
   const std::uint64_t size = kReplayRecordHeaderSize + std::uint64_t{h.compressed_length};
   if (info) *info = {at, size, h.chunk_index, h.first_tick, h.tick_count, h.keyframe_count};
   pos_ = at + size;

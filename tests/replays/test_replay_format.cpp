@@ -115,35 +115,40 @@ TEST(ReplayHeaderJson, EveryGoldenReplayReadsAsSegmentMode) {
 }
 
 TEST(ReplayChunk, RoundTripsInputsBitForBitIncludingOddDoublesAndFaults) {
-  std::vector<TickRecord> recs;
-  for (std::uint64_t k = 2000; k < 2350; ++k) recs.push_back(test::synthetic_record(k));
-  recs[3].input.pose.p = Vec3(-0.0, std::numeric_limits<double>::denorm_min(), 1e300);
-  recs[4].input.pose.q = Quat(-1, 0, 0, 0);                             // a sign flip of w
-  recs[5].input.pose.q = Quat(0.5, 7, -3, 1e-9);                        // not a unit quaternion
-  recs[6].input.pose.p.x() = std::numeric_limits<double>::quiet_NaN();  // a faulted tick
-  recs[7].input.buttons = 0xffffffffU;
-  recs[8].input.command = Command{CommandKind::Resume, Method::DFC6};
-  const std::string bytes = encode_chunk(4, recs, 100, 3);
-  ReplayChunkHeader h{};
-  ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
-  EXPECT_EQ(h.chunk_index, 4U);
-  EXPECT_EQ(h.first_tick, 2000U);
-  EXPECT_EQ(h.tick_count, 350U);
-  EXPECT_EQ(h.keyframe_count, 4U);  // ticks 2099, 2199, 2299 and the last, 2349
-  DecodedChunk d;
-  ASSERT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d)), "");
-  ASSERT_EQ(d.inputs.size(), recs.size());
-  for (std::size_t i = 0; i < recs.size(); ++i) {
-    if (i == 6) continue;
-    EXPECT_TRUE(test::same_input(d.inputs[i], recs[i].input)) << "tick " << recs[i].tick;
+  // Both chunk encodings: version 3 (written today) and version 1 and 2's (still read).
+  for (const std::uint16_t version : {std::uint16_t{2}, kReplayFormatVersion}) {
+    SCOPED_TRACE(version);
+    std::vector<TickRecord> recs;
+    for (std::uint64_t k = 2000; k < 2350; ++k) recs.push_back(test::synthetic_record(k));
+    recs[3].input.pose.p = Vec3(-0.0, std::numeric_limits<double>::denorm_min(), 1e300);
+    recs[4].input.pose.q = Quat(-1, 0, 0, 0);                             // a sign flip of w
+    recs[5].input.pose.q = Quat(0.5, 7, -3, 1e-9);                        // not a unit quaternion
+    recs[6].input.pose.p.x() = std::numeric_limits<double>::quiet_NaN();  // a faulted tick
+    recs[7].input.buttons = 0xffffffffU;
+    recs[8].input.command = Command{CommandKind::Resume, Method::DFC6};
+    const std::string bytes = encode_chunk(4, recs, 100, 3, version);
+    ReplayChunkHeader h{};
+    ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
+    EXPECT_EQ(h.chunk_index, 4U);
+    EXPECT_EQ(h.first_tick, 2000U);
+    EXPECT_EQ(h.tick_count, 350U);
+    EXPECT_EQ(h.keyframe_count, 4U);  // ticks 2099, 2199, 2299 and the last, 2349
+    DecodedChunk d;
+    ASSERT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d, version)),
+              "");
+    ASSERT_EQ(d.inputs.size(), recs.size());
+    for (std::size_t i = 0; i < recs.size(); ++i) {
+      if (i == 6) continue;
+      EXPECT_TRUE(test::same_input(d.inputs[i], recs[i].input)) << "tick " << recs[i].tick;
+    }
+    EXPECT_TRUE(std::isnan(d.inputs[6].pose.p.x()));  // still a fault when replayed
+    ASSERT_EQ(d.keyframes.size(), 4U);
+    EXPECT_EQ(d.keyframes[0].tick, 2099U);
+    EXPECT_EQ(d.keyframes[3].tick, 2349U);
+    EXPECT_EQ(d.keyframes[3].state_hash, recs.back().state_hash);
+    EXPECT_EQ(d.keyframes[3].force, recs.back().wrench.force);
+    EXPECT_EQ(d.keyframes[3].phase, Phase::Running);
   }
-  EXPECT_TRUE(std::isnan(d.inputs[6].pose.p.x()));  // still a fault when replayed
-  ASSERT_EQ(d.keyframes.size(), 4U);
-  EXPECT_EQ(d.keyframes[0].tick, 2099U);
-  EXPECT_EQ(d.keyframes[3].tick, 2349U);
-  EXPECT_EQ(d.keyframes[3].state_hash, recs.back().state_hash);
-  EXPECT_EQ(d.keyframes[3].force, recs.back().wrench.force);
-  EXPECT_EQ(d.keyframes[3].phase, Phase::Running);
 }
 
 TEST(ReplayChunk, DetectsAbsurdLengthsAndChecksums) {
@@ -160,7 +165,8 @@ TEST(ReplayChunk, DetectsAbsurdLengthsAndChecksums) {
   bytes[kReplayRecordHeaderSize + 3] ^= 0x10;
   ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
   DecodedChunk d;
-  EXPECT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d)),
+  EXPECT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d,
+                                            kReplayFormatVersion)),
             "payload checksum mismatch");
 }
 
@@ -170,13 +176,13 @@ TEST(ReplayFileHeader, NamesWrongMagicVersionAndLength) {
   std::string b = encode_file_header("0.1.0", 100, 0);
   b[0] = 'X';
   EXPECT_EQ(message_of(decode_file_header(b, h)), "not a steadyhand replay (wrong magic bytes)");
-  // Version 3 (and 0) with a correct header CRC: refused by version, not by checksum.
-  for (const std::uint16_t v : {0, 3}) {
+  // Version 4 (and 0) with a correct header CRC: refused by version, not by checksum.
+  for (const std::uint16_t v : {0, 4}) {
     b = encode_file_header("0.1.0", 100, 0, v);
     EXPECT_EQ(message_of(decode_file_header(b, h)),
-              "format version " + std::to_string(v) + " is not supported (this program reads versions 1 to 2)");
+              "format version " + std::to_string(v) + " is not supported (this program reads versions 1 to 3)");
   }
-  for (const std::uint16_t v : {1, 2}) {
+  for (const std::uint16_t v : {1, 2, 3}) {
     EXPECT_EQ(message_of(decode_file_header(encode_file_header("0.1.0", 100, 0, v), h)), "");
     EXPECT_EQ(h.format_version, v);
   }

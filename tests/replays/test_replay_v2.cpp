@@ -88,7 +88,7 @@ TEST(ReplayFormatV2, RunInfoAndSummaryRoundTripThroughTheReaderAndTheMeta) {
   const std::string bytes = record(dir, "a.shr", experiment_run(), finished_summary());
   const ReplayContents c = read_replay(bytes, "a.shr");
   ASSERT_TRUE(c.complete) << c.tail_message;
-  EXPECT_EQ(c.header.format_version, 2);
+  EXPECT_EQ(c.header.format_version, kReplayFormatVersion);
   EXPECT_EQ(c.header.run, experiment_run());
   ASSERT_TRUE(c.summary.has_value());
   EXPECT_EQ(*c.summary, finished_summary());
@@ -97,7 +97,7 @@ TEST(ReplayFormatV2, RunInfoAndSummaryRoundTripThroughTheReaderAndTheMeta) {
   EXPECT_EQ(c.tail.chunks_end, bytes.size() - kReplayRecordHeaderSize - c.tail.footer.summary_size);
 
   for (const RecordingMeta& m : {read_recording_meta(dir.file("a.shr")), read_recording_meta(bytes, "a.shr")}) {
-    EXPECT_EQ(m.header.format_version, 2);
+    EXPECT_EQ(m.header.format_version, kReplayFormatVersion);
     EXPECT_EQ(m.header.run, experiment_run());
     EXPECT_EQ(m.header.device, "synthetic");
     EXPECT_TRUE(m.has_footer);

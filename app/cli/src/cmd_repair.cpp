@@ -46,7 +46,8 @@ struct Beyond {
 // Scans for chunk headers in windows of 1 MiB: memory stays bounded whatever the file's size.
 class BeyondScan {
  public:
-  BeyondScan(ReplaySource& source, const ReplayTail& t) : source_(source), t_(t) {
+  BeyondScan(ReplaySource& source, const ReplayTail& t, std::uint16_t format_version)
+      : source_(source), t_(t), format_version_(format_version) {
     b_.chunks_end = t.chunks;
     b_.ticks_end = t.ticks;
   }
@@ -75,7 +76,7 @@ class BeyondScan {
     b_.ticks_end = std::max(b_.ticks_end, h.first_tick + h.tick_count);
     const std::uint64_t payload_at = at + kReplayRecordHeaderSize;
     if (source_.size() - payload_at >= h.compressed_length &&
-        !decode_chunk_payload(h, source_.read(payload_at, h.compressed_length), scratch_))
+        !decode_chunk_payload(h, source_.read(payload_at, h.compressed_length), scratch_, format_version_))
       ++b_.intact;
   }
 
@@ -93,6 +94,7 @@ class BeyondScan {
 
   ReplaySource& source_;
   const ReplayTail& t_;
+  std::uint16_t format_version_;  // the file's: it says how the chunks' poses are encoded
   Beyond b_;
   DecodedChunk scratch_;
 };
@@ -111,7 +113,7 @@ class Repair {
     DecodedChunk d;
     while (reader_.next(d)) {
     }
-    beyond_ = BeyondScan(reader_.source(), reader_.tail()).run();
+    beyond_ = BeyondScan(reader_.source(), reader_.tail(), reader_.header().format_version).run();
   }
 
   int run() {

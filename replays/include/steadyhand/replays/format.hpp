@@ -21,7 +21,7 @@ namespace sh {
 /// The 8 bytes every replay file starts with.
 inline constexpr char kReplayMagic[8] = {'S', 'H', 'R', 'E', 'P', 'L', 'A', 'Y'};
 /// The format version this program writes. It reads this one and every earlier one.
-inline constexpr std::uint16_t kReplayFormatVersion = 2;
+inline constexpr std::uint16_t kReplayFormatVersion = 3;
 /// The oldest format version this program reads (version 1: no run information, no summary).
 inline constexpr std::uint16_t kReplayOldestFormatVersion = 1;
 /// Caps that keep a damaged or hostile file from making the reader allocate without bound.
@@ -108,15 +108,18 @@ struct Keyframe {
 std::string encode_file_header(std::string_view program_version, std::uint32_t config_length, std::uint32_t config_crc,
                                std::uint16_t format_version = kReplayFormatVersion);
 
-/// Parses and checks the fixed header (magic, version 1 or 2, size, header CRC, config length cap).
+/// Parses and checks the fixed header (magic, version 1 … 3, size, header CRC, config length cap).
 /// Returns nullopt and fills `h` when valid, else the problem (without file name or offset).
 MaybeProblem decode_file_header(std::string_view bytes, ReplayFileHeader& h);
 
 /// One chunk (header + compressed payload) holding `records` (consecutive ticks starting at
 /// records[0].tick), with a keyframe at every tick where (tick + 1) % keyframe_interval == 0 and
-/// at the last one. `zstd_level` as for ZSTD_compress. Throws InputError on bad input.
+/// at the last one. `zstd_level` as for ZSTD_compress. `format_version` other than
+/// kReplayFormatVersion is for tests and benchmarks (version 1 and 2 share one chunk encoding).
+/// Throws InputError on bad input.
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
-                         std::uint32_t keyframe_interval, int zstd_level);
+                         std::uint32_t keyframe_interval, int zstd_level,
+                         std::uint16_t format_version = kReplayFormatVersion);
 
 /// The footer bytes (`summary_size` 0 = no summary record before it; always 0 in version 1).
 std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, std::uint64_t final_hash,
@@ -143,6 +146,8 @@ struct DecodedChunk {
 /// Checks the payload CRC, decompresses and decodes `payload` (compressed_length bytes) of the
 /// chunk with header `h` into `out` (reusing its storage). nullopt when valid, else the problem.
 /// Rejects a non-finite pose, an unknown command or method, keyframes out of order.
-MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out);
+/// `format_version` is the file's (the pose columns of version 3 differ from 1 and 2's).
+MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out,
+                                  std::uint16_t format_version);
 
 }  // namespace sh

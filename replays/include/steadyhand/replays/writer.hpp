@@ -26,7 +26,7 @@ struct RecordingOptions {
   std::string path;
   /// The header's device, settings, program version, keyframe interval, chunk size and run
   /// information are taken from here (its config is replaced by the session's, its format
-  /// version by kReplayFormatVersion: the writer writes version 2 only).
+  /// version by kReplayFormatVersion: the writer writes the newest version only).
   ReplayHeader header;
   /// Records the ring holds (power of two): 8192 = 8 s at 1 kHz of slack for the writer thread.
   std::size_t ring_capacity = 8192;

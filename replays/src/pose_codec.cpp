@@ -1,0 +1,305 @@
+#include "pose_codec.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+namespace sh::pose_codec {
+
+namespace {
+
+std::uint64_t get_u64(const char* p) noexcept {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+  return v;
+}
+
+std::uint64_t zigzag(std::uint64_t v) noexcept {
+  const auto s = static_cast<std::int64_t>(v);
+  return (v << 1) ^ static_cast<std::uint64_t>(s >> 63);
+}
+std::uint64_t unzigzag(std::uint64_t v) noexcept { return (v >> 1) ^ (0 - (v & 1U)); }
+std::uint32_t zigzag32(std::uint32_t v) noexcept {
+  const auto s = static_cast<std::int32_t>(v);
+  return (v << 1) ^ static_cast<std::uint32_t>(s >> 31);
+}
+std::uint32_t unzigzag32(std::uint32_t v) noexcept { return (v >> 1) ^ (0U - (v & 1U)); }
+
+// Column order in the payload: qw last, after the qx, qy, qz its unit-norm prediction uses.
+constexpr int kColumnOrder[7] = {0, 1, 2, 4, 5, 6, 3};
+constexpr std::size_t kQw = 3;
+
+// Writes `r` as `width` byte planes: the least significant byte of every value, then the next …
+void put_planes(std::string& raw, const std::vector<std::uint64_t>& r, int width) {
+  for (int byte = 0; byte < width; ++byte)
+    for (const std::uint64_t v : r) raw.push_back(static_cast<char>((v >> (8 * byte)) & 0xffU));
+}
+
+// Reads n values of `width` byte planes into `r`.
+bool get_planes(Cursor& c, std::size_t n, int width, std::vector<std::uint64_t>& r) {
+  if (static_cast<std::size_t>(c.end - c.p) < static_cast<std::size_t>(width) * n) return c.ok = false, false;
+  r.assign(n, 0);
+  for (int byte = 0; byte < width; ++byte)
+    for (std::size_t i = 0; i < n; ++i)
+      r[i] |= static_cast<std::uint64_t>(static_cast<unsigned char>(*c.p++)) << (8 * byte);
+  return true;
+}
+
+// The unit-norm prediction of qw from the tick's qx, qy, qz (evaluated left to right in
+// doubles, 0 when the argument is <= 0), with the sign of the previous qw.
+double unit_norm_w(const PoseBits& b, double prev_w) noexcept {
+  const double x = std::bit_cast<double>(b[4]), y = std::bit_cast<double>(b[5]), z = std::bit_cast<double>(b[6]);
+  const double s = 1.0 - x * x - y * y - z * z;
+  const double w = s > 0 ? std::sqrt(s) : 0.0;
+  return std::signbit(prev_w) ? -w : w;
+}
+
+// ---- Version 1 and 2: integer extrapolation of the bit patterns. ----
+
+std::uint64_t predict_bits(int order, std::uint64_t u1, std::uint64_t u2, std::uint64_t u3) noexcept {
+  switch (order) {
+    case 1:
+      return u1;
+    case 2:
+      return 2 * u1 - u2;
+    default:
+      return 3 * u1 - 3 * u2 + u3;
+  }
+}
+
+int width_bytes(std::uint64_t v) noexcept { return (std::bit_width(v) + 7) / 8; }
+
+// ---- Version 3: value-domain extrapolation, residuals between order-preserving keys. ----
+
+constexpr int kMaxOrder = 9;   // polynomial orders 1 … 9
+constexpr int kUnitNorm = 10;  // qw only: sqrt(1 − qx² − qy² − qz²)
+constexpr std::uint8_t kFloat32 = 0x10;
+
+// The order-preserving bijections of bit patterns onto unsigned integers (negative values flipped):
+// a prediction a few ulps off gives a small difference of keys, across zero included.
+std::uint64_t key64(std::uint64_t u) noexcept { return (u >> 63) ? ~u : u ^ (std::uint64_t{1} << 63); }
+std::uint64_t unkey64(std::uint64_t k) noexcept { return (k >> 63) ? k ^ (std::uint64_t{1} << 63) : ~k; }
+std::uint32_t key32(std::uint32_t u) noexcept { return (u >> 31) ? ~u : u ^ (std::uint32_t{1} << 31); }
+std::uint32_t unkey32(std::uint32_t k) noexcept { return (k >> 31) ? k ^ (std::uint32_t{1} << 31) : ~k; }
+
+// Whether the double holds exactly a float32 (checked before the cast, which is undefined out of range).
+bool float_exact(std::uint64_t u) noexcept {
+  const double v = std::bit_cast<double>(u);
+  if (!(std::abs(v) <= static_cast<double>(std::numeric_limits<float>::max()))) return false;
+  return std::bit_cast<std::uint64_t>(static_cast<double>(static_cast<float>(v))) == u;
+}
+
+// The backward differences of the values seen so far in the chunk, d[j] = ∇ʲ of the latest
+// value; the extrapolation of order k is d[0] + d[1] + … + d[k−1] (summed in that order), of
+// order min(k, seen) at the chunk's first ticks (0 before the first).
+class Extrapolator {
+ public:
+  double predict(int order) const noexcept {
+    const int k = std::min(order, seen_);
+    double p = 0.0;
+    for (int j = 0; j < k; ++j) p += d_[static_cast<std::size_t>(j)];
+    return p;
+  }
+  void push(double v) noexcept {
+    double cur = v;
+    for (double& d : d_) {
+      const double next = cur - d;
+      d = cur;
+      cur = next;
+    }
+    seen_ = std::min(seen_ + 1, kMaxOrder);
+  }
+
+ private:
+  std::array<double, kMaxOrder> d_{};
+  int seen_ = 0;
+};
+
+// The key of prediction p in the column's width; a non-finite (or, in float32, out of range)
+// prediction counts as 0, so that every value of the column is reachable and no cast overflows.
+std::uint64_t prediction_key(double p, bool f32) noexcept {
+  if (f32) {
+    if (!(std::abs(p) <= static_cast<double>(std::numeric_limits<float>::max()))) p = 0.0;
+    return key32(std::bit_cast<std::uint32_t>(static_cast<float>(p)));
+  }
+  if (!std::isfinite(p)) p = 0.0;
+  return key64(std::bit_cast<std::uint64_t>(p));
+}
+
+std::uint64_t value_key(std::uint64_t u, bool f32) noexcept {
+  if (f32) return key32(std::bit_cast<std::uint32_t>(static_cast<float>(std::bit_cast<double>(u))));
+  return key64(u);
+}
+
+std::uint64_t residual(std::uint64_t key, std::uint64_t pred, bool f32) noexcept {
+  if (f32) return zigzag32(static_cast<std::uint32_t>(key) - static_cast<std::uint32_t>(pred));
+  return zigzag(key - pred);
+}
+
+// The bit pattern (as a double's) of the value whose residual from `pred` is r.
+std::uint64_t value_bits(std::uint64_t r, std::uint64_t pred, bool f32) noexcept {
+  if (f32) {
+    const std::uint32_t k = static_cast<std::uint32_t>(pred) + unzigzag32(static_cast<std::uint32_t>(r));
+    return std::bit_cast<std::uint64_t>(static_cast<double>(std::bit_cast<float>(unkey32(k))));
+  }
+  return unkey64(pred + unzigzag(r));
+}
+
+// One column's predictor state: the extrapolation and, for qw, the previous value.
+struct ColumnPredictor {
+  Extrapolator ex;
+  double prev = 0.0;
+  double predict(int predictor, const PoseBits& tick) const noexcept {
+    return predictor == kUnitNorm ? unit_norm_w(tick, prev) : ex.predict(predictor);
+  }
+  void push(double v) noexcept {
+    ex.push(v);
+    prev = v;
+  }
+};
+
+// The residuals of column `col` with `predictor` into r; returns their total bit width.
+std::uint64_t column_residuals(const std::vector<PoseBits>& bits, std::size_t col, int predictor, bool f32,
+                               std::vector<std::uint64_t>& r) {
+  ColumnPredictor pr;
+  std::uint64_t cost = 0;
+  r.resize(bits.size());
+  for (std::size_t i = 0; i < bits.size(); ++i) {
+    const std::uint64_t u = bits[i][col];
+    r[i] = residual(value_key(u, f32), prediction_key(pr.predict(predictor, bits[i]), f32), f32);
+    cost += static_cast<std::uint64_t>(std::bit_width(r[i]));
+    pr.push(std::bit_cast<double>(u));
+  }
+  return cost;
+}
+
+}  // namespace
+
+std::uint8_t Cursor::u8() noexcept {
+  if (p >= end) return ok = false, 0;
+  return static_cast<std::uint8_t>(*p++);
+}
+
+std::uint64_t Cursor::u64() noexcept {
+  if (end - p < 8) return ok = false, 0;
+  const std::uint64_t v = get_u64(p);
+  p += 8;
+  return v;
+}
+
+std::uint64_t Cursor::varint() noexcept {
+  std::uint64_t v = 0;
+  for (int shift = 0; shift < 64; shift += 7) {
+    if (p >= end) return ok = false, 0;
+    const auto b = static_cast<std::uint8_t>(*p++);
+    v |= static_cast<std::uint64_t>(b & 0x7fU) << shift;
+    if (!(b & 0x80U)) {
+      // The tenth byte may carry only the top bit of a 64-bit value.
+      if (shift == 63 && b > 1) ok = false;
+      return v;
+    }
+  }
+  ok = false;
+  return 0;
+}
+
+// Version 1 and 2 (FORMAT.md): x, y, z, qx, qy, qz with the integer extrapolation of order 1 … 3
+// that needs the fewest bytes (one order byte each), qw from the unit norm; 8 byte planes each.
+void encode_v2(const std::vector<PoseBits>& bits, std::string& raw) {
+  const std::size_t n = bits.size();
+  std::vector<std::uint64_t> r(n), best(n);
+  for (const int f : kColumnOrder) {
+    const auto col = static_cast<std::size_t>(f);
+    if (col == kQw) {
+      std::uint64_t prev = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        best[i] =
+            zigzag(bits[i][kQw] - std::bit_cast<std::uint64_t>(unit_norm_w(bits[i], std::bit_cast<double>(prev))));
+        prev = bits[i][kQw];
+      }
+      put_planes(raw, best, 8);
+      continue;
+    }
+    long best_cost = -1;
+    int best_order = 1;
+    for (int order = 1; order <= 3; ++order) {
+      std::uint64_t u1 = 0, u2 = 0, u3 = 0;
+      long cost = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint64_t u = bits[i][col];
+        r[i] = zigzag(u - predict_bits(order, u1, u2, u3));
+        cost += width_bytes(r[i]);
+        u3 = u2, u2 = u1, u1 = u;
+      }
+      if (best_cost < 0 || cost < best_cost) best_cost = cost, best_order = order, best.swap(r);
+    }
+    raw.push_back(static_cast<char>(best_order));
+    put_planes(raw, best, 8);
+  }
+}
+
+bool decode_v2(Cursor& c, std::vector<PoseBits>& bits) {
+  const std::size_t n = bits.size();
+  std::vector<std::uint64_t> r;
+  for (const int f : kColumnOrder) {
+    const auto col = static_cast<std::size_t>(f);
+    int order = 0;
+    if (col != kQw) {
+      order = c.u8();
+      if (!c.ok || order < 1 || order > 3) return c.ok = false, false;
+    }
+    if (!get_planes(c, n, 8, r)) return false;
+    std::uint64_t u1 = 0, u2 = 0, u3 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t pred = col == kQw
+                                     ? std::bit_cast<std::uint64_t>(unit_norm_w(bits[i], std::bit_cast<double>(u1)))
+                                     : predict_bits(order, u1, u2, u3);
+      const std::uint64_t u = unzigzag(r[i]) + pred;
+      bits[i][col] = u;
+      u3 = u2, u2 = u1, u1 = u;
+    }
+  }
+  return true;
+}
+
+// Version 3 (FORMAT.md): per column one code byte (0x10 = float32 | predictor 1 … 10), then the
+// residuals as 4 (float32) or 8 byte planes. The predictor is the one whose residuals have the
+// fewest bits in total; float32 whenever every value of the column is a float32.
+void encode_v3(const std::vector<PoseBits>& bits, std::string& raw) {
+  std::vector<std::uint64_t> r, best;
+  for (const int f : kColumnOrder) {
+    const auto col = static_cast<std::size_t>(f);
+    const bool f32 = std::all_of(bits.begin(), bits.end(), [col](const PoseBits& b) { return float_exact(b[col]); });
+    std::uint64_t best_cost = std::numeric_limits<std::uint64_t>::max();
+    int best_predictor = 1;
+    for (int predictor = 1; predictor <= (col == kQw ? kUnitNorm : kMaxOrder); ++predictor) {
+      const std::uint64_t cost = column_residuals(bits, col, predictor, f32, r);
+      if (cost < best_cost) best_cost = cost, best_predictor = predictor, best.swap(r);
+    }
+    raw.push_back(static_cast<char>((f32 ? kFloat32 : 0) | best_predictor));
+    put_planes(raw, best, f32 ? 4 : 8);
+  }
+}
+
+bool decode_v3(Cursor& c, std::vector<PoseBits>& bits) {
+  std::vector<std::uint64_t> r;
+  for (const int f : kColumnOrder) {
+    const auto col = static_cast<std::size_t>(f);
+    const std::uint8_t code = c.u8();
+    const bool f32 = (code & kFloat32) != 0;
+    const int predictor = code & 0x0f;
+    if (!c.ok || (code & 0xe0) != 0 || predictor < 1 || predictor > (col == kQw ? kUnitNorm : kMaxOrder))
+      return c.ok = false, false;
+    if (!get_planes(c, bits.size(), f32 ? 4 : 8, r)) return false;
+    ColumnPredictor pr;
+    for (std::size_t i = 0; i < bits.size(); ++i) {
+      const std::uint64_t u = value_bits(r[i], prediction_key(pr.predict(predictor, bits[i]), f32), f32);
+      bits[i][col] = u;
+      pr.push(std::bit_cast<double>(u));
+    }
+  }
+  return true;
+}
+
+}  // namespace sh::pose_codec
