@@ -1,6 +1,8 @@
 // Headless replay speed: a 60 s follower session (recorded in memory, 1000-tick chunks) decoded
 // and re-simulated with every hash checked. Reports ticks per second and the multiple of real
-// time (1 kHz); the target is >= 100x. Also the encoded size of 10 minutes at 1 kHz.
+// time (1 kHz); the target is >= 100x. Also the encoded size of 10 minutes at 1 kHz, and the bytes
+// per tick of a W5D-like input (the follower's tool pose rounded to float32, as a W5D delivers it)
+// and of a hand-target input (full doubles), in the current format and in version 2.
 // Run: build/release/bin/bench_replay --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/follower.hpp"
@@ -19,8 +21,34 @@ namespace {
 
 using namespace sh;
 
-// A replay file of `seconds` of the follower on `pathway`, built in memory with the writer's encoding.
-std::string recording(int pathway, Method m, InputKind kind, double seconds) {
+// v rounded to float32. Not inlined: GCC 12's vectoriser folds a pair of adjacent
+// double → float → double round trips (in an Eigen constructor) into no rounding at all.
+[[gnu::noinline]] double to_float32(double v) { return static_cast<double>(static_cast<float>(v)); }
+
+// How the follower's pose would come from a W5D (devices/w5d, W5dDevice::pose_from): the wire
+// carries float32, so the position is float32 in every coordinate; `whole` also rounds the
+// quaternion (what a recording of float32 tool poses holds), otherwise the orientation is, as in
+// the device, the quaternion of the float32 rotation matrix, computed in doubles.
+Pose as_from_w5d(const Pose& p, bool whole) {
+  Pose out;
+  out.p = Vec3(to_float32(p.p.x()), to_float32(p.p.y()), to_float32(p.p.z()));
+  if (whole) {
+    out.q = Quat(to_float32(p.q.w()), to_float32(p.q.x()), to_float32(p.q.y()), to_float32(p.q.z()));
+    return out;
+  }
+  Eigen::Matrix3d m = p.q.toRotationMatrix();
+  for (int i = 0; i < 9; ++i) m.data()[i] = to_float32(m.data()[i]);
+  out.q = (Quat(m).normalized() * Quat::Identity()).normalized();
+  return out;
+}
+
+// What the recorded input is: the follower's pose as it is, or as a W5D would deliver it.
+enum class Source { Doubles, Float32, W5dMatrix };
+
+// A replay file of `seconds` of the follower on `pathway`, built in memory with the writer's
+// encoding (of `version`), its poses from `source`.
+std::string recording(int pathway, Method m, InputKind kind, double seconds, Source source = Source::Doubles,
+                      std::uint16_t version = kReplayFormatVersion) {
   ReplayHeader h;
   h.config.pathway = load_pathway_spec(builtin_pathway_path(pathway, sh::assets_dir()));
   h.config.method = m;
@@ -28,8 +56,9 @@ std::string recording(int pathway, Method m, InputKind kind, double seconds) {
   h.config.rules.timeout_s = 1e9;
   h.device = "follower";
   h.program_version = "bench";
+  h.format_version = version;
   const std::string json = replay_header_json(h);
-  std::string file = encode_file_header("bench", static_cast<std::uint32_t>(json.size()), crc32c(json)) + json;
+  std::string file = encode_file_header("bench", static_cast<std::uint32_t>(json.size()), crc32c(json), version) + json;
   Session s(h.config);
   PathFollower f(FollowerSettings{}, Rng::derive(1, 0xf0110e5ULL));
   std::vector<TickRecord> chunk;
@@ -38,9 +67,10 @@ std::string recording(int pathway, Method m, InputKind kind, double seconds) {
   TickInput in;
   for (std::uint64_t k = 0; k < ticks; ++k) {
     in.pose = f.next(s.pathway(), 0.001);
+    if (source != Source::Doubles) in.pose = as_from_w5d(in.pose, source == Source::Float32);
     chunk.push_back(make_tick_record(in, s.step(in)));
     if (chunk.size() == 1000 || k + 1 == ticks) {
-      file += encode_chunk(index++, chunk, 100, 15);
+      file += encode_chunk(index++, chunk, 100, 15, version);
       chunk.clear();
     }
   }
@@ -81,6 +111,28 @@ void BM_Size10min(benchmark::State& st) {
   st.counters["MB_per_10min"] = static_cast<double>(file.size()) / 1e6;
 }
 BENCHMARK(BM_Size10min)->Arg(2)->Arg(5)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Bytes per tick of 60 s on pathway 2, as counters, in the current format (v3) and in version 2
+// (v2), and their ratio: arg 0 = a W5D-like tool pose with every coordinate float32; 1 = the
+// tool pose as W5dDevice makes it (float32 position, the orientation the double quaternion of a
+// float32 matrix); 2 = a hand target of full doubles. A size, not a time: the same on every machine.
+void BM_BytesPerTick(benchmark::State& st) {
+  static constexpr Source kSources[] = {Source::Float32, Source::W5dMatrix, Source::Doubles};
+  static constexpr const char* kLabels[] = {"tool pose, float32 (W5D-like)", "tool pose, W5D position + matrix",
+                                            "hand target, doubles"};
+  const auto arg = static_cast<std::size_t>(st.range(0));
+  const InputKind kind = kSources[arg] == Source::Doubles ? InputKind::HandTarget : InputKind::ToolPose;
+  std::string now, v2;
+  for (auto _ : st) {
+    now = recording(2, Method::DFC6, kind, 60.0, kSources[arg]);
+    v2 = recording(2, Method::DFC6, kind, 60.0, kSources[arg], 2);
+  }
+  st.SetLabel(kLabels[arg]);
+  st.counters["B_per_tick_v3"] = static_cast<double>(now.size()) / 60000.0;
+  st.counters["B_per_tick_v2"] = static_cast<double>(v2.size()) / 60000.0;
+  st.counters["v2_over_v3"] = static_cast<double>(v2.size()) / static_cast<double>(now.size());
+}
+BENCHMARK(BM_BytesPerTick)->DenseRange(0, 2)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 BENCHMARK_MAIN();

@@ -191,7 +191,12 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
     ++keyframes;
     put_varint(raw, i);
     put_u64(raw, r.state_hash);
-    for (const Vec3* v : {&r.tool_p, &r.wrench.force, &r.wrench.torque})
+    // Version 3: the tool position relative to the tick's input position (the same for a tool pose).
+    for (int k = 0; k < 3; ++k) {
+      const auto u = std::bit_cast<std::uint64_t>(r.tool_p[k]);
+      put_u64(raw, format_version >= 3 ? pose_codec::relative_bits(u, bits[i][static_cast<std::size_t>(k)]) : u);
+    }
+    for (const Vec3* v : {&r.wrench.force, &r.wrench.torque})
       for (int k = 0; k < 3; ++k) put_f64(raw, (*v)[k]);
     put_f64(raw, r.separation_mm);
     put_u8(raw, static_cast<std::uint8_t>(r.phase));
@@ -378,6 +383,9 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
     kf.state_hash = c.u64();
     double v[10];
     for (double& x : v) x = std::bit_cast<double>(c.u64());
+    if (format_version >= 3)
+      for (std::size_t a = 0; a < 3; ++a)
+        v[a] = std::bit_cast<double>(pose_codec::absolute_bits(std::bit_cast<std::uint64_t>(v[a]), bits[i][a]));
     kf.tool_p = Vec3(v[0], v[1], v[2]);
     kf.force = Vec3(v[3], v[4], v[5]);
     kf.torque = Vec3(v[6], v[7], v[8]);

@@ -83,11 +83,18 @@ std::uint64_t unkey64(std::uint64_t k) noexcept { return (k >> 63) ? k ^ (std::u
 std::uint32_t key32(std::uint32_t u) noexcept { return (u >> 31) ? ~u : u ^ (std::uint32_t{1} << 31); }
 std::uint32_t unkey32(std::uint32_t k) noexcept { return (k >> 31) ? k ^ (std::uint32_t{1} << 31) : ~k; }
 
-// Whether the double holds exactly a float32 (checked before the cast, which is undefined out of range).
+// Whether the double (bit pattern u) holds exactly a float32: ±0, a float normal (exponent in
+// [−126, 127], the 29 low mantissa bits zero) or a float subnormal (a multiple of 2⁻¹⁴⁹ below
+// 2⁻¹²⁶). Decided on the bits, not by a cast there and back, which GCC 12's vectoriser may fold away.
 bool float_exact(std::uint64_t u) noexcept {
-  const double v = std::bit_cast<double>(u);
-  if (!(std::abs(v) <= static_cast<double>(std::numeric_limits<float>::max()))) return false;
-  return std::bit_cast<std::uint64_t>(static_cast<double>(static_cast<float>(v))) == u;
+  const auto e = static_cast<int>((u >> 52) & 0x7ffU);
+  const std::uint64_t m = u & ((std::uint64_t{1} << 52) - 1);
+  if (e == 0) return m == 0;                                                   // ±0 (double subnormals are too small)
+  if (e >= 1023 - 126 && e <= 1023 + 127) return (m & ((1U << 29) - 1)) == 0;  // a float normal
+  if (e < 1023 - 149 || e > 1023 + 127) return false;  // below 2⁻¹⁴⁹, above FLT_MAX, inf, NaN
+  // A float subnormal: the significand (with its implicit 1) a multiple of 2^(926 − e).
+  const std::uint64_t significand = m | (std::uint64_t{1} << 52);
+  return (significand & ((std::uint64_t{1} << (926 - e)) - 1)) == 0;
 }
 
 // The backward differences of the values seen so far in the chunk, d[j] = ∇ʲ of the latest
@@ -100,6 +107,15 @@ class Extrapolator {
     double p = 0.0;
     for (int j = 0; j < k; ++j) p += d_[static_cast<std::size_t>(j)];
     return p;
+  }
+  /// Calls f(k, prediction of order k) for k = 1 … kMaxOrder, each the same double predict(k) gives.
+  template <class F>
+  void each_prediction(F&& f) const noexcept {
+    double p = 0.0;
+    for (int k = 1; k <= kMaxOrder; ++k) {
+      if (k <= seen_) p += d_[static_cast<std::size_t>(k - 1)];
+      f(k, p);
+    }
   }
   void push(double v) noexcept {
     double cur = v;
@@ -159,22 +175,41 @@ struct ColumnPredictor {
   }
 };
 
-// The residuals of column `col` with `predictor` into r; returns their total bit width.
-std::uint64_t column_residuals(const std::vector<PoseBits>& bits, std::size_t col, int predictor, bool f32,
-                               std::vector<std::uint64_t>& r) {
+// The residuals of column `col` with `predictor` into r.
+void column_residuals(const std::vector<PoseBits>& bits, std::size_t col, int predictor, bool f32,
+                      std::vector<std::uint64_t>& r) {
   ColumnPredictor pr;
-  std::uint64_t cost = 0;
   r.resize(bits.size());
   for (std::size_t i = 0; i < bits.size(); ++i) {
     const std::uint64_t u = bits[i][col];
     r[i] = residual(value_key(u, f32), prediction_key(pr.predict(predictor, bits[i]), f32), f32);
-    cost += static_cast<std::uint64_t>(std::bit_width(r[i]));
     pr.push(std::bit_cast<double>(u));
   }
-  return cost;
+}
+
+// The predictor (1 … kMaxOrder, or kUnitNorm for qw) whose residuals in column `col` have the
+// fewest bits in total: one pass that tries them all.
+int best_predictor(const std::vector<PoseBits>& bits, std::size_t col, bool f32) {
+  std::array<std::uint64_t, kUnitNorm + 1> cost{};
+  ColumnPredictor pr;
+  for (const PoseBits& tick : bits) {
+    const std::uint64_t key = value_key(tick[col], f32);
+    const auto add = [&](int k, double p) {
+      cost[static_cast<std::size_t>(k)] +=
+          static_cast<std::uint64_t>(std::bit_width(residual(key, prediction_key(p, f32), f32)));
+    };
+    pr.ex.each_prediction(add);
+    if (col == kQw) add(kUnitNorm, pr.predict(kUnitNorm, tick));
+    pr.push(std::bit_cast<double>(tick[col]));
+  }
+  const int last = col == kQw ? kUnitNorm : kMaxOrder;
+  return static_cast<int>(std::min_element(cost.begin() + 1, cost.begin() + last + 1) - cost.begin());
 }
 
 }  // namespace
+
+std::uint64_t relative_bits(std::uint64_t u, std::uint64_t ref) noexcept { return zigzag(key64(u) - key64(ref)); }
+std::uint64_t absolute_bits(std::uint64_t r, std::uint64_t ref) noexcept { return unkey64(key64(ref) + unzigzag(r)); }
 
 std::uint8_t Cursor::u8() noexcept {
   if (p >= end) return ok = false, 0;
@@ -267,18 +302,14 @@ bool decode_v2(Cursor& c, std::vector<PoseBits>& bits) {
 // residuals as 4 (float32) or 8 byte planes. The predictor is the one whose residuals have the
 // fewest bits in total; float32 whenever every value of the column is a float32.
 void encode_v3(const std::vector<PoseBits>& bits, std::string& raw) {
-  std::vector<std::uint64_t> r, best;
+  std::vector<std::uint64_t> r;
   for (const int f : kColumnOrder) {
     const auto col = static_cast<std::size_t>(f);
     const bool f32 = std::all_of(bits.begin(), bits.end(), [col](const PoseBits& b) { return float_exact(b[col]); });
-    std::uint64_t best_cost = std::numeric_limits<std::uint64_t>::max();
-    int best_predictor = 1;
-    for (int predictor = 1; predictor <= (col == kQw ? kUnitNorm : kMaxOrder); ++predictor) {
-      const std::uint64_t cost = column_residuals(bits, col, predictor, f32, r);
-      if (cost < best_cost) best_cost = cost, best_predictor = predictor, best.swap(r);
-    }
-    raw.push_back(static_cast<char>((f32 ? kFloat32 : 0) | best_predictor));
-    put_planes(raw, best, f32 ? 4 : 8);
+    const int predictor = best_predictor(bits, col, f32);
+    column_residuals(bits, col, predictor, f32, r);
+    raw.push_back(static_cast<char>((f32 ? kFloat32 : 0) | predictor));
+    put_planes(raw, r, f32 ? 4 : 8);
   }
 }
 

@@ -38,4 +38,10 @@ void encode_v3(const std::vector<PoseBits>& bits, std::string& raw);
 /// or a column's code byte is not one version 3 defines.
 bool decode_v3(Cursor& c, std::vector<PoseBits>& bits);
 
+/// Version 3: a double stored relative to a reference double (a keyframe's tool position to the
+/// tick's input position): the zigzagged difference of their order-preserving keys, 0 when equal.
+/// Bijective for any pair of bit patterns: absolute_bits(relative_bits(u, ref), ref) == u.
+std::uint64_t relative_bits(std::uint64_t u, std::uint64_t ref) noexcept;
+std::uint64_t absolute_bits(std::uint64_t r, std::uint64_t ref) noexcept;
+
 }  // namespace sh::pose_codec
