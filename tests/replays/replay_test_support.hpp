@@ -32,6 +32,9 @@ inline TickRecord synthetic_record(std::uint64_t k) {
   return r;
 }
 
+/// The problem's message, "" for none: what the decoders say, compared as text.
+inline std::string message_of(const MaybeProblem& p) { return p ? p->message : std::string(); }
+
 inline bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 inline bool same_input(const TickInput& a, const TickInput& b) {

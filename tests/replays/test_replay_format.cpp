@@ -12,8 +12,7 @@
 namespace sh {
 namespace {
 
-// The problem's message, "" for none: what the decoders say, compared as text.
-std::string message_of(const MaybeProblem& p) { return p ? p->message : std::string(); }
+using test::message_of;
 
 TEST(Crc32c, MatchesTheStandardCheckValueAndContinues) {
   EXPECT_EQ(crc32c("123456789"), 0xE3069283U);

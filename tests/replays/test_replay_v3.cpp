@@ -1,0 +1,190 @@
+// Format version 3: the pose columns are stored as float32 when every value of a chunk's column is
+// one (a W5D's tool pose), else as doubles, each with the predictor that suits it; every value
+// round-trips bit for bit either way; version 2 files still read; a damaged version-3 payload is a
+// one-line error with its offset; and a float32 recording takes at most half of version 2's bytes.
+#include "replay_test_support.hpp"
+#include "steadyhand/base/errors.hpp"
+#include "steadyhand/replays/crc32c.hpp"
+#include "steadyhand/replays/header.hpp"
+#include "steadyhand/replays/reader.hpp"
+
+#include <gtest/gtest.h>
+#include <zstd.h>
+
+#include <bit>
+#include <cmath>
+#include <limits>
+
+namespace sh {
+namespace {
+
+using test::message_of;
+
+// v rounded to float32. Not inlined: GCC 12's vectoriser folds a pair of adjacent
+// double → float → double round trips into no rounding at all.
+[[gnu::noinline]] double to_float32(double v) { return static_cast<double>(static_cast<float>(v)); }
+
+// The synthetic record of tick k with every pose coordinate rounded to float32, as a W5D delivers it.
+TickRecord float32_record(std::uint64_t k) {
+  TickRecord r = test::synthetic_record(k);
+  Pose& p = r.input.pose;
+  p.p = Vec3(to_float32(p.p.x()), to_float32(p.p.y()), to_float32(p.p.z()));
+  p.q = Quat(to_float32(p.q.w()), to_float32(p.q.x()), to_float32(p.q.y()), to_float32(p.q.z()));
+  r.tool_p = p.p;
+  return r;
+}
+
+// A whole file (header, one chunk per 1000 records, footer) in format `version`.
+std::string file_of(const std::vector<TickRecord>& recs, std::uint16_t version) {
+  ReplayHeader h;
+  h.config.pathway.name = "straight";
+  h.config.pathway.points = {Vec3(0, 0, 0), Vec3(40, 0, 0), Vec3(80, 0, 0), Vec3(120, 0, 0)};
+  h.device = "synthetic";
+  h.program_version = "test";
+  h.format_version = version;
+  const std::string json = replay_header_json(h);
+  std::string file = encode_file_header("test", static_cast<std::uint32_t>(json.size()), crc32c(json), version) + json;
+  std::uint32_t index = 0;
+  for (std::size_t at = 0; at < recs.size(); at += 1000) {
+    const std::size_t n = std::min<std::size_t>(1000, recs.size() - at);
+    file += encode_chunk(index++, std::span(recs).subspan(at, n), 100, 15, version);
+  }
+  return file + encode_footer(index, recs.size(), recs.back().state_hash);
+}
+
+// Encodes and decodes `recs` as one version-3 chunk and expects every input back bit for bit.
+void expect_round_trip(const std::vector<TickRecord>& recs) {
+  const std::string bytes = encode_chunk(0, recs, 100, 3);
+  ReplayChunkHeader h{};
+  ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
+  DecodedChunk d;
+  ASSERT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d, 3)), "");
+  ASSERT_EQ(d.inputs.size(), recs.size());
+  for (std::size_t i = 0; i < recs.size(); ++i)
+    EXPECT_TRUE(test::same_input(d.inputs[i], recs[i].input)) << "tick " << recs[i].tick;
+  EXPECT_EQ(d.keyframes.back().tool_p, recs.back().tool_p);
+}
+
+TEST(ReplayFormatV3, Float32ColumnsRoundTripBitForBitOddValuesIncluded) {
+  std::vector<TickRecord> recs;
+  for (std::uint64_t k = 0; k < 700; ++k) recs.push_back(float32_record(k));
+  const double fmax = std::numeric_limits<float>::max(), fmin = std::numeric_limits<float>::denorm_min();
+  recs[3].input.pose.p = Vec3(-0.0, fmin, -fmax);  // float extremes, a float subnormal
+  recs[4].input.pose.q = Quat(-1, 0, 0, 0);        // a sign flip of w
+  recs[5].input.pose.p = Vec3(std::ldexp(1.0, -130), to_float32(1e30), to_float32(-1e-30));  // far from the rest
+  recs[6].input.pose.p.x() = std::numeric_limits<double>::quiet_NaN();                       // a fault: stored as 0
+  recs[6].tool_p = Vec3(1, 2, 3);
+  const std::string bytes = encode_chunk(0, recs, 100, 3);
+  ReplayChunkHeader h{};
+  ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
+  DecodedChunk d;
+  ASSERT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d, 3)), "");
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    if (i == 6) continue;
+    EXPECT_TRUE(test::same_input(d.inputs[i], recs[i].input)) << "tick " << i;
+  }
+  EXPECT_TRUE(std::isnan(d.inputs[6].pose.p.x()));  // still a fault when replayed
+}
+
+TEST(ReplayFormatV3, DoublesThatAreAlmostFloat32RoundTripAsDoubles) {
+  // Each of these differs from a float32 by one double ulp, or lies just outside float32's range:
+  // one such value in a column keeps the whole column in doubles, exactly.
+  const double almost[] = {
+      std::nextafter(1.5, 2.0),
+      std::nextafter(static_cast<double>(std::numeric_limits<float>::max()), 1e300),
+      std::ldexp(1.0, -150),  // half the smallest float32 subnormal
+      std::ldexp(3.0, -149),  // 1.5 times it: not a multiple
+      std::numeric_limits<double>::denorm_min(),
+      std::ldexp(1.0 + std::ldexp(1.0, -30), -127)};  // a float subnormal's range, one bit too many
+  for (const double a : almost) {
+    SCOPED_TRACE(a);
+    std::vector<TickRecord> recs;
+    for (std::uint64_t k = 0; k < 300; ++k) recs.push_back(float32_record(k));
+    recs[150].input.pose.p.y() = a;
+    recs[151].input.pose.q.x() = -a;
+    expect_round_trip(recs);
+  }
+}
+
+TEST(ReplayFormatV3, GeneralDoublesAndMixedChunksRoundTripBitForBit) {
+  std::vector<TickRecord> doubles, mixed;
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    doubles.push_back(test::synthetic_record(k));
+    TickRecord r = float32_record(k);
+    r.input.pose.p.z() = doubles.back().input.pose.p.z();  // one column of doubles among float32 ones
+    r.input.pose.q.w() = doubles.back().input.pose.q.w();
+    mixed.push_back(r);
+  }
+  doubles[10].input.pose.p = Vec3(1e300, -1e-300, std::numeric_limits<double>::denorm_min());
+  doubles[11].input.pose.p = Vec3(-1e300, 1e-300, -std::numeric_limits<double>::max());
+  doubles[12].input.pose.q = Quat(0.5, 7, -3, 1e-9);  // not a unit quaternion
+  expect_round_trip(doubles);
+  expect_round_trip(mixed);
+}
+
+TEST(ReplayFormatV3, AVersion2FileStillReadsBitForBit) {
+  std::vector<TickRecord> recs;
+  for (std::uint64_t k = 0; k < 2500; ++k) recs.push_back(test::synthetic_record(k));
+  const std::string v2 = file_of(recs, 2);
+  const ReplayContents c = read_replay(v2, "v2.shreplay");
+  ASSERT_TRUE(c.complete) << c.tail_message;
+  EXPECT_EQ(c.header.format_version, 2);
+  ASSERT_EQ(c.inputs.size(), recs.size());
+  for (std::size_t i = 0; i < recs.size(); ++i) ASSERT_TRUE(test::same_input(c.inputs[i], recs[i].input)) << i;
+  // The same chunks are not version-3 chunks: the file's version says how to read them.
+  std::string as_v3 = v2;
+  const std::string v3_header = file_of(recs, 3).substr(0, c.chunks.front().offset);
+  ASSERT_EQ(v3_header.size(), c.chunks.front().offset);  // same configuration length
+  as_v3.replace(0, v3_header.size(), v3_header);
+  const ReplayContents wrong = read_replay(as_v3, "v2.shreplay");
+  EXPECT_FALSE(wrong.complete && wrong.inputs.size() == recs.size() &&
+               test::same_input(wrong.inputs[1], recs[1].input));
+}
+
+// The first pose column's code byte of chunk 1 replaced by one version 3 does not define, with
+// every checksum and length made right again: the reader names the chunk, its offset and the problem.
+TEST(ReplayFormatV3, AnUnknownColumnCodeIsAOneLineErrorWithTheOffset) {
+  std::vector<TickRecord> recs;
+  for (std::uint64_t k = 0; k < 3000; ++k) recs.push_back(float32_record(k));
+  const std::string file = file_of(recs, 3);
+  const ReplayContents good = read_replay(file, "v3.shreplay");
+  ASSERT_TRUE(good.complete) << good.tail_message;
+  const ReplayChunkInfo& chunk = good.chunks[1];
+  const std::string_view payload =
+      std::string_view(file).substr(chunk.offset + kReplayRecordHeaderSize, chunk.size - kReplayRecordHeaderSize);
+  std::string raw(ZSTD_getFrameContentSize(payload.data(), payload.size()), '\0');
+  ASSERT_EQ(ZSTD_decompress(raw.data(), raw.size(), payload.data(), payload.size()), raw.size());
+  ASSERT_EQ(raw[0] & 0xf0, 0x10);  // float32 …
+  raw[0] = 0x2b;                   // … is now a flag version 3 does not have, predictor 11
+  std::string z(ZSTD_compressBound(raw.size()), '\0');
+  z.resize(ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), 3));
+  std::string h = file.substr(chunk.offset, 24);
+  for (int i = 0; i < 4; ++i) h.push_back(static_cast<char>((z.size() >> (8 * i)) & 0xff));
+  h += file.substr(chunk.offset + 28, 4);
+  for (int i = 0; i < 4; ++i) h.push_back(static_cast<char>((crc32c(z) >> (8 * i)) & 0xff));
+  const std::uint32_t hcrc = crc32c(h);
+  for (int i = 0; i < 4; ++i) h.push_back(static_cast<char>((hcrc >> (8 * i)) & 0xff));
+  const std::string damaged = file.substr(0, chunk.offset) + h + z + file.substr(chunk.offset + chunk.size);
+  const ReplayContents c = read_replay(damaged, "v3.shreplay");
+  EXPECT_FALSE(c.complete);
+  EXPECT_EQ(c.inputs.size(), 1000U);  // chunk 0 is kept
+  EXPECT_EQ(c.tail_message, "v3.shreplay: truncated at offset " + std::to_string(chunk.offset) +
+                                " (chunk 1): payload ends inside the poses or names an unknown predictor");
+  EXPECT_EQ(c.tail_message.find('\n'), std::string::npos);
+}
+
+// A size, not a time: 10 s of W5D-like input (every pose coordinate float32) takes at most half
+// the bytes of the same ticks in version 2, and smooth doubles are smaller too.
+TEST(ReplayFormatV3, AFloat32RecordingTakesAtMostHalfOfVersion2sBytes) {
+  std::vector<TickRecord> floats, doubles;
+  for (std::uint64_t k = 0; k < 10000; ++k) {
+    floats.push_back(float32_record(k));
+    doubles.push_back(test::synthetic_record(k));
+  }
+  const std::size_t v3 = file_of(floats, 3).size(), v2 = file_of(floats, 2).size();
+  EXPECT_LE(2 * v3, v2) << v3 << " bytes in v3, " << v2 << " in v2";
+  EXPECT_LT(file_of(doubles, 3).size(), file_of(doubles, 2).size());
+}
+
+}  // namespace
+}  // namespace sh
