@@ -99,9 +99,12 @@ bool float_exact(std::uint64_t u) noexcept {
 
 // The backward differences of the values seen so far in the chunk, d[j] = ∇ʲ of the latest
 // value; the extrapolation of order k is d[0] + d[1] + … + d[k−1] (summed in that order), of
-// order min(k, seen) at the chunk's first ticks (0 before the first).
+// order min(k, seen) at the chunk's first ticks (0 before the first). Only the first `levels`
+// differences are kept (a level never feeds a lower one: those are the same bits either way), so
+// that the reader of an order-k column updates k of them.
 class Extrapolator {
  public:
+  explicit Extrapolator(int levels = kMaxOrder) noexcept : levels_(levels) {}
   double predict(int order) const noexcept {
     const int k = std::min(order, seen_);
     double p = 0.0;
@@ -119,9 +122,9 @@ class Extrapolator {
   }
   void push(double v) noexcept {
     double cur = v;
-    for (double& d : d_) {
-      const double next = cur - d;
-      d = cur;
+    for (std::size_t j = 0; j < static_cast<std::size_t>(levels_); ++j) {
+      const double next = cur - d_[j];
+      d_[j] = cur;
       cur = next;
     }
     seen_ = std::min(seen_ + 1, kMaxOrder);
@@ -129,6 +132,7 @@ class Extrapolator {
 
  private:
   std::array<double, kMaxOrder> d_{};
+  int levels_;
   int seen_ = 0;
 };
 
@@ -162,8 +166,10 @@ std::uint64_t value_bits(std::uint64_t r, std::uint64_t pred, bool f32) noexcept
   return unkey64(pred + unzigzag(r));
 }
 
-// One column's predictor state: the extrapolation and, for qw, the previous value.
+// One column's predictor state: the extrapolation (the levels `predictor` needs, all of them for
+// kMaxOrder) and, for qw, the previous value.
 struct ColumnPredictor {
+  explicit ColumnPredictor(int predictor) noexcept : ex(predictor == kUnitNorm ? 0 : predictor) {}
   Extrapolator ex;
   double prev = 0.0;
   double predict(int predictor, const PoseBits& tick) const noexcept {
@@ -178,7 +184,7 @@ struct ColumnPredictor {
 // The residuals of column `col` with `predictor` into r.
 void column_residuals(const std::vector<PoseBits>& bits, std::size_t col, int predictor, bool f32,
                       std::vector<std::uint64_t>& r) {
-  ColumnPredictor pr;
+  ColumnPredictor pr(predictor);
   r.resize(bits.size());
   for (std::size_t i = 0; i < bits.size(); ++i) {
     const std::uint64_t u = bits[i][col];
@@ -191,7 +197,7 @@ void column_residuals(const std::vector<PoseBits>& bits, std::size_t col, int pr
 // fewest bits in total: one pass that tries them all.
 int best_predictor(const std::vector<PoseBits>& bits, std::size_t col, bool f32) {
   std::array<std::uint64_t, kUnitNorm + 1> cost{};
-  ColumnPredictor pr;
+  ColumnPredictor pr(kMaxOrder);
   for (const PoseBits& tick : bits) {
     const std::uint64_t key = value_key(tick[col], f32);
     const auto add = [&](int k, double p) {
@@ -323,7 +329,7 @@ bool decode_v3(Cursor& c, std::vector<PoseBits>& bits) {
     if (!c.ok || (code & 0xe0) != 0 || predictor < 1 || predictor > (col == kQw ? kUnitNorm : kMaxOrder))
       return c.ok = false, false;
     if (!get_planes(c, bits.size(), f32 ? 4 : 8, r)) return false;
-    ColumnPredictor pr;
+    ColumnPredictor pr(predictor);
     for (std::size_t i = 0; i < bits.size(); ++i) {
       const std::uint64_t u = value_bits(r[i], prediction_key(pr.predict(predictor, bits[i]), f32), f32);
       bits[i][col] = u;
