@@ -6,6 +6,7 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/rng.hpp"
 #include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/replays/header.hpp"
 #include "steadyhand/replays/reader.hpp"
@@ -143,8 +144,33 @@ TEST(ReplayFormatV3, AVersion2FileStillReadsBitForBit) {
                test::same_input(wrong.inputs[1], recs[1].input));
 }
 
-// The first pose column's code byte of chunk 1 replaced by one version 3 does not define, with
-// every checksum and length made right again: the reader names the chunk, its offset and the problem.
+// The decompressed payload of `chunk` in `file`.
+std::string raw_payload(const std::string& file, const ReplayChunkInfo& chunk) {
+  const std::string_view payload =
+      std::string_view(file).substr(chunk.offset + kReplayRecordHeaderSize, chunk.size - kReplayRecordHeaderSize);
+  std::string raw(ZSTD_getFrameContentSize(payload.data(), payload.size()), '\0');
+  EXPECT_EQ(ZSTD_decompress(raw.data(), raw.size(), payload.data(), payload.size()), raw.size());
+  return raw;
+}
+
+// `file` with `chunk`'s payload replaced by `raw`, compressed, every length and checksum made right:
+// what a writer with a bug (or a forger) would write, which only the payload's decoding can refuse.
+std::string with_payload(const std::string& file, const ReplayChunkInfo& chunk, const std::string& raw) {
+  std::string z(ZSTD_compressBound(raw.size()), '\0');
+  z.resize(ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), 3));
+  const auto put = [](std::string& s, std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  std::string h = file.substr(chunk.offset, 20);
+  put(h, raw.size(), 4), put(h, z.size(), 4);
+  h += file.substr(chunk.offset + 28, 4);
+  put(h, crc32c(z), 4);
+  put(h, crc32c(h), 4);
+  return file.substr(0, chunk.offset) + h + z + file.substr(chunk.offset + chunk.size);
+}
+
+// The first pose column's code byte of chunk 1 replaced by one version 3 does not define: the
+// reader keeps chunk 0 and names chunk 1, its offset and the problem on one line.
 TEST(ReplayFormatV3, AnUnknownColumnCodeIsAOneLineErrorWithTheOffset) {
   std::vector<TickRecord> recs;
   for (std::uint64_t k = 0; k < 3000; ++k) recs.push_back(float32_record(k));
@@ -152,27 +178,44 @@ TEST(ReplayFormatV3, AnUnknownColumnCodeIsAOneLineErrorWithTheOffset) {
   const ReplayContents good = read_replay(file, "v3.shreplay");
   ASSERT_TRUE(good.complete) << good.tail_message;
   const ReplayChunkInfo& chunk = good.chunks[1];
-  const std::string_view payload =
-      std::string_view(file).substr(chunk.offset + kReplayRecordHeaderSize, chunk.size - kReplayRecordHeaderSize);
-  std::string raw(ZSTD_getFrameContentSize(payload.data(), payload.size()), '\0');
-  ASSERT_EQ(ZSTD_decompress(raw.data(), raw.size(), payload.data(), payload.size()), raw.size());
+  std::string raw = raw_payload(file, chunk);
   ASSERT_EQ(raw[0] & 0xf0, 0x10);  // float32 …
   raw[0] = 0x2b;                   // … is now a flag version 3 does not have, predictor 11
-  std::string z(ZSTD_compressBound(raw.size()), '\0');
-  z.resize(ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), 3));
-  std::string h = file.substr(chunk.offset, 24);
-  for (int i = 0; i < 4; ++i) h.push_back(static_cast<char>((z.size() >> (8 * i)) & 0xff));
-  h += file.substr(chunk.offset + 28, 4);
-  for (int i = 0; i < 4; ++i) h.push_back(static_cast<char>((crc32c(z) >> (8 * i)) & 0xff));
-  const std::uint32_t hcrc = crc32c(h);
-  for (int i = 0; i < 4; ++i) h.push_back(static_cast<char>((hcrc >> (8 * i)) & 0xff));
-  const std::string damaged = file.substr(0, chunk.offset) + h + z + file.substr(chunk.offset + chunk.size);
-  const ReplayContents c = read_replay(damaged, "v3.shreplay");
+  const ReplayContents c = read_replay(with_payload(file, chunk, raw), "v3.shreplay");
   EXPECT_FALSE(c.complete);
   EXPECT_EQ(c.inputs.size(), 1000U);  // chunk 0 is kept
   EXPECT_EQ(c.tail_message, "v3.shreplay: truncated at offset " + std::to_string(chunk.offset) +
                                 " (chunk 1): payload ends inside the poses or names an unknown predictor");
   EXPECT_EQ(c.tail_message.find('\n'), std::string::npos);
+}
+
+// Any damage to a version-3 payload that the checksums do not see (bytes changed, cut or added
+// before compression) is refused or decodes to some finite poses: never a crash, never more or
+// fewer ticks than the header says.
+TEST(ReplayFormatV3, ADamagedPayloadIsRefusedOrDecodesToFinitePoses) {
+  std::vector<TickRecord> recs;
+  for (std::uint64_t k = 0; k < 1000; ++k) recs.push_back(k < 500 ? float32_record(k) : test::synthetic_record(k));
+  const std::string file = file_of(recs, 3);
+  const ReplayContents good = read_replay(file, "v3.shreplay");
+  ASSERT_TRUE(good.complete) << good.tail_message;
+  const std::string raw = raw_payload(file, good.chunks[0]);
+  Rng rng(17);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string bad = raw;
+    const auto at = static_cast<std::size_t>(rng.uniform() * static_cast<double>(raw.size()));
+    if (trial % 3 == 0) bad[at] = static_cast<char>(rng.uniform() * 256.0);
+    if (trial % 3 == 1) bad.erase(at, 1 + static_cast<std::size_t>(rng.uniform() * 16.0));
+    if (trial % 3 == 2) bad.insert(at, std::string(1 + static_cast<std::size_t>(rng.uniform() * 16.0), '\x7f'));
+    if (bad.empty()) continue;
+    const ReplayContents c = read_replay(with_payload(file, good.chunks[0], bad), "v3.shreplay");
+    if (c.inputs.empty()) {
+      EXPECT_NE(c.tail_message.find("(chunk 0): "), std::string::npos) << trial << ": " << c.tail_message;
+      continue;
+    }
+    ASSERT_EQ(c.inputs.size(), recs.size()) << trial;
+    for (const TickInput& in : c.inputs)
+      ASSERT_TRUE(std::isfinite(in.pose.p.x()) || std::isnan(in.pose.q.w())) << trial;
+  }
 }
 
 // 10 s of the follower on pathway 2 driving a session, its tool poses rounded to float32 as a
