@@ -144,6 +144,29 @@ TEST(ReplayFormatV3, AVersion2FileStillReadsBitForBit) {
                test::same_input(wrong.inputs[1], recs[1].input));
 }
 
+// The version-2 encoding kept for comparison (bench_replay, the size test below) is the one the
+// old writer used: every golden's chunks, re-encoded from what they hold, are the same bytes.
+TEST(ReplayFormatV3, Version2EncodingIsStillTheOldWritersByteForByte) {
+  for (const char* name : {"follower-p1-UC", "handle-p3-FC6", "scripted-p2-FC6", "spline-scripted-p5-DFC6"}) {
+    SCOPED_TRACE(name);
+    const std::string path = std::string(STEADYHAND_SOURCE_DIR "/replays/golden/") + name + ".shreplay";
+    const std::string bytes = read_file_bytes(path);
+    const ReplayContents c = read_replay(bytes, path);
+    std::vector<TickRecord> recs(c.inputs.size());
+    for (std::size_t i = 0; i < recs.size(); ++i) recs[i].tick = i, recs[i].input = c.inputs[i];
+    for (const Keyframe& k : c.keyframes) {
+      TickRecord& r = recs[k.tick];
+      r.state_hash = k.state_hash, r.tool_p = k.tool_p, r.wrench.force = k.force, r.wrench.torque = k.torque;
+      r.separation_mm = k.separation_mm, r.phase = k.phase;
+    }
+    for (const ReplayChunkInfo& ch : c.chunks)
+      EXPECT_EQ(encode_chunk(ch.index, std::span(recs).subspan(ch.first_tick, ch.tick_count),
+                             c.header.keyframe_interval, 15, 2),
+                bytes.substr(ch.offset, ch.size))
+          << "chunk " << ch.index;
+  }
+}
+
 // The decompressed payload of `chunk` in `file`.
 std::string raw_payload(const std::string& file, const ReplayChunkInfo& chunk) {
   const std::string_view payload =
