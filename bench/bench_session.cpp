@@ -88,8 +88,9 @@ void BM_TickStages(benchmark::State& st) {
       inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0, {}});
   }
   enum Stage { kWalk, kPieces, kNearest, kTangent, kConstraint, kRuns, kCollide, kHash, kClock, kStages };
-  static constexpr std::array<const char*, kStages> kNames = {
-      "walk_us", "pieces_us", "nearest_us", "tangent_us", "constraint_us", "runs_us", "collide_us", "hash_us", "clock_us"};
+  static constexpr std::array<const char*, kStages> kNames = {"walk_us",    "pieces_us",     "nearest_us",
+                                                              "tangent_us", "constraint_us", "runs_us",
+                                                              "collide_us", "hash_us",       "clock_us"};
   std::array<std::vector<double>, kStages> us;
   for (auto& v : us) v.resize(kTicks);
   for (auto _ : st) {

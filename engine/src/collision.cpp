@@ -323,8 +323,7 @@ struct RingWireCollider::Impl {
     // answer plus rsum, hence below core_cut: so the candidate with the smallest bound, tested
     // first, is the one a search from the measuring range would test first.
     // The hint's bound when there is one, else the first candidate's.
-    const double seed =
-        !prefilter ? best : hinted < best ? hinted : first_pair_bound(candidates[first]) - rsum + 1e-6;
+    const double seed = !prefilter ? best : hinted < best ? hinted : first_pair_bound(candidates[first]) - rsum + 1e-6;
     const Narrow r = narrowphase(nc, first, std::min(seed, best), rsum);
     if (!r.found && seed < best) {
       // Bullet disagreed with the bound (it never has): the whole query again, unbounded.
@@ -349,7 +348,8 @@ struct RingWireCollider::Impl {
   }
 
   // The nearest chord core's distance to segment `hint` of the runs (infinity when it is in none), mm.
-  double hint_bound(std::span<const WireRun> runs, int hint, const Eigen::Matrix3d& rot_t, const Vec3& c) const noexcept {
+  double hint_bound(std::span<const WireRun> runs, int hint, const Eigen::Matrix3d& rot_t,
+                    const Vec3& c) const noexcept {
     for (const WireRun& run : runs) {
       const int local = hint - run.first_segment;
       if (hint < 0 || local < 0 || local + 1 >= static_cast<int>(run.points.size())) continue;

@@ -113,8 +113,8 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     // 4. Collision against the moved wire, near the ring.
     const Centreline& line = pathway_.centreline();
     const int runs = line.runs_near(tool.p, collider_.reach(), runs_, &o.work.query);
-    o.contact =
-        collider_.query(std::span<const WireRun>(runs_.data(), static_cast<std::size_t>(runs)), tool, o.closest.segment);
+    o.contact = collider_.query(std::span<const WireRun>(runs_.data(), static_cast<std::size_t>(runs)), tool,
+                                o.closest.segment);
     const CollisionQueryStats cs = collider_.last_query_stats();
     o.work.broadphase_points = cs.broadphase_points;
     o.work.tested_segments = cs.tested_segments;

@@ -16,6 +16,15 @@
 
 namespace sh {
 
+namespace {
+
+// x rounded to the nearest float32, as a double. Not inlined: GCC 12 at -O2 drops the rounding
+// of neighbouring (double)(float) conversions it vectorises together (found with the replay
+// codec's tests), and the point here is the rounding.
+[[gnu::noinline]] double to_float32(double x) noexcept { return static_cast<double>(static_cast<float>(x)); }
+
+}  // namespace
+
 using namespace w5d;
 
 namespace {
@@ -392,8 +401,11 @@ bool W5dDevice::pose_from(const DataPayload& d, Pose& out, bool& finite) const n
     for (int j = 0; j < 3; ++j) m(i, j) = static_cast<double>(d.orr[static_cast<std::size_t>(3 * i + j)]);
   const double err = (m.transpose() * m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(err <= cfg_.orthonormal_tolerance) || !(m.determinant() > 0.0)) return false;
-  // The matrix's columns are the handle axes in the device frame: it maps handle → device.
-  out.q = (Quat(m).normalized() * cfg_.mount).normalized();
+  // The matrix's columns are the handle axes in the device frame: it maps handle → device. The
+  // quaternion keeps the float32 precision the device measured with (0.1 µrad), so that a
+  // recording stores the whole pose as float32, losslessly (replays/FORMAT.md, version 3).
+  const Quat q = (Quat(m).normalized() * cfg_.mount).normalized();
+  out.q = Quat(to_float32(q.w()), to_float32(q.x()), to_float32(q.y()), to_float32(q.z()));
   out.p = Vec3(d.pos[0], d.pos[1], d.pos[2]);
   return true;
 }
