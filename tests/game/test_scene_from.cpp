@@ -34,7 +34,6 @@ TEST(SceneFromSnapshot, MatchesTheSceneOfTheSession) {
     in.pose = f.next(s.pathway(), 0.001);
     s.step(in);
   }
-  ASSERT_LE(s.pathway().centreline_points().size(), std::size_t(HapticSnapshot::kMaxCentrelinePoints));
   const Scene a = scene_from(s, s.last(), {}, 800, 600);
   const Scene b = scene_from(snapshot_of(s, s.last().wrench), cfg, {}, 800, 600);
   ASSERT_EQ(a.wire.size(), b.wire.size());

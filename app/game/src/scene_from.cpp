@@ -148,15 +148,16 @@ Scene scene_from(const Session& session, const TickOutput& out, const HudContext
 
 Scene scene_from(const HapticSnapshot& snap, const SessionConfig& cfg, const HudContext& hud, int width, int height) {
   SceneFacts f;
-  f.wire = snap.centreline.data();
-  f.wire_count = static_cast<std::size_t>(std::clamp(snap.centreline_count, 0, HapticSnapshot::kMaxCentrelinePoints));
+  const SnapshotWire wire = snapshot_wire(snap, cfg.pathway);
+  f.wire = wire.centreline.data();
+  f.wire_count = wire.centreline.size();
   f.tool = snap.tool;
   f.target = snap.target;
   f.show_target = snap.valid && snap.has_target;
   f.contact = snap.contact;
   f.phase = snap.phase;
   f.paused = snap.paused;
-  f.progress = snap.progress;
+  f.progress = wire.progress;
   // The gauges show what the hand feels: the wrench after saturation and the watchdog.
   f.wrench = snap.rendered_wrench;
   f.metrics = &snap.metrics;

@@ -236,7 +236,7 @@ TEST(HapticThread, AStopCommandEndsTheLoopAndStopsTheDevice) {
 }
 
 TEST(HapticThread, TheSnapshotIsConsistentWhileTheLoopRuns) {
-  const int points = haptic_config().pathway.segments + 1;
+  const int points = static_cast<int>(haptic_config().pathway.points.size());
   Rig rig;
   rig.haptic->start();
   std::uint64_t last = 0, seen = 0;
@@ -249,7 +249,7 @@ TEST(HapticThread, TheSnapshotIsConsistentWhileTheLoopRuns) {
     ++seen;
     // Fields written at different points of the tick agree.
     ASSERT_EQ(s.timing.ticks, s.tick + 1);
-    ASSERT_EQ(s.centreline_count, points);
+    ASSERT_EQ(s.control_point_count, points);
     ASSERT_TRUE(s.tool.p.allFinite());
     std::this_thread::sleep_for(std::chrono::microseconds(300));
   }
