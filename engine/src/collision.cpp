@@ -196,6 +196,16 @@ struct RingWireCollider::Impl {
       ring_shape->addChildShape(chord_tf[static_cast<std::size_t>(k)], chord_shapes.back().get());
     }
     ring_shape->recalculateLocalAabb();
+    // The tree's order of all its chords: a query's order is this one with some left out.
+    {
+      const btDbvt* tree = ring_shape->getDynamicAabbTree();
+      std::vector<int> all(static_cast<std::size_t>(s.chord_count));
+      ChordCollector every(all.data());
+      const btVector3 big(1e30, 1e30, 1e30);
+      btAlignedObjectArray<const btDbvtNode*> work;
+      tree->collideTVNoStackAlloc(tree->m_root, btDbvtVolume::FromMM(-big, big), work, every);
+      chord_order.assign(all.begin(), all.begin() + every.count);
+    }
 
     // Wire: one capsule per segment (radius = margin = wire radius). Only the segments near the
     // ring are re-posed and resized, lazily in query(), because that costs more than the query.
@@ -403,17 +413,27 @@ struct RingWireCollider::Impl {
       btCapsuleShapeZ& capsule = *wire_shapes[i];
       capsule.setImplicitShapeDimensions(btVector3(s.wire_radius, s.wire_radius, half));
 
-      btVector3 box_min;
-      btVector3 box_max;
-      capsule.getAabb(wire_tf, box_min, box_max);
-      const btVector3 grow(r.best, r.best, r.best);
-      ChordCollector collector(chord_hits.data());
-      tree->collideTVNoStackAlloc(tree->m_root, btDbvtVolume::FromMM(box_min - grow, box_max + grow), stack, collector);
+      // The chords to try, in the order the chord tree yields them. Prefiltered, every chord in
+      // the tree's full order: those the tree would leave out (their boxes apart by more than
+      // the best) fail the exact test below, or else Bullet does not report them.
+      const int* chords = chord_order.data();
+      int count = static_cast<int>(chord_order.size());
+      if (!prefilter) {
+        btVector3 box_min;
+        btVector3 box_max;
+        capsule.getAabb(wire_tf, box_min, box_max);
+        const btVector3 grow(r.best, r.best, r.best);
+        ChordCollector collector(chord_hits.data());
+        tree->collideTVNoStackAlloc(tree->m_root, btDbvtVolume::FromMM(box_min - grow, box_max + grow), stack,
+                                    collector);
+        chords = chord_hits.data();
+        count = collector.count;
+      }
 
       btCollisionObjectWrapper w1(nullptr, &capsule, &wire_object, wire_tf, -1, static_cast<int>(i));
       const SegmentProbe wire(cand.a, cand.b);
-      for (int h = 0; h < collector.count; ++h) {
-        const int k = chord_hits[static_cast<std::size_t>(h)];
+      for (int h = 0; h < count; ++h) {
+        const int k = chords[h];
         // A pair whose exact core distance leaves it above the best by more than any rounding
         // could not be reported: Bullet is not asked.
         const double cut = r.best + rsum + 1e-6;
@@ -448,6 +468,7 @@ struct RingWireCollider::Impl {
   std::vector<std::unique_ptr<btCapsuleShapeZ>> chord_shapes;
   std::vector<btTransform> chord_tf;
   std::vector<SegmentProbe> chord_core;  // the chords' cores, ring frame (mm)
+  std::vector<int> chord_order;          // the chord tree's order of its chords
   bool prefilter = true;
   std::unique_ptr<btCompoundShape> ring_shape;
   std::vector<std::unique_ptr<btCapsuleShapeZ>> wire_shapes;
