@@ -32,6 +32,11 @@ Centreline::Centreline(int control_points, int segments, double tension)
     }
   }
   groups_.back().end_segment = n_ - 1;
+  // Each sample's parameter on its piece, as spline_sample computes it: constant for the pathway.
+  local_s_.assign(static_cast<std::size_t>(n_), 0.0);
+  for (const Group& g : groups_)
+    for (int j = g.first_segment; j < g.end_segment; ++j)
+      local_s_[static_cast<std::size_t>(j)] = spline_sample_u(j, k_, n_) - static_cast<double>(g.piece);
   pts_.resize(static_cast<std::size_t>(n_));
   arc_.resize(static_cast<std::size_t>(n_));
   ready_.assign(groups_.size(), 0);
@@ -80,7 +85,10 @@ void Centreline::materialise(int gi) const noexcept {
   if (ready != 0) return;
   const Group& g = groups_[static_cast<std::size_t>(gi)];
   const SplinePiece& p = pieces_[static_cast<std::size_t>(g.piece)];
-  spline_sample_interior(k_, p, g.piece, g.first_segment + 1, g.end_segment, n_, pts_);
+  const auto j0 = static_cast<std::size_t>(g.first_segment) + 1;
+  const auto count = static_cast<std::size_t>(g.end_segment - g.first_segment - 1);
+  spline_piece_at_each(p, std::span<const double>(local_s_).subspan(j0, count),
+                       std::span<Vec3>(pts_).subspan(j0, count));
   samples_computed_ += g.end_segment - g.first_segment - 1;
   ready = 1;
 }

@@ -106,20 +106,16 @@ Vec3 spline_sample_at(std::span<const Vec3> ctrl, const SplinePiece& piece, int 
   return horner(piece, piece.p1, spline_sample_u(j, k, n) - static_cast<double>(i));
 }
 
-void spline_sample_interior(int control_points, const SplinePiece& piece, int i, int j0, int j1, int n,
-                            std::span<Vec3> out) noexcept {
-  // spline_sample_at's arithmetic, component by component: u_j (clamped), s = u_j − i, Horner.
-  const double span_u = static_cast<double>(control_points - 1);
-  const double denom = static_cast<double>(n - 1);
-  const double di = static_cast<double>(i);
-  for (int j = j0; j < j1; ++j) {
-    const double s = sample_u(static_cast<std::size_t>(j), span_u, denom) - di;
-    Vec3& o = out[static_cast<std::size_t>(j)];
-    if (s == 1.0) {
+void spline_piece_at_each(const SplinePiece& piece, std::span<const double> s, std::span<Vec3> out) noexcept {
+  // horner()'s arithmetic, component by component.
+  for (std::size_t m = 0; m < s.size(); ++m) {
+    const double t = s[m];
+    Vec3& o = out[m];
+    if (t == 1.0) {
       o = piece.p1;
       continue;
     }
-    for (int a = 0; a < 3; ++a) o[a] = ((piece.d[a] * s + piece.c[a]) * s + piece.b[a]) * s + piece.a[a];
+    for (int a = 0; a < 3; ++a) o[a] = ((piece.d[a] * t + piece.c[a]) * t + piece.b[a]) * t + piece.a[a];
   }
 }
 

@@ -95,6 +95,7 @@ class Centreline {
   std::vector<SplinePiece> pieces_;
   std::vector<Vec3> piece_lo_, piece_hi_;  // each piece's box, widened for rounding
   std::vector<Group> groups_;
+  std::vector<double> local_s_;  // each sample's parameter on its group's piece
   // A bound on the length of the polyline and the coordinates' size, for the rules' margins.
   double length_bound_ = 0.0;
   double max_abs_ = 0.0;

@@ -51,9 +51,8 @@ int spline_piece_of(double u, int control_points) noexcept;
 /// u_j − its index `i`.
 Vec3 spline_sample_at(std::span<const Vec3> ctrl, const SplinePiece& piece, int i, int j, int n) noexcept;
 
-/// Samples j0 … j1 − 1 of an n-sample sampling, all on `piece` (index i) and none an end sample
-/// (0 < j0, j1 < n), into out[j0 … j1 − 1]: spline_sample_at for each, in one loop.
-void spline_sample_interior(int control_points, const SplinePiece& piece, int i, int j0, int j1, int n,
-                            std::span<Vec3> out) noexcept;
+/// The piece at each local parameter s[m] into out[m] (spline_piece_at's arithmetic, in one loop):
+/// with s[m] = spline_sample_u(j, K, n) − i for samples j on piece i, spline_sample_at's bits.
+void spline_piece_at_each(const SplinePiece& piece, std::span<const double> s, std::span<Vec3> out) noexcept;
 
 }  // namespace sh
