@@ -28,7 +28,8 @@ using namespace sh;
 // How the follower's pose would come from a W5D (devices/w5d, W5dDevice::pose_from): the wire
 // carries float32, so the position is float32 in every coordinate; `whole` also rounds the
 // quaternion (what a recording of float32 tool poses holds), otherwise the orientation is, as in
-// the device, the quaternion of the float32 rotation matrix, computed in doubles.
+// the device, the quaternion of the float32 rotation matrix, computed in doubles and rounded to
+// float32 (the device's precision).
 Pose as_from_w5d(const Pose& p, bool whole) {
   Pose out;
   out.p = Vec3(to_float32(p.p.x()), to_float32(p.p.y()), to_float32(p.p.z()));
@@ -38,7 +39,8 @@ Pose as_from_w5d(const Pose& p, bool whole) {
   }
   Eigen::Matrix3d m = p.q.toRotationMatrix();
   for (int i = 0; i < 9; ++i) m.data()[i] = to_float32(m.data()[i]);
-  out.q = (Quat(m).normalized() * Quat::Identity()).normalized();
+  const Quat q = (Quat(m).normalized() * Quat::Identity()).normalized();
+  out.q = Quat(to_float32(q.w()), to_float32(q.x()), to_float32(q.y()), to_float32(q.z()));
   return out;
 }
 
@@ -114,8 +116,8 @@ BENCHMARK(BM_Size10min)->Arg(2)->Arg(5)->Unit(benchmark::kSecond)->Iterations(1)
 
 // Bytes per tick of 60 s on pathway 2, as counters, in the current format (v3) and in version 2
 // (v2), and their ratio: arg 0 = a W5D-like tool pose with every coordinate float32; 1 = the
-// tool pose as W5dDevice makes it (float32 position, the orientation the double quaternion of a
-// float32 matrix); 2 = a hand target of full doubles. A size, not a time: the same on every machine.
+// tool pose as W5dDevice makes it (float32 position, the quaternion of a float32 matrix rounded
+// to float32); 2 = a hand target of full doubles. A size, not a time: the same on every machine.
 void BM_BytesPerTick(benchmark::State& st) {
   static constexpr Source kSources[] = {Source::Float32, Source::W5dMatrix, Source::Doubles};
   static constexpr const char* kLabels[] = {"tool pose, float32 (W5D-like)", "tool pose, W5D position + matrix",

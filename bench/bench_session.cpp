@@ -31,17 +31,21 @@ SessionConfig config(int pathway, Method m, int segments) {
   return c;
 }
 
+// The follower's poses over `ticks` ticks of a session of `c`, recorded first so that the timed
+// loops time the session alone.
+std::vector<Pose> follower_inputs(const SessionConfig& c, int ticks) {
+  std::vector<Pose> inputs;
+  Session probe(c);
+  PathFollower f(FollowerSettings{}, 1);
+  for (int k = 0; k < ticks; ++k) inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0, {}});
+  return inputs;
+}
+
 // Times every tick of a 20 s follower session one by one; reports median and p99 in µs.
 void BM_SessionTick(benchmark::State& st) {
   const SessionConfig c = config(static_cast<int>(st.range(0)), Method::DFC6, static_cast<int>(st.range(1)));
   constexpr int kTicks = 20000;
-  std::vector<Pose> inputs;
-  {
-    Session probe(c);
-    PathFollower f(FollowerSettings{}, 1);
-    for (int k = 0; k < kTicks; ++k)
-      inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0, {}});
-  }
+  const std::vector<Pose> inputs = follower_inputs(c, kTicks);
   std::vector<double> us(kTicks);
   std::vector<double> all_median, all_p99;
   // The mean work of a tick (tick_work.hpp), from the last repetition.
@@ -80,13 +84,7 @@ BENCHMARK(BM_SessionTick)->Args({1, 0})->Args({2, 0})->Args({3, 1000})->Unit(ben
 void BM_TickStages(benchmark::State& st) {
   const SessionConfig c = config(static_cast<int>(st.range(0)), Method::DFC6, static_cast<int>(st.range(1)));
   constexpr int kTicks = 20000;
-  std::vector<Pose> inputs;
-  {
-    Session probe(c);
-    PathFollower f(FollowerSettings{}, 1);
-    for (int k = 0; k < kTicks; ++k)
-      inputs.push_back(f.next(probe.pathway(), 0.001)), probe.step({inputs.back(), 0, {}});
-  }
+  const std::vector<Pose> inputs = follower_inputs(c, kTicks);
   enum Stage { kWalk, kPieces, kNearest, kTangent, kConstraint, kRuns, kCollide, kHash, kClock, kStages };
   static constexpr std::array<const char*, kStages> kNames = {"walk_us",    "pieces_us",     "nearest_us",
                                                               "tangent_us", "constraint_us", "runs_us",

@@ -355,22 +355,33 @@ TEST(RingWireCollider, MatchesTrueTorusReference) {
               beyond, worst);
 }
 
+// The 400-segment helix deformed by phase w, as a wire that moves every tick.
+void deform_helix(std::vector<Vec3>& wire, double w) {
+  for (std::size_t i = 0; i < wire.size(); ++i) {
+    const double t = 6.0 * kPi * static_cast<double>(i) / 400.0;
+    wire[i] = helix(t) + Vec3(std::sin(t + w), 0.0, std::cos(2 * t - w));
+  }
+}
+
+// A random ring pose within `radius` mm of the undeformed helix.
+sh::Pose random_pose_near_helix(std::mt19937_64& rng, double radius) {
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  sh::Pose pose;
+  pose.q = random_quat(rng);
+  pose.p = helix(6.0 * kPi * uni(rng));
+  pose.p += radius * uni(rng) * random_unit(rng);
+  return pose;
+}
+
 TEST(RingWireCollider, DeterministicRepeatIsBitIdentical) {
   const sh::CollisionSettings s;
   auto run = [&](std::vector<std::uint64_t>& out) {
     auto wire = helix_wire(400);
     sh::RingWireCollider col(s, wire);
     std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> uni(0.0, 1.0);
     for (int n = 0; n < 300; ++n) {
-      const double w = 0.01 * n;  // the wire deforms every tick
-      for (std::size_t i = 0; i < wire.size(); ++i) {
-        const double t = 6.0 * kPi * static_cast<double>(i) / 400.0;
-        wire[i] = helix(t) + Vec3(std::sin(t + w), 0.0, std::cos(2 * t - w));
-      }
-      sh::Pose pose;
-      pose.q = random_quat(rng);
-      pose.p = helix(6.0 * kPi * uni(rng)) + 10.0 * uni(rng) * random_unit(rng);
+      deform_helix(wire, 0.01 * n);  // the wire deforms every tick
+      const sh::Pose pose = random_pose_near_helix(rng, 10.0);
       const sh::ContactResult r = col.step(wire, pose);
       for (double v :
            {r.separation, r.penetration, r.point_on_ring.x(), r.point_on_ring.y(), r.point_on_ring.z(),
@@ -395,18 +406,11 @@ TEST(RingWireCollider, ThePrefilterAndTheRunsChangeNoAnswer) {
   sh::RingWireCollider filtered(s, wire), plain(s, wire), by_runs(s, wire);
   plain.set_exact_prefilter(false);
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
   long pairs_filtered = 0, pairs_plain = 0;
   int in_contact = 0;
   for (int n = 0; n < 3000; ++n) {
-    const double w = 0.01 * n;
-    for (std::size_t i = 0; i < wire.size(); ++i) {
-      const double t = 6.0 * kPi * static_cast<double>(i) / 400.0;
-      wire[i] = helix(t) + Vec3(std::sin(t + w), 0.0, std::cos(2 * t - w));
-    }
-    sh::Pose pose;
-    pose.q = random_quat(rng);
-    pose.p = helix(6.0 * kPi * uni(rng)) + 12.0 * uni(rng) * random_unit(rng);
+    deform_helix(wire, 0.01 * n);
+    const sh::Pose pose = random_pose_near_helix(rng, 12.0);
     const sh::ContactResult a = filtered.step(wire, pose);
     pairs_filtered += filtered.last_query_stats().narrowphase_pairs;
     const sh::ContactResult b = plain.step(wire, pose);
