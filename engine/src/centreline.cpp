@@ -40,6 +40,7 @@ Centreline::Centreline(int control_points, int segments, double tension)
   pts_.resize(static_cast<std::size_t>(n_));
   arc_.resize(static_cast<std::size_t>(n_));
   ready_.assign(groups_.size(), 0);
+  lb_.resize(groups_.size());
 }
 
 void Centreline::update(std::span<const Vec3> ctrl) noexcept {
@@ -142,19 +143,16 @@ ClosestPoint Centreline::nearest(const Vec3& x, QueryWork* work) const noexcept 
   // The group of the nearest box first, so that the bound is tight; then every group whose box
   // could hold a segment as near as the best, in index order.
   int first = 0;
-  double first_lb = kInf;
   for (int g = 0; g < ng; ++g) {
-    const double lb = box_d2(groups_[static_cast<std::size_t>(g)].lo, groups_[static_cast<std::size_t>(g)].hi, x);
-    if (lb < first_lb) first_lb = lb, first = g;
+    const Group& gr = groups_[static_cast<std::size_t>(g)];
+    lb_[static_cast<std::size_t>(g)] = box_d2(gr.lo, gr.hi, x);
+    if (lb_[static_cast<std::size_t>(g)] < lb_[static_cast<std::size_t>(first)]) first = g;
   }
   rank(first);
-  for (int g = 0; g < ng; ++g) {
-    if (g == first) continue;
-    const Group& gr = groups_[static_cast<std::size_t>(g)];
-    if (box_d2(gr.lo, gr.hi, x) <= prune_threshold(best_d2)) rank(g);
-  }
+  for (int g = 0; g < ng; ++g)
+    if (g != first && lb_[static_cast<std::size_t>(g)] <= prune_threshold(best_d2)) rank(g);
   if (work != nullptr) {
-    work->boxes += 2 * ng - 1;
+    work->boxes += ng;
     work->segments += segments;
   }
   const auto b = static_cast<std::size_t>(best);
@@ -176,15 +174,20 @@ double Centreline::arc_length_at(const ClosestPoint& cp) const noexcept {
 // computed to within a few ulps of the coordinates. So a chord longer than the limit by the
 // margin decides the comparison without the sum.
 bool Centreline::arc_length_at_most(const ClosestPoint& cp, double limit) const noexcept {
-  const double margin = 1e-9 * (1.0 + length_bound_ + max_abs_);
-  if (cp.segment >= 0 && (cp.point - pts_[0]).norm() > limit + margin) return false;
+  if (cp.segment >= 0 && (cp.point - pts_[0]).norm() > limit + chord_margin()) return false;
   return arc_length_at(cp) <= limit;
 }
 
 bool Centreline::within_of_end(const ClosestPoint& cp, double zone) const noexcept {
-  const double margin = 1e-9 * (1.0 + length_bound_ + max_abs_);
-  if (cp.segment >= 0 && (pts_[static_cast<std::size_t>(n_ - 1)] - cp.point).norm() > zone + margin) return false;
+  if (cp.segment >= 0 && (pts_[static_cast<std::size_t>(n_ - 1)] - cp.point).norm() > zone + chord_margin())
+    return false;
   return arc_length_at(cp) >= length() - zone;
+}
+
+double Centreline::progress_at(const ClosestPoint& cp) const noexcept {
+  if (cp.segment < 0) return 0.0;
+  const double len = length();
+  return len > 0 ? std::clamp(arc_length_at(cp) / len, 0.0, 1.0) : 0.0;
 }
 
 int Centreline::runs_near(const Vec3& x, double radius, std::span<WireRun> out, QueryWork* work) const noexcept {

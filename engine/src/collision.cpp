@@ -323,16 +323,14 @@ struct RingWireCollider::Impl {
     stats.broadphase_points = looked;
     stats.candidate_segments = static_cast<int>(nc);
     if (nc == 0) return out;
-    // An upper bound on the answer before Bullet runs: the exact distance of the first candidate
-    // to its nearest chord, plus far more than the rounding between that and Bullet's value of the
-    // same pair. Bullet then reports only pairs below it, which every pair that could be the
-    // answer is, so the answer (and the first pair found among equals) is the same; fewer chords
-    // are handed to Bullet. Should Bullet find none (it disagreeing with the bound), the query
-    // runs again from the measuring range.
-    // Every pair that could be the answer, or equal it, lies in a segment whose bound is below the
-    // answer plus rsum, hence below core_cut: so the candidate with the smallest bound, tested
-    // first, is the one a search from the measuring range would test first.
-    // The hint's bound when there is one, else the first candidate's.
+    // An upper bound on the answer before Bullet runs: the exact distance of a segment (the hint's,
+    // else the first candidate's) to its nearest chord, plus far more than the rounding between
+    // that and Bullet's value of the same pair. Bullet then reports only pairs below it, which
+    // every pair that could be the answer is. Such a pair, or one equal to it, lies in a segment
+    // whose bound is below the answer plus rsum, hence below core_cut, so the candidate with the
+    // smallest bound (tested first) is the one a search from the measuring range would test
+    // first: the answer, and the first pair found among equals, are the same. Should Bullet find
+    // none (it disagreeing with the bound), the query runs again unbounded.
     const double seed = !prefilter ? best : hinted < best ? hinted : first_pair_bound(candidates[first]) - rsum + 1e-6;
     const Narrow r = narrowphase(nc, first, std::min(seed, best), rsum);
     if (!r.found && seed < best) {

@@ -60,7 +60,7 @@ void Rng::polar_draw(double* u_out, double* s_out) noexcept {
 double Rng::polar_normal(double u, double s) noexcept { return u * std::sqrt(-2.0 * log_of(s) / s); }
 
 void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
-  for (int i = 0; i < n; ++i) out[i] = u[i] * std::sqrt(-2.0 * log_of(s[i]) / s[i]);
+  for (int i = 0; i < n; ++i) out[i] = polar_normal(u[i], s[i]);
 }
 
 double Rng::normal() noexcept {

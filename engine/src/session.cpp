@@ -160,11 +160,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
   return o;
 }
 
-double Session::progress() const noexcept {
-  if (out_.closest.segment < 0) return 0.0;
-  const double len = pathway_.length();
-  return len > 0 ? std::clamp(pathway_.arc_length_at(out_.closest) / len, 0.0, 1.0) : 0.0;
-}
+double Session::progress() const noexcept { return pathway_.centreline().progress_at(out_.closest); }
 
 std::uint64_t Session::compute_hash() const noexcept {
   StateHasher h;

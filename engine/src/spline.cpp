@@ -45,8 +45,8 @@ static SplinePiece cubic_of(const Vec3& p0, const Vec3& p1, const Vec3& m0, cons
 }
 
 // At s = 1 the expanded form rounds; the Hermite form is exactly the end point there.
-static Vec3 horner(const SplinePiece& k, const Vec3& p1, double s) noexcept {
-  return s == 1.0 ? p1 : Vec3(((k.d * s + k.c) * s + k.b) * s + k.a);
+static Vec3 horner(const SplinePiece& k, double s) noexcept {
+  return s == 1.0 ? k.p1 : Vec3(((k.d * s + k.c) * s + k.b) * s + k.a);
 }
 
 SplinePiece spline_piece(std::span<const Vec3> ctrl, double tension, int i) noexcept {
@@ -56,11 +56,9 @@ SplinePiece spline_piece(std::span<const Vec3> ctrl, double tension, int i) noex
   return cubic_of(p0, p1, kt * (p1 - padded(ctrl, i - 1)), kt * (padded(ctrl, i + 2) - p0));
 }
 
-Vec3 spline_piece_at(const SplinePiece& piece, double s) noexcept { return horner(piece, piece.p1, s); }
-
 Vec3 spline_position(std::span<const Vec3> ctrl, double tension, double u) noexcept {
   const Piece p = piece_at(ctrl, tension, u);
-  return horner(cubic_of(p.p0, p.p1, p.m0, p.m1), p.p1, p.s);
+  return horner(cubic_of(p.p0, p.p1, p.m0, p.m1), p.s);
 }
 
 Vec3 spline_derivative(std::span<const Vec3> ctrl, double tension, double u) noexcept {
@@ -103,20 +101,11 @@ Vec3 spline_sample_at(std::span<const Vec3> ctrl, const SplinePiece& piece, int 
   if (j == 0) return ctrl[0];
   if (j == n - 1) return ctrl[ctrl.size() - 1];
   const int k = static_cast<int>(ctrl.size());
-  return horner(piece, piece.p1, spline_sample_u(j, k, n) - static_cast<double>(i));
+  return horner(piece, spline_sample_u(j, k, n) - static_cast<double>(i));
 }
 
 void spline_piece_at_each(const SplinePiece& piece, std::span<const double> s, std::span<Vec3> out) noexcept {
-  // horner()'s arithmetic, component by component.
-  for (std::size_t m = 0; m < s.size(); ++m) {
-    const double t = s[m];
-    Vec3& o = out[m];
-    if (t == 1.0) {
-      o = piece.p1;
-      continue;
-    }
-    for (int a = 0; a < 3; ++a) o[a] = ((piece.d[a] * t + piece.c[a]) * t + piece.b[a]) * t + piece.a[a];
-  }
+  for (std::size_t m = 0; m < s.size(); ++m) out[m] = horner(piece, s[m]);
 }
 
 void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> out) noexcept {
@@ -124,15 +113,12 @@ void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> o
   const long last = static_cast<long>(ctrl.size()) - 1;
   const double span_u = static_cast<double>(last);
   const double denom = static_cast<double>(n - 1);
-  const double kt = 0.5 * (1.0 - tension);
   // Piece by piece: build the piece's cubic once, then evaluate its samples with the same
   // parameter, clamping and arithmetic as spline_position (so the same bits).
   std::size_t j = 0;
   while (j < n) {
     const long i = piece_of(sample_u(j, span_u, denom), last);
-    const Vec3& p0 = ctrl[static_cast<std::size_t>(i)];
-    const Vec3& p1 = ctrl[static_cast<std::size_t>(i + 1)];
-    const SplinePiece k = cubic_of(p0, p1, kt * (p1 - padded(ctrl, i - 1)), kt * (padded(ctrl, i + 2) - p0));
+    const SplinePiece k = spline_piece(ctrl, tension, static_cast<int>(i));
     // The first sample of the next piece: guessed from u_j = j·(K−1)/(n−1), then confirmed with
     // the exact per-sample test (two or three evaluations per piece instead of one per sample).
     std::size_t end = n;
@@ -143,7 +129,7 @@ void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> o
       while (end < n && piece_of(sample_u(end, span_u, denom), last) <= i) ++end;
     }
     const double di = static_cast<double>(i);
-    for (std::size_t q = j; q < end; ++q) out[q] = horner(k, p1, sample_u(q, span_u, denom) - di);
+    for (std::size_t q = j; q < end; ++q) out[q] = horner(k, sample_u(q, span_u, denom) - di);
     j = end;
   }
   // The ends exactly at the end control points, whatever the rounding of u.

@@ -21,10 +21,10 @@ TickWork max_tick_work(int control_points, int segments, int chord_count) noexce
   if (s == 0) return w;
   w.samples = s + 1;
   // The lazy centreline (Centreline): one group of segments per spline piece that starts one; the
-  // closest-point query looks at each group's box twice at most (2G − 1), the search for the
-  // collider's runs once, and each sample and segment at most once.
+  // closest-point query and the search for the collider's runs each look at every group's box
+  // once, and each sample and segment at most once.
   const int groups = std::min(std::max(control_points, 2) - 1, s);
-  w.query.boxes = 3 * groups - 1;
+  w.query.boxes = 2 * groups;
   w.query.segments = s;
   w.broadphase_points = s;
   w.tested_segments = std::min(s, kMaxTestedSegments);

@@ -78,7 +78,7 @@ TEST(TickWork, TheBoundMatchesTheLazyCentrelineForEverySize) {
     spec.segments = segments;
     const Pathway p(spec);
     const QueryWork q = max_tick_work(static_cast<int>(spec.points.size()), segments, 24).query;
-    // The query's boxes (2G − 1) and the collider's run search's (G).
+    // The query's boxes (G) and the collider's run search's (G).
     EXPECT_EQ(q.boxes, p.max_query_work().boxes + p.centreline().group_count()) << segments;
     EXPECT_EQ(q.segments, p.max_query_work().segments) << segments;
   }

@@ -1,10 +1,8 @@
 #include "steadyhand/devices/haptic/haptic_snapshot.hpp"
 
-#include "steadyhand/engine/closest_point.hpp"
-#include "steadyhand/engine/spline.hpp"
+#include "steadyhand/engine/centreline.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 namespace sh {
 
@@ -35,19 +33,15 @@ SnapshotWire snapshot_wire(const HapticSnapshot& s, const PathwaySpec& spec) {
   SnapshotWire w;
   const int k = std::clamp(s.control_point_count, 0, HapticSnapshot::kMaxControlPoints);
   if (k < 2 || spec.segments < 1) return w;
-  const std::span<const Vec3> ctrl(s.control_points.data(), static_cast<std::size_t>(k));
-  w.centreline.resize(static_cast<std::size_t>(spec.segments) + 1);
-  spline_sample(ctrl, spec.tension, w.centreline);
-  if (s.closest_segment < 0 || s.closest_segment >= spec.segments) return w;
-  std::vector<double> arc(w.centreline.size());
-  cumulative_arc_length(w.centreline, arc);
-  // Session::progress's arithmetic (Pathway::arc_length_at) over the same points: the same bits.
-  const auto j = static_cast<std::size_t>(s.closest_segment);
-  const Vec3 &a = w.centreline[j], &b = w.centreline[j + 1];
-  const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
-  const double at = arc[j] + s.closest_t * std::sqrt(dx * dx + dy * dy + dz * dz);
-  const double len = arc.back();
-  w.progress = len > 0 ? std::clamp(at / len, 0.0, 1.0) : 0.0;
+  // The session's own centreline and progress arithmetic over the snapshot's control points.
+  Centreline line(k, spec.segments, spec.tension);
+  line.update(std::span<const Vec3>(s.control_points.data(), static_cast<std::size_t>(k)));
+  const auto pts = line.points();
+  w.centreline.assign(pts.begin(), pts.end());
+  ClosestPoint cp;
+  cp.segment = s.closest_segment;
+  cp.t = s.closest_t;
+  w.progress = line.progress_at(cp);
   return w;
 }
 

@@ -48,7 +48,7 @@ class Centreline {
 
   /// The closest point to x, identical to closest_point_exhaustive(points(), x) in segment, t,
   /// point, tangent and distance; its arc_length is NaN (arc_length_at gives it). `work` counts
-  /// the group boxes and segments looked at (at most 2·group_count() − 1 and segment_count()).
+  /// the group boxes and segments looked at (at most group_count() and segment_count()).
   /// No allocation.
   ClosestPoint nearest(const Vec3& x, QueryWork* work = nullptr) const noexcept;
 
@@ -63,6 +63,10 @@ class Centreline {
   /// Whether arc_length_at(cp) >= length() − zone (mm), as that comparison would say, computing the
   /// whole centreline only when the chord from cp to the last point leaves it in doubt.
   bool within_of_end(const ClosestPoint& cp, double zone) const noexcept;
+
+  /// The arc length at cp over the whole length, in [0, 1] (0 without a segment or a length).
+  /// Computes the whole centreline.
+  double progress_at(const ClosestPoint& cp) const noexcept;
 
   /// The runs of segments that may come within `radius` (mm) of x, in increasing segment order,
   /// written to `out` (at most run_capacity() of them); returns how many. Every segment that comes
@@ -86,6 +90,8 @@ class Centreline {
     Vec3 lo, hi;  // box of its samples, widened for rounding
   };
   void materialise(int g) const noexcept;
+  // The margin by which a chord must exceed a limit to decide an arc-length test, mm.
+  double chord_margin() const noexcept { return 1e-9 * (1.0 + length_bound_ + max_abs_); }
   void materialise_all() const noexcept;
 
   int k_ = 0;  // control points
@@ -102,6 +108,7 @@ class Centreline {
   mutable std::vector<Vec3> pts_;
   mutable std::vector<double> arc_;
   mutable std::vector<unsigned char> ready_;  // per group: its samples are computed
+  mutable std::vector<double> lb_;            // nearest()'s scratch: each group box's bound (mm²)
   mutable bool all_ready_ = false;
   mutable bool arc_ready_ = false;
   mutable int samples_computed_ = 0;

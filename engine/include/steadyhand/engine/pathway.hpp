@@ -74,7 +74,7 @@ class Pathway {
   /// The arc length at a closest point of the current centreline, mm (computes the whole centreline).
   double arc_length_at(const ClosestPoint& cp) const noexcept { return line_.arc_length_at(cp); }
   /// The most work closest_point can do over the current centreline.
-  QueryWork max_query_work() const noexcept { return {2 * line_.group_count() - 1, line_.segment_count()}; }
+  QueryWork max_query_work() const noexcept { return {line_.group_count(), line_.segment_count()}; }
 
   /// The unit tangent of the pathway at cp (a closest point of the current centreline), in the
   /// spec's tangent mode:

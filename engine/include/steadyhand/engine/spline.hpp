@@ -36,9 +36,6 @@ struct SplinePiece {
 /// Piece i ∈ [0, K−2] of the spline through ctrl (K ≥ 2).
 SplinePiece spline_piece(std::span<const Vec3> ctrl, double tension, int i) noexcept;
 
-/// The piece at local parameter s (Horner's rule; exactly p1 at s = 1), mm.
-Vec3 spline_piece_at(const SplinePiece& piece, double s) noexcept;
-
 /// The parameter of sample j of an n-sample sampling of a K-point spline, as spline_sample
 /// computes it: u_j = j·(K−1)/(n−1), clamped to [0, K−1].
 double spline_sample_u(int j, int control_points, int n) noexcept;
@@ -51,8 +48,9 @@ int spline_piece_of(double u, int control_points) noexcept;
 /// u_j − its index `i`.
 Vec3 spline_sample_at(std::span<const Vec3> ctrl, const SplinePiece& piece, int i, int j, int n) noexcept;
 
-/// The piece at each local parameter s[m] into out[m] (spline_piece_at's arithmetic, in one loop):
-/// with s[m] = spline_sample_u(j, K, n) − i for samples j on piece i, spline_sample_at's bits.
+/// The piece at each local parameter s[m] ∈ [0, 1] into out[m], by the Horner step every function
+/// here uses (exactly p1 at s = 1): with s[m] = spline_sample_u(j, K, n) − i for samples j on
+/// piece i, spline_sample_at's bits.
 void spline_piece_at_each(const SplinePiece& piece, std::span<const double> s, std::span<Vec3> out) noexcept;
 
 }  // namespace sh
