@@ -32,6 +32,10 @@ W5dConfig client_config(const W5dEmulator& emu) {
   c.setup_timeout_ms = 100;
   // Generous, so that scheduling noise on a loaded machine is not a fault; injected delays exceed it.
   c.tick_budget_us = 3000;
+  // Generous too: the protocol has no sequence numbers, and a reply later than the horizon cannot
+  // be told from the current one. The emulator shares this machine with the tests, and a loaded
+  // machine was seen to stall its thread for more than the default 5 ms.
+  c.late_horizon_ms = 25.0;
   return c;
 }
 
@@ -39,6 +43,14 @@ bool all_zero(const std::array<float, 6>& f) {
   for (float v : f)
     if (v != 0.0f) return false;
   return true;
+}
+
+/// The fault of the first good sample within 50 exchanges, or of the 50th: a loaded machine may
+/// make a reply miss its budget, which is not what the tests that use this are about.
+DeviceFault first_good(W5dDevice& dev) {
+  DeviceFault f = dev.exchange(Wrench{}).fault;
+  for (int i = 1; i < 50 && f != DeviceFault::None; ++i) f = dev.exchange(Wrench{}).fault;
+  return f;
 }
 
 Wrench big_wrench() {
@@ -124,7 +136,7 @@ TEST(W5dClient, DiscoversTheEmulatorByBroadcast) {
   EXPECT_EQ(found[0].type, "W5D");
   W5dDevice dev(c);  // discovery, then set-up, with no address given
   EXPECT_EQ(dev.info().endpoint.port, emu.endpoint().port);
-  EXPECT_EQ(dev.exchange(Wrench{}).fault, DeviceFault::None);
+  EXPECT_EQ(first_good(dev), DeviceFault::None);
 }
 
 TEST(W5dClient, DiscoveryWithNoDeviceIsAnInputError) {
@@ -258,8 +270,9 @@ TEST(W5dClient, SendsTheSaturatedWrenchWithoutTheAxialTorque) {
   W5dDevice dev(client_config(emu));
   const DeviceCapabilities caps = dev.capabilities();
   DeviceSample prev = dev.exchange(Wrench{});
+  // 250 pairs of good samples, within at most 3000 exchanges (a loaded machine makes some late).
   int checked = 0;
-  for (int i = 0; i < 300; ++i) {
+  for (int i = 0; i < 3000 && checked < 250; ++i) {
     const Wrench w = big_wrench();
     const DeviceSample s = dev.exchange(w);
     const W5dEmulatorStats st = emu.stats();
@@ -276,7 +289,7 @@ TEST(W5dClient, SendsTheSaturatedWrenchWithoutTheAxialTorque) {
     }
     prev = s;
   }
-  EXPECT_GT(checked, 250);
+  EXPECT_EQ(checked, 250);
 }
 
 TEST(W5dClient, ARollAxisMountMakesTheHandleAxisTheToolZ) {
@@ -285,8 +298,9 @@ TEST(W5dClient, ARollAxisMountMakesTheHandleAxisTheToolZ) {
   W5dConfig c = client_config(emu);
   c.mount = w5d_mount_for_roll_axis("x");
   W5dDevice dev(c);
-  dev.exchange(Wrench{});
-  const DeviceSample s = dev.exchange(Wrench{});
+  // The first good sample (a loaded machine may make one miss its budget).
+  DeviceSample s = dev.exchange(Wrench{});
+  for (int i = 0; i < 50 && s.fault != DeviceFault::None; ++i) s = dev.exchange(Wrench{});
   ASSERT_EQ(s.fault, DeviceFault::None);
   const w5d::DataPayload d = emu.stats().last_data;
   const Vec3 handle_x(d.orr[0], d.orr[3], d.orr[6]);  // first column
@@ -294,46 +308,93 @@ TEST(W5dClient, ARollAxisMountMakesTheHandleAxisTheToolZ) {
   EXPECT_THROW(w5d_mount_for_roll_axis("w"), InputError);
 }
 
-/// Faults injected at a steady rate: each is flagged, the next force is zero (checked in run()),
-/// and the client is back to good samples once they stop.
-void expect_survives(const W5dEmulatorFaults& f, DeviceFault expected, int ticks, int min_flagged) {
-  W5dEmulator emu(emulator_config());
-  emu.start();
-  W5dDevice dev(client_config(emu));
-  run(dev, 20, big_wrench());
-  emu.set_faults(f);
-  const std::vector<DeviceFault> during = run(dev, ticks, big_wrench(), &emu);
-  EXPECT_GE(count(during, expected), min_flagged) << dev.fault_message();
-  EXPECT_GT(count(during, DeviceFault::None), ticks / 2);
-  emu.set_faults({});
+/// After the faults are cleared the client is back in step: a loaded machine may still make a
+/// reply miss its budget (a Timeout), and re-enabling force control flags up to `reenabling`
+/// samples NotReady, but no other fault is flagged and most samples are good.
+void expect_back_in_step(W5dDevice& dev, const W5dEmulator& emu, int reenabling = 0) {
   const std::vector<DeviceFault> after = run(dev, 100, big_wrench(), &emu);
-  EXPECT_GE(count(after, DeviceFault::None), 90);  // back in step (a little slack for scheduling noise)
-  EXPECT_STREQ(dev.fault_message(), "");
+  EXPECT_LE(count(after, DeviceFault::NotReady), reenabling);
+  EXPECT_EQ(count(after, DeviceFault::None) + count(after, DeviceFault::Timeout) + count(after, DeviceFault::NotReady),
+            100);
+  EXPECT_GE(count(after, DeviceFault::None), 80);
+  // A good sample clears the fault message.
+  if (after.back() == DeviceFault::None) {
+    EXPECT_STREQ(dev.fault_message(), "");
+  }
 }
 
-// Each fault kind at a steady rate: the fault flagged at least min_flagged times over `ticks`.
+// Each fault kind at a steady rate. `injected` is the emulator's counter of that fault.
 struct SteadyFault {
   const char* name;
   W5dEmulatorFaults faults;
   DeviceFault expected;
+  std::uint64_t W5dEmulatorStats::*injected;
   int ticks;
-  int min_flagged;
+  int every;  ///< the fault's period in data requests
 };
 
+void PrintTo(const SteadyFault& f, std::ostream* os) { *os << f.name; }
+
+/// Faults injected at a steady rate: each injected fault is flagged, and the next force is zero
+/// (checked in run()); the client is back to good samples once they stop. A faulty reply that
+/// arrives after the tick's budget (a loaded machine) is flagged as a Timeout instead, and drained
+/// as stale at the next tick: it is counted as flagged, never as taken.
 class W5dClientSurvives : public ::testing::TestWithParam<SteadyFault> {};
 
 TEST_P(W5dClientSurvives, FlagsEachFaultZeroesTheForceAndRecovers) {
   const SteadyFault& c = GetParam();
-  expect_survives(c.faults, c.expected, c.ticks, c.min_flagged);
+  W5dEmulator emu(emulator_config());
+  emu.start();
+  W5dConfig cc = client_config(emu);
+  // A dropped reply keeps its request pending until the horizon writes it off, every sample
+  // flagged meanwhile: the default horizon keeps that stretch short.
+  if (c.expected == DeviceFault::Timeout) cc.late_horizon_ms = W5dConfig{}.late_horizon_ms;
+  W5dDevice dev(cc);
+  run(dev, 20, big_wrench());
+  const std::uint64_t before = emu.stats().*c.injected;
+  emu.set_faults(c.faults);
+  const std::vector<DeviceFault> during = run(dev, c.ticks, big_wrench(), &emu);
+  const int injected = static_cast<int>(emu.stats().*c.injected - before);
+  const int flagged = count(during, c.expected);
+  const int timeouts = count(during, DeviceFault::Timeout);
+  // The emulator injected at its rate (a tick that sent no request shifts the phase: one period
+  // of slack).
+  EXPECT_GE(injected, c.ticks / c.every - 1);
+  if (c.expected == DeviceFault::Timeout) {
+    EXPECT_GE(flagged, injected) << dev.fault_message();
+  } else {
+    EXPECT_GE(flagged + timeouts, injected) << dev.fault_message();
+    EXPECT_GE(flagged, injected / 2) << timeouts << " timeouts; " << dev.fault_message();
+  }
+  EXPECT_GT(count(during, DeviceFault::None), c.ticks / 2);
+  emu.set_faults({});
+  expect_back_in_step(dev, emu);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     W5dClient, W5dClientSurvives,
-    ::testing::Values(SteadyFault{"DroppedReplies", {.drop_every = 40}, DeviceFault::Timeout, 400, 10},
-                      SteadyFault{"RandomlyDroppedReplies", {.drop_probability = 0.02}, DeviceFault::Timeout, 500, 3},
-                      SteadyFault{"Nacks", {.nack_every = 25}, DeviceFault::Nack, 400, 16},
-                      SteadyFault{"WrongSizeReplies", {.wrong_size_every = 30}, DeviceFault::BadPacket, 300, 10},
-                      SteadyFault{"WrongCommandReplies", {.wrong_cmd_every = 30}, DeviceFault::BadPacket, 300, 10}),
+    ::testing::Values(
+        SteadyFault{"DroppedReplies", {.drop_every = 40}, DeviceFault::Timeout, &W5dEmulatorStats::dropped, 400, 40},
+        // 2 % at random: about 10 in 500; the floor asked is 3.
+        SteadyFault{"RandomlyDroppedReplies",
+                    {.drop_probability = 0.02},
+                    DeviceFault::Timeout,
+                    &W5dEmulatorStats::dropped,
+                    500,
+                    125},
+        SteadyFault{"Nacks", {.nack_every = 25}, DeviceFault::Nack, &W5dEmulatorStats::nacked, 400, 25},
+        SteadyFault{"WrongSizeReplies",
+                    {.wrong_size_every = 30},
+                    DeviceFault::BadPacket,
+                    &W5dEmulatorStats::malformed,
+                    300,
+                    30},
+        SteadyFault{"WrongCommandReplies",
+                    {.wrong_cmd_every = 30},
+                    DeviceFault::BadPacket,
+                    &W5dEmulatorStats::malformed,
+                    300,
+                    30}),
     [](const ::testing::TestParamInfo<SteadyFault>& i) { return std::string(i.param.name); });
 
 TEST(W5dClient, LateRepliesAreNeverTakenForTheCurrentOne) {
@@ -345,9 +406,7 @@ TEST(W5dClient, LateRepliesAreNeverTakenForTheCurrentOne) {
   run(dev, 20, big_wrench());
   W5dEmulatorFaults f;
   f.late_every = 50;
-  // Three budgets: requests queue up, as on a stalled device. Within the client's 5 ms horizon
-  // with 2 ms to spare: a reply later than the horizon (4 ms plus a loaded machine's scheduling
-  // delay was seen to be) cannot be told from the current one without sequence numbers.
+  // Three budgets: requests queue up, as on a stalled device.
   f.late_us = 3000;
   emu.set_faults(f);
   const std::vector<DeviceFault> during = run(dev, 300, big_wrench(), &emu);
@@ -370,12 +429,15 @@ TEST(W5dClient, AFaultVectorFlagsTheSamplesUntilItClearsThenForceControlResumes)
   f.fault_vector = 0x2;
   emu.set_faults(f);
   const std::vector<DeviceFault> during = run(dev, 50, big_wrench());
-  EXPECT_GE(count(during, DeviceFault::FaultVector), 45);
+  // Every sample is flagged (below), most as the fault vector: the first may be the NACK of a
+  // DATA_FC that the faulted device refused, and a loaded machine may delay a reply past its budget.
+  EXPECT_GE(count(during, DeviceFault::FaultVector), 25);
   EXPECT_NE(std::string(dev.fault_message()).find("0x00000002"), std::string::npos) << dev.fault_message();
   EXPECT_EQ(count(during, DeviceFault::None), 0);
   emu.set_faults({});
-  const std::vector<DeviceFault> after = run(dev, 100, big_wrench(), &emu);
-  EXPECT_GE(count(after, DeviceFault::None), 90);  // back in step (a little slack for scheduling noise)
+  // Re-enabling flags the samples that send ENABLE (retried if its ACK is late) and the one that
+  // sees force control back.
+  expect_back_in_step(dev, emu, 5);
   EXPECT_EQ(emu.stats().state, static_cast<std::uint32_t>(w5d::State::ForceControl));
 }
 
@@ -383,7 +445,7 @@ TEST(W5dClient, AVanishedDeviceIsReportedAsDisconnectedOrTimeout) {
   std::optional<W5dEmulator> emu(std::in_place, emulator_config());
   emu->start();
   W5dDevice dev(client_config(*emu));
-  EXPECT_EQ(dev.exchange(Wrench{}).fault, DeviceFault::None);
+  EXPECT_EQ(first_good(dev), DeviceFault::None);
   emu.reset();  // its socket closes: loopback answers with ICMP port unreachable
   const std::vector<DeviceFault> v = run(dev, 5, big_wrench());
   for (DeviceFault x : v) EXPECT_TRUE(x == DeviceFault::Disconnected || x == DeviceFault::Timeout);
