@@ -172,7 +172,7 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
     }
   }
   if (format_version >= 3)
-    pose_codec::encode_v3(bits, raw);
+    pose_codec::encode_v3(bits, raw, format_version >= 4);
   else
     pose_codec::encode_v2(bits, raw);
   for (std::size_t i = 0; i < n; ++i) put_u8(raw, flags[i]);
@@ -329,7 +329,7 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
   Cursor c{raw.data(), raw.data() + raw.size()};
   thread_local std::vector<PoseBits> bits;
   bits.resize(n);
-  if (!(format_version >= 3 ? pose_codec::decode_v3(c, bits) : pose_codec::decode_v2(c, bits)))
+  if (!(format_version >= 3 ? pose_codec::decode_v3(c, bits, format_version >= 4) : pose_codec::decode_v2(c, bits)))
     return problem("payload ends inside the poses or names an unknown predictor");
   if (!c.ok) return problem("payload ends inside the poses");
   out.inputs.resize(n);

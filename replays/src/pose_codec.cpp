@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace sh::pose_codec {
 
@@ -212,6 +213,88 @@ int best_predictor(const std::vector<PoseBits>& bits, std::size_t col, bool f32)
   return static_cast<int>(std::min_element(cost.begin() + 1, cost.begin() + last + 1) - cost.begin());
 }
 
+// ---- Version 4: columns of multiples of a power of two, as integers. ----
+
+constexpr std::uint8_t kGrid = 0x20;
+constexpr int kMaxGridExponent = 40;  // steps 1 … 2⁻⁴⁰
+constexpr std::int64_t kMaxGridMultiple = std::int64_t{1} << 53;
+
+// The smallest e ≥ 0 with v·2ᵉ an integer, for a finite v that is not −0; -1 for −0, a NaN or an
+// infinity (which no multiple k·2⁻ᵉ decodes to bit for bit).
+int grid_exponent(std::uint64_t u) noexcept {
+  if (u == 0) return 0;
+  const auto e = static_cast<int>((u >> 52) & 0x7ffU);
+  if (e == 0x7ff || u == (std::uint64_t{1} << 63)) return -1;
+  // v = significand · 2^(e − 1075) (subnormals: e = 1, no implicit 1).
+  std::uint64_t significand = u & ((std::uint64_t{1} << 52) - 1);
+  if (e != 0) significand |= std::uint64_t{1} << 52;
+  const int lowest = std::max(e, 1) - 1075 + std::countr_zero(significand);  // the lowest set bit's weight
+  return std::max(0, -lowest);
+}
+
+// The exponent of the column's grid (every value k·2⁻ᵉ with |k| < 2⁵³), or -1 when it has none.
+int column_grid(const std::vector<PoseBits>& bits, std::size_t col) noexcept {
+  int grid = 0;
+  for (const PoseBits& b : bits) {
+    const int e = grid_exponent(b[col]);
+    if (e < 0 || e > kMaxGridExponent) return -1;
+    grid = std::max(grid, e);
+  }
+  for (const PoseBits& b : bits)
+    if (!(std::abs(std::ldexp(std::bit_cast<double>(b[col]), grid)) < static_cast<double>(kMaxGridMultiple))) return -1;
+  return grid;
+}
+
+// The integer extrapolation of the multiples (wrapping, exact): as Extrapolator, in integers.
+class IntExtrapolator {
+ public:
+  std::uint64_t predict(int order) const noexcept {
+    const int k = std::min(order, seen_);
+    std::uint64_t p = 0;
+    for (int j = 0; j < k; ++j) p += d_[static_cast<std::size_t>(j)];
+    return p;
+  }
+  void push(std::uint64_t v) noexcept {
+    std::uint64_t cur = v;
+    for (std::uint64_t& d : d_) {
+      const std::uint64_t next = cur - d;
+      d = cur;
+      cur = next;
+    }
+    seen_ = std::min(seen_ + 1, kMaxOrder);
+  }
+
+ private:
+  std::array<std::uint64_t, kMaxOrder> d_{};
+  int seen_ = 0;
+};
+
+std::uint64_t grid_multiple(std::uint64_t u, int grid) noexcept {
+  return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::ldexp(std::bit_cast<double>(u), grid)));
+}
+
+// The order (1 … kMaxOrder) whose residuals have the fewest bits, and their total.
+std::pair<int, std::uint64_t> best_grid_order(const std::vector<PoseBits>& bits, std::size_t col, int grid) {
+  std::array<std::uint64_t, kMaxOrder + 1> cost{};
+  IntExtrapolator ex;
+  for (const PoseBits& b : bits) {
+    const std::uint64_t k = grid_multiple(b[col], grid);
+    for (int order = 1; order <= kMaxOrder; ++order)
+      cost[static_cast<std::size_t>(order)] +=
+          static_cast<std::uint64_t>(std::bit_width(zigzag(k - ex.predict(order))));
+    ex.push(k);
+  }
+  const auto best = std::min_element(cost.begin() + 1, cost.end());
+  return {static_cast<int>(best - cost.begin()), *best};
+}
+
+// The total bits of the version-3 residuals of `predictor`.
+std::uint64_t residual_cost(const std::vector<std::uint64_t>& r) noexcept {
+  std::uint64_t c = 0;
+  for (const std::uint64_t v : r) c += static_cast<std::uint64_t>(std::bit_width(v));
+  return c;
+}
+
 }  // namespace
 
 std::uint64_t relative_bits(std::uint64_t u, std::uint64_t ref) noexcept { return zigzag(key64(u) - key64(ref)); }
@@ -306,27 +389,63 @@ bool decode_v2(Cursor& c, std::vector<PoseBits>& bits) {
 
 // Version 3 (FORMAT.md): per column one code byte (0x10 = float32 | predictor 1 … 10), then the
 // residuals as 4 (float32) or 8 byte planes. The predictor is the one whose residuals have the
-// fewest bits in total; float32 whenever every value of the column is a float32.
-void encode_v3(const std::vector<PoseBits>& bits, std::string& raw) {
+// fewest bits in total; float32 whenever every value of the column is a float32. Version 4 adds
+// the grid code (0x20 | order, then the grid's exponent): the column's values as integer
+// multiples of 2⁻ᵉ, taken when its residuals have fewer bits than the version-3 ones.
+void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_allowed) {
   std::vector<std::uint64_t> r;
   for (const int f : kColumnOrder) {
     const auto col = static_cast<std::size_t>(f);
     const bool f32 = std::all_of(bits.begin(), bits.end(), [col](const PoseBits& b) { return float_exact(b[col]); });
     const int predictor = best_predictor(bits, col, f32);
     column_residuals(bits, col, predictor, f32, r);
+    const int grid = grid_allowed ? column_grid(bits, col) : -1;
+    if (grid >= 0) {
+      const auto [order, cost] = best_grid_order(bits, col, grid);
+      if (cost < residual_cost(r)) {
+        IntExtrapolator ex;
+        for (std::size_t i = 0; i < bits.size(); ++i) {
+          const std::uint64_t k = grid_multiple(bits[i][col], grid);
+          r[i] = zigzag(k - ex.predict(order));
+          ex.push(k);
+        }
+        raw.push_back(static_cast<char>(kGrid | order));
+        raw.push_back(static_cast<char>(grid));
+        put_planes(raw, r, 8);
+        continue;
+      }
+    }
     raw.push_back(static_cast<char>((f32 ? kFloat32 : 0) | predictor));
     put_planes(raw, r, f32 ? 4 : 8);
   }
 }
 
-bool decode_v3(Cursor& c, std::vector<PoseBits>& bits) {
+bool decode_v3(Cursor& c, std::vector<PoseBits>& bits, bool grid_allowed) {
   std::vector<std::uint64_t> r;
   for (const int f : kColumnOrder) {
     const auto col = static_cast<std::size_t>(f);
     const std::uint8_t code = c.u8();
+    if (!c.ok) return false;
+    if (grid_allowed && (code & kGrid) != 0) {
+      const int order = code & 0x0f;
+      const int grid = c.u8();
+      if (!c.ok || (code & 0xd0) != 0 || order < 1 || order > kMaxOrder || grid > kMaxGridExponent)
+        return c.ok = false, false;
+      if (!get_planes(c, bits.size(), 8, r)) return false;
+      IntExtrapolator ex;
+      for (std::size_t i = 0; i < bits.size(); ++i) {
+        const std::uint64_t k = unzigzag(r[i]) + ex.predict(order);
+        const auto m = static_cast<std::int64_t>(k);
+        // A multiple the writer cannot have written: the value would not be k·2⁻ᵉ exactly.
+        if (m <= -kMaxGridMultiple || m >= kMaxGridMultiple) return c.ok = false, false;
+        bits[i][col] = std::bit_cast<std::uint64_t>(std::ldexp(static_cast<double>(m), -grid));
+        ex.push(k);
+      }
+      continue;
+    }
     const bool f32 = (code & kFloat32) != 0;
     const int predictor = code & 0x0f;
-    if (!c.ok || (code & 0xe0) != 0 || predictor < 1 || predictor > (col == kQw ? kUnitNorm : kMaxOrder))
+    if ((code & 0xe0) != 0 || predictor < 1 || predictor > (col == kQw ? kUnitNorm : kMaxOrder))
       return c.ok = false, false;
     if (!get_planes(c, bits.size(), f32 ? 4 : 8, r)) return false;
     ColumnPredictor pr(predictor);

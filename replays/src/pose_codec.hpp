@@ -1,7 +1,8 @@
 #pragma once
 // The pose columns of a chunk payload (replays/FORMAT.md, "Chunks"): version 1 and 2's integer
-// bit-pattern extrapolation, and version 3's per-column choice of width (float32 or double) and
-// predictor (value-domain extrapolation of order 1 … 9, or the unit norm for qw). Private to the
+// bit-pattern extrapolation, version 3's per-column choice of width (float32 or double) and
+// predictor (value-domain extrapolation of order 1 … 9, or the unit norm for qw), and version 4's
+// grid columns (integer multiples of a power of two, extrapolated as integers). Private to the
 // replays library: format.cpp frames the payload, these functions fill and read its first part.
 #include <array>
 #include <cstddef>
@@ -31,12 +32,13 @@ void encode_v2(const std::vector<PoseBits>& bits, std::string& raw);
 /// c.ok false) when the payload ends early or names an unknown predictor.
 bool decode_v2(Cursor& c, std::vector<PoseBits>& bits);
 
-/// Version 3: appends the 7 columns of `bits` to `raw`, each with the width and predictor that
-/// make its residuals smallest.
-void encode_v3(const std::vector<PoseBits>& bits, std::string& raw);
-/// Version 3: reads the columns into `bits`. False (and c.ok false) when the payload ends early
-/// or a column's code byte is not one version 3 defines.
-bool decode_v3(Cursor& c, std::vector<PoseBits>& bits);
+/// Version 3 and 4: appends the 7 columns of `bits` to `raw`, each with the width and predictor
+/// that make its residuals smallest; with `grid_allowed` (version 4), a column whose values are
+/// all multiples of one power of two may be stored as those integer multiples.
+void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_allowed);
+/// Version 3 and 4: reads the columns into `bits`. False (and c.ok false) when the payload ends
+/// early or a column's code byte is not one the version (grid codes: `grid_allowed`) defines.
+bool decode_v3(Cursor& c, std::vector<PoseBits>& bits, bool grid_allowed);
 
 /// Version 3: a double stored relative to a reference double (a keyframe's tool position to the
 /// tick's input position): the zigzagged difference of their order-preserving keys, 0 when equal.

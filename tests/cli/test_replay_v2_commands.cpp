@@ -30,7 +30,7 @@ TEST(InfoCommand, ARecordingSaysWhoMadeItWhenAndWhatItMeasured) {
   ASSERT_EQ(run("record --pathway 2 --duration 1 --out " + (d / "a.shr")).code, 0);
   const Output o = run("info " + (d / "a.shr"));
   EXPECT_EQ(o.code, 0) << o.text;
-  EXPECT_THAT(o.text, HasSubstr("format:      steadyhand replay version 3"));
+  EXPECT_THAT(o.text, HasSubstr("format:      steadyhand replay version 4"));
   EXPECT_THAT(o.text, HasSubstr("run:         origin record, participant none, utc start 20"));
   EXPECT_THAT(o.text, HasSubstr("summary:     running after 1000 ticks, utc end 20"));
   EXPECT_THAT(o.text, HasSubstr("metrics:     mean separation "));

@@ -175,13 +175,13 @@ TEST(ReplayFileHeader, NamesWrongMagicVersionAndLength) {
   std::string b = encode_file_header("0.1.0", 100, 0);
   b[0] = 'X';
   EXPECT_EQ(message_of(decode_file_header(b, h)), "not a steadyhand replay (wrong magic bytes)");
-  // Version 4 (and 0) with a correct header CRC: refused by version, not by checksum.
-  for (const std::uint16_t v : {0, 4}) {
+  // Version 5 (and 0) with a correct header CRC: refused by version, not by checksum.
+  for (const std::uint16_t v : {0, 5}) {
     b = encode_file_header("0.1.0", 100, 0, v);
     EXPECT_EQ(message_of(decode_file_header(b, h)),
-              "format version " + std::to_string(v) + " is not supported (this program reads versions 1 to 3)");
+              "format version " + std::to_string(v) + " is not supported (this program reads versions 1 to 4)");
   }
-  for (const std::uint16_t v : {1, 2, 3}) {
+  for (const std::uint16_t v : {1, 2, 3, 4}) {
     EXPECT_EQ(message_of(decode_file_header(encode_file_header("0.1.0", 100, 0, v), h)), "");
     EXPECT_EQ(h.format_version, v);
   }

@@ -57,7 +57,7 @@ std::string file_of(const std::vector<TickRecord>& recs, std::uint16_t version) 
 
 // Encodes and decodes `recs` as one version-3 chunk and expects every input back bit for bit.
 void expect_round_trip(const std::vector<TickRecord>& recs) {
-  const std::string bytes = encode_chunk(0, recs, 100, 3);
+  const std::string bytes = encode_chunk(0, recs, 100, 3, 3);
   ReplayChunkHeader h{};
   ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
   DecodedChunk d;
@@ -77,7 +77,7 @@ TEST(ReplayFormatV3, Float32ColumnsRoundTripBitForBitOddValuesIncluded) {
   recs[5].input.pose.p = Vec3(std::ldexp(1.0, -130), to_float32(1e30), to_float32(-1e-30));  // far from the rest
   recs[6].input.pose.p.x() = std::numeric_limits<double>::quiet_NaN();                       // a fault: stored as 0
   recs[6].tool_p = Vec3(1, 2, 3);
-  const std::string bytes = encode_chunk(0, recs, 100, 3);
+  const std::string bytes = encode_chunk(0, recs, 100, 3, 3);
   ReplayChunkHeader h{};
   ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
   DecodedChunk d;

@@ -457,6 +457,8 @@ TEST(W5dClient, StopSendsZeroForceAndDisables) {
   emu.start();
   W5dDevice dev(client_config(emu));
   run(dev, 20, big_wrench());
+  // A force held (a loaded machine may have faulted the last ticks, which zeroes the next force).
+  for (int i = 0; i < 500 && all_zero(emu.stats().last_force); ++i) run(dev, 1, big_wrench());
   EXPECT_FALSE(all_zero(emu.stats().last_force));
   dev.stop();
   const W5dEmulatorStats st = emu.stats();

@@ -21,7 +21,7 @@ namespace sh {
 /// The 8 bytes every replay file starts with.
 inline constexpr char kReplayMagic[8] = {'S', 'H', 'R', 'E', 'P', 'L', 'A', 'Y'};
 /// The format version this program writes. It reads this one and every earlier one.
-inline constexpr std::uint16_t kReplayFormatVersion = 3;
+inline constexpr std::uint16_t kReplayFormatVersion = 4;
 /// The oldest format version this program reads (version 1: no run information, no summary).
 inline constexpr std::uint16_t kReplayOldestFormatVersion = 1;
 /// Caps that keep a damaged or hostile file from making the reader allocate without bound.
