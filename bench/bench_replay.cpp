@@ -114,7 +114,7 @@ void BM_Size10min(benchmark::State& st) {
 }
 BENCHMARK(BM_Size10min)->Arg(2)->Arg(5)->Unit(benchmark::kSecond)->Iterations(1);
 
-// Bytes per tick of 60 s on pathway 2, as counters, in the current format (v3) and in version 2
+// Bytes per tick of 60 s on pathway 2, as counters, in the current format (v4) and in version 2
 // (v2), and their ratio: arg 0 = a W5D-like tool pose with every coordinate float32; 1 = the
 // tool pose as W5dDevice makes it (float32 position, the quaternion of a float32 matrix rounded
 // to float32); 2 = a hand target of full doubles. A size, not a time: the same on every machine.
@@ -130,9 +130,9 @@ void BM_BytesPerTick(benchmark::State& st) {
     v2 = recording(2, Method::DFC6, kind, 60.0, kSources[arg], 2);
   }
   st.SetLabel(kLabels[arg]);
-  st.counters["B_per_tick_v3"] = static_cast<double>(now.size()) / 60000.0;
+  st.counters["B_per_tick_v4"] = static_cast<double>(now.size()) / 60000.0;
   st.counters["B_per_tick_v2"] = static_cast<double>(v2.size()) / 60000.0;
-  st.counters["v2_over_v3"] = static_cast<double>(v2.size()) / static_cast<double>(now.size());
+  st.counters["v2_over_v4"] = static_cast<double>(v2.size()) / static_cast<double>(now.size());
 }
 BENCHMARK(BM_BytesPerTick)->DenseRange(0, 2)->Unit(benchmark::kSecond)->Iterations(1);
 

@@ -27,6 +27,7 @@ goldens=(
   "spline-scripted-p5-DFC6  scripted        5 DFC6  16 spline"
   "spline-scripted-p3-DFC6C scripted        3 DFC6C 17 spline"
   "spline-handle-p6-DFC6C   handle-follower 6 DFC6C 18 spline"
+  "grid-scripted-p4-DFC3T   scripted        4 DFC3T 19 spline"
 )
 mkdir -p replays/golden replays/expected
 blessed=0

@@ -326,6 +326,21 @@ void ScriptedParticipant::advance_submovements(double dt, Vec3* v, Vec3* w) noex
   }
 }
 
+namespace {
+double on_grid(double v, int exponent) noexcept {
+  // Scaling by a power of two is exact; + 0.0 turns a −0 into +0.
+  return std::ldexp(std::round(std::ldexp(v, exponent)), -exponent) + 0.0;
+}
+}  // namespace
+
+Pose quantise_hand_target(const Pose& p) noexcept {
+  Pose q;
+  for (int i = 0; i < 3; ++i) q.p[i] = on_grid(p.p[i], kHandPositionGridExponent);
+  q.q = Quat(on_grid(p.q.w(), kHandQuaternionGridExponent), on_grid(p.q.x(), kHandQuaternionGridExponent),
+             on_grid(p.q.y(), kHandQuaternionGridExponent), on_grid(p.q.z(), kHandQuaternionGridExponent));
+  return q;
+}
+
 Pose ScriptedParticipant::add_tremor() noexcept {
   // Rotate each phasor by its per-tick angle, renormalise to first order.
   for (int i = 0; i < 6; ++i) {
@@ -384,7 +399,8 @@ Pose ScriptedParticipant::step(std::span<const double> arc, const Pose& tool, co
   tick_.give_way_velocity = v_give;
   tick_.submove_velocity = v;
 
-  out_ = add_tremor();
+  // The target as a device would resolve it: what the session and the recording get.
+  out_ = quantise_hand_target(add_tremor());
   switch_attention(dt);
   t_ += dt;
   return out_;

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -54,6 +55,30 @@ TEST(ScriptedParticipant, SameSeedGivesBitIdenticalHandTargets) {
     differ += same_bits(a[i], c[i]) ? 0 : 1;
   }
   EXPECT_GT(differ, 2900);  // another seed: another tremor, noise and attention
+}
+
+// The hand target is on the device's grid (2^-10 mm, 2^-21 a quaternion component), never -0, and
+// within half a step of what the participant meant: quantise_hand_target rounds to the nearest.
+TEST(ScriptedParticipant, TheHandTargetIsOnTheDevicesGrid) {
+  const auto on = [](double v, int e) {
+    const double k = std::ldexp(v, e);
+    return k == std::round(k) && !(v == 0.0 && std::signbit(v));
+  };
+  for (const Pose& t : hand_targets(11, 2000)) {
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(on(t.p[i], kHandPositionGridExponent)) << t.p[i];
+    for (int i = 0; i < 4; ++i) ASSERT_TRUE(on(t.q.coeffs()[i], kHandQuaternionGridExponent)) << t.q.coeffs()[i];
+    EXPECT_NEAR(t.q.norm(), 1.0, 2e-6);
+  }
+  Pose p;
+  p.p = Vec3(1.0 + std::ldexp(0.49, -10), -std::ldexp(0.51, -10), -std::ldexp(0.2, -10));
+  p.q = Quat(std::ldexp(3.5, -21), -0.0, 0.25, std::ldexp(1.0, -23));
+  const Pose q = quantise_hand_target(p);
+  EXPECT_EQ(q.p, Vec3(1.0, -std::ldexp(1.0, -10), 0.0));
+  EXPECT_FALSE(std::signbit(q.p.z())) << "-0.0001 mm rounds to +0";
+  EXPECT_EQ(q.q.w(), std::ldexp(4.0, -21));  // halves away from zero
+  EXPECT_FALSE(std::signbit(q.q.x()));
+  EXPECT_EQ(q.q.y(), 0.25);
+  EXPECT_EQ(q.q.z(), 0.0);
 }
 
 TEST(ParticipantPopulation, SamplingIsReproducibleAndWithinTheRanges) {

@@ -165,6 +165,19 @@ const char* default_param_citation(std::size_t i) noexcept;
 /// Which channel the participant attends to.
 enum class Attention : std::uint8_t { Position = 0, Orientation = 1 };
 
+/// The resolution of the hand target a scripted participant gives, a real device's: positions on
+/// a 2⁻¹⁰ mm grid (0.98 µm) and quaternion components on a 2⁻²¹ grid (about 1 µrad of rotation;
+/// the W5D's float32 position resolves 0.5–8 µm across its workspace). Binary steps keep every
+/// value exact in a double, so that a recording stores the target as integers, losslessly
+/// (replays/FORMAT.md, version 4's grid columns).
+inline constexpr int kHandPositionGridExponent = 10;
+inline constexpr int kHandQuaternionGridExponent = 21;
+
+/// `p` on those grids, each coordinate rounded to the nearest step (halves away from zero), +0
+/// for a zero (never −0, which a grid column cannot hold). The quaternion is not renormalised:
+/// the session normalises its input.
+Pose quantise_hand_target(const Pose& p) noexcept;
+
 /// What the participant saw at one tick (stored in the visual delay line).
 struct Percept {
   Pose tool;                        ///< the tool (ring) pose
