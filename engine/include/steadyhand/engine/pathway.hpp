@@ -6,7 +6,7 @@
 ///
 ///     name     = "S-curve"          # required, non-empty string
 ///     tension  = 0.0                # optional, 0 ≤ tension < 1 (0 = Catmull–Rom), default 0
-///     segments = 240                # optional integer in [1, 100000]: centreline segments
+///     segments = 240                # optional integer in [1, 5000] (kMaxPathwaySegments): centreline segments
 ///     tangent  = "spline"           # optional, "spline" (default) or "segment": see tangent_at
 ///     points   = [[x, y, z], ...]   # required: ≥ 4 rest control points, mm, finite
 ///     [walk]                        # optional table, every key optional
