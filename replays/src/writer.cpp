@@ -4,6 +4,7 @@
 #include "steadyhand/replays/crc32c.hpp"
 
 #include <chrono>
+#include <span>
 #include <thread>
 
 namespace sh {
@@ -23,6 +24,9 @@ RecordingOptions checked(const SessionConfig& config, RecordingOptions o) {
   if (h.ticks_per_chunk == 0 || h.ticks_per_chunk > kReplayMaxTicksPerChunk)
     throw InputError("recording: ticks per chunk must be in 1.." + std::to_string(kReplayMaxTicksPerChunk));
   if (h.keyframe_interval == 0) throw InputError("recording: the keyframe interval must be >= 1");
+  if (o.keyframe_hashes_only && h.ticks_per_chunk % h.keyframe_interval != 0)
+    throw InputError("recording: with hashes at keyframes only, ticks per chunk (" + std::to_string(h.ticks_per_chunk) +
+                     ") must be a multiple of the keyframe interval (" + std::to_string(h.keyframe_interval) + ")");
   if (!(o.max_chunk_age_s > 0) || !(o.poll_interval_s > 0))
     throw InputError("recording: the chunk age and poll interval must be > 0");
   return o;
@@ -85,9 +89,11 @@ std::string RecordingWriter::kept() const {
          " (`steadyhand repair` makes a recording of them)";
 }
 
-void RecordingWriter::close(const std::optional<RunSummary>& summary) {
+void RecordingWriter::close(const std::optional<RunSummary>& summary, std::optional<std::uint64_t> final_state_hash) {
   if (closed_) return;
   closed_ = true;
+  // Read by the writer thread's final flush, which stop_thread()'s lock orders after this.
+  final_hash_ = final_state_hash;
   stop_thread();
   if (!error_.empty()) throw InputError(error_ + kept());
   const std::uint64_t ticks = ticks_written_.load();
@@ -109,16 +115,25 @@ void RecordingWriter::close(const std::optional<RunSummary>& summary) {
   file_.commit();
 }
 
-void RecordingWriter::write_chunk() {
-  if (pending_.empty()) return;
-  const std::string chunk = encode_chunk(chunk_index_, pending_, opt_.header.keyframe_interval, opt_.zstd_level);
+std::size_t RecordingWriter::closable() const noexcept {
+  if (!opt_.keyframe_hashes_only) return pending_.size();
+  std::size_t n = pending_.size();
+  while (n > 0 && (pending_[n - 1].tick + 1) % opt_.header.keyframe_interval != 0) --n;
+  return n;
+}
+
+void RecordingWriter::write_chunk(std::size_t n) {
+  if (n == 0) return;
+  const std::string chunk = encode_chunk(chunk_index_, std::span<const TickRecord>(pending_.data(), n),
+                                         opt_.header.keyframe_interval, opt_.zstd_level);
   file_.append(chunk);
   ++chunk_index_;
-  last_hash_ = pending_.back().state_hash;
-  ticks_written_.fetch_add(pending_.size(), std::memory_order_release);
+  last_hash_ = pending_[n - 1].state_hash;
+  ticks_written_.fetch_add(n, std::memory_order_release);
   bytes_written_.store(file_.size(), std::memory_order_release);
   chunks_written_.fetch_add(1, std::memory_order_release);
-  pending_.clear();
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(n));
+  pending_since_ = std::chrono::steady_clock::now();
 }
 
 void RecordingWriter::drain_and_write(bool final_flush) {
@@ -126,10 +141,17 @@ void RecordingWriter::drain_and_write(bool final_flush) {
   while (ring_.pop(r)) {
     if (pending_.empty()) pending_since_ = std::chrono::steady_clock::now();
     pending_.push_back(r);
-    if (pending_.size() == opt_.header.ticks_per_chunk) write_chunk();
+    // A full chunk ends at a keyframe tick by itself (chunks start at a multiple of the interval).
+    if (pending_.size() == opt_.header.ticks_per_chunk) write_chunk(pending_.size());
+  }
+  if (final_flush) {
+    // The last tick's hash from close(); without it, only what ends at a keyframe is written.
+    if (opt_.keyframe_hashes_only && final_hash_ && !pending_.empty()) pending_.back().state_hash = *final_hash_;
+    write_chunk(opt_.keyframe_hashes_only && !final_hash_ ? closable() : pending_.size());
+    return;
   }
   const auto age = std::chrono::duration<double>(std::chrono::steady_clock::now() - pending_since_).count();
-  if (final_flush || (!pending_.empty() && age >= opt_.max_chunk_age_s)) write_chunk();
+  if (!pending_.empty() && age >= opt_.max_chunk_age_s) write_chunk(closable());
 }
 
 void RecordingWriter::run() noexcept {

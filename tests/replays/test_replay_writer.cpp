@@ -81,6 +81,73 @@ TEST(RecordingWriter, UnsyncedChunksWriteTheSameFileAsSyncedOnes) {
   EXPECT_TRUE(read_replay(bytes[1], "unsynced.shr").complete);
 }
 
+// A producer that hashes only the keyframe ticks (and gives the last tick's hash to close()):
+// synthetic records whose hash is 0 elsewhere.
+TickRecord keyframe_hashed(std::uint64_t k, std::uint32_t every) {
+  TickRecord r = test::synthetic_record(k);
+  if ((k + 1) % every != 0) r.state_hash = 0;
+  return r;
+}
+
+TEST(RecordingWriter, HashesAtKeyframesOnlyWriteTheSameFileAsEveryTicksHashes) {
+  test::TempDir dir;
+  std::string bytes[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string path = dir.file(k ? "keyframes.shr" : "every.shr");
+    RecordingOptions o = options(path, 500);
+    o.keyframe_hashes_only = k == 1;
+    RecordingWriter w(any_config(), o);
+    for (std::uint64_t t = 0; t < 1730; ++t)
+      ASSERT_TRUE(w.push_waiting(k ? keyframe_hashed(t, 100) : test::synthetic_record(t)));
+    w.close(std::nullopt, test::synthetic_record(1729).state_hash);
+    bytes[k] = read_file_bytes(path);
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
+  const ReplayContents c = read_replay(bytes[1], "keyframes.shr");
+  ASSERT_TRUE(c.complete) << c.tail_message;
+  EXPECT_EQ(c.keyframes.back().tick, 1729U);
+  EXPECT_EQ(c.keyframes.back().state_hash, test::synthetic_record(1729).state_hash);
+  EXPECT_EQ(c.tail.footer.final_hash, test::synthetic_record(1729).state_hash);
+}
+
+TEST(RecordingWriter, HashesAtKeyframesOnlyEndEveryChunkAtAKeyframeTick) {
+  // Chunks closed by age, many of them: each must still end where the producer hashed.
+  test::TempDir dir;
+  const std::string path = dir.file("aged.shr");
+  RecordingOptions o = options(path, 1000);
+  o.keyframe_hashes_only = true;
+  o.max_chunk_age_s = 0.001;
+  o.poll_interval_s = 0.001;
+  RecordingWriter w(any_config(), o);
+  for (std::uint64_t t = 0; t < 3050; ++t) {
+    ASSERT_TRUE(w.push_waiting(keyframe_hashed(t, 100)));
+    if (t % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  // No final hash: the 50 ticks after the last keyframe tick are not written.
+  w.close();
+  const ReplayContents c = read_replay(read_file_bytes(path), path);
+  ASSERT_TRUE(c.complete) << c.tail_message;
+  EXPECT_GT(c.chunks.size(), 3U) << "closed by age";
+  EXPECT_EQ(c.inputs.size(), 3000U);
+  for (const ReplayChunkInfo& ch : c.chunks) EXPECT_EQ((ch.first_tick + ch.tick_count) % 100, 0U) << ch.index;
+  for (const Keyframe& k : c.keyframes) EXPECT_EQ(k.state_hash, test::synthetic_record(k.tick).state_hash) << k.tick;
+}
+
+TEST(RecordingWriter, HashesAtKeyframesOnlyNeedChunksOfWholeIntervals) {
+  test::TempDir dir;
+  RecordingOptions o = options(dir.file("bad.shr"), 750);
+  o.keyframe_hashes_only = true;
+  try {
+    RecordingWriter w(any_config(), o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "recording: with hashes at keyframes only, ticks per chunk (750) must be a multiple of the keyframe "
+                 "interval (100)");
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad.shr.partial")));
+}
+
 TEST(RecordingWriter, PushWaitingLosesNoTickThroughAFullRingAndRefusesAGap) {
   test::TempDir dir;
   const std::string path = dir.file("w.shr");

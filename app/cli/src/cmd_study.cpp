@@ -115,16 +115,21 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
     // and give the writer a 32 s ring so the session (~10x faster than real time) rarely waits.
     ro.sync_chunks = false;
     ro.ring_capacity = 1u << 15;
+    // The state is hashed only where the file keeps a hash: at the keyframes and after the last tick.
+    ro.keyframe_hashes_only = true;
+    session.set_hash_every_tick(false);
+    const std::uint32_t every = ro.header.keyframe_interval;
     RecordingWriter writer(cfg, ro);
     while (!participant.finished()) {
       const TickOutput& out = participant.step();
-      const TickRecord rec = make_tick_record(participant.input(), out);
+      TickRecord rec = make_tick_record(participant.input(), out);
+      if ((rec.tick + 1) % every == 0) rec.state_hash = session.state_hash();
       if (!writer.push_waiting(rec)) {
         writer.close();  // throws the writer's error (a full disk?) and what it kept
         throw InputError(ro.path + ": recording failed");
       }
     }
-    writer.close(run_summary(session));
+    writer.close(run_summary(session), session.state_hash());
     StudyResult res = study_result(session);
     res.replay = rel;
     return res;

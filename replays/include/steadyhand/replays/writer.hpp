@@ -15,6 +15,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +41,12 @@ struct RecordingOptions {
   /// study) that re-run a run rather than recover it: only close() syncs, which saves one disk
   /// flush per chunk.
   bool sync_chunks = true;
+  /// The producer computes the state hash only at keyframe ticks ((tick + 1) % keyframe_interval
+  /// == 0; TickRecord::state_hash is ignored at the others) and gives the last tick's to close():
+  /// the writer then ends a chunk only at a keyframe tick, so that every hash the file holds is one
+  /// the producer computed. A producer saves a hash a tick (the study does; Session::
+  /// set_hash_every_tick(false)). Needs ticks_per_chunk a multiple of the keyframe interval.
+  bool keyframe_hashes_only = false;
 };
 
 class RecordingWriter {
@@ -67,7 +74,10 @@ class RecordingWriter {
   /// (the writer stops at the error; the message says how many ticks the .partial file keeps, in
   /// whole chunks, as a crash would leave it), or on a summary that cannot be stored (then nothing
   /// more is written).
-  void close(const std::optional<RunSummary>& summary = std::nullopt);
+  /// With keyframe_hashes_only, `final_state_hash` is the hash after the last pushed tick; without
+  /// it, the ticks after the last keyframe tick are not written (their hash is unknown).
+  void close(const std::optional<RunSummary>& summary = std::nullopt,
+             std::optional<std::uint64_t> final_state_hash = std::nullopt);
 
   /// Ticks accepted by push().
   std::uint64_t ticks_pushed() const noexcept { return next_tick_; }
@@ -84,7 +94,9 @@ class RecordingWriter {
  private:
   void run() noexcept;
   void drain_and_write(bool final_flush);
-  void write_chunk();
+  void write_chunk(std::size_t n);
+  // Ticks of pending_ up to and including its last keyframe tick (all of them without the option).
+  std::size_t closable() const noexcept;
   void stop_thread();
   // "; the recording stopped there, and its first N ticks (K chunks) are kept in PATH.partial ...".
   std::string kept() const;
@@ -101,6 +113,8 @@ class RecordingWriter {
   std::uint64_t last_hash_ = 0;
   std::chrono::steady_clock::time_point pending_since_;
   std::string error_;
+  // Set by close() before the writer thread's final flush.
+  std::optional<std::uint64_t> final_hash_;
   // Shared.
   std::atomic<std::uint64_t> chunks_written_{0};
   std::atomic<std::uint64_t> ticks_written_{0};
