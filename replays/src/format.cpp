@@ -187,7 +187,7 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
   std::uint16_t keyframes = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const TickRecord& r = records[i];
-    if ((r.tick + 1) % keyframe_interval != 0 && i + 1 != n) continue;
+    if (!is_keyframe_tick(r.tick, keyframe_interval) && i + 1 != n) continue;
     ++keyframes;
     put_varint(raw, i);
     put_u64(raw, r.state_hash);

@@ -102,29 +102,31 @@ bool float_exact(std::uint64_t u) noexcept {
 // value; the extrapolation of order k is d[0] + d[1] + … + d[k−1] (summed in that order), of
 // order min(k, seen) at the chunk's first ticks (0 before the first). Only the first `levels`
 // differences are kept (a level never feeds a lower one: those are the same bits either way), so
-// that the reader of an order-k column updates k of them.
+// that the reader of an order-k column updates k of them. T is double for version 3's values and
+// std::uint64_t for version 4's grid multiples (wrapping arithmetic, so exact).
+template <class T>
 class Extrapolator {
  public:
   explicit Extrapolator(int levels = kMaxOrder) noexcept : levels_(levels) {}
-  double predict(int order) const noexcept {
+  T predict(int order) const noexcept {
     const int k = std::min(order, seen_);
-    double p = 0.0;
+    T p = 0;
     for (int j = 0; j < k; ++j) p += d_[static_cast<std::size_t>(j)];
     return p;
   }
-  /// Calls f(k, prediction of order k) for k = 1 … kMaxOrder, each the same double predict(k) gives.
+  /// Calls f(k, prediction of order k) for k = 1 … kMaxOrder, each the same value predict(k) gives.
   template <class F>
   void each_prediction(F&& f) const noexcept {
-    double p = 0.0;
+    T p = 0;
     for (int k = 1; k <= kMaxOrder; ++k) {
       if (k <= seen_) p += d_[static_cast<std::size_t>(k - 1)];
       f(k, p);
     }
   }
-  void push(double v) noexcept {
-    double cur = v;
+  void push(T v) noexcept {
+    T cur = v;
     for (std::size_t j = 0; j < static_cast<std::size_t>(levels_); ++j) {
-      const double next = cur - d_[j];
+      const T next = cur - d_[j];
       d_[j] = cur;
       cur = next;
     }
@@ -132,7 +134,7 @@ class Extrapolator {
   }
 
  private:
-  std::array<double, kMaxOrder> d_{};
+  std::array<T, kMaxOrder> d_{};
   int levels_;
   int seen_ = 0;
 };
@@ -171,7 +173,7 @@ std::uint64_t value_bits(std::uint64_t r, std::uint64_t pred, bool f32) noexcept
 // kMaxOrder) and, for qw, the previous value.
 struct ColumnPredictor {
   explicit ColumnPredictor(int predictor) noexcept : ex(predictor == kUnitNorm ? 0 : predictor) {}
-  Extrapolator ex;
+  Extrapolator<double> ex;
   double prev = 0.0;
   double predict(int predictor, const PoseBits& tick) const noexcept {
     return predictor == kUnitNorm ? unit_norm_w(tick, prev) : ex.predict(predictor);
@@ -245,30 +247,6 @@ int column_grid(const std::vector<PoseBits>& bits, std::size_t col) noexcept {
   return grid;
 }
 
-// The integer extrapolation of the multiples (wrapping, exact): as Extrapolator, in integers.
-class IntExtrapolator {
- public:
-  std::uint64_t predict(int order) const noexcept {
-    const int k = std::min(order, seen_);
-    std::uint64_t p = 0;
-    for (int j = 0; j < k; ++j) p += d_[static_cast<std::size_t>(j)];
-    return p;
-  }
-  void push(std::uint64_t v) noexcept {
-    std::uint64_t cur = v;
-    for (std::uint64_t& d : d_) {
-      const std::uint64_t next = cur - d;
-      d = cur;
-      cur = next;
-    }
-    seen_ = std::min(seen_ + 1, kMaxOrder);
-  }
-
- private:
-  std::array<std::uint64_t, kMaxOrder> d_{};
-  int seen_ = 0;
-};
-
 std::uint64_t grid_multiple(std::uint64_t u, int grid) noexcept {
   return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::ldexp(std::bit_cast<double>(u), grid)));
 }
@@ -276,19 +254,19 @@ std::uint64_t grid_multiple(std::uint64_t u, int grid) noexcept {
 // The order (1 … kMaxOrder) whose residuals have the fewest bits, and their total.
 std::pair<int, std::uint64_t> best_grid_order(const std::vector<PoseBits>& bits, std::size_t col, int grid) {
   std::array<std::uint64_t, kMaxOrder + 1> cost{};
-  IntExtrapolator ex;
+  Extrapolator<std::uint64_t> ex;
   for (const PoseBits& b : bits) {
     const std::uint64_t k = grid_multiple(b[col], grid);
-    for (int order = 1; order <= kMaxOrder; ++order)
-      cost[static_cast<std::size_t>(order)] +=
-          static_cast<std::uint64_t>(std::bit_width(zigzag(k - ex.predict(order))));
+    ex.each_prediction([&](int order, std::uint64_t p) {
+      cost[static_cast<std::size_t>(order)] += static_cast<std::uint64_t>(std::bit_width(zigzag(k - p)));
+    });
     ex.push(k);
   }
   const auto best = std::min_element(cost.begin() + 1, cost.end());
   return {static_cast<int>(best - cost.begin()), *best};
 }
 
-// The total bits of the version-3 residuals of `predictor`.
+// The total bits of residuals `r`.
 std::uint64_t residual_cost(const std::vector<std::uint64_t>& r) noexcept {
   std::uint64_t c = 0;
   for (const std::uint64_t v : r) c += static_cast<std::uint64_t>(std::bit_width(v));
@@ -403,7 +381,7 @@ void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_al
     if (grid >= 0) {
       const auto [order, cost] = best_grid_order(bits, col, grid);
       if (cost < residual_cost(r)) {
-        IntExtrapolator ex;
+        Extrapolator<std::uint64_t> ex(order);
         for (std::size_t i = 0; i < bits.size(); ++i) {
           const std::uint64_t k = grid_multiple(bits[i][col], grid);
           r[i] = zigzag(k - ex.predict(order));
@@ -432,7 +410,7 @@ bool decode_v3(Cursor& c, std::vector<PoseBits>& bits, bool grid_allowed) {
       if (!c.ok || (code & 0xd0) != 0 || order < 1 || order > kMaxOrder || grid > kMaxGridExponent)
         return c.ok = false, false;
       if (!get_planes(c, bits.size(), 8, r)) return false;
-      IntExtrapolator ex;
+      Extrapolator<std::uint64_t> ex(order);
       for (std::size_t i = 0; i < bits.size(); ++i) {
         const std::uint64_t k = unzigzag(r[i]) + ex.predict(order);
         const auto m = static_cast<std::int64_t>(k);

@@ -118,7 +118,7 @@ void RecordingWriter::close(const std::optional<RunSummary>& summary, std::optio
 std::size_t RecordingWriter::closable() const noexcept {
   if (!opt_.keyframe_hashes_only) return pending_.size();
   std::size_t n = pending_.size();
-  while (n > 0 && (pending_[n - 1].tick + 1) % opt_.header.keyframe_interval != 0) --n;
+  while (n > 0 && !is_keyframe_tick(pending_[n - 1].tick, opt_.header.keyframe_interval)) --n;
   return n;
 }
 

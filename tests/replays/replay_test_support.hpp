@@ -1,13 +1,19 @@
 #pragma once
-// Shared helpers of the replay tests: deterministic tick records and temporary folders.
+// Shared helpers of the replay tests: deterministic tick records, temporary folders, and the
+// decompressed payload of a chunk (and a chunk rebuilt around another one).
 #include "steadyhand/engine/rng.hpp"
+#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "support/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+#include <zstd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sh::test {
@@ -34,6 +40,34 @@ inline TickRecord synthetic_record(std::uint64_t k) {
 
 /// The problem's message, "" for none: what the decoders say, compared as text.
 inline std::string message_of(const MaybeProblem& p) { return p ? p->message : std::string(); }
+
+/// The decompressed payload of one chunk (its header and zstd frame, as encode_chunk writes it);
+/// a frame that does not decompress to its stated size fails the test.
+inline std::string chunk_raw_payload(std::string_view chunk) {
+  const std::string_view z = chunk.substr(kReplayRecordHeaderSize);
+  const unsigned long long size = ZSTD_getFrameContentSize(z.data(), z.size());
+  EXPECT_TRUE(size != ZSTD_CONTENTSIZE_UNKNOWN && size != ZSTD_CONTENTSIZE_ERROR);
+  if (size == ZSTD_CONTENTSIZE_UNKNOWN || size == ZSTD_CONTENTSIZE_ERROR) return {};
+  std::string raw(size, '\0');
+  EXPECT_EQ(ZSTD_decompress(raw.data(), raw.size(), z.data(), z.size()), raw.size());
+  return raw;
+}
+
+/// The chunk with its payload replaced by `raw`, compressed, every length and checksum made right:
+/// what a writer with a bug (or a forger) would write, which only the payload's decoding can refuse.
+inline std::string chunk_with_raw_payload(std::string_view chunk, const std::string& raw) {
+  std::string z(ZSTD_compressBound(raw.size()), '\0');
+  z.resize(ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), 3));
+  const auto put = [](std::string& s, std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  std::string h(chunk.substr(0, 20));
+  put(h, raw.size(), 4), put(h, z.size(), 4);
+  h += chunk.substr(28, 4);
+  put(h, crc32c(z), 4);
+  put(h, crc32c(h), 4);
+  return h + z;
+}
 
 inline bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 

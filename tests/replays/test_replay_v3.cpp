@@ -12,7 +12,6 @@
 #include "steadyhand/replays/reader.hpp"
 
 #include <gtest/gtest.h>
-#include <zstd.h>
 
 #include <bit>
 #include <cmath>
@@ -169,27 +168,14 @@ TEST(ReplayFormatV3, Version2EncodingIsStillTheOldWritersByteForByte) {
 
 // The decompressed payload of `chunk` in `file`.
 std::string raw_payload(const std::string& file, const ReplayChunkInfo& chunk) {
-  const std::string_view payload =
-      std::string_view(file).substr(chunk.offset + kReplayRecordHeaderSize, chunk.size - kReplayRecordHeaderSize);
-  std::string raw(ZSTD_getFrameContentSize(payload.data(), payload.size()), '\0');
-  EXPECT_EQ(ZSTD_decompress(raw.data(), raw.size(), payload.data(), payload.size()), raw.size());
-  return raw;
+  return test::chunk_raw_payload(std::string_view(file).substr(chunk.offset, chunk.size));
 }
 
-// `file` with `chunk`'s payload replaced by `raw`, compressed, every length and checksum made right:
-// what a writer with a bug (or a forger) would write, which only the payload's decoding can refuse.
+// `file` with `chunk`'s payload replaced by `raw` (test::chunk_with_raw_payload).
 std::string with_payload(const std::string& file, const ReplayChunkInfo& chunk, const std::string& raw) {
-  std::string z(ZSTD_compressBound(raw.size()), '\0');
-  z.resize(ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), 3));
-  const auto put = [](std::string& s, std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-  };
-  std::string h = file.substr(chunk.offset, 20);
-  put(h, raw.size(), 4), put(h, z.size(), 4);
-  h += file.substr(chunk.offset + 28, 4);
-  put(h, crc32c(z), 4);
-  put(h, crc32c(h), 4);
-  return file.substr(0, chunk.offset) + h + z + file.substr(chunk.offset + chunk.size);
+  return file.substr(0, chunk.offset) +
+         test::chunk_with_raw_payload(std::string_view(file).substr(chunk.offset, chunk.size), raw) +
+         file.substr(chunk.offset + chunk.size);
 }
 
 // The first pose column's code byte of chunk 1 replaced by one version 3 does not define: the

@@ -3,12 +3,10 @@
 // still round-trips bit for bit, a column with one value off the grid falls back to version 3's
 // codes, a version-3 reader's rules refuse a grid code, and a damaged grid column is refused.
 #include "replay_test_support.hpp"
-#include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/replays/header.hpp"
 #include "steadyhand/replays/reader.hpp"
 
 #include <gtest/gtest.h>
-#include <zstd.h>
 
 #include <cmath>
 #include <limits>
@@ -49,29 +47,6 @@ void expect_round_trip(const std::vector<TickRecord>& recs) {
     EXPECT_TRUE(test::same_input(d.inputs[i], recs[i].input)) << "tick " << recs[i].tick;
 }
 
-// The decompressed payload of a chunk.
-std::string raw_of(const std::string& bytes) {
-  const std::string_view z = std::string_view(bytes).substr(kReplayRecordHeaderSize);
-  std::string raw(ZSTD_getFrameContentSize(z.data(), z.size()), '\0');
-  EXPECT_EQ(ZSTD_decompress(raw.data(), raw.size(), z.data(), z.size()), raw.size());
-  return raw;
-}
-
-// The chunk with its payload replaced by `raw` and every length and checksum made right.
-std::string with_raw(const std::string& bytes, const std::string& raw) {
-  std::string z(ZSTD_compressBound(raw.size()), '\0');
-  z.resize(ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), 3));
-  const auto put = [](std::string& s, std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-  };
-  std::string h = bytes.substr(0, 20);
-  put(h, raw.size(), 4), put(h, z.size(), 4);
-  h += bytes.substr(28, 4);
-  put(h, crc32c(z), 4);
-  put(h, crc32c(h), 4);
-  return h + z;
-}
-
 TEST(ReplayFormatV4, GridColumnsRoundTripBitForBitInFewerBytes) {
   std::vector<TickRecord> recs;
   for (std::uint64_t k = 0; k < 1000; ++k) recs.push_back(grid_record(k));
@@ -79,7 +54,7 @@ TEST(ReplayFormatV4, GridColumnsRoundTripBitForBitInFewerBytes) {
   recs[8].input.pose.q = Quat(-1, 0, 0, 0);                                      // a sign flip of w
   expect_round_trip(recs);
   const std::string v4 = encode_chunk(0, recs, 100, 15, 4), v3 = encode_chunk(0, recs, 100, 15, 3);
-  const std::string raw = raw_of(v4);
+  const std::string raw = test::chunk_raw_payload(v4);
   EXPECT_EQ(static_cast<unsigned char>(raw[0]) & 0xf0, 0x20) << "x is a grid column";
   EXPECT_EQ(raw[1], 10) << "on the 2^-10 grid";
   // This chunk's keyframes and noisy x weigh much; the study's sizes are bench_replay's BytesPerTick.
@@ -100,7 +75,8 @@ TEST(ReplayFormatV4, AValueOffTheGridKeepsItsColumnInVersion3sCodes) {
     recs[150].input.pose.p.x() = v;
     recs[151].input.pose.q.y() = -v;
     expect_round_trip(recs);
-    EXPECT_EQ(static_cast<unsigned char>(raw_of(encode_chunk(0, recs, 100, 3, 4))[0]) & 0x20, 0) << "x is not a grid";
+    EXPECT_EQ(static_cast<unsigned char>(test::chunk_raw_payload(encode_chunk(0, recs, 100, 3, 4))[0]) & 0x20, 0)
+        << "x is not a grid";
   }
 }
 
@@ -111,13 +87,13 @@ TEST(ReplayFormatV4, AGridCodeIsNotVersion3sAndADamagedOneIsRefused) {
   std::string m;
   decoded(bytes, 3, &m);
   EXPECT_EQ(m, "payload ends inside the poses or names an unknown predictor");
-  const std::string raw = raw_of(bytes);
+  const std::string raw = test::chunk_raw_payload(bytes);
   ASSERT_EQ(static_cast<unsigned char>(raw[0]) & 0xf0, 0x20);
   const auto refused = [&](std::size_t at, char byte) {
     std::string bad = raw;
     bad[at] = byte;
     std::string why;
-    decoded(with_raw(bytes, bad), 4, &why);
+    decoded(test::chunk_with_raw_payload(bytes, bad), 4, &why);
     return why == "payload ends inside the poses or names an unknown predictor";
   };
   EXPECT_TRUE(refused(0, 0x20)) << "order 0";

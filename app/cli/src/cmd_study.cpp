@@ -118,12 +118,11 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
     // The state is hashed only where the file keeps a hash: at the keyframes and after the last tick.
     ro.keyframe_hashes_only = true;
     session.set_hash_every_tick(false);
-    const std::uint32_t every = ro.header.keyframe_interval;
     RecordingWriter writer(cfg, ro);
     while (!participant.finished()) {
       const TickOutput& out = participant.step();
       TickRecord rec = make_tick_record(participant.input(), out);
-      if ((rec.tick + 1) % every == 0) rec.state_hash = session.state_hash();
+      if (is_keyframe_tick(rec.tick, ro.header.keyframe_interval)) rec.state_hash = session.state_hash();
       if (!writer.push_waiting(rec)) {
         writer.close();  // throws the writer's error (a full disk?) and what it kept
         throw InputError(ro.path + ": recording failed");

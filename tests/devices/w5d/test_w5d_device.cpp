@@ -1,5 +1,6 @@
 // The real W5D client against the W5D emulator over real UDP sockets on loopback (ephemeral
 // ports): set-up, discovery, homing retries, the exchange loop, and every injected fault.
+#include "devices/w5d/w5d_test_support.hpp"
 #include "steadyhand/devices/w5d/w5d_device.hpp"
 #include "steadyhand/devices/w5d/w5d_emulator.hpp"
 
@@ -43,14 +44,6 @@ bool all_zero(const std::array<float, 6>& f) {
   for (float v : f)
     if (v != 0.0f) return false;
   return true;
-}
-
-/// The fault of the first good sample within 50 exchanges, or of the 50th: a loaded machine may
-/// make a reply miss its budget, which is not what the tests that use this are about.
-DeviceFault first_good(W5dDevice& dev) {
-  DeviceFault f = dev.exchange(Wrench{}).fault;
-  for (int i = 1; i < 50 && f != DeviceFault::None; ++i) f = dev.exchange(Wrench{}).fault;
-  return f;
 }
 
 Wrench big_wrench() {
@@ -136,7 +129,7 @@ TEST(W5dClient, DiscoversTheEmulatorByBroadcast) {
   EXPECT_EQ(found[0].type, "W5D");
   W5dDevice dev(c);  // discovery, then set-up, with no address given
   EXPECT_EQ(dev.info().endpoint.port, emu.endpoint().port);
-  EXPECT_EQ(first_good(dev), DeviceFault::None);
+  EXPECT_EQ(test::first_good(dev).fault, DeviceFault::None);
 }
 
 TEST(W5dClient, DiscoveryWithNoDeviceIsAnInputError) {
@@ -298,9 +291,7 @@ TEST(W5dClient, ARollAxisMountMakesTheHandleAxisTheToolZ) {
   W5dConfig c = client_config(emu);
   c.mount = w5d_mount_for_roll_axis("x");
   W5dDevice dev(c);
-  // The first good sample (a loaded machine may make one miss its budget).
-  DeviceSample s = dev.exchange(Wrench{});
-  for (int i = 0; i < 50 && s.fault != DeviceFault::None; ++i) s = dev.exchange(Wrench{});
+  const DeviceSample s = test::first_good(dev);
   ASSERT_EQ(s.fault, DeviceFault::None);
   const w5d::DataPayload d = emu.stats().last_data;
   const Vec3 handle_x(d.orr[0], d.orr[3], d.orr[6]);  // first column
@@ -445,7 +436,7 @@ TEST(W5dClient, AVanishedDeviceIsReportedAsDisconnectedOrTimeout) {
   std::optional<W5dEmulator> emu(std::in_place, emulator_config());
   emu->start();
   W5dDevice dev(client_config(*emu));
-  EXPECT_EQ(first_good(dev), DeviceFault::None);
+  EXPECT_EQ(test::first_good(dev).fault, DeviceFault::None);
   emu.reset();  // its socket closes: loopback answers with ICMP port unreachable
   const std::vector<DeviceFault> v = run(dev, 5, big_wrench());
   for (DeviceFault x : v) EXPECT_TRUE(x == DeviceFault::Disconnected || x == DeviceFault::Timeout);

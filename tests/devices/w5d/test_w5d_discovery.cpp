@@ -1,6 +1,7 @@
 // Strict W5D discovery (issue 14, failure 6). STATUS carries no nonce, so a reply counts only when
 // it is a well-formed STATUS from a target's device port (and address, for unicast targets),
 // arriving within the window after our request. Real UDP sockets on 127.0.0.x, real emulators.
+#include "devices/w5d/w5d_test_support.hpp"
 #include "steadyhand/devices/w5d/w5d_device.hpp"
 #include "steadyhand/devices/w5d/w5d_emulator.hpp"
 
@@ -131,10 +132,7 @@ TEST(W5dDiscovery, SeveralDevicesAreListedAndAnAddressIsRequired) {
   c.address = "127.0.0.3:" + std::to_string(port);
   W5dDevice dev(c);
   EXPECT_EQ(dev.info().endpoint.to_string(), c.address);
-  // It answers (a loaded machine may make one reply miss its budget: the first good of 50).
-  DeviceFault f = dev.exchange(Wrench{}).fault;
-  for (int i = 1; i < 50 && f != DeviceFault::None; ++i) f = dev.exchange(Wrench{}).fault;
-  EXPECT_EQ(f, DeviceFault::None);
+  EXPECT_EQ(test::first_good(dev).fault, DeviceFault::None);
 }
 
 TEST(W5dDiscovery, AStreamOfTrafficDoesNotHoldTheWindowOpen) {

@@ -108,13 +108,19 @@ struct Keyframe {
 std::string encode_file_header(std::string_view program_version, std::uint32_t config_length, std::uint32_t config_crc,
                                std::uint16_t format_version = kReplayFormatVersion);
 
-/// Parses and checks the fixed header (magic, version 1 … 3, size, header CRC, config length cap).
+/// Parses and checks the fixed header (magic, version 1 … kReplayFormatVersion, size, header CRC, config length cap).
 /// Returns nullopt and fills `h` when valid, else the problem (without file name or offset).
 MaybeProblem decode_file_header(std::string_view bytes, ReplayFileHeader& h);
 
+/// Whether `tick` is a keyframe tick of the interval: (tick + 1) % keyframe_interval == 0 (every
+/// chunk also keeps its last tick's). keyframe_interval ≥ 1.
+constexpr bool is_keyframe_tick(std::uint64_t tick, std::uint32_t keyframe_interval) noexcept {
+  return (tick + 1) % keyframe_interval == 0;
+}
+
 /// One chunk (header + compressed payload) holding `records` (consecutive ticks starting at
-/// records[0].tick), with a keyframe at every tick where (tick + 1) % keyframe_interval == 0 and
-/// at the last one. `zstd_level` as for ZSTD_compress. `format_version` other than
+/// records[0].tick), with a keyframe at every keyframe tick (is_keyframe_tick) and at the last
+/// one. `zstd_level` as for ZSTD_compress. `format_version` other than
 /// kReplayFormatVersion is for tests and benchmarks (version 1 and 2 share one chunk encoding).
 /// Throws InputError on bad input.
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,

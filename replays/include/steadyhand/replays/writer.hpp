@@ -41,8 +41,8 @@ struct RecordingOptions {
   /// study) that re-run a run rather than recover it: only close() syncs, which saves one disk
   /// flush per chunk.
   bool sync_chunks = true;
-  /// The producer computes the state hash only at keyframe ticks ((tick + 1) % keyframe_interval
-  /// == 0; TickRecord::state_hash is ignored at the others) and gives the last tick's to close():
+  /// The producer computes the state hash only at keyframe ticks (is_keyframe_tick;
+  /// TickRecord::state_hash is ignored at the others) and gives the last tick's to close():
   /// the writer then ends a chunk only at a keyframe tick, so that every hash the file holds is one
   /// the producer computed. A producer saves a hash a tick (the study does; Session::
   /// set_hash_every_tick(false)). Needs ticks_per_chunk a multiple of the keyframe interval.
