@@ -42,8 +42,12 @@ std::vector<Pose> follower_inputs(const SessionConfig& c, int ticks) {
 }
 
 // Times every tick of a 20 s follower session one by one; reports median and p99 in µs.
+// Arguments: pathway, segments (0: the pathway's), hash interval (Session::set_hash_interval:
+// 1 hashes every tick; 100 hashes the keyframe ticks of a recording, as the game's haptic thread
+// and the study do).
 void BM_SessionTick(benchmark::State& st) {
   const SessionConfig c = config(static_cast<int>(st.range(0)), Method::DFC6, static_cast<int>(st.range(1)));
+  const auto hash_interval = static_cast<std::uint32_t>(st.range(2));
   constexpr int kTicks = 20000;
   const std::vector<Pose> inputs = follower_inputs(c, kTicks);
   std::vector<double> us(kTicks);
@@ -52,6 +56,7 @@ void BM_SessionTick(benchmark::State& st) {
   double samples = 0, query_segments = 0, tested = 0, pairs = 0;
   for (auto _ : st) {
     Session s(c);
+    s.set_hash_interval(hash_interval);
     samples = query_segments = tested = pairs = 0;
     for (int k = 0; k < kTicks; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -76,7 +81,14 @@ void BM_SessionTick(benchmark::State& st) {
   st.counters["narrowphase_pairs"] = pairs / kTicks;
   st.SetItemsProcessed(st.iterations() * kTicks);
 }
-BENCHMARK(BM_SessionTick)->Args({1, 0})->Args({2, 0})->Args({3, 1000})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_SessionTick)
+    ->Args({1, 0, 1})
+    ->Args({1, 0, 100})
+    ->Args({2, 0, 1})
+    ->Args({3, 1000, 1})
+    ->Args({3, 1000, 100})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 // The stages of a tick, timed one by one: the session step's own calls, in its order, on objects of
 // its own (a walk, a pathway, a constraint, a collider) fed the follower's poses. Reports each

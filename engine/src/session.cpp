@@ -4,6 +4,7 @@
 #include "steadyhand/engine/rng.hpp"
 #include "steadyhand/engine/state_hash.hpp"
 #include "steadyhand/engine/target_pose.hpp"
+#include "steadyhand/engine/tick_record.hpp"
 #include "steadyhand/engine/workspace.hpp"
 
 #include <algorithm>
@@ -77,7 +78,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     last_wrench_ = Wrench{};
     o.power_mW = 0.0;
     ++ticks_;
-    o.state_hash = hash_every_tick_ ? compute_hash() : 0;
+    o.state_hash = hash_if_due();
     return o;
   }
 
@@ -156,8 +157,14 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
   }
   o.work.samples = pathway_.centreline().samples_computed();
   ++ticks_;
-  o.state_hash = hash_every_tick_ ? compute_hash() : 0;
+  o.state_hash = hash_if_due();
   return o;
+}
+
+std::uint64_t Session::hash_if_due() noexcept {
+  // ticks_ is already the next tick's index: the tick just stepped is ticks_ - 1.
+  last_hashed_ = hash_interval_ > 0 && is_keyframe_tick(ticks_ - 1, hash_interval_);
+  return last_hashed_ ? compute_hash() : 0;
 }
 
 double Session::progress() const noexcept { return pathway_.centreline().progress_at(out_.closest); }

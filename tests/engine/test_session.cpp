@@ -47,6 +47,25 @@ TEST(Session, SameInputsGiveBitIdenticalHashesAtEveryTick) {
   for (std::size_t k = 1; k < a.size(); ++k) ASSERT_NE(a[k], a[k - 1]) << k;
 }
 
+TEST(Session, AHashIntervalHashesItsKeyframeTicksAndGivesAnyOtherOnDemand) {
+  const SessionConfig c = config(1, Method::DFC6);
+  const std::vector<std::uint64_t> every = hashes(c, 450);
+  for (const std::uint32_t interval : {0u, 100u, 7u}) {
+    Session s(c);
+    s.set_hash_interval(interval);
+    EXPECT_EQ(s.hash_interval(), interval);
+    PathFollower f(FollowerSettings{}, 7);
+    for (std::size_t k = 0; k < every.size(); ++k) {
+      TickInput in;
+      in.pose = f.next(s.pathway(), 0.001);
+      const TickOutput& o = s.step(in);
+      const bool due = interval > 0 && (k + 1) % interval == 0;
+      ASSERT_EQ(o.state_hash, due ? every[k] : 0u) << "interval " << interval << ", tick " << k;
+      ASSERT_EQ(s.state_hash(), every[k]) << "interval " << interval << ", tick " << k;
+    }
+  }
+}
+
 TEST(Session, AChangedInputChangesTheHashFromThatTickOn) {
   const SessionConfig c = config(1, Method::DFC6);
   const auto a = hashes(c, 1500);

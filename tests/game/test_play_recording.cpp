@@ -62,6 +62,24 @@ TEST(PlayRecording, NameCarriesTheLocalTimeThePathwayAndTheMethod) {
   EXPECT_EQ(play_recording_name(t, "***", "UC"), "play-20240131-142501-pathway-UC.shreplay");
 }
 
+TEST(PlayRecording, WithoutTheLastHashTheFileEndsAtTheLastKeyframeAndSaysSo) {
+  TempDir d;
+  const SessionConfig cfg = follower_config();
+  Session s(cfg);
+  auto sink = std::make_unique<RecordQueueSink>();
+  PlayRecorder rec(cfg, "DFC6", d.path.string(), "follower", {});
+  s.set_hash_interval(rec.keyframe_interval());
+  ASSERT_EQ(rec.keyframe_interval(), 100u);
+  produce(s, *sink, 1234);
+  const RecordingSummary sum = rec.close(sink.get());
+  EXPECT_FALSE(sum.complete);
+  EXPECT_EQ(sum.ticks, 1200u);
+  EXPECT_EQ(sum.dropped, 34u);
+  const ReplayOutcome r = replay_session(read_file_bytes(sum.path), sum.path);
+  EXPECT_EQ(r.ticks, 1200u);
+  EXPECT_EQ(r.mismatches, 0u);
+}
+
 TEST(PlayRecording, AnExistingFileIsNeverOverwritten) {
   TempDir d;
   const std::string n = "play-x-DFC6.shreplay";
@@ -80,12 +98,14 @@ TEST(PlayRecording, DrainedQueueRecordsReplayWithEveryHashMatching) {
   const fs::path dir = d.path / "new" / "folder";  // created
   PlayRecorder rec(cfg, "DFC6", dir.string(), "follower", {{"speed_mm_s", 20.0}});
   EXPECT_EQ(fs::path(rec.path()).parent_path(), dir);
+  // As the game does: the session hashes the recording's keyframe ticks only.
+  s.set_hash_interval(rec.keyframe_interval());
   for (int frame = 0; frame < 5; ++frame) {
     produce(s, *sink, 700);
     rec.drain(*sink);
   }
   produce(s, *sink, 123);  // still queued when the run ends: close() takes it
-  const RecordingSummary sum = rec.close(sink.get());
+  const RecordingSummary sum = rec.close(sink.get(), std::nullopt, s.state_hash());
   EXPECT_TRUE(sum.complete);
   EXPECT_EQ(sum.ticks, 3623u);
   EXPECT_EQ(sum.path, rec.path());

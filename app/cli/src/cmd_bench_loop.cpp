@@ -9,6 +9,7 @@
 #include "steadyhand/render/gl_context.hpp"
 #include "steadyhand/render/render_frames.hpp"
 #include "steadyhand/render/renderer.hpp"
+#include "steadyhand/replays/header.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -188,6 +189,8 @@ int run(const BenchLoopArgs& a) {
   // No completion or time-out during a benchmark longer than the rules allow.
   cfg.rules.timeout_s = std::max(cfg.rules.timeout_s, a.seconds + 10.0);
   auto session = std::make_unique<Session>(cfg);
+  // The game's recorded run hashes the state at the recording's keyframes only: so does this one.
+  session->set_hash_interval(ReplayHeader{}.keyframe_interval);
   DeviceOptions dopt;
   dopt.session = session.get();
   dopt.seed = cfg.seed;

@@ -117,12 +117,11 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
     ro.ring_capacity = 1u << 15;
     // The state is hashed only where the file keeps a hash: at the keyframes and after the last tick.
     ro.keyframe_hashes_only = true;
-    session.set_hash_every_tick(false);
+    session.set_hash_interval(ro.header.keyframe_interval);
     RecordingWriter writer(cfg, ro);
     while (!participant.finished()) {
       const TickOutput& out = participant.step();
-      TickRecord rec = make_tick_record(participant.input(), out);
-      if (is_keyframe_tick(rec.tick, ro.header.keyframe_interval)) rec.state_hash = session.state_hash();
+      const TickRecord rec = make_tick_record(participant.input(), out);
       if (!writer.push_waiting(rec)) {
         writer.close();  // throws the writer's error (a full disk?) and what it kept
         throw InputError(ro.path + ": recording failed");

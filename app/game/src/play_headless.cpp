@@ -24,6 +24,8 @@ int play_headless(const PlayOptions& opt) {
   if (g.record)
     recorder = std::make_unique<PlayRecorder>(cfg, std::string(method_name(cfg.method)), g.record_dir, "scripted",
                                               source->settings());
+  // The state is hashed where the recording keeps a hash (its keyframes), else only at the end.
+  session.set_hash_interval(recorder ? recorder->keyframe_interval() : 0);
   const double dt = session.model().params.dt;
   // One round: until the far end or the rules' time-out. The frame is taken half-way along.
   render::Scene frame;
@@ -40,7 +42,7 @@ int play_headless(const PlayOptions& opt) {
   }
   if (!have_frame) frame = render::scene_from(session, session.last(), {}, g.width, g.height);
   RecordingSummary rec;
-  if (recorder) rec = recorder->close(nullptr, run_summary(session));
+  if (recorder) rec = recorder->close(nullptr, run_summary(session), session.state_hash());
   write_snapshot_png(frame, opt.snapshot, g.samples > 0 ? g.samples : 4);
   const Metrics& m = session.metrics();
   std::printf("play: pathway '%s', %s, scripted participant %llu, seed %llu: %s after %.3f s\n",

@@ -104,6 +104,9 @@ PlayRecorder::PlayRecorder(const SessionConfig& config, std::string path, const 
   ro.header.run = std::move(run);
   // 16384 records: as much slack as the haptic thread's queue, so a slow disk never drops first.
   ro.ring_capacity = 1u << 14;
+  // The session hashes its state at the keyframe ticks only; close() is given the last tick's.
+  ro.keyframe_hashes_only = true;
+  keyframe_interval_ = ro.header.keyframe_interval;
   writer_ = std::make_unique<RecordingWriter>(config, ro);
 }
 
@@ -146,7 +149,8 @@ void PlayRecorder::push_waiting(const TickRecord& r) {
   }
 }
 
-RecordingSummary PlayRecorder::close(RecordQueueSink* sink, std::optional<RunSummary> summary) {
+RecordingSummary PlayRecorder::close(RecordQueueSink* sink, std::optional<RunSummary> summary,
+                                     std::optional<std::uint64_t> final_state_hash) {
   RecordingSummary s;
   if (closed_) return s;
   closed_ = true;
@@ -160,11 +164,13 @@ RecordingSummary PlayRecorder::close(RecordQueueSink* sink, std::optional<RunSum
     while (sink->pop(h)) push_waiting(h.replay);
   }
   if (summary && summary->utc_end.empty()) summary->utc_end = utc_now_iso8601();
-  writer_->close(summary);
-  s.ticks = writer_->ticks_pushed();
   // Ticks the sink dropped at the very end leave no later record to reveal the gap: count them.
   const std::uint64_t sink_dropped = sink ? sink->dropped() : 0;
-  s.dropped = std::max(lost_, sink_dropped);
+  // The session's last hash is the last pushed tick's only when no tick was lost.
+  const bool whole = lost_ == 0 && sink_dropped == 0;
+  writer_->close(summary, whole ? final_state_hash : std::nullopt);
+  s.ticks = writer_->ticks_written();
+  s.dropped = std::max(lost_, sink_dropped) + (writer_->ticks_pushed() - s.ticks);
   s.complete = s.dropped == 0;
   s.path = path_;
   if (!s.complete) {

@@ -56,6 +56,9 @@ std::string RunController::prepare(const std::string& device, const std::string&
     r->cfg = config();
     r->cfg.input = find_device(r->device_name).input;
     r->session = std::make_unique<Session>(r->cfg);
+    // Nothing reads a tick's hash unless the run is recorded (start_recording); the end's is
+    // computed when asked.
+    r->session->set_hash_interval(0);
     DeviceOptions d = options(r->cfg);
     d.session = r->session.get();
     // The W5D connects and homes in its constructor (seconds): say so before the window stalls.
@@ -99,6 +102,8 @@ void RunController::start_recording(int number, const RunRecording& rec) {
     r.recorder = std::make_unique<PlayRecorder>(r.cfg, r.method_label, rec.dir, rec.device_label, rec.device_settings);
   else
     r.recorder = std::make_unique<PlayRecorder>(r.cfg, rec.path, rec.device_label, rec.device_settings, rec.run);
+  // The haptic tick hashes the state at the recording's keyframes only, which is all it keeps.
+  r.session->set_hash_interval(r.recorder->keyframe_interval());
   std::printf("%s: run %d: %s, recording to %s\n", prefix_.c_str(), number, r.device_name.c_str(),
               r.recorder->path().c_str());
 }
@@ -155,7 +160,8 @@ ClosedRecording RunController::close_recording() {
   ClosedRecording closed;
   closed.closed = true;
   try {
-    closed.summary = run_->recorder->close(run_->sink.get(), recording_summary(run_->outcome));
+    closed.summary =
+        run_->recorder->close(run_->sink.get(), recording_summary(run_->outcome), run_->session_view().state_hash());
     std::printf("%s: %s\n", prefix_.c_str(), closed.summary.describe().c_str());
   } catch (const InputError& e) {
     closed.error = e.what();

@@ -105,6 +105,8 @@ struct TickOutput {
   bool paused = false;
   /// What the tick did, item by item: within max_tick_work of the pathway's size (tick_work.hpp).
   TickWork work;
+  /// Digest of the state after this tick, at the ticks the session's hash interval names
+  /// (Session::set_hash_interval; every tick by default), else 0.
   std::uint64_t state_hash = 0;
 };
 
@@ -132,14 +134,18 @@ class Session {
   std::uint64_t ticks() const noexcept { return ticks_; }
   /// The output of the last tick (all zero before the first).
   const TickOutput& last() const noexcept { return out_; }
-  /// Digest of the full simulation state after the last tick (0 before the first).
-  std::uint64_t state_hash() const noexcept {
-    return hash_every_tick_ || ticks_ == 0 ? out_.state_hash : compute_hash();
-  }
-  /// Whether step() fills TickOutput::state_hash (on by default). A caller that reads the hash only
-  /// now and then (a replay checking keyframes) turns it off and asks state_hash(), which then
-  /// computes it: the digest reads every control point, about a tenth of a tick's time.
-  void set_hash_every_tick(bool on) noexcept { hash_every_tick_ = on; }
+  /// Digest of the full simulation state after the last tick (0 before the first): the last
+  /// output's when step() computed it, else computed now.
+  std::uint64_t state_hash() const noexcept { return last_hashed_ || ticks_ == 0 ? out_.state_hash : compute_hash(); }
+  /// The ticks at which step() fills TickOutput::state_hash: 1, every tick (the default); k, the
+  /// ticks t with (t + 1) % k == 0, a recording's keyframe ticks (is_keyframe_tick); 0, none. The
+  /// digest reads every control point and the whole state, about a sixth of a tick's time, so a
+  /// caller that keeps only some hashes (the haptic thread recording, the study, a replay)
+  /// computes only those; state_hash() gives any other tick's on demand.
+  void set_hash_interval(std::uint32_t interval) noexcept { hash_interval_ = interval; }
+  std::uint32_t hash_interval() const noexcept { return hash_interval_; }
+  /// set_hash_interval(1) or set_hash_interval(0).
+  void set_hash_every_tick(bool on) noexcept { hash_interval_ = on ? 1 : 0; }
   /// Arc length of the last tick's closest point over the pathway's length, [0, 1] (0 before the
   /// first tick or without a closest point). Computed on demand: it sums the whole centreline,
   /// which the tick itself does not (so call it off the 1 kHz path, at the render rate).
@@ -147,6 +153,8 @@ class Session {
 
  private:
   std::uint64_t compute_hash() const noexcept;
+  // The digest step() leaves in the output (0 when this tick is not one to hash).
+  std::uint64_t hash_if_due() noexcept;
 
   SessionConfig config_;
   DfcModel model_;
@@ -161,7 +169,8 @@ class Session {
   HandleState handle_;
   Wrench last_wrench_;
   bool paused_ = false;
-  bool hash_every_tick_ = true;
+  std::uint32_t hash_interval_ = 1;
+  bool last_hashed_ = false;  // out_.state_hash is the last tick's digest
   Vec3 last_tool_ = Vec3::Zero();
 };
 

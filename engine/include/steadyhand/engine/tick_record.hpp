@@ -18,6 +18,13 @@ struct TickRecord {
   Phase phase = Phase::Waiting;
 };
 
+/// Whether `tick` is a keyframe tick of the interval: (tick + 1) % keyframe_interval == 0. A
+/// recording keeps the state hash of these (and of every chunk's last tick), and a session with
+/// that hash interval computes the hash at these. keyframe_interval ≥ 1.
+constexpr bool is_keyframe_tick(std::uint64_t tick, std::uint32_t keyframe_interval) noexcept {
+  return (tick + 1) % keyframe_interval == 0;
+}
+
 /// The record of one stepped tick. noexcept, no allocation.
 TickRecord make_tick_record(const TickInput& in, const TickOutput& out) noexcept;
 

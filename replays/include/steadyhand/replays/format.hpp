@@ -112,12 +112,6 @@ std::string encode_file_header(std::string_view program_version, std::uint32_t c
 /// Returns nullopt and fills `h` when valid, else the problem (without file name or offset).
 MaybeProblem decode_file_header(std::string_view bytes, ReplayFileHeader& h);
 
-/// Whether `tick` is a keyframe tick of the interval: (tick + 1) % keyframe_interval == 0 (every
-/// chunk also keeps its last tick's). keyframe_interval ≥ 1.
-constexpr bool is_keyframe_tick(std::uint64_t tick, std::uint32_t keyframe_interval) noexcept {
-  return (tick + 1) % keyframe_interval == 0;
-}
-
 /// One chunk (header + compressed payload) holding `records` (consecutive ticks starting at
 /// records[0].tick), with a keyframe at every keyframe tick (is_keyframe_tick) and at the last
 /// one. `zstd_level` as for ZSTD_compress. `format_version` other than

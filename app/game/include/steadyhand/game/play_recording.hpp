@@ -69,9 +69,16 @@ class PlayRecorder {
   /// Drains what is left (the haptic thread has stopped), writes the summary (when given; its
   /// utc_end set to now when empty) and the footer, and renames the file. `sink` (the haptic
   /// thread's, if any) is drained first and its dropped() count taken. InputError on an I/O error.
-  RecordingSummary close(RecordQueueSink* sink = nullptr, std::optional<RunSummary> summary = std::nullopt);
+  /// `final_state_hash` is the session's state_hash() after its last tick: the recording keeps
+  /// the hashes of keyframe ticks only (RecordingOptions::keyframe_hashes_only), and this one for
+  /// its last tick. Without it, or when ticks were lost, the file ends at the last keyframe tick.
+  RecordingSummary close(RecordQueueSink* sink = nullptr, std::optional<RunSummary> summary = std::nullopt,
+                         std::optional<std::uint64_t> final_state_hash = std::nullopt);
 
   const std::string& path() const noexcept { return path_; }
+  /// The recording's keyframe interval: the producer's session hashes these ticks
+  /// (Session::set_hash_interval), the only ones whose hash the recording keeps.
+  std::uint32_t keyframe_interval() const noexcept { return keyframe_interval_; }
 
  private:
   bool accept(const TickRecord& r) noexcept;
@@ -79,6 +86,7 @@ class PlayRecorder {
   std::string path_;
   std::unique_ptr<RecordingWriter> writer_;
   std::optional<TickRecord> held_;  // refused by a full writer ring; retried first
+  std::uint32_t keyframe_interval_ = 1;
   std::uint64_t next_tick_ = 0;
   std::uint64_t lost_ = 0;  // ticks not written: dropped by the sink, or after a gap
   bool gap_ = false;
