@@ -2,6 +2,7 @@
 #include "steadyhand/base/errors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -115,6 +116,16 @@ double segment_distance_sq(const SegmentProbe& chord, const SegmentProbe& wire) 
   return (r + s * chord.d - t * wire.d).squaredNorm();
 }
 
+// What a lower bound must exceed a distance by to prove the computed exact distance exceeds it
+// too (mm): far above the rounding of either at these sizes (below 1e-13 mm).
+constexpr double kBoundSlack = 1e-9;
+
+// Whether a squared lower bound proves a computed distance to exceed d (mm, d ≥ 0).
+bool bound_exceeds(double bound_sq, double d) noexcept {
+  const double m = d + kBoundSlack;
+  return bound_sq > m * m;
+}
+
 /// Keeps the closest point Bullet reports for one chord–segment pair (Bullet gives at most one
 /// for two capsules) instead of storing it in a persistent manifold, so no history is kept.
 class ClosestPointResult final : public btManifoldResult {
@@ -191,6 +202,18 @@ struct RingWireCollider::Impl {
     for (int k = 0; k < s.chord_count; ++k) {
       const ChordSegment seg = chord_segment(major, s.chord_count, k);
       chord_core.emplace_back(seg.a, seg.b);
+      // The chord's line in the ring plane: its unit normal there, pointing out, and the range of
+      // n·x over the chord (one value but for rounding).
+      const Vec3 mid = 0.5 * (seg.a + seg.b);
+      const double len = std::sqrt(mid.x() * mid.x() + mid.y() * mid.y());
+      ChordLine line;
+      line.nx = mid.x() / len;
+      line.ny = mid.y() / len;
+      const double ca = line.nx * seg.a.x() + line.ny * seg.a.y();
+      const double cb = line.nx * seg.b.x() + line.ny * seg.b.y();
+      line.c_lo = std::min(ca, cb);
+      line.c_hi = std::max(ca, cb);
+      chord_line.push_back(line);
       const double half = capsule_transform(seg.a, seg.b, chord_tf[static_cast<std::size_t>(k)]);
       chord_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.ring_tube_radius, 2.0 * half));
       ring_shape->addChildShape(chord_tf[static_cast<std::size_t>(k)], chord_shapes.back().get());
@@ -286,22 +309,20 @@ struct RingWireCollider::Impl {
       for (std::size_t i = 1; i <= n; ++i)
         longest_sq = std::max(longest_sq, (run.points[i] - run.points[i - 1]).squaredNorm());
       const double longest_run = std::sqrt(longest_sq);
-      // Broadphase: a pass along the run that jumps over the far parts. Any point within core_cut
-      // of the chord polygon is within `reach` of the ring centre, so segment i matters only if
-      // |p_i − c| ≤ reach + L (L: the run's longest segment); and if |p_i − c| = d exceeds that,
-      // the next floor((d − reach − L) / L) points do too, as each step moves at most L.
+      // Broadphase: any point within core_cut of the chord polygon is within `reach` of the ring
+      // centre, so segment i matters only if |p_i − c| ≤ reach + L (L: the run's longest
+      // segment). The runs are the wire near the ring already (Centreline::runs_near), so a plain
+      // pass over their points, one independent test each, beats jumping over the far ones (a
+      // square root in a chain of dependent steps).
       const double reach = r_out + core_cut;
       const double near = reach + longest_run + 1e-9 * (1.0 + reach);
       const double near_sq = near * near;
-      const double inv_step = longest_run > 0.0 ? 1.0 / longest_run : 0.0;
       std::size_t prev_end = 0;
       Vec3 prev_b = Vec3::Zero();
+      looked += static_cast<int>(n);
       for (std::size_t i = 0; i < n;) {
-        ++looked;
-        const double d_sq = (run.points[i] - c).squaredNorm();
-        if (d_sq > near_sq) {
-          const double skip = longest_run > 0.0 ? std::floor((std::sqrt(d_sq) - near) * inv_step) : 1e18;
-          i += 1 + (skip < 1e9 ? static_cast<std::size_t>(std::max(skip, 0.0)) : n);
+        if ((run.points[i] - c).squaredNorm() > near_sq) {
+          ++i;
           continue;
         }
         Candidate& cand = candidates[nc];
@@ -369,12 +390,45 @@ struct RingWireCollider::Impl {
     return std::numeric_limits<double>::infinity();
   }
 
-  // The nearest chord core's distance to the candidate's segment (both in the ring frame), mm.
+  // The nearest chord core's distance to the candidate's segment (both in the ring frame), mm:
+  // the least exact distance over the chords. A chord whose lower bound proves its distance
+  // greater than the least so far cannot change that least, and is not computed; the chord with
+  // the smallest bound is computed first.
   double first_pair_bound(const Candidate& cand) const noexcept {
-    double d2 = std::numeric_limits<double>::infinity();
+    std::array<double, kMaxChordCount> bound_sq{};
+    chord_bounds_sq(cand.a, cand.b, bound_sq.data());
+    const std::size_t n = chord_core.size();
+    std::size_t start = 0;
+    for (std::size_t k = 1; k < n; ++k)
+      if (bound_sq[k] < bound_sq[start]) start = k;
     const SegmentProbe wire(cand.a, cand.b);
-    for (const SegmentProbe& chord : chord_core) d2 = std::min(d2, segment_distance_sq(chord, wire));
+    double d2 = segment_distance_sq(chord_core[start], wire);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == start || bound_exceeds(bound_sq[k], std::sqrt(d2))) continue;
+      d2 = std::min(d2, segment_distance_sq(chord_core[k], wire));
+    }
     return std::sqrt(d2);
+  }
+
+  // Squared lower bounds on the distance from segment [a, b] (ring frame) to each chord's core,
+  // into bound_sq[k] (mm²). Chord k lies in the plane z = 0 on the line n_k·x = c_k (n_k its unit
+  // normal in the plane). With n_k and z orthogonal, |y − x|² ≥ (n_k·y − c_k)² + y_z² for y on
+  // the segment and x on the chord; over the segment the first term is least at an end (n_k·y is
+  // linear in it) and the second where |z| is. A few multiplications a chord, against the exact
+  // distance's dozens and its branches.
+  void chord_bounds_sq(const Vec3& a, const Vec3& b, double* bound_sq) const noexcept {
+    const double za = a.z();
+    const double zb = b.z();
+    const double dz = (za > 0.0) == (zb > 0.0) && za != 0.0 && zb != 0.0 ? std::min(std::abs(za), std::abs(zb)) : 0.0;
+    const double dz2 = dz * dz;
+    const std::size_t n = chord_line.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const ChordLine& l = chord_line[k];
+      const double na = l.nx * a.x() + l.ny * a.y();
+      const double nb = l.nx * b.x() + l.ny * b.y();
+      const double gap = std::max(std::max(l.c_lo - std::max(na, nb), std::min(na, nb) - l.c_hi), 0.0);
+      bound_sq[k] = gap * gap + dz2;
+    }
   }
 
   struct Narrow {
@@ -430,12 +484,17 @@ struct RingWireCollider::Impl {
 
       btCollisionObjectWrapper w1(nullptr, &capsule, &wire_object, wire_tf, -1, static_cast<int>(i));
       const SegmentProbe wire(cand.a, cand.b);
+      std::array<double, kMaxChordCount> bound_sq{};
+      if (prefilter) chord_bounds_sq(cand.a, cand.b, bound_sq.data());
       for (int h = 0; h < count; ++h) {
         const int k = chords[h];
+        const auto ku = static_cast<std::size_t>(k);
         // A pair whose exact core distance leaves it above the best by more than any rounding
-        // could not be reported: Bullet is not asked.
+        // could not be reported: Bullet is not asked. A chord's lower bound that proves as much
+        // spares the exact distance (the same pairs are skipped).
         const double cut = r.best + rsum + 1e-6;
-        if (prefilter && cut > 0.0 && segment_distance_sq(chord_core[static_cast<std::size_t>(k)], wire) >= cut * cut)
+        if (prefilter && cut > 0.0 &&
+            (bound_exceeds(bound_sq[ku], cut) || segment_distance_sq(chord_core[ku], wire) >= cut * cut))
           continue;
         btCollisionObjectWrapper w0(nullptr, chord_shapes[static_cast<std::size_t>(k)].get(), &ring_object,
                                     chord_tf[static_cast<std::size_t>(k)], -1, k);
@@ -466,7 +525,12 @@ struct RingWireCollider::Impl {
   std::vector<std::unique_ptr<btCapsuleShapeZ>> chord_shapes;
   std::vector<btTransform> chord_tf;
   std::vector<SegmentProbe> chord_core;  // the chords' cores, ring frame (mm)
-  std::vector<int> chord_order;          // the chord tree's order of its chords
+  struct ChordLine {
+    double nx = 0.0, ny = 0.0;      // unit normal of the chord's line in the ring plane
+    double c_lo = 0.0, c_hi = 0.0;  // n·x over the chord (mm)
+  };
+  std::vector<ChordLine> chord_line;  // the chords' lines, as chord_core
+  std::vector<int> chord_order;       // the chord tree's order of its chords
   bool prefilter = true;
   std::unique_ptr<btCompoundShape> ring_shape;
   std::vector<std::unique_ptr<btCapsuleShapeZ>> wire_shapes;
