@@ -19,6 +19,14 @@ std::uint64_t splitmix64(std::uint64_t& x) noexcept {
 
 inline double log_of(double x) noexcept;
 
+// log_of's series: the reciprocals 1/23, 1/21, …, 1/1, rounded as the division rounds them
+// (correctly), once.
+constexpr std::array<double, 12> kLogInverse = {1.0 / 23, 1.0 / 21, 1.0 / 19, 1.0 / 17, 1.0 / 15, 1.0 / 13,
+                                                1.0 / 11, 1.0 / 9,  1.0 / 7,  1.0 / 5,  1.0 / 3,  1.0};
+// ln 2 split into a part exact in a product with any int exponent and a small remainder.
+constexpr double kLn2Hi = 6.93147180369123816490e-01;
+constexpr double kLn2Lo = 1.90821492927058770002e-10;
+
 constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
 
 }  // namespace
@@ -60,7 +68,9 @@ void Rng::polar_draw(double* u_out, double* s_out) noexcept {
 double Rng::polar_normal(double u, double s) noexcept { return u * std::sqrt(-2.0 * log_of(s) / s); }
 
 void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
-  for (int i = 0; i < n; ++i) out[i] = polar_normal(u[i], s[i]);
+  int i = 0;
+  for (; i + kLanes <= n; i += kLanes) polar_normals_side_by_side(u + i, s + i, out + i);
+  for (; i < n; ++i) out[i] = polar_normal(u[i], s[i]);
 }
 
 double Rng::normal() noexcept {
@@ -105,19 +115,50 @@ inline double log_of(double x) noexcept {
   // bring the truncation error below 1e-19.
   const double s = (m - 1.0) / (m + 1.0);
   const double s2 = s * s;
-  // The reciprocals 1/23, 1/21, …, 1/1, rounded as the division rounds them (correctly), once.
-  static constexpr std::array<double, 12> kInverse = {1.0 / 23, 1.0 / 21, 1.0 / 19, 1.0 / 17, 1.0 / 15, 1.0 / 13,
-                                                      1.0 / 11, 1.0 / 9,  1.0 / 7,  1.0 / 5,  1.0 / 3,  1.0};
   double series = 0.0;
-  for (const double inv : kInverse) series = series * s2 + inv;
+  for (const double inv : kLogInverse) series = series * s2 + inv;
   const double log_m = 2.0 * s * series;
-  // ln 2 split into a part exact in a product with any int exponent and a small remainder.
-  constexpr double ln2_hi = 6.93147180369123816490e-01;
-  constexpr double ln2_lo = 1.90821492927058770002e-10;
   const double de = static_cast<double>(e);
-  return de * ln2_hi + (log_m + de * ln2_lo);
+  return de * kLn2Hi + (log_m + de * kLn2Lo);
 }
 
 }  // namespace
+
+// kLanes finishes in vector registers, each lane with the operations of polar_normal in its order
+// (IEEE 754 arithmetic lane by lane, no contraction: the same bits). One finish is a chain of
+// some 30 dependent operations, the logarithm's series most of them; side by side, the chains of
+// a batch advance together. A batch with an s that is not a normal number in (0, 1) (a draw's s
+// always is) takes the one-at-a-time path, which handles every value.
+void Rng::polar_normals_side_by_side(const double* u, const double* s_in, double* out) noexcept {
+  using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+  bool plain = true;
+  for (int l = 0; l < kLanes; ++l) plain = plain && s_in[l] >= 0x1.0p-1022 && s_in[l] < 1.0;
+  if (!plain) {
+    for (int l = 0; l < kLanes; ++l) out[l] = polar_normal(u[l], s_in[l]);
+    return;
+  }
+  // log_of's reduction, lane by lane: s = m·2^e with m in [1/√2, √2).
+  Lanes m, de, x;
+  for (int l = 0; l < kLanes; ++l) {
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(s_in[l]);
+    int e = static_cast<int>((bits >> 52) & 0x7FF) - 1022;
+    double ml = std::bit_cast<double>((bits & 0x800FFFFFFFFFFFFFull) | (std::uint64_t{1022} << 52));
+    if (ml < 0.70710678118654752440) {
+      ml *= 2.0;
+      e -= 1;
+    }
+    m[l] = ml;
+    de[l] = static_cast<double>(e);
+    x[l] = s_in[l];
+  }
+  const Lanes s = (m - 1.0) / (m + 1.0);
+  const Lanes s2 = s * s;
+  Lanes series = s2 * 0.0;
+  for (const double inv : kLogInverse) series = series * s2 + inv;
+  const Lanes log_m = 2.0 * s * series;
+  const Lanes log_x = de * kLn2Hi + (log_m + de * kLn2Lo);
+  const Lanes ratio = -2.0 * log_x / x;
+  for (int l = 0; l < kLanes; ++l) out[l] = u[l] * std::sqrt(ratio[l]);
+}
 
 }  // namespace sh

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <limits>
 #include <set>
+#include <vector>
 
 namespace sh {
 namespace {
@@ -96,6 +99,43 @@ TEST(Rng, DeriveGivesDistinctChildren) {
   EXPECT_EQ(seen.size(), 1000u);
   EXPECT_EQ(Rng::derive(3, 4), Rng::derive(3, 4));
   EXPECT_NE(Rng(Rng::derive(1, 0)).next_u64(), Rng(Rng::derive(1, 1)).next_u64());
+}
+
+TEST(Rng, BatchedFinishesHaveTheBitsOfOneAtATime) {
+  // Draws as the walk makes them, then values that leave the batch's plain path, each at a
+  // different place in a batch; every batch size up to two batches and more.
+  Rng r(99);
+  std::vector<double> u, s;
+  for (int i = 0; i < 4000; ++i) {
+    double a = 0.0, b = 0.0;
+    r.polar_draw(&a, &b);
+    u.push_back(a), s.push_back(b);
+  }
+  const double odd[] = {0.0,
+                        -0.5,
+                        1.0,
+                        2.5,
+                        0x1.0p-1074,
+                        0x1.0p-1022,
+                        std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        0x1.fffffffffffffp-1};
+  for (std::size_t k = 0; k < std::size(odd); ++k) {
+    u.push_back(0.25), s.push_back(odd[k]);
+    for (std::size_t j = 0; j < k % 7; ++j) u.push_back(u[j]), s.push_back(s[j]);
+  }
+  std::vector<int> sizes{static_cast<int>(u.size())};
+  for (int n = 0; n <= 2 * Rng::kLanes + 1; ++n) sizes.push_back(n);
+  for (const int n : sizes) {
+    std::vector<double> batch(static_cast<std::size_t>(n));
+    Rng::polar_normals(u.data(), s.data(), batch.data(), n);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const double one = Rng::polar_normal(u[k], s[k]);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(batch[k]), std::bit_cast<std::uint64_t>(one))
+          << "n " << n << ", i " << i << ", s " << s[k];
+    }
+  }
 }
 
 TEST(DeterministicLog, MatchesStdLogClosely) {

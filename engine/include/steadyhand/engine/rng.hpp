@@ -38,6 +38,8 @@ class Rng {
   static double polar_normal(double u, double s) noexcept;
   /// polar_normal over a batch, out[i] from u[i] and s[i] (independent, so they overlap in time).
   static void polar_normals(const double* u, const double* s, double* out, int n) noexcept;
+  /// How many finishes polar_normals computes side by side (in vector registers).
+  static constexpr int kLanes = 8;
 
   /// The four state words, e.g. for hashing a simulation state.
   const std::array<std::uint64_t, 4>& state() const noexcept { return s_; }
@@ -47,6 +49,9 @@ class Rng {
   static std::uint64_t derive(std::uint64_t seed, std::uint64_t stream) noexcept;
 
  private:
+  // polar_normals over kLanes finishes, side by side.
+  static void polar_normals_side_by_side(const double* u, const double* s, double* out) noexcept;
+
   std::array<std::uint64_t, 4> s_{};
 };
 
