@@ -7,6 +7,7 @@
 #include "steadyhand/engine/target_pose.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -327,9 +328,15 @@ void ScriptedParticipant::advance_submovements(double dt, Vec3* v, Vec3* w) noex
 }
 
 namespace {
+// 2^e for e in [-1022, 1023], from its bits.
+constexpr double power_of_two(int e) noexcept {
+  return std::bit_cast<double>(static_cast<std::uint64_t>(1023 + e) << 52);
+}
+
 double on_grid(double v, int exponent) noexcept {
-  // Scaling by a power of two is exact; + 0.0 turns a −0 into +0.
-  return std::ldexp(std::round(std::ldexp(v, exponent)), -exponent) + 0.0;
+  // A product with a power of two is ldexp's value (exact, or rounded once as ldexp rounds), without
+  // the call; + 0.0 turns a −0 into +0.
+  return std::round(v * power_of_two(exponent)) * power_of_two(-exponent) + 0.0;
 }
 }  // namespace
 

@@ -234,6 +234,11 @@ int grid_exponent(std::uint64_t u) noexcept {
   return std::max(0, -lowest);
 }
 
+// 2^e for e in [-1022, 1023], from its bits: a product with it is ldexp's value, without the call.
+constexpr double power_of_two(int e) noexcept {
+  return std::bit_cast<double>(static_cast<std::uint64_t>(1023 + e) << 52);
+}
+
 // The exponent of the column's grid (every value k·2⁻ᵉ with |k| < 2⁵³), or -1 when it has none.
 int column_grid(const std::vector<PoseBits>& bits, std::size_t col) noexcept {
   int grid = 0;
@@ -243,12 +248,13 @@ int column_grid(const std::vector<PoseBits>& bits, std::size_t col) noexcept {
     grid = std::max(grid, e);
   }
   for (const PoseBits& b : bits)
-    if (!(std::abs(std::ldexp(std::bit_cast<double>(b[col]), grid)) < static_cast<double>(kMaxGridMultiple))) return -1;
+    if (!(std::abs(std::bit_cast<double>(b[col]) * power_of_two(grid)) < static_cast<double>(kMaxGridMultiple)))
+      return -1;
   return grid;
 }
 
 std::uint64_t grid_multiple(std::uint64_t u, int grid) noexcept {
-  return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::ldexp(std::bit_cast<double>(u), grid)));
+  return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::bit_cast<double>(u) * power_of_two(grid)));
 }
 
 // The order (1 … kMaxOrder) whose residuals have the fewest bits, and their total.
@@ -416,7 +422,7 @@ bool decode_v3(Cursor& c, std::vector<PoseBits>& bits, bool grid_allowed) {
         const auto m = static_cast<std::int64_t>(k);
         // A multiple the writer cannot have written: the value would not be k·2⁻ᵉ exactly.
         if (m <= -kMaxGridMultiple || m >= kMaxGridMultiple) return c.ok = false, false;
-        bits[i][col] = std::bit_cast<std::uint64_t>(std::ldexp(static_cast<double>(m), -grid));
+        bits[i][col] = std::bit_cast<std::uint64_t>(static_cast<double>(m) * power_of_two(-grid));
         ex.push(k);
       }
       continue;
