@@ -1,9 +1,14 @@
 #include "steadyhand/engine/rng.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace sh {
 
@@ -27,8 +32,6 @@ constexpr std::array<double, 12> kLogInverse = {1.0 / 23, 1.0 / 21, 1.0 / 19, 1.
 constexpr double kLn2Hi = 6.93147180369123816490e-01;
 constexpr double kLn2Lo = 1.90821492927058770002e-10;
 
-constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
-
 }  // namespace
 
 Rng::Rng(std::uint64_t seed) noexcept {
@@ -36,41 +39,22 @@ Rng::Rng(std::uint64_t seed) noexcept {
   for (auto& w : s_) w = splitmix64(x);
 }
 
-std::uint64_t Rng::next_u64() noexcept {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
-
-double Rng::uniform() noexcept { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
-
 double Rng::uniform(double a, double b) noexcept { return a + (b - a) * uniform(); }
-
-void Rng::polar_draw(double* u_out, double* s_out) noexcept {
-  for (;;) {
-    const double u = 2.0 * uniform() - 1.0;
-    const double v = 2.0 * uniform() - 1.0;
-    const double s = u * u + v * v;
-    if (s > 0.0 && s < 1.0) {
-      *u_out = u;
-      *s_out = s;
-      return;
-    }
-  }
-}
 
 double Rng::polar_normal(double u, double s) noexcept { return u * std::sqrt(-2.0 * log_of(s) / s); }
 
 void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
   int i = 0;
   for (; i + kLanes <= n; i += kLanes) polar_normals_side_by_side(u + i, s + i, out + i);
-  for (; i < n; ++i) out[i] = polar_normal(u[i], s[i]);
+  if (i == n) return;
+  // The last few in a batch of their own, its other lanes filled with a value of the plain path:
+  // a lone finish's chain would take as long as a whole batch.
+  std::array<double, kLanes> tail_u{}, tail_s{}, tail_out{};
+  tail_s.fill(0.5);
+  std::copy(u + i, u + n, tail_u.begin());
+  std::copy(s + i, s + n, tail_s.begin());
+  polar_normals_side_by_side(tail_u.data(), tail_s.data(), tail_out.data());
+  std::copy(tail_out.begin(), tail_out.begin() + (n - i), out + i);
 }
 
 double Rng::normal() noexcept {
@@ -137,28 +121,37 @@ void Rng::polar_normals_side_by_side(const double* u, const double* s_in, double
     for (int l = 0; l < kLanes; ++l) out[l] = polar_normal(u[l], s_in[l]);
     return;
   }
-  // log_of's reduction, lane by lane: s = m·2^e with m in [1/√2, √2).
+  // log_of's reduction, lane by lane: s = m·2^e with m in [1/√2, √2). Whether m is doubled is a
+  // coin toss, so it is a product by 2 or by 1 (exact either way), not a branch to mispredict.
   Lanes m, de, x;
   for (int l = 0; l < kLanes; ++l) {
     const std::uint64_t bits = std::bit_cast<std::uint64_t>(s_in[l]);
-    int e = static_cast<int>((bits >> 52) & 0x7FF) - 1022;
-    double ml = std::bit_cast<double>((bits & 0x800FFFFFFFFFFFFFull) | (std::uint64_t{1022} << 52));
-    if (ml < 0.70710678118654752440) {
-      ml *= 2.0;
-      e -= 1;
-    }
-    m[l] = ml;
-    de[l] = static_cast<double>(e);
+    const double half_up = std::bit_cast<double>((bits & 0x800FFFFFFFFFFFFFull) | (std::uint64_t{1022} << 52));
+    const bool low = half_up < 0.70710678118654752440;
+    m[l] = half_up * (low ? 2.0 : 1.0);
+    de[l] = static_cast<double>(static_cast<int>((bits >> 52) & 0x7FF) - 1022 - static_cast<int>(low));
     x[l] = s_in[l];
   }
   const Lanes s = (m - 1.0) / (m + 1.0);
   const Lanes s2 = s * s;
-  Lanes series = s2 * 0.0;
+  Lanes series{};
   for (const double inv : kLogInverse) series = series * s2 + inv;
   const Lanes log_m = 2.0 * s * series;
   const Lanes log_x = de * kLn2Hi + (log_m + de * kLn2Lo);
   const Lanes ratio = -2.0 * log_x / x;
-  for (int l = 0; l < kLanes; ++l) out[l] = u[l] * std::sqrt(ratio[l]);
+  Lanes root;
+#if defined(__SSE2__)
+  // Two correctly rounded square roots an instruction, as sqrt gives them one by one.
+  static_assert(kLanes % 2 == 0);
+  for (int l = 0; l < kLanes; l += 2) {
+    const __m128d r = _mm_sqrt_pd(_mm_set_pd(ratio[l + 1], ratio[l]));
+    root[l] = _mm_cvtsd_f64(r);
+    root[l + 1] = _mm_cvtsd_f64(_mm_unpackhi_pd(r, r));
+  }
+#else
+  for (int l = 0; l < kLanes; ++l) root[l] = std::sqrt(ratio[l]);
+#endif
+  for (int l = 0; l < kLanes; ++l) out[l] = u[l] * root[l];
 }
 
 }  // namespace sh

@@ -55,6 +55,37 @@ class Rng {
   std::array<std::uint64_t, 4> s_{};
 };
 
+// The generator's steps are defined here, inline: a caller drawing many numbers (the walk, 27
+// normals a tick) then keeps the four state words in registers instead of a call and a round trip
+// through memory for every word it draws. The operations, and so the numbers, are the same.
+inline std::uint64_t Rng::next_u64() noexcept {
+  const auto rotl = [](std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); };
+  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+  const std::uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = rotl(s_[3], 45);
+  return result;
+}
+
+inline double Rng::uniform() noexcept { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+
+inline void Rng::polar_draw(double* u_out, double* s_out) noexcept {
+  for (;;) {
+    const double u = 2.0 * uniform() - 1.0;
+    const double v = 2.0 * uniform() - 1.0;
+    const double s = u * u + v * v;
+    if (s > 0.0 && s < 1.0) {
+      *u_out = u;
+      *s_out = s;
+      return;
+    }
+  }
+}
+
 /// Natural logarithm of a positive finite double from + − × ÷ only (range reduction by the
 /// exponent, then the atanh series), so its result is identical on every IEEE 754 machine.
 /// Absolute error below 1e-15 for x in [2⁻⁵³, 1]. Returns −inf for 0, NaN for x < 0 or NaN.
