@@ -402,7 +402,8 @@ struct RingWireCollider::Impl {
     for (std::size_t k = 1; k < n; ++k)
       if (bound_sq[k] < bound_sq[start]) start = k;
     const SegmentProbe wire(cand.a, cand.b);
-    double d2 = segment_distance_sq(chord_core[start], wire);
+    // From infinity, as the plain minimum starts (a NaN distance then never becomes the least).
+    double d2 = std::min(std::numeric_limits<double>::infinity(), segment_distance_sq(chord_core[start], wire));
     for (std::size_t k = 0; k < n; ++k) {
       if (k == start || bound_exceeds(bound_sq[k], std::sqrt(d2))) continue;
       d2 = std::min(d2, segment_distance_sq(chord_core[k], wire));

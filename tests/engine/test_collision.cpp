@@ -441,8 +441,8 @@ TEST(RingWireCollider, ThePrefilterAndTheRunsChangeNoAnswer) {
 
 namespace {
 
-// Uneven segments: dense far away, one long segment through the ring. The broadphase's jumps
-// (bounded by the longest segment) must not skip it, nor short segments after long ones.
+// Uneven segments: dense far away, one long segment through the ring. The broadphase's reach
+// (widened by the longest segment) must not leave it out, nor short segments after long ones.
 TEST(RingWireCollider, UnevenSegmentsAreNotSkipped) {
   std::vector<Vec3> wire;
   for (int i = 0; i <= 200; ++i) wire.emplace_back(0.0, 0.0, -300.0 + i * 0.5);  // z in [-300, -200]

@@ -51,7 +51,7 @@ inline constexpr int kMaxChordCount = 64;
 
 /// Work done by the last query, for profiling and tests.
 struct CollisionQueryStats {
-  /// Centreline points the broadphase pass looked at (it jumps over far parts): ≤ segments.
+  /// Centreline points the broadphase pass looked at (every point of the runs it was given): ≤ segments.
   int broadphase_points = 0;
   /// Wire segments whose lower bound put them within range.
   int candidate_segments = 0;

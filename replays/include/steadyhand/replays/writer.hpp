@@ -44,8 +44,8 @@ struct RecordingOptions {
   /// The producer computes the state hash only at keyframe ticks (is_keyframe_tick;
   /// TickRecord::state_hash is ignored at the others) and gives the last tick's to close():
   /// the writer then ends a chunk only at a keyframe tick, so that every hash the file holds is one
-  /// the producer computed. A producer saves a hash a tick (the study does; Session::
-  /// set_hash_every_tick(false)). Needs ticks_per_chunk a multiple of the keyframe interval.
+  /// the producer computed. A producer saves a hash a tick (the study and the game do: Session::
+  /// set_hash_interval(keyframe_interval)). Needs ticks_per_chunk a multiple of the keyframe interval.
   bool keyframe_hashes_only = false;
 };
 

@@ -5,8 +5,9 @@
 ///
 /// With the haptic thread the records arrive through a RecordQueueSink (16 s of ticks) that the
 /// main loop drains into the RecordingWriter once a frame. A record the sink had to drop (queue
-/// full) leaves a gap: the recording then ends at the last tick before it (a replay file never
-/// has a hole), the file is renamed `…-incomplete.shreplay`, and the summary says so.
+/// full) leaves a gap: the recording then ends before it (a replay file never has a hole), at the
+/// last keyframe tick before it (the only ticks before a gap whose state hash the session
+/// computed), the file is renamed `…-incomplete.shreplay`, and the summary says so.
 #include "steadyhand/devices/haptic/loop_timing.hpp"
 #include "steadyhand/devices/haptic/record_queue_sink.hpp"
 #include "steadyhand/replays/writer.hpp"
@@ -30,9 +31,10 @@ std::string unique_recording_path(const std::string& dir, const std::string& nam
 
 /// What a finished recording holds.
 struct RecordingSummary {
-  std::string path;              ///< the file (renamed "-incomplete" when records were dropped)
-  std::uint64_t ticks = 0;       ///< ticks in the file
-  std::uint64_t dropped = 0;     ///< ticks lost (sink queue full), and every tick after the first loss
+  std::string path;         ///< the file (renamed "-incomplete" when records were dropped)
+  std::uint64_t ticks = 0;  ///< ticks in the file
+  std::uint64_t dropped =
+      0;  ///< ticks stepped but not in the file: lost in the sink, after a gap, or after the last keyframe before it
   bool complete = true;          ///< every tick of the run is in the file
   std::string describe() const;  ///< one line: "recording PATH (N ticks)" or "recording INCOMPLETE: …"
 };
