@@ -120,10 +120,11 @@ double segment_distance_sq(const SegmentProbe& chord, const SegmentProbe& wire) 
 // too (mm): far above the rounding of either at these sizes (below 1e-13 mm).
 constexpr double kBoundSlack = 1e-9;
 
-// Whether a squared lower bound proves a computed distance to exceed d (mm, d ≥ 0).
-bool bound_exceeds(double bound_sq, double d) noexcept {
+// The squared bound a lower bound must exceed to prove a computed distance to exceed d (mm,
+// d ≥ 0): computed once for the chords a d is tested against.
+double exceeding_sq(double d) noexcept {
   const double m = d + kBoundSlack;
-  return bound_sq > m * m;
+  return m * m;
 }
 
 /// Keeps the closest point Bullet reports for one chord–segment pair (Bullet gives at most one
@@ -404,9 +405,14 @@ struct RingWireCollider::Impl {
     const SegmentProbe wire(cand.a, cand.b);
     // From infinity, as the plain minimum starts (a NaN distance then never becomes the least).
     double d2 = std::min(std::numeric_limits<double>::infinity(), segment_distance_sq(chord_core[start], wire));
+    double skip_above = exceeding_sq(std::sqrt(d2));
     for (std::size_t k = 0; k < n; ++k) {
-      if (k == start || bound_exceeds(bound_sq[k], std::sqrt(d2))) continue;
-      d2 = std::min(d2, segment_distance_sq(chord_core[k], wire));
+      if (k == start || bound_sq[k] > skip_above) continue;
+      // std::min(d2, e): e only when it is less (never a NaN).
+      if (const double e = segment_distance_sq(chord_core[k], wire); e < d2) {
+        d2 = e;
+        skip_above = exceeding_sq(std::sqrt(d2));
+      }
     }
     return std::sqrt(d2);
   }
@@ -487,15 +493,23 @@ struct RingWireCollider::Impl {
       const SegmentProbe wire(cand.a, cand.b);
       std::array<double, kMaxChordCount> bound_sq{};
       if (prefilter) chord_bounds_sq(cand.a, cand.b, bound_sq.data());
+      // The cut below, and what a chord's bound must exceed to prove its distance above it, for
+      // the best they were computed from.
+      double cut_best = std::numeric_limits<double>::quiet_NaN();
+      double cut = 0.0, skip_above = 0.0;
       for (int h = 0; h < count; ++h) {
         const int k = chords[h];
         const auto ku = static_cast<std::size_t>(k);
         // A pair whose exact core distance leaves it above the best by more than any rounding
         // could not be reported: Bullet is not asked. A chord's lower bound that proves as much
         // spares the exact distance (the same pairs are skipped).
-        const double cut = r.best + rsum + 1e-6;
+        if (!(cut_best == r.best)) {
+          cut_best = r.best;
+          cut = r.best + rsum + 1e-6;
+          skip_above = cut > 0.0 ? exceeding_sq(cut) : 0.0;
+        }
         if (prefilter && cut > 0.0 &&
-            (bound_exceeds(bound_sq[ku], cut) || segment_distance_sq(chord_core[ku], wire) >= cut * cut))
+            (bound_sq[ku] > skip_above || segment_distance_sq(chord_core[ku], wire) >= cut * cut))
           continue;
         btCollisionObjectWrapper w0(nullptr, chord_shapes[static_cast<std::size_t>(k)].get(), &ring_object,
                                     chord_tf[static_cast<std::size_t>(k)], -1, k);
