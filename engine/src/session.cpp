@@ -46,6 +46,7 @@ Session::Session(SessionConfig config)
       !(r.thread_max_tilt_rad > 0 && r.thread_max_tilt_rad <= 1.5707963267948966))
     throw InputError("invalid rules: zones and time-out must be > 0, the tilt in (0, pi/2]");
   if (config_.input == InputKind::HandTarget) validate(config_.handle, model_.params.dt);
+  cos_max_tilt_ = std::cos(r.thread_max_tilt_rad);
 }
 
 const TickOutput& Session::step(const TickInput& in) noexcept {
@@ -124,8 +125,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     // 5. Rules. The arc-length tests sum the wire only near its ends (Centreline).
     const Vec3 axis = tool.q * Vec3::UnitZ();
     const double cos_tilt = std::fabs(axis.dot(o.closest.tangent));
-    o.threaded = o.closest.distance < config_.collision.ring_inner_radius &&
-                 cos_tilt >= std::cos(config_.rules.thread_max_tilt_rad);
+    o.threaded = o.closest.distance < config_.collision.ring_inner_radius && cos_tilt >= cos_max_tilt_;
     const double t_now = static_cast<double>(ticks_ + 1) * dt;
     if (o.phase == Phase::Waiting && o.threaded && line.arc_length_at_most(o.closest, config_.rules.start_zone_mm)) {
       o.phase = Phase::Running;

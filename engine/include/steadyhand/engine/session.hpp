@@ -169,6 +169,7 @@ class Session {
   HandleState handle_;
   Wrench last_wrench_;
   bool paused_ = false;
+  double cos_max_tilt_ = 0.0;  // cos of the rules' thread_max_tilt_rad, once
   std::uint32_t hash_interval_ = 1;
   bool last_hashed_ = false;  // out_.state_hash is the last tick's digest
   Vec3 last_tool_ = Vec3::Zero();
