@@ -2,12 +2,12 @@
 #include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/base/power_of_two.hpp"
 #include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/target_pose.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -328,11 +328,6 @@ void ScriptedParticipant::advance_submovements(double dt, Vec3* v, Vec3* w) noex
 }
 
 namespace {
-// 2^e for e in [-1022, 1023], from its bits.
-constexpr double power_of_two(int e) noexcept {
-  return std::bit_cast<double>(static_cast<std::uint64_t>(1023 + e) << 52);
-}
-
 double on_grid(double v, int exponent) noexcept {
   // A product with a power of two is ldexp's value (exact, or rounded once as ldexp rounds), without
   // the call; + 0.0 turns a −0 into +0.

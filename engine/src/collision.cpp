@@ -49,6 +49,15 @@ double capsule_transform(const Vec3& a, const Vec3& b, btTransform& tf) noexcept
   return 0.5 * len;
 }
 
+// The squared least |z| over segment [a, b] (ring frame): its distance to the ring plane, squared
+// (0 when it touches or crosses the plane).
+double plane_gap_sq(const Vec3& a, const Vec3& b) noexcept {
+  const double za = a.z();
+  const double zb = b.z();
+  const double dz = (za > 0.0) == (zb > 0.0) && za != 0.0 && zb != 0.0 ? std::min(std::abs(za), std::abs(zb)) : 0.0;
+  return dz * dz;
+}
+
 // Squared lower bound (mm²) on the distance from segment [a, b] (ring frame) to any point of
 // the chord polygon, which lies in the plane z = 0 within the annulus r_in ≤ ρ ≤ r_out. For y on
 // the segment and x on the polygon, |y − x|² ≥ (ρ(y) − |x|)² + z(y)², and the segment's ρ and z
@@ -57,9 +66,6 @@ double capsule_transform(const Vec3& a, const Vec3& b, btTransform& tf) noexcept
 // Squared, so that at most one square root is taken per segment: this runs for every segment
 // near the ring.
 double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_out) noexcept {
-  const double za = a.z();
-  const double zb = b.z();
-  const double dz = (za > 0.0) == (zb > 0.0) && za != 0.0 && zb != 0.0 ? std::min(std::abs(za), std::abs(zb)) : 0.0;
   const double ra2 = a.x() * a.x() + a.y() * a.y();
   const double rb2 = b.x() * b.x() + b.y() * b.y();
   const double rho_max2 = std::max(ra2, rb2);
@@ -77,7 +83,7 @@ double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_o
     const double rho_min2 = px * px + py * py;
     if (rho_min2 > r_out * r_out) gap = std::sqrt(rho_min2) - r_out;
   }
-  return gap * gap + dz * dz;
+  return gap * gap + plane_gap_sq(a, b);
 }
 
 // A segment [p, p + d] with |d|² and its reciprocal, for segment_distance_sq.
@@ -321,11 +327,8 @@ struct RingWireCollider::Impl {
       std::size_t prev_end = 0;
       Vec3 prev_b = Vec3::Zero();
       looked += static_cast<int>(n);
-      for (std::size_t i = 0; i < n;) {
-        if ((run.points[i] - c).squaredNorm() > near_sq) {
-          ++i;
-          continue;
-        }
+      for (std::size_t i = 0; i < n; ++i) {
+        if ((run.points[i] - c).squaredNorm() > near_sq) continue;
         Candidate& cand = candidates[nc];
         // The previous segment's end, when it was the one before: the same bits, computed once.
         cand.a = i > 0 && prev_end == i ? prev_b : Vec3(rot_t * (run.points[i] - c));
@@ -334,7 +337,6 @@ struct RingWireCollider::Impl {
         prev_end = i + 1;
         cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out);
         cand.segment = static_cast<int>(base + i);
-        ++i;
         if (cand.bound_sq >= cut_sq) continue;
         if (nc == 0 || cand.bound_sq < candidates[first].bound_sq) first = nc;
         ++nc;
@@ -424,10 +426,7 @@ struct RingWireCollider::Impl {
   // linear in it) and the second where |z| is. A few multiplications a chord, against the exact
   // distance's dozens and its branches.
   void chord_bounds_sq(const Vec3& a, const Vec3& b, double* bound_sq) const noexcept {
-    const double za = a.z();
-    const double zb = b.z();
-    const double dz = (za > 0.0) == (zb > 0.0) && za != 0.0 && zb != 0.0 ? std::min(std::abs(za), std::abs(zb)) : 0.0;
-    const double dz2 = dz * dz;
+    const double dz2 = plane_gap_sq(a, b);
     const std::size_t n = chord_line.size();
     for (std::size_t k = 0; k < n; ++k) {
       const ChordLine& l = chord_line[k];
@@ -493,21 +492,19 @@ struct RingWireCollider::Impl {
       const SegmentProbe wire(cand.a, cand.b);
       std::array<double, kMaxChordCount> bound_sq{};
       if (prefilter) chord_bounds_sq(cand.a, cand.b, bound_sq.data());
-      // The cut below, and what a chord's bound must exceed to prove its distance above it, for
-      // the best they were computed from.
-      double cut_best = std::numeric_limits<double>::quiet_NaN();
+      // A pair whose exact core distance leaves it above the best by more than any rounding could
+      // not be reported: Bullet is not asked. A chord's lower bound that proves as much spares the
+      // exact distance (the same pairs are skipped). Both limits follow the best, set again
+      // whenever it shrinks.
       double cut = 0.0, skip_above = 0.0;
+      const auto cut_at_best = [&]() noexcept {
+        cut = r.best + rsum + 1e-6;
+        skip_above = cut > 0.0 ? exceeding_sq(cut) : 0.0;
+      };
+      cut_at_best();
       for (int h = 0; h < count; ++h) {
         const int k = chords[h];
         const auto ku = static_cast<std::size_t>(k);
-        // A pair whose exact core distance leaves it above the best by more than any rounding
-        // could not be reported: Bullet is not asked. A chord's lower bound that proves as much
-        // spares the exact distance (the same pairs are skipped).
-        if (!(cut_best == r.best)) {
-          cut_best = r.best;
-          cut = r.best + rsum + 1e-6;
-          skip_above = cut > 0.0 ? exceeding_sq(cut) : 0.0;
-        }
         if (prefilter && cut > 0.0 &&
             (bound_sq[ku] > skip_above || segment_distance_sq(chord_core[ku], wire) >= cut * cut))
           continue;
@@ -524,6 +521,7 @@ struct RingWireCollider::Impl {
           r.point = result.point;
           r.segment = static_cast<int>(i);
           r.chord = k;
+          cut_at_best();
         }
       }
     }

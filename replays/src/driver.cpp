@@ -62,7 +62,7 @@ ReplayOutcome replay_session(ReplaySource source, const std::string& name, const
   bool stopped = false;
   // Without callbacks nobody looks at a tick's hash but at the keyframes.
   const bool hash_keyframes_only = !opt.on_tick && !opt.on_step;
-  session->set_hash_every_tick(!hash_keyframes_only);
+  session->set_hash_interval(hash_keyframes_only ? 0 : 1);
   while (reader.next(chunk, &info)) {
     std::size_t k = 0;  // next keyframe of this chunk
     for (const TickInput& in : chunk.inputs) {

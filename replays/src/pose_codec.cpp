@@ -1,5 +1,7 @@
 #include "pose_codec.hpp"
 
+#include "steadyhand/base/power_of_two.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -232,11 +234,6 @@ int grid_exponent(std::uint64_t u) noexcept {
   if (e != 0) significand |= std::uint64_t{1} << 52;
   const int lowest = std::max(e, 1) - 1075 + std::countr_zero(significand);  // the lowest set bit's weight
   return std::max(0, -lowest);
-}
-
-// 2^e for e in [-1022, 1023], from its bits: a product with it is ldexp's value, without the call.
-constexpr double power_of_two(int e) noexcept {
-  return std::bit_cast<double>(static_cast<std::uint64_t>(1023 + e) << 52);
 }
 
 // The exponent of the column's grid (every value k·2⁻ᵉ with |k| < 2⁵³), or -1 when it has none.

@@ -106,7 +106,6 @@ PlayRecorder::PlayRecorder(const SessionConfig& config, std::string path, const 
   ro.ring_capacity = 1u << 14;
   // The session hashes its state at the keyframe ticks only; close() is given the last tick's.
   ro.keyframe_hashes_only = true;
-  keyframe_interval_ = ro.header.keyframe_interval;
   writer_ = std::make_unique<RecordingWriter>(config, ro);
 }
 

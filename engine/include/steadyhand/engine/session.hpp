@@ -144,8 +144,6 @@ class Session {
   /// computes only those; state_hash() gives any other tick's on demand.
   void set_hash_interval(std::uint32_t interval) noexcept { hash_interval_ = interval; }
   std::uint32_t hash_interval() const noexcept { return hash_interval_; }
-  /// set_hash_interval(1) or set_hash_interval(0).
-  void set_hash_every_tick(bool on) noexcept { hash_interval_ = on ? 1 : 0; }
   /// Arc length of the last tick's closest point over the pathway's length, [0, 1] (0 before the
   /// first tick or without a closest point). Computed on demand: it sums the whole centreline,
   /// which the tick itself does not (so call it off the 1 kHz path, at the render rate).

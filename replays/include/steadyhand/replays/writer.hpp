@@ -79,6 +79,8 @@ class RecordingWriter {
   void close(const std::optional<RunSummary>& summary = std::nullopt,
              std::optional<std::uint64_t> final_state_hash = std::nullopt);
 
+  /// The header's keyframe interval (ticks): the ticks whose state hash the file keeps.
+  std::uint32_t keyframe_interval() const noexcept { return opt_.header.keyframe_interval; }
   /// Ticks accepted by push().
   std::uint64_t ticks_pushed() const noexcept { return next_tick_; }
   /// Chunks on disk so far (written and synced).

@@ -33,8 +33,9 @@ std::string unique_recording_path(const std::string& dir, const std::string& nam
 struct RecordingSummary {
   std::string path;         ///< the file (renamed "-incomplete" when records were dropped)
   std::uint64_t ticks = 0;  ///< ticks in the file
-  std::uint64_t dropped =
-      0;  ///< ticks stepped but not in the file: lost in the sink, after a gap, or after the last keyframe before it
+  /// Ticks stepped but not in the file: lost in the sink, after a gap, or after the last keyframe
+  /// before it.
+  std::uint64_t dropped = 0;
   bool complete = true;          ///< every tick of the run is in the file
   std::string describe() const;  ///< one line: "recording PATH (N ticks)" or "recording INCOMPLETE: …"
 };
@@ -80,7 +81,7 @@ class PlayRecorder {
   const std::string& path() const noexcept { return path_; }
   /// The recording's keyframe interval: the producer's session hashes these ticks
   /// (Session::set_hash_interval), the only ones whose hash the recording keeps.
-  std::uint32_t keyframe_interval() const noexcept { return keyframe_interval_; }
+  std::uint32_t keyframe_interval() const noexcept { return writer_->keyframe_interval(); }
 
  private:
   bool accept(const TickRecord& r) noexcept;
@@ -88,7 +89,6 @@ class PlayRecorder {
   std::string path_;
   std::unique_ptr<RecordingWriter> writer_;
   std::optional<TickRecord> held_;  // refused by a full writer ring; retried first
-  std::uint32_t keyframe_interval_ = 1;
   std::uint64_t next_tick_ = 0;
   std::uint64_t lost_ = 0;  // ticks not written: dropped by the sink, or after a gap
   bool gap_ = false;
