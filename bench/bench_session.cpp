@@ -92,15 +92,17 @@ BENCHMARK(BM_SessionTick)
 
 // The stages of a tick, timed one by one: the session step's own calls, in its order, on objects of
 // its own (a walk, a pathway, a constraint, a collider) fed the follower's poses. Reports each
-// stage's median in µs; `clock` is the cost of one reading of the clock, included in each.
+// stage's median in µs; `clock` is the cost of one reading of the clock, included in each. `whole`
+// is not the session's: the rest of the centreline and its arc lengths, as a scripted participant
+// asks for them every tick (Centreline::arc_lengths).
 void BM_TickStages(benchmark::State& st) {
   const SessionConfig c = config(static_cast<int>(st.range(0)), Method::DFC6, static_cast<int>(st.range(1)));
   constexpr int kTicks = 20000;
   const std::vector<Pose> inputs = follower_inputs(c, kTicks);
-  enum Stage { kWalk, kPieces, kNearest, kTangent, kConstraint, kRuns, kCollide, kHash, kClock, kStages };
-  static constexpr std::array<const char*, kStages> kNames = {"walk_us",    "pieces_us",     "nearest_us",
-                                                              "tangent_us", "constraint_us", "runs_us",
-                                                              "collide_us", "hash_us",       "clock_us"};
+  enum Stage { kWalk, kPieces, kNearest, kTangent, kConstraint, kRuns, kCollide, kHash, kWhole, kClock, kStages };
+  static constexpr std::array<const char*, kStages> kNames = {"walk_us",       "pieces_us", "nearest_us", "tangent_us",
+                                                              "constraint_us", "runs_us",   "collide_us", "hash_us",
+                                                              "whole_us",      "clock_us"};
   std::array<std::vector<double>, kStages> us;
   for (auto& v : us) v.resize(kTicks);
   for (auto _ : st) {
@@ -139,7 +141,10 @@ void BM_TickStages(benchmark::State& st) {
       t[7] = clock::now();
       benchmark::DoNotOptimize(pathway.state_hash());
       t[8] = clock::now();
+      // Not the session's: the whole wire's arc lengths, which a scripted participant asks for.
+      benchmark::DoNotOptimize(line.arc_lengths().back());
       t[9] = clock::now();
+      t[10] = clock::now();
       for (int i = 0; i < kStages; ++i) {
         const auto from = i == kTangent ? t3b : t[static_cast<std::size_t>(i)];
         us[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] =

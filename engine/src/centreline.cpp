@@ -49,13 +49,15 @@ void Centreline::update(std::span<const Vec3> ctrl) noexcept {
   max_abs_ = 0.0;
   // Each piece's Bézier control points a, a + b/3, a + (2b + c)/3 and p1 bound it (convex hull).
   // Its box is widened by far more than the rounding of those points and of Horner's rule (a few
-  // ulps of the coefficients' size), so it holds every computed sample of the piece.
+  // ulps of the coefficients' size), so it holds every computed sample of the piece. (So a third
+  // is a product by 1/3, an ulp off a division, well inside the widening.)
+  constexpr double kThird = 1.0 / 3.0;
   for (int i = 0; i + 1 < k_; ++i) {
     const auto u = static_cast<std::size_t>(i);
     SplinePiece& p = pieces_[u];
     p = spline_piece(ctrl_, tension_, i);
-    const Vec3 b1 = p.a + p.b / 3.0;
-    const Vec3 b2 = p.a + (2.0 * p.b + p.c) / 3.0;
+    const Vec3 b1 = p.a + p.b * kThird;
+    const Vec3 b2 = p.a + (2.0 * p.b + p.c) * kThird;
     length_bound_ += l1(b1 - p.a) + l1(b2 - b1) + l1(p.p1 - b2);
     const double size = p.a.cwiseAbs().maxCoeff() + p.b.cwiseAbs().maxCoeff() + p.c.cwiseAbs().maxCoeff() +
                         p.d.cwiseAbs().maxCoeff() + p.p1.cwiseAbs().maxCoeff();
@@ -66,9 +68,13 @@ void Centreline::update(std::span<const Vec3> ctrl) noexcept {
   }
   // The groups' first samples, and the last point: every group's box holds its last sample, the
   // next group's first, which lies on the next piece.
-  for (const Group& g : groups_)
-    pts_[static_cast<std::size_t>(g.first_segment)] =
-        spline_sample_at(ctrl_, pieces_[static_cast<std::size_t>(g.piece)], g.piece, g.first_segment, n_);
+  // (spline_sample_at's value: its parameter is local_s_'s, the first point the first control point.)
+  for (const Group& g : groups_) {
+    const auto j = static_cast<std::size_t>(g.first_segment);
+    spline_piece_at_each(pieces_[static_cast<std::size_t>(g.piece)], std::span<const double>(&local_s_[j], 1),
+                         std::span<Vec3>(&pts_[j], 1));
+  }
+  pts_[0] = ctrl_[0];
   pts_[static_cast<std::size_t>(n_ - 1)] = ctrl_[static_cast<std::size_t>(k_ - 1)];
   samples_computed_ = static_cast<int>(groups_.size()) + 1;
   for (Group& g : groups_) {
@@ -106,9 +112,18 @@ std::span<const Vec3> Centreline::points() const noexcept {
 }
 
 std::span<const double> Centreline::arc_lengths() const noexcept {
-  materialise_all();
   if (!arc_ready_) {
-    cumulative_arc_length(pts_, arc_);
+    // cumulative_arc_length's sum, group by group as each group's samples are computed: the sum's
+    // chain of dependent additions then overlaps the next group's evaluation. (A group's last
+    // segment ends at the next group's first sample, which update() computed.)
+    arc_[0] = 0.0;
+    for (int g = 0; g < static_cast<int>(groups_.size()); ++g) {
+      materialise(g);
+      const Group& gr = groups_[static_cast<std::size_t>(g)];
+      extend_arc_length(pts_, arc_, static_cast<std::size_t>(gr.first_segment),
+                        static_cast<std::size_t>(gr.end_segment));
+    }
+    all_ready_ = true;
     arc_ready_ = true;
   }
   return {arc_.data(), arc_.size()};

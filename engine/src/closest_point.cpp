@@ -39,10 +39,7 @@ inline void leaf_d2(const double* g, const Vec3& x, double* out) noexcept {
 void cumulative_arc_length(std::span<const Vec3> pts, std::span<double> out) noexcept {
   if (pts.empty()) return;
   out[0] = 0.0;
-  // The lengths first (independent square roots, which vectorise), then the running sum: the
-  // same additions in the same order as out[j] + length_j.
-  for (std::size_t j = 0; j + 1 < pts.size(); ++j) out[j + 1] = seg_length(pts[j], pts[j + 1]);
-  for (std::size_t j = 0; j + 1 < pts.size(); ++j) out[j + 1] = out[j] + out[j + 1];
+  extend_arc_length(pts, out, 0, pts.size() - 1);
 }
 
 ClosestPoint closest_point_exhaustive(std::span<const Vec3> pts, const Vec3& x) noexcept {

@@ -105,7 +105,23 @@ Vec3 spline_sample_at(std::span<const Vec3> ctrl, const SplinePiece& piece, int 
 }
 
 void spline_piece_at_each(const SplinePiece& piece, std::span<const double> s, std::span<Vec3> out) noexcept {
-  for (std::size_t m = 0; m < s.size(); ++m) out[m] = horner(piece, s[m]);
+  // horner's arithmetic written out component by component, two samples side by side (the same
+  // operations in the same order lane by lane, no contraction: the same bits), its s == 1 case a
+  // select. The coefficients are copied first: out may not alias them, which the compiler cannot see.
+  using Pair = double __attribute__((vector_size(2 * sizeof(double))));
+  const SplinePiece k = piece;
+  std::size_t m = 0;
+  for (; m + 2 <= s.size(); m += 2) {
+    const Pair u = {s[m], s[m + 1]};
+    const Pair x = ((k.d.x() * u + k.c.x()) * u + k.b.x()) * u + k.a.x();
+    const Pair y = ((k.d.y() * u + k.c.y()) * u + k.b.y()) * u + k.a.y();
+    const Pair z = ((k.d.z() * u + k.c.z()) * u + k.b.z()) * u + k.a.z();
+    for (int l = 0; l < 2; ++l) {
+      const bool end = u[l] == 1.0;
+      out[m + static_cast<std::size_t>(l)] = Vec3(end ? k.p1.x() : x[l], end ? k.p1.y() : y[l], end ? k.p1.z() : z[l]);
+    }
+  }
+  for (; m < s.size(); ++m) out[m] = horner(k, s[m]);
 }
 
 void spline_sample(std::span<const Vec3> ctrl, double tension, std::span<Vec3> out) noexcept {

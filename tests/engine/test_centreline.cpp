@@ -54,6 +54,30 @@ TEST(Centreline, SamplesComputedPieceByPieceHaveTheBitsOfTheWholeSampling) {
   }
 }
 
+TEST(Centreline, ArcLengthsAskedFirstHaveTheBitsOfTheWholeSum) {
+  // Asked before any query or points(), the sum runs group by group as each group is computed;
+  // asked after a query, some groups are computed already. Either way the bits of the whole sum.
+  Rng r(14);
+  for (const int segments : {1, 2, 9, 240, 1001}) {
+    for (const bool query_first : {false, true}) {
+      const std::vector<Vec3> c = random_points(r, 9);
+      std::vector<Vec3> whole(static_cast<std::size_t>(segments) + 1);
+      spline_sample(c, 0.0, whole);
+      std::vector<double> arc(whole.size());
+      cumulative_arc_length(whole, arc);
+      Centreline line(9, segments, 0.0);
+      line.update(c);
+      if (query_first) line.nearest(c[4]);
+      const auto got = line.arc_lengths();
+      ASSERT_EQ(got.size(), arc.size());
+      for (std::size_t j = 0; j < arc.size(); ++j) ASSERT_EQ(got[j], arc[j]) << segments << " " << j;
+      EXPECT_EQ(line.length(), arc.back());
+      EXPECT_EQ(line.samples_computed(), segments + 1);
+      for (std::size_t j = 0; j < whole.size(); ++j) ASSERT_EQ(line.points()[j], whole[j]) << segments << " " << j;
+    }
+  }
+}
+
 TEST(Centreline, ANearQueryComputesOnlyTheSamplesNearIt) {
   Rng r(12);
   const std::vector<Vec3> c = random_points(r, 9);

@@ -130,6 +130,26 @@ TEST(ClosestPoint, ArcLengthsAgree) {
             arc[static_cast<std::size_t>(c.segment)] + c.t * (pts[c.segment + 1] - pts[c.segment]).norm());
 }
 
+TEST(ClosestPoint, CumulativeArcLengthIsTheOneByOneSumBitForBit) {
+  // Odd and even segment counts (the lengths go two to an instruction, the last alone), a
+  // repeated point (a zero length) and points far apart in magnitude.
+  Rng r(9);
+  for (const int n : {1, 2, 3, 4, 5, 17, 240, 241}) {
+    std::vector<Vec3> pts;
+    for (int i = 0; i < n; ++i) pts.emplace_back(r.uniform(-1e3, 1e3), r.uniform(-1, 1), r.uniform(-1e-3, 1e-3));
+    if (n > 2) pts[1] = pts[0];
+    std::vector<double> arc(pts.size(), -1.0);
+    cumulative_arc_length(pts, arc);
+    double sum = 0.0;
+    ASSERT_EQ(arc[0], 0.0);
+    for (std::size_t j = 0; j + 1 < pts.size(); ++j) {
+      const Vec3 d = pts[j + 1] - pts[j];
+      sum += std::sqrt(d.x() * d.x() + d.y() * d.y() + d.z() * d.z());
+      ASSERT_EQ(arc[j + 1], sum) << n << " " << j;
+    }
+  }
+}
+
 TEST(ClosestPoint, DegenerateInputs) {
   EXPECT_EQ(closest_point_exhaustive(std::vector<Vec3>{Vec3(1, 2, 3)}, Vec3::Zero()).segment, -1);
   ClosestPointIndex idx(10);
