@@ -15,6 +15,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <vector>
 
 namespace {
@@ -44,8 +45,19 @@ Pose as_from_w5d(const Pose& p, bool whole) {
   return out;
 }
 
-// What the recorded input is: the follower's pose as it is, or as a W5D would deliver it.
-enum class Source { Doubles, Float32, W5dMatrix };
+// p on the grid of a scripted participant's hand target (devices' quantise_hand_target: 2⁻¹⁰ mm,
+// 2⁻²¹ for the quaternion's components), which this library-level benchmark cannot link.
+Pose on_participant_grid(const Pose& p) {
+  const auto on = [](double v, double steps) { return std::round(v * steps) / steps + 0.0; };
+  Pose out;
+  for (int i = 0; i < 3; ++i) out.p[i] = on(p.p[i], 1024.0);
+  out.q = Quat(on(p.q.w(), 2097152.0), on(p.q.x(), 2097152.0), on(p.q.y(), 2097152.0), on(p.q.z(), 2097152.0));
+  return out;
+}
+
+// What the recorded input is: the follower's pose as it is, as a W5D would deliver it, or on a
+// scripted participant's grid.
+enum class Source { Doubles, Float32, W5dMatrix, Grid };
 
 // A replay file of `seconds` of the follower on `pathway`, built in memory with the writer's
 // encoding (of `version`), its poses from `source`.
@@ -69,7 +81,10 @@ std::string recording(int pathway, Method m, InputKind kind, double seconds, Sou
   TickInput in;
   for (std::uint64_t k = 0; k < ticks; ++k) {
     in.pose = f.next(s.pathway(), 0.001);
-    if (source != Source::Doubles) in.pose = as_from_w5d(in.pose, source == Source::Float32);
+    if (source == Source::Grid)
+      in.pose = on_participant_grid(in.pose);
+    else if (source != Source::Doubles)
+      in.pose = as_from_w5d(in.pose, source == Source::Float32);
     chunk.push_back(make_tick_record(in, s.step(in)));
     if (chunk.size() == 1000 || k + 1 == ticks) {
       file += encode_chunk(index++, chunk, 100, 15, version);
@@ -105,6 +120,42 @@ void BM_Decode60s(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * 60000);
 }
 BENCHMARK(BM_Decode60s)->Unit(benchmark::kMillisecond);
+
+// Encoding alone (the writer's work, no simulation): the 60 chunks of 1000 ticks of a 60 s session
+// on pathway 2, of poses as they are (0), from a W5D (1) or on a participant's grid (2, what a
+// study writes), at zstd level range(1) (the game's recordings take 15, the study's 3). Items are
+// ticks.
+void BM_Encode60s(benchmark::State& st) {
+  static constexpr Source kSources[] = {Source::Doubles, Source::W5dMatrix, Source::Grid};
+  const Source source = kSources[static_cast<std::size_t>(st.range(0))];
+  const int level = static_cast<int>(st.range(1));
+  SessionConfig c;
+  c.pathway = load_pathway_spec(builtin_pathway_path(2, sh::assets_dir()));
+  c.input = source == Source::Grid ? InputKind::HandTarget : InputKind::ToolPose;
+  c.rules.timeout_s = 1e9;
+  Session s(c);
+  PathFollower f(FollowerSettings{}, Rng::derive(1, 0xf0110e5ULL));
+  std::vector<std::vector<TickRecord>> chunks(60);
+  TickInput in;
+  for (auto& chunk : chunks)
+    for (int k = 0; k < 1000; ++k) {
+      in.pose = f.next(s.pathway(), 0.001);
+      if (source == Source::Grid)
+        in.pose = on_participant_grid(in.pose);
+      else if (source != Source::Doubles)
+        in.pose = as_from_w5d(in.pose, false);
+      chunk.push_back(make_tick_record(in, s.step(in)));
+    }
+  std::size_t bytes = 0;
+  for (auto _ : st) {
+    bytes = 0;
+    std::uint32_t index = 0;
+    for (const auto& chunk : chunks) bytes += encode_chunk(index++, chunk, 100, level, kReplayFormatVersion).size();
+  }
+  st.SetItemsProcessed(st.iterations() * 60000);
+  st.counters["B_per_tick"] = static_cast<double>(bytes) / 60000.0;
+}
+BENCHMARK(BM_Encode60s)->Args({0, 15})->Args({1, 15})->Args({2, 3})->Args({2, 15})->Unit(benchmark::kMillisecond);
 
 // Encoded size of 10 minutes at 1 kHz (the limit is 20 MB), as a counter.
 void BM_Size10min(benchmark::State& st) {

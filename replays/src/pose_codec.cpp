@@ -35,8 +35,10 @@ constexpr std::size_t kQw = 3;
 
 // Writes `r` as `width` byte planes: the least significant byte of every value, then the next …
 void put_planes(std::string& raw, const std::vector<std::uint64_t>& r, int width) {
+  std::size_t at = raw.size();
+  raw.resize(at + static_cast<std::size_t>(width) * r.size());
   for (int byte = 0; byte < width; ++byte)
-    for (const std::uint64_t v : r) raw.push_back(static_cast<char>((v >> (8 * byte)) & 0xffU));
+    for (const std::uint64_t v : r) raw[at++] = static_cast<char>((v >> (8 * byte)) & 0xffU);
 }
 
 // Reads n values of `width` byte planes into `r`.
@@ -199,11 +201,19 @@ void column_residuals(const std::vector<PoseBits>& bits, std::size_t col, int pr
 }
 
 // The predictor (1 … kMaxOrder, or kUnitNorm for qw) whose residuals in column `col` have the
-// fewest bits in total: one pass that tries them all.
-int best_predictor(const std::vector<PoseBits>& bits, std::size_t col, bool f32) {
+// fewest bits in total, and that total: one pass that tries them all. A total only grows, so once
+// every predictor's total so far exceeds `beaten_by` (the bits of another coding of the column),
+// none can end below it: the pass stops there and says so with predictor 0.
+std::pair<int, std::uint64_t> best_predictor(const std::vector<PoseBits>& bits, std::size_t col, bool f32,
+                                             std::uint64_t beaten_by) {
   std::array<std::uint64_t, kUnitNorm + 1> cost{};
   ColumnPredictor pr(kMaxOrder);
-  for (const PoseBits& tick : bits) {
+  const int last = col == kQw ? kUnitNorm : kMaxOrder;
+  const auto least = [&] { return std::min_element(cost.begin() + 1, cost.begin() + last + 1); };
+  // How often the totals are compared with beaten_by: rarely enough to cost nothing.
+  constexpr std::size_t kCheckEvery = 64;
+  for (std::size_t i = 0; i < bits.size(); ++i) {
+    const PoseBits& tick = bits[i];
     const std::uint64_t key = value_key(tick[col], f32);
     const auto add = [&](int k, double p) {
       cost[static_cast<std::size_t>(k)] +=
@@ -212,9 +222,10 @@ int best_predictor(const std::vector<PoseBits>& bits, std::size_t col, bool f32)
     pr.ex.each_prediction(add);
     if (col == kQw) add(kUnitNorm, pr.predict(kUnitNorm, tick));
     pr.push(std::bit_cast<double>(tick[col]));
+    if ((i + 1) % kCheckEvery == 0 && *least() > beaten_by) return {0, *least()};
   }
-  const int last = col == kQw ? kUnitNorm : kMaxOrder;
-  return static_cast<int>(std::min_element(cost.begin() + 1, cost.begin() + last + 1) - cost.begin());
+  const auto best = least();
+  return {static_cast<int>(best - cost.begin()), *best};
 }
 
 // ---- Version 4: columns of multiples of a power of two, as integers. ----
@@ -267,13 +278,6 @@ std::pair<int, std::uint64_t> best_grid_order(const std::vector<PoseBits>& bits,
   }
   const auto best = std::min_element(cost.begin() + 1, cost.end());
   return {static_cast<int>(best - cost.begin()), *best};
-}
-
-// The total bits of residuals `r`.
-std::uint64_t residual_cost(const std::vector<std::uint64_t>& r) noexcept {
-  std::uint64_t c = 0;
-  for (const std::uint64_t v : r) c += static_cast<std::uint64_t>(std::bit_width(v));
-  return c;
 }
 
 }  // namespace
@@ -378,24 +382,26 @@ void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_al
   for (const int f : kColumnOrder) {
     const auto col = static_cast<std::size_t>(f);
     const bool f32 = std::all_of(bits.begin(), bits.end(), [col](const PoseBits& b) { return float_exact(b[col]); });
-    const int predictor = best_predictor(bits, col, f32);
-    column_residuals(bits, col, predictor, f32, r);
+    // The grid coding first, when the column is on one: the version-3 search then stops as soon
+    // as no predictor can beat it (it wins only with strictly fewer bits).
     const int grid = grid_allowed ? column_grid(bits, col) : -1;
-    if (grid >= 0) {
-      const auto [order, cost] = best_grid_order(bits, col, grid);
-      if (cost < residual_cost(r)) {
-        Extrapolator<std::uint64_t> ex(order);
-        for (std::size_t i = 0; i < bits.size(); ++i) {
-          const std::uint64_t k = grid_multiple(bits[i][col], grid);
-          r[i] = zigzag(k - ex.predict(order));
-          ex.push(k);
-        }
-        raw.push_back(static_cast<char>(kGrid | order));
-        raw.push_back(static_cast<char>(grid));
-        put_planes(raw, r, 8);
-        continue;
+    const auto [order, grid_cost] =
+        grid >= 0 ? best_grid_order(bits, col, grid) : std::pair<int, std::uint64_t>{0, ~std::uint64_t{0}};
+    const auto [predictor, cost] = best_predictor(bits, col, f32, grid_cost);
+    if (grid >= 0 && grid_cost < cost) {
+      Extrapolator<std::uint64_t> ex(order);
+      r.resize(bits.size());
+      for (std::size_t i = 0; i < bits.size(); ++i) {
+        const std::uint64_t k = grid_multiple(bits[i][col], grid);
+        r[i] = zigzag(k - ex.predict(order));
+        ex.push(k);
       }
+      raw.push_back(static_cast<char>(kGrid | order));
+      raw.push_back(static_cast<char>(grid));
+      put_planes(raw, r, 8);
+      continue;
     }
+    column_residuals(bits, col, predictor, f32, r);
     raw.push_back(static_cast<char>((f32 ? kFloat32 : 0) | predictor));
     put_planes(raw, r, f32 ? 4 : 8);
   }

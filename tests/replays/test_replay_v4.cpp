@@ -80,6 +80,22 @@ TEST(ReplayFormatV4, AValueOffTheGridKeepsItsColumnInVersion3sCodes) {
   }
 }
 
+TEST(ReplayFormatV4, AGridTakesAColumnOnlyWithStrictlyFewerBits) {
+  // A column of zeros costs no bits either way: version 3's code keeps it (order 1). The grid
+  // coding is searched first and the version-3 search stops once it cannot win, so the tie is
+  // where a stop too early would show.
+  std::vector<TickRecord> recs;
+  for (std::uint64_t k = 0; k < 700; ++k) {
+    recs.push_back(grid_record(k));
+    recs.back().input.pose.p.x() = 0.0;
+  }
+  expect_round_trip(recs);
+  const std::string raw = test::chunk_raw_payload(encode_chunk(0, recs, 100, 3, 4));
+  EXPECT_EQ(static_cast<unsigned char>(raw[0]), 0x11) << "x: float32 (zero is one), order 1";
+  // y, the next column (x took a code byte and 4 byte planes), is on the grid with fewer bits.
+  EXPECT_EQ(static_cast<unsigned char>(raw[1 + 4 * recs.size()]) & 0xf0, 0x20) << "y is a grid column";
+}
+
 TEST(ReplayFormatV4, AGridCodeIsNotVersion3sAndADamagedOneIsRefused) {
   std::vector<TickRecord> recs;
   for (std::uint64_t k = 0; k < 500; ++k) recs.push_back(grid_record(k));
