@@ -53,18 +53,18 @@ void BM_SessionTick(benchmark::State& st) {
   std::vector<double> us(kTicks);
   std::vector<double> all_median, all_p99;
   // The mean work of a tick (tick_work.hpp), from the last repetition.
-  double samples = 0, query_segments = 0, tested = 0, pairs = 0;
+  double samples = 0, query_segments = 0, broadphase = 0, tested = 0, pairs = 0;
   for (auto _ : st) {
     Session s(c);
     s.set_hash_interval(hash_interval);
-    samples = query_segments = tested = pairs = 0;
+    samples = query_segments = broadphase = tested = pairs = 0;
     for (int k = 0; k < kTicks; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
       const TickOutput& o = s.step({inputs[static_cast<std::size_t>(k)], 0, {}});
       benchmark::DoNotOptimize(o);
       const auto t1 = std::chrono::steady_clock::now();
       us[static_cast<std::size_t>(k)] = std::chrono::duration<double, std::micro>(t1 - t0).count();
-      samples += o.work.samples, query_segments += o.work.query.segments;
+      samples += o.work.samples, query_segments += o.work.query.segments, broadphase += o.work.broadphase_points;
       tested += o.work.tested_segments, pairs += o.work.narrowphase_pairs;
     }
     std::sort(us.begin(), us.end());
@@ -77,6 +77,7 @@ void BM_SessionTick(benchmark::State& st) {
   st.counters["tick_p99_us"] = all_p99[all_p99.size() / 2];
   st.counters["samples"] = samples / kTicks;
   st.counters["query_segments"] = query_segments / kTicks;
+  st.counters["broadphase_points"] = broadphase / kTicks;
   st.counters["tested_segments"] = tested / kTicks;
   st.counters["narrowphase_pairs"] = pairs / kTicks;
   st.SetItemsProcessed(st.iterations() * kTicks);
