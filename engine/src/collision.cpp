@@ -65,9 +65,17 @@ double plane_gap_sq(const Vec3& a, const Vec3& b) noexcept {
 // ring plane when the ring is threaded, where every chord is equally near and must be tested.
 // Squared, so that at most one square root is taken per segment: this runs for every segment
 // near the ring.
-double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_out) noexcept {
+//
+// A bound at or above `enough` is all its caller needs to know: when the plane term alone reaches
+// it, that term is returned without the in-plane one (whose sum with it would be no smaller: it
+// is finite and ≥ 0 when ra2 and rb2 are finite). Near a threaded ring most segments lie well off
+// its plane, and this skips their square root.
+double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_out,
+                           double enough = std::numeric_limits<double>::infinity()) noexcept {
   const double ra2 = a.x() * a.x() + a.y() * a.y();
   const double rb2 = b.x() * b.x() + b.y() * b.y();
+  const double plane = plane_gap_sq(a, b);
+  if (plane >= enough && std::isfinite(ra2) && std::isfinite(rb2)) return plane;
   const double rho_max2 = std::max(ra2, rb2);
   double gap = 0.0;
   if (rho_max2 < r_in * r_in) {
@@ -83,7 +91,7 @@ double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_o
     const double rho_min2 = px * px + py * py;
     if (rho_min2 > r_out * r_out) gap = std::sqrt(rho_min2) - r_out;
   }
-  return gap * gap + plane_gap_sq(a, b);
+  return gap * gap + plane;
 }
 
 // A segment [p, p + d] with |d|² and its reciprocal, for segment_distance_sq.
@@ -335,7 +343,7 @@ struct RingWireCollider::Impl {
         cand.b = rot_t * (run.points[i + 1] - c);
         prev_b = cand.b;
         prev_end = i + 1;
-        cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out);
+        cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out, cut_sq);
         cand.segment = static_cast<int>(base + i);
         if (cand.bound_sq >= cut_sq) continue;
         if (nc == 0 || cand.bound_sq < candidates[first].bound_sq) first = nc;
