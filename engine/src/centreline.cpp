@@ -68,13 +68,9 @@ void Centreline::update(std::span<const Vec3> ctrl) noexcept {
   }
   // The groups' first samples, and the last point: every group's box holds its last sample, the
   // next group's first, which lies on the next piece.
-  // (spline_sample_at's value: its parameter is local_s_'s, the first point the first control point.)
-  for (const Group& g : groups_) {
-    const auto j = static_cast<std::size_t>(g.first_segment);
-    spline_piece_at_each(pieces_[static_cast<std::size_t>(g.piece)], std::span<const double>(&local_s_[j], 1),
-                         std::span<Vec3>(&pts_[j], 1));
-  }
-  pts_[0] = ctrl_[0];
+  for (const Group& g : groups_)
+    pts_[static_cast<std::size_t>(g.first_segment)] =
+        spline_sample_at(ctrl_, pieces_[static_cast<std::size_t>(g.piece)], g.piece, g.first_segment, n_);
   pts_[static_cast<std::size_t>(n_ - 1)] = ctrl_[static_cast<std::size_t>(k_ - 1)];
   samples_computed_ = static_cast<int>(groups_.size()) + 1;
   for (Group& g : groups_) {

@@ -70,8 +70,7 @@ double plane_gap_sq(const Vec3& a, const Vec3& b) noexcept {
 // it, that term is returned without the in-plane one (whose sum with it would be no smaller: it
 // is finite and ≥ 0 when ra2 and rb2 are finite). Near a threaded ring most segments lie well off
 // its plane, and this skips their square root.
-double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_out,
-                           double enough = std::numeric_limits<double>::infinity()) noexcept {
+double core_lower_bound_sq(const Vec3& a, const Vec3& b, double r_in, double r_out, double enough) noexcept {
   const double ra2 = a.x() * a.x() + a.y() * a.y();
   const double rb2 = b.x() * b.x() + b.y() * b.y();
   const double plane = plane_gap_sq(a, b);

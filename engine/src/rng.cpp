@@ -1,14 +1,12 @@
 #include "steadyhand/engine/rng.hpp"
 
+#include "sqrt_pair.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace sh {
 
@@ -140,17 +138,12 @@ void Rng::polar_normals_side_by_side(const double* u, const double* s_in, double
   const Lanes log_x = de * kLn2Hi + (log_m + de * kLn2Lo);
   const Lanes ratio = -2.0 * log_x / x;
   Lanes root;
-#if defined(__SSE2__)
-  // Two correctly rounded square roots an instruction, as sqrt gives them one by one.
   static_assert(kLanes % 2 == 0);
   for (int l = 0; l < kLanes; l += 2) {
-    const __m128d r = _mm_sqrt_pd(_mm_set_pd(ratio[l + 1], ratio[l]));
-    root[l] = _mm_cvtsd_f64(r);
-    root[l + 1] = _mm_cvtsd_f64(_mm_unpackhi_pd(r, r));
+    const auto [r0, r1] = detail::sqrt_pair(ratio[l], ratio[l + 1]);
+    root[l] = r0;
+    root[l + 1] = r1;
   }
-#else
-  for (int l = 0; l < kLanes; ++l) root[l] = std::sqrt(ratio[l]);
-#endif
   for (int l = 0; l < kLanes; ++l) out[l] = u[l] * root[l];
 }
 

@@ -4,14 +4,12 @@
 // search returns the same bits. Private to the engine.
 #include "steadyhand/engine/closest_point.hpp"
 
+#include "sqrt_pair.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <span>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace sh::detail {
 
@@ -47,26 +45,24 @@ inline double seg_length(const Vec3& a, const Vec3& b) noexcept {
 
 // cumulative_arc_length's sum from out[from] on: out[j + 1] = out[j] + seg_length(j) for
 // j = from … to − 1 (pts holds points to and before). Two segments a step: their squared lengths
-// as seg_length computes them, both correctly rounded square roots in one instruction, then the
+// as seg_length computes them, both square roots at once (sqrt_pair), then the
 // additions in segment order (the same bits as one by one). The sum is a chain of dependent
 // additions; the roots, off that chain, overlap it.
 inline void extend_arc_length(std::span<const Vec3> pts, std::span<double> out, std::size_t from,
                               std::size_t to) noexcept {
   std::size_t j = from;
   double sum = out[from];
-#if defined(__SSE2__)
   for (; j + 2 <= to; j += 2) {
     const Vec3 &a = pts[j], &b = pts[j + 1], &c = pts[j + 2];
     const double ax = b.x() - a.x(), ay = b.y() - a.y(), az = b.z() - a.z();
     const double bx = c.x() - b.x(), by = c.y() - b.y(), bz = c.z() - b.z();
-    const __m128d r = _mm_sqrt_pd(_mm_set_pd(bx * bx + by * by + bz * bz, ax * ax + ay * ay + az * az));
-    sum += _mm_cvtsd_f64(r);
+    const auto [la, lb] = sqrt_pair(ax * ax + ay * ay + az * az, bx * bx + by * by + bz * bz);
+    sum += la;
     out[j + 1] = sum;
-    sum += _mm_cvtsd_f64(_mm_unpackhi_pd(r, r));
+    sum += lb;
     out[j + 2] = sum;
   }
-#endif
-  for (; j < to; ++j) {
+  if (j < to) {
     sum += seg_length(pts[j], pts[j + 1]);
     out[j + 1] = sum;
   }

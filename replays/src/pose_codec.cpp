@@ -222,7 +222,8 @@ std::pair<int, std::uint64_t> best_predictor(const std::vector<PoseBits>& bits, 
     pr.ex.each_prediction(add);
     if (col == kQw) add(kUnitNorm, pr.predict(kUnitNorm, tick));
     pr.push(std::bit_cast<double>(tick[col]));
-    if ((i + 1) % kCheckEvery == 0 && *least() > beaten_by) return {0, *least()};
+    if ((i + 1) % kCheckEvery == 0)
+      if (const std::uint64_t so_far = *least(); so_far > beaten_by) return {0, so_far};
   }
   const auto best = least();
   return {static_cast<int>(best - cost.begin()), *best};
