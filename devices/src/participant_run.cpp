@@ -2,8 +2,12 @@
 
 #include "steadyhand/engine/rng.hpp"
 
+#include "steadyhand/base/errors.hpp"
+
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 namespace sh {
 
@@ -75,10 +79,44 @@ ParticipantRun::ParticipantRun(Session& session, const ParticipantParams& params
       explain_(explain) {}
 
 const TickOutput& ParticipantRun::step() noexcept {
+  make_input();
+  return apply_input();
+}
+
+const TickInput& ParticipantRun::make_input() noexcept {
   in_.pose = participant_.next(session_, dt_);
+  return in_;
+}
+
+const TickOutput& ParticipantRun::apply_input() noexcept {
   const TickOutput& o = session_.step(in_);
   if (explain_) probe_.observe(o, participant_, in_.pose);
   return o;
+}
+
+void run_in_lockstep(SharedWire& wire, std::span<ParticipantRun* const> runs,
+                     const std::function<void(std::size_t, const TickOutput&)>& after) {
+  if (runs.empty()) return;
+  const double dt = runs[0]->session().model().params.dt;
+  for (const ParticipantRun* r : runs) {
+    const Session& s = r->session();
+    if (!s.shares_wire() || &s.pathway() != &wire.pathway())
+      throw InputError("run_in_lockstep: a run's session is not on the shared wire");
+    if (s.ticks() != wire.ticks())
+      throw InputError("run_in_lockstep: a run's session is at tick " + std::to_string(s.ticks()) + ", the wire at " +
+                       std::to_string(wire.ticks()));
+    if (s.model().params.dt != dt) throw InputError("run_in_lockstep: the runs' sessions have different dt");
+  }
+  std::vector<std::size_t> active;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!runs[i]->finished()) active.push_back(i);
+  while (!active.empty()) {
+    // Inputs first, off the wire as the last tick left it; then the wire walks; then the sessions.
+    for (const std::size_t i : active) runs[i]->make_input();
+    wire.step(dt);
+    for (const std::size_t i : active) after(i, runs[i]->apply_input());
+    std::erase_if(active, [&](std::size_t i) { return runs[i]->finished(); });
+  }
 }
 
 ParticipantRunResult ParticipantRun::result() const noexcept {

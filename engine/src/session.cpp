@@ -8,7 +8,9 @@
 #include "steadyhand/engine/workspace.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <string>
 
 namespace sh {
 
@@ -28,19 +30,38 @@ const char* phase_name(Phase p) noexcept {
 
 const char* input_kind_name(InputKind k) noexcept { return k == InputKind::HandTarget ? "hand-target" : "tool-pose"; }
 
-namespace {
-PathwaySpec seeded(PathwaySpec spec, std::uint64_t seed) {
-  spec.walk.seed = Rng::derive(seed, spec.walk.seed);
+PathwaySpec session_pathway_spec(const SessionConfig& config) {
+  PathwaySpec spec = config.pathway;
+  spec.walk.seed = Rng::derive(config.seed, spec.walk.seed);
   return spec;
+}
+
+namespace {
+// The shared wire, checked against the session's configuration before anything is built on it.
+const SharedWire* checked_wire(const SessionConfig& config, const SharedWire* wire) {
+  if (wire == nullptr) return nullptr;
+  if (!(wire->pathway().spec() == session_pathway_spec(config)))
+    throw InputError("shared wire: the session's pathway '" + config.pathway.name + "' or seed " +
+                     std::to_string(config.seed) + " is not the wire's ('" + wire->pathway().spec().name + "')");
+  if (wire->ticks() != 0)
+    throw InputError("shared wire: a session joins it before its first tick (it has walked " +
+                     std::to_string(wire->ticks()) + ")");
+  return wire;
 }
 }  // namespace
 
-Session::Session(SessionConfig config)
+Session::Session(SessionConfig config) : Session(std::move(config), nullptr) {}
+
+Session::Session(SessionConfig config, const SharedWire& wire) : Session(std::move(config), &wire) {}
+
+Session::Session(SessionConfig config, const SharedWire* wire)
     : config_(std::move(config)),
       model_(DfcModel::make(config_.method, config_.params)),
-      pathway_(seeded(config_.pathway, config_.seed)),
-      collider_(config_.collision, pathway_.centreline_points()),
-      runs_(static_cast<std::size_t>(pathway_.centreline().run_capacity())) {
+      shared_(checked_wire(config_, wire)),
+      own_pathway_(shared_ != nullptr ? nullptr : std::make_unique<Pathway>(session_pathway_spec(config_))),
+      pathway_(shared_ != nullptr ? &shared_->pathway() : own_pathway_.get()),
+      collider_(config_.collision, pathway_->centreline_points()),
+      runs_(static_cast<std::size_t>(pathway_->centreline().run_capacity())) {
   const RulesSettings& r = config_.rules;
   if (!(r.start_zone_mm > 0) || !(r.finish_zone_mm > 0) || !(r.timeout_s > 0) ||
       !(r.thread_max_tilt_rad > 0 && r.thread_max_tilt_rad <= 1.5707963267948966))
@@ -73,7 +94,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
   o.paused = paused_;
   o.work = TickWork{};
   // The state hash reads every control point, paused or not.
-  o.work.control_points = static_cast<int>(pathway_.control_points().size());
+  o.work.control_points = static_cast<int>(pathway_->control_points().size());
   if (paused_) {
     o.wrench = Wrench{};
     last_wrench_ = Wrench{};
@@ -83,8 +104,10 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     return o;
   }
 
-  // 1. The wire walks (its samples are computed below, only where the ring is).
-  pathway_.step(dt);
+  // 1. The wire walks (its samples are computed below, only where the ring is). A shared wire has
+  //    walked already: its owner steps it once a tick, before the sessions on it.
+  if (own_pathway_) own_pathway_->step(dt);
+  assert(shared_ == nullptr || shared_->ticks() == ticks_ + 1);
 
   Pose input = in.pose;
   // A non-finite or absurd pose (far outside any device's reach, a quaternion far from unit) would
@@ -104,8 +127,8 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     o.tool = tool;
     // 2. Target pose: closest centreline point, ring axis along the nearer tangent (the
     //    pathway's tangent mode: the segment's direction, or the spline's own tangent there).
-    o.closest = pathway_.nearest(tool.p, &o.work.query);
-    o.closest.tangent = pathway_.tangent_at(o.closest);
+    o.closest = pathway_->nearest(tool.p, &o.work.query);
+    o.closest.tangent = pathway_->tangent_at(o.closest);
     o.target = target_pose(o.closest, tool.q);
     // 3. The constraint.
     const DfcOutput c = dfc_step(model_, dfc_, tool, o.target);
@@ -113,7 +136,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     last_wrench_ = c.wrench;
     o.power_mW = dfc_.energy.power_mW;
     // 4. Collision against the moved wire, near the ring.
-    const Centreline& line = pathway_.centreline();
+    const Centreline& line = pathway_->centreline();
     const int runs = line.runs_near(tool.p, collider_.reach(), runs_, &o.work.query);
     o.contact = collider_.query(std::span<const WireRun>(runs_.data(), static_cast<std::size_t>(runs)), tool,
                                 o.closest.segment);
@@ -155,7 +178,7 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
     if ((o.phase == Phase::Waiting || o.phase == Phase::Running) && t_now >= config_.rules.timeout_s)
       o.phase = Phase::TimedOut;
   }
-  o.work.samples = pathway_.centreline().samples_computed();
+  o.work.samples = pathway_->centreline().samples_computed();
   ++ticks_;
   o.state_hash = hash_if_due();
   return o;
@@ -167,12 +190,12 @@ std::uint64_t Session::hash_if_due() noexcept {
   return last_hashed_ ? compute_hash() : 0;
 }
 
-double Session::progress() const noexcept { return pathway_.centreline().progress_at(out_.closest); }
+double Session::progress() const noexcept { return pathway_->centreline().progress_at(out_.closest); }
 
 std::uint64_t Session::compute_hash() const noexcept {
   StateHasher h;
   h.add(ticks_).add(run_start_tick_).add(static_cast<std::uint64_t>(out_.phase));
-  h.add(pathway_.state_hash());
+  h.add(pathway_->state_hash());
   h.add(dfc_.x_prev).add(dfc_.q_prev).add(dfc_.z_t).add(dfc_.z_r).add(dfc_.ticks);
   h.add(dfc_.energy.work_mJ).add(dfc_.energy.stored_mJ);
   h.add(out_.wrench.force).add(out_.wrench.torque).add(out_.target.p).add(out_.target.q);

@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <span>
+#include <stdexcept>
 
 namespace sh {
 namespace {
@@ -87,6 +89,69 @@ TEST(Study, ShardsPartitionTheJobsAndMergeToTheWhole) {
   std::sort(merged.begin(), merged.end(),
             [](const StudyRow& a, const StudyRow& b) { return a.job.index < b.job.index; });
   EXPECT_EQ(csv_of(o, merged), csv_of(o, run_study(o, fake_run)));
+}
+
+// fake_run over a group, one job after the other.
+std::vector<StudyResult> fake_group(std::span<const StudyJob> jobs) {
+  std::vector<StudyResult> r;
+  for (const StudyJob& j : jobs) r.push_back(fake_run(j));
+  return r;
+}
+
+TEST(Study, WireGroupsAreTheMethodsOfOneParticipantAndPathway) {
+  StudyOptions o;
+  o.participants = 3;
+  const std::vector<StudyJob> jobs = study_jobs(o);
+  const auto groups = wire_groups(jobs);
+  ASSERT_EQ(groups.size(), 3u * 6u);
+  std::size_t next = 0;
+  for (const auto& [first, count] : groups) {
+    EXPECT_EQ(first, next);
+    EXPECT_EQ(count, 5u);
+    for (std::size_t k = first; k < first + count; ++k) {
+      EXPECT_EQ(jobs[k].participant, jobs[first].participant);
+      EXPECT_EQ(jobs[k].pathway, jobs[first].pathway);
+    }
+    next = first + count;
+  }
+  EXPECT_EQ(next, jobs.size());
+  // A shard runs whole groups: every third one here.
+  o.shard_count = 3;
+  o.shard_index = 1;
+  const std::vector<StudyJob> mine = shard_jobs(o);
+  std::size_t covered = 0;
+  for (const auto& [first, count] : wire_groups(mine)) {
+    EXPECT_EQ(count, 5u);
+    EXPECT_EQ((mine[first].participant * o.pathways + mine[first].pathway - 1) % 3, 1);
+    covered += count;
+  }
+  EXPECT_EQ(covered, 6u * 5u);
+  // More shards than groups: a job each.
+  o.shard_count = 40;
+  o.shard_index = 7;
+  ASSERT_EQ(shard_jobs(o).size(), 3u);  // jobs 7, 47 and 87 of 90
+  EXPECT_EQ(shard_jobs(o)[0].index, 7u);
+  EXPECT_EQ(covered, mine.size());
+}
+
+TEST(Study, GroupedRunsGiveTheRowsOfRunsOneByOne) {
+  StudyOptions o;
+  o.participants = 3;
+  o.methods = {Method::UC, Method::DFC6};
+  for (const int jobs : {1, 3}) {
+    o.jobs = jobs;
+    EXPECT_EQ(csv_of(o, run_study_groups(o, fake_group)), csv_of(o, run_study(o, fake_run)));
+  }
+  o.shard_index = 1;
+  o.shard_count = 2;
+  EXPECT_EQ(csv_of(o, run_study_groups(o, fake_group)), csv_of(o, run_study(o, fake_run)));
+}
+
+TEST(Study, AGroupThatGivesTooFewResultsIsAnError) {
+  StudyOptions o;
+  o.participants = 1;
+  EXPECT_THAT([&] { run_study_groups(o, [](std::span<const StudyJob>) { return std::vector<StudyResult>(1); }); },
+              ::testing::ThrowsMessage<std::logic_error>(HasSubstr("a group of 5 jobs gave 1 results")));
 }
 
 TEST(Study, RunsCsvRoundTripsExactly) {

@@ -9,6 +9,7 @@
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/rng.hpp"
+#include "steadyhand/engine/shared_wire.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/writer.hpp"
 #include "steadyhand/study/report.hpp"
@@ -25,6 +26,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <span>
 #include <sstream>
 
 namespace sh {
@@ -89,15 +92,9 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
   const std::vector<PathwaySpec> specs = study_pathways(s, assets);
   std::vector<std::string> names;
   for (const PathwaySpec& p : specs) names.push_back(p.name);
-  const auto run = [&](const StudyJob& j) {
-    const StudyRunSetup setup = study_run_setup(s, population, j, specs);
-    const SessionConfig& cfg = setup.config;
-    // The same loop as run_participant, with every tick recorded so that any run can be replayed
-    // and rendered: runs/p<P>-w<W>-<METHOD>.shreplay beside runs.csv.
-    Session session(cfg);
-    ParticipantRun participant(session, setup.params, setup.seed);
-    const std::string rel = "runs/p" + std::to_string(j.participant + 1) + "-w" + std::to_string(j.pathway) + "-" +
-                            std::string(method_name(j.method)) + ".shreplay";
+  // One run's recording: runs/p<P>-w<W>-<METHOD>.shreplay beside runs.csv, so that any run can be
+  // replayed and rendered.
+  const auto recording_options = [&](const StudyJob& j, const std::string& rel) {
     RecordingOptions ro;
     ro.path = (out_dir / rel).string();
     ro.header.device = "scripted";
@@ -117,24 +114,61 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
     ro.ring_capacity = 1u << 15;
     // The state is hashed only where the file keeps a hash: at the keyframes and after the last tick.
     ro.keyframe_hashes_only = true;
-    session.set_hash_interval(ro.header.keyframe_interval);
-    RecordingWriter writer(cfg, ro);
-    while (!participant.finished()) {
-      const TickOutput& out = participant.step();
-      const TickRecord rec = make_tick_record(participant.input(), out);
-      if (!writer.push_waiting(rec)) {
-        writer.close();  // throws the writer's error (a full disk?) and what it kept
-        throw InputError(ro.path + ": recording failed");
-      }
+    return ro;
+  };
+  // A run of the group: its session on the group's wire, its participant and its recording.
+  struct GroupRun {
+    GroupRun(const StudyRunSetup& setup, const SharedWire& wire, const RecordingOptions& ro)
+        : session(setup.config, wire), participant(session, setup.params, setup.seed), writer(setup.config, ro) {
+      session.set_hash_interval(ro.header.keyframe_interval);
     }
-    writer.close(run_summary(session), session.state_hash());
-    StudyResult res = study_result(session);
-    res.replay = rel;
-    return res;
+    Session session;
+    ParticipantRun participant;
+    RecordingWriter writer;
+    std::string path;
+    StudyResult result;
+  };
+  // The runs of one participant and pathway (one wire: study_run_setup seeds them alike), in
+  // lockstep on a SharedWire: the wire's walk and sums are computed once a tick for all of them,
+  // and each run is bit for bit what it is alone (the same loop as run_participant, recorded).
+  const auto run_group = [&](std::span<const StudyJob> jobs) {
+    std::vector<StudyRunSetup> setups;
+    for (const StudyJob& j : jobs) setups.push_back(study_run_setup(s, population, j, specs));
+    SharedWire wire(setups.front().config);
+    std::vector<std::unique_ptr<GroupRun>> runs;
+    std::vector<ParticipantRun*> participants;
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      const StudyJob& j = jobs[k];
+      const std::string rel = "runs/p" + std::to_string(j.participant + 1) + "-w" + std::to_string(j.pathway) + "-" +
+                              std::string(method_name(j.method)) + ".shreplay";
+      const RecordingOptions ro = recording_options(j, rel);
+      runs.push_back(std::make_unique<GroupRun>(setups[k], wire, ro));
+      runs.back()->path = ro.path;
+      runs.back()->result.replay = rel;
+      participants.push_back(&runs.back()->participant);
+    }
+    run_in_lockstep(wire, participants, [&](std::size_t k, const TickOutput& out) {
+      GroupRun& r = *runs[k];
+      const TickRecord rec = make_tick_record(r.participant.input(), out);
+      if (!r.writer.push_waiting(rec)) {
+        r.writer.close();  // throws the writer's error (a full disk?) and what it kept
+        throw InputError(r.path + ": recording failed");
+      }
+      if (!r.participant.finished()) return;
+      // Its last tick, before the wire walks on: the state hash is this tick's.
+      r.writer.close(run_summary(r.session), r.session.state_hash());
+      const std::string rel = r.result.replay;
+      r.result = study_result(r.session);
+      r.result.replay = rel;
+    });
+    std::vector<StudyResult> results;
+    for (const auto& r : runs) results.push_back(r->result);
+    return results;
   };
   fs::create_directories(out_dir / "runs");
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<StudyRow> rows = run_study(s, run, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
+  const std::vector<StudyRow> rows =
+      run_study_groups(s, run_group, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
   write_text(out_dir / "study.json", options_json(s));
   // The population beside the results, so that the study can be re-run as it was.
   write_text(out_dir / "population.toml", participant_population_toml(population));
@@ -328,8 +362,9 @@ int run(const StudyMergeArgs& a) {
   whole.shard_index = 0;
   whole.shard_count = 1;
   write_text(fs::path(a.out) / "study.json", options_json(whole));
+  const std::size_t count = runs.size();
   write_report_files(canonical_runs(std::move(runs)), a.out);
-  std::printf("study-merge: %zu runs from %zu shards -> %s\n", runs.size(), a.dirs.size(), a.out.c_str());
+  std::printf("study-merge: %zu runs from %zu shards -> %s\n", count, a.dirs.size(), a.out.c_str());
   return 0;
 }
 

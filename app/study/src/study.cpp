@@ -7,6 +7,8 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace sh {
@@ -40,40 +42,65 @@ std::vector<StudyJob> study_jobs(const StudyOptions& o) {
   return jobs;
 }
 
+namespace {
+// Which shard takes a job: its wire group's (the participant and pathway), so that a shard runs
+// whole groups, each on one shared wire; by the job itself when there are more shards than groups.
+std::size_t shard_key(const StudyOptions& o, const StudyJob& j) noexcept {
+  const int groups = o.participants * o.pathways;
+  if (o.shard_count > groups) return j.index;
+  return static_cast<std::size_t>(j.participant * o.pathways + j.pathway - 1);
+}
+}  // namespace
+
 std::vector<StudyJob> shard_jobs(const StudyOptions& o) {
   std::vector<StudyJob> all = study_jobs(o), mine;
   for (const StudyJob& j : all)
-    if (static_cast<int>(j.index % static_cast<std::size_t>(o.shard_count)) == o.shard_index) mine.push_back(j);
+    if (static_cast<int>(shard_key(o, j) % static_cast<std::size_t>(o.shard_count)) == o.shard_index) mine.push_back(j);
   return mine;
 }
 
-std::vector<StudyRow> run_study(const StudyOptions& o, const std::function<StudyResult(const StudyJob&)>& run,
-                                const std::function<void(std::size_t, std::size_t)>& progress) {
-  const std::vector<StudyJob> jobs = shard_jobs(o);
-  std::vector<StudyRow> rows(jobs.size());
+std::vector<std::pair<std::size_t, std::size_t>> wire_groups(std::span<const StudyJob> jobs) {
+  std::vector<std::pair<std::size_t, std::size_t>> groups;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const bool same = !groups.empty() && jobs[i].participant == jobs[groups.back().first].participant &&
+                      jobs[i].pathway == jobs[groups.back().first].pathway;
+    if (same)
+      ++groups.back().second;
+    else
+      groups.emplace_back(i, 1);
+  }
+  return groups;
+}
+
+namespace {
+
+// Runs item(i) for every i < items over o.jobs threads (each item adds the jobs it finished to
+// `done`); `progress(done, total)` from the caller's thread. The first failure stops the rest
+// and is rethrown.
+void run_parallel(const StudyOptions& o, std::size_t items, std::size_t total,
+                  const std::function<void(std::size_t, std::atomic<std::size_t>&)>& item,
+                  const std::function<void(std::size_t, std::size_t)>& progress) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned n_threads =
-      std::max(1u, std::min<unsigned>(o.jobs > 0 ? static_cast<unsigned>(o.jobs) : hw,
-                                      static_cast<unsigned>(std::max<std::size_t>(1, jobs.size()))));
+  const unsigned n_threads = std::max(1u, std::min<unsigned>(o.jobs > 0 ? static_cast<unsigned>(o.jobs) : hw,
+                                                             static_cast<unsigned>(std::max<std::size_t>(1, items))));
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::mutex m;
   std::condition_variable cv;
   std::exception_ptr failure;
-  // Each worker takes the next job index; results land in their own slot, so the output does not
+  // Each worker takes the next item; results land in their own slots, so the output does not
   // depend on the number of threads or on which finished first.
   const auto worker = [&] {
     for (;;) {
       const std::size_t i = next.fetch_add(1);
-      if (i >= jobs.size()) return;
+      if (i >= items) return;
       try {
-        rows[i] = {jobs[i], run(jobs[i])};
+        item(i, done);
       } catch (...) {
         std::lock_guard lock(m);
         if (!failure) failure = std::current_exception();
-        next.store(jobs.size());
+        next.store(items);
       }
-      done.fetch_add(1);
       cv.notify_one();
     }
   };
@@ -81,14 +108,51 @@ std::vector<StudyRow> run_study(const StudyOptions& o, const std::function<Study
   for (unsigned t = 0; t < n_threads; ++t) threads.emplace_back(worker);
   {
     std::unique_lock lock(m);
-    while (done.load() < jobs.size() && !failure) {
+    while (done.load() < total && !failure) {
       cv.wait_for(lock, std::chrono::milliseconds(200));
-      if (progress) progress(done.load(), jobs.size());
+      if (progress) progress(done.load(), total);
     }
   }
   for (std::thread& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
-  if (progress) progress(jobs.size(), jobs.size());
+  if (progress) progress(total, total);
+}
+
+}  // namespace
+
+std::vector<StudyRow> run_study(const StudyOptions& o, const std::function<StudyResult(const StudyJob&)>& run,
+                                const std::function<void(std::size_t, std::size_t)>& progress) {
+  const std::vector<StudyJob> jobs = shard_jobs(o);
+  std::vector<StudyRow> rows(jobs.size());
+  run_parallel(
+      o, jobs.size(), jobs.size(),
+      [&](std::size_t i, std::atomic<std::size_t>& done) {
+        rows[i] = {jobs[i], run(jobs[i])};
+        done.fetch_add(1);
+      },
+      progress);
+  return rows;
+}
+
+std::vector<StudyRow> run_study_groups(
+    const StudyOptions& o, const std::function<std::vector<StudyResult>(std::span<const StudyJob>)>& run_group,
+    const std::function<void(std::size_t, std::size_t)>& progress) {
+  const std::vector<StudyJob> jobs = shard_jobs(o);
+  const std::vector<std::pair<std::size_t, std::size_t>> groups = wire_groups(jobs);
+  std::vector<StudyRow> rows(jobs.size());
+  run_parallel(
+      o, groups.size(), jobs.size(),
+      [&](std::size_t g, std::atomic<std::size_t>& done) {
+        const auto [first, count] = groups[g];
+        const std::span<const StudyJob> group(jobs.data() + first, count);
+        const std::vector<StudyResult> results = run_group(group);
+        if (results.size() != count)
+          throw std::logic_error("run_study_groups: a group of " + std::to_string(count) + " jobs gave " +
+                                 std::to_string(results.size()) + " results");
+        for (std::size_t k = 0; k < count; ++k) rows[first + k] = {group[k], results[k]};
+        done.fetch_add(count);
+      },
+      progress);
   return rows;
 }
 

@@ -5,6 +5,8 @@
 #include "steadyhand/engine/session.hpp"
 
 #include <cstdint>
+#include <functional>
+#include <span>
 
 namespace sh {
 
@@ -72,6 +74,12 @@ class ParticipantRun {
   bool finished() const noexcept { return session_.finished(); }
   /// One tick: the participant's next hand target, then the session's step with it.
   const TickOutput& step() noexcept;
+  /// step()'s two halves, for runs in lockstep on a shared wire (run_in_lockstep): the
+  /// participant's next hand target, read off the wire as the last tick left it; then, once the
+  /// wire has walked, the session's step with that target.
+  const TickInput& make_input() noexcept;
+  const TickOutput& apply_input() noexcept;
+  const Session& session() const noexcept { return session_; }
   /// The input of the last tick (its pose is the hand target).
   const TickInput& input() const noexcept { return in_; }
   const ScriptedParticipant& participant() const noexcept { return participant_; }
@@ -86,6 +94,15 @@ class ParticipantRun {
   bool explain_;
   TickInput in_;
 };
+
+/// Runs the participant runs of one shared wire (shared_wire.hpp) in lockstep until every one has
+/// finished. A tick is: every unfinished run's make_input(), one step of the wire, then every
+/// unfinished run's apply_input() followed by `after(i, output)` (i: the run's index in `runs`).
+/// Each run, and each output `after` sees, is bit for bit what the run gives alone, and `after`
+/// sees a run's last output before the wire walks on (the time to take its state hash). Throws
+/// InputError unless every run's session is on `wire` and at its first tick, with one dt.
+void run_in_lockstep(SharedWire& wire, std::span<ParticipantRun* const> runs,
+                     const std::function<void(std::size_t, const TickOutput&)>& after);
 
 /// Runs `config` (its input forced to InputKind::HandTarget) with a participant of `params` and
 /// `seed` until it completes or times out (config.rules.timeout_s); with `explain`, also measures

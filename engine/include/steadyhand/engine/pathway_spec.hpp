@@ -68,6 +68,9 @@ struct PathwaySpec {
   WalkParams walk;
   /// Rest positions of the control points, mm, at least 4.
   std::vector<Vec3> points;
+
+  /// Every field equal (coordinates bit for bit, as == compares doubles).
+  bool operator==(const PathwaySpec&) const = default;
 };
 
 /// Most control points a pathway may have (5 m of wire at the built-in pathways' spacing). With

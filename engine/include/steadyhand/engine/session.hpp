@@ -8,10 +8,12 @@
 #include "steadyhand/engine/metrics.hpp"
 #include "steadyhand/engine/pathway.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/shared_wire.hpp"
 #include "steadyhand/engine/sim_handle.hpp"
 #include "steadyhand/engine/tick_work.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace sh {
@@ -110,19 +112,31 @@ struct TickOutput {
   std::uint64_t state_hash = 0;
 };
 
+/// The pathway spec a session of `config` walks: config.pathway with its walk seed derived from
+/// the session seed (Rng::derive(config.seed, pathway.walk.seed)).
+PathwaySpec session_pathway_spec(const SessionConfig& config);
+
 class Session {
  public:
   /// Validates the configuration (InputError naming the problem) and
   /// builds the pathway, the constraint and the Bullet world.
   explicit Session(SessionConfig config);
 
+  /// A session on a wire it shares with others (shared_wire.hpp), which must outlive it: its
+  /// step() does not walk the wire, whose owner steps it once a tick before the sessions on it.
+  /// InputError unless the wire is that of config (session_pathway_spec) and has not walked yet.
+  Session(SessionConfig config, const SharedWire& wire);
+
   /// Advances exactly one 1 ms tick: wire walk → target pose → constraint wrench → collision →
-  /// rules → metrics. noexcept, allocation-free.
+  /// rules → metrics. noexcept, allocation-free. On a shared wire the walk is the wire owner's,
+  /// who must have stepped the wire once since this session's last tick.
   const TickOutput& step(const TickInput& in) noexcept;
 
   const SessionConfig& config() const noexcept { return config_; }
   const DfcModel& model() const noexcept { return model_; }
-  const Pathway& pathway() const noexcept { return pathway_; }
+  const Pathway& pathway() const noexcept { return *pathway_; }
+  /// Whether this session walks a wire it shares (the shared-wire constructor).
+  bool shares_wire() const noexcept { return shared_ != nullptr; }
   const DfcState& constraint_state() const noexcept { return dfc_; }
   const Metrics& metrics() const noexcept { return metrics_; }
   Phase phase() const noexcept { return out_.phase; }
@@ -150,13 +164,17 @@ class Session {
   double progress() const noexcept;
 
  private:
+  Session(SessionConfig config, const SharedWire* wire);
   std::uint64_t compute_hash() const noexcept;
   // The digest step() leaves in the output (0 when this tick is not one to hash).
   std::uint64_t hash_if_due() noexcept;
 
   SessionConfig config_;
   DfcModel model_;
-  Pathway pathway_;
+  // The wire: its own, or a shared one (then own_pathway_ is empty).
+  const SharedWire* shared_ = nullptr;
+  std::unique_ptr<Pathway> own_pathway_;
+  const Pathway* pathway_ = nullptr;
   RingWireCollider collider_;
   std::vector<WireRun> runs_;  // the wire near the ring this tick (preallocated)
   DfcState dfc_;

@@ -21,6 +21,8 @@ struct WalkParams {
   double turn_rate = 1.0;
   /// Seed of the walk; point i draws from Rng(Rng::derive(seed, i)).
   std::uint64_t seed = 1;
+
+  bool operator==(const WalkParams&) const = default;
 };
 
 /// State of the walk: everything that changes, apart from the constant rest positions.

@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sh {
@@ -60,12 +62,26 @@ struct StudyRow {
 /// position in its participant's randomised order (a seeded Fisher–Yates shuffle).
 std::vector<StudyJob> study_jobs(const StudyOptions& o);
 
-/// The jobs of this shard.
+/// The jobs of this shard: those of every shard_count-th wire group (a participant and pathway,
+/// wire_groups), so that a shard runs whole groups; with more shards than groups, every
+/// shard_count-th job.
 std::vector<StudyJob> shard_jobs(const StudyOptions& o);
 
 /// Runs `run` for every job of this shard over o.jobs threads; the rows come back in canonical
 /// order whatever the number of threads. `progress(done, total)` is called from the caller's thread.
 std::vector<StudyRow> run_study(const StudyOptions& o, const std::function<StudyResult(const StudyJob&)>& run,
                                 const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// The runs of `jobs` that walk one wire, as (first, count) ranges of consecutive jobs: those of
+/// one participant and pathway, whose sessions study_run_setup seeds alike (a paired design), so
+/// that the methods are compared on the same wire. In order; together they cover `jobs`.
+std::vector<std::pair<std::size_t, std::size_t>> wire_groups(std::span<const StudyJob> jobs);
+
+/// run_study over the wire groups of this shard's jobs (wire_groups): `run_group` runs one group
+/// (it may run them in lockstep on one SharedWire) and returns a result per job, in the group's
+/// order. The groups run in parallel over o.jobs threads; the rows come back in canonical order.
+std::vector<StudyRow> run_study_groups(
+    const StudyOptions& o, const std::function<std::vector<StudyResult>(std::span<const StudyJob>)>& run_group,
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace sh
