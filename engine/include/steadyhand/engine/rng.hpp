@@ -39,7 +39,7 @@ class Rng {
   /// polar_normal over a batch, out[i] from u[i] and s[i] (independent, so they overlap in time).
   static void polar_normals(const double* u, const double* s, double* out, int n) noexcept;
   /// How many finishes polar_normals computes side by side (in vector registers).
-  static constexpr int kLanes = 8;
+  static constexpr int kLanes = 16;
 
   /// The four state words, e.g. for hashing a simulation state.
   const std::array<std::uint64_t, 4>& state() const noexcept { return s_; }
