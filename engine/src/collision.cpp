@@ -472,11 +472,18 @@ struct RingWireCollider::Impl {
       }
       const auto i = static_cast<std::size_t>(cand.segment);
       ++stats.tested_segments;
-      // The narrowphase runs in the ring frame: the chord transforms are then constants.
+      // The narrowphase runs in the ring frame: the chord transforms are then constants. The
+      // capsule is posed when Bullet is first asked about it (prefiltered, every chord may be
+      // spared), or at once for the tree's query below.
       btTransform wire_tf;
-      const double half = capsule_transform(cand.a, cand.b, wire_tf);
       btCapsuleShapeZ& capsule = *wire_shapes[i];
-      capsule.setImplicitShapeDimensions(btVector3(s.wire_radius, s.wire_radius, half));
+      bool posed = false;
+      const auto pose_capsule = [&]() noexcept {
+        if (posed) return;
+        const double half = capsule_transform(cand.a, cand.b, wire_tf);
+        capsule.setImplicitShapeDimensions(btVector3(s.wire_radius, s.wire_radius, half));
+        posed = true;
+      };
 
       // The chords to try, in the order the chord tree yields them. Prefiltered, every chord in
       // the tree's full order: those the tree would leave out (their boxes apart by more than
@@ -484,6 +491,7 @@ struct RingWireCollider::Impl {
       const int* chords = chord_order.data();
       int count = static_cast<int>(chord_order.size());
       if (!prefilter) {
+        pose_capsule();
         btVector3 box_min;
         btVector3 box_max;
         capsule.getAabb(wire_tf, box_min, box_max);
@@ -495,7 +503,6 @@ struct RingWireCollider::Impl {
         count = collector.count;
       }
 
-      btCollisionObjectWrapper w1(nullptr, &capsule, &wire_object, wire_tf, -1, static_cast<int>(i));
       const SegmentProbe wire(cand.a, cand.b);
       std::array<double, kMaxChordCount> bound_sq{};
       if (prefilter) chord_bounds_sq(cand.a, cand.b, bound_sq.data());
@@ -515,6 +522,8 @@ struct RingWireCollider::Impl {
         if (prefilter && cut > 0.0 &&
             (bound_sq[ku] > skip_above || segment_distance_sq(chord_core[ku], wire) >= cut * cut))
           continue;
+        pose_capsule();
+        btCollisionObjectWrapper w1(nullptr, &capsule, &wire_object, wire_tf, -1, static_cast<int>(i));
         btCollisionObjectWrapper w0(nullptr, chord_shapes[static_cast<std::size_t>(k)].get(), &ring_object,
                                     chord_tf[static_cast<std::size_t>(k)], -1, k);
         // Only pairs strictly closer than the best so far are reported.
