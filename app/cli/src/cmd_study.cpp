@@ -108,10 +108,12 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
     ro.header.run.run_index = j.order + 1;
     ro.header.run.run_count = s.pathways * static_cast<int>(s.methods.size());
     ro.zstd_level = 3;  // many files at once: fast compression
-    // A batch run is re-run, not recovered, after a crash: sync once at close, not every chunk,
-    // and give the writer a 32 s ring so the session (~10x faster than real time) rarely waits.
+    // A batch run is re-run, not recovered, after a crash: sync once at close, not every chunk.
+    // The writer drains its ring every poll (20 ms), in which a session ~60x faster than real time
+    // makes ~1.2 s of ticks: an 8 s ring rarely fills, and costs far less to allocate and touch
+    // than a larger one (210 of them a study).
     ro.sync_chunks = false;
-    ro.ring_capacity = 1u << 15;
+    ro.ring_capacity = 1u << 13;
     // The state is hashed only where the file keeps a hash: at the keyframes and after the last tick.
     ro.keyframe_hashes_only = true;
     return ro;
@@ -167,8 +169,19 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
   };
   fs::create_directories(out_dir / "runs");
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<StudyRow> rows =
-      run_study_groups(s, run_group, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
+  // A group's cost: its runs times its pathway's rest length (a run's time grows with the wire's
+  // length), so that the long groups start first.
+  std::vector<double> rest_length;
+  for (const PathwaySpec& p : specs) {
+    double len = 0.0;
+    for (std::size_t i = 1; i < p.points.size(); ++i) len += (p.points[i] - p.points[i - 1]).norm();
+    rest_length.push_back(len);
+  }
+  const auto cost = [&](std::span<const StudyJob> g) {
+    return static_cast<double>(g.size()) * rest_length[static_cast<std::size_t>(g.front().pathway - 1)];
+  };
+  const std::vector<StudyRow> rows = run_study_groups(
+      s, run_group, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); }, cost);
   write_text(out_dir / "study.json", options_json(s));
   // The population beside the results, so that the study can be re-run as it was.
   write_text(out_dir / "population.toml", participant_population_toml(population));

@@ -136,14 +136,24 @@ std::vector<StudyRow> run_study(const StudyOptions& o, const std::function<Study
 
 std::vector<StudyRow> run_study_groups(
     const StudyOptions& o, const std::function<std::vector<StudyResult>(std::span<const StudyJob>)>& run_group,
-    const std::function<void(std::size_t, std::size_t)>& progress) {
+    const std::function<void(std::size_t, std::size_t)>& progress,
+    const std::function<double(std::span<const StudyJob>)>& cost) {
   const std::vector<StudyJob> jobs = shard_jobs(o);
   const std::vector<std::pair<std::size_t, std::size_t>> groups = wire_groups(jobs);
+  // The costliest groups first, so that the last to finish are short and no worker idles long at
+  // the end (each group's rows land in their own slots, whatever the order).
+  std::vector<std::size_t> order(groups.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) order[g] = g;
+  if (cost) {
+    std::vector<double> c(groups.size());
+    for (std::size_t g = 0; g < groups.size(); ++g) c[g] = cost({jobs.data() + groups[g].first, groups[g].second});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c[a] > c[b]; });
+  }
   std::vector<StudyRow> rows(jobs.size());
   run_parallel(
       o, groups.size(), jobs.size(),
-      [&](std::size_t g, std::atomic<std::size_t>& done) {
-        const auto [first, count] = groups[g];
+      [&](std::size_t item, std::atomic<std::size_t>& done) {
+        const auto [first, count] = groups[order[item]];
         const std::span<const StudyJob> group(jobs.data() + first, count);
         const std::vector<StudyResult> results = run_group(group);
         if (results.size() != count)

@@ -79,9 +79,11 @@ std::vector<std::pair<std::size_t, std::size_t>> wire_groups(std::span<const Stu
 
 /// run_study over the wire groups of this shard's jobs (wire_groups): `run_group` runs one group
 /// (it may run them in lockstep on one SharedWire) and returns a result per job, in the group's
-/// order. The groups run in parallel over o.jobs threads; the rows come back in canonical order.
+/// order. The groups run in parallel over o.jobs threads, the costliest first by `cost` (any
+/// estimate of a group's time; none: in order); the rows come back in canonical order.
 std::vector<StudyRow> run_study_groups(
     const StudyOptions& o, const std::function<std::vector<StudyResult>(std::span<const StudyJob>)>& run_group,
-    const std::function<void(std::size_t, std::size_t)>& progress = {});
+    const std::function<void(std::size_t, std::size_t)>& progress = {},
+    const std::function<double(std::span<const StudyJob>)>& cost = {});
 
 }  // namespace sh
