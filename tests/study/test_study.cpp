@@ -147,6 +147,23 @@ TEST(Study, GroupedRunsGiveTheRowsOfRunsOneByOne) {
   EXPECT_EQ(csv_of(o, run_study_groups(o, fake_group)), csv_of(o, run_study(o, fake_run)));
 }
 
+TEST(Study, TheCostliestGroupsRunFirstAndTheRowsStayInCanonicalOrder) {
+  StudyOptions o;
+  o.participants = 2;
+  o.pathways = 3;
+  o.jobs = 1;
+  std::vector<int> pathways_run;
+  const auto group = [&](std::span<const StudyJob> jobs) {
+    pathways_run.push_back(jobs.front().pathway);
+    return fake_group(jobs);
+  };
+  // Pathway 2 costs most, then 3, then 1.
+  const auto cost = [](std::span<const StudyJob> g) { return std::vector<double>{0.0, 1.0, 3.0, 2.0}[g[0].pathway]; };
+  const auto rows = run_study_groups(o, group, {}, cost);
+  EXPECT_EQ(pathways_run, (std::vector<int>{2, 2, 3, 3, 1, 1}));
+  EXPECT_EQ(csv_of(o, rows), csv_of(o, run_study(o, fake_run)));
+}
+
 TEST(Study, AGroupThatGivesTooFewResultsIsAnError) {
   StudyOptions o;
   o.participants = 1;
