@@ -5,11 +5,15 @@
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/engine/assets.hpp"
+#include "steadyhand/engine/shared_wire.hpp"
 #include "steadyhand/study/report.hpp"
 #include "steadyhand/study/study_run.hpp"
 
 #include <atomic>
 #include <cmath>
+#include <memory>
+#include <span>
+#include <vector>
 
 namespace sh::python {
 
@@ -53,15 +57,26 @@ StudyOptions study_options(int participants, int pathways, const std::optional<s
   return o;
 }
 
-// One run without a recording: the loop of run_participant, stopping when `stop` is set.
-StudyResult run_job(const StudyRunSetup& setup, const std::atomic<bool>& stop) {
-  Session session(setup.config);
-  ParticipantRun run(session, setup.params, setup.seed);
-  for (std::size_t k = 0; !run.finished(); ++k) {
-    if ((k & 4095U) == 0 && stop.load(std::memory_order_relaxed)) throw Cancelled{};
-    run.step();
+// The runs of one wire group without recordings, in lockstep on one shared wire (as `steadyhand
+// study` runs them: each bit for bit what it is alone), stopping when `stop` is set.
+std::vector<StudyResult> run_group(const std::vector<StudyRunSetup>& setups, const std::atomic<bool>& stop) {
+  SharedWire wire(setups.front().config);
+  std::vector<std::unique_ptr<Session>> sessions;
+  std::vector<std::unique_ptr<ParticipantRun>> runs;
+  std::vector<ParticipantRun*> ptrs;
+  for (const StudyRunSetup& setup : setups) {
+    sessions.push_back(std::make_unique<Session>(setup.config, wire));
+    runs.push_back(std::make_unique<ParticipantRun>(*sessions.back(), setup.params, setup.seed));
+    ptrs.push_back(runs.back().get());
   }
-  return study_result(session);
+  std::vector<StudyResult> results(setups.size());
+  std::size_t k = 0;
+  run_in_lockstep(wire, ptrs, [&](std::size_t i, const TickOutput&) {
+    if ((++k & 4095U) == 0 && stop.load(std::memory_order_relaxed)) throw Cancelled{};
+    // A finished run's result before the wire walks on (its state hash is this tick's).
+    if (runs[i]->finished()) results[i] = study_result(*sessions[i]);
+  });
+  return results;
 }
 
 template <class T, class F>
@@ -121,11 +136,15 @@ std::vector<StudyRow> run_cancellable(const StudyOptions& o, const ParticipantPo
     PyErr_Fetch(&type, &value, &trace);
     stop.store(true);
   };
-  const auto run = [&](const StudyJob& j) { return run_job(study_run_setup(o, population, j, specs), stop); };
+  const auto run = [&](std::span<const StudyJob> jobs) {
+    std::vector<StudyRunSetup> setups;
+    for (const StudyJob& j : jobs) setups.push_back(study_run_setup(o, population, j, specs));
+    return run_group(setups, stop);
+  };
   std::vector<StudyRow> rows;
   try {
     pybind11::gil_scoped_release release;
-    rows = run_study(o, run, progress);
+    rows = run_study_groups(o, run, progress);
   } catch (...) {
     // A run that saw the flag threw Cancelled; after Ctrl-C any failure gives way to the signal.
     if (!stop.load()) throw;
