@@ -8,6 +8,13 @@
 #include <cmath>
 #include <limits>
 
+// A function compiled for AVX2 and for the baseline, chosen at load time (see its use below).
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__)
+#define SH_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#else
+#define SH_AVX2_CLONE
+#endif
+
 namespace sh {
 
 namespace {
@@ -111,7 +118,10 @@ inline double log_of(double x) noexcept {
 // some 30 dependent operations, the logarithm's series most of them; side by side, the chains of
 // a batch advance together. A batch with an s that is not a normal number in (0, 1) (a draw's s
 // always is) takes the one-at-a-time path, which handles every value.
-void Rng::polar_normals_side_by_side(const double* u, const double* s_in, double* out) noexcept {
+// On x86-64 Linux it is compiled twice, for AVX2 and for plain x86-64, and the loader picks one
+// (an ifunc): with AVX2 a batch takes half the instructions. Lane by lane the operations are the
+// same and neither target contracts or fuses them (no FMA), so both give the same bits.
+SH_AVX2_CLONE void Rng::polar_normals_side_by_side(const double* u, const double* s_in, double* out) noexcept {
   using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
   bool plain = true;
   for (int l = 0; l < kLanes; ++l) plain = plain && s_in[l] >= 0x1.0p-1022 && s_in[l] < 1.0;
