@@ -8,11 +8,12 @@
 #include <cmath>
 #include <limits>
 
-// A function compiled for AVX2 and for the baseline, chosen at load time (see its use below).
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__)
-#define SH_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+// The walk's batches of normal finishes have an AVX2 build beside the baseline one on x86-64
+// (GCC and Clang: the target attribute and __builtin_cpu_supports).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SH_HAVE_AVX2_BATCH 1
 #else
-#define SH_AVX2_CLONE
+#define SH_HAVE_AVX2_BATCH 0
 #endif
 
 namespace sh {
@@ -47,20 +48,6 @@ Rng::Rng(std::uint64_t seed) noexcept {
 double Rng::uniform(double a, double b) noexcept { return a + (b - a) * uniform(); }
 
 double Rng::polar_normal(double u, double s) noexcept { return u * std::sqrt(-2.0 * log_of(s) / s); }
-
-void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
-  int i = 0;
-  for (; i + kLanes <= n; i += kLanes) polar_normals_side_by_side(u + i, s + i, out + i);
-  if (i == n) return;
-  // The last few in a batch of their own, its other lanes filled with a value of the plain path:
-  // a lone finish's chain would take as long as a whole batch.
-  std::array<double, kLanes> tail_u{}, tail_s{}, tail_out{};
-  tail_s.fill(0.5);
-  std::copy(u + i, u + n, tail_u.begin());
-  std::copy(s + i, s + n, tail_s.begin());
-  polar_normals_side_by_side(tail_u.data(), tail_s.data(), tail_out.data());
-  std::copy(tail_out.begin(), tail_out.begin() + (n - i), out + i);
-}
 
 double Rng::normal() noexcept {
   double u = 0.0, s = 0.0;
@@ -113,20 +100,20 @@ inline double log_of(double x) noexcept {
 
 }  // namespace
 
+namespace {
+
 // kLanes finishes in vector registers, each lane with the operations of polar_normal in its order
 // (IEEE 754 arithmetic lane by lane, no contraction: the same bits). One finish is a chain of
 // some 30 dependent operations, the logarithm's series most of them; side by side, the chains of
 // a batch advance together. A batch with an s that is not a normal number in (0, 1) (a draw's s
 // always is) takes the one-at-a-time path, which handles every value.
-// On x86-64 Linux it is compiled twice, for AVX2 and for plain x86-64, and the loader picks one
-// (an ifunc): with AVX2 a batch takes half the instructions. Lane by lane the operations are the
-// same and neither target contracts or fuses them (no FMA), so both give the same bits.
-SH_AVX2_CLONE void Rng::polar_normals_side_by_side(const double* u, const double* s_in, double* out) noexcept {
+[[gnu::always_inline]] inline void finish_batch(const double* u, const double* s_in, double* out) noexcept {
+  constexpr int kLanes = Rng::kLanes;
   using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
   bool plain = true;
   for (int l = 0; l < kLanes; ++l) plain = plain && s_in[l] >= 0x1.0p-1022 && s_in[l] < 1.0;
   if (!plain) {
-    for (int l = 0; l < kLanes; ++l) out[l] = polar_normal(u[l], s_in[l]);
+    for (int l = 0; l < kLanes; ++l) out[l] = Rng::polar_normal(u[l], s_in[l]);
     return;
   }
   // log_of's reduction, lane by lane: s = m·2^e with m in [1/√2, √2). Whether m is doubled is a
@@ -156,5 +143,57 @@ SH_AVX2_CLONE void Rng::polar_normals_side_by_side(const double* u, const double
   }
   for (int l = 0; l < kLanes; ++l) out[l] = u[l] * root[l];
 }
+
+// The batch built for the baseline x86-64 (SSE2) and, where there is one, for AVX2, whose 256-bit
+// registers take a batch in half the instructions. Lane by lane the operations are the same and
+// neither build contracts or fuses them (no FMA; -ffp-contract=off), so both give the same bits
+// (tests/engine/test_rng.cpp compares them).
+void finish_batch_baseline(const double* u, const double* s_in, double* out) noexcept { finish_batch(u, s_in, out); }
+#if SH_HAVE_AVX2_BATCH
+[[gnu::target("avx2")]] void finish_batch_avx2(const double* u, const double* s_in, double* out) noexcept {
+  finish_batch(u, s_in, out);
+}
+#endif
+
+using FinishBatch = void (*)(const double*, const double*, double*) noexcept;
+
+// The build this CPU takes, chosen once.
+FinishBatch chosen_finish_batch() noexcept {
+  static const FinishBatch chosen = [] {
+#if SH_HAVE_AVX2_BATCH
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2")) return &finish_batch_avx2;
+#endif
+    return &finish_batch_baseline;
+  }();
+  return chosen;
+}
+
+void polar_normals_with(FinishBatch finish, const double* u, const double* s, double* out, int n) noexcept {
+  constexpr int kLanes = Rng::kLanes;
+  int i = 0;
+  for (; i + kLanes <= n; i += kLanes) finish(u + i, s + i, out + i);
+  if (i == n) return;
+  // The last few in a batch of their own, its other lanes filled with a value of the plain path:
+  // a lone finish's chain would take as long as a whole batch.
+  std::array<double, kLanes> tail_u{}, tail_s{}, tail_out{};
+  tail_s.fill(0.5);
+  std::copy(u + i, u + n, tail_u.begin());
+  std::copy(s + i, s + n, tail_s.begin());
+  finish(tail_u.data(), tail_s.data(), tail_out.data());
+  std::copy(tail_out.begin(), tail_out.begin() + (n - i), out + i);
+}
+
+}  // namespace
+
+void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
+  polar_normals_with(chosen_finish_batch(), u, s, out, n);
+}
+
+void Rng::polar_normals_baseline(const double* u, const double* s, double* out, int n) noexcept {
+  polar_normals_with(&finish_batch_baseline, u, s, out, n);
+}
+
+bool Rng::polar_normals_use_avx2() noexcept { return chosen_finish_batch() != &finish_batch_baseline; }
 
 }  // namespace sh

@@ -127,13 +127,17 @@ TEST(Rng, BatchedFinishesHaveTheBitsOfOneAtATime) {
   std::vector<int> sizes{static_cast<int>(u.size())};
   for (int n = 0; n <= 2 * Rng::kLanes + 1; ++n) sizes.push_back(n);
   for (const int n : sizes) {
-    std::vector<double> batch(static_cast<std::size_t>(n));
+    // The build this CPU takes (AVX2 where it has it) and the baseline build, against one by one.
+    std::vector<double> batch(static_cast<std::size_t>(n)), baseline(static_cast<std::size_t>(n));
     Rng::polar_normals(u.data(), s.data(), batch.data(), n);
+    Rng::polar_normals_baseline(u.data(), s.data(), baseline.data(), n);
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
       const double one = Rng::polar_normal(u[k], s[k]);
       ASSERT_EQ(std::bit_cast<std::uint64_t>(batch[k]), std::bit_cast<std::uint64_t>(one))
-          << "n " << n << ", i " << i << ", s " << s[k];
+          << "n " << n << ", i " << i << ", s " << s[k] << (Rng::polar_normals_use_avx2() ? " (AVX2)" : "");
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(baseline[k]), std::bit_cast<std::uint64_t>(one))
+          << "baseline, n " << n << ", i " << i << ", s " << s[k];
     }
   }
 }

@@ -40,6 +40,11 @@ class Rng {
   static void polar_normals(const double* u, const double* s, double* out, int n) noexcept;
   /// How many finishes polar_normals computes side by side (in vector registers).
   static constexpr int kLanes = 16;
+  /// polar_normals as the baseline build computes it, whatever the CPU (polar_normals takes an
+  /// AVX2 build of its batches where the CPU has AVX2: the same bits, which tests compare).
+  static void polar_normals_baseline(const double* u, const double* s, double* out, int n) noexcept;
+  /// Whether polar_normals takes the AVX2 build on this CPU.
+  static bool polar_normals_use_avx2() noexcept;
 
   /// The four state words, e.g. for hashing a simulation state.
   const std::array<std::uint64_t, 4>& state() const noexcept { return s_; }
@@ -49,9 +54,6 @@ class Rng {
   static std::uint64_t derive(std::uint64_t seed, std::uint64_t stream) noexcept;
 
  private:
-  // polar_normals over kLanes finishes, side by side.
-  static void polar_normals_side_by_side(const double* u, const double* s, double* out) noexcept;
-
   std::array<std::uint64_t, 4> s_{};
 };
 
