@@ -98,10 +98,6 @@ inline double log_of(double x) noexcept {
   return de * kLn2Hi + (log_m + de * kLn2Lo);
 }
 
-}  // namespace
-
-namespace {
-
 // kLanes finishes in vector registers, each lane with the operations of polar_normal in its order
 // (IEEE 754 arithmetic lane by lane, no contraction: the same bits). One finish is a chain of
 // some 30 dependent operations, the logarithm's series most of them; side by side, the chains of
@@ -157,17 +153,17 @@ void finish_batch_baseline(const double* u, const double* s_in, double* out) noe
 
 using FinishBatch = void (*)(const double*, const double*, double*) noexcept;
 
-// The build this CPU takes, chosen once.
-FinishBatch chosen_finish_batch() noexcept {
-  static const FinishBatch chosen = [] {
+FinishBatch pick_finish_batch() noexcept {
 #if SH_HAVE_AVX2_BATCH
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2")) return &finish_batch_avx2;
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) return &finish_batch_avx2;
 #endif
-    return &finish_batch_baseline;
-  }();
-  return chosen;
+  return &finish_batch_baseline;
 }
+
+// The build this CPU takes, chosen once when the program loads (as an ifunc would be), so that the
+// walk's tick reads a constant instead of passing a function-local static's guard.
+const FinishBatch kChosenFinishBatch = pick_finish_batch();
 
 void polar_normals_with(FinishBatch finish, const double* u, const double* s, double* out, int n) noexcept {
   constexpr int kLanes = Rng::kLanes;
@@ -187,13 +183,13 @@ void polar_normals_with(FinishBatch finish, const double* u, const double* s, do
 }  // namespace
 
 void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
-  polar_normals_with(chosen_finish_batch(), u, s, out, n);
+  polar_normals_with(kChosenFinishBatch, u, s, out, n);
 }
 
 void Rng::polar_normals_baseline(const double* u, const double* s, double* out, int n) noexcept {
   polar_normals_with(&finish_batch_baseline, u, s, out, n);
 }
 
-bool Rng::polar_normals_use_avx2() noexcept { return chosen_finish_batch() != &finish_batch_baseline; }
+bool Rng::polar_normals_use_avx2() noexcept { return kChosenFinishBatch != &finish_batch_baseline; }
 
 }  // namespace sh

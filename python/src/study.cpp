@@ -5,13 +5,11 @@
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/engine/assets.hpp"
-#include "steadyhand/engine/shared_wire.hpp"
 #include "steadyhand/study/report.hpp"
 #include "steadyhand/study/study_run.hpp"
 
 #include <atomic>
 #include <cmath>
-#include <memory>
 #include <span>
 #include <vector>
 
@@ -60,21 +58,13 @@ StudyOptions study_options(int participants, int pathways, const std::optional<s
 // The runs of one wire group without recordings, in lockstep on one shared wire (as `steadyhand
 // study` runs them: each bit for bit what it is alone), stopping when `stop` is set.
 std::vector<StudyResult> run_group(const std::vector<StudyRunSetup>& setups, const std::atomic<bool>& stop) {
-  SharedWire wire(setups.front().config);
-  std::vector<std::unique_ptr<Session>> sessions;
-  std::vector<std::unique_ptr<ParticipantRun>> runs;
-  std::vector<ParticipantRun*> ptrs;
-  for (const StudyRunSetup& setup : setups) {
-    sessions.push_back(std::make_unique<Session>(setup.config, wire));
-    runs.push_back(std::make_unique<ParticipantRun>(*sessions.back(), setup.params, setup.seed));
-    ptrs.push_back(runs.back().get());
-  }
+  StudyWireGroup group(setups);
   std::vector<StudyResult> results(setups.size());
   std::size_t k = 0;
-  run_in_lockstep(wire, ptrs, [&](std::size_t i, const TickOutput&) {
+  group.run([&](std::size_t i, const TickOutput&) {
     if ((++k & 4095U) == 0 && stop.load(std::memory_order_relaxed)) throw Cancelled{};
     // A finished run's result before the wire walks on (its state hash is this tick's).
-    if (runs[i]->finished()) results[i] = study_result(*sessions[i]);
+    if (group.participant(i).finished()) results[i] = study_result(group.session(i));
   });
   return results;
 }

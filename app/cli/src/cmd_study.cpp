@@ -9,7 +9,6 @@
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/rng.hpp"
-#include "steadyhand/engine/shared_wire.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/writer.hpp"
 #include "steadyhand/study/report.hpp"
@@ -118,53 +117,39 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
     ro.keyframe_hashes_only = true;
     return ro;
   };
-  // A run of the group: its session on the group's wire, its participant and its recording.
-  struct GroupRun {
-    GroupRun(const StudyRunSetup& setup, const SharedWire& wire, const RecordingOptions& ro)
-        : session(setup.config, wire), participant(session, setup.params, setup.seed), writer(setup.config, ro) {
-      session.set_hash_interval(ro.header.keyframe_interval);
-    }
-    Session session;
-    ParticipantRun participant;
-    RecordingWriter writer;
-    std::string path;
-    StudyResult result;
-  };
   // The runs of one participant and pathway (one wire: study_run_setup seeds them alike), in
   // lockstep on a SharedWire: the wire's walk and sums are computed once a tick for all of them,
   // and each run is bit for bit what it is alone (the same loop as run_participant, recorded).
   const auto run_group = [&](std::span<const StudyJob> jobs) {
     std::vector<StudyRunSetup> setups;
     for (const StudyJob& j : jobs) setups.push_back(study_run_setup(s, population, j, specs));
-    SharedWire wire(setups.front().config);
-    std::vector<std::unique_ptr<GroupRun>> runs;
-    std::vector<ParticipantRun*> participants;
+    StudyWireGroup group(setups);
+    std::vector<std::unique_ptr<RecordingWriter>> writers;
+    std::vector<StudyResult> results(jobs.size());
+    std::vector<std::string> paths;
     for (std::size_t k = 0; k < jobs.size(); ++k) {
       const StudyJob& j = jobs[k];
-      const std::string rel = "runs/p" + std::to_string(j.participant + 1) + "-w" + std::to_string(j.pathway) + "-" +
-                              std::string(method_name(j.method)) + ".shreplay";
-      const RecordingOptions ro = recording_options(j, rel);
-      runs.push_back(std::make_unique<GroupRun>(setups[k], wire, ro));
-      runs.back()->path = ro.path;
-      runs.back()->result.replay = rel;
-      participants.push_back(&runs.back()->participant);
+      results[k].replay = "runs/p" + std::to_string(j.participant + 1) + "-w" + std::to_string(j.pathway) + "-" +
+                          std::string(method_name(j.method)) + ".shreplay";
+      const RecordingOptions ro = recording_options(j, results[k].replay);
+      group.session(k).set_hash_interval(ro.header.keyframe_interval);
+      writers.push_back(std::make_unique<RecordingWriter>(setups[k].config, ro));
+      paths.push_back(ro.path);
     }
-    run_in_lockstep(wire, participants, [&](std::size_t k, const TickOutput& out) {
-      GroupRun& r = *runs[k];
-      const TickRecord rec = make_tick_record(r.participant.input(), out);
-      if (!r.writer.push_waiting(rec)) {
-        r.writer.close();  // throws the writer's error (a full disk?) and what it kept
-        throw InputError(r.path + ": recording failed");
+    group.run([&](std::size_t k, const TickOutput& out) {
+      RecordingWriter& w = *writers[k];
+      if (!w.push_waiting(make_tick_record(group.participant(k).input(), out))) {
+        w.close();  // throws the writer's error (a full disk?) and what it kept
+        throw InputError(paths[k] + ": recording failed");
       }
-      if (!r.participant.finished()) return;
+      if (!group.participant(k).finished()) return;
       // Its last tick, before the wire walks on: the state hash is this tick's.
-      r.writer.close(run_summary(r.session), r.session.state_hash());
-      const std::string rel = r.result.replay;
-      r.result = study_result(r.session);
-      r.result.replay = rel;
+      const Session& session = group.session(k);
+      w.close(run_summary(session), session.state_hash());
+      const std::string rel = results[k].replay;
+      results[k] = study_result(session);
+      results[k].replay = rel;
     });
-    std::vector<StudyResult> results;
-    for (const auto& r : runs) results.push_back(r->result);
     return results;
   };
   fs::create_directories(out_dir / "runs");

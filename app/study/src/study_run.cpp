@@ -47,6 +47,18 @@ StudyRunSetup study_run_setup(const StudyOptions& o, const ParticipantPopulation
   return r;
 }
 
+StudyWireGroup::StudyWireGroup(const std::vector<StudyRunSetup>& setups) {
+  if (setups.empty()) throw InputError("StudyWireGroup: no runs");
+  wire_ = std::make_unique<SharedWire>(setups.front().config);
+  for (const StudyRunSetup& setup : setups) runs_.push_back(std::make_unique<Run>(setup, *wire_));
+}
+
+void StudyWireGroup::run(const std::function<void(std::size_t, const TickOutput&)>& after) {
+  std::vector<ParticipantRun*> runs;
+  for (const auto& r : runs_) runs.push_back(&r->participant);
+  run_in_lockstep(*wire_, runs, after);
+}
+
 StudyResult study_result(const Session& session) {
   const Metrics& m = session.metrics();
   StudyResult res;

@@ -11,7 +11,8 @@
 /// last tick left it), the wire steps once, then every session on it steps. A session on a
 /// shared wire gives, tick for tick, the outputs and state hashes it gives alone
 /// (tests/engine/test_shared_wire.cpp), except across a pause: a paused session's own wire stops,
-/// a shared one walks on with the others.
+/// a shared one walks on with the others. Its TickWork::samples counts the wire's samples this
+/// tick, whichever session asked for them.
 #include "steadyhand/engine/pathway.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 

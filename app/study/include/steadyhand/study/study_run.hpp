@@ -2,11 +2,15 @@
 /// One run of a simulated study: its session configuration, its participant and what it measured.
 /// `steadyhand study` (which also records each run) and the Python module's study() share it.
 #include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/session.hpp"
+#include "steadyhand/engine/shared_wire.hpp"
 #include "steadyhand/study/study.hpp"
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,6 +35,30 @@ std::vector<PathwaySpec> study_pathways(const StudyOptions& o, const std::string
 /// design), a 120 s timeout, and participant j.participant of `population`.
 StudyRunSetup study_run_setup(const StudyOptions& o, const ParticipantPopulation& population, const StudyJob& j,
                               const std::vector<PathwaySpec>& specs);
+
+/// The runs of one wire group (wire_groups: one participant and pathway, so one wire), each a
+/// session on one SharedWire with its participant. InputError for an empty group or runs that do
+/// not share their wire (Session's shared-wire constructor).
+class StudyWireGroup {
+ public:
+  explicit StudyWireGroup(const std::vector<StudyRunSetup>& setups);
+  std::size_t size() const noexcept { return runs_.size(); }
+  Session& session(std::size_t k) noexcept { return runs_[k]->session; }
+  const ParticipantRun& participant(std::size_t k) const noexcept { return runs_[k]->participant; }
+  /// Runs them in lockstep to the end (run_in_lockstep): `after(k, output)` after each tick of
+  /// run k, its last before the wire walks on.
+  void run(const std::function<void(std::size_t, const TickOutput&)>& after);
+
+ private:
+  struct Run {
+    Run(const StudyRunSetup& setup, const SharedWire& wire)
+        : session(setup.config, wire), participant(session, setup.params, setup.seed) {}
+    Session session;
+    ParticipantRun participant;
+  };
+  std::unique_ptr<SharedWire> wire_;
+  std::vector<std::unique_ptr<Run>> runs_;
+};
 
 /// What a finished run measured (the metrics of runs.csv and the final state hash; `replay` empty).
 StudyResult study_result(const Session& session);
