@@ -215,6 +215,38 @@ void BM_HeadlessRun(benchmark::State& st) {
 }
 BENCHMARK(BM_HeadlessRun)->Unit(benchmark::kMillisecond);
 
+// The walk's normals, one tick's worth for range(0) control points, in each build this CPU has
+// (Rng::Build, range(1)): the draws (Rng::polar_draws, three a point) and their finishes
+// (Rng::polar_normals) apart. Each build gives the same bits (tests/engine/test_rng.cpp).
+void BM_WalkNormals(benchmark::State& st, bool finishes) {
+  const auto k = static_cast<int>(st.range(0));
+  const auto build = static_cast<Rng::Build>(st.range(1));
+  if (!Rng::has_build(build)) {
+    st.SkipWithError("this CPU lacks the build");
+    return;
+  }
+  st.SetLabel(Rng::build_name(build));
+  std::vector<Rng> gens;
+  for (int i = 0; i < k; ++i) gens.emplace_back(Rng::derive(1, static_cast<std::uint64_t>(i)));
+  const auto n = static_cast<std::size_t>(3 * k);
+  std::vector<double> u(n), s(n), out(n);
+  Rng::polar_draws(build, gens.data(), k, 3, u.data(), s.data());
+  for (auto _ : st) {
+    if (finishes) {
+      Rng::polar_normals(build, u.data(), s.data(), out.data(), static_cast<int>(n));
+      benchmark::DoNotOptimize(out.data());
+    } else {
+      Rng::polar_draws(build, gens.data(), k, 3, u.data(), s.data());
+      benchmark::DoNotOptimize(u.data());
+      benchmark::DoNotOptimize(s.data());
+    }
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(n));
+}
+BENCHMARK_CAPTURE(BM_WalkNormals, draws, false)->ArgsProduct({{9, 200}, {0, 1, 2}})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_WalkNormals, finishes, true)->ArgsProduct({{9, 200}, {0, 1, 2}})->Unit(benchmark::kNanosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -6,14 +6,17 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
-// The walk's batches of normal finishes have an AVX2 build beside the baseline one on x86-64
+// The batched draws and finishes have AVX2 and AVX-512 builds beside the baseline one on x86-64
 // (GCC and Clang: the target attribute and __builtin_cpu_supports).
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SH_HAVE_AVX2_BATCH 1
+#define SH_HAVE_SIMD_BUILDS 1
+#include <immintrin.h>
 #else
-#define SH_HAVE_AVX2_BATCH 0
+#define SH_HAVE_SIMD_BUILDS 0
 #endif
 
 namespace sh {
@@ -98,19 +101,34 @@ inline double log_of(double x) noexcept {
   return de * kLn2Hi + (log_m + de * kLn2Lo);
 }
 
+// The lanes of a batch of finishes, in vector registers (GCC and Clang vector extensions).
+using Lanes = double __attribute__((vector_size(Rng::kLanes * sizeof(double))));
+
+// The square roots of a batch, two to an SSE2 instruction (each correctly rounded).
+[[gnu::always_inline]] inline void roots_in_pairs(const Lanes& ratio, Lanes& root) noexcept {
+  static_assert(Rng::kLanes % 2 == 0);
+  for (int l = 0; l < Rng::kLanes; l += 2) {
+    const auto [r0, r1] = detail::sqrt_pair(ratio[l], ratio[l + 1]);
+    root[l] = r0;
+    root[l + 1] = r1;
+  }
+}
+
 // kLanes finishes in vector registers, each lane with the operations of polar_normal in its order
 // (IEEE 754 arithmetic lane by lane, no contraction: the same bits). One finish is a chain of
 // some 30 dependent operations, the logarithm's series most of them; side by side, the chains of
-// a batch advance together. A batch with an s that is not a normal number in (0, 1) (a draw's s
-// always is) takes the one-at-a-time path, which handles every value.
-[[gnu::always_inline]] inline void finish_batch(const double* u, const double* s_in, double* out) noexcept {
+// a batch advance together. This part computes −2 ln s / s, whose square roots each build takes
+// in its own instructions. A batch with an s that is not a normal number in (0, 1) (a draw's s
+// always is) takes the one-at-a-time path, which handles every value: then out is written and
+// false returned.
+[[gnu::always_inline]] inline bool batch_ratio(const double* u, const double* s_in, double* out,
+                                               Lanes& ratio) noexcept {
   constexpr int kLanes = Rng::kLanes;
-  using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
   bool plain = true;
   for (int l = 0; l < kLanes; ++l) plain = plain && s_in[l] >= 0x1.0p-1022 && s_in[l] < 1.0;
   if (!plain) {
     for (int l = 0; l < kLanes; ++l) out[l] = Rng::polar_normal(u[l], s_in[l]);
-    return;
+    return false;
   }
   // log_of's reduction, lane by lane: s = m·2^e with m in [1/√2, √2). Whether m is doubled is a
   // coin toss, so it is a product by 2 or by 1 (exact either way), not a branch to mispredict.
@@ -129,41 +147,207 @@ inline double log_of(double x) noexcept {
   for (const double inv : kLogInverse) series = series * s2 + inv;
   const Lanes log_m = 2.0 * s * series;
   const Lanes log_x = de * kLn2Hi + (log_m + de * kLn2Lo);
-  const Lanes ratio = -2.0 * log_x / x;
-  Lanes root;
-  static_assert(kLanes % 2 == 0);
-  for (int l = 0; l < kLanes; l += 2) {
-    const auto [r0, r1] = detail::sqrt_pair(ratio[l], ratio[l + 1]);
-    root[l] = r0;
-    root[l + 1] = r1;
-  }
-  for (int l = 0; l < kLanes; ++l) out[l] = u[l] * root[l];
+  ratio = -2.0 * log_x / x;
+  return true;
 }
 
-// The batch built for the baseline x86-64 (SSE2) and, where there is one, for AVX2, whose 256-bit
-// registers take a batch in half the instructions. Lane by lane the operations are the same and
-// neither build contracts or fuses them (no FMA; -ffp-contract=off), so both give the same bits
-// (tests/engine/test_rng.cpp compares them).
-void finish_batch_baseline(const double* u, const double* s_in, double* out) noexcept { finish_batch(u, s_in, out); }
-#if SH_HAVE_AVX2_BATCH
-[[gnu::target("avx2")]] void finish_batch_avx2(const double* u, const double* s_in, double* out) noexcept {
-  finish_batch(u, s_in, out);
+// The finish's last product, u·√ratio, lane by lane.
+[[gnu::always_inline]] inline void batch_products(const double* u, const Lanes& root, double* out) noexcept {
+  for (int l = 0; l < Rng::kLanes; ++l) out[l] = u[l] * root[l];
 }
+
+// Each generator's `per` polar draws, one generator after another, as polar_draw makes them.
+void draws_one_by_one(Rng* gens, int n, int per, double* u, double* s) noexcept {
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < per; ++c) gens[i].polar_draw(&u[c * n + i], &s[c * n + i]);
+}
+
+// The batch built for the baseline x86-64 (SSE2) and, where there is one, for AVX2 and AVX-512,
+// whose 256- and 512-bit registers take a batch in a half and a quarter of the instructions. Lane
+// by lane the operations are the same and no build contracts or fuses them (no FMA;
+// -ffp-contract=off), so all give the same bits (tests/engine/test_rng.cpp compares them).
+void finish_batch_baseline(const double* u, const double* s_in, double* out) noexcept {
+  Lanes ratio, root;
+  if (!batch_ratio(u, s_in, out, ratio)) return;
+  roots_in_pairs(ratio, root);
+  batch_products(u, root, out);
+}
+
+#if SH_HAVE_SIMD_BUILDS
+// GCC 12's AVX-512 intrinsics start their results from _mm512_undefined_*, which -O2 reports as
+// maybe uninitialised once inlined (GCC bug 105593, fixed in 13): not a fault of this code.
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+[[gnu::target("avx2")]] void finish_batch_avx2(const double* u, const double* s_in, double* out) noexcept {
+  Lanes ratio, root;
+  if (!batch_ratio(u, s_in, out, ratio)) return;
+  roots_in_pairs(ratio, root);
+  batch_products(u, root, out);
+}
+
+// Its square roots eight to an instruction.
+[[gnu::target("avx512f,avx512dq")]] void finish_batch_avx512(const double* u, const double* s_in,
+                                                             double* out) noexcept {
+  Lanes ratio, root;
+  if (!batch_ratio(u, s_in, out, ratio)) return;
+  static_assert(Rng::kLanes % 8 == 0);
+  alignas(64) double r[Rng::kLanes];
+  std::memcpy(r, &ratio, sizeof r);
+  for (int l = 0; l < Rng::kLanes; l += 8) _mm512_store_pd(r + l, _mm512_sqrt_pd(_mm512_load_pd(r + l)));
+  std::memcpy(&root, r, sizeof r);
+  batch_products(u, root, out);
+}
+
+// xoshiro256**'s step (Rng::next_u64) in eight lanes: its output, and the state words advanced.
+[[gnu::always_inline, gnu::target("avx512f,avx512dq")]] inline __m512i next_u64_lanes(__m512i* w) noexcept {
+  const __m512i s1_5 = _mm512_add_epi64(w[1], _mm512_slli_epi64(w[1], 2));
+  const __m512i rot = _mm512_rol_epi64(s1_5, 7);
+  const __m512i result = _mm512_add_epi64(rot, _mm512_slli_epi64(rot, 3));
+  const __m512i t = _mm512_slli_epi64(w[1], 17);
+  const __m512i s2 = _mm512_xor_si512(w[2], w[0]);
+  const __m512i s3 = _mm512_xor_si512(w[3], w[1]);
+  w[1] = _mm512_xor_si512(w[1], s2);
+  w[0] = _mm512_xor_si512(w[0], s3);
+  w[2] = _mm512_xor_si512(s2, t);
+  w[3] = _mm512_rol_epi64(s3, 45);
+  return result;
+}
+
+// Rng::uniform's 2u − 1 in eight lanes: the top 53 bits to a double (exact), times 2⁻⁵³ (exact),
+// then the product by 2 and the difference, rounded as the scalar code rounds them.
+[[gnu::always_inline, gnu::target("avx512f,avx512dq")]] inline __m512d centred_uniform_lanes(__m512i bits) noexcept {
+  const __m512d unit = _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(bits, 11)), _mm512_set1_pd(0x1.0p-53));
+  return _mm512_sub_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), unit), _mm512_set1_pd(1.0));
+}
+
+// Up to sixteen generators' draws side by side, one lane each, in two blocks of eight (two sets of
+// registers, so that their rounds overlap). Every round, every lane takes two outputs (u, v) as
+// polar_draw does, and a lane that still needs draws keeps the pair as its next one when s falls
+// in (0, 1). A lane's outputs are exactly its generator's own sequence (the lanes never mix), and
+// its state is taken as it was after the round that gave its last draw: the rounds it ran beyond
+// are thrown away. So the rounds advance every lane alike, their state words a chain of a few
+// instructions that does not wait on the rejections, which become masks instead of unpredictable
+// branches. The draws gather in registers, kPer rows of each block, stored once at the end.
+// The index of word k of lane l's generator, 4l + k, in words from the block's first generator.
+[[gnu::always_inline, gnu::target("avx512f,avx512dq")]] inline __m512i word_index(int k) noexcept {
+  return _mm512_add_epi64(_mm512_setr_epi64(0, 4, 8, 12, 16, 20, 24, 28), _mm512_set1_epi64(k));
+}
+
+template <int kPer>
+[[gnu::always_inline, gnu::target("avx512f,avx512dq")]] inline void draws_avx512_pass(Rng* gens, int n, int p0,
+                                                                                      double* u, double* s) noexcept {
+  constexpr int kBlocks = 2;
+  __m512i w[kBlocks][4], done[kBlocks][4], kept[kBlocks];
+  __m512d row_u[kBlocks][kPer], row_s[kBlocks][kPer];
+  __mmask8 live[kBlocks], pending[kBlocks];
+  for (int blk = 0; blk < kBlocks; ++blk) {
+    const int b0 = p0 + 8 * blk;
+    const int lanes = std::clamp(n - b0, 0, 8);
+    live[blk] = pending[blk] = static_cast<__mmask8>((1u << lanes) - 1u);
+    // Lane l's words k are the generator's s_[k] (an Rng is its four words, see draws_avx512).
+    const std::uint64_t* words = lanes > 0 ? reinterpret_cast<const std::uint64_t*>(gens + b0) : nullptr;
+    for (int k = 0; k < 4; ++k)
+      done[blk][k] = w[blk][k] =
+          _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), live[blk], word_index(k), words, 8);
+    kept[blk] = _mm512_setzero_si512();
+    for (int c = 0; c < kPer; ++c) row_u[blk][c] = row_s[blk][c] = _mm512_setzero_pd();
+  }
+  while ((pending[0] | pending[1]) != 0) {
+    for (int blk = 0; blk < kBlocks; ++blk) {
+      const __m512d uu = centred_uniform_lanes(next_u64_lanes(w[blk]));
+      const __m512d vv = centred_uniform_lanes(next_u64_lanes(w[blk]));
+      const __m512d ss = _mm512_add_pd(_mm512_mul_pd(uu, uu), _mm512_mul_pd(vv, vv));
+      const auto accept = static_cast<__mmask8>(pending[blk] & _mm512_cmp_pd_mask(ss, _mm512_setzero_pd(), _CMP_GT_OQ) &
+                                                _mm512_cmp_pd_mask(ss, _mm512_set1_pd(1.0), _CMP_LT_OQ));
+      for (int c = 0; c < kPer; ++c) {
+        const auto slot = static_cast<__mmask8>(accept & _mm512_cmpeq_epi64_mask(kept[blk], _mm512_set1_epi64(c)));
+        row_u[blk][c] = _mm512_mask_mov_pd(row_u[blk][c], slot, uu);
+        row_s[blk][c] = _mm512_mask_mov_pd(row_s[blk][c], slot, ss);
+      }
+      // A lane still drawing takes this round's state.
+      for (int k = 0; k < 4; ++k) done[blk][k] = _mm512_mask_mov_epi64(done[blk][k], pending[blk], w[blk][k]);
+      kept[blk] = _mm512_mask_add_epi64(kept[blk], accept, kept[blk], _mm512_set1_epi64(1));
+      pending[blk] = static_cast<__mmask8>(live[blk] & _mm512_cmplt_epi64_mask(kept[blk], _mm512_set1_epi64(kPer)));
+    }
+  }
+  for (int blk = 0; blk < kBlocks; ++blk) {
+    const int b0 = p0 + 8 * blk;
+    if (live[blk] == 0) continue;
+    for (int c = 0; c < kPer; ++c) {
+      _mm512_mask_storeu_pd(u + c * n + b0, live[blk], row_u[blk][c]);
+      _mm512_mask_storeu_pd(s + c * n + b0, live[blk], row_s[blk][c]);
+    }
+    auto* words = reinterpret_cast<std::uint64_t*>(gens + b0);
+    for (int k = 0; k < 4; ++k) _mm512_mask_i64scatter_epi64(words, live[blk], word_index(k), done[blk][k], 8);
+  }
+}
+
+template <int kPer>
+[[gnu::target("avx512f,avx512dq")]] void draws_avx512_of(Rng* gens, int n, double* u, double* s) noexcept {
+  for (int p0 = 0; p0 < n; p0 += 16) draws_avx512_pass<kPer>(gens, n, p0, u, s);
+}
+
+// The walk takes three draws a generator; up to four gather in registers, more one by one. The
+// generators' words are read and written in place, eight lanes at once: an Rng is its four state
+// words and nothing else (a standard-layout class whose only member they are, so a pointer to it
+// is one to its first word).
+static_assert(sizeof(Rng) == 4 * sizeof(std::uint64_t) && std::is_standard_layout_v<Rng>);
+[[gnu::target("avx512f,avx512dq")]] void draws_avx512(Rng* gens, int n, int per, double* u, double* s) noexcept {
+  switch (per) {
+    case 1:
+      return draws_avx512_of<1>(gens, n, u, s);
+    case 2:
+      return draws_avx512_of<2>(gens, n, u, s);
+    case 3:
+      return draws_avx512_of<3>(gens, n, u, s);
+    case 4:
+      return draws_avx512_of<4>(gens, n, u, s);
+    default:
+      return draws_one_by_one(gens, n, per, u, s);
+  }
+}
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #endif
 
 using FinishBatch = void (*)(const double*, const double*, double*) noexcept;
+using Draws = void (*)(Rng*, int, int, double*, double*) noexcept;
 
-FinishBatch pick_finish_batch() noexcept {
-#if SH_HAVE_AVX2_BATCH
+Rng::Build widest_build() noexcept {
+#if SH_HAVE_SIMD_BUILDS
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2")) return &finish_batch_avx2;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return Rng::Build::Avx512;
+  if (__builtin_cpu_supports("avx2")) return Rng::Build::Avx2;
 #endif
-  return &finish_batch_baseline;
+  return Rng::Build::Baseline;
 }
 
 // The build this CPU takes, chosen once when the program loads (as an ifunc would be), so that the
 // walk's tick reads a constant instead of passing a function-local static's guard.
-const FinishBatch kChosenFinishBatch = pick_finish_batch();
+const Rng::Build kWidest = widest_build();
+
+FinishBatch finish_of(Rng::Build b) noexcept {
+  if (!Rng::has_build(b)) return &finish_batch_baseline;
+#if SH_HAVE_SIMD_BUILDS
+  if (b == Rng::Build::Avx512) return &finish_batch_avx512;
+  if (b == Rng::Build::Avx2) return &finish_batch_avx2;
+#endif
+  return &finish_batch_baseline;
+}
+
+Draws draws_of(Rng::Build b) noexcept {
+#if SH_HAVE_SIMD_BUILDS
+  if (b == Rng::Build::Avx512 && Rng::has_build(b)) return &draws_avx512;
+#endif
+  return &draws_one_by_one;
+}
+
+const FinishBatch kChosenFinishBatch = finish_of(kWidest);
+const Draws kChosenDraws = draws_of(kWidest);
 
 void polar_normals_with(FinishBatch finish, const double* u, const double* s, double* out, int n) noexcept {
   constexpr int kLanes = Rng::kLanes;
@@ -182,14 +366,34 @@ void polar_normals_with(FinishBatch finish, const double* u, const double* s, do
 
 }  // namespace
 
+Rng::Build Rng::chosen_build() noexcept { return kWidest; }
+
+bool Rng::has_build(Build b) noexcept { return static_cast<int>(b) <= static_cast<int>(kWidest); }
+
+const char* Rng::build_name(Build b) noexcept {
+  switch (b) {
+    case Build::Baseline:
+      return "baseline";
+    case Build::Avx2:
+      return "avx2";
+    case Build::Avx512:
+      return "avx512";
+  }
+  return "?";
+}
+
 void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
   polar_normals_with(kChosenFinishBatch, u, s, out, n);
 }
 
-void Rng::polar_normals_baseline(const double* u, const double* s, double* out, int n) noexcept {
-  polar_normals_with(&finish_batch_baseline, u, s, out, n);
+void Rng::polar_normals(Build b, const double* u, const double* s, double* out, int n) noexcept {
+  polar_normals_with(finish_of(b), u, s, out, n);
 }
 
-bool Rng::polar_normals_use_avx2() noexcept { return kChosenFinishBatch != &finish_batch_baseline; }
+void Rng::polar_draws(Rng* gens, int n, int per, double* u, double* s) noexcept { kChosenDraws(gens, n, per, u, s); }
+
+void Rng::polar_draws(Build b, Rng* gens, int n, int per, double* u, double* s) noexcept {
+  draws_of(b)(gens, n, per, u, s);
+}
 
 }  // namespace sh

@@ -52,10 +52,10 @@ void BoundedWalk::step(double dt) noexcept {
   const double ds = params_.speed_mm_s * dt;
   const double sigma = params_.turn_rate * std::sqrt(dt);
   // Three normals per point, as three calls of Rng::normal would give them: each point's draws in
-  // its own stream's order, then every finish at once (independent logarithms overlap in time).
+  // its own stream's order (the points' streams side by side), then every finish at once
+  // (independent logarithms overlap in time). Point i's c-th normal is normals_[c·k + i].
   const std::size_t k = rest_.size();
-  for (std::size_t i = 0; i < k; ++i)
-    for (std::size_t c = 0; c < 3; ++c) state_.rng[i].polar_draw(&draw_u_[3 * i + c], &draw_s_[3 * i + c]);
+  Rng::polar_draws(state_.rng.data(), static_cast<int>(k), 3, draw_u_.data(), draw_s_.data());
   Rng::polar_normals(draw_u_.data(), draw_s_.data(), normals_.data(), static_cast<int>(3 * k));
   for (std::size_t i = 0; i < k; ++i) {
     Vec3& d = state_.direction[i];
@@ -65,7 +65,7 @@ void BoundedWalk::step(double dt) noexcept {
     // The first normal drawn is z, then y, then x: the order in which GCC evaluated the three
     // calls of Vec3(r.normal(), r.normal(), r.normal()) that this replaced (C++ leaves it
     // unspecified), so that every recording replays as it was made.
-    Vec3 g(normals_[3 * i + 2], normals_[3 * i + 1], normals_[3 * i]);
+    Vec3 g(normals_[2 * k + i], normals_[k + i], normals_[i]);
     const double along = g.x() * d.x() + g.y() * d.y() + g.z() * d.z();
     g -= along * d;
     d = normalized_or(d + sigma * g, d);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -10,6 +11,9 @@
 
 namespace sh {
 namespace {
+
+// Every build of the batched functions; a test runs those this CPU has.
+constexpr std::array kBuilds{Rng::Build::Baseline, Rng::Build::Avx2, Rng::Build::Avx512};
 
 // Pinned against an independent Python implementation of SplitMix64 + xoshiro256**: any change
 // to the generator (and so to every replay) fails here.
@@ -127,17 +131,68 @@ TEST(Rng, BatchedFinishesHaveTheBitsOfOneAtATime) {
   std::vector<int> sizes{static_cast<int>(u.size())};
   for (int n = 0; n <= 2 * Rng::kLanes + 1; ++n) sizes.push_back(n);
   for (const int n : sizes) {
-    // The build this CPU takes (AVX2 where it has it) and the baseline build, against one by one.
-    std::vector<double> batch(static_cast<std::size_t>(n)), baseline(static_cast<std::size_t>(n));
+    // The build this CPU takes and every build it can run, against one by one.
+    std::vector<double> batch(static_cast<std::size_t>(n));
     Rng::polar_normals(u.data(), s.data(), batch.data(), n);
-    Rng::polar_normals_baseline(u.data(), s.data(), baseline.data(), n);
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      const double one = Rng::polar_normal(u[k], s[k]);
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(batch[k]), std::bit_cast<std::uint64_t>(one))
-          << "n " << n << ", i " << i << ", s " << s[k] << (Rng::polar_normals_use_avx2() ? " (AVX2)" : "");
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(baseline[k]), std::bit_cast<std::uint64_t>(one))
-          << "baseline, n " << n << ", i " << i << ", s " << s[k];
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(batch[k]), std::bit_cast<std::uint64_t>(Rng::polar_normal(u[k], s[k])))
+          << "n " << n << ", i " << i << ", s " << s[k] << " (" << Rng::build_name(Rng::chosen_build()) << ")";
+    }
+    for (const Rng::Build b : kBuilds) {
+      if (!Rng::has_build(b)) continue;
+      std::vector<double> built(static_cast<std::size_t>(n));
+      Rng::polar_normals(b, u.data(), s.data(), built.data(), n);
+      for (int i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(built[k]), std::bit_cast<std::uint64_t>(Rng::polar_normal(u[k], s[k])))
+            << Rng::build_name(b) << ", n " << n << ", i " << i << ", s " << s[k];
+      }
+    }
+  }
+}
+
+TEST(Rng, TheWidestBuildIsChosenAndTheBaselineAlwaysRuns) {
+  EXPECT_TRUE(Rng::has_build(Rng::Build::Baseline));
+  EXPECT_TRUE(Rng::has_build(Rng::chosen_build()));
+  for (const Rng::Build b : kBuilds) {
+    if (Rng::has_build(b)) {
+      EXPECT_LE(static_cast<int>(b), static_cast<int>(Rng::chosen_build())) << Rng::build_name(b);
+    }
+  }
+  EXPECT_STREQ(Rng::build_name(Rng::Build::Avx512), "avx512");
+}
+
+TEST(Rng, DrawsSideBySideAreEachStreamsOwnDrawsInOrder) {
+  // Every generator count across and around the vector widths, and draws per generator from none
+  // to several: the values, their places, and each generator's state after, against polar_draw.
+  for (const Rng::Build b : kBuilds) {
+    if (!Rng::has_build(b)) continue;
+    for (int n = 0; n <= 19; ++n) {
+      for (const int per : {0, 1, 3, 5}) {
+        std::vector<Rng> side, alone;
+        for (int i = 0; i < n; ++i) side.emplace_back(Rng::derive(7, static_cast<std::uint64_t>(i)));
+        alone = side;
+        const auto m = static_cast<std::size_t>(n * per);
+        // Sentinels past the end: a draw written out of place would change them.
+        std::vector<double> u(m + 8, -7.0), s(m + 8, -7.0);
+        for (int round = 0; round < 3; ++round) {
+          Rng::polar_draws(b, side.data(), n, per, u.data(), s.data());
+          for (int i = 0; i < n; ++i)
+            for (int c = 0; c < per; ++c) {
+              double eu = 0.0, es = 0.0;
+              alone[static_cast<std::size_t>(i)].polar_draw(&eu, &es);
+              const auto k = static_cast<std::size_t>(c * n + i);
+              ASSERT_EQ(std::bit_cast<std::uint64_t>(u[k]), std::bit_cast<std::uint64_t>(eu))
+                  << Rng::build_name(b) << " n " << n << " per " << per << " i " << i << " c " << c;
+              ASSERT_EQ(std::bit_cast<std::uint64_t>(s[k]), std::bit_cast<std::uint64_t>(es));
+            }
+          for (int i = 0; i < n; ++i)
+            ASSERT_EQ(side[static_cast<std::size_t>(i)].state(), alone[static_cast<std::size_t>(i)].state())
+                << Rng::build_name(b) << " n " << n << " per " << per << " i " << i;
+          for (std::size_t k = m; k < u.size(); ++k) ASSERT_EQ(u[k], -7.0) << Rng::build_name(b) << " n " << n;
+        }
+      }
     }
   }
 }

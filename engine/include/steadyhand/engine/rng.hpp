@@ -36,24 +36,45 @@ class Rng {
 
   /// The polar method's finish: u·√(−2 ln s / s), with deterministic_log.
   static double polar_normal(double u, double s) noexcept;
+
+  /// The instruction sets the batched functions below are built for. Every build gives the same
+  /// bits: lane by lane the same IEEE 754 operations, none fused (tests compare them). Baseline
+  /// runs on every CPU; Avx2 and Avx512 (its F and DQ parts) only where the CPU has them.
+  enum class Build { Baseline, Avx2, Avx512 };
+  /// The build the batched functions take on this CPU (the widest it has), chosen at load time.
+  static Build chosen_build() noexcept;
+  /// Whether this CPU can run build `b`.
+  static bool has_build(Build b) noexcept;
+  /// "baseline", "avx2" or "avx512".
+  static const char* build_name(Build b) noexcept;
+
   /// polar_normal over a batch, out[i] from u[i] and s[i] (independent, so they overlap in time).
   static void polar_normals(const double* u, const double* s, double* out, int n) noexcept;
+  /// polar_normals in build `b`; a build this CPU lacks (has_build) computes as Baseline does.
+  static void polar_normals(Build b, const double* u, const double* s, double* out, int n) noexcept;
   /// How many finishes polar_normals computes side by side (in vector registers).
   static constexpr int kLanes = 16;
-  /// polar_normals as the baseline build computes it, whatever the CPU (polar_normals takes an
-  /// AVX2 build of its batches where the CPU has AVX2: the same bits, which tests compare).
-  static void polar_normals_baseline(const double* u, const double* s, double* out, int n) noexcept;
-  /// Whether polar_normals takes the AVX2 build on this CPU.
-  static bool polar_normals_use_avx2() noexcept;
+
+  /// `per` polar draws from each of the n generators gens[0..n), each in its own stream's order:
+  /// the c-th draw of generator i into u[c·n + i] and s[c·n + i], and every generator left as
+  /// `per` calls of polar_draw would leave it. The generators are independent, so their draws
+  /// (and their rejections, a coin toss each) can advance side by side in vector lanes.
+  static void polar_draws(Rng* gens, int n, int per, double* u, double* s) noexcept;
+  /// polar_draws in build `b` (Avx2 draws as Baseline does); a build this CPU lacks draws as
+  /// Baseline does.
+  static void polar_draws(Build b, Rng* gens, int n, int per, double* u, double* s) noexcept;
 
   /// The four state words, e.g. for hashing a simulation state.
   const std::array<std::uint64_t, 4>& state() const noexcept { return s_; }
+  /// The generator whose state() is `words` (not all zero, which xoshiro never leaves).
+  static Rng from_state(const std::array<std::uint64_t, 4>& words) noexcept { return Rng(words); }
 
   /// A seed for an independent child stream `stream` of `seed` (SplitMix64 finaliser over both),
   /// e.g. one generator per control point: Rng(Rng::derive(seed, i)).
   static std::uint64_t derive(std::uint64_t seed, std::uint64_t stream) noexcept;
 
  private:
+  explicit Rng(const std::array<std::uint64_t, 4>& words) noexcept : s_(words) {}
   std::array<std::uint64_t, 4> s_{};
 };
 
