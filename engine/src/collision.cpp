@@ -133,6 +133,8 @@ double segment_distance_sq(const SegmentProbe& chord, const SegmentProbe& wire) 
 // too (mm): far above the rounding of either at these sizes (below 1e-13 mm).
 constexpr double kBoundSlack = 1e-9;
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 // The squared bound a lower bound must exceed to prove a computed distance to exceed d (mm,
 // d ≥ 0): computed once for the chords a d is tested against.
 double exceeding_sq(double d) noexcept {
@@ -303,6 +305,7 @@ struct RingWireCollider::Impl {
 
     const Eigen::Matrix3d rot = ring.q.normalized().toRotationMatrix();
     const Eigen::Matrix3d rot_t = rot.transpose();
+    const Vec3 axis = rot.col(2);  // the ring's axis: a point's ring-frame z is axis·(p − c)
     const Vec3 c = ring.p;
     const double rsum = s.ring_tube_radius + s.wire_radius;
     // best: surface distance every new pair must beat (starts at the measuring range).
@@ -331,11 +334,19 @@ struct RingWireCollider::Impl {
       const double reach = r_out + core_cut;
       const double near = reach + longest_run + 1e-9 * (1.0 + reach);
       const double near_sq = near * near;
+      // The ring plane's slab: a segment whose start is farther than core_cut + L from the plane
+      // (plus far more than the rounding of its ring-frame z, a few ulps of mm) lies wholly on one
+      // side of it, farther than core_cut: its plane gap alone puts its bound at or above cut_sq,
+      // so it would not be a candidate. Its start's z alone, three products, spares the rest.
+      // Off with the other exact prefilters (set_exact_prefilter), so tests compare with and without.
+      const double slab = prefilter ? core_cut + longest_run + 1e-9 * (1.0 + near) : kInf;
       std::size_t prev_end = 0;
       Vec3 prev_b = Vec3::Zero();
       looked += static_cast<int>(n);
       for (std::size_t i = 0; i < n; ++i) {
-        if ((run.points[i] - c).squaredNorm() > near_sq) continue;
+        const Vec3 d = run.points[i] - c;
+        if (d.squaredNorm() > near_sq) continue;
+        if (std::abs(axis.x() * d.x() + axis.y() * d.y() + axis.z() * d.z()) > slab) continue;
         Candidate& cand = candidates[nc];
         // The previous segment's end, when it was the one before: the same bits, computed once.
         cand.a = i > 0 && prev_end == i ? prev_b : Vec3(rot_t * (run.points[i] - c));

@@ -96,8 +96,9 @@ class RingWireCollider {
   /// the same for every hint.
   ContactResult query(std::span<const WireRun> runs, const Pose& ring, int hint = -1) noexcept;
 
-  /// Whether a query bounds its answer and skips chord–segment pairs by their exact core distance
-  /// before Bullet sees them (on by default). The answer is the same either way, bit for bit; off,
+  /// Whether a query bounds its answer, skips the segments beyond the ring plane's slab, and skips
+  /// chord–segment pairs by their exact core distance before Bullet sees them (on by default). The
+  /// answer is the same either way, bit for bit; off, every segment near the ring is bounded and
   /// every pair the chord tree yields goes to Bullet, for tests and benchmarks that compare.
   void set_exact_prefilter(bool on) noexcept;
 
