@@ -10,14 +10,8 @@
 #include <limits>
 #include <type_traits>
 
-// The batched draws and finishes have AVX2 and AVX-512 builds beside the baseline one on x86-64
-// (GCC and Clang: the target attribute and __builtin_cpu_supports).
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SH_HAVE_SIMD_BUILDS 1
-#include <immintrin.h>
-#else
-#define SH_HAVE_SIMD_BUILDS 0
-#endif
+// The batched draws and finishes have AVX2 and AVX-512 builds beside the baseline one on x86-64.
+#include "simd_builds.hpp"
 
 namespace sh {
 
@@ -174,12 +168,7 @@ void finish_batch_baseline(const double* u, const double* s_in, double* out) noe
 }
 
 #if SH_HAVE_SIMD_BUILDS
-// GCC 12's AVX-512 intrinsics start their results from _mm512_undefined_*, which -O2 reports as
-// maybe uninitialised once inlined (GCC bug 105593, fixed in 13): not a fault of this code.
-#if !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+SH_AVX512_BEGIN
 
 [[gnu::target("avx2")]] void finish_batch_avx2(const double* u, const double* s_in, double* out) noexcept {
   Lanes ratio, root;
@@ -309,26 +298,15 @@ static_assert(sizeof(Rng) == 4 * sizeof(std::uint64_t) && std::is_standard_layou
       return draws_one_by_one(gens, n, per, u, s);
   }
 }
-#if !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+SH_AVX512_END
 #endif
 
 using FinishBatch = void (*)(const double*, const double*, double*) noexcept;
 using Draws = void (*)(Rng*, int, int, double*, double*) noexcept;
 
-Rng::Build widest_build() noexcept {
-#if SH_HAVE_SIMD_BUILDS
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return Rng::Build::Avx512;
-  if (__builtin_cpu_supports("avx2")) return Rng::Build::Avx2;
-#endif
-  return Rng::Build::Baseline;
-}
-
 // The build this CPU takes, chosen once when the program loads (as an ifunc would be), so that the
 // walk's tick reads a constant instead of passing a function-local static's guard.
-const Rng::Build kWidest = widest_build();
+const Rng::Build kWidest = widest_simd_build();
 
 FinishBatch finish_of(Rng::Build b) noexcept {
   if (!Rng::has_build(b)) return &finish_batch_baseline;
@@ -368,19 +346,9 @@ void polar_normals_with(FinishBatch finish, const double* u, const double* s, do
 
 Rng::Build Rng::chosen_build() noexcept { return kWidest; }
 
-bool Rng::has_build(Build b) noexcept { return static_cast<int>(b) <= static_cast<int>(kWidest); }
+bool Rng::has_build(Build b) noexcept { return has_simd_build(b); }
 
-const char* Rng::build_name(Build b) noexcept {
-  switch (b) {
-    case Build::Baseline:
-      return "baseline";
-    case Build::Avx2:
-      return "avx2";
-    case Build::Avx512:
-      return "avx512";
-  }
-  return "?";
-}
+const char* Rng::build_name(Build b) noexcept { return simd_build_name(b); }
 
 void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
   polar_normals_with(kChosenFinishBatch, u, s, out, n);

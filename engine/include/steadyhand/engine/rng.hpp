@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdint>
 
+#include "steadyhand/engine/simd_build.hpp"
+
 namespace sh {
 
 /// Deterministic pseudo-random generator (xoshiro256**, Blackman & Vigna 2018).
@@ -37,10 +39,9 @@ class Rng {
   /// The polar method's finish: u·√(−2 ln s / s), with deterministic_log.
   static double polar_normal(double u, double s) noexcept;
 
-  /// The instruction sets the batched functions below are built for. Every build gives the same
-  /// bits: lane by lane the same IEEE 754 operations, none fused (tests compare them). Baseline
-  /// runs on every CPU; Avx2 and Avx512 (its F and DQ parts) only where the CPU has them.
-  enum class Build { Baseline, Avx2, Avx512 };
+  /// The instruction sets the batched functions below are built for (simd_build.hpp): every build
+  /// gives the same bits, which tests compare.
+  using Build = SimdBuild;
   /// The build the batched functions take on this CPU (the widest it has), chosen at load time.
   static Build chosen_build() noexcept;
   /// Whether this CPU can run build `b`.

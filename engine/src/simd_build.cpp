@@ -1,0 +1,30 @@
+#include "steadyhand/engine/simd_build.hpp"
+
+#include "simd_builds.hpp"
+
+namespace sh {
+
+SimdBuild widest_simd_build() noexcept {
+#if SH_HAVE_SIMD_BUILDS
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return SimdBuild::Avx512;
+  if (__builtin_cpu_supports("avx2")) return SimdBuild::Avx2;
+#endif
+  return SimdBuild::Baseline;
+}
+
+bool has_simd_build(SimdBuild b) noexcept { return static_cast<int>(b) <= static_cast<int>(widest_simd_build()); }
+
+const char* simd_build_name(SimdBuild b) noexcept {
+  switch (b) {
+    case SimdBuild::Baseline:
+      return "baseline";
+    case SimdBuild::Avx2:
+      return "avx2";
+    case SimdBuild::Avx512:
+      return "avx512";
+  }
+  return "?";
+}
+
+}  // namespace sh
