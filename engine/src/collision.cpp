@@ -349,7 +349,7 @@ struct RingWireCollider::Impl {
         if (std::abs(axis.x() * d.x() + axis.y() * d.y() + axis.z() * d.z()) > slab) continue;
         Candidate& cand = candidates[nc];
         // The previous segment's end, when it was the one before: the same bits, computed once.
-        cand.a = i > 0 && prev_end == i ? prev_b : Vec3(rot_t * (run.points[i] - c));
+        cand.a = i > 0 && prev_end == i ? prev_b : Vec3(rot_t * d);
         cand.b = rot_t * (run.points[i + 1] - c);
         prev_b = cand.b;
         prev_end = i + 1;
@@ -408,7 +408,7 @@ struct RingWireCollider::Impl {
       cand.b = rot_t * (run.points[static_cast<std::size_t>(local) + 1] - c);
       return first_pair_bound(cand);
     }
-    return std::numeric_limits<double>::infinity();
+    return kInf;
   }
 
   // The nearest chord core's distance to the candidate's segment (both in the ring frame), mm:
@@ -424,7 +424,7 @@ struct RingWireCollider::Impl {
       if (bound_sq[k] < bound_sq[start]) start = k;
     const SegmentProbe wire(cand.a, cand.b);
     // From infinity, as the plain minimum starts (a NaN distance then never becomes the least).
-    double d2 = std::min(std::numeric_limits<double>::infinity(), segment_distance_sq(chord_core[start], wire));
+    double d2 = std::min(kInf, segment_distance_sq(chord_core[start], wire));
     double skip_above = exceeding_sq(std::sqrt(d2));
     for (std::size_t k = 0; k < n; ++k) {
       if (k == start || bound_sq[k] > skip_above) continue;

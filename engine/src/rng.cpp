@@ -160,21 +160,22 @@ void draws_one_by_one(Rng* gens, int n, int per, double* u, double* s) noexcept 
 // whose 256- and 512-bit registers take a batch in a half and a quarter of the instructions. Lane
 // by lane the operations are the same and no build contracts or fuses them (no FMA;
 // -ffp-contract=off), so all give the same bits (tests/engine/test_rng.cpp compares them).
-void finish_batch_baseline(const double* u, const double* s_in, double* out) noexcept {
+[[gnu::always_inline]] inline void finish_batch_in_pairs(const double* u, const double* s_in, double* out) noexcept {
   Lanes ratio, root;
   if (!batch_ratio(u, s_in, out, ratio)) return;
   roots_in_pairs(ratio, root);
   batch_products(u, root, out);
 }
 
+void finish_batch_baseline(const double* u, const double* s_in, double* out) noexcept {
+  finish_batch_in_pairs(u, s_in, out);
+}
+
 #if SH_HAVE_SIMD_BUILDS
 SH_AVX512_BEGIN
 
 [[gnu::target("avx2")]] void finish_batch_avx2(const double* u, const double* s_in, double* out) noexcept {
-  Lanes ratio, root;
-  if (!batch_ratio(u, s_in, out, ratio)) return;
-  roots_in_pairs(ratio, root);
-  batch_products(u, root, out);
+  finish_batch_in_pairs(u, s_in, out);
 }
 
 // Its square roots eight to an instruction.
@@ -212,6 +213,11 @@ SH_AVX512_BEGIN
   return _mm512_sub_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), unit), _mm512_set1_pd(1.0));
 }
 
+// The index of word k of lane l's generator, 4l + k, in words from the block's first generator.
+[[gnu::always_inline, gnu::target("avx512f,avx512dq")]] inline __m512i word_index(int k) noexcept {
+  return _mm512_add_epi64(_mm512_setr_epi64(0, 4, 8, 12, 16, 20, 24, 28), _mm512_set1_epi64(k));
+}
+
 // Up to sixteen generators' draws side by side, one lane each, in two blocks of eight (two sets of
 // registers, so that their rounds overlap). Every round, every lane takes two outputs (u, v) as
 // polar_draw does, and a lane that still needs draws keeps the pair as its next one when s falls
@@ -220,11 +226,6 @@ SH_AVX512_BEGIN
 // are thrown away. So the rounds advance every lane alike, their state words a chain of a few
 // instructions that does not wait on the rejections, which become masks instead of unpredictable
 // branches. The draws gather in registers, kPer rows of each block, stored once at the end.
-// The index of word k of lane l's generator, 4l + k, in words from the block's first generator.
-[[gnu::always_inline, gnu::target("avx512f,avx512dq")]] inline __m512i word_index(int k) noexcept {
-  return _mm512_add_epi64(_mm512_setr_epi64(0, 4, 8, 12, 16, 20, 24, 28), _mm512_set1_epi64(k));
-}
-
 template <int kPer>
 [[gnu::always_inline, gnu::target("avx512f,avx512dq")]] inline void draws_avx512_pass(Rng* gens, int n, int p0,
                                                                                       double* u, double* s) noexcept {
@@ -308,8 +309,11 @@ using Draws = void (*)(Rng*, int, int, double*, double*) noexcept;
 // walk's tick reads a constant instead of passing a function-local static's guard.
 const Rng::Build kWidest = widest_simd_build();
 
+// Whether this CPU runs `b`: from the constant above, not the CPU again (a benchmark's loop asks).
+bool available(Rng::Build b) noexcept { return static_cast<int>(b) <= static_cast<int>(kWidest); }
+
 FinishBatch finish_of(Rng::Build b) noexcept {
-  if (!Rng::has_build(b)) return &finish_batch_baseline;
+  if (!available(b)) return &finish_batch_baseline;
 #if SH_HAVE_SIMD_BUILDS
   if (b == Rng::Build::Avx512) return &finish_batch_avx512;
   if (b == Rng::Build::Avx2) return &finish_batch_avx2;
@@ -318,8 +322,9 @@ FinishBatch finish_of(Rng::Build b) noexcept {
 }
 
 Draws draws_of(Rng::Build b) noexcept {
+  if (!available(b)) return &draws_one_by_one;
 #if SH_HAVE_SIMD_BUILDS
-  if (b == Rng::Build::Avx512 && Rng::has_build(b)) return &draws_avx512;
+  if (b == Rng::Build::Avx512) return &draws_avx512;
 #endif
   return &draws_one_by_one;
 }
@@ -346,7 +351,7 @@ void polar_normals_with(FinishBatch finish, const double* u, const double* s, do
 
 Rng::Build Rng::chosen_build() noexcept { return kWidest; }
 
-bool Rng::has_build(Build b) noexcept { return has_simd_build(b); }
+bool Rng::has_build(Build b) noexcept { return available(b); }
 
 const char* Rng::build_name(Build b) noexcept { return simd_build_name(b); }
 

@@ -67,15 +67,12 @@ class Rng {
 
   /// The four state words, e.g. for hashing a simulation state.
   const std::array<std::uint64_t, 4>& state() const noexcept { return s_; }
-  /// The generator whose state() is `words` (not all zero, which xoshiro never leaves).
-  static Rng from_state(const std::array<std::uint64_t, 4>& words) noexcept { return Rng(words); }
 
   /// A seed for an independent child stream `stream` of `seed` (SplitMix64 finaliser over both),
   /// e.g. one generator per control point: Rng(Rng::derive(seed, i)).
   static std::uint64_t derive(std::uint64_t seed, std::uint64_t stream) noexcept;
 
  private:
-  explicit Rng(const std::array<std::uint64_t, 4>& words) noexcept : s_(words) {}
   std::array<std::uint64_t, 4> s_{};
 };
 
