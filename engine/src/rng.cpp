@@ -11,7 +11,7 @@
 #include <type_traits>
 
 // The batched draws and finishes have AVX2 and AVX-512 builds beside the baseline one on x86-64.
-#include "simd_builds.hpp"
+#include "steadyhand/base/simd_intrinsics.hpp"
 
 namespace sh {
 

@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "steadyhand/engine/simd_build.hpp"
+#include "steadyhand/base/simd_build.hpp"
 
 namespace sh {
 

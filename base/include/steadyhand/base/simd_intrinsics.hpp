@@ -1,6 +1,7 @@
 #pragma once
 // Whether this compiler builds the AVX2 and AVX-512 variants beside the baseline one (x86-64, GCC
-// or Clang: the target attribute, the intrinsics and __builtin_cpu_supports). Private to the engine.
+// or Clang: the target attribute, the intrinsics and __builtin_cpu_supports). For the libraries'
+// sources that hold such variants (simd_build.hpp names them), never for a public header.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define SH_HAVE_SIMD_BUILDS 1
 #include <immintrin.h>

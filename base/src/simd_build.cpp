@@ -1,13 +1,15 @@
-#include "steadyhand/engine/simd_build.hpp"
+#include "steadyhand/base/simd_build.hpp"
 
-#include "simd_builds.hpp"
+#include "steadyhand/base/simd_intrinsics.hpp"
 
 namespace sh {
 
 SimdBuild widest_simd_build() noexcept {
 #if SH_HAVE_SIMD_BUILDS
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return SimdBuild::Avx512;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl"))
+    return SimdBuild::Avx512;
   if (__builtin_cpu_supports("avx2")) return SimdBuild::Avx2;
 #endif
   return SimdBuild::Baseline;
