@@ -149,6 +149,15 @@ MaybeProblem decode_file_header(std::string_view b, ReplayFileHeader& h) {
 
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level, std::uint16_t format_version) {
+  static const SimdBuild widest = widest_simd_build();
+  return encode_chunk(chunk_index, records, keyframe_interval, zstd_level, format_version, widest);
+}
+
+std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
+                         std::uint32_t keyframe_interval, int zstd_level, std::uint16_t format_version,
+                         SimdBuild build) {
+  if (!has_simd_build(build))
+    throw InputError(std::string("encode_chunk: this CPU has no ") + simd_build_name(build) + " build");
   if (records.empty() || records.size() > kReplayMaxTicksPerChunk)
     throw InputError("encode_chunk: 1.." + std::to_string(kReplayMaxTicksPerChunk) + " records per chunk");
   if (keyframe_interval == 0) throw InputError("encode_chunk: keyframe interval must be >= 1");
@@ -172,7 +181,7 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
     }
   }
   if (format_version >= 3)
-    pose_codec::encode_v3(bits, raw, format_version >= 4);
+    pose_codec::encode_v3(bits, raw, format_version >= 4, build);
   else
     pose_codec::encode_v2(bits, raw);
   for (std::size_t i = 0; i < n; ++i) put_u8(raw, flags[i]);

@@ -1,10 +1,13 @@
 #include "pose_codec.hpp"
 
 #include "steadyhand/base/power_of_two.hpp"
+#include "steadyhand/base/simd_intrinsics.hpp"
 
 #include <algorithm>
 #include <bit>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <utility>
 
@@ -35,10 +38,11 @@ constexpr std::size_t kQw = 3;
 
 // Writes `r` as `width` byte planes: the least significant byte of every value, then the next …
 void put_planes(std::string& raw, const std::vector<std::uint64_t>& r, int width) {
-  std::size_t at = raw.size();
-  raw.resize(at + static_cast<std::size_t>(width) * r.size());
-  for (int byte = 0; byte < width; ++byte)
-    for (const std::uint64_t v : r) raw[at++] = static_cast<char>((v >> (8 * byte)) & 0xffU);
+  const std::size_t at = raw.size(), n = r.size();
+  raw.resize(at + static_cast<std::size_t>(width) * n);
+  char* out = raw.data() + at;
+  for (int byte = 0; byte < width; ++byte, out += n)
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<char>((r[i] >> (8 * byte)) & 0xffU);
 }
 
 // Reads n values of `width` byte planes into `r`.
@@ -266,6 +270,34 @@ std::uint64_t grid_multiple(std::uint64_t u, int grid) noexcept {
   return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::bit_cast<double>(u) * power_of_two(grid)));
 }
 
+// The residuals of grid column `col` extrapolated with `order` (Extrapolator<std::uint64_t>'s), into
+// r: in integers the residual of order k at tick i is the backward difference of order min(k, i)
+// (differences of the values before the chunk's first taken as 0), which push computes anyway.
+template <int Order>
+void grid_residuals_of(const std::vector<PoseBits>& bits, std::size_t col, int grid, std::vector<std::uint64_t>& r) {
+  std::array<std::uint64_t, Order> d{};
+  r.resize(bits.size());
+  for (std::size_t i = 0; i < bits.size(); ++i) {
+    std::uint64_t e = grid_multiple(bits[i][col], grid), early = e;
+    for (std::size_t j = 0; j < static_cast<std::size_t>(Order); ++j) {
+      const std::uint64_t next = e - d[j];
+      d[j] = e;
+      e = next;
+      if (j + 1 == i) early = e;
+    }
+    r[i] = zigzag(i < static_cast<std::size_t>(Order) ? early : e);
+  }
+}
+
+void grid_residuals(const std::vector<PoseBits>& bits, std::size_t col, int grid, int order,
+                    std::vector<std::uint64_t>& r) {
+  using Of = void (*)(const std::vector<PoseBits>&, std::size_t, int, std::vector<std::uint64_t>&);
+  static constexpr Of kOf[kMaxOrder] = {grid_residuals_of<1>, grid_residuals_of<2>, grid_residuals_of<3>,
+                                        grid_residuals_of<4>, grid_residuals_of<5>, grid_residuals_of<6>,
+                                        grid_residuals_of<7>, grid_residuals_of<8>, grid_residuals_of<9>};
+  kOf[order - 1](bits, col, grid, r);
+}
+
 // The order (1 … kMaxOrder) whose residuals have the fewest bits, and their total.
 std::pair<int, std::uint64_t> best_grid_order(const std::vector<PoseBits>& bits, std::size_t col, int grid) {
   std::array<std::uint64_t, kMaxOrder + 1> cost{};
@@ -373,38 +405,275 @@ bool decode_v2(Cursor& c, std::vector<PoseBits>& bits) {
   return true;
 }
 
+namespace {
+
+// How one column is written: as grid multiples (the order of their extrapolation and the grid's
+// exponent) or in version 3's coding (float32 or not, and the predictor).
+struct ColumnCoding {
+  bool grid = false;
+  int order = 0;
+  int exponent = 0;
+  bool f32 = false;
+  int predictor = 0;
+};
+using Codings = std::array<ColumnCoding, 7>;  // by column, in PoseBits order
+
+// What every build decides first, column by column: float32 or not, and the grid (-1: none).
+struct ColumnFacts {
+  std::array<bool, 7> f32{};
+  std::array<int, 7> grid{};
+};
+
+ColumnFacts column_facts(const std::vector<PoseBits>& bits, bool grid_allowed) {
+  ColumnFacts facts;
+  for (std::size_t col = 0; col < 7; ++col) {
+    facts.f32[col] = std::all_of(bits.begin(), bits.end(), [col](const PoseBits& b) { return float_exact(b[col]); });
+    facts.grid[col] = grid_allowed ? column_grid(bits, col) : -1;
+  }
+  return facts;
+}
+
+// The baseline search, a column at a time. The grid coding first, when the column is on one: the
+// version-3 search then stops as soon as no predictor can beat it (it wins only with strictly
+// fewer bits).
+Codings choose_codings_baseline(const std::vector<PoseBits>& bits, bool grid_allowed) {
+  const ColumnFacts facts = column_facts(bits, grid_allowed);
+  Codings out;
+  for (std::size_t col = 0; col < 7; ++col) {
+    const int grid = facts.grid[col];
+    const bool f32 = facts.f32[col];
+    const auto [order, grid_cost] =
+        grid >= 0 ? best_grid_order(bits, col, grid) : std::pair<int, std::uint64_t>{0, ~std::uint64_t{0}};
+    const auto [predictor, cost] = best_predictor(bits, col, f32, grid_cost);
+    if (grid >= 0 && grid_cost < cost)
+      out[col] = ColumnCoding{true, order, grid, false, 0};
+    else
+      out[col] = ColumnCoding{false, 0, 0, f32, predictor};
+  }
+  return out;
+}
+
+// The first least of costs[1 … last] (min_element's choice) and its index.
+template <std::size_t N>
+std::pair<int, std::uint64_t> first_least(const std::array<std::uint64_t, N>& costs, int last) noexcept {
+  const auto best = std::min_element(costs.begin() + 1, costs.begin() + last + 1);
+  return {static_cast<int>(best - costs.begin()), *best};
+}
+
+#if SH_HAVE_SIMD_BUILDS
+SH_AVX512_BEGIN
+
+// The AVX-512 search: the seven columns side by side, one to a 64-bit lane (lane 7 idle), every
+// lane the baseline's operations in the baseline's order, so the totals are the same integers.
+// Two differences of schedule, neither of outcome: the grid totals use that an integer
+// extrapolation's residual of order k is the k-th backward difference (of order min(k, i) at
+// tick i < 9), which push computes anyway; and the version-3 pass stops only once every column is
+// beaten by its grid. A column the baseline stops early has a final total above its grid's too,
+// so the grid wins either way, and its predictor is never written.
+constexpr __mmask8 kLanes = 0x7f;
+
+[[gnu::always_inline, gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] inline __m512i bit_width_zigzag64(
+    __m512i d) noexcept {
+  const __m512i z = _mm512_xor_si512(_mm512_slli_epi64(d, 1), _mm512_srai_epi64(d, 63));
+  return _mm512_sub_epi64(_mm512_set1_epi64(64), _mm512_lzcnt_epi64(z));
+}
+
+[[gnu::always_inline, gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] inline __m256i bit_width_zigzag32(
+    __m256i d) noexcept {
+  const __m256i z = _mm256_xor_si256(_mm256_slli_epi32(d, 1), _mm256_srai_epi32(d, 31));
+  return _mm256_sub_epi32(_mm256_set1_epi32(32), _mm256_lzcnt_epi32(z));
+}
+
+[[gnu::always_inline, gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] inline __m512i key64_lanes(
+    __m512i u) noexcept {
+  return _mm512_xor_si512(u, _mm512_or_si512(_mm512_srai_epi64(u, 63), _mm512_set1_epi64(INT64_MIN)));
+}
+
+[[gnu::always_inline, gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] inline __m256i key32_lanes(
+    __m512d v) noexcept {
+  const __m256i u = _mm256_castps_si256(_mm512_cvtpd_ps(v));
+  return _mm256_xor_si256(u, _mm256_or_si256(_mm256_srai_epi32(u, 31), _mm256_set1_epi32(INT32_MIN)));
+}
+
+// A tick's grid multiples, lane by lane as grid_multiple (scale: 2^exponent, 0 off a grid).
+[[gnu::always_inline, gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] inline __m512i grid_multiples(
+    const PoseBits& tick, __m512d scale) noexcept {
+  return _mm512_cvttpd_epi64(_mm512_mul_pd(_mm512_maskz_loadu_pd(kLanes, tick.data()), scale));
+}
+
+// Every column's grid totals, costs[col][order] (columns off a grid: ignored lanes).
+[[gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] void grid_costs_avx512(
+    const std::vector<PoseBits>& bits, const ColumnFacts& facts,
+    std::array<std::array<std::uint64_t, kMaxOrder + 1>, 7>& costs) noexcept {
+  alignas(64) double scale[8] = {};
+  for (std::size_t col = 0; col < 7; ++col)
+    if (facts.grid[col] >= 0) scale[col] = power_of_two(facts.grid[col]);
+  const __m512d sc = _mm512_load_pd(scale);
+  __m512i d[kMaxOrder], cost[kMaxOrder];
+  for (std::size_t j = 0; j < kMaxOrder; ++j) d[j] = cost[j] = _mm512_setzero_si512();
+  const std::size_t n = bits.size(), head = std::min<std::size_t>(n, kMaxOrder);
+  // The first ticks: order k's residual is the difference of order min(k, i).
+  for (std::size_t i = 0; i < head; ++i) {
+    __m512i e[kMaxOrder + 1];
+    e[0] = grid_multiples(bits[i], sc);
+    for (std::size_t j = 0; j < kMaxOrder; ++j) {
+      e[j + 1] = _mm512_sub_epi64(e[j], d[j]);
+      d[j] = e[j];
+    }
+    for (std::size_t k = 1; k <= kMaxOrder; ++k)
+      cost[k - 1] = _mm512_add_epi64(cost[k - 1], bit_width_zigzag64(e[std::min(k, i)]));
+  }
+  for (std::size_t i = head; i < n; ++i) {
+    __m512i e = grid_multiples(bits[i], sc);
+    for (std::size_t j = 0; j < kMaxOrder; ++j) {
+      const __m512i next = _mm512_sub_epi64(e, d[j]);
+      d[j] = e;
+      e = next;
+      cost[j] = _mm512_add_epi64(cost[j], bit_width_zigzag64(e));
+    }
+  }
+  for (std::size_t k = 0; k < kMaxOrder; ++k) {
+    alignas(64) std::uint64_t lane[8];
+    _mm512_store_si512(lane, cost[k]);
+    for (std::size_t col = 0; col < 7; ++col) costs[col][k + 1] = lane[col];
+  }
+}
+
+// Every column's version-3 totals, costs[col][predictor]; false when the pass stopped because
+// every column's least total so far exceeds beaten_by[col].
+[[gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] bool v3_costs_avx512(
+    const std::vector<PoseBits>& bits, const ColumnFacts& facts, const std::array<std::uint64_t, 7>& beaten_by,
+    std::array<std::array<std::uint64_t, kUnitNorm + 1>, 7>& costs) noexcept {
+  __mmask8 m32 = 0;
+  for (std::size_t col = 0; col < 7; ++col)
+    if (facts.f32[col]) m32 = static_cast<__mmask8>(m32 | (1U << col));
+  const auto m64 = static_cast<__mmask8>(kLanes & ~m32);
+  const __m512d magnitude = _mm512_castsi512_pd(_mm512_set1_epi64(INT64_MAX));
+  const __m512d float_max = _mm512_set1_pd(static_cast<double>(std::numeric_limits<float>::max()));
+  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  const __m512i beaten = _mm512_maskz_loadu_epi64(kLanes, beaten_by.data());
+  __m512d d[kMaxOrder];
+  __m512i cost[kMaxOrder];
+  for (std::size_t j = 0; j < kMaxOrder; ++j) d[j] = _mm512_setzero_pd(), cost[j] = _mm512_setzero_si512();
+  // The unit-norm predictor of qw, one lane's worth: scalar beside the lanes.
+  const bool qw32 = facts.f32[kQw];
+  std::uint64_t unit_norm_cost = 0;
+  double prev_w = 0.0;
+  constexpr std::size_t kCheckEvery = 64;  // as the baseline's
+  bool finished = true;
+  int seen = 0;
+  for (std::size_t i = 0; i < bits.size(); ++i) {
+    const PoseBits& tick = bits[i];
+    const __m512d v = _mm512_maskz_loadu_pd(kLanes, tick.data());
+    const __m256i key32 = key32_lanes(v);
+    const __m512i key64 = key64_lanes(_mm512_castpd_si512(v));
+    __m512d p = _mm512_setzero_pd();
+    for (int k = 1; k <= kMaxOrder; ++k) {
+      if (k <= seen) p = _mm512_add_pd(p, d[static_cast<std::size_t>(k - 1)]);
+      const __m512d size = _mm512_and_pd(p, magnitude);
+      __m512i width = _mm512_setzero_si512();
+      if (m32) {
+        const __m512d q = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(size, float_max, _CMP_LE_OQ), p);
+        width = _mm512_cvtepu32_epi64(bit_width_zigzag32(_mm256_sub_epi32(key32, key32_lanes(q))));
+      }
+      if (m64) {
+        const __m512d q = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(size, inf, _CMP_LT_OQ), p);
+        width = _mm512_mask_mov_epi64(width, m64,
+                                      bit_width_zigzag64(_mm512_sub_epi64(key64, key64_lanes(_mm512_castpd_si512(q)))));
+      }
+      cost[static_cast<std::size_t>(k - 1)] = _mm512_add_epi64(cost[static_cast<std::size_t>(k - 1)], width);
+    }
+    unit_norm_cost += static_cast<std::uint64_t>(
+        std::bit_width(residual(value_key(tick[kQw], qw32), prediction_key(unit_norm_w(tick, prev_w), qw32), qw32)));
+    prev_w = std::bit_cast<double>(tick[kQw]);
+    __m512d cur = v;
+    for (std::size_t j = 0; j < kMaxOrder; ++j) {
+      const __m512d next = _mm512_sub_pd(cur, d[j]);
+      d[j] = cur;
+      cur = next;
+    }
+    seen = std::min(seen + 1, kMaxOrder);
+    if ((i + 1) % kCheckEvery == 0) {
+      __m512i least = cost[0];
+      for (std::size_t k = 1; k < kMaxOrder; ++k) least = _mm512_min_epu64(least, cost[k]);
+      least = _mm512_mask_min_epu64(least, 1U << kQw, least, _mm512_set1_epi64(static_cast<long long>(unit_norm_cost)));
+      if (_mm512_mask_cmpgt_epu64_mask(kLanes, least, beaten) == kLanes) {
+        finished = false;
+        break;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < kMaxOrder; ++k) {
+    alignas(64) std::uint64_t lane[8];
+    _mm512_store_si512(lane, cost[k]);
+    for (std::size_t col = 0; col < 7; ++col) costs[col][k + 1] = lane[col];
+  }
+  costs[kQw][kUnitNorm] = unit_norm_cost;
+  return finished;
+}
+
+Codings choose_codings_avx512(const std::vector<PoseBits>& bits, bool grid_allowed) {
+  const ColumnFacts facts = column_facts(bits, grid_allowed);
+  const bool any_grid = std::any_of(facts.grid.begin(), facts.grid.end(), [](int g) { return g >= 0; });
+  std::array<std::array<std::uint64_t, kMaxOrder + 1>, 7> grid_costs{};
+  if (any_grid) grid_costs_avx512(bits, facts, grid_costs);
+  std::array<std::pair<int, std::uint64_t>, 7> grid_best{};
+  std::array<std::uint64_t, 7> beaten_by{};
+  for (std::size_t col = 0; col < 7; ++col) {
+    grid_best[col] = facts.grid[col] >= 0 ? first_least(grid_costs[col], kMaxOrder)
+                                          : std::pair<int, std::uint64_t>{0, ~std::uint64_t{0}};
+    beaten_by[col] = grid_best[col].second;
+  }
+  std::array<std::array<std::uint64_t, kUnitNorm + 1>, 7> costs{};
+  const bool finished = v3_costs_avx512(bits, facts, beaten_by, costs);
+  Codings out;
+  for (std::size_t col = 0; col < 7; ++col) {
+    const auto [order, grid_cost] = grid_best[col];
+    // Stopped: every column's grid wins.
+    const auto [predictor, cost] = finished ? first_least(costs[col], col == kQw ? kUnitNorm : kMaxOrder)
+                                            : std::pair<int, std::uint64_t>{0, ~std::uint64_t{0}};
+    if (facts.grid[col] >= 0 && grid_cost < cost)
+      out[col] = ColumnCoding{true, order, facts.grid[col], false, 0};
+    else
+      out[col] = ColumnCoding{false, 0, 0, facts.f32[col], predictor};
+  }
+  return out;
+}
+
+SH_AVX512_END
+#endif
+
+Codings choose_codings(const std::vector<PoseBits>& bits, bool grid_allowed, SimdBuild build) {
+#if SH_HAVE_SIMD_BUILDS
+  if (build == SimdBuild::Avx512) return choose_codings_avx512(bits, grid_allowed);
+#endif
+  static_cast<void>(build);
+  return choose_codings_baseline(bits, grid_allowed);
+}
+
+}  // namespace
+
 // Version 3 (FORMAT.md): per column one code byte (0x10 = float32 | predictor 1 … 10), then the
 // residuals as 4 (float32) or 8 byte planes. The predictor is the one whose residuals have the
 // fewest bits in total; float32 whenever every value of the column is a float32. Version 4 adds
 // the grid code (0x20 | order, then the grid's exponent): the column's values as integer
 // multiples of 2⁻ᵉ, taken when its residuals have fewer bits than the version-3 ones.
-void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_allowed) {
+void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_allowed, SimdBuild build) {
+  const Codings codings = choose_codings(bits, grid_allowed, build);
   std::vector<std::uint64_t> r;
   for (const int f : kColumnOrder) {
     const auto col = static_cast<std::size_t>(f);
-    const bool f32 = std::all_of(bits.begin(), bits.end(), [col](const PoseBits& b) { return float_exact(b[col]); });
-    // The grid coding first, when the column is on one: the version-3 search then stops as soon
-    // as no predictor can beat it (it wins only with strictly fewer bits).
-    const int grid = grid_allowed ? column_grid(bits, col) : -1;
-    const auto [order, grid_cost] =
-        grid >= 0 ? best_grid_order(bits, col, grid) : std::pair<int, std::uint64_t>{0, ~std::uint64_t{0}};
-    const auto [predictor, cost] = best_predictor(bits, col, f32, grid_cost);
-    if (grid >= 0 && grid_cost < cost) {
-      Extrapolator<std::uint64_t> ex(order);
-      r.resize(bits.size());
-      for (std::size_t i = 0; i < bits.size(); ++i) {
-        const std::uint64_t k = grid_multiple(bits[i][col], grid);
-        r[i] = zigzag(k - ex.predict(order));
-        ex.push(k);
-      }
-      raw.push_back(static_cast<char>(kGrid | order));
-      raw.push_back(static_cast<char>(grid));
+    const ColumnCoding& c = codings[col];
+    if (c.grid) {
+      grid_residuals(bits, col, c.exponent, c.order, r);
+      raw.push_back(static_cast<char>(kGrid | c.order));
+      raw.push_back(static_cast<char>(c.exponent));
       put_planes(raw, r, 8);
       continue;
     }
-    column_residuals(bits, col, predictor, f32, r);
-    raw.push_back(static_cast<char>((f32 ? kFloat32 : 0) | predictor));
-    put_planes(raw, r, f32 ? 4 : 8);
+    column_residuals(bits, col, c.predictor, c.f32, r);
+    raw.push_back(static_cast<char>((c.f32 ? kFloat32 : 0) | c.predictor));
+    put_planes(raw, r, c.f32 ? 4 : 8);
   }
 }
 

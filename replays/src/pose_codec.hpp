@@ -4,6 +4,8 @@
 // predictor (value-domain extrapolation of order 1 … 9, or the unit norm for qw), and version 4's
 // grid columns (integer multiples of a power of two, extrapolated as integers). Private to the
 // replays library: format.cpp frames the payload, these functions fill and read its first part.
+#include "steadyhand/base/simd_build.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -34,8 +36,10 @@ bool decode_v2(Cursor& c, std::vector<PoseBits>& bits);
 
 /// Version 3 and 4: appends the 7 columns of `bits` to `raw`, each with the width and predictor
 /// that make its residuals smallest; with `grid_allowed` (version 4), a column whose values are
-/// all multiples of one power of two may be stored as those integer multiples.
-void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_allowed);
+/// all multiples of one power of two may be stored as those integer multiples. The search for
+/// them runs in `build` (Avx512, or else the baseline's), which the caller has checked the CPU
+/// has: every build writes the same bytes.
+void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_allowed, SimdBuild build);
 /// Version 3 and 4: reads the columns into `bits`. False (and c.ok false) when the payload ends
 /// early or a column's code byte is not one the version (grid codes: `grid_allowed`) defines.
 bool decode_v3(Cursor& c, std::vector<PoseBits>& bits, bool grid_allowed);

@@ -6,6 +6,7 @@
 /// configuration JSON, replay_reader.hpp / replay_writer.hpp read and write whole files.
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
+#include "steadyhand/base/simd_build.hpp"
 #include "steadyhand/engine/session.hpp"
 #include "steadyhand/engine/tick_record.hpp"
 
@@ -107,6 +108,12 @@ struct Keyframe {
 /// other than kReplayFormatVersion is for tests (a version-1 file).
 std::string encode_file_header(std::string_view program_version, std::uint32_t config_length, std::uint32_t config_crc,
                                std::uint16_t format_version = kReplayFormatVersion);
+/// The same chunk, its columns' coding searched in `build` (the other takes the widest this CPU
+/// has): every build gives the same bytes, which tests compare. Avx2 searches as the baseline
+/// does. Throws InputError also when the CPU lacks `build`.
+std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
+                         std::uint32_t keyframe_interval, int zstd_level, std::uint16_t format_version,
+                         SimdBuild build);
 
 /// Parses and checks the fixed header (magic, version 1 … kReplayFormatVersion, size, header CRC, config length cap).
 /// Returns nullopt and fills `h` when valid, else the problem (without file name or offset).
