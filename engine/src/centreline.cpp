@@ -40,6 +40,7 @@ Centreline::Centreline(int control_points, int segments, double tension)
   pts_.resize(static_cast<std::size_t>(n_));
   arc_.resize(static_cast<std::size_t>(n_));
   ready_.assign(groups_.size(), 0);
+  longest_sq_.assign(groups_.size(), 0.0);
   lb_.resize(groups_.size());
 }
 
@@ -93,6 +94,11 @@ void Centreline::materialise(int gi) const noexcept {
   spline_piece_at_each(p, std::span<const double>(local_s_).subspan(j0, count),
                        std::span<Vec3>(pts_).subspan(j0, count));
   samples_computed_ += g.end_segment - g.first_segment - 1;
+  // Its longest segment, for every collision query on this wire this tick (WireRun::longest_sq).
+  double longest_sq = 0.0;
+  for (auto i = static_cast<std::size_t>(g.first_segment); i < static_cast<std::size_t>(g.end_segment); ++i)
+    longest_sq = std::max(longest_sq, (pts_[i + 1] - pts_[i]).squaredNorm());
+  longest_sq_[static_cast<std::size_t>(gi)] = longest_sq;
   ready = 1;
 }
 
@@ -214,10 +220,14 @@ int Centreline::runs_near(const Vec3& x, double radius, std::span<WireRun> out, 
     WireRun* prev = count > 0 ? &out[static_cast<std::size_t>(count - 1)] : nullptr;
     if (prev != nullptr && prev->first_segment + static_cast<int>(prev->points.size()) - 1 == g.first_segment) {
       // Adjacent to the previous run: one longer run over the same contiguous samples.
+      // Its longest segment: std::max over the groups' is std::max over their segments in order.
       prev->points = {prev->points.data(), prev->points.size() + static_cast<std::size_t>(n_seg)};
+      prev->longest_sq = std::max(prev->longest_sq, longest_sq_[static_cast<std::size_t>(gi)]);
     } else {
       out[static_cast<std::size_t>(count++)] = {
-          g.first_segment, {&pts_[static_cast<std::size_t>(g.first_segment)], static_cast<std::size_t>(n_seg) + 1}};
+          g.first_segment,
+          {&pts_[static_cast<std::size_t>(g.first_segment)], static_cast<std::size_t>(n_seg) + 1},
+          longest_sq_[static_cast<std::size_t>(gi)]};
     }
   }
   return count;

@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace sh {
@@ -90,7 +93,7 @@ TEST(Centreline, ANearQueryComputesOnlyTheSamplesNearIt) {
   EXPECT_GE(line.samples_computed(), 30);
 }
 
-TEST(Centreline, RunsNearHoldEverySegmentWithinTheRadiusInOrder) {
+TEST(Centreline, RunsNearHoldEverySegmentWithinTheRadiusInOrderWithTheirLongest) {
   Rng r(13);
   for (int trial = 0; trial < 40; ++trial) {
     const std::vector<Vec3> c = random_points(r, 5 + trial % 7);
@@ -111,8 +114,14 @@ TEST(Centreline, RunsNearHoldEverySegmentWithinTheRadiusInOrder) {
       ASSERT_GE(w.first_segment, next) << "runs in increasing, disjoint order";
       for (std::size_t j = 0; j < w.points.size(); ++j)
         ASSERT_EQ(w.points[j], pts[static_cast<std::size_t>(w.first_segment) + j]);
-      for (std::size_t j = 0; j + 1 < w.points.size(); ++j)
+      // Its longest segment, as a pass over its own points finds it (the same bits).
+      double longest_sq = 0.0;
+      for (std::size_t j = 0; j + 1 < w.points.size(); ++j) {
         in_run[static_cast<std::size_t>(w.first_segment) + j] = true;
+        longest_sq = std::max(longest_sq, (w.points[j + 1] - w.points[j]).squaredNorm());
+      }
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(w.longest_sq), std::bit_cast<std::uint64_t>(longest_sq))
+          << "trial " << trial;
       next = w.first_segment + static_cast<int>(w.points.size()) - 1;
     }
     for (int s = 0; s < segments; ++s) {

@@ -27,6 +27,10 @@ namespace sh {
 struct WireRun {
   int first_segment = 0;
   std::span<const Vec3> points;
+  /// The squared length of its longest segment (mm²), as the largest squaredNorm() of
+  /// points[i] − points[i − 1] from 0 (std::max in segment order); negative: not known, and
+  /// whoever needs it computes it.
+  double longest_sq = -1.0;
 };
 
 class Centreline {
@@ -70,8 +74,8 @@ class Centreline {
 
   /// The runs of segments that may come within `radius` (mm) of x, in increasing segment order,
   /// written to `out` (at most run_capacity() of them); returns how many. Every segment that comes
-  /// within radius of x is in one. Computes the samples of those runs only. `work` counts the
-  /// group boxes looked at (group_count()).
+  /// within radius of x is in one, with its longest_sq. Computes the samples of those runs only
+  /// (once an update for every query). `work` counts the group boxes looked at (group_count()).
   int runs_near(const Vec3& x, double radius, std::span<WireRun> out, QueryWork* work = nullptr) const noexcept;
   /// The most runs runs_near can return: the number of segment groups.
   int run_capacity() const noexcept { return static_cast<int>(groups_.size()); }
@@ -108,6 +112,7 @@ class Centreline {
   mutable std::vector<Vec3> pts_;
   mutable std::vector<double> arc_;
   mutable std::vector<unsigned char> ready_;  // per group: its samples are computed
+  mutable std::vector<double> longest_sq_;    // per group, once computed: its longest segment (WireRun)
   mutable std::vector<double> lb_;            // nearest()'s scratch: each group box's bound (mm²)
   mutable bool all_ready_ = false;
   mutable bool arc_ready_ = false;

@@ -93,7 +93,7 @@ class RingWireCollider {
   /// every segment within reach() of the ring's centre, such as Centreline::runs_near gives. The
   /// stored wire is neither used nor changed. `hint`, a segment likely near the ring (the session
   /// gives the centreline's closest to the ring's centre), only narrows the search: the answer is
-  /// the same for every hint.
+  /// the same for every hint. A run's longest_sq, when known (>= 0), is taken as given.
   ContactResult query(std::span<const WireRun> runs, const Pose& ring, int hint = -1) noexcept;
 
   /// Whether a query bounds its answer, skips the segments beyond the ring plane's slab, and skips
