@@ -9,6 +9,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "steadyhand/engine/ring_geometry.hpp"
 
@@ -222,14 +225,14 @@ struct RingWireCollider::Impl {
       // n·x over the chord (one value but for rounding).
       const Vec3 mid = 0.5 * (seg.a + seg.b);
       const double len = std::sqrt(mid.x() * mid.x() + mid.y() * mid.y());
-      ChordLine line;
-      line.nx = mid.x() / len;
-      line.ny = mid.y() / len;
-      const double ca = line.nx * seg.a.x() + line.ny * seg.a.y();
-      const double cb = line.nx * seg.b.x() + line.ny * seg.b.y();
-      line.c_lo = std::min(ca, cb);
-      line.c_hi = std::max(ca, cb);
-      chord_line.push_back(line);
+      const auto ku = static_cast<std::size_t>(k);
+      ChordLines& line = chord_lines;
+      line.nx[ku] = mid.x() / len;
+      line.ny[ku] = mid.y() / len;
+      const double ca = line.nx[ku] * seg.a.x() + line.ny[ku] * seg.a.y();
+      const double cb = line.nx[ku] * seg.b.x() + line.ny[ku] * seg.b.y();
+      line.c_lo[ku] = std::min(ca, cb);
+      line.c_hi[ku] = std::max(ca, cb);
       const double half = capsule_transform(seg.a, seg.b, chord_tf[static_cast<std::size_t>(k)]);
       chord_shapes.push_back(std::make_unique<btCapsuleShapeZ>(s.ring_tube_radius, 2.0 * half));
       ring_shape->addChildShape(chord_tf[static_cast<std::size_t>(k)], chord_shapes.back().get());
@@ -419,7 +422,8 @@ struct RingWireCollider::Impl {
   // greater than the least so far cannot change that least, and is not computed; the chord with
   // the smallest bound is computed first.
   double first_pair_bound(const Candidate& cand) const noexcept {
-    std::array<double, kMaxChordCount> bound_sq{};
+    // Left uninitialised: chord_bounds_sq writes every chord's (zeroing 64 a query costs more).
+    std::array<double, kMaxChordCount> bound_sq;
     chord_bounds_sq(cand.a, cand.b, bound_sq.data());
     const std::size_t n = chord_core.size();
     std::size_t start = 0;
@@ -446,16 +450,36 @@ struct RingWireCollider::Impl {
   // the segment and x on the chord; over the segment the first term is least at an end (n_k·y is
   // linear in it) and the second where |z| is. A few multiplications a chord, against the exact
   // distance's dozens and its branches.
+  // bound_sq holds kMaxChordCount values; those past the chord count are left meaningless.
   void chord_bounds_sq(const Vec3& a, const Vec3& b, double* bound_sq) const noexcept {
     const double dz2 = plane_gap_sq(a, b);
-    const std::size_t n = chord_line.size();
+    const std::size_t n = chord_core.size();
+    const double ax = a.x(), ay = a.y(), bx = b.x(), by = b.y();
+    const ChordLines& l = chord_lines;
+#if defined(__SSE2__)
+    // Two chords at a time, each lane the scalar loop's operations (GCC leaves that loop's
+    // std::max and std::min as branches): std::max(u, v) is maxpd(v, u) and std::min(u, v)
+    // minpd(v, u), NaNs and signed zeros included. The lines are stored field by field, padded
+    // to kMaxChordCount, so that an odd count's last pair reads and writes within the arrays.
+    const __m128d vax = _mm_set1_pd(ax), vay = _mm_set1_pd(ay), vbx = _mm_set1_pd(bx), vby = _mm_set1_pd(by);
+    const __m128d vdz2 = _mm_set1_pd(dz2), zero = _mm_setzero_pd();
+    for (std::size_t k = 0; k < n; k += 2) {
+      const __m128d nx = _mm_loadu_pd(&l.nx[k]), ny = _mm_loadu_pd(&l.ny[k]);
+      const __m128d na = _mm_add_pd(_mm_mul_pd(nx, vax), _mm_mul_pd(ny, vay));
+      const __m128d nb = _mm_add_pd(_mm_mul_pd(nx, vbx), _mm_mul_pd(ny, vby));
+      const __m128d above = _mm_sub_pd(_mm_loadu_pd(&l.c_lo[k]), _mm_max_pd(nb, na));
+      const __m128d below = _mm_sub_pd(_mm_min_pd(nb, na), _mm_loadu_pd(&l.c_hi[k]));
+      const __m128d gap = _mm_max_pd(zero, _mm_max_pd(below, above));
+      _mm_storeu_pd(bound_sq + k, _mm_add_pd(_mm_mul_pd(gap, gap), vdz2));
+    }
+#else
     for (std::size_t k = 0; k < n; ++k) {
-      const ChordLine& l = chord_line[k];
-      const double na = l.nx * a.x() + l.ny * a.y();
-      const double nb = l.nx * b.x() + l.ny * b.y();
-      const double gap = std::max(std::max(l.c_lo - std::max(na, nb), std::min(na, nb) - l.c_hi), 0.0);
+      const double na = l.nx[k] * ax + l.ny[k] * ay;
+      const double nb = l.nx[k] * bx + l.ny[k] * by;
+      const double gap = std::max(std::max(l.c_lo[k] - std::max(na, nb), std::min(na, nb) - l.c_hi[k]), 0.0);
       bound_sq[k] = gap * gap + dz2;
     }
+#endif
   }
 
   struct Narrow {
@@ -518,7 +542,8 @@ struct RingWireCollider::Impl {
       }
 
       const SegmentProbe wire(cand.a, cand.b);
-      std::array<double, kMaxChordCount> bound_sq{};
+      // Read only when prefiltered, and then written for every chord first.
+      std::array<double, kMaxChordCount> bound_sq;
       if (prefilter) chord_bounds_sq(cand.a, cand.b, bound_sq.data());
       // A pair whose exact core distance leaves it above the best by more than any rounding could
       // not be reported: Bullet is not asked. A chord's lower bound that proves as much spares the
@@ -568,12 +593,13 @@ struct RingWireCollider::Impl {
   std::vector<std::unique_ptr<btCapsuleShapeZ>> chord_shapes;
   std::vector<btTransform> chord_tf;
   std::vector<SegmentProbe> chord_core;  // the chords' cores, ring frame (mm)
-  struct ChordLine {
-    double nx = 0.0, ny = 0.0;      // unit normal of the chord's line in the ring plane
-    double c_lo = 0.0, c_hi = 0.0;  // n·x over the chord (mm)
+  // The chords' lines, as chord_core, field by field.
+  struct ChordLines {
+    std::array<double, kMaxChordCount> nx{}, ny{};      // unit normal of the chord's line in the ring plane
+    std::array<double, kMaxChordCount> c_lo{}, c_hi{};  // n·x over the chord (mm)
   };
-  std::vector<ChordLine> chord_line;  // the chords' lines, as chord_core
-  std::vector<int> chord_order;       // the chord tree's order of its chords
+  ChordLines chord_lines;
+  std::vector<int> chord_order;  // the chord tree's order of its chords
   bool prefilter = true;
   std::unique_ptr<btCompoundShape> ring_shape;
   std::vector<std::unique_ptr<btCapsuleShapeZ>> wire_shapes;
