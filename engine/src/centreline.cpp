@@ -40,7 +40,7 @@ Centreline::Centreline(int control_points, int segments, double tension)
   pts_.resize(static_cast<std::size_t>(n_));
   arc_.resize(static_cast<std::size_t>(n_));
   ready_.assign(groups_.size(), 0);
-  longest_sq_.assign(groups_.size(), 0.0);
+  longest_sq_.assign(groups_.size(), -1.0);
   lb_.resize(groups_.size());
 }
 
@@ -80,6 +80,7 @@ void Centreline::update(std::span<const Vec3> ctrl) noexcept {
     g.hi = piece_hi_[static_cast<std::size_t>(g.piece)].cwiseMax(end);
   }
   std::fill(ready_.begin(), ready_.end(), 0);
+  std::fill(longest_sq_.begin(), longest_sq_.end(), -1.0);
   all_ready_ = false;
   arc_ready_ = false;
 }
@@ -94,11 +95,6 @@ void Centreline::materialise(int gi) const noexcept {
   spline_piece_at_each(p, std::span<const double>(local_s_).subspan(j0, count),
                        std::span<Vec3>(pts_).subspan(j0, count));
   samples_computed_ += g.end_segment - g.first_segment - 1;
-  // Its longest segment, for every collision query on this wire this tick (WireRun::longest_sq).
-  double longest_sq = 0.0;
-  for (auto i = static_cast<std::size_t>(g.first_segment); i < static_cast<std::size_t>(g.end_segment); ++i)
-    longest_sq = std::max(longest_sq, (pts_[i + 1] - pts_[i]).squaredNorm());
-  longest_sq_[static_cast<std::size_t>(gi)] = longest_sq;
   ready = 1;
 }
 
@@ -207,6 +203,23 @@ double Centreline::progress_at(const ClosestPoint& cp) const noexcept {
   return len > 0 ? std::clamp(arc_length_at(cp) / len, 0.0, 1.0) : 0.0;
 }
 
+// Group gi's longest segment (WireRun::longest_sq), computed once an update for every query on the
+// wire. Squared lengths are at least +0 and a NaN one is never the largest, so the largest is the
+// same in any order: four at a time, in four independent chains.
+double Centreline::group_longest_sq(int gi) const noexcept {
+  double& longest = longest_sq_[static_cast<std::size_t>(gi)];
+  if (longest >= 0.0) return longest;
+  const Group& g = groups_[static_cast<std::size_t>(gi)];
+  double m[4] = {0.0, 0.0, 0.0, 0.0};
+  auto i = static_cast<std::size_t>(g.first_segment);
+  const auto end = static_cast<std::size_t>(g.end_segment);
+  for (; i + 4 <= end; i += 4)
+    for (std::size_t k = 0; k < 4; ++k) m[k] = std::max(m[k], (pts_[i + k + 1] - pts_[i + k]).squaredNorm());
+  for (; i < end; ++i) m[0] = std::max(m[0], (pts_[i + 1] - pts_[i]).squaredNorm());
+  longest = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+  return longest;
+}
+
 int Centreline::runs_near(const Vec3& x, double radius, std::span<WireRun> out, QueryWork* work) const noexcept {
   int count = 0;
   if (!x.allFinite()) return 0;
@@ -222,12 +235,12 @@ int Centreline::runs_near(const Vec3& x, double radius, std::span<WireRun> out, 
       // Adjacent to the previous run: one longer run over the same contiguous samples.
       // Its longest segment: std::max over the groups' is std::max over their segments in order.
       prev->points = {prev->points.data(), prev->points.size() + static_cast<std::size_t>(n_seg)};
-      prev->longest_sq = std::max(prev->longest_sq, longest_sq_[static_cast<std::size_t>(gi)]);
+      prev->longest_sq = std::max(prev->longest_sq, group_longest_sq(gi));
     } else {
       out[static_cast<std::size_t>(count++)] = {
           g.first_segment,
           {&pts_[static_cast<std::size_t>(g.first_segment)], static_cast<std::size_t>(n_seg) + 1},
-          longest_sq_[static_cast<std::size_t>(gi)]};
+          group_longest_sq(gi)};
     }
   }
   return count;

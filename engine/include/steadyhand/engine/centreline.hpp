@@ -94,6 +94,7 @@ class Centreline {
     Vec3 lo, hi;  // box of its samples, widened for rounding
   };
   void materialise(int g) const noexcept;
+  double group_longest_sq(int g) const noexcept;
   // The margin by which a chord must exceed a limit to decide an arc-length test, mm.
   double chord_margin() const noexcept { return 1e-9 * (1.0 + length_bound_ + max_abs_); }
   void materialise_all() const noexcept;
@@ -112,7 +113,7 @@ class Centreline {
   mutable std::vector<Vec3> pts_;
   mutable std::vector<double> arc_;
   mutable std::vector<unsigned char> ready_;  // per group: its samples are computed
-  mutable std::vector<double> longest_sq_;    // per group, once computed: its longest segment (WireRun)
+  mutable std::vector<double> longest_sq_;    // per group: its longest segment (WireRun), -1 until computed
   mutable std::vector<double> lb_;            // nearest()'s scratch: each group box's bound (mm²)
   mutable bool all_ready_ = false;
   mutable bool arc_ready_ = false;
