@@ -1,6 +1,8 @@
 #include "steadyhand/engine/centreline.hpp"
 
 #include "segment_math.hpp"
+#include "steadyhand/base/simd_build.hpp"
+#include "steadyhand/base/simd_intrinsics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +15,79 @@ using namespace detail;
 namespace {
 
 double l1(const Vec3& v) noexcept { return std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z()); }
+
+// Takes segment i at d² into the best so far: (d², index) order, the exhaustive scan's winner
+// whatever the visiting order.
+inline void take(int i, double d2, double& best_d2, int& best) noexcept {
+  if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
+    best_d2 = d2;
+    best = i;
+  }
+}
+
+// nearest()'s ranking of segments first … end − 1 (points pts[first … end]): seg_closest's d² of
+// each, taken in index order.
+void rank_segments_baseline(const Vec3* pts, int first, int end, const Vec3& x, double& best_d2, int& best) noexcept {
+  for (int i = first; i < end; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    take(i, seg_closest(pts[u], pts[u + 1], x).d2, best_d2, best);
+  }
+}
+
+#if SH_HAVE_SIMD_BUILDS
+SH_AVX512_BEGIN
+// The same, eight segments at a time, lane k segment i + k: seg_closest's operations lane by lane
+// (its branches as a mask, maxpd and minpd: dd > 0 ? q : 0, then t > 0 ? t : 0 with a NaN to 0,
+// then t < 1 ? t : 1, which is t > 1 ? 1 : t once t is no NaN), so the same d²; then taken in
+// index order as the baseline takes them.
+[[gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] void rank_segments_avx512(const Vec3* pts, int first, int end,
+                                                                                const Vec3& x, double& best_d2,
+                                                                                int& best) noexcept {
+  const __m512d x0 = _mm512_set1_pd(x.x()), x1 = _mm512_set1_pd(x.y()), x2 = _mm512_set1_pd(x.z());
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+  // The x coordinates of eight consecutive points (three doubles each).
+  const __m512i stride = _mm512_set_epi64(21, 18, 15, 12, 9, 6, 3, 0);
+  for (int i = first; i < end; i += 8) {
+    const int m = std::min(8, end - i);
+    const auto lanes = static_cast<__mmask8>((1U << m) - 1U);
+    const double* a = pts[static_cast<std::size_t>(i)].data();
+    const double* b = a + 3;
+    const __m512d ax = _mm512_mask_i64gather_pd(zero, lanes, stride, a, 8);
+    const __m512d ay = _mm512_mask_i64gather_pd(zero, lanes, stride, a + 1, 8);
+    const __m512d az = _mm512_mask_i64gather_pd(zero, lanes, stride, a + 2, 8);
+    const __m512d dx = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, stride, b, 8), ax);
+    const __m512d dy = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, stride, b + 1, 8), ay);
+    const __m512d dz = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, stride, b + 2, 8), az);
+    const __m512d wx = _mm512_sub_pd(x0, ax), wy = _mm512_sub_pd(x1, ay), wz = _mm512_sub_pd(x2, az);
+    const __m512d dd =
+        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    const __m512d wd =
+        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wx, dx), _mm512_mul_pd(wy, dy)), _mm512_mul_pd(wz, dz));
+    __m512d t = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(dd, zero, _CMP_GT_OQ), wd, dd);
+    t = _mm512_min_pd(_mm512_max_pd(t, zero), one);
+    const __m512d ex = _mm512_sub_pd(x0, _mm512_add_pd(ax, _mm512_mul_pd(t, dx)));
+    const __m512d ey = _mm512_sub_pd(x1, _mm512_add_pd(ay, _mm512_mul_pd(t, dy)));
+    const __m512d ez = _mm512_sub_pd(x2, _mm512_add_pd(az, _mm512_mul_pd(t, dz)));
+    const __m512d d2 =
+        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ex, ex), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
+    // Only lanes that could be taken go to the scalar rule (d² <= best; NaNs never).
+    __mmask8 maybe = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_set1_pd(best_d2), _CMP_LE_OQ);
+    if (maybe == 0) continue;
+    alignas(64) double v[8];
+    _mm512_store_pd(v, d2);
+    for (int k = 0; k < m; ++k)
+      if ((maybe >> k) & 1U) take(i + k, v[k], best_d2, best);
+  }
+}
+SH_AVX512_END
+#endif
+
+using RankSegments = void (*)(const Vec3*, int, int, const Vec3&, double&, int&) noexcept;
+const RankSegments kRankSegments =
+#if SH_HAVE_SIMD_BUILDS
+    widest_simd_build() == SimdBuild::Avx512 ? rank_segments_avx512 :
+#endif
+                                             rank_segments_baseline;
 
 }  // namespace
 
@@ -142,15 +217,7 @@ ClosestPoint Centreline::nearest(const Vec3& x, QueryWork* work) const noexcept 
   auto rank = [&](int gi) noexcept {
     materialise(gi);
     const Group& g = groups_[static_cast<std::size_t>(gi)];
-    for (int i = g.first_segment; i < g.end_segment; ++i) {
-      const auto u = static_cast<std::size_t>(i);
-      const double d2 = seg_closest(pts_[u], pts_[u + 1], x).d2;
-      // (d², index) order: the exhaustive scan's winner whatever the visiting order.
-      if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
-        best_d2 = d2;
-        best = i;
-      }
-    }
+    kRankSegments(pts_.data(), g.first_segment, g.end_segment, x, best_d2, best);
     segments += g.end_segment - g.first_segment;
   };
   // The group of the nearest box first, so that the bound is tight; then every group whose box
