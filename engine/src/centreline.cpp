@@ -16,21 +16,12 @@ namespace {
 
 double l1(const Vec3& v) noexcept { return std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z()); }
 
-// Takes segment i at d² into the best so far: (d², index) order, the exhaustive scan's winner
-// whatever the visiting order.
-inline void take(int i, double d2, double& best_d2, int& best) noexcept {
-  if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
-    best_d2 = d2;
-    best = i;
-  }
-}
-
 // nearest()'s ranking of segments first … end − 1 (points pts[first … end]): seg_closest's d² of
 // each, taken in index order.
 void rank_segments_baseline(const Vec3* pts, int first, int end, const Vec3& x, double& best_d2, int& best) noexcept {
   for (int i = first; i < end; ++i) {
     const auto u = static_cast<std::size_t>(i);
-    take(i, seg_closest(pts[u], pts[u + 1], x).d2, best_d2, best);
+    take_nearer(i, seg_closest(pts[u], pts[u + 1], x).d2, best_d2, best);
   }
 }
 
@@ -76,7 +67,7 @@ SH_AVX512_BEGIN
     alignas(64) double v[8];
     _mm512_store_pd(v, d2);
     for (int k = 0; k < m; ++k)
-      if ((maybe >> k) & 1U) take(i + k, v[k], best_d2, best);
+      if ((maybe >> k) & 1U) take_nearer(i + k, v[k], best_d2, best);
   }
 }
 SH_AVX512_END
@@ -270,20 +261,24 @@ double Centreline::progress_at(const ClosestPoint& cp) const noexcept {
   return len > 0 ? std::clamp(arc_length_at(cp) / len, 0.0, 1.0) : 0.0;
 }
 
-// Group gi's longest segment (WireRun::longest_sq), computed once an update for every query on the
-// wire. Squared lengths are at least +0 and a NaN one is never the largest, so the largest is the
-// same in any order: four at a time, in four independent chains.
+// Squared lengths are at least +0 and a NaN one is never the largest, so the largest is the same in
+// any order: four at a time, in four independent chains.
+double longest_segment_sq(std::span<const Vec3> points) noexcept {
+  double m[4] = {0.0, 0.0, 0.0, 0.0};
+  std::size_t i = 1;
+  for (; i + 3 < points.size(); i += 4)
+    for (std::size_t k = 0; k < 4; ++k) m[k] = std::max(m[k], (points[i + k] - points[i + k - 1]).squaredNorm());
+  for (; i < points.size(); ++i) m[0] = std::max(m[0], (points[i] - points[i - 1]).squaredNorm());
+  return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+}
+
+// Group gi's longest segment, computed once an update for every query on the wire.
 double Centreline::group_longest_sq(int gi) const noexcept {
   double& longest = longest_sq_[static_cast<std::size_t>(gi)];
   if (longest >= 0.0) return longest;
   const Group& g = groups_[static_cast<std::size_t>(gi)];
-  double m[4] = {0.0, 0.0, 0.0, 0.0};
-  auto i = static_cast<std::size_t>(g.first_segment);
-  const auto end = static_cast<std::size_t>(g.end_segment);
-  for (; i + 4 <= end; i += 4)
-    for (std::size_t k = 0; k < 4; ++k) m[k] = std::max(m[k], (pts_[i + k + 1] - pts_[i + k]).squaredNorm());
-  for (; i < end; ++i) m[0] = std::max(m[0], (pts_[i + 1] - pts_[i]).squaredNorm());
-  longest = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+  longest = longest_segment_sq({&pts_[static_cast<std::size_t>(g.first_segment)],
+                                static_cast<std::size_t>(g.end_segment - g.first_segment) + 1});
   return longest;
 }
 

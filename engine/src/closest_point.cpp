@@ -167,13 +167,7 @@ ClosestPoint ClosestPointIndex::query(const Vec3& x, int hint, QueryWork* work) 
   int segments = 0;
   int best = std::numeric_limits<int>::max();
   double best_d2 = kInf;
-  auto take = [&](int i, double d2) noexcept {
-    // (d², index) order: the same winner as the exhaustive scan whatever the visiting order.
-    if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
-      best_d2 = d2;
-      best = i;
-    }
-  };
+  auto take = [&](int i, double d2) noexcept { take_nearer(i, d2, best_d2, best); };
   if (hint >= 0 && hint < nseg) {
     // The hint's neighbours too: the answer usually moves by at most one segment per tick.
     for (int i = std::max(hint - 1, 0); i <= std::min(hint + 1, nseg - 1); ++i) {

@@ -325,13 +325,7 @@ struct RingWireCollider::Impl {
       const std::size_t n = run.points.size() < 2 ? 0 : run.points.size() - 1;
       const std::size_t base = static_cast<std::size_t>(std::max(run.first_segment, 0));
       if (n == 0 || base + n > capacity) continue;
-      double longest_sq = run.longest_sq;
-      if (!(longest_sq >= 0.0)) {
-        longest_sq = 0.0;
-        for (std::size_t i = 1; i <= n; ++i)
-          longest_sq = std::max(longest_sq, (run.points[i] - run.points[i - 1]).squaredNorm());
-      }
-      const double longest_run = std::sqrt(longest_sq);
+      const double longest_run = std::sqrt(run.longest_sq >= 0.0 ? run.longest_sq : longest_segment_sq(run.points));
       // Broadphase: any point within core_cut of the chord polygon is within `reach` of the ring
       // centre, so segment i matters only if |p_i − c| ≤ reach + L (L: the run's longest
       // segment). The runs are the wire near the ring already (Centreline::runs_near), so a plain

@@ -38,6 +38,15 @@ inline SegHit seg_closest(const Vec3& a, const Vec3& b, const Vec3& x) noexcept 
   return {t, ex * ex + ey * ey + ez * ez};
 }
 
+// Takes segment i at d² into the best so far (best_d2, best): (d², index) order, the exhaustive
+// scan's winner whatever the visiting order.
+inline void take_nearer(int i, double d2, double& best_d2, int& best) noexcept {
+  if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
+    best_d2 = d2;
+    best = i;
+  }
+}
+
 inline double seg_length(const Vec3& a, const Vec3& b) noexcept {
   const double dx = b.x() - a.x(), dy = b.y() - a.y(), dz = b.z() - a.z();
   return std::sqrt(dx * dx + dy * dy + dz * dz);

@@ -27,11 +27,14 @@ namespace sh {
 struct WireRun {
   int first_segment = 0;
   std::span<const Vec3> points;
-  /// The squared length of its longest segment (mm²), as the largest squaredNorm() of
-  /// points[i] − points[i − 1] from 0 (std::max in segment order); negative: not known, and
-  /// whoever needs it computes it.
+  /// The squared length of its longest segment (mm²): longest_segment_sq(points). Negative: not
+  /// known, and whoever needs it computes it.
   double longest_sq = -1.0;
 };
+
+/// The largest squaredNorm() of points[i] − points[i − 1] (mm²), from 0; NaNs are never the
+/// largest. 0 for fewer than two points.
+double longest_segment_sq(std::span<const Vec3> points) noexcept;
 
 class Centreline {
  public:
