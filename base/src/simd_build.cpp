@@ -15,7 +15,11 @@ SimdBuild widest_simd_build() noexcept {
   return SimdBuild::Baseline;
 }
 
-bool has_simd_build(SimdBuild b) noexcept { return static_cast<int>(b) <= static_cast<int>(widest_simd_build()); }
+bool has_simd_build(SimdBuild b) noexcept {
+  // Asked once: a function-local constant, ready whichever library's load-time constants ask first.
+  static const SimdBuild widest = widest_simd_build();
+  return static_cast<int>(b) <= static_cast<int>(widest);
+}
 
 const char* simd_build_name(SimdBuild b) noexcept {
   switch (b) {

@@ -309,11 +309,8 @@ using Draws = void (*)(Rng*, int, int, double*, double*) noexcept;
 // walk's tick reads a constant instead of passing a function-local static's guard.
 const Rng::Build kWidest = widest_simd_build();
 
-// Whether this CPU runs `b`: from the constant above, not the CPU again (a benchmark's loop asks).
-bool available(Rng::Build b) noexcept { return static_cast<int>(b) <= static_cast<int>(kWidest); }
-
 FinishBatch finish_of(Rng::Build b) noexcept {
-  if (!available(b)) return &finish_batch_baseline;
+  if (!has_simd_build(b)) return &finish_batch_baseline;
 #if SH_HAVE_SIMD_BUILDS
   if (b == Rng::Build::Avx512) return &finish_batch_avx512;
   if (b == Rng::Build::Avx2) return &finish_batch_avx2;
@@ -322,7 +319,7 @@ FinishBatch finish_of(Rng::Build b) noexcept {
 }
 
 Draws draws_of(Rng::Build b) noexcept {
-  if (!available(b)) return &draws_one_by_one;
+  if (!has_simd_build(b)) return &draws_one_by_one;
 #if SH_HAVE_SIMD_BUILDS
   if (b == Rng::Build::Avx512) return &draws_avx512;
 #endif
@@ -351,7 +348,7 @@ void polar_normals_with(FinishBatch finish, const double* u, const double* s, do
 
 Rng::Build Rng::chosen_build() noexcept { return kWidest; }
 
-bool Rng::has_build(Build b) noexcept { return available(b); }
+bool Rng::has_build(Build b) noexcept { return has_simd_build(b); }
 
 const char* Rng::build_name(Build b) noexcept { return simd_build_name(b); }
 

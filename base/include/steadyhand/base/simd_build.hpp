@@ -15,7 +15,7 @@ enum class SimdBuild { Baseline, Avx2, Avx512 };
 /// The widest build this CPU has (read from the CPU each call: callers keep it in a constant).
 SimdBuild widest_simd_build() noexcept;
 
-/// Whether this CPU can run build `b`.
+/// Whether this CPU can run build `b` (the CPU read once, at the first call).
 bool has_simd_build(SimdBuild b) noexcept;
 
 /// "baseline", "avx2" or "avx512".
