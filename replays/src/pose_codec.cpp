@@ -204,16 +204,26 @@ void column_residuals(const std::vector<PoseBits>& bits, std::size_t col, int pr
   }
 }
 
+// A coding's choice for a column: its predictor or order, and the bits of its residuals in total.
+using Choice = std::pair<int, std::uint64_t>;
+// The choice of a coding the column cannot take: it loses to every other.
+constexpr Choice kNoChoice{0, ~std::uint64_t{0}};
+
+// The first least of costs[1 … last] (min_element's choice) and its index.
+template <std::size_t N>
+Choice first_least(const std::array<std::uint64_t, N>& costs, int last) noexcept {
+  const auto best = std::min_element(costs.begin() + 1, costs.begin() + last + 1);
+  return {static_cast<int>(best - costs.begin()), *best};
+}
+
 // The predictor (1 … kMaxOrder, or kUnitNorm for qw) whose residuals in column `col` have the
 // fewest bits in total, and that total: one pass that tries them all. A total only grows, so once
 // every predictor's total so far exceeds `beaten_by` (the bits of another coding of the column),
 // none can end below it: the pass stops there and says so with predictor 0.
-std::pair<int, std::uint64_t> best_predictor(const std::vector<PoseBits>& bits, std::size_t col, bool f32,
-                                             std::uint64_t beaten_by) {
+Choice best_predictor(const std::vector<PoseBits>& bits, std::size_t col, bool f32, std::uint64_t beaten_by) {
   std::array<std::uint64_t, kUnitNorm + 1> cost{};
   ColumnPredictor pr(kMaxOrder);
   const int last = col == kQw ? kUnitNorm : kMaxOrder;
-  const auto least = [&] { return std::min_element(cost.begin() + 1, cost.begin() + last + 1); };
   // How often the totals are compared with beaten_by: rarely enough to cost nothing.
   constexpr std::size_t kCheckEvery = 64;
   for (std::size_t i = 0; i < bits.size(); ++i) {
@@ -227,10 +237,9 @@ std::pair<int, std::uint64_t> best_predictor(const std::vector<PoseBits>& bits, 
     if (col == kQw) add(kUnitNorm, pr.predict(kUnitNorm, tick));
     pr.push(std::bit_cast<double>(tick[col]));
     if ((i + 1) % kCheckEvery == 0)
-      if (const std::uint64_t so_far = *least(); so_far > beaten_by) return {0, so_far};
+      if (const std::uint64_t so_far = first_least(cost, last).second; so_far > beaten_by) return {0, so_far};
   }
-  const auto best = least();
-  return {static_cast<int>(best - cost.begin()), *best};
+  return first_least(cost, last);
 }
 
 // ---- Version 4: columns of multiples of a power of two, as integers. ----
@@ -299,7 +308,7 @@ void grid_residuals(const std::vector<PoseBits>& bits, std::size_t col, int grid
 }
 
 // The order (1 … kMaxOrder) whose residuals have the fewest bits, and their total.
-std::pair<int, std::uint64_t> best_grid_order(const std::vector<PoseBits>& bits, std::size_t col, int grid) {
+Choice best_grid_order(const std::vector<PoseBits>& bits, std::size_t col, int grid) {
   std::array<std::uint64_t, kMaxOrder + 1> cost{};
   Extrapolator<std::uint64_t> ex;
   for (const PoseBits& b : bits) {
@@ -309,8 +318,7 @@ std::pair<int, std::uint64_t> best_grid_order(const std::vector<PoseBits>& bits,
     });
     ex.push(k);
   }
-  const auto best = std::min_element(cost.begin() + 1, cost.end());
-  return {static_cast<int>(best - cost.begin()), *best};
+  return first_least(cost, kMaxOrder);
 }
 
 }  // namespace
@@ -433,6 +441,12 @@ ColumnFacts column_facts(const std::vector<PoseBits>& bits, bool grid_allowed) {
   return facts;
 }
 
+// Column col's coding from the best of each: the grid only with strictly fewer bits.
+ColumnCoding coding_of(const ColumnFacts& facts, std::size_t col, Choice grid, Choice v3) noexcept {
+  if (facts.grid[col] >= 0 && grid.second < v3.second) return ColumnCoding{true, grid.first, facts.grid[col], false, 0};
+  return ColumnCoding{false, 0, 0, facts.f32[col], v3.first};
+}
+
 // The baseline search, a column at a time. The grid coding first, when the column is on one: the
 // version-3 search then stops as soon as no predictor can beat it (it wins only with strictly
 // fewer bits).
@@ -440,24 +454,10 @@ Codings choose_codings_baseline(const std::vector<PoseBits>& bits, bool grid_all
   const ColumnFacts facts = column_facts(bits, grid_allowed);
   Codings out;
   for (std::size_t col = 0; col < 7; ++col) {
-    const int grid = facts.grid[col];
-    const bool f32 = facts.f32[col];
-    const auto [order, grid_cost] =
-        grid >= 0 ? best_grid_order(bits, col, grid) : std::pair<int, std::uint64_t>{0, ~std::uint64_t{0}};
-    const auto [predictor, cost] = best_predictor(bits, col, f32, grid_cost);
-    if (grid >= 0 && grid_cost < cost)
-      out[col] = ColumnCoding{true, order, grid, false, 0};
-    else
-      out[col] = ColumnCoding{false, 0, 0, f32, predictor};
+    const Choice grid = facts.grid[col] >= 0 ? best_grid_order(bits, col, facts.grid[col]) : kNoChoice;
+    out[col] = coding_of(facts, col, grid, best_predictor(bits, col, facts.f32[col], grid.second));
   }
   return out;
-}
-
-// The first least of costs[1 … last] (min_element's choice) and its index.
-template <std::size_t N>
-std::pair<int, std::uint64_t> first_least(const std::array<std::uint64_t, N>& costs, int last) noexcept {
-  const auto best = std::min_element(costs.begin() + 1, costs.begin() + last + 1);
-  return {static_cast<int>(best - costs.begin()), *best};
 }
 
 #if SH_HAVE_SIMD_BUILDS
@@ -617,25 +617,19 @@ Codings choose_codings_avx512(const std::vector<PoseBits>& bits, bool grid_allow
   const bool any_grid = std::any_of(facts.grid.begin(), facts.grid.end(), [](int g) { return g >= 0; });
   std::array<std::array<std::uint64_t, kMaxOrder + 1>, 7> grid_costs{};
   if (any_grid) grid_costs_avx512(bits, facts, grid_costs);
-  std::array<std::pair<int, std::uint64_t>, 7> grid_best{};
+  std::array<Choice, 7> grid_best{};
   std::array<std::uint64_t, 7> beaten_by{};
   for (std::size_t col = 0; col < 7; ++col) {
-    grid_best[col] = facts.grid[col] >= 0 ? first_least(grid_costs[col], kMaxOrder)
-                                          : std::pair<int, std::uint64_t>{0, ~std::uint64_t{0}};
+    grid_best[col] = facts.grid[col] >= 0 ? first_least(grid_costs[col], kMaxOrder) : kNoChoice;
     beaten_by[col] = grid_best[col].second;
   }
   std::array<std::array<std::uint64_t, kUnitNorm + 1>, 7> costs{};
   const bool finished = v3_costs_avx512(bits, facts, beaten_by, costs);
   Codings out;
   for (std::size_t col = 0; col < 7; ++col) {
-    const auto [order, grid_cost] = grid_best[col];
     // Stopped: every column's grid wins.
-    const auto [predictor, cost] = finished ? first_least(costs[col], col == kQw ? kUnitNorm : kMaxOrder)
-                                            : std::pair<int, std::uint64_t>{0, ~std::uint64_t{0}};
-    if (facts.grid[col] >= 0 && grid_cost < cost)
-      out[col] = ColumnCoding{true, order, facts.grid[col], false, 0};
-    else
-      out[col] = ColumnCoding{false, 0, 0, facts.f32[col], predictor};
+    const Choice v3 = finished ? first_least(costs[col], col == kQw ? kUnitNorm : kMaxOrder) : kNoChoice;
+    out[col] = coding_of(facts, col, grid_best[col], v3);
   }
   return out;
 }
