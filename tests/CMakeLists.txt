@@ -128,3 +128,21 @@ if(STEADYHAND_PYTHON)
       ENVIRONMENT "PYTHONPATH=${STEADYHAND_PYTHON_DIR};STEADYHAND_BIN=$<TARGET_FILE:steadyhand>;STEADYHAND_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()
+
+# The documentation (tests/docs/): docs/commands.md against `steadyhand --help`, every subcommand
+# and option both ways, and the examples of the other pages against it too; every relative link
+# resolves; the README stays a guide of at most 300 lines.
+file(GLOB doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs.commands
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_commands.py $<TARGET_FILE:steadyhand>
+            ${PROJECT_SOURCE_DIR}/docs/commands.md ${PROJECT_SOURCE_DIR}/README.md ${doc_pages})
+  add_test(NAME docs.links
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
+            ${PROJECT_SOURCE_DIR}/README.md ${doc_pages} ${PROJECT_SOURCE_DIR}/replays/FORMAT.md)
+  set_tests_properties(docs.commands docs.links PROPERTIES LABELS docs)
+endif()
+add_test(NAME docs.readme_length
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DMAX_LINES=300
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_length.cmake)
+set_tests_properties(docs.readme_length PROPERTIES LABELS docs)
