@@ -8,6 +8,7 @@
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/rng.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/replays/crc32c.hpp"
 #include "steadyhand/replays/driver.hpp"
 #include "steadyhand/replays/format.hpp"
@@ -74,7 +75,7 @@ std::string recording(int pathway, Method m, InputKind kind, double seconds, Sou
   const std::string json = replay_header_json(h);
   std::string file = encode_file_header("bench", static_cast<std::uint32_t>(json.size()), crc32c(json), version) + json;
   Session s(h.config);
-  PathFollower f(FollowerSettings{}, Rng::derive(1, 0xf0110e5ULL));
+  PathFollower f(FollowerSettings{}, follower_seed(1));
   std::vector<TickRecord> chunk;
   std::uint32_t index = 0;
   const auto ticks = static_cast<std::uint64_t>(seconds * 1000);
@@ -102,7 +103,7 @@ void BM_Replay60s(benchmark::State& st) {
   for (auto _ : st) {
     const ReplayOutcome r = replay_session(file, "bench");
     if (r.divergence || !r.complete) st.SkipWithError("the replay diverged");
-    ticks += r.ticks;
+    ticks += r.run.ticks;
   }
   st.SetItemsProcessed(static_cast<std::int64_t>(ticks));
   st.counters["ticks_per_s"] = benchmark::Counter(static_cast<double>(ticks), benchmark::Counter::kIsRate);
@@ -134,7 +135,7 @@ void BM_Encode60s(benchmark::State& st) {
   c.input = source == Source::Grid ? InputKind::HandTarget : InputKind::ToolPose;
   c.rules.timeout_s = 1e9;
   Session s(c);
-  PathFollower f(FollowerSettings{}, Rng::derive(1, 0xf0110e5ULL));
+  PathFollower f(FollowerSettings{}, follower_seed(1));
   std::vector<std::vector<TickRecord>> chunks(60);
   TickInput in;
   for (auto& chunk : chunks)

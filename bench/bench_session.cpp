@@ -209,7 +209,7 @@ void BM_HeadlessRun(benchmark::State& st) {
   for (auto _ : st) {
     const RunResult r = run_headless(o);
     ticks += r.ticks;
-    benchmark::DoNotOptimize(r.final_state_hash);
+    benchmark::DoNotOptimize(r.state_hash);
   }
   st.SetItemsProcessed(static_cast<std::int64_t>(ticks));
 }

@@ -10,7 +10,7 @@
 #include "steadyhand/devices/scripted_device.hpp"
 #include "steadyhand/devices/spacenav_device.hpp"
 #include "steadyhand/devices/w5d/w5d_device.hpp"
-#include "steadyhand/engine/rng.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 
 #include <array>
 #include <utility>
@@ -35,21 +35,20 @@ std::unique_ptr<Device> construct(const char* name, Args&&... args) {
   }
 }
 
-// The follower's randomness is its own stream of the seed (as in `steadyhand run`).
+// The follower's randomness is its own stream of the seed (follower_seed, as in `steadyhand run`).
 std::unique_ptr<Device> make_follower(const DeviceOptions& o) {
-  return construct<FollowerDevice>("follower", need_session(o, "follower"), o.follower,
-                                   Rng::derive(o.seed, 0xf0110e5ULL));
+  return construct<FollowerDevice>("follower", need_session(o, "follower"), o.follower, follower_seed(o.seed));
 }
 std::unique_ptr<Device> make_handle_follower(const DeviceOptions& o) {
   return construct<HandleFollowerDevice>("handle-follower", need_session(o, "handle-follower"), o.follower,
-                                         Rng::derive(o.seed, 0xf0110e5ULL));
+                                         follower_seed(o.seed));
 }
 
 std::unique_ptr<Device> make_scripted(const DeviceOptions& o) {
   const ParticipantPopulation population;
   const auto index = static_cast<std::uint64_t>(o.participant);
   return construct<ScriptedDevice>("scripted", need_session(o, "scripted"), population.sample(o.seed, index),
-                                   participant_seed(o.seed, index));
+                                   participant_seed(o.seed, index), index);
 }
 // The W5D's messages name the device themselves ("w5d 10.0.0.2: …").
 std::unique_ptr<Device> make_w5d(const DeviceOptions& o) { return std::make_unique<W5dDevice>(o.w5d); }
@@ -69,28 +68,29 @@ std::unique_ptr<Device> make_spacenav(const DeviceOptions& o) {
 // One line per device.
 const std::array kDevices{
     DeviceEntry{"follower", "kinematic path follower as the tool pose (no hardware, wrench ignored)",
-                InputKind::ToolPose, make_follower},
+                DeviceKind::Follower, InputKind::ToolPose, true, make_follower},
     DeviceEntry{"handle-follower", "the follower's pose as the hand target of the simulated handle",
-                InputKind::HandTarget, make_handle_follower},
+                DeviceKind::HandleFollower, InputKind::HandTarget, true, make_handle_follower},
     DeviceEntry{"scripted", "a simulated participant (default population, --participant I) on the simulated handle",
-                InputKind::HandTarget, make_scripted},
-    DeviceEntry{"w5d", "the Entact W5D over UDP (--w5d-address A, else discovery by broadcast)", InputKind::ToolPose,
-                make_w5d},
-    DeviceEntry{"mouse", "mouse and keyboard on the simulated handle (fed by the game loop)", InputKind::HandTarget,
-                make_mouse},
-    DeviceEntry{"gamepad", "an SDL game controller on the simulated handle (fed by the game loop)",
-                InputKind::HandTarget, make_gamepad},
+                DeviceKind::Scripted, InputKind::HandTarget, true, make_scripted},
+    DeviceEntry{"w5d", "the Entact W5D over UDP (--w5d-address A, else discovery by broadcast)", DeviceKind::W5d,
+                InputKind::ToolPose, false, make_w5d},
+    DeviceEntry{"mouse", "mouse and keyboard on the simulated handle (fed by the game loop)", DeviceKind::Mouse,
+                InputKind::HandTarget, false, make_mouse},
+    DeviceEntry{"gamepad", "an SDL game controller on the simulated handle (fed by the game loop)", DeviceKind::Gamepad,
+                InputKind::HandTarget, false, make_gamepad},
     DeviceEntry{"spacenav", "a 3-D mouse via spacenavd on the simulated handle (fed by the game loop)",
-                InputKind::HandTarget, make_spacenav},
+                DeviceKind::Spacenav, InputKind::HandTarget, false, make_spacenav},
 };
 
 }  // namespace
 
 std::span<const DeviceEntry> device_registry() noexcept { return kDevices; }
 
-std::string device_names() {
+std::string device_names(bool simulated_only) {
   std::string s;
   for (const DeviceEntry& e : kDevices) {
+    if (simulated_only && !e.simulated) continue;
     if (!s.empty()) s += ", ";
     s += e.name;
   }
@@ -101,6 +101,12 @@ const DeviceEntry& find_device(const std::string& name) {
   for (const DeviceEntry& e : kDevices)
     if (name == e.name) return e;
   throw InputError("--device '" + name + "': unknown device (expected one of " + device_names() + ")");
+}
+
+const DeviceEntry& device_entry(DeviceKind kind) noexcept {
+  for (const DeviceEntry& e : kDevices)
+    if (e.kind == kind) return e;
+  return kDevices[0];  // every kind has its entry (DeviceRegistry test)
 }
 
 std::unique_ptr<Device> make_device(const std::string& name, const DeviceOptions& options) {

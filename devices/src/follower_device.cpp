@@ -3,7 +3,7 @@
 namespace sh {
 
 FollowerDevice::FollowerDevice(const Session& session, const FollowerSettings& settings, std::uint64_t seed)
-    : session_(session), follower_(settings, seed), dt_(session.model().params.dt) {
+    : session_(session), settings_(settings), follower_(settings, seed), dt_(session.model().params.dt) {
   validate(settings);
 }
 
@@ -16,6 +16,14 @@ DeviceSample FollowerDevice::exchange(const Wrench& wrench) noexcept {
   DeviceSample s;
   s.pose = follower_.next(session_.pathway(), dt_);
   return s;
+}
+
+std::vector<std::pair<std::string, double>> FollowerDevice::settings() const {
+  const FollowerSettings& s = settings_;
+  return {{"speed_mm_s", s.speed_mm_s}, {"start_arc_mm", s.start_arc_mm},
+          {"lag_s", s.lag_s},           {"lateral_offset_mm", s.lateral_offset_mm},
+          {"wobble_mm", s.wobble_mm},   {"wobble_hz", s.wobble_hz},
+          {"tilt_rad", s.tilt_rad},     {"noise_mm", s.noise_mm}};
 }
 
 DeviceCapabilities HandleFollowerDevice::capabilities() const noexcept {

@@ -73,7 +73,7 @@ ParticipantExplanation ParticipantProbe::result(double dt) const noexcept {
 }
 
 ParticipantRun::ParticipantRun(Session& session, const ParticipantParams& params, std::uint64_t seed, bool explain)
-    : session_(session),
+    : loop_(session),
       dt_(session.model().params.dt),
       participant_(params, seed, dt_, session.config().handle),
       explain_(explain) {}
@@ -84,13 +84,13 @@ const TickOutput& ParticipantRun::step() noexcept {
 }
 
 const TickInput& ParticipantRun::make_input() noexcept {
-  in_.pose = participant_.next(session_, dt_);
+  in_.pose = participant_.next(loop_.session(), dt_);
   return in_;
 }
 
 const TickOutput& ParticipantRun::apply_input() noexcept {
-  const TickOutput& o = session_.step(in_);
-  if (explain_) probe_.observe(o, participant_, in_.pose);
+  const TickOutput& o = loop_.step(in_);
+  observe(o);
   return o;
 }
 
@@ -119,19 +119,24 @@ void run_in_lockstep(SharedWire& wire, std::span<ParticipantRun* const> runs,
   }
 }
 
-ParticipantRunResult ParticipantRun::result() const noexcept {
-  ParticipantRunResult r{session_.ticks(), session_.phase(), session_.metrics(), session_.state_hash(), {}};
-  if (explain_) r.explanation = probe_.result(dt_);
-  return r;
+RunResult ParticipantRun::result() const noexcept { return run_result(loop_.session()); }
+
+void ParticipantRun::observe(const TickOutput& o) noexcept {
+  if (explain_) probe_.observe(o, participant_, in_.pose);
 }
 
-ParticipantRunResult run_participant(SessionConfig config, const ParticipantParams& params, std::uint64_t seed,
-                                     bool explain) {
+ParticipantExplanation ParticipantRun::explanation() const noexcept {
+  return explain_ ? probe_.result(dt_) : ParticipantExplanation{};
+}
+
+RunResult run_participant(SessionConfig config, const ParticipantParams& params, std::uint64_t seed,
+                          ParticipantExplanation* explain) {
   config.input = InputKind::HandTarget;
   Session session(std::move(config));
-  ParticipantRun run(session, params, seed, explain);
-  while (!run.finished()) run.step();
-  return run.result();
+  ParticipantRun run(session, params, seed, explain != nullptr);
+  const RunResult r = run.run();
+  if (explain) *explain = run.explanation();
+  return r;
 }
 
 }  // namespace sh

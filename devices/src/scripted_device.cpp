@@ -2,8 +2,19 @@
 
 namespace sh {
 
-ScriptedDevice::ScriptedDevice(const Session& session, const ParticipantParams& params, std::uint64_t seed)
-    : session_(session), participant_(params, seed, session.model().params.dt), dt_(session.model().params.dt) {}
+ScriptedDevice::ScriptedDevice(const Session& session, const ParticipantParams& params, std::uint64_t seed,
+                               std::uint64_t index)
+    : session_(session),
+      participant_(params, seed, session.model().params.dt),
+      dt_(session.model().params.dt),
+      index_(index) {}
+
+std::vector<std::pair<std::string, double>> ScriptedDevice::settings() const {
+  std::vector<std::pair<std::string, double>> s{{"participant", static_cast<double>(index_)}};
+  for (const ParticipantParamField& f : participant_param_fields())
+    s.emplace_back(f.key, participant_.params().*(f.member));
+  return s;
+}
 
 DeviceCapabilities ScriptedDevice::capabilities() const noexcept {
   return {.name = "scripted", .input = InputKind::HandTarget};  // 6 DOF sensed, none actuated

@@ -70,13 +70,43 @@ Session::Session(SessionConfig config, const SharedWire* wire)
   cos_max_tilt_ = std::cos(r.thread_max_tilt_rad);
 }
 
+// The tick as a short list of named stages, in the order the paper's loop runs them.
 const TickOutput& Session::step(const TickInput& in) noexcept {
-  const double dt = model_.params.dt;
   TickOutput& o = out_;
   o.tick = ticks_;
+  apply_command(in.command);
+  o.paused = paused_;
+  o.work = TickWork{};
+  // The state hash reads every control point, paused or not.
+  o.work.control_points = static_cast<int>(pathway_->control_points().size());
+  if (paused_) {
+    render_nothing();
+    return end_tick();
+  }
+  walk_wire();
+  Pose input = in.pose;
+  // A non-finite or absurd pose (far outside any device's reach, a quaternion far from unit) would
+  // give absurd forces: it is a fault.
+  o.fault = !in_workspace(input);
+  if (o.fault) {
+    // A faulted input renders nothing and leaves the constraint and the metrics as they were.
+    render_nothing();
+    ++metrics_.fault_ticks;
+  } else {
+    input.q.normalize();
+    const Pose tool = move_tool(input);
+    find_target(tool);
+    render_constraint(tool);
+    collide(tool);
+    apply_rules(tool);
+  }
+  o.work.samples = pathway_->centreline().samples_computed();
+  return end_tick();
+}
 
-  // Commands apply at the start of the tick that carries them.
-  switch (in.command.kind) {
+// Commands apply at the start of the tick that carries them.
+void Session::apply_command(const Command& c) noexcept {
+  switch (c.kind) {
     case CommandKind::Pause:
       paused_ = true;
       break;
@@ -86,102 +116,113 @@ const TickOutput& Session::step(const TickInput& in) noexcept {
       break;
     case CommandKind::SetMethod:
       // The parameters were validated at construction, so this cannot throw.
-      model_ = DfcModel::make(in.command.method, config_.params);
+      model_ = DfcModel::make(c.method, config_.params);
       break;
     case CommandKind::None:
       break;
   }
-  o.paused = paused_;
-  o.work = TickWork{};
-  // The state hash reads every control point, paused or not.
-  o.work.control_points = static_cast<int>(pathway_->control_points().size());
-  if (paused_) {
-    o.wrench = Wrench{};
-    last_wrench_ = Wrench{};
-    o.power_mW = 0.0;
-    ++ticks_;
-    o.state_hash = hash_if_due();
-    return o;
-  }
+}
 
-  // 1. The wire walks (its samples are computed below, only where the ring is). A shared wire has
-  //    walked already: its owner steps it once a tick, before the sessions on it.
-  if (own_pathway_) own_pathway_->step(dt);
-  assert(shared_ == nullptr || shared_->ticks() == ticks_ + 1);
+void Session::render_nothing() noexcept {
+  out_.wrench = Wrench{};
+  last_wrench_ = Wrench{};
+  out_.power_mW = 0.0;
+}
 
-  Pose input = in.pose;
-  // A non-finite or absurd pose (far outside any device's reach, a quaternion far from unit) would
-  // give absurd forces: it is a fault.
-  o.fault = !in_workspace(input);
-  if (o.fault) {
-    // A faulted input renders nothing and leaves the constraint and the metrics as they were.
-    o.wrench = Wrench{};
-    last_wrench_ = Wrench{};
-    o.power_mW = 0.0;
-    ++metrics_.fault_ticks;
-  } else {
-    input.q.normalize();
-    // The simulated handle moves under the hand coupling and last tick's constraint wrench.
-    const Pose tool =
-        config_.input == InputKind::HandTarget ? handle_step(config_.handle, handle_, input, last_wrench_, dt) : input;
-    o.tool = tool;
-    // 2. Target pose: closest centreline point, ring axis along the nearer tangent (the
-    //    pathway's tangent mode: the segment's direction, or the spline's own tangent there).
-    o.closest = pathway_->nearest(tool.p, &o.work.query);
-    o.closest.tangent = pathway_->tangent_at(o.closest);
-    o.target = target_pose(o.closest, tool.q);
-    // 3. The constraint.
-    const DfcOutput c = dfc_step(model_, dfc_, tool, o.target);
-    o.wrench = c.wrench;
-    last_wrench_ = c.wrench;
-    o.power_mW = dfc_.energy.power_mW;
-    // 4. Collision against the moved wire, near the ring.
-    const Centreline& line = pathway_->centreline();
-    const int runs = line.runs_near(tool.p, collider_.reach(), runs_, &o.work.query);
-    o.contact = collider_.query(std::span<const WireRun>(runs_.data(), static_cast<std::size_t>(runs)), tool,
-                                o.closest.segment);
-    const CollisionQueryStats cs = collider_.last_query_stats();
-    o.work.broadphase_points = cs.broadphase_points;
-    o.work.tested_segments = cs.tested_segments;
-    o.work.narrowphase_pairs = cs.narrowphase_pairs;
-
-    // 5. Rules. The arc-length tests sum the wire only near its ends (Centreline).
-    const Vec3 axis = tool.q * Vec3::UnitZ();
-    const double cos_tilt = std::fabs(axis.dot(o.closest.tangent));
-    o.threaded = o.closest.distance < config_.collision.ring_inner_radius && cos_tilt >= cos_max_tilt_;
-    const double t_now = static_cast<double>(ticks_ + 1) * dt;
-    if (o.phase == Phase::Waiting && o.threaded && line.arc_length_at_most(o.closest, config_.rules.start_zone_mm)) {
-      o.phase = Phase::Running;
-      run_start_tick_ = ticks_;
-      last_tool_ = tool.p;
-    }
-    // 6. Metrics over the traversal.
-    if (o.phase == Phase::Running) {
-      Metrics& m = metrics_;
-      ++m.traversal_ticks;
-      // A ring off the wire (the centreline outside its hole) has had the wire pass through its
-      // body: a real ring cannot get there without touching. It counts as contact, separation 0.
-      o.off_wire = o.closest.distance >= config_.collision.ring_inner_radius;
-      if (o.contact.contact || o.off_wire) ++m.contact_ticks;
-      m.separation_sum_mm += o.off_wire ? 0.0 : o.contact.separation;
-      m.power_sum_mW += o.power_mW;
-      m.energy_absorbed_mJ -= o.power_mW * dt;
-      m.path_length_mm += (tool.p - last_tool_).norm();
-      m.peak_force_N = std::max(m.peak_force_N, o.wrench.force.norm());
-      m.peak_torque_Nmm = std::max(m.peak_torque_Nmm, o.wrench.torque.norm());
-      last_tool_ = tool.p;
-      if (o.threaded && line.within_of_end(o.closest, config_.rules.finish_zone_mm)) {
-        o.phase = Phase::Completed;
-        m.completion_s = static_cast<double>(ticks_ + 1 - run_start_tick_) * dt;
-      }
-    }
-    if ((o.phase == Phase::Waiting || o.phase == Phase::Running) && t_now >= config_.rules.timeout_s)
-      o.phase = Phase::TimedOut;
-  }
-  o.work.samples = pathway_->centreline().samples_computed();
+const TickOutput& Session::end_tick() noexcept {
   ++ticks_;
-  o.state_hash = hash_if_due();
-  return o;
+  out_.state_hash = hash_if_due();
+  return out_;
+}
+
+// 1. The wire walks (its samples are computed later, only where the ring is). A shared wire has
+//    walked already: its owner steps it once a tick, before the sessions on it.
+void Session::walk_wire() noexcept {
+  if (own_pathway_) own_pathway_->step(model_.params.dt);
+  assert(shared_ == nullptr || shared_->ticks() == ticks_ + 1);
+}
+
+// The tool: the input pose, or the simulated handle moved under the hand coupling and last tick's
+// constraint wrench.
+Pose Session::move_tool(const Pose& input) noexcept {
+  out_.tool = config_.input == InputKind::HandTarget
+                  ? handle_step(config_.handle, handle_, input, last_wrench_, model_.params.dt)
+                  : input;
+  return out_.tool;
+}
+
+// 2. Target pose: closest centreline point, ring axis along the nearer tangent (the pathway's
+//    tangent mode: the segment's direction, or the spline's own tangent there).
+void Session::find_target(const Pose& tool) noexcept {
+  TickOutput& o = out_;
+  o.closest = pathway_->nearest(tool.p, &o.work.query);
+  o.closest.tangent = pathway_->tangent_at(o.closest);
+  o.target = target_pose(o.closest, tool.q);
+}
+
+// 3. The constraint.
+void Session::render_constraint(const Pose& tool) noexcept {
+  const DfcOutput c = dfc_step(model_, dfc_, tool, out_.target);
+  out_.wrench = c.wrench;
+  last_wrench_ = c.wrench;
+  out_.power_mW = dfc_.energy.power_mW;
+}
+
+// 4. Collision against the moved wire, near the ring.
+void Session::collide(const Pose& tool) noexcept {
+  TickOutput& o = out_;
+  const Centreline& line = pathway_->centreline();
+  const int runs = line.runs_near(tool.p, collider_.reach(), runs_, &o.work.query);
+  o.contact =
+      collider_.query(std::span<const WireRun>(runs_.data(), static_cast<std::size_t>(runs)), tool, o.closest.segment);
+  const CollisionQueryStats cs = collider_.last_query_stats();
+  o.work.broadphase_points = cs.broadphase_points;
+  o.work.tested_segments = cs.tested_segments;
+  o.work.narrowphase_pairs = cs.narrowphase_pairs;
+}
+
+// 5. Rules: threading, the start, the traversal's metrics, completion and the time-out. The
+//    arc-length tests sum the wire only near its ends (Centreline).
+void Session::apply_rules(const Pose& tool) noexcept {
+  TickOutput& o = out_;
+  const Centreline& line = pathway_->centreline();
+  const double dt = model_.params.dt;
+  const Vec3 axis = tool.q * Vec3::UnitZ();
+  const double cos_tilt = std::fabs(axis.dot(o.closest.tangent));
+  o.threaded = o.closest.distance < config_.collision.ring_inner_radius && cos_tilt >= cos_max_tilt_;
+  const double t_now = static_cast<double>(ticks_ + 1) * dt;
+  if (o.phase == Phase::Waiting && o.threaded && line.arc_length_at_most(o.closest, config_.rules.start_zone_mm)) {
+    o.phase = Phase::Running;
+    run_start_tick_ = ticks_;
+    last_tool_ = tool.p;
+  }
+  if (o.phase == Phase::Running) {
+    accumulate_metrics(tool);
+    if (o.threaded && line.within_of_end(o.closest, config_.rules.finish_zone_mm)) {
+      o.phase = Phase::Completed;
+      metrics_.completion_s = static_cast<double>(ticks_ + 1 - run_start_tick_) * dt;
+    }
+  }
+  if ((o.phase == Phase::Waiting || o.phase == Phase::Running) && t_now >= config_.rules.timeout_s)
+    o.phase = Phase::TimedOut;
+}
+
+// 6. Metrics over the traversal.
+void Session::accumulate_metrics(const Pose& tool) noexcept {
+  TickOutput& o = out_;
+  Metrics& m = metrics_;
+  ++m.traversal_ticks;
+  // A ring off the wire (the centreline outside its hole) has had the wire pass through its
+  // body: a real ring cannot get there without touching. It counts as contact, separation 0.
+  o.off_wire = o.closest.distance >= config_.collision.ring_inner_radius;
+  if (o.contact.contact || o.off_wire) ++m.contact_ticks;
+  m.separation_sum_mm += o.off_wire ? 0.0 : o.contact.separation;
+  m.power_sum_mW += o.power_mW;
+  m.energy_absorbed_mJ -= o.power_mW * model_.params.dt;
+  m.path_length_mm += (tool.p - last_tool_).norm();
+  m.peak_force_N = std::max(m.peak_force_N, o.wrench.force.norm());
+  m.peak_torque_Nmm = std::max(m.peak_torque_Nmm, o.wrench.torque.norm());
+  last_tool_ = tool.p;
 }
 
 std::uint64_t Session::hash_if_due() noexcept {

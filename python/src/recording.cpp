@@ -82,15 +82,15 @@ pybind11::dict Recording::replay(const std::optional<std::string>& method, std::
     r = replay_session(ReplaySource::open(name_), name_, opt);
   }
   pybind11::dict d = cols.to_dict();
-  d["ticks"] = r.ticks;
-  d["final_state_hash"] = r.final_state_hash;
+  d["ticks"] = r.run.ticks;
+  d["final_state_hash"] = r.run.state_hash;
   d["hash_checks"] = r.hash_checks;
   d["mismatches"] = r.mismatches;
   d["diverged"] = r.divergence.has_value();
   d["divergence"] = r.divergence ? pybind11::object(pybind11::str(r.divergence->what)) : pybind11::none();
   d["counterfactual"] = r.counterfactual;
-  d["final_phase"] = phase_name(r.phase);
-  d["metrics"] = metrics_dict(r.metrics);
+  d["final_phase"] = phase_name(r.run.phase);
+  d["metrics"] = metrics_dict(r.run.metrics);
   return d;
 }
 

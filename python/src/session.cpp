@@ -72,7 +72,7 @@ class PySession {
     TickInput in;
     in.pose = pose_at(a.data());
     in.buttons = buttons;
-    const TickOutput& out = s_->step(in);
+    const TickOutput& out = RunLoop(*s_).step(in);
     return tick_dict(*s_, in, out);
   }
 
@@ -86,14 +86,23 @@ class PySession {
     TickColumns cols(s_->config().params.dt, s_->config().input == InputKind::HandTarget, n);
     {
       pybind11::gil_scoped_release release;
-      // Check for Ctrl-C every 4096 ticks (4 s of simulated time), with the GIL only then.
-      for (std::size_t k = 0; k < n; ++k) {
+      // Every input is stepped, past the run's end too. Check for Ctrl-C every 4096 ticks (4 s of
+      // simulated time), with the GIL only then.
+      std::size_t k = 0;
+      const auto next = [&](const Session&, TickInput& in) {
+        if (k == n) return false;
         if ((k & 4095U) == 4095U) check_signals();
-        TickInput in;
         in.pose = pose_at(v + 7 * k);
-        if (b) in.buttons = b[k];
-        cols.append(*s_, in, s_->step(in));
-      }
+        in.buttons = b ? b[k] : 0;
+        ++k;
+        return true;
+      };
+      RunLoop(*s_).run(next,
+                       [&](const TickInput& in, const TickOutput& out) {
+                         cols.append(*s_, in, out);
+                         return true;
+                       },
+                       {.at_finish = false});
     }
     return cols.to_dict();
   }
@@ -113,19 +122,20 @@ class PySession {
     {
       pybind11::gil_scoped_release release;
       // Check for Ctrl-C every 4096 ticks, as run() does.
-      for (std::size_t k = 0; !run.finished(); ++k) {
-        if ((k & 4095U) == 4095U) check_signals();
-        const TickOutput& out = run.step();
-        cols.append(*s_, run.input(), out);
-      }
+      std::size_t k = 0;
+      run.run([&](const TickInput& in, const TickOutput& out) {
+        if ((k++ & 4095U) == 4095U) check_signals();
+        cols.append(*s_, in, out);
+        return true;
+      });
     }
     pybind11::dict d = cols.to_dict();
-    const ParticipantRunResult r = run.result();
+    const RunResult r = run.result();
     d["ticks"] = r.ticks;
-    d["final_state_hash"] = r.final_state_hash;
+    d["final_state_hash"] = r.state_hash;
     d["final_phase"] = phase_name(r.phase);
     d["metrics"] = metrics_dict(r.metrics);
-    if (explain) d["explanation"] = explanation_dict(r.explanation);
+    if (explain) d["explanation"] = explanation_dict(run.explanation());
     return d;
   }
 

@@ -2,6 +2,7 @@
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 
 #include <memory>
 #include <stdexcept>
@@ -55,49 +56,55 @@ ReplayOutcome replay_session(ReplaySource source, const std::string& name, const
   } catch (const InputError& e) {
     throw InputError(name, std::string("the recorded configuration is rejected: ") + e.what());
   }
-  const std::uint64_t limit = opt.until.value_or(~std::uint64_t{0});
+  const std::uint64_t limit = opt.until.value_or(kNoTickLimit);
   std::optional<std::uint64_t> last_match;
   DecodedChunk chunk;
   ReplayChunkInfo info;
-  bool stopped = false;
+  bool have_chunk = false;  // a chunk is read and its progress not yet reported
+  std::size_t next_input = 0, next_keyframe = 0;
   // Without callbacks nobody looks at a tick's hash but at the keyframes.
   const bool hash_keyframes_only = !opt.on_tick && !opt.on_step;
   session->set_hash_interval(hash_keyframes_only ? 0 : 1);
-  while (reader.next(chunk, &info)) {
-    std::size_t k = 0;  // next keyframe of this chunk
-    for (const TickInput& in : chunk.inputs) {
-      if (session->ticks() >= limit) {
-        stopped = true;
-        break;
-      }
-      const TickOutput& out = session->step(in);
-      if (opt.on_tick) opt.on_tick(in, out);
-      if (opt.on_step) opt.on_step(*session, out);
-      if (k < chunk.keyframes.size() && chunk.keyframes[k].tick == out.tick) {
-        const Keyframe& kf = chunk.keyframes[k++];
-        if (r.counterfactual) continue;
-        ++r.hash_checks;
-        const std::uint64_t hash = session->state_hash();
-        if (kf.state_hash == hash) {
-          if (!r.divergence) last_match = out.tick;
-          continue;
-        }
-        ++r.mismatches;
-        if (!r.divergence)
-          r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, hash, differences(kf, out)};
-      }
+  const auto report_progress = [&] {
+    if (have_chunk && opt.progress) opt.progress(info.offset + info.size, reader.size());
+    have_chunk = false;
+  };
+  // The recorded inputs, chunk by chunk; a chunk's progress is reported once its ticks are stepped.
+  const auto next = [&](const Session&, TickInput& in) {
+    while (next_input == chunk.inputs.size()) {
+      report_progress();
+      if (!reader.next(chunk, &info)) return false;
+      have_chunk = true;
+      next_input = next_keyframe = 0;
     }
-    if (opt.progress) opt.progress(info.offset + info.size, reader.size());
-    if (stopped) break;
-  }
+    in = chunk.inputs[next_input++];
+    return true;
+  };
+  // Every tick to the callbacks; the keyframes' states compared with the re-simulated one.
+  const auto after = [&](const TickInput& in, const TickOutput& out) {
+    if (opt.on_tick) opt.on_tick(in, out);
+    if (opt.on_step) opt.on_step(*session, out);
+    if (next_keyframe < chunk.keyframes.size() && chunk.keyframes[next_keyframe].tick == out.tick) {
+      const Keyframe& kf = chunk.keyframes[next_keyframe++];
+      if (r.counterfactual) return true;
+      ++r.hash_checks;
+      const std::uint64_t hash = session->state_hash();
+      if (kf.state_hash == hash) {
+        if (!r.divergence) last_match = out.tick;
+        return true;
+      }
+      ++r.mismatches;
+      if (!r.divergence)
+        r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, hash, differences(kf, out)};
+    }
+    return true;
+  };
+  RunLoop loop(*session);
+  r.run = loop.run(next, after, {.max_ticks = limit, .at_finish = false});
+  report_progress();
   // Read to the end even after --until, so that the tail (and its message) is about the whole file.
-  if (stopped)
-    while (reader.next(chunk, nullptr)) {
-    }
-  r.ticks = session->ticks();
-  r.phase = session->phase();
-  r.metrics = session->metrics();
-  r.final_state_hash = session->state_hash();
+  while (reader.next(chunk, nullptr)) {
+  }
   r.tail = reader.tail();
   r.complete = reader.complete();
   r.tail_message = reader.tail_message();

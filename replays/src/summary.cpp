@@ -41,12 +41,12 @@ bool is_phase_name(const std::string& s) {
 
 }  // namespace
 
-RunSummary run_summary(const Session& s) { return run_summary(s.metrics(), s.phase(), s.ticks()); }
-
-RunSummary run_summary(const Metrics& m, Phase phase, std::uint64_t ticks) {
+RunSummary run_summary(const RunResult& run) {
+  const Metrics& m = run.metrics;
   RunSummary r;
-  r.phase = phase_name(phase);
-  r.ticks = ticks;
+  r.timing = run.timing;
+  r.phase = phase_name(run.phase);
+  r.ticks = run.ticks;
   r.mean_separation_mm = m.mean_separation_mm();
   r.contact_percent = m.contact_percent();
   r.mean_power_mW = m.mean_power_mW();

@@ -92,13 +92,17 @@ TEST(RecordCommand, AScriptedParticipantRecordingReplaysWithEveryHashMatching) {
   EXPECT_THAT(o.text, HasSubstr("\"ticks\": 2000"));
 }
 
-TEST(RecordCommand, UnknownDevicesAreOneLineErrors) {
+TEST(RecordCommand, UnknownAndPersonDrivenDevicesAreOneLineErrors) {
   Dir d;
   Output o = run("record --device mouse --duration 1 --out " + (d / "s.shr"));
   EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(
-      o.text,
-      "steadyhand: error: --device 'mouse': unknown device (expected one of follower, handle-follower, scripted)\n");
+  EXPECT_EQ(o.text,
+            "steadyhand: error: --device 'mouse': record drives a simulated device (one of follower, handle-follower, "
+            "scripted); a device with a person at it is played with `steadyhand play`\n");
+  EXPECT_FALSE(fs::exists(d / "s.shr"));
+  o = run("record --device trackball --duration 1 --out " + (d / "s.shr"));
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("steadyhand: error: --device 'trackball': unknown device (expected one of follower, "));
   EXPECT_FALSE(fs::exists(d / "s.shr"));
 }
 

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/replays/reader.hpp"
 #include "steadyhand/replays/writer.hpp"
 #include "support/run_binary.hpp"
@@ -56,7 +57,7 @@ TEST(InfoCommand, ShowsTheParticipantProtocolBlockAndTiming) {
     RecordingWriter w(cfg, o);
     TickInput in;
     for (int k = 0; k < 300; ++k) ASSERT_TRUE(w.push_waiting(make_tick_record(in, s.step(in))));
-    RunSummary sum = run_summary(s);
+    RunSummary sum = run_summary(run_result(s));
     sum.timing = LoopTimingSummary{300, 2, 45.5, 1250.0, true};
     sum.utc_end = "2026-12-16T17:02:14Z";
     w.close(sum);

@@ -116,7 +116,7 @@ TEST(ParticipantPopulation, RejectsParametersOutsideTheDocumentedRanges) {
 TEST(ScriptedParticipant, CompletesPathway1UnconstrainedWithinTheTimeLimit) {
   SessionConfig c = config_for(1, Method::UC, 1);
   c.rules.timeout_s = 90.0;
-  const ParticipantRunResult r = run_participant(c, ParticipantPopulation{}.sample(1, 0), participant_seed(1, 0));
+  const RunResult r = run_participant(c, ParticipantPopulation{}.sample(1, 0), participant_seed(1, 0));
   EXPECT_EQ(r.phase, Phase::Completed);
   EXPECT_GT(r.metrics.completion_s, 15.0);
   EXPECT_LT(r.metrics.completion_s, 90.0);
@@ -398,7 +398,7 @@ TEST(ScriptedParticipant, Dfc6GivesLargerSeparationAndLessContactThanUnconstrain
       for (Method m : {Method::UC, Method::DFC6}) {
         SessionConfig c = config_for(pathway, m, 21);
         c.rules.timeout_s = 60.0;
-        const ParticipantRunResult r = run_participant(c, pop.sample(21, i), participant_seed(21, i));
+        const RunResult r = run_participant(c, pop.sample(21, i), participant_seed(21, i));
         sep[k] += r.metrics.mean_separation_mm() / 3.0;
         contact[k] += r.metrics.contact_percent() / 3.0;
         ++k;

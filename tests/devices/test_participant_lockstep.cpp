@@ -27,7 +27,7 @@ SessionConfig config_for(Method m, double timeout_s) {
 
 struct Alone {
   std::vector<std::uint64_t> hashes;
-  ParticipantRunResult result;
+  RunResult result;
 };
 
 Alone run_alone(const SessionConfig& c, const ParticipantParams& p) {
@@ -63,7 +63,7 @@ TEST(ParticipantLockstep, RunsOnOneWireGiveEveryHashOfTheRunsAloneAndEndWhereThe
   });
   for (std::size_t i = 0; i < runs.size(); ++i) {
     EXPECT_EQ(hashes[i], alone[i].hashes) << i;
-    EXPECT_EQ(final_hash[i], alone[i].result.final_state_hash) << i;
+    EXPECT_EQ(final_hash[i], alone[i].result.state_hash) << i;
     EXPECT_EQ(runs[i]->result().ticks, alone[i].result.ticks) << i;
     EXPECT_EQ(runs[i]->result().metrics.contact_ticks, alone[i].result.metrics.contact_ticks) << i;
     EXPECT_EQ(runs[i]->result().metrics.separation_sum_mm, alone[i].result.metrics.separation_sum_mm) << i;

@@ -98,10 +98,10 @@ TEST(ExperimentWindowUnderXvfb, AScreenThenTwoRunsRecordedWithAScreenshotBetween
   const WindowRunResult a = w.run(scripted_run(1, rec1));
   EXPECT_TRUE(a.end == RunEnd::Finished || a.end == RunEnd::TimedOut) << run_end_name(a.end) << " " << a.message;
   EXPECT_EQ(a.recording, rec1);
-  EXPECT_GT(a.ticks, 0u);
-  EXPECT_FALSE(a.device_lost);
+  EXPECT_GT(a.outcome.run.ticks, 0u);
+  EXPECT_FALSE(device_lost(a.outcome));
   const ReplayOutcome ra = replay_session(read_file_bytes(rec1), rec1);
-  EXPECT_EQ(ra.ticks, a.ticks);
+  EXPECT_EQ(ra.run.ticks, a.outcome.run.ticks);
   EXPECT_EQ(ra.mismatches, 0u);
 
   // The break between the runs: its countdown runs out (10 frames of 50 ticks).
@@ -115,7 +115,7 @@ TEST(ExperimentWindowUnderXvfb, AScreenThenTwoRunsRecordedWithAScreenshotBetween
   const WindowRunResult b = w.run(scripted_run(2, rec2));
   EXPECT_TRUE(b.end == RunEnd::Finished || b.end == RunEnd::TimedOut) << run_end_name(b.end);
   EXPECT_EQ(b.recording, rec2);
-  EXPECT_EQ(b.counters.ticks, 0u);  // stepped mode: no haptic thread
+  EXPECT_EQ(b.outcome.counters.ticks, 0u);  // stepped mode: no haptic thread
 }
 
 TEST(ExperimentWindowUnderXvfb, AbortingARunAsksAndKeepsItsRecording) {
@@ -129,8 +129,8 @@ TEST(ExperimentWindowUnderXvfb, AbortingARunAsksAndKeepsItsRecording) {
   EXPECT_EQ(r.end, RunEnd::Aborted);
   EXPECT_EQ(r.recording, rec);
   EXPECT_TRUE(fs::exists(rec));
-  EXPECT_GT(r.ticks, 0u);
-  EXPECT_LT(r.ticks, 1000u);
+  EXPECT_GT(r.outcome.run.ticks, 0u);
+  EXPECT_LT(r.outcome.run.ticks, 1000u);
   EXPECT_EQ(replay_session(read_file_bytes(rec), rec).mismatches, 0u);
 }
 
@@ -166,11 +166,12 @@ TEST(ExperimentWindowUnderXvfb, AHapticThreadRunReportsItsLoopTiming) {
   run.countdown_s = 0.0;
   const WindowRunResult r = w.run(run);
   EXPECT_TRUE(r.end == RunEnd::Finished || r.end == RunEnd::TimedOut) << run_end_name(r.end);
-  EXPECT_GT(r.counters.ticks, 0u);
-  EXPECT_EQ(r.counters.ticks, r.ticks);
-  EXPECT_GE(r.lateness_max_us, r.lateness_p99_us);
+  EXPECT_GT(r.outcome.counters.ticks, 0u);
+  EXPECT_EQ(r.outcome.counters.ticks, r.outcome.run.ticks);
+  ASSERT_TRUE(r.outcome.run.timing.has_value());
+  EXPECT_GE(r.outcome.run.timing->lateness_max_us, r.outcome.run.timing->lateness_p99_us);
   const ReplayOutcome o = replay_session(read_file_bytes(rec), rec);
-  EXPECT_EQ(o.ticks, r.ticks);
+  EXPECT_EQ(o.run.ticks, r.outcome.run.ticks);
   EXPECT_EQ(o.mismatches, 0u);
 }
 

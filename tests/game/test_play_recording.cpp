@@ -2,7 +2,7 @@
 // becomes a file that replays with every hash matching — or, after a lost record, a file that
 // says it is incomplete and ends before the gap.
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/devices/record_input_source.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/engine/session_options.hpp"
 #include "steadyhand/game/play_recording.hpp"
 #include "steadyhand/replays/driver.hpp"
@@ -42,10 +42,10 @@ SessionConfig follower_config() {
 // Steps `ticks` ticks with the follower and hands every record to the sink as the haptic thread
 // does, except tick `skip` (as if the queue had been full).
 void produce(Session& s, RecordQueueSink& sink, int ticks, std::uint64_t skip = ~0ULL) {
-  auto src = make_record_source("follower", FollowerSettings{}, s.config().seed);
+  FollowerInput next(FollowerSettings{}, s.config().seed);
   TickInput in;
   for (int i = 0; i < ticks; ++i) {
-    in.pose = src->next(s, s.model().params.dt);
+    next(s, in);
     const TickOutput& out = s.step(in);
     HapticTickRecord h;
     h.replay = make_tick_record(in, out);
@@ -76,7 +76,7 @@ TEST(PlayRecording, WithoutTheLastHashTheFileEndsAtTheLastKeyframeAndSaysSo) {
   EXPECT_EQ(sum.ticks, 1200u);
   EXPECT_EQ(sum.dropped, 34u);
   const ReplayOutcome r = replay_session(read_file_bytes(sum.path), sum.path);
-  EXPECT_EQ(r.ticks, 1200u);
+  EXPECT_EQ(r.run.ticks, 1200u);
   EXPECT_EQ(r.mismatches, 0u);
 }
 
@@ -111,10 +111,10 @@ TEST(PlayRecording, DrainedQueueRecordsReplayWithEveryHashMatching) {
   EXPECT_EQ(sum.path, rec.path());
   const ReplayOutcome r = replay_session(read_file_bytes(sum.path), sum.path);
   EXPECT_TRUE(r.complete);
-  EXPECT_EQ(r.ticks, 3623u);
+  EXPECT_EQ(r.run.ticks, 3623u);
   EXPECT_GT(r.hash_checks, 30u);
   EXPECT_EQ(r.mismatches, 0u);
-  EXPECT_EQ(r.final_state_hash, s.state_hash());
+  EXPECT_EQ(r.run.state_hash, s.state_hash());
   EXPECT_EQ(r.header.device, "follower");
 }
 
@@ -125,7 +125,7 @@ TEST(PlayRecording, SaysItCameFromPlayWhenItStartedAndWhatItMeasured) {
   auto sink = std::make_unique<RecordQueueSink>();
   PlayRecorder rec(cfg, "DFC6", d.path.string(), "follower", {}, std::time_t{1797267733});
   produce(s, *sink, 300);
-  RunSummary summary = run_summary(s);
+  RunSummary summary = run_summary(run_result(s));
   summary.timing = LoopTimingSummary{300, 1, 20.5, 80.0, false};
   const RecordingSummary sum = rec.close(sink.get(), summary);
   ASSERT_TRUE(sum.complete);
@@ -154,7 +154,7 @@ TEST(PlayRecording, ALostRecordEndsTheFileBeforeTheGapAndSaysItIsIncomplete) {
   EXPECT_FALSE(fs::exists(rec.path()));
   EXPECT_NE(sum.describe().find("INCOMPLETE"), std::string::npos);
   const ReplayOutcome r = replay_session(read_file_bytes(sum.path), sum.path);
-  EXPECT_EQ(r.ticks, 400u);
+  EXPECT_EQ(r.run.ticks, 400u);
   EXPECT_EQ(r.mismatches, 0u);
 }
 
@@ -169,7 +169,7 @@ TEST(PlayRecording, AnExactPathIsWrittenAsGivenAndNeverOverAnotherFile) {
   produce(s, *sink, 300);
   const RecordingSummary sum = rec.close(sink.get());
   EXPECT_EQ(sum.path, path);
-  EXPECT_EQ(replay_session(read_file_bytes(path), path).ticks, 300u);
+  EXPECT_EQ(replay_session(read_file_bytes(path), path).run.ticks, 300u);
   EXPECT_THROW(PlayRecorder(cfg, path, "follower", {}), InputError);
   std::ofstream(d.path / "cut.shreplay.partial") << "x";
   EXPECT_THROW(PlayRecorder(cfg, (d.path / "cut.shreplay").string(), "follower", {}), InputError);
@@ -228,7 +228,7 @@ TEST(PlayRecording, AFullDiskEndsTheRecordingWithAMessageKeepsWhatWasWrittenAndT
   const std::uint64_t kept = std::stoull(m[1].str());
   EXPECT_GT(kept, 0u);
   const ReplayOutcome r = replay_session(read_file_bytes(path + ".partial"), path + ".partial");
-  EXPECT_EQ(r.ticks, kept);
+  EXPECT_EQ(r.run.ticks, kept);
   EXPECT_EQ(r.mismatches, 0u);
   EXPECT_LE(fs::file_size(path + ".partial"), 100'000u);
 }

@@ -56,10 +56,10 @@ TEST(RunController, SteppedModeRecordsEveryTickToTheExactPath) {
   EXPECT_EQ(c.error, "");
   EXPECT_EQ(c.summary.path, path);
   EXPECT_EQ(c.summary.ticks, 300u);
-  EXPECT_EQ(rc.outcome().ticks, 300u);
+  EXPECT_EQ(rc.outcome().run.ticks, 300u);
   EXPECT_EQ(rc.outcome().counters.ticks, 0u);  // no haptic thread
   const ReplayOutcome r = replay_session(read_file_bytes(path), path);
-  EXPECT_EQ(r.ticks, 300u);
+  EXPECT_EQ(r.run.ticks, 300u);
   EXPECT_EQ(r.mismatches, 0u);
   fs::remove(path);
 }
@@ -81,8 +81,9 @@ TEST(RunController, AHapticThreadRunIsCountedOnceHoweverOftenItIsEnded) {
   const std::uint64_t ticks = rc.total_ticks();
   EXPECT_GT(ticks, 0u);
   EXPECT_EQ(rc.outcome().counters.ticks, ticks);
-  EXPECT_EQ(rc.outcome().ticks, ticks);
-  EXPECT_GE(rc.outcome().lateness_max_us, rc.outcome().lateness_p99_us);
+  EXPECT_EQ(rc.outcome().run.ticks, ticks);
+  ASSERT_TRUE(rc.outcome().run.timing.has_value());
+  EXPECT_GE(rc.outcome().run.timing->lateness_max_us, rc.outcome().run.timing->lateness_p99_us);
   rc.end(1);
   EXPECT_EQ(rc.total_ticks(), ticks);
 }

@@ -62,11 +62,11 @@ TEST(ReplayDriver, ReproducesEveryRecordedHashAndTheMetrics) {
     EXPECT_TRUE(r.complete);
     EXPECT_FALSE(r.divergence.has_value());
     EXPECT_EQ(r.hash_checks, 15U);  // every 100 ticks (the chunk end, 999, is one of them)
-    EXPECT_EQ(r.ticks, 1500U);
-    EXPECT_EQ(r.final_state_hash, rec.final_hash);
-    EXPECT_EQ(r.metrics.separation_sum_mm, rec.metrics.separation_sum_mm);
-    EXPECT_EQ(r.metrics.energy_absorbed_mJ, rec.metrics.energy_absorbed_mJ);
-    EXPECT_EQ(r.metrics.traversal_ticks, rec.metrics.traversal_ticks);
+    EXPECT_EQ(r.run.ticks, 1500U);
+    EXPECT_EQ(r.run.state_hash, rec.final_hash);
+    EXPECT_EQ(r.run.metrics.separation_sum_mm, rec.metrics.separation_sum_mm);
+    EXPECT_EQ(r.run.metrics.energy_absorbed_mJ, rec.metrics.energy_absorbed_mJ);
+    EXPECT_EQ(r.run.metrics.traversal_ticks, rec.metrics.traversal_ticks);
   }
 }
 
@@ -79,8 +79,8 @@ TEST(ReplayDriver, TheTangentModeTravelsWithTheRecordingAndReplaysInIt) {
     const ReplayOutcome r = replay_session(rec.bytes, "r.shr");
     EXPECT_TRUE(r.complete);
     EXPECT_FALSE(r.divergence.has_value());
-    EXPECT_EQ(r.final_state_hash, rec.final_hash);
-    final_hash[static_cast<int>(m)] = r.final_state_hash;
+    EXPECT_EQ(r.run.state_hash, rec.final_hash);
+    final_hash[static_cast<int>(m)] = r.run.state_hash;
   }
   // The modes are different simulations: a replay in the wrong one would diverge.
   EXPECT_NE(final_hash[0], final_hash[1]);
@@ -104,7 +104,7 @@ TEST(ReplayDriver, UntilStopsEarlyButStillReadsTheWholeFile) {
   ReplayOptions opt;
   opt.until = 450;
   const ReplayOutcome r = replay_session(rec.bytes, "r.shr", opt);
-  EXPECT_EQ(r.ticks, 450U);
+  EXPECT_EQ(r.run.ticks, 450U);
   EXPECT_EQ(r.hash_checks, 4U);
   EXPECT_EQ(r.recorded_ticks, 1500U);
   EXPECT_TRUE(r.complete);
@@ -121,8 +121,8 @@ TEST(ReplayDriver, CounterfactualRunsTheHandInputThroughAnotherMethodUnchecked) 
   EXPECT_EQ(r.header.config.method, Method::DFC6);
   EXPECT_EQ(r.hash_checks, 0U);
   EXPECT_FALSE(r.divergence.has_value());
-  EXPECT_EQ(r.metrics.energy_absorbed_mJ, 0.0);                     // UC renders nothing
-  EXPECT_NE(r.metrics.path_length_mm, rec.metrics.path_length_mm);  // so the handle moves otherwise
+  EXPECT_EQ(r.run.metrics.energy_absorbed_mJ, 0.0);                     // UC renders nothing
+  EXPECT_NE(r.run.metrics.path_length_mm, rec.metrics.path_length_mm);  // so the handle moves otherwise
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ using TempDir = test::TempDir;
 struct FakeFrontEnd : ExperimentFrontEnd {
   std::function<ExperimentRunResult(const ExperimentRun&)> ending = [](const ExperimentRun&) {
     ExperimentRunResult r;
-    r.ending = RunEnding::Finished;
+    r.ending = RunEnd::Finished;
     r.summary.phase = "timed-out";
     r.summary.ticks = 50;
     return r;
@@ -53,10 +53,10 @@ struct FakeFrontEnd : ExperimentFrontEnd {
   std::vector<ExperimentScreen> screens;
   std::vector<double> countdowns;
   std::vector<ExperimentRun> runs;
-  ScreenAnswer show(const ExperimentScreen& s, double countdown_s, bool) override {
+  ScreenEnd show(const ExperimentScreen& s, double countdown_s, bool) override {
     screens.push_back(s);
     countdowns.push_back(countdown_s);
-    return ScreenAnswer::Continue;
+    return ScreenEnd::Continue;
   }
   ExperimentRunResult run(const ExperimentRun& r) override {
     runs.push_back(r);
@@ -112,7 +112,7 @@ TEST(Experiment, AnAbortedRunIsKeptMarkedAndRunAgainAtTheEndOfItsBlock) {
   fe.ending = [&](const ExperimentRun& r) {
     if (r.info.block == "test" && r.info.run_index == 2) {
       ExperimentRunResult a;
-      a.ending = RunEnding::Aborted;
+      a.ending = RunEnd::Aborted;
       return a;
     }
     return normal(r);
@@ -167,7 +167,7 @@ TEST(Experiment, AQuitStopsTheSessionAndResumeFinishesIt) {
     fe.ending = [&](const ExperimentRun& r) {
       if (r.info.block == "test" && r.info.run_index == 3) {
         ExperimentRunResult q;
-        q.ending = RunEnding::Quit;
+        q.ending = RunEnd::Quit;
         return q;
       }
       return normal(r);

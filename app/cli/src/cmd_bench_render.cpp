@@ -2,6 +2,7 @@
 // a display, in a window. A benchmark command, not a test: it reports medians and asserts nothing.
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/cli/commands.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/game/scene_from.hpp"
 #include "steadyhand/game/snapshot.hpp"
 #include "steadyhand/render/gl_context.hpp"
@@ -45,13 +46,11 @@ template <class Present>
 Figures measure(render::Renderer& r, const SessionConfig& cfg, int w, int h, int frames, bool finish_between,
                 Present present) {
   Session s(cfg);
-  PathFollower f(FollowerSettings{}, follower_seed(cfg.seed));
-  TickInput in;
+  RunLoop loop(s);
+  FollowerInput input(FollowerSettings{}, cfg.seed);
+  // Past the run's end too: the wire goes on moving.
   auto step = [&](int n) {
-    for (int i = 0; i < n; ++i) {
-      in.pose = f.next(s.pathway(), 0.001);
-      s.step(in);
-    }
+    loop.run(input, {.max_ticks = s.ticks() + static_cast<std::uint64_t>(n), .at_finish = false});
   };
   step(3000);
   std::vector<double> ms, cpu, draw;

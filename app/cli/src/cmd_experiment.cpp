@@ -24,18 +24,10 @@ class WindowFrontEnd : public ExperimentFrontEnd {
   WindowFrontEnd(ExperimentWindow& window, const GameSettings& g, std::string device, double auto_continue_s)
       : window_(window), g_(g), device_(std::move(device)), auto_continue_s_(auto_continue_s) {}
 
-  ScreenAnswer show(const ExperimentScreen& s, double countdown_s, bool skippable) override {
+  ScreenEnd show(const ExperimentScreen& s, double countdown_s, bool skippable) override {
     // A rehearsal without anyone at the keys: the screens that wait for Space time out instead.
     if (countdown_s == 0.0 && auto_continue_s_ > 0.0) countdown_s = auto_continue_s_;
-    switch (window_.show({s.title, s.lines}, countdown_s, skippable)) {
-      case ScreenEnd::Continue:
-        return ScreenAnswer::Continue;
-      case ScreenEnd::Skipped:
-        return ScreenAnswer::Skipped;
-      case ScreenEnd::Quit:
-        break;
-    }
-    return ScreenAnswer::Quit;
+    return window_.show({s.title, s.lines}, countdown_s, skippable);
   }
 
   ExperimentRunResult run(const ExperimentRun& r) override {
@@ -51,7 +43,8 @@ class WindowFrontEnd : public ExperimentFrontEnd {
     w.recording_path = r.recording_path;
     w.recording_device_label = device_;
     w.device_settings = {{"device_seed", static_cast<double>(r.config.seed)}};
-    if (device_ == "scripted") w.device_settings.emplace_back("participant", g_.participant);
+    if (find_device(device_).kind == DeviceKind::Scripted)
+      w.device_settings.emplace_back("participant", g_.participant);
     w.run_info = r.info;
     w.hud_title = r.title;
     w.blind = r.blind;
@@ -59,23 +52,9 @@ class WindowFrontEnd : public ExperimentFrontEnd {
     const WindowRunResult wr = window_.run(w);
     ExperimentRunResult res;
     res.message = wr.message;
-    res.summary = wr.summary;
+    res.summary = run_summary(wr.outcome.run);
     res.dt_s = r.config.params.dt;
-    switch (wr.end) {
-      case RunEnd::Finished:
-      case RunEnd::TimedOut:
-        res.ending = RunEnding::Finished;
-        break;
-      case RunEnd::Aborted:
-        res.ending = RunEnding::Aborted;
-        break;
-      case RunEnd::Quit:
-        res.ending = RunEnding::Quit;
-        break;
-      case RunEnd::Failed:
-        res.ending = RunEnding::Failed;
-        break;
-    }
+    res.ending = wr.end;
     return res;
   }
 
@@ -154,7 +133,7 @@ int run(const ExperimentArgs& a) {
   Protocol protocol = load_protocol(a.protocol);
   ExperimentOptions o = a.options;
   if (o.dry_run) {
-    if (a.device && *a.device != "scripted")
+    if (a.device && find_device(*a.device).kind != DeviceKind::Scripted)
       throw InputError("--dry-run: runs the scripted participant; --device " + *a.device +
                        " is refused (a dry run never drives a device)");
     o.device = "scripted";
@@ -175,7 +154,7 @@ int run(const ExperimentArgs& a) {
   o.device = g.device;
   // A simulated device in a window (the scripted participant, the path followers) is a
   // rehearsal, not a person: its session is a dry run.
-  if (g.device == "scripted" || g.device == "follower" || g.device == "handle-follower") o.dry_run = true;
+  if (find_device(g.device).simulated) o.dry_run = true;
   ExperimentSession session(std::move(protocol), o, utc_now_iso8601);
   ExperimentWindow window(g, a.ticks_per_frame, a.screenshot);
   WindowFrontEnd front_end(window, g, g.device, a.auto_continue_s);

@@ -34,11 +34,11 @@ int run(const ExportArgs& a) {
   const ReplayOutcome r = replay_session(std::move(source), a.file, opt);
   f.write(buf);
   f.commit();
-  std::printf("export: %llu ticks -> %s\n", static_cast<unsigned long long>(r.ticks), a.csv.c_str());
+  std::printf("export: %llu ticks -> %s\n", static_cast<unsigned long long>(r.run.ticks), a.csv.c_str());
   if (!r.complete) {
     std::fflush(stdout);
     std::fprintf(stderr, "steadyhand: error: %s; exported the %llu ticks before it\n", r.tail_message.c_str(),
-                 static_cast<unsigned long long>(r.ticks));
+                 static_cast<unsigned long long>(r.run.ticks));
     return 2;
   }
   return 0;

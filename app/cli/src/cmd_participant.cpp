@@ -57,10 +57,10 @@ int run(const ParticipantArgs& a) {
   r.session = a.session.build();
   r.session.input = InputKind::HandTarget;
   const ParticipantParams params = population.sample(r.session.seed, a.participant);
-  const ParticipantRunResult p =
-      run_participant(r.session, params, participant_seed(r.session.seed, a.participant), a.explain);
-  const RunResult res{p.ticks, p.phase, p.metrics, p.final_state_hash};
-  r.duration_s = static_cast<double>(p.ticks) * r.session.params.dt;
+  ParticipantExplanation explanation;
+  const RunResult res = run_participant(r.session, params, participant_seed(r.session.seed, a.participant),
+                                        a.explain ? &explanation : nullptr);
+  r.duration_s = static_cast<double>(res.ticks) * r.session.params.dt;
   if (a.json) {
     std::printf("%s\n", run_result_json(r, res).c_str());
     return 0;
@@ -74,8 +74,8 @@ int run(const ParticipantArgs& a) {
   std::printf("\n");
   std::printf("participant: mean separation %.3f mm, contact %.1f %%, mean power %.3f mW, absorbed %.3f mJ\n",
               m.mean_separation_mm(), m.contact_percent(), m.mean_power_mW(), m.energy_absorbed_mJ);
-  std::printf("participant: final state hash %s\n", hex64(res.final_state_hash).c_str());
-  if (a.explain) print_explanation(p.explanation);
+  std::printf("participant: final state hash %s\n", hex64(res.state_hash).c_str());
+  if (a.explain) print_explanation(explanation);
   return 0;
 }
 

@@ -1,12 +1,13 @@
 // `steadyhand record`: a headless session recorded to a replay file.
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/base/utc_time.hpp"
 #include "steadyhand/cli/commands.hpp"
-#include "steadyhand/devices/record_input_source.hpp"
-#include "steadyhand/engine/headless_run.hpp"
+#include "steadyhand/devices/device_factory.hpp"
+#include "steadyhand/devices/haptic/haptic_tick.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/replays/writer.hpp"
 
-#include <cmath>
 #include <cstdio>
 
 namespace sh {
@@ -14,8 +15,9 @@ namespace sh {
 void RecordArgs::add_options(CLI::App& c) {
   add_session_options(c, session);
   c.add_option("--device", device,
-               "Input: follower (the kinematic follower's pose is the tool pose), handle-follower (its pose "
-               "is the hand target of the simulated handle), scripted (the simulated participant)")
+               "Input, a simulated device: follower (the kinematic follower's pose is the tool pose), "
+               "handle-follower (its pose is the hand target of the simulated handle), scripted (the simulated "
+               "participant)")
       ->capture_default_str();
   c.add_option("--participant", participant, "--device scripted: participant index in the default population")
       ->capture_default_str();
@@ -32,15 +34,24 @@ void RecordArgs::add_options(CLI::App& c) {
 
 int run(const RecordArgs& a) {
   validate(a.follow);
+  const DeviceEntry& entry = find_device(a.device);
+  if (!entry.simulated)
+    throw InputError("--device '" + a.device + "': record drives a simulated device (one of " + device_names(true) +
+                     "); a device with a person at it is played with `steadyhand play`");
   SessionConfig cfg = a.session.build();
-  auto source = make_record_source(a.device, a.follow, cfg.seed, a.participant);
-  cfg.input = source->kind();
+  cfg.input = entry.input;
   Session session(cfg);
+  DeviceOptions d;
+  d.session = &session;
+  d.seed = cfg.seed;
+  d.follower = a.follow;
+  d.participant = static_cast<int>(a.participant);
+  const std::unique_ptr<Device> device = entry.make(d);
 
   RecordingOptions ro;
   ro.path = a.out;
   ro.header.device = a.device;
-  ro.header.device_settings = source->settings();
+  ro.header.device_settings = device->settings();
   ro.header.program_version = STEADYHAND_VERSION;
   ro.header.ticks_per_chunk = a.chunk_ticks;
   ro.header.keyframe_interval = a.keyframe_interval;
@@ -49,15 +60,12 @@ int run(const RecordArgs& a) {
   RecordingWriter writer(cfg, ro);
 
   const double dt = session.model().params.dt;
-  const auto max_ticks = static_cast<std::uint64_t>(std::llround(a.duration / dt));
-  TickInput in;
-  while (session.ticks() < max_ticks && !session.finished()) {
-    in.pose = source->next(session, dt);
-    const TickRecord rec = make_tick_record(in, session.step(in));
-    if (!writer.push_waiting(rec)) break;  // close() reports a failure
-  }
+  // The device's untimed ticks; a failed push stops the run: close() reports the failure.
+  HapticTick tick(session, *device);
+  const RunResult run = tick.run_untimed([&](const HapticTickRecord& r) { return writer.push_waiting(r.replay); },
+                                         {.max_ticks = ticks_in(a.duration, dt)});
   // A headless run has no loop clock: the summary has no timing.
-  RunSummary summary = run_summary(session);
+  RunSummary summary = run_summary(run);
   summary.utc_end = utc_now_iso8601();
   writer.close(summary);
   std::printf("record: %llu ticks (%s s) of %s on '%s' (%s, seed %llu, %s) -> %s\n",

@@ -23,7 +23,7 @@ namespace {
 // The summary record and the footer that end the repaired file.
 std::string recomputed_tail(const std::string& name, const ReplayTail& t) {
   const ReplayOutcome o = replay_session(ReplaySource::open(name), name);
-  RunSummary s = run_summary(o.metrics, o.phase, o.ticks);
+  RunSummary s = run_summary(o.run);
   s.recomputed = true;
   std::printf("repair: %s: no footer: the run was cut off; metrics recomputed by re-simulation (%s after %llu ticks)\n",
               name.c_str(), s.phase.c_str(), static_cast<unsigned long long>(s.ticks));

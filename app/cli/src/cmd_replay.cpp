@@ -21,8 +21,7 @@ namespace {
 std::string replay_json(const ReplayOutcome& r) {
   RunOptions ro;
   ro.session = r.config;
-  const RunResult rr{r.ticks, r.phase, r.metrics, r.final_state_hash};
-  auto j = nlohmann::ordered_json::parse(run_result_json(ro, rr));
+  auto j = nlohmann::ordered_json::parse(run_result_json(ro, r.run));
   j["hash_checks"] = r.hash_checks;
   j["diverged"] = r.divergence.has_value();
   if (r.divergence) {
@@ -115,13 +114,13 @@ void print_text(const ReplayOutcome& r, const std::string& file) {
   std::printf("replay: %s: pathway '%s', %s, seed %llu, device %s (%s): %llu of %llu ticks, %s\n", file.c_str(),
               cfg.pathway.name.c_str(), std::string(method_name(cfg.method)).c_str(),
               static_cast<unsigned long long>(cfg.seed), r.header.device.c_str(), input_kind_name(cfg.input),
-              static_cast<unsigned long long>(r.ticks), static_cast<unsigned long long>(r.recorded_ticks),
-              phase_name(r.phase));
-  const Metrics& m = r.metrics;
+              static_cast<unsigned long long>(r.run.ticks), static_cast<unsigned long long>(r.recorded_ticks),
+              phase_name(r.run.phase));
+  const Metrics& m = r.run.metrics;
   std::printf("replay: mean separation %.3f mm, contact %.1f %%, mean power %.3f mW, absorbed %.3f mJ\n",
               m.mean_separation_mm(), m.contact_percent(), m.mean_power_mW(), m.energy_absorbed_mJ);
   if (!r.counterfactual) print_hash_checks(r);
-  std::printf("replay: final state hash %s\n", hex64(r.final_state_hash).c_str());
+  std::printf("replay: final state hash %s\n", hex64(r.run.state_hash).c_str());
 }
 
 }  // namespace

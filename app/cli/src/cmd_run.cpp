@@ -32,7 +32,7 @@ int run(const RunArgs& a) {
               static_cast<unsigned long long>(res.ticks), phase_name(res.phase));
   std::printf("run: mean separation %.3f mm, contact %.1f %%, mean power %.3f mW, absorbed %.3f mJ\n",
               m.mean_separation_mm(), m.contact_percent(), m.mean_power_mW(), m.energy_absorbed_mJ);
-  std::printf("run: final state hash %s\n", hex64(res.final_state_hash).c_str());
+  std::printf("run: final state hash %s\n", hex64(res.state_hash).c_str());
   return 0;
 }
 

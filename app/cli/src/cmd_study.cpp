@@ -14,6 +14,7 @@
 #include "steadyhand/study/report.hpp"
 #include "steadyhand/study/stats.hpp"
 #include "steadyhand/study/study.hpp"
+#include "steadyhand/study/study_recorded.hpp"
 #include "steadyhand/study/study_run.hpp"
 
 #include <nlohmann/json.hpp>
@@ -91,82 +92,11 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
   const std::vector<PathwaySpec> specs = study_pathways(s, assets);
   std::vector<std::string> names;
   for (const PathwaySpec& p : specs) names.push_back(p.name);
-  // One run's recording: runs/p<P>-w<W>-<METHOD>.shreplay beside runs.csv, so that any run can be
-  // replayed and rendered.
-  const auto recording_options = [&](const StudyJob& j, const std::string& rel) {
-    RecordingOptions ro;
-    ro.path = (out_dir / rel).string();
-    ro.header.device = "scripted";
-    ro.header.device_settings = {{"participant", static_cast<double>(j.participant)},
-                                 {"study_seed", static_cast<double>(s.seed)}};
-    ro.header.program_version = STEADYHAND_VERSION;
-    // Who and where in the study; no wall-clock time, so that a seed gives the same bytes.
-    ro.header.run.origin = "study";
-    ro.header.run.participant_id = "S" + std::to_string(j.participant + 1);
-    ro.header.run.block = "test";
-    ro.header.run.run_index = j.order + 1;
-    ro.header.run.run_count = s.pathways * static_cast<int>(s.methods.size());
-    ro.zstd_level = 3;  // many files at once: fast compression
-    // A batch run is re-run, not recovered, after a crash: sync once at close, not every chunk.
-    // The writer drains its ring every poll (20 ms), in which a session ~60x faster than real time
-    // makes ~1.2 s of ticks: an 8 s ring rarely fills, and costs far less to allocate and touch
-    // than a larger one (210 of them a study).
-    ro.sync_chunks = false;
-    ro.ring_capacity = 1u << 13;
-    // The state is hashed only where the file keeps a hash: at the keyframes and after the last tick.
-    ro.keyframe_hashes_only = true;
-    return ro;
-  };
-  // The runs of one participant and pathway (one wire: study_run_setup seeds them alike), in
-  // lockstep on a SharedWire: the wire's walk and sums are computed once a tick for all of them,
-  // and each run is bit for bit what it is alone (the same loop as run_participant, recorded).
-  const auto run_group = [&](std::span<const StudyJob> jobs) {
-    std::vector<StudyRunSetup> setups;
-    for (const StudyJob& j : jobs) setups.push_back(study_run_setup(s, population, j, specs));
-    StudyWireGroup group(setups);
-    std::vector<std::unique_ptr<RecordingWriter>> writers;
-    std::vector<StudyResult> results(jobs.size());
-    std::vector<std::string> paths;
-    for (std::size_t k = 0; k < jobs.size(); ++k) {
-      const StudyJob& j = jobs[k];
-      results[k].replay = "runs/p" + std::to_string(j.participant + 1) + "-w" + std::to_string(j.pathway) + "-" +
-                          std::string(method_name(j.method)) + ".shreplay";
-      const RecordingOptions ro = recording_options(j, results[k].replay);
-      group.session(k).set_hash_interval(ro.header.keyframe_interval);
-      writers.push_back(std::make_unique<RecordingWriter>(setups[k].config, ro));
-      paths.push_back(ro.path);
-    }
-    group.run([&](std::size_t k, const TickOutput& out) {
-      RecordingWriter& w = *writers[k];
-      if (!w.push_waiting(make_tick_record(group.participant(k).input(), out))) {
-        w.close();  // throws the writer's error (a full disk?) and what it kept
-        throw InputError(paths[k] + ": recording failed");
-      }
-      if (!group.participant(k).finished()) return;
-      // Its last tick, before the wire walks on: the state hash is this tick's.
-      const Session& session = group.session(k);
-      w.close(run_summary(session), session.state_hash());
-      const std::string rel = results[k].replay;
-      results[k] = study_result(session);
-      results[k].replay = rel;
-    });
-    return results;
-  };
+  // Every run's recording beside runs.csv, so that any run can be replayed and rendered.
   fs::create_directories(out_dir / "runs");
   const auto t0 = std::chrono::steady_clock::now();
-  // A group's cost: its runs times its pathway's rest length (a run's time grows with the wire's
-  // length), so that the long groups start first.
-  std::vector<double> rest_length;
-  for (const PathwaySpec& p : specs) {
-    double len = 0.0;
-    for (std::size_t i = 1; i < p.points.size(); ++i) len += (p.points[i] - p.points[i - 1]).norm();
-    rest_length.push_back(len);
-  }
-  const auto cost = [&](std::span<const StudyJob> g) {
-    return static_cast<double>(g.size()) * rest_length[static_cast<std::size_t>(g.front().pathway - 1)];
-  };
-  const std::vector<StudyRow> rows = run_study_groups(
-      s, run_group, [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); }, cost);
+  const std::vector<StudyRow> rows = run_recorded_study(
+      s, population, specs, out_dir.string(), [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
   write_text(out_dir / "study.json", options_json(s));
   // The population beside the results, so that the study can be re-run as it was.
   write_text(out_dir / "population.toml", participant_population_toml(population));

@@ -99,12 +99,12 @@ struct Measured {
 Measured resimulate(const fs::path& p, const RecordingMeta& meta) {
   const ReplayOutcome o = replay_session(ReplaySource::open(p.string()), p.string());
   Measured m;
-  m.summary = run_summary(o.metrics, o.phase, o.ticks);
-  m.hash = o.final_state_hash;
+  m.summary = run_summary(o.run);
+  m.hash = o.run.state_hash;
   if (o.mismatches > 0)
     m.problem = p.string() + ": re-simulation differs at tick " + std::to_string(o.divergence->tick) + ": " +
                 o.divergence->what;
-  else if (meta.has_footer && meta.footer.final_hash != o.final_state_hash)
+  else if (meta.has_footer && meta.footer.final_hash != o.run.state_hash)
     m.problem = p.string() + ": the final state hash differs from the footer's";
   return m;
 }

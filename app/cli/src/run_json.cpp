@@ -25,7 +25,7 @@ std::string run_result_json(const RunOptions& opt, const RunResult& r) {
   j["peak_force_N"] = m.peak_force_N;
   j["peak_torque_Nmm"] = m.peak_torque_Nmm;
   j["fault_ticks"] = m.fault_ticks;
-  j["final_state_hash"] = hex64(r.final_state_hash);
+  j["final_state_hash"] = hex64(r.state_hash);
   return j.dump(2);
 }
 

@@ -18,22 +18,6 @@
 
 namespace sh {
 
-const char* run_end_name(RunEnd e) noexcept {
-  switch (e) {
-    case RunEnd::Finished:
-      return "finished";
-    case RunEnd::TimedOut:
-      return "timed-out";
-    case RunEnd::Aborted:
-      return "aborted";
-    case RunEnd::Quit:
-      return "quit";
-    case RunEnd::Failed:
-      return "failed";
-  }
-  return "?";
-}
-
 namespace {
 
 /// The word under the title: "GET READY" in the countdown, "PAUSED" while paused or asked.
@@ -191,7 +175,7 @@ WindowRunResult ExperimentWindow::Impl::run(const WindowRun& r) {
       }
     }
     if (runs_.interactive() && f.live()) runs_.interactive()->update(dt);
-    update_mouse_mode(f.live() && runs_.device_name() == "mouse");
+    update_mouse_mode(f.live() && runs_.device_entry().kind == DeviceKind::Mouse);
     const Touch touch = run_scene(f, r);
     // The buzz sounds while the ring touches the wire in a live run, louder the deeper.
     const bool buzz = touch.contact && f.live();
@@ -242,16 +226,8 @@ WindowRunResult ExperimentWindow::Impl::end_run(ExperimentOutcome o) {
   const ClosedRecording closed = runs_.end(runs_begun_);
   const RunOutcome out = runs_.outcome();
   runs_.reset();
-  res.phase = out.phase;
-  res.ticks = out.ticks;
-  res.metrics = out.metrics;
-  res.counters = out.counters;
-  res.lateness_p99_us = out.lateness_p99_us;
-  res.lateness_max_us = out.lateness_max_us;
-  res.device_fault_ticks = out.device_fault_ticks;
-  res.device_lost = device_lost(out);
-  res.summary = recording_summary(out);
-  if (res.device_lost) res.device_fault = out.watchdog_message;
+  res.outcome = out;
+  if (device_lost(out)) res.device_fault = out.watchdog_message;
   if (closed.closed && closed.error.empty()) res.recording = closed.summary.path;
   if (!closed.error.empty()) res.message = "recording failed: " + closed.error;
   if (o == ExperimentOutcome::Aborted)
@@ -259,9 +235,9 @@ WindowRunResult ExperimentWindow::Impl::end_run(ExperimentOutcome o) {
   else if (o == ExperimentOutcome::Quit)
     res.end = RunEnd::Quit;
   else
-    res.end = res.phase == Phase::Completed ? RunEnd::Finished : RunEnd::TimedOut;
+    res.end = run_end_of(out.run.phase);
   std::printf("experiment: run %d: %s after %llu ticks\n", runs_begun_, run_end_name(res.end),
-              static_cast<unsigned long long>(res.ticks));
+              static_cast<unsigned long long>(out.run.ticks));
   return res;
 }
 

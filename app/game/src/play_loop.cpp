@@ -293,7 +293,7 @@ void PlayLoop::handle_events() {
 // Relative mouse mode while the mouse drives a live run; the cursor is free in menus, pause and
 // results.
 void PlayLoop::update_mouse_mode() {
-  const bool want_relative = live() && runs_.has_run() && runs_.device_name() == "mouse";
+  const bool want_relative = live() && runs_.has_run() && runs_.device_entry().kind == DeviceKind::Mouse;
   if (want_relative != relative_mouse_) {
     SDL_SetRelativeMouseMode(want_relative ? SDL_TRUE : SDL_FALSE);
     relative_mouse_ = want_relative;
@@ -402,20 +402,21 @@ std::vector<std::pair<std::string, double>> play_device_settings(const PlayOptio
                                                                  std::uint64_t device_seed) {
   const GameSettings& g = opt.settings;
   std::vector<std::pair<std::string, double>> s = {{"device_seed", static_cast<double>(device_seed)}};
-  if (device == "scripted") s.emplace_back("participant", g.participant);
-  if (device == "mouse")
+  const DeviceKind kind = find_device(device).kind;
+  if (kind == DeviceKind::Scripted) s.emplace_back("participant", g.participant);
+  if (kind == DeviceKind::Mouse)
     s.insert(s.end(), {{"mm_per_px", g.mouse.mm_per_px},
                        {"wheel_mm", g.mouse.wheel_mm},
                        {"rad_per_px", g.mouse.rad_per_px},
                        {"nudge_mm", g.mouse.nudge_mm},
                        {"depth_step_mm", g.mouse.depth_step_mm}});
-  if (device == "gamepad")
+  if (kind == DeviceKind::Gamepad)
     s.insert(s.end(), {{"dead_zone", g.gamepad.dead_zone},
                        {"exponent", g.gamepad.exponent},
                        {"max_speed_mm_s", g.gamepad.max_speed_mm_s},
                        {"max_depth_speed_mm_s", g.gamepad.max_depth_speed_mm_s},
                        {"max_tilt_rate_rad_s", g.gamepad.max_tilt_rate_rad_s}});
-  if (device == "follower" || device == "handle-follower")
+  if (kind == DeviceKind::Follower || kind == DeviceKind::HandleFollower)
     s.insert(s.end(), {{"speed_mm_s", opt.follower.speed_mm_s},
                        {"lateral_offset_mm", opt.follower.lateral_offset_mm},
                        {"wobble_mm", opt.follower.wobble_mm},

@@ -22,6 +22,7 @@ ViewFrame view_of(const render::Camera& c) {
 struct RunController::Run {
   SessionConfig cfg;
   std::string device_name;
+  const DeviceEntry* entry = nullptr;
   std::string method_label;          // the method's name, or "blind"
   std::unique_ptr<Session> session;  // ours until the haptic thread takes it at begin()
   std::unique_ptr<Device> device;
@@ -54,7 +55,8 @@ std::string RunController::prepare(const std::string& device, const std::string&
   r->method_label = method_label;
   try {
     r->cfg = config();
-    r->cfg.input = find_device(r->device_name).input;
+    r->entry = &find_device(r->device_name);
+    r->cfg.input = r->entry->input;
     r->session = std::make_unique<Session>(r->cfg);
     // Nothing reads a tick's hash unless the run is recorded (start_recording); the end's is
     // computed when asked.
@@ -62,7 +64,7 @@ std::string RunController::prepare(const std::string& device, const std::string&
     DeviceOptions d = options(r->cfg);
     d.session = r->session.get();
     // The W5D connects and homes in its constructor (seconds): say so before the window stalls.
-    if (r->device_name == "w5d") {
+    if (r->entry->kind == DeviceKind::W5d) {
       std::printf("%s: w5d: connecting and homing...\n", prefix_.c_str());
       std::fflush(stdout);
     }
@@ -161,7 +163,7 @@ ClosedRecording RunController::close_recording() {
   closed.closed = true;
   try {
     closed.summary =
-        run_->recorder->close(run_->sink.get(), recording_summary(run_->outcome), run_->session_view().state_hash());
+        run_->recorder->close(run_->sink.get(), run_summary(run_->outcome.run), run_->session_view().state_hash());
     std::printf("%s: %s\n", prefix_.c_str(), closed.summary.describe().c_str());
   } catch (const InputError& e) {
     closed.error = e.what();
@@ -214,49 +216,36 @@ bool RunController::step_frame() {
 const Session& RunController::session() const { return run_->session_view(); }
 const SessionConfig& RunController::config() const { return run_->cfg; }
 const std::string& RunController::device_name() const { return run_->device_name; }
+const DeviceEntry& RunController::device_entry() const { return *run_->entry; }
 InteractiveDevice* RunController::interactive() const noexcept { return run_ ? run_->interactive : nullptr; }
 
 // The run's state at its end: the session's, the haptic thread's timing, the watchdog's faults.
 void RunController::take_outcome() {
   RunOutcome& o = run_->outcome;
-  const Session& s = run_->session_view();
-  o.phase = s.phase();
-  o.ticks = s.ticks();
-  o.metrics = s.metrics();
+  o.run = run_result(run_->session_view());
   WatchdogStatus w;
-  if (run_->haptic) {
-    const LoopTiming& t = run_->haptic->timing();
-    o.counters = t.counters;
-    o.lateness_p99_us = t.lateness.quantile_ns(0.99) * 1e-3;
-    o.lateness_max_us = static_cast<double>(t.counters.max_lateness_ns) * 1e-3;
-    w = run_->haptic->snapshot().watchdog;
-  } else if (run_->stepped) {
-    w = run_->stepped->watchdog().status();
-  }
+  if (run_->stepped) w = run_->stepped->watchdog().status();
+  if (run_->haptic) w = run_->haptic->snapshot().watchdog;
   o.device_fault_ticks = w.device_faults;
   o.last_device_fault = w.last_device_fault;
   o.watchdog_message = w.message;
-  o.haptic_thread = run_->haptic != nullptr;
+  if (run_->haptic) {
+    const LoopTiming& t = run_->haptic->timing();
+    o.counters = t.counters;
+    LoopTimingSummary timing;
+    timing.ticks = t.counters.ticks;
+    timing.missed_deadlines = t.counters.missed_deadlines;
+    timing.lateness_p99_us = t.lateness.quantile_ns(0.99) * 1e-3;
+    timing.lateness_max_us = static_cast<double>(t.counters.max_lateness_ns) * 1e-3;
+    timing.device_lost = device_lost(o);
+    o.run.timing = timing;
+  }
 }
 
 bool device_lost(const RunOutcome& o) noexcept {
   const DeviceFault f = o.last_device_fault;
   if (f == DeviceFault::Disconnected || f == DeviceFault::FaultVector || f == DeviceFault::NotReady) return true;
-  return o.device_fault_ticks * 1000 > std::max<std::uint64_t>(o.ticks, 1);
-}
-
-RunSummary recording_summary(const RunOutcome& o) {
-  RunSummary s = run_summary(o.metrics, o.phase, o.ticks);
-  if (o.haptic_thread) {
-    LoopTimingSummary t;
-    t.ticks = o.counters.ticks;
-    t.missed_deadlines = o.counters.missed_deadlines;
-    t.lateness_p99_us = o.lateness_p99_us;
-    t.lateness_max_us = o.lateness_max_us;
-    t.device_lost = device_lost(o);
-    s.timing = t;
-  }
-  return s;
+  return o.device_fault_ticks * 1000 > std::max<std::uint64_t>(o.run.ticks, 1);
 }
 
 const RunOutcome& RunController::outcome() const { return run_->outcome; }

@@ -1,23 +1,15 @@
 #include "steadyhand/game/snapshot.hpp"
 
-#include "steadyhand/engine/rng.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/game/scene_from.hpp"
 #include "steadyhand/render/gl_context.hpp"
 #include "steadyhand/render/renderer.hpp"
 
 namespace sh {
 
-std::uint64_t follower_seed(std::uint64_t session_seed) { return Rng::derive(session_seed, 0xf0110e5ULL); }
-
 render::Scene snapshot_scene(const SnapshotOptions& opt) {
   Session session(opt.session);
-  PathFollower follower(opt.follower, follower_seed(opt.session.seed));
-  const double dt = session.model().params.dt;
-  TickInput in;
-  while (session.ticks() < opt.tick && !session.finished()) {
-    in.pose = follower.next(session.pathway(), dt);
-    session.step(in);
-  }
+  RunLoop(session).run(FollowerInput(opt.follower, opt.session.seed), {.max_ticks = opt.tick});
   return render::scene_from(session, session.last(), {}, opt.width, opt.height);
 }
 

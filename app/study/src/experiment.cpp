@@ -9,6 +9,7 @@
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/engine/rng.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/engine/session_options.hpp"
 #include "steadyhand/replays/writer.hpp"
 
@@ -189,7 +190,7 @@ bool ExperimentSession::maybe_break(ExperimentFrontEnd& fe, std::size_t i) {
   ExperimentScreen s;
   s.title = "Break";
   s.lines = {"Take a rest.", "The next run begins when the countdown ends."};
-  return fe.show(s, protocol_.break_s, true) != ScreenAnswer::Quit;
+  return fe.show(s, protocol_.break_s, true) != ScreenEnd::Quit;
 }
 
 bool ExperimentSession::run(ExperimentFrontEnd& fe, std::FILE* log) {
@@ -206,11 +207,11 @@ bool ExperimentSession::run(ExperimentFrontEnd& fe, std::FILE* log) {
     s.lines.push_back("");
     s.lines.push_back("Press SPACE to begin.");
     instructions_shown_ = true;
-    if (fe.show(s, 0.0, false) == ScreenAnswer::Quit) return false;
+    if (fe.show(s, 0.0, false) == ScreenEnd::Quit) return false;
   }
   while (const auto i = next_run(manifest_)) {
     if (!maybe_break(fe, *i)) return false;
-    if (fe.show(next_screen(*i), 0.0, false) == ScreenAnswer::Quit) return false;
+    if (fe.show(next_screen(*i), 0.0, false) == ScreenEnd::Quit) return false;
     if (!run_one(fe, *i, log)) return false;
   }
   return true;
@@ -249,7 +250,7 @@ bool ExperimentSession::run_one(ExperimentFrontEnd& fe, std::size_t i, std::FILE
   if (log)
     std::fprintf(log, "experiment: %s %s: %s%s%s\n", e.block.c_str(), run_label(manifest_, i).c_str(),
                  run_status_name(e.status), e.reason.empty() ? "" : ": ", e.reason.c_str());
-  return res.ending != RunEnding::Quit && res.ending != RunEnding::Failed;
+  return res.ending != RunEnd::Quit && res.ending != RunEnd::Failed;
 }
 
 void ExperimentSession::end_run(std::size_t i, const ExperimentRunResult& res) {
@@ -257,7 +258,8 @@ void ExperimentSession::end_run(std::size_t i, const ExperimentRunResult& res) {
   r.utc_end = utc_or_empty(utc_);
   r.duration_s = static_cast<double>(res.summary.ticks) * res.dt_s;
   switch (res.ending) {
-    case RunEnding::Finished:
+    case RunEnd::Finished:
+    case RunEnd::TimedOut:
       if (const auto why = invalid_reason(res.summary)) {
         r.status = RunStatus::Invalid;
         r.reason = *why;
@@ -265,15 +267,15 @@ void ExperimentSession::end_run(std::size_t i, const ExperimentRunResult& res) {
         r.status = RunStatus::Finished;
       }
       break;
-    case RunEnding::Aborted:
+    case RunEnd::Aborted:
       r.status = RunStatus::Aborted;
       r.reason = "aborted by the operator";
       break;
-    case RunEnding::Quit:
+    case RunEnd::Quit:
       r.status = RunStatus::Aborted;
       r.reason = "the operator quit during the run";
       break;
-    case RunEnding::Failed:
+    case RunEnd::Failed:
       r.status = RunStatus::Invalid;
       r.reason = "could not start: " + res.message;
       break;
@@ -323,7 +325,7 @@ DryRunFrontEnd::DryRunFrontEnd(int participant, std::uint64_t seed) : participan
   }
 }
 
-ScreenAnswer DryRunFrontEnd::show(const ExperimentScreen&, double, bool) { return ScreenAnswer::Continue; }
+ScreenEnd DryRunFrontEnd::show(const ExperimentScreen&, double, bool) { return ScreenEnd::Continue; }
 
 ExperimentRunResult DryRunFrontEnd::run(const ExperimentRun& r) {
   SessionConfig cfg = r.config;
@@ -340,10 +342,12 @@ ExperimentRunResult DryRunFrontEnd::run(const ExperimentRun& r) {
   ro.header.run = r.info;
   RecordingWriter writer(cfg, ro);
   const bool kill_here = kill_ && kill_->block == r.info.block && kill_->run == r.info.run_index;
-  TickInput in;
-  while (!session.finished()) {
-    in.pose = participant.next(session, dt);
-    if (!writer.push_waiting(make_tick_record(in, session.step(in)))) {
+  const auto next = [&](const Session& s, TickInput& in) noexcept {
+    in.pose = participant.next(s, dt);
+    return true;
+  };
+  const auto after = [&](const TickInput& in, const TickOutput& out) {
+    if (!writer.push_waiting(make_tick_record(in, out))) {
       writer.close();  // throws the writer's error (a full disk?) and what it kept
       throw InputError(ro.path + ": recording failed");
     }
@@ -351,10 +355,12 @@ ExperimentRunResult DryRunFrontEnd::run(const ExperimentRun& r) {
       while (writer.chunks_written() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       ::raise(SIGKILL);
     }
-  }
+    return true;
+  };
+  const RunResult run = RunLoop(session).run(next, after);
   ExperimentRunResult res;
-  res.ending = RunEnding::Finished;
-  res.summary = run_summary(session);
+  res.ending = run_end_of(run.phase);
+  res.summary = run_summary(run);
   res.summary.utc_end = utc_now_iso8601();
   res.dt_s = dt;
   writer.close(res.summary);

@@ -21,28 +21,35 @@ bool output_finite(const TickOutput& o) noexcept {
 }  // namespace
 
 HapticTick::HapticTick(Session& session, Device& device, std::int64_t compute_budget_ns, int recovery_ticks)
-    : session_(session), device_(device), caps_(device.capabilities()), watchdog_(compute_budget_ns, recovery_ticks) {}
+    : loop_(session), device_(device), caps_(device.capabilities()), watchdog_(compute_budget_ns, recovery_ticks) {}
 
 const HapticTickRecord& HapticTick::run(const Command& command, const TickClock& clock) noexcept {
-  TickInput in;
-  in.command = command;
-  const DeviceSample sample = device_.exchange(record_.rendered);
-  in.pose = sample.pose;
-  in.buttons = sample.buttons;
+  return finish(loop_.step(input(command)), clock);
+}
+
+const TickInput& HapticTick::input(const Command& command) noexcept {
+  in_ = TickInput{};
+  in_.command = command;
+  sample_ = device_.exchange(record_.rendered);
+  in_.pose = sample_.pose;
+  in_.buttons = sample_.buttons;
   // A faulted sample's pose is not trusted: NaN makes the session treat the tick as faulted
   // (zero wrench, constraint and metrics held), and the recorded input replays the same way.
-  if (sample.fault != DeviceFault::None) in.pose.p = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-  const TickOutput& out = session_.step(in);
+  if (sample_.fault != DeviceFault::None) in_.pose.p = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  return in_;
+}
+
+const HapticTickRecord& HapticTick::finish(const TickOutput& out, const TickClock& clock) noexcept {
   const Wrench w = saturate(out.wrench, caps_, out.tool.q);
-  const WatchdogInput wi = watch(sample, in, out, clock);
+  const WatchdogInput wi = watch(sample_, in_, out, clock);
   const std::uint32_t reasons = watchdog_.check(wi);
 
-  record_.replay = make_tick_record(in, out);
+  record_.replay = make_tick_record(in_, out);
   record_.rendered = reasons ? Wrench{} : w;
   record_.watchdog = reasons;
   record_.deadline_ns = clock.deadline_ns;
   record_.wake_ns = clock.wake_ns;
-  buttons_ = sample.buttons;
+  buttons_ = sample_.buttons;
   compute_ns_ = wi.compute_ns;
   missed_deadline_ = wi.missed_deadline;
   return record_;
@@ -62,7 +69,7 @@ WatchdogInput HapticTick::watch(const DeviceSample& sample, const TickInput& in,
   wi.device_message = sample.fault != DeviceFault::None ? device_.fault_message() : "";
   const bool input_non_finite = sample.fault == DeviceFault::None && !all_finite(in.pose);
   wi.non_finite = input_non_finite || (sample.fault == DeviceFault::None && out.fault) || !output_finite(out) ||
-                  !state_finite(session_.constraint_state());
+                  !state_finite(loop_.session().constraint_state());
   return wi;
 }
 

@@ -27,11 +27,12 @@ inline SessionConfig haptic_config(Method m = Method::DFC6, InputKind input = In
 /// records every wrench it is asked to render. Call index == session tick index.
 class TestDevice : public Device {
  public:
-  explicit TestDevice(const Session& s, std::size_t max_calls = 20000) : session_(s), follower_(settings(), 11) {
+  explicit TestDevice(const Session& s, std::size_t max_calls = 20000)
+      : session_(s), follower_(follower_settings(), 11) {
     received_.resize(max_calls);
   }
 
-  static FollowerSettings settings() {
+  static FollowerSettings follower_settings() {
     FollowerSettings f;
     f.lateral_offset_mm = 2.5;
     f.wobble_mm = 0.3;

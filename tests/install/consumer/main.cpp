@@ -14,7 +14,7 @@ int main() {
   run.duration_s = 0.1;
   const sh::RunResult r = sh::run_headless(run);
   std::printf("%llu ticks, state hash %016llx\n", static_cast<unsigned long long>(r.ticks),
-              static_cast<unsigned long long>(r.final_state_hash));
+              static_cast<unsigned long long>(r.state_hash));
   // The tool moving away from its target along +x: the constraint pushes it back (force −x).
   const sh::DfcModel model = sh::DfcModel::make(sh::Method::DFC6);
   sh::DfcState state;

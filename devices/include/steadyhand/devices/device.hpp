@@ -3,9 +3,12 @@
 /// Per-tick calls are noexcept, never allocate, never lock and never block longer than the tick
 /// budget. Units: mm, N, N·mm, rad, s.
 #include "steadyhand/constraints/types.hpp"
-#include "steadyhand/engine/session.hpp"
+#include "steadyhand/engine/session_types.hpp"
 
 #include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace sh {
 
@@ -61,6 +64,10 @@ class Device {
 
   /// The last fault, in words (one line), or "" when none.
   virtual const char* fault_message() const noexcept { return ""; }
+
+  /// The device's settings by name, for a recording's header (information: a replay never reads
+  /// them). None by default.
+  virtual std::vector<std::pair<std::string, double>> settings() const { return {}; }
 };
 
 /// Saturates a wrench to the device's limits (force and torque norms) and drops the axial torque

@@ -40,21 +40,31 @@ struct DeviceOptions {
   SpnavMapping spnav;
 };
 
+/// Which device an entry is, for the code that treats one device apart (a recording's settings,
+/// the mouse's relative mode): compared as a value, never by name.
+enum class DeviceKind : std::uint8_t { Follower, HandleFollower, Scripted, W5d, Mouse, Gamepad, Spacenav };
+
 struct DeviceEntry {
   const char* name;
   const char* summary;
+  DeviceKind kind;
   InputKind input;  ///< what the session's SessionConfig::input must be
+  /// Nobody at it and no hardware: it makes its own poses from the session (the followers, the
+  /// scripted participant), so it runs headless (`record`) and an experiment with it is a rehearsal.
+  bool simulated;
   std::unique_ptr<Device> (*make)(const DeviceOptions&);
 };
 
 /// All known devices, in a fixed order.
 std::span<const DeviceEntry> device_registry() noexcept;
 
-/// "follower, handle-follower, …".
-std::string device_names();
+/// "follower, handle-follower, …"; with `simulated_only`, only the simulated devices.
+std::string device_names(bool simulated_only = false);
 
 /// The entry for `name`; InputError "--device 'x': unknown device (expected one of …)" otherwise.
 const DeviceEntry& find_device(const std::string& name);
+/// The entry of `kind`.
+const DeviceEntry& device_entry(DeviceKind kind) noexcept;
 
 /// Builds device `name`; InputError for an unknown name or a missing/invalid option.
 std::unique_ptr<Device> make_device(const std::string& name, const DeviceOptions& options);

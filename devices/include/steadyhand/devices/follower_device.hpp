@@ -19,12 +19,15 @@ class FollowerDevice : public Device {
 
   DeviceCapabilities capabilities() const noexcept override;
   DeviceSample exchange(const Wrench& wrench) noexcept override;
+  /// Every setting of the follower (FollowerSettings), by name.
+  std::vector<std::pair<std::string, double>> settings() const override;
 
   /// The last wrench handed to exchange() (what the haptic thread rendered), N and N·mm.
   const Wrench& last_wrench() const noexcept { return last_wrench_; }
 
  protected:
   const Session& session_;
+  FollowerSettings settings_;
   PathFollower follower_;
   double dt_;
   Wrench last_wrench_;

@@ -2,6 +2,7 @@
 /// One headless session driven by a scripted participant: what `steadyhand participant` and the
 /// study run, and the measures of `steadyhand participant --explain`.
 #include "steadyhand/devices/participant.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/engine/session.hpp"
 
 #include <cstdint>
@@ -55,14 +56,6 @@ class ParticipantProbe {
   Vec3 prev_axis_ = Vec3::UnitZ();
 };
 
-struct ParticipantRunResult {
-  std::uint64_t ticks = 0;
-  Phase phase = Phase::Waiting;
-  Metrics metrics;
-  std::uint64_t final_state_hash = 0;
-  ParticipantExplanation explanation;  ///< filled when asked for
-};
-
 /// The closed loop of run_participant over a session the caller owns, one tick at a time (to
 /// record the ticks, keep their arrays or stop between them). The session must be driven by a
 /// hand target (InputKind::HandTarget) and must outlive the run. No allocation per tick.
@@ -71,7 +64,7 @@ class ParticipantRun {
   /// A participant of `params` and `seed` on `session` (InputError for invalid parameters).
   ParticipantRun(Session& session, const ParticipantParams& params, std::uint64_t seed, bool explain = false);
 
-  bool finished() const noexcept { return session_.finished(); }
+  bool finished() const noexcept { return loop_.session().finished(); }
   /// One tick: the participant's next hand target, then the session's step with it.
   const TickOutput& step() noexcept;
   /// step()'s two halves, for runs in lockstep on a shared wire (run_in_lockstep): the
@@ -79,15 +72,36 @@ class ParticipantRun {
   /// wire has walked, the session's step with that target.
   const TickInput& make_input() noexcept;
   const TickOutput& apply_input() noexcept;
-  const Session& session() const noexcept { return session_; }
+  const Session& session() const noexcept { return loop_.session(); }
   /// The input of the last tick (its pose is the hand target).
   const TickInput& input() const noexcept { return in_; }
   const ScriptedParticipant& participant() const noexcept { return participant_; }
-  /// The run so far (the explanation when asked for in the constructor).
-  ParticipantRunResult result() const noexcept;
+  /// Ticks until the session finishes (completes or times out) or `after(input, output)`, which
+  /// sees every tick, returns false; returns the result.
+  template <class After>
+  RunResult run(After&& after) {
+    const auto next = [this](const Session&, TickInput& in) noexcept {
+      in = make_input();
+      return true;
+    };
+    return loop_.run(next, [&](const TickInput& in, const TickOutput& o) {
+      observe(o);
+      return after(in, o);
+    });
+  }
+  RunResult run() {
+    return run([](const TickInput&, const TickOutput&) noexcept { return true; });
+  }
+  /// The run so far.
+  RunResult result() const noexcept;
+  /// The run's explanation so far (all zero unless asked for in the constructor).
+  ParticipantExplanation explanation() const noexcept;
 
  private:
-  Session& session_;
+  // The explanation's probe, after each tick.
+  void observe(const TickOutput& o) noexcept;
+
+  RunLoop loop_;
   double dt_;
   ScriptedParticipant participant_;
   ParticipantProbe probe_;
@@ -106,8 +120,8 @@ void run_in_lockstep(SharedWire& wire, std::span<ParticipantRun* const> runs,
 
 /// Runs `config` (its input forced to InputKind::HandTarget) with a participant of `params` and
 /// `seed` until it completes or times out (config.rules.timeout_s); with `explain`, also measures
-/// the run's ParticipantExplanation. Throws InputError for an invalid configuration or parameters.
-ParticipantRunResult run_participant(SessionConfig config, const ParticipantParams& params, std::uint64_t seed,
-                                     bool explain = false);
+/// the run's ParticipantExplanation there. Throws InputError for an invalid configuration or parameters.
+RunResult run_participant(SessionConfig config, const ParticipantParams& params, std::uint64_t seed,
+                          ParticipantExplanation* explain = nullptr);
 
 }  // namespace sh

@@ -10,7 +10,8 @@ class ScriptedDevice final : public Device {
  public:
   /// `session` must outlive the device and be stepped by the same thread that calls exchange()
   /// (between steps: the participant reads the pathway and the last tick's tool).
-  ScriptedDevice(const Session& session, const ParticipantParams& params, std::uint64_t seed);
+  /// `index`: the participant's index in its population, for settings().
+  ScriptedDevice(const Session& session, const ParticipantParams& params, std::uint64_t seed, std::uint64_t index = 0);
 
   /// name "scripted", InputKind::HandTarget, 6 sensed and 0 actuated DOF.
   DeviceCapabilities capabilities() const noexcept override;
@@ -18,12 +19,16 @@ class ScriptedDevice final : public Device {
   /// The wrench is ignored: it already acts on the simulated handle inside the session step.
   DeviceSample exchange(const Wrench& wrench) noexcept override;
 
+  /// The participant's index and every parameter, so that a recording says who made it.
+  std::vector<std::pair<std::string, double>> settings() const override;
+
   const ScriptedParticipant& participant() const noexcept { return participant_; }
 
  private:
   const Session& session_;
   ScriptedParticipant participant_;
   double dt_;
+  std::uint64_t index_;
 };
 
 }  // namespace sh

@@ -1,9 +1,8 @@
 #pragma once
 /// One headless session driven by the built-in path follower (`steadyhand run`, the headless demo).
 #include "steadyhand/engine/follower.hpp"
-#include "steadyhand/engine/session.hpp"
-
-#include <string>
+#include "steadyhand/engine/run_result.hpp"
+#include "steadyhand/engine/session_types.hpp"
 
 namespace sh {
 
@@ -13,14 +12,7 @@ struct RunOptions {
   double duration_s = 60.0;  ///< stop after this much simulated time, or at completion
 };
 
-struct RunResult {
-  std::uint64_t ticks = 0;
-  Phase phase = Phase::Waiting;
-  Metrics metrics;
-  std::uint64_t final_state_hash = 0;
-};
-
-/// Runs the session to completion, time-out or duration_s.
+/// Runs the session to completion, time-out or duration_s (RunLoop with the follower's input).
 RunResult run_headless(const RunOptions& opt);
 
 }  // namespace sh

@@ -1,6 +1,7 @@
 #pragma once
 /// Re-simulating a replay file: builds the Session from the recorded configuration, feeds it the
 /// recorded inputs tick by tick and compares the state at every keyframe with the recorded one.
+#include "steadyhand/engine/run_result.hpp"
 #include "steadyhand/replays/reader.hpp"
 
 #include <functional>
@@ -37,10 +38,8 @@ struct ReplayOutcome {
   /// The configuration simulated (the header's, with the method replaced when counterfactual).
   SessionConfig config;
   bool counterfactual = false;
-  std::uint64_t ticks = 0;
-  Phase phase = Phase::Waiting;
-  Metrics metrics;
-  std::uint64_t final_state_hash = 0;
+  /// The re-simulated run at its end.
+  RunResult run;
   /// Keyframes compared, and how many of them differed.
   std::uint64_t hash_checks = 0;
   std::uint64_t mismatches = 0;

@@ -2,7 +2,7 @@
 /// The run summary of a replay file (format version 2): how well the haptic loop kept time and
 /// what the run measured, written as JSON in the summary record before the footer at the close.
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/engine/session.hpp"
+#include "steadyhand/engine/run_result.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -10,17 +10,6 @@
 #include <string_view>
 
 namespace sh {
-
-/// How well the 1 kHz loop kept time during the run (absent for headless runs, which have no clock).
-struct LoopTimingSummary {
-  std::uint64_t ticks = 0;             ///< haptic loop iterations
-  std::uint64_t missed_deadlines = 0;  ///< iterations that started after their deadline
-  double lateness_p99_us = 0.0;        ///< 99th percentile of the start lateness, µs
-  double lateness_max_us = 0.0;        ///< largest start lateness, µs
-  bool device_lost = false;            ///< the device stopped answering during the run
-
-  bool operator==(const LoopTimingSummary&) const = default;
-};
 
 /// What a run measured (the paper's section IV metrics), written in the footer at the close.
 struct RunSummary {
@@ -38,11 +27,9 @@ struct RunSummary {
   bool operator==(const RunSummary&) const = default;
 };
 
-/// The summary of a finished or stopped session (metrics from Session::metrics(), phase, ticks);
-/// no timing, no utc_end.
-RunSummary run_summary(const Session& s);
-/// The same from the parts (a re-simulation's outcome): phase, ticks and the section IV metrics.
-RunSummary run_summary(const Metrics& m, Phase phase, std::uint64_t ticks);
+/// The summary of a run's result: its phase, ticks, the section IV metrics and the loop's timing
+/// when it had one; no utc_end.
+RunSummary run_summary(const RunResult& run);
 
 /// The summary as compact JSON with a fixed key order ("timing" null when absent); every double
 /// in the shortest form that reads back exactly, so equal summaries give equal bytes.

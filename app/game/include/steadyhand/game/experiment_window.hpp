@@ -17,6 +17,7 @@
 #include "steadyhand/engine/metrics.hpp"
 #include "steadyhand/engine/session.hpp"
 #include "steadyhand/game/game_settings.hpp"
+#include "steadyhand/game/run_controller.hpp"
 #include "steadyhand/replays/header.hpp"
 #include "steadyhand/replays/summary.hpp"
 
@@ -34,11 +35,6 @@ struct ScreenText {
   std::string title;
   std::vector<std::string> lines;
 };
-
-/// How a screen ended. Continue: the participant pressed Space, or the countdown ran out;
-/// Skipped: the operator skipped a break (confirmed); Quit: the operator quit (confirmed) or the
-/// window was closed.
-enum class ScreenEnd : std::uint8_t { Continue, Skipped, Quit };
 
 /// One run as the runner asks for it.
 struct WindowRun {
@@ -58,27 +54,14 @@ struct WindowRun {
   double countdown_s = 3.0;  ///< s before the run begins
 };
 
-/// How a run ended. Aborted: by the operator (confirmed); Quit: the operator quit (confirmed)
-/// or closed the window mid-run; Failed: the device or the recording could not start (message).
-enum class RunEnd : std::uint8_t { Finished, TimedOut, Aborted, Quit, Failed };
-const char* run_end_name(RunEnd e) noexcept;
-
 struct WindowRunResult {
   RunEnd end = RunEnd::Failed;
   std::string message;  ///< Failed: why; a recording that failed on close: why; else ""
-  // From the run's session at its end.
-  Phase phase = Phase::Waiting;
-  std::uint64_t ticks = 0;
-  Metrics metrics;
-  // From the haptic thread's LoopTiming (zero in stepped mode).
-  LoopCounters counters;
-  double lateness_p99_us = 0, lateness_max_us = 0;
-  /// The device reported a fault (lost, timed out, refused…) on at least one tick of the run.
-  bool device_lost = false;
-  std::uint64_t device_fault_ticks = 0;  ///< how many ticks
-  std::string device_fault;              ///< the watchdog's last fault in words; "" for none
-  std::string recording;                 ///< the file written, or ""
-  RunSummary summary;                    ///< what the recording's footer says of the run
+  /// The run at its end: the session's result (with the haptic loop's timing when a thread
+  /// stepped it; none in stepped mode), the loop's counters and the device's faults.
+  RunOutcome outcome;
+  std::string device_fault;  ///< the watchdog's last fault in words when the device was lost; else ""
+  std::string recording;     ///< the file written, or ""
 };
 
 class ExperimentWindow {

@@ -54,25 +54,19 @@ struct ClosedRecording {
 
 /// What a run came to, read after end().
 struct RunOutcome {
-  Phase phase = Phase::Waiting;
-  std::uint64_t ticks = 0;  ///< session ticks
-  Metrics metrics;
-  LoopCounters counters;  ///< the haptic thread's (zero in stepped mode)
-  double lateness_p99_us = 0.0, lateness_max_us = 0.0;
+  /// The session's, with the haptic loop's timing when the 1 kHz thread stepped the run (none in
+  /// stepped mode): what the recording's footer says of the run (run_summary).
+  RunResult run;
+  LoopCounters counters;                 ///< the haptic thread's (zero in stepped mode)
   std::uint64_t device_fault_ticks = 0;  ///< ticks on which the device reported a fault
   DeviceFault last_device_fault = DeviceFault::None;
   std::string watchdog_message;  ///< the watchdog's last fault, "" for none
-  bool haptic_thread = false;    ///< the run was stepped by the 1 kHz thread (its timing is real)
 };
 
 /// Whether the device was lost during the run: it disconnected, reported a fault vector or
 /// stopped being ready, or faults (time-outs, refusals, bad packets) hit more than 0.1 % of the
 /// ticks. A stray time-out is not a lost device.
 bool device_lost(const RunOutcome& o) noexcept;
-
-/// The recording's summary of a run (format version 2's footer): its metrics, and the haptic
-/// loop's timing when a thread stepped it.
-RunSummary recording_summary(const RunOutcome& o);
 
 class RunController {
  public:
@@ -119,6 +113,8 @@ class RunController {
   const Session& session() const;
   const SessionConfig& config() const;
   const std::string& device_name() const;
+  /// The run's device's registry entry (its kind, its input). Needs has_run().
+  const DeviceEntry& device_entry() const;
   InteractiveDevice* interactive() const noexcept;
   /// The current run's outcome, as end() found it. Needs has_run().
   const RunOutcome& outcome() const;

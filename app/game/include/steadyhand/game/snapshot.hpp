@@ -1,6 +1,7 @@
 #pragma once
 /// `steadyhand snapshot`: one frame of a session, rendered off-screen.
 #include "steadyhand/engine/follower.hpp"
+#include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/engine/session.hpp"
 #include "steadyhand/render/scene.hpp"
 
@@ -17,9 +18,6 @@ struct SnapshotOptions {
   int height = 720;
   int samples = 4;  ///< MSAA samples
 };
-
-/// The follower's random stream for a session seed (the same as `steadyhand run`'s).
-std::uint64_t follower_seed(std::uint64_t session_seed);
 
 /// Builds the session, steps it opt.tick ticks (or until it finishes) with the PathFollower as
 /// input, and returns the scene of its last state.

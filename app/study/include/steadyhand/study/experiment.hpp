@@ -34,12 +34,6 @@ struct ExperimentScreen {
   std::vector<std::string> lines;
 };
 
-enum class ScreenAnswer : std::uint8_t {
-  Continue,  ///< the participant went on, or the countdown ran out
-  Skipped,   ///< the operator skipped the break
-  Quit,      ///< the operator quit (confirmed) or closed the window
-};
-
 /// One run for the front end to carry out.
 struct ExperimentRun {
   SessionConfig config;        ///< the run's session (its time-out in config.rules.timeout_s)
@@ -50,15 +44,9 @@ struct ExperimentRun {
   double countdown_s = 3.0;    ///< before the run starts, s
 };
 
-enum class RunEnding : std::uint8_t {
-  Finished,  ///< reached the far end or timed out
-  Aborted,   ///< the operator aborted it (confirmed)
-  Quit,      ///< the operator quit during it (confirmed): the session stops, the run is re-run on resume
-  Failed,    ///< the device or the recording could not start (message says why)
-};
-
 struct ExperimentRunResult {
-  RunEnding ending = RunEnding::Failed;
+  /// Quit: the session stops, and the run is re-run on resume; Failed: `message` says why.
+  RunEnd ending = RunEnd::Failed;
   std::string message;
   RunSummary summary;   ///< what the run measured, with the loop's timing when there was a haptic thread
   double dt_s = 0.001;  ///< the session's time step, s (summary.ticks × dt_s = the run's time)
@@ -70,7 +58,7 @@ class ExperimentFrontEnd {
   virtual ~ExperimentFrontEnd() = default;
   /// Shows a screen. countdown_s > 0: for that long (skippable: the operator may end it early);
   /// 0: until the participant goes on.
-  virtual ScreenAnswer show(const ExperimentScreen& screen, double countdown_s, bool skippable) = 0;
+  virtual ScreenEnd show(const ExperimentScreen& screen, double countdown_s, bool skippable) = 0;
   /// Carries out one run, recording it, and closes the recording with its summary.
   virtual ExperimentRunResult run(const ExperimentRun& run) = 0;
 };
@@ -138,7 +126,7 @@ class ExperimentSession {
 class DryRunFrontEnd : public ExperimentFrontEnd {
  public:
   DryRunFrontEnd(int participant, std::uint64_t seed);
-  ScreenAnswer show(const ExperimentScreen& screen, double countdown_s, bool skippable) override;
+  ScreenEnd show(const ExperimentScreen& screen, double countdown_s, bool skippable) override;
   ExperimentRunResult run(const ExperimentRun& run) override;
 
  private:
