@@ -3,6 +3,8 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/cli/commands.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 #include <functional>
 #include <memory>

@@ -1,8 +1,9 @@
 // `steadyhand bench-loop`: runs the 1 kHz haptic thread against a device for a while, optionally
 // beside a busy load and/or the off-screen renderer, and prints its timing statistics.
+#include "steadyhand/cli/cmd_bench_loop.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/busy_load.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/game/scene_from.hpp"

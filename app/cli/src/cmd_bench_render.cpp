@@ -1,7 +1,8 @@
 // `steadyhand bench-render`: frames per second of the renderer, off-screen with read-back and, with
 // a display, in a window. A benchmark command, not a test: it reports medians and asserts nothing.
+#include "steadyhand/cli/cmd_bench_render.hpp"
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/game/scene_from.hpp"
 #include "steadyhand/game/snapshot.hpp"

@@ -1,8 +1,9 @@
 // `steadyhand experiment`: one participant's session of a protocol, in the game window on any
 // device, or as a dry run with the scripted participant and no window.
+#include "steadyhand/cli/cmd_experiment.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/utc_time.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/game/experiment_window.hpp"
 #include "steadyhand/game/game_settings.hpp"

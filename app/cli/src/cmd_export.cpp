@@ -1,7 +1,8 @@
 // `steadyhand export`: a recording re-simulated into a per-tick CSV for other tools.
+#include "steadyhand/cli/cmd_export.hpp"
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/replays/driver.hpp"
 #include "steadyhand/replays/export_columns.hpp"
 

@@ -1,6 +1,7 @@
 // `steadyhand info`: what a replay file holds, without re-simulating it.
+#include "steadyhand/cli/cmd_info.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/replays/reader.hpp"
 

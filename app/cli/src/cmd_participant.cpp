@@ -1,6 +1,7 @@
 // `steadyhand participant`: one headless session with a scripted participant.
+#include "steadyhand/cli/cmd_participant.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/cli/run_json.hpp"
 #include "steadyhand/devices/participant_run.hpp"
 #include "steadyhand/engine/headless_run.hpp"

@@ -1,6 +1,7 @@
 // `steadyhand play`: the game, its settings file and the command-line options that override it.
+#include "steadyhand/cli/cmd_play.hpp"
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/game/game_settings.hpp"
 #include "steadyhand/game/play.hpp"

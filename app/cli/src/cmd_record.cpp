@@ -1,8 +1,9 @@
 // `steadyhand record`: a headless session recorded to a replay file.
+#include "steadyhand/cli/cmd_record.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/base/utc_time.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/devices/haptic/haptic_tick.hpp"
 #include "steadyhand/engine/run_loop.hpp"

@@ -1,9 +1,10 @@
 // `steadyhand repair`: write a cut-off or damaged recording's longest valid prefix as a valid file.
 // It never destroys: by default the result goes to FILE.repaired (or --out) and FILE is left as it
 // is; --in-place replaces FILE only when nothing valid would be lost, keeping it as FILE.orig.
+#include "steadyhand/cli/cmd_repair.hpp"
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/replays/driver.hpp"
 #include "steadyhand/replays/reader.hpp"
 

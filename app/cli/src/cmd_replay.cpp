@@ -1,8 +1,9 @@
 // `steadyhand replay`: re-simulate a recording and check every recorded state hash, or run its
 // inputs through another method (the counterfactual).
+#include "steadyhand/cli/cmd_replay.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/cli/run_json.hpp"
 #include "steadyhand/engine/headless_run.hpp"
 #include "steadyhand/game/scene_from.hpp"

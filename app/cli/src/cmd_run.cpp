@@ -1,6 +1,7 @@
 // `steadyhand run`: one headless session driven by the kinematic path follower.
+#include "steadyhand/cli/cmd_run.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/cli/run_json.hpp"
 #include "steadyhand/engine/headless_run.hpp"
 

@@ -1,5 +1,6 @@
 // `steadyhand snapshot`: one frame of a session, off-screen, to a PNG.
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/cmd_snapshot.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/game/snapshot.hpp"
 #include "steadyhand/render/render_frames.hpp"
 

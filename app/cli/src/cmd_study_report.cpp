@@ -1,7 +1,8 @@
 // `steadyhand study-report DIR... --out DIR`: the report from any set of recordings.
+#include "steadyhand/cli/cmd_study_report.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/cli/report_files.hpp"
 #include "steadyhand/replays/driver.hpp"
 #include "steadyhand/replays/reader.hpp"

@@ -1,5 +1,6 @@
 // `steadyhand trace`: a constraint over a recorded pose trajectory (see trace.hpp).
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/cmd_trace.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/cli/trace.hpp"
 
 #include <cstdio>

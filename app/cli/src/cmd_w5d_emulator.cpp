@@ -1,5 +1,6 @@
 // `steadyhand w5d-emulator`: a stand-in W5D on UDP (see devices/w5d_emulator.hpp).
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/cmd_w5d_emulator.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/devices/w5d/w5d_emulator.hpp"
 
 #include <atomic>

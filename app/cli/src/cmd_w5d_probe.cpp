@@ -1,6 +1,7 @@
 // `steadyhand w5d-probe`: connect to a W5D (or the emulator), home it, and time the 1 kHz
 // DATA_FC ↔ DATA exchange with zero force.
-#include "steadyhand/cli/commands.hpp"
+#include "steadyhand/cli/cmd_w5d_probe.hpp"
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/devices/w5d/w5d_device.hpp"
 
 #include <time.h>

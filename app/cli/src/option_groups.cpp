@@ -1,6 +1,6 @@
 // Option groups that several commands share, and the range checks of option values.
+#include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/cli/commands.hpp"
 
 #include <charconv>
 #include <cmath>

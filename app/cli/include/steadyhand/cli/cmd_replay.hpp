@@ -1,0 +1,26 @@
+#pragma once
+/// `steadyhand replay`: its arguments (add_options() declares its command-line options) and
+/// its run() (app/cli/src/cmd_replay.cpp), which returns the exit code.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
+
+namespace sh {
+
+/// `steadyhand replay`: re-simulate a recording, check its hashes, or run the counterfactual.
+struct ReplayArgs {
+  std::string file;
+  bool json = false;
+  std::optional<std::uint64_t> until;
+  std::string method;
+  std::string render_dir, size = "1280x720";
+  double fps = 30.0;  ///< frames per second of simulated time
+  void add_options(CLI::App& c);
+};
+int run(const ReplayArgs& a);
+
+}  // namespace sh

@@ -1,0 +1,48 @@
+#pragma once
+/// The option groups that several commands share, and the range checks of option values (CLI11
+/// validators): what the commands' add_options() use (app/cli/src/option_groups.cpp).
+#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/engine/follower.hpp"
+#include "steadyhand/engine/session_options.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <limits>
+#include <string>
+
+namespace sh {
+
+// ---- Option groups used by several commands ----
+
+/// Adds --pathway, --method, --seed, --theta, --params, --assets to a command.
+void add_session_options(CLI::App& c, SessionOptions& o);
+/// Adds --follow-speed, --follow-offset, --follow-lag, --follow-wobble, --follow-tilt (the
+/// kinematic path follower's settings; run() still calls validate(FollowerSettings)).
+void add_follower_options(CLI::App& c, FollowerSettings& f);
+/// The longest simulated time a command runs a session for, s (a day: the protocol's longest
+/// time-out); with dt ≥ 1e-5 s a session is at most 8.64e9 ticks.
+inline constexpr double kMaxSessionDurationS = 86400.0;
+/// Adds --duration,-d: the simulated time to stop after, s, in (0, kMaxSessionDurationS].
+void add_duration_option(CLI::App& c, double& duration_s);
+/// Adds --population FILE (a participant population file; "" = the built-in default).
+void add_population_option(CLI::App& c, std::string& path);
+/// The population --population names: the file's, or the built-in default for "". InputError
+/// "FILE:LINE: problem" for a bad file.
+ParticipantPopulation population_option(const std::string& path);
+
+// ---- Range checks of option values (CLI11 validators) ----
+// Their message, after the option's name, reads like the settings file's:
+// "--seconds: must be in (0, 3600] (s), not -1". NaN and the infinities are in no range. A value
+// that is not a number at all is left to CLI11's conversion error.
+
+/// A real interval; `hi` = infinity for "must be >= lo" (or "> lo" when lo_open). `unit` may be "".
+CLI::Validator real_range(double lo, double hi, bool lo_open, bool hi_open, const char* unit);
+/// An integer interval lo..hi; `hi` = the largest long long for "must be >= lo".
+CLI::Validator int_range(long long lo, long long hi = std::numeric_limits<long long>::max());
+/// A seed: a decimal integer in 0 … 2^64 − 1 (CLI11 alone would wrap -1 and 2^64 around).
+CLI::Validator seed_range();
+/// A file the command will write, checked before any work starts: not an empty name, not a
+/// folder (nor a name ending in '/'), in a folder that exists.
+CLI::Validator output_file();
+
+}  // namespace sh
