@@ -298,6 +298,26 @@ struct RingWireCollider::Impl {
 
   double reach() const noexcept { return r_out + s.max_separation + s.ring_tube_radius + s.wire_radius; }
 
+  // The narrowphase's closest pair, ring frame.
+  struct Narrow {
+    bool found = false;
+    double best = 0.0;
+    btVector3 normal{0.0, 0.0, 0.0};
+    btVector3 point{0.0, 0.0, 0.0};
+    int segment = -1;
+    int chord = -1;
+  };
+
+  // The ring's pose as the queries use it: its rotation both ways, its axis and its centre.
+  struct RingFrame {
+    explicit RingFrame(const Pose& ring) noexcept
+        : rot(ring.q.normalized().toRotationMatrix()), rot_t(rot.transpose()), axis(rot.col(2)), c(ring.p) {}
+    Eigen::Matrix3d rot;
+    Eigen::Matrix3d rot_t;
+    Vec3 axis;  // the ring's axis: a point's ring-frame z is axis·(p − c)
+    Vec3 c;
+  };
+
   ContactResult query_runs(std::span<const WireRun> runs, const Pose& ring, int hint = -1) noexcept {
     ContactResult out;
     out.separation = s.max_separation;
@@ -306,21 +326,50 @@ struct RingWireCollider::Impl {
       return out;
     }
 
-    const Eigen::Matrix3d rot = ring.q.normalized().toRotationMatrix();
-    const Eigen::Matrix3d rot_t = rot.transpose();
-    const Vec3 axis = rot.col(2);  // the ring's axis: a point's ring-frame z is axis·(p − c)
-    const Vec3 c = ring.p;
+    const RingFrame f(ring);
     const double rsum = s.ring_tube_radius + s.wire_radius;
     // best: surface distance every new pair must beat (starts at the measuring range).
-    double best = s.max_separation;
+    const double best = s.max_separation;
     // A bound on the answer from the hint's segment, when it is in the runs: the broadphase then
     // keeps only segments that could come nearer (the first candidate stays the same, see below).
-    const double hinted = prefilter ? hint_bound(runs, hint, rot_t, c) - rsum + 1e-6 : best;
+    const double hinted = prefilter ? hint_bound(runs, hint, f.rot_t, f.c) - rsum + 1e-6 : best;
     const double core_cut = std::min(best, hinted) + rsum;
-    const double cut_sq = core_cut * core_cut;
-    std::size_t nc = 0;
     std::size_t first = 0;
     int looked = 0;
+    const std::size_t nc = broadphase(runs, f, core_cut, first, looked);
+
+    stats = {};
+    stats.broadphase_points = looked;
+    stats.candidate_segments = static_cast<int>(nc);
+    if (nc == 0) return out;
+    // An upper bound on the answer before Bullet runs: the exact distance of a segment (the hint's,
+    // else the first candidate's) to its nearest chord, plus far more than the rounding between
+    // that and Bullet's value of the same pair. Bullet then reports only pairs below it, which
+    // every pair that could be the answer is. Such a pair, or one equal to it, lies in a segment
+    // whose bound is below the answer plus rsum, hence below core_cut, so the candidate with the
+    // smallest bound (tested first) is the one a search from the measuring range would test
+    // first: the answer, and the first pair found among equals, are the same. Should Bullet find
+    // none (it disagreeing with the bound), the query runs again unbounded.
+    const double seed = !prefilter ? best : hinted < best ? hinted : first_pair_bound(candidates[first]) - rsum + 1e-6;
+    const Narrow r = narrowphase(nc, first, std::min(seed, best), rsum);
+    if (!r.found && seed < best) {
+      // Bullet disagreed with the bound (it never has): the whole query again, unbounded.
+      prefilter = false;
+      out = query_runs(runs, ring, hint);
+      prefilter = true;
+      return out;
+    }
+    if (r.found) contact_of(r, f, out);
+    return out;
+  }
+
+  // The candidates of a query (the segments of the runs whose bound is below core_cut) into
+  // candidates[0 … the count returned), `first` the one with the smallest bound (the lowest index
+  // among equals), `looked` the points the broadphase looked at.
+  std::size_t broadphase(std::span<const WireRun> runs, const RingFrame& f, double core_cut, std::size_t& first,
+                         int& looked) noexcept {
+    const double cut_sq = core_cut * core_cut;
+    std::size_t nc = 0;
     for (const WireRun& run : runs) {
       const std::size_t n = run.points.size() < 2 ? 0 : run.points.size() - 1;
       const std::size_t base = static_cast<std::size_t>(std::max(run.first_segment, 0));
@@ -344,13 +393,13 @@ struct RingWireCollider::Impl {
       Vec3 prev_b = Vec3::Zero();
       looked += static_cast<int>(n);
       for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 d = run.points[i] - c;
+        const Vec3 d = run.points[i] - f.c;
         if (d.squaredNorm() > near_sq) continue;
-        if (std::abs(axis.x() * d.x() + axis.y() * d.y() + axis.z() * d.z()) > slab) continue;
+        if (std::abs(f.axis.x() * d.x() + f.axis.y() * d.y() + f.axis.z() * d.z()) > slab) continue;
         Candidate& cand = candidates[nc];
         // The previous segment's end, when it was the one before: the same bits, computed once.
-        cand.a = i > 0 && prev_end == i ? prev_b : Vec3(rot_t * d);
-        cand.b = rot_t * (run.points[i + 1] - c);
+        cand.a = i > 0 && prev_end == i ? prev_b : Vec3(f.rot_t * d);
+        cand.b = f.rot_t * (run.points[i + 1] - f.c);
         prev_b = cand.b;
         prev_end = i + 1;
         cand.bound_sq = core_lower_bound_sq(cand.a, cand.b, r_in, r_out, cut_sq);
@@ -360,41 +409,21 @@ struct RingWireCollider::Impl {
         ++nc;
       }
     }
+    return nc;
+  }
 
-    stats = {};
-    stats.broadphase_points = looked;
-    stats.candidate_segments = static_cast<int>(nc);
-    if (nc == 0) return out;
-    // An upper bound on the answer before Bullet runs: the exact distance of a segment (the hint's,
-    // else the first candidate's) to its nearest chord, plus far more than the rounding between
-    // that and Bullet's value of the same pair. Bullet then reports only pairs below it, which
-    // every pair that could be the answer is. Such a pair, or one equal to it, lies in a segment
-    // whose bound is below the answer plus rsum, hence below core_cut, so the candidate with the
-    // smallest bound (tested first) is the one a search from the measuring range would test
-    // first: the answer, and the first pair found among equals, are the same. Should Bullet find
-    // none (it disagreeing with the bound), the query runs again unbounded.
-    const double seed = !prefilter ? best : hinted < best ? hinted : first_pair_bound(candidates[first]) - rsum + 1e-6;
-    const Narrow r = narrowphase(nc, first, std::min(seed, best), rsum);
-    if (!r.found && seed < best) {
-      // Bullet disagreed with the bound (it never has): the whole query again, unbounded.
-      prefilter = false;
-      out = query_runs(runs, ring, hint);
-      prefilter = true;
-      return out;
-    }
-    if (!r.found) return out;
-    best = r.best;
-
+  // The contact of the narrowphase's pair, back in the world frame.
+  void contact_of(const Narrow& r, const RingFrame& f, ContactResult& out) const noexcept {
+    const double best = r.best;
     out.beyond_range = false;
     out.contact = best <= 0.0;
     out.separation = std::max(best, 0.0);
     out.penetration = std::max(-best, 0.0);
-    out.normal = rot * to_vec(r.normal);
-    out.point_on_wire = rot * to_vec(r.point) + c;
+    out.normal = f.rot * to_vec(r.normal);
+    out.point_on_wire = f.rot * to_vec(r.point) + f.c;
     out.point_on_ring = out.point_on_wire + best * out.normal;
     out.segment = r.segment;
     out.chord = r.chord;
-    return out;
   }
 
   // The nearest chord core's distance to segment `hint` of the runs (infinity when it is in none), mm.
@@ -476,15 +505,6 @@ struct RingWireCollider::Impl {
 #endif
   }
 
-  struct Narrow {
-    bool found = false;
-    double best = 0.0;
-    btVector3 normal{0.0, 0.0, 0.0};
-    btVector3 point{0.0, 0.0, 0.0};
-    int segment = -1;
-    int chord = -1;
-  };
-
   // Bullet's closest pair below `best` over the candidates: the one with the smallest bound first
   // (lowest index among equals), so that `best` shrinks at once and prunes the rest; then the
   // others in index order. The order, and hence the tie-breaking (first pair found wins), is
@@ -492,7 +512,6 @@ struct RingWireCollider::Impl {
   Narrow narrowphase(std::size_t nc, std::size_t first, double best, double rsum) noexcept {
     Narrow r;
     r.best = best;
-    const btDbvt* tree = ring_shape->getDynamicAabbTree();
     for (std::size_t jj = 0; jj <= nc && !stats.truncated; ++jj) {
       const std::size_t j = jj == 0 ? first : jj - 1;
       if (jj > 0 && j == first) continue;
@@ -502,79 +521,102 @@ struct RingWireCollider::Impl {
         stats.truncated = true;
         break;
       }
-      const auto i = static_cast<std::size_t>(cand.segment);
       ++stats.tested_segments;
-      // The narrowphase runs in the ring frame: the chord transforms are then constants. The
-      // capsule is posed when Bullet is first asked about it (prefiltered, every chord may be
-      // spared), or at once for the tree's query below.
-      btTransform wire_tf;
-      btCapsuleShapeZ& capsule = *wire_shapes[i];
-      bool posed = false;
-      const auto pose_capsule = [&]() noexcept {
-        if (posed) return;
-        const double half = capsule_transform(cand.a, cand.b, wire_tf);
-        capsule.setImplicitShapeDimensions(btVector3(s.wire_radius, s.wire_radius, half));
-        posed = true;
-      };
-
-      // The chords to try, in the order the chord tree yields them. Prefiltered, every chord in
-      // the tree's full order: those the tree would leave out (their boxes apart by more than
-      // the best) fail the exact test below, or else Bullet does not report them.
-      const int* chords = chord_order.data();
-      int count = static_cast<int>(chord_order.size());
-      if (!prefilter) {
-        pose_capsule();
-        btVector3 box_min;
-        btVector3 box_max;
-        capsule.getAabb(wire_tf, box_min, box_max);
-        const btVector3 grow(r.best, r.best, r.best);
-        ChordCollector collector(chord_hits.data());
-        tree->collideTVNoStackAlloc(tree->m_root, btDbvtVolume::FromMM(box_min - grow, box_max + grow), stack,
-                                    collector);
-        chords = chord_hits.data();
-        count = collector.count;
-      }
-
-      const SegmentProbe wire(cand.a, cand.b);
-      // Read only when prefiltered, and then written for every chord first.
-      std::array<double, kMaxChordCount> bound_sq;
-      if (prefilter) chord_bounds_sq(cand.a, cand.b, bound_sq.data());
-      // A pair whose exact core distance leaves it above the best by more than any rounding could
-      // not be reported: Bullet is not asked. A chord's lower bound that proves as much spares the
-      // exact distance (the same pairs are skipped). Both limits follow the best, set again
-      // whenever it shrinks.
-      double cut = 0.0, skip_above = 0.0;
-      const auto cut_at_best = [&]() noexcept {
-        cut = r.best + rsum + 1e-6;
-        skip_above = cut > 0.0 ? exceeding_sq(cut) : 0.0;
-      };
-      cut_at_best();
-      for (int h = 0; h < count; ++h) {
-        const int k = chords[h];
-        const auto ku = static_cast<std::size_t>(k);
-        if (prefilter && cut > 0.0 &&
-            (bound_sq[ku] > skip_above || segment_distance_sq(chord_core[ku], wire) >= cut * cut))
-          continue;
-        pose_capsule();
-        btCollisionObjectWrapper w1(nullptr, &capsule, &wire_object, wire_tf, -1, static_cast<int>(i));
-        btCollisionObjectWrapper w0(nullptr, chord_shapes[static_cast<std::size_t>(k)].get(), &ring_object,
-                                    chord_tf[static_cast<std::size_t>(k)], -1, k);
-        // Only pairs strictly closer than the best so far are reported.
-        ClosestPointResult result(&w0, &w1, r.best);
-        ++stats.narrowphase_pairs;
-        algorithm->processCollision(&w0, &w1, dispatch_info, &result);
-        if (result.found && result.distance < r.best) {
-          r.found = true;
-          r.best = result.distance;
-          r.normal = result.normal;
-          r.point = result.point;
-          r.segment = static_cast<int>(i);
-          r.chord = k;
-          cut_at_best();
-        }
-      }
+      narrow_candidate(cand, rsum, r);
     }
     return r;
+  }
+
+  // A candidate's wire capsule. The narrowphase runs in the ring frame: the chord transforms are
+  // then constants. The capsule is posed when Bullet is first asked about it (prefiltered, every
+  // chord may be spared), or at once for the tree's query (chords_near).
+  struct LazyCapsule {
+    const Candidate& cand;
+    btCapsuleShapeZ& shape;
+    double radius;
+    btTransform tf;
+    bool posed = false;
+    void pose() noexcept {
+      if (posed) return;
+      const double half = capsule_transform(cand.a, cand.b, tf);
+      shape.setImplicitShapeDimensions(btVector3(radius, radius, half));
+      posed = true;
+    }
+  };
+
+  // The pairs of one candidate's segment with the chords, into r when closer than r.best.
+  void narrow_candidate(const Candidate& cand, double rsum, Narrow& r) noexcept {
+    const auto i = static_cast<std::size_t>(cand.segment);
+    LazyCapsule capsule{cand, *wire_shapes[i], s.wire_radius, {}};
+
+    // The chords to try, in the order the chord tree yields them. Prefiltered, every chord in
+    // the tree's full order: those the tree would leave out (their boxes apart by more than
+    // the best) fail the exact test below, or else Bullet does not report them.
+    const int* chords = chord_order.data();
+    int count = static_cast<int>(chord_order.size());
+    if (!prefilter) {
+      count = chords_near(capsule, r.best);
+      chords = chord_hits.data();
+    }
+
+    const SegmentProbe wire(cand.a, cand.b);
+    // Read only when prefiltered, and then written for every chord first.
+    std::array<double, kMaxChordCount> bound_sq;
+    if (prefilter) chord_bounds_sq(cand.a, cand.b, bound_sq.data());
+    // A pair whose exact core distance leaves it above the best by more than any rounding could
+    // not be reported: Bullet is not asked. A chord's lower bound that proves as much spares the
+    // exact distance (the same pairs are skipped). Both limits follow the best, set again
+    // whenever it shrinks.
+    double cut = 0.0, skip_above = 0.0;
+    const auto cut_at_best = [&]() noexcept {
+      cut = r.best + rsum + 1e-6;
+      skip_above = cut > 0.0 ? exceeding_sq(cut) : 0.0;
+    };
+    cut_at_best();
+    for (int h = 0; h < count; ++h) {
+      const int k = chords[h];
+      const auto ku = static_cast<std::size_t>(k);
+      if (prefilter && cut > 0.0 &&
+          (bound_sq[ku] > skip_above || segment_distance_sq(chord_core[ku], wire) >= cut * cut))
+        continue;
+      if (bullet_pair(capsule, k, r)) cut_at_best();
+    }
+  }
+
+  // The chords whose tree leaves' boxes come within `best` of the capsule's (posed now), into
+  // chord_hits in the tree's order: their count.
+  int chords_near(LazyCapsule& capsule, double best) noexcept {
+    capsule.pose();
+    btVector3 box_min;
+    btVector3 box_max;
+    capsule.shape.getAabb(capsule.tf, box_min, box_max);
+    const btVector3 grow(best, best, best);
+    ChordCollector collector(chord_hits.data());
+    const btDbvt* tree = ring_shape->getDynamicAabbTree();
+    tree->collideTVNoStackAlloc(tree->m_root, btDbvtVolume::FromMM(box_min - grow, box_max + grow), stack, collector);
+    return collector.count;
+  }
+
+  // Bullet's closest pair of chord k and the capsule (posed now): into r, and true, when it is
+  // strictly closer than r.best.
+  bool bullet_pair(LazyCapsule& capsule, int k, Narrow& r) noexcept {
+    capsule.pose();
+    const int segment = capsule.cand.segment;
+    btCollisionObjectWrapper w1(nullptr, &capsule.shape, &wire_object, capsule.tf, -1, segment);
+    btCollisionObjectWrapper w0(nullptr, chord_shapes[static_cast<std::size_t>(k)].get(), &ring_object,
+                                chord_tf[static_cast<std::size_t>(k)], -1, k);
+    // Only pairs strictly closer than the best so far are reported.
+    ClosestPointResult result(&w0, &w1, r.best);
+    ++stats.narrowphase_pairs;
+    algorithm->processCollision(&w0, &w1, dispatch_info, &result);
+    if (!result.found || !(result.distance < r.best)) return false;
+    r.found = true;
+    r.best = result.distance;
+    r.normal = result.normal;
+    r.point = result.point;
+    r.segment = segment;
+    r.chord = k;
+    return true;
   }
 
   CollisionSettings s;

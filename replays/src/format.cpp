@@ -322,25 +322,24 @@ MaybeProblem decode_footer(std::string_view b, ReplayFooter& f) {
   return std::nullopt;
 }
 
-MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out,
-                                  std::uint16_t format_version) {
+namespace {
+
+// The payload decompressed into raw, checked against the header's lengths and checksum.
+MaybeProblem inflate_payload(const ReplayChunkHeader& h, std::string_view payload, std::string& raw) {
   if (payload.size() != h.compressed_length) return problem("incomplete payload");
   if (crc32c(payload) != h.payload_crc) return problem("payload checksum mismatch");
   const unsigned long long content = ZSTD_getFrameContentSize(payload.data(), payload.size());
   if (content != h.raw_length) return problem("compressed frame does not hold the stated payload length");
-  thread_local std::string raw;
   raw.resize(h.raw_length);
   const std::size_t z = ZSTD_decompress(raw.data(), raw.size(), payload.data(), payload.size());
   if (ZSTD_isError(z)) return problem(std::string("zstd: ") + ZSTD_getErrorName(z));
   if (z != h.raw_length) return problem("decompressed payload length differs from the header");
+  return std::nullopt;
+}
 
+// The ticks' flags, and their poses from the pose columns' bits (NaNs for a fault).
+MaybeProblem read_poses(const ReplayChunkHeader& h, const std::vector<PoseBits>& bits, Cursor& c, DecodedChunk& out) {
   const std::size_t n = h.tick_count;
-  Cursor c{raw.data(), raw.data() + raw.size()};
-  thread_local std::vector<PoseBits> bits;
-  bits.resize(n);
-  if (!(format_version >= 3 ? pose_codec::decode_v3(c, bits, format_version >= 4) : pose_codec::decode_v2(c, bits)))
-    return problem("payload ends inside the poses or names an unknown predictor");
-  if (!c.ok) return problem("payload ends inside the poses");
   out.inputs.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t flag = c.u8();
@@ -359,6 +358,12 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
       return problem("tick " + std::to_string(h.first_tick + i) + ": unknown flags " + std::to_string(flag));
     }
   }
+  return std::nullopt;
+}
+
+// The ticks' buttons (each a change from the tick before), commands and the methods they set.
+MaybeProblem read_buttons_and_commands(const ReplayChunkHeader& h, Cursor& c, DecodedChunk& out) {
+  const std::size_t n = h.tick_count;
   std::uint32_t buttons = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint64_t x = c.varint();
@@ -380,6 +385,14 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
     out.inputs[i].command.method = static_cast<Method>(m);
   }
   if (!c.ok) return problem("payload ends inside the buttons or commands");
+  return std::nullopt;
+}
+
+// The keyframes, in tick order, the last at the chunk's last tick (version 3: the tool position
+// relative to the tick's input position).
+MaybeProblem read_keyframes(const ReplayChunkHeader& h, const std::vector<PoseBits>& bits, Cursor& c,
+                            std::uint16_t format_version, DecodedChunk& out) {
+  const std::size_t n = h.tick_count;
   out.keyframes.resize(h.keyframe_count);
   std::uint64_t prev = 0;
   for (std::size_t k = 0; k < h.keyframe_count; ++k) {
@@ -406,6 +419,26 @@ MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view p
     kf.phase = static_cast<Phase>(ph);
   }
   if (prev + 1 != n) return problem("the last tick has no keyframe");
+  return std::nullopt;
+}
+
+}  // namespace
+
+// The payload's parts in the order encode_chunk writes them: the pose columns, the flags, the
+// buttons and commands, the keyframes, and nothing after.
+MaybeProblem decode_chunk_payload(const ReplayChunkHeader& h, std::string_view payload, DecodedChunk& out,
+                                  std::uint16_t format_version) {
+  thread_local std::string raw;
+  if (MaybeProblem p = inflate_payload(h, payload, raw)) return p;
+  Cursor c{raw.data(), raw.data() + raw.size()};
+  thread_local std::vector<PoseBits> bits;
+  bits.resize(h.tick_count);
+  if (!(format_version >= 3 ? pose_codec::decode_v3(c, bits, format_version >= 4) : pose_codec::decode_v2(c, bits)))
+    return problem("payload ends inside the poses or names an unknown predictor");
+  if (!c.ok) return problem("payload ends inside the poses");
+  if (MaybeProblem p = read_poses(h, bits, c, out)) return p;
+  if (MaybeProblem p = read_buttons_and_commands(h, c, out)) return p;
+  if (MaybeProblem p = read_keyframes(h, bits, c, format_version, out)) return p;
   if (c.p != c.end) return problem(std::to_string(c.end - c.p) + " unexpected bytes at the end of the payload");
   return std::nullopt;
 }

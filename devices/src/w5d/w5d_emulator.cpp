@@ -125,106 +125,108 @@ void W5dEmulator::data_reply(Out& out) {
   stats_.last_data = d;
 }
 
+// A request's reply, by its command: each command's handling below. Requests without a payload
+// must have length 0; SET_FREQ's and DATA_FC's decoders check theirs.
 void W5dEmulator::process(std::span<const std::uint8_t> in, Out& out) {
   ++stats_.requests;
   Header h;
   const DecodeError he = decode_header(in, h);
-  if (he == DecodeError::Truncated) {
-    out.n = encode_nack(NackCode::NullPacket, out.bytes);
-    return;
-  }
-  if (he != DecodeError::None) {
-    out.n = encode_nack(NackCode::LengthError, out.bytes);
-    return;
-  }
-  const auto length_error = [&] { out.n = encode_nack(NackCode::LengthError, out.bytes); };
-  const bool fc = stats_.state == static_cast<std::uint32_t>(State::ForceControl);
+  if (he == DecodeError::Truncated) return nack(NackCode::NullPacket, out);
+  if (he != DecodeError::None) return nack(NackCode::LengthError, out);
+  const bool empty = h.len == 0;
   switch (static_cast<Cmd>(h.cmd)) {
-    case Cmd::Status: {
-      if (h.len != 0) return length_error();
-      StatusPayload s;
-      set_status_text(s.device_type, cfg_.device_type.c_str());
-      set_status_text(s.device_name, cfg_.device_name.c_str());
-      s.serial_no = cfg_.serial;
-      s.state = stats_.state;
-      s.homed = stats_.homed;
-      s.faultvector = stats_.faultvector;
-      out.n = encode_status(s, out.bytes);
-      return;
-    }
-    case Cmd::Home: {
-      if (h.len != 0) return length_error();
-      ++stats_.home_requests;
-      out.delay_us = cfg_.home_duration_ms * 1000.0;
-      if (home_failures_left_ > 0) {
-        --home_failures_left_;
-        stats_.homed = 0;
-        if (!faults_.home_failure_silent) out.n = encode_nack(NackCode::StateChange, out.bytes);
-        return;
-      }
-      stats_.homed = 1;
-      out.n = encode_ack(AckCode::Homed, out.bytes);
-      return;
-    }
+    case Cmd::Status:
+      return empty ? status_reply(out) : nack(NackCode::LengthError, out);
+    case Cmd::Home:
+      return empty ? home(out) : nack(NackCode::LengthError, out);
     case Cmd::Disable:
-      if (h.len != 0) return length_error();
-      stats_.state = static_cast<std::uint32_t>(State::Disabled);
-      force_ = Wrench{};
-      out.n = encode_ack(AckCode::StateChanged, out.bytes);
-      return;
+      return empty ? disable(out) : nack(NackCode::LengthError, out);
     case Cmd::EnableFc:
-      if (h.len != 0) return length_error();
-      if (stats_.homed != 1 || stats_.faultvector != 0) {
-        out.n = encode_nack(NackCode::StateChange, out.bytes);
-        return;
-      }
-      stats_.state = static_cast<std::uint32_t>(State::ForceControl);
-      force_ = Wrench{};
-      out.n = encode_ack(AckCode::StateChanged, out.bytes);
-      return;
-    case Cmd::SetFreq: {
-      std::uint32_t hz = 0;
-      if (decode_set_freq(in, hz) != DecodeError::None) return length_error();
-      if (hz < kMinFreqHz || hz > kMaxFreqHz) {
-        out.n = encode_nack(NackCode::StateChange, out.bytes);
-        return;
-      }
-      stats_.freq_hz = hz;
-      out.n = encode_ack(AckCode::FreqChanged, out.bytes);
-      return;
-    }
-    case Cmd::DataFc: {
-      std::array<float, kMaxTaskForces> f{};
-      std::size_t n = 0;
-      if (decode_data_fc(in, f, n) != DecodeError::None) return length_error();
-      ++stats_.data_fc;
-      ++stats_.data_requests;
-      if (!fc) {
-        out.n = encode_nack(NackCode::StateChange, out.bytes);
-        return;
-      }
-      for (std::size_t i = 0; i < 6; ++i) stats_.last_force[i] = f[i];
-      Wrench w;
-      w.force = Vec3(f[0], f[1], f[2]);
-      w.torque = Vec3(f[3], f[4], f[5]);
-      force_ = all_finite(w) ? w : Wrench{};
-      force_time_ns_ = monotonic_ns();
-      return data_reply(out);
-    }
+      return empty ? enable_force_control(out) : nack(NackCode::LengthError, out);
+    case Cmd::SetFreq:
+      return set_freq(in, out);
+    case Cmd::DataFc:
+      return data_fc(in, out);
     case Cmd::GetData:
-      if (h.len != 0) return length_error();
+      if (!empty) return nack(NackCode::LengthError, out);
       ++stats_.data_requests;
       return data_reply(out);
     case Cmd::Discover:
-      if (h.len != 0) return length_error();
+      if (!empty) return nack(NackCode::LengthError, out);
       out.n = encode_empty(Cmd::DiscoverReply, out.bytes);
       return;
     case Cmd::DisplayEnc:
       return;  // no reply, as documented
     default:
-      out.n = encode_nack(NackCode::UnknownPacket, out.bytes);  // torque control is not emulated
-      return;
+      return nack(NackCode::UnknownPacket, out);  // torque control is not emulated
   }
+}
+
+void W5dEmulator::nack(NackCode code, Out& out) { out.n = encode_nack(code, out.bytes); }
+
+void W5dEmulator::status_reply(Out& out) {
+  StatusPayload s;
+  set_status_text(s.device_type, cfg_.device_type.c_str());
+  set_status_text(s.device_name, cfg_.device_name.c_str());
+  s.serial_no = cfg_.serial;
+  s.state = stats_.state;
+  s.homed = stats_.homed;
+  s.faultvector = stats_.faultvector;
+  out.n = encode_status(s, out.bytes);
+}
+
+// HOME takes home_duration_ms; the first home_failures of them fail (silently, or with a NACK).
+void W5dEmulator::home(Out& out) {
+  ++stats_.home_requests;
+  out.delay_us = cfg_.home_duration_ms * 1000.0;
+  if (home_failures_left_ > 0) {
+    --home_failures_left_;
+    stats_.homed = 0;
+    if (!faults_.home_failure_silent) nack(NackCode::StateChange, out);
+    return;
+  }
+  stats_.homed = 1;
+  out.n = encode_ack(AckCode::Homed, out.bytes);
+}
+
+void W5dEmulator::disable(Out& out) {
+  stats_.state = static_cast<std::uint32_t>(State::Disabled);
+  force_ = Wrench{};
+  out.n = encode_ack(AckCode::StateChanged, out.bytes);
+}
+
+// Force control needs a homed device and no fault vector.
+void W5dEmulator::enable_force_control(Out& out) {
+  if (stats_.homed != 1 || stats_.faultvector != 0) return nack(NackCode::StateChange, out);
+  stats_.state = static_cast<std::uint32_t>(State::ForceControl);
+  force_ = Wrench{};
+  out.n = encode_ack(AckCode::StateChanged, out.bytes);
+}
+
+void W5dEmulator::set_freq(std::span<const std::uint8_t> in, Out& out) {
+  std::uint32_t hz = 0;
+  if (decode_set_freq(in, hz) != DecodeError::None) return nack(NackCode::LengthError, out);
+  if (hz < kMinFreqHz || hz > kMaxFreqHz) return nack(NackCode::StateChange, out);
+  stats_.freq_hz = hz;
+  out.n = encode_ack(AckCode::FreqChanged, out.bytes);
+}
+
+// DATA_FC: counted as a data request even when refused outside force control; a non-finite
+// wrench pushes nothing. Answered with DATA.
+void W5dEmulator::data_fc(std::span<const std::uint8_t> in, Out& out) {
+  std::array<float, kMaxTaskForces> f{};
+  std::size_t n = 0;
+  if (decode_data_fc(in, f, n) != DecodeError::None) return nack(NackCode::LengthError, out);
+  ++stats_.data_fc;
+  ++stats_.data_requests;
+  if (stats_.state != static_cast<std::uint32_t>(State::ForceControl)) return nack(NackCode::StateChange, out);
+  for (std::size_t i = 0; i < 6; ++i) stats_.last_force[i] = f[i];
+  Wrench w;
+  w.force = Vec3(f[0], f[1], f[2]);
+  w.torque = Vec3(f[3], f[4], f[5]);
+  force_ = all_finite(w) ? w : Wrench{};
+  force_time_ns_ = monotonic_ns();
+  data_reply(out);
 }
 
 void W5dEmulator::serve(const std::atomic<bool>& quit, double seconds) {

@@ -101,6 +101,14 @@ class W5dEmulator {
     double delay_us = 0.0;
   };
   void process(std::span<const std::uint8_t> in, Out& out);
+  // process's handling of each command.
+  static void nack(w5d::NackCode code, Out& out);
+  void status_reply(Out& out);
+  void home(Out& out);
+  void disable(Out& out);
+  void enable_force_control(Out& out);
+  void set_freq(std::span<const std::uint8_t> in, Out& out);
+  void data_fc(std::span<const std::uint8_t> in, Out& out);
   void data_reply(Out& out);
   void advance_handle(std::int64_t now_ns);
   void apply_fault_vector();
