@@ -15,6 +15,7 @@ option(STEADYHAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSan
 option(STEADYHAND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEADYHAND_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(STEADYHAND_PYTHON "Build the Python module (pybind11; python/); OFF with the sanitizer preset" ON)
+option(STEADYHAND_SCALAR_ONLY "Build only the scalar builds of the SIMD kernels (base/simd_build.hpp; scripts/test-scalar.sh)" OFF)
 
 include(cmake/Warnings.cmake)
 include(GNUInstallDirs)

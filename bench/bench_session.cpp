@@ -244,8 +244,8 @@ void BM_WalkNormals(benchmark::State& st, bool finishes) {
   }
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(n));
 }
-BENCHMARK_CAPTURE(BM_WalkNormals, draws, false)->ArgsProduct({{9, 200}, {0, 1, 2}})->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(BM_WalkNormals, finishes, true)->ArgsProduct({{9, 200}, {0, 1, 2}})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_WalkNormals, draws, false)->ArgsProduct({{9, 200}, {0, 1, 2, 3}})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_WalkNormals, finishes, true)->ArgsProduct({{9, 200}, {0, 1, 2, 3}})->Unit(benchmark::kNanosecond);
 
 }  // namespace
 

@@ -10,3 +10,8 @@ if(STEADYHAND_SANITIZE)
   target_compile_options(steadyhand_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(steadyhand_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
+# STEADYHAND_SCALAR_ONLY: no intrinsics compiled, every kernel in its Scalar build
+# (base/include/steadyhand/base/simd_intrinsics.hpp).
+if(STEADYHAND_SCALAR_ONLY)
+  target_compile_definitions(steadyhand_flags INTERFACE STEADYHAND_SCALAR_ONLY=1)
+endif()

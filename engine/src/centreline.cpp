@@ -17,8 +17,8 @@ namespace {
 double l1(const Vec3& v) noexcept { return std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z()); }
 
 // nearest()'s ranking of segments first … end − 1 (points pts[first … end]): seg_closest's d² of
-// each, taken in index order.
-void rank_segments_baseline(const Vec3* pts, int first, int end, const Vec3& x, double& best_d2, int& best) noexcept {
+// each, taken in index order. The scalar build, and every build's but AVX-512's.
+void rank_segments_scalar(const Vec3* pts, int first, int end, const Vec3& x, double& best_d2, int& best) noexcept {
   for (int i = first; i < end; ++i) {
     const auto u = static_cast<std::size_t>(i);
     take_nearer(i, seg_closest(pts[u], pts[u + 1], x).d2, best_d2, best);
@@ -30,7 +30,7 @@ SH_AVX512_BEGIN
 // The same, eight segments at a time, lane k segment i + k: seg_closest's operations lane by lane
 // (its branches as a mask, maxpd and minpd: dd > 0 ? q : 0, then t > 0 ? t : 0 with a NaN to 0,
 // then t < 1 ? t : 1, which is t > 1 ? 1 : t once t is no NaN), so the same d²; then taken in
-// index order as the baseline takes them.
+// index order as the scalar build takes them (tests/engine/test_centreline.cpp compares them).
 [[gnu::target("avx512f,avx512cd,avx512dq,avx512vl")]] void rank_segments_avx512(const Vec3* pts, int first, int end,
                                                                                 const Vec3& x, double& best_d2,
                                                                                 int& best) noexcept {
@@ -74,11 +74,15 @@ SH_AVX512_END
 #endif
 
 using RankSegments = void (*)(const Vec3*, int, int, const Vec3&, double&, int&) noexcept;
-const RankSegments kRankSegments =
+
+// The ranking of build b (chosen_simd_build's).
+RankSegments rank_segments_of(SimdBuild b) noexcept {
 #if SH_HAVE_SIMD_BUILDS
-    widest_simd_build() == SimdBuild::Avx512 ? rank_segments_avx512 :
+  if (b == SimdBuild::Avx512) return &rank_segments_avx512;
 #endif
-                                             rank_segments_baseline;
+  static_cast<void>(b);
+  return &rank_segments_scalar;
+}
 
 }  // namespace
 
@@ -205,10 +209,11 @@ ClosestPoint Centreline::nearest(const Vec3& x, QueryWork* work) const noexcept 
   int segments = 0;
   int best = std::numeric_limits<int>::max();
   double best_d2 = kInf;
+  const RankSegments rank_segments = rank_segments_of(chosen_simd_build());
   auto rank = [&](int gi) noexcept {
     materialise(gi);
     const Group& g = groups_[static_cast<std::size_t>(gi)];
-    kRankSegments(pts_.data(), g.first_segment, g.end_segment, x, best_d2, best);
+    rank_segments(pts_.data(), g.first_segment, g.end_segment, x, best_d2, best);
     segments += g.end_segment - g.first_segment;
   };
   // The group of the nearest box first, so that the bound is tight; then every group whose box

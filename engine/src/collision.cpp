@@ -9,10 +9,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
+#include "steadyhand/base/simd_build.hpp"
+#include "steadyhand/base/simd_intrinsics.hpp"
 #include "steadyhand/engine/ring_geometry.hpp"
 
 // Bullet's headers are not warning-clean under -Wall -Wextra -Wpedantic.
@@ -310,7 +309,7 @@ struct RingWireCollider::Impl {
 
   // The ring's pose as the queries use it: its rotation both ways, its axis and its centre.
   struct RingFrame {
-    explicit RingFrame(const Pose& ring) noexcept
+    [[gnu::always_inline]] explicit RingFrame(const Pose& ring) noexcept
         : rot(ring.q.normalized().toRotationMatrix()), rot_t(rot.transpose()), axis(rot.col(2)), c(ring.p) {}
     Eigen::Matrix3d rot;
     Eigen::Matrix3d rot_t;
@@ -366,8 +365,9 @@ struct RingWireCollider::Impl {
   // The candidates of a query (the segments of the runs whose bound is below core_cut) into
   // candidates[0 … the count returned), `first` the one with the smallest bound (the lowest index
   // among equals), `looked` the points the broadphase looked at.
-  std::size_t broadphase(std::span<const WireRun> runs, const RingFrame& f, double core_cut, std::size_t& first,
-                         int& looked) noexcept {
+  // Inlined into query_runs, whose body it was.
+  [[gnu::always_inline]] std::size_t broadphase(std::span<const WireRun> runs, const RingFrame& f, double core_cut,
+                                                std::size_t& first, int& looked) noexcept {
     const double cut_sq = core_cut * core_cut;
     std::size_t nc = 0;
     for (const WireRun& run : runs) {
@@ -474,35 +474,40 @@ struct RingWireCollider::Impl {
   // linear in it) and the second where |z| is. A few multiplications a chord, against the exact
   // distance's dozens and its branches.
   // bound_sq holds kMaxChordCount values; those past the chord count are left meaningless.
-  void chord_bounds_sq(const Vec3& a, const Vec3& b, double* bound_sq) const noexcept {
+  // Inlined into its two callers, as before it had a scalar build beside its SSE2 one.
+  [[gnu::always_inline]] void chord_bounds_sq(const Vec3& a, const Vec3& b, double* bound_sq) const noexcept {
     const double dz2 = plane_gap_sq(a, b);
     const std::size_t n = chord_core.size();
     const double ax = a.x(), ay = a.y(), bx = b.x(), by = b.y();
     const ChordLines& l = chord_lines;
-#if defined(__SSE2__)
-    // Two chords at a time, each lane the scalar loop's operations (GCC leaves that loop's
-    // std::max and std::min as branches): std::max(u, v) is maxpd(v, u) and std::min(u, v)
-    // minpd(v, u), NaNs and signed zeros included. The lines are stored field by field, padded
-    // to kMaxChordCount, so that an odd count's last pair reads and writes within the arrays.
-    const __m128d vax = _mm_set1_pd(ax), vay = _mm_set1_pd(ay), vbx = _mm_set1_pd(bx), vby = _mm_set1_pd(by);
-    const __m128d vdz2 = _mm_set1_pd(dz2), zero = _mm_setzero_pd();
-    for (std::size_t k = 0; k < n; k += 2) {
-      const __m128d nx = _mm_loadu_pd(&l.nx[k]), ny = _mm_loadu_pd(&l.ny[k]);
-      const __m128d na = _mm_add_pd(_mm_mul_pd(nx, vax), _mm_mul_pd(ny, vay));
-      const __m128d nb = _mm_add_pd(_mm_mul_pd(nx, vbx), _mm_mul_pd(ny, vby));
-      const __m128d above = _mm_sub_pd(_mm_loadu_pd(&l.c_lo[k]), _mm_max_pd(nb, na));
-      const __m128d below = _mm_sub_pd(_mm_min_pd(nb, na), _mm_loadu_pd(&l.c_hi[k]));
-      const __m128d gap = _mm_max_pd(zero, _mm_max_pd(below, above));
-      _mm_storeu_pd(bound_sq + k, _mm_add_pd(_mm_mul_pd(gap, gap), vdz2));
+#if SH_HAVE_SSE2
+    // The Baseline build and those above it (simd_build.hpp): two chords at a time, each lane the
+    // scalar loop's operations (GCC leaves that loop's std::max and std::min as branches):
+    // std::max(u, v) is maxpd(v, u) and std::min(u, v) minpd(v, u), NaNs and signed zeros
+    // included. The lines are stored field by field, padded to kMaxChordCount, so that an odd
+    // count's last pair reads and writes within the arrays.
+    if (chosen_simd_build() != SimdBuild::Scalar) {
+      const __m128d vax = _mm_set1_pd(ax), vay = _mm_set1_pd(ay), vbx = _mm_set1_pd(bx), vby = _mm_set1_pd(by);
+      const __m128d vdz2 = _mm_set1_pd(dz2), zero = _mm_setzero_pd();
+      for (std::size_t k = 0; k < n; k += 2) {
+        const __m128d nx = _mm_loadu_pd(&l.nx[k]), ny = _mm_loadu_pd(&l.ny[k]);
+        const __m128d na = _mm_add_pd(_mm_mul_pd(nx, vax), _mm_mul_pd(ny, vay));
+        const __m128d nb = _mm_add_pd(_mm_mul_pd(nx, vbx), _mm_mul_pd(ny, vby));
+        const __m128d above = _mm_sub_pd(_mm_loadu_pd(&l.c_lo[k]), _mm_max_pd(nb, na));
+        const __m128d below = _mm_sub_pd(_mm_min_pd(nb, na), _mm_loadu_pd(&l.c_hi[k]));
+        const __m128d gap = _mm_max_pd(zero, _mm_max_pd(below, above));
+        _mm_storeu_pd(bound_sq + k, _mm_add_pd(_mm_mul_pd(gap, gap), vdz2));
+      }
+      return;
     }
-#else
+#endif
+    // The scalar build, the reference (tests/engine/test_collision.cpp compares the builds).
     for (std::size_t k = 0; k < n; ++k) {
       const double na = l.nx[k] * ax + l.ny[k] * ay;
       const double nb = l.nx[k] * bx + l.ny[k] * by;
       const double gap = std::max(std::max(l.c_lo[k] - std::max(na, nb), std::min(na, nb) - l.c_hi[k]), 0.0);
       bound_sq[k] = gap * gap + dz2;
     }
-#endif
   }
 
   // Bullet's closest pair below `best` over the candidates: the one with the smallest bound first
@@ -576,9 +581,11 @@ struct RingWireCollider::Impl {
     for (int h = 0; h < count; ++h) {
       const int k = chords[h];
       const auto ku = static_cast<std::size_t>(k);
-      if (prefilter && cut > 0.0 &&
-          (bound_sq[ku] > skip_above || segment_distance_sq(chord_core[ku], wire) >= cut * cut))
-        continue;
+      if (prefilter && cut > 0.0) {
+        if (bound_sq[ku] > skip_above) continue;
+        ++stats.core_distances;
+        if (segment_distance_sq(chord_core[ku], wire) >= cut * cut) continue;
+      }
       if (bullet_pair(capsule, k, r)) cut_at_best();
     }
   }

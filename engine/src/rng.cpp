@@ -10,7 +10,8 @@
 #include <limits>
 #include <type_traits>
 
-// The batched draws and finishes have AVX2 and AVX-512 builds beside the baseline one on x86-64.
+// The batched draws and finishes have AVX2 and AVX-512 builds beside the scalar and baseline ones
+// on x86-64 (base/simd_build.hpp).
 #include "steadyhand/base/simd_intrinsics.hpp"
 
 namespace sh {
@@ -156,10 +157,16 @@ void draws_one_by_one(Rng* gens, int n, int per, double* u, double* s) noexcept 
     for (int c = 0; c < per; ++c) gens[i].polar_draw(&u[c * n + i], &s[c * n + i]);
 }
 
+// The scalar build, each lane polar_normal itself: the reference every other build's bits are
+// compared with (tests/engine/test_rng.cpp).
+void finish_batch_scalar(const double* u, const double* s_in, double* out) noexcept {
+  for (int l = 0; l < Rng::kLanes; ++l) out[l] = Rng::polar_normal(u[l], s_in[l]);
+}
+
 // The batch built for the baseline x86-64 (SSE2) and, where there is one, for AVX2 and AVX-512,
 // whose 256- and 512-bit registers take a batch in a half and a quarter of the instructions. Lane
 // by lane the operations are the same and no build contracts or fuses them (no FMA;
-// -ffp-contract=off), so all give the same bits (tests/engine/test_rng.cpp compares them).
+// -ffp-contract=off), so all give the same bits.
 [[gnu::always_inline]] inline void finish_batch_in_pairs(const double* u, const double* s_in, double* out) noexcept {
   Lanes ratio, root;
   if (!batch_ratio(u, s_in, out, ratio)) return;
@@ -305,29 +312,33 @@ SH_AVX512_END
 using FinishBatch = void (*)(const double*, const double*, double*) noexcept;
 using Draws = void (*)(Rng*, int, int, double*, double*) noexcept;
 
-// The build this CPU takes, chosen once when the program loads (as an ifunc would be), so that the
-// walk's tick reads a constant instead of passing a function-local static's guard.
-const Rng::Build kWidest = widest_simd_build();
-
-FinishBatch finish_of(Rng::Build b) noexcept {
-  if (!has_simd_build(b)) return &finish_batch_baseline;
+// The finishes of build b, one this CPU has (chosen_simd_build's, or checked by the caller).
+FinishBatch finish_of(SimdBuild b) noexcept {
+  switch (b) {
+    case SimdBuild::Scalar:
+      return &finish_batch_scalar;
 #if SH_HAVE_SIMD_BUILDS
-  if (b == Rng::Build::Avx512) return &finish_batch_avx512;
-  if (b == Rng::Build::Avx2) return &finish_batch_avx2;
+    case SimdBuild::Avx2:
+      return &finish_batch_avx2;
+    case SimdBuild::Avx512:
+      return &finish_batch_avx512;
 #endif
-  return &finish_batch_baseline;
+    default:
+      return &finish_batch_baseline;
+  }
 }
 
-Draws draws_of(Rng::Build b) noexcept {
-  if (!has_simd_build(b)) return &draws_one_by_one;
+// The draws of build b, one this CPU has: AVX-512's side by side, every other build's one by one.
+Draws draws_of(SimdBuild b) noexcept {
 #if SH_HAVE_SIMD_BUILDS
-  if (b == Rng::Build::Avx512) return &draws_avx512;
+  if (b == SimdBuild::Avx512) return &draws_avx512;
 #endif
+  static_cast<void>(b);
   return &draws_one_by_one;
 }
 
-const FinishBatch kChosenFinishBatch = finish_of(kWidest);
-const Draws kChosenDraws = draws_of(kWidest);
+// A build the caller names but this CPU lacks runs as Scalar.
+SimdBuild runnable(SimdBuild b) noexcept { return has_simd_build(b) ? b : SimdBuild::Scalar; }
 
 void polar_normals_with(FinishBatch finish, const double* u, const double* s, double* out, int n) noexcept {
   constexpr int kLanes = Rng::kLanes;
@@ -346,24 +357,26 @@ void polar_normals_with(FinishBatch finish, const double* u, const double* s, do
 
 }  // namespace
 
-Rng::Build Rng::chosen_build() noexcept { return kWidest; }
+Rng::Build Rng::chosen_build() noexcept { return chosen_simd_build(); }
 
 bool Rng::has_build(Build b) noexcept { return has_simd_build(b); }
 
 const char* Rng::build_name(Build b) noexcept { return simd_build_name(b); }
 
 void Rng::polar_normals(const double* u, const double* s, double* out, int n) noexcept {
-  polar_normals_with(kChosenFinishBatch, u, s, out, n);
+  polar_normals_with(finish_of(chosen_simd_build()), u, s, out, n);
 }
 
 void Rng::polar_normals(Build b, const double* u, const double* s, double* out, int n) noexcept {
-  polar_normals_with(finish_of(b), u, s, out, n);
+  polar_normals_with(finish_of(runnable(b)), u, s, out, n);
 }
 
-void Rng::polar_draws(Rng* gens, int n, int per, double* u, double* s) noexcept { kChosenDraws(gens, n, per, u, s); }
+void Rng::polar_draws(Rng* gens, int n, int per, double* u, double* s) noexcept {
+  draws_of(chosen_simd_build())(gens, n, per, u, s);
+}
 
 void Rng::polar_draws(Build b, Rng* gens, int n, int per, double* u, double* s) noexcept {
-  draws_of(b)(gens, n, per, u, s);
+  draws_of(runnable(b))(gens, n, per, u, s);
 }
 
 }  // namespace sh

@@ -149,8 +149,7 @@ MaybeProblem decode_file_header(std::string_view b, ReplayFileHeader& h) {
 
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level, std::uint16_t format_version) {
-  static const SimdBuild widest = widest_simd_build();
-  return encode_chunk(chunk_index, records, keyframe_interval, zstd_level, format_version, widest);
+  return encode_chunk(chunk_index, records, keyframe_interval, zstd_level, format_version, chosen_simd_build());
 }
 
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,

@@ -447,10 +447,10 @@ ColumnCoding coding_of(const ColumnFacts& facts, std::size_t col, Choice grid, C
   return ColumnCoding{false, 0, 0, facts.f32[col], v3.first};
 }
 
-// The baseline search, a column at a time. The grid coding first, when the column is on one: the
-// version-3 search then stops as soon as no predictor can beat it (it wins only with strictly
-// fewer bits).
-Codings choose_codings_baseline(const std::vector<PoseBits>& bits, bool grid_allowed) {
+// The scalar search (the build of every build but AVX-512), a column at a time. The grid coding first, when the column
+// is on one: the version-3 search then stops as soon as no predictor can beat it (it wins only with strictly fewer
+// bits).
+Codings choose_codings_scalar(const std::vector<PoseBits>& bits, bool grid_allowed) {
   const ColumnFacts facts = column_facts(bits, grid_allowed);
   Codings out;
   for (std::size_t col = 0; col < 7; ++col) {
@@ -464,11 +464,11 @@ Codings choose_codings_baseline(const std::vector<PoseBits>& bits, bool grid_all
 SH_AVX512_BEGIN
 
 // The AVX-512 search: the seven columns side by side, one to a 64-bit lane (lane 7 idle), every
-// lane the baseline's operations in the baseline's order, so the totals are the same integers.
+// lane the scalar search's operations in its order, so the totals are the same integers.
 // Two differences of schedule, neither of outcome: the grid totals use that an integer
 // extrapolation's residual of order k is the k-th backward difference (of order min(k, i) at
 // tick i < 9), which push computes anyway; and the version-3 pass stops only once every column is
-// beaten by its grid. A column the baseline stops early has a final total above its grid's too,
+// beaten by its grid. A column the scalar search stops early has a final total above its grid's too,
 // so the grid wins either way, and its predictor is never written.
 constexpr __mmask8 kLanes = 0x7f;
 
@@ -559,7 +559,7 @@ constexpr __mmask8 kLanes = 0x7f;
   const bool qw32 = facts.f32[kQw];
   std::uint64_t unit_norm_cost = 0;
   double prev_w = 0.0;
-  constexpr std::size_t kCheckEvery = 64;  // as the baseline's
+  constexpr std::size_t kCheckEvery = 64;  // as the scalar search's
   bool finished = true;
   int seen = 0;
   for (std::size_t i = 0; i < bits.size(); ++i) {
@@ -642,7 +642,7 @@ Codings choose_codings(const std::vector<PoseBits>& bits, bool grid_allowed, Sim
   if (build == SimdBuild::Avx512) return choose_codings_avx512(bits, grid_allowed);
 #endif
   static_cast<void>(build);
-  return choose_codings_baseline(bits, grid_allowed);
+  return choose_codings_scalar(bits, grid_allowed);
 }
 
 }  // namespace

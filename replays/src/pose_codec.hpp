@@ -37,7 +37,7 @@ bool decode_v2(Cursor& c, std::vector<PoseBits>& bits);
 /// Version 3 and 4: appends the 7 columns of `bits` to `raw`, each with the width and predictor
 /// that make its residuals smallest; with `grid_allowed` (version 4), a column whose values are
 /// all multiples of one power of two may be stored as those integer multiples. The search for
-/// them runs in `build` (Avx512, or else the baseline's), which the caller has checked the CPU
+/// them runs in `build` (Avx512, or else the scalar search), which the caller has checked the CPU
 /// has: every build writes the same bytes.
 void encode_v3(const std::vector<PoseBits>& bits, std::string& raw, bool grid_allowed, SimdBuild build);
 /// Version 3 and 4: reads the columns into `bits`. False (and c.ok false) when the payload ends

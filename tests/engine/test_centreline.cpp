@@ -7,6 +7,8 @@
 #include "steadyhand/engine/rng.hpp"
 #include "steadyhand/engine/spline.hpp"
 
+#include "support/simd_builds.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -169,6 +171,52 @@ TEST(Centreline, AChordFarFromTheEndsDecidesTheRulesWithoutTheWholeWire) {
   EXPECT_FALSE(line.within_of_end(cp, 5.0));
   EXPECT_EQ(line.samples_computed(), before);
 }
+
+// Each build of nearest()'s ranking beside Scalar (support/simd_builds.hpp), compared with it: the
+// closest point's bits and the work counted, for points on, near and far from wires of every
+// segment count around the AVX-512 build's eight lanes, ties (a query on a sample) included.
+class CentrelineBuild : public testing::TestWithParam<SimdBuild> {};
+
+TEST_P(CentrelineBuild, NearestHasTheScalarBuildsBits) {
+  const SimdBuild b = GetParam();
+  SH_SKIP_UNLESS_CPU_HAS(b);
+  Rng r(41);
+  int queries = 0;
+  for (const int segments : {1, 2, 7, 8, 9, 15, 16, 17, 240, 1001}) {
+    const std::vector<Vec3> c = random_points(r, 9);
+    Centreline line(9, segments, 0.5);
+    line.update(c);
+    const auto pts = line.points();
+    for (int q = 0; q < 200; ++q) {
+      const Vec3 x =
+          q % 4 == 0 ? pts[static_cast<std::size_t>(q) % pts.size()]
+                     : Vec3(r.uniform(-20, 220), r.uniform(-60, 60), r.uniform(-60, 60)) / (q % 4 == 1 ? 1.0 : 50.0);
+      QueryWork work_scalar, work_built;
+      ClosestPoint scalar, built;
+      {
+        const SimdBuildOverride use(SimdBuild::Scalar);
+        scalar = line.nearest(x, &work_scalar);
+      }
+      {
+        const SimdBuildOverride use(b);
+        built = line.nearest(x, &work_built);
+      }
+      ASSERT_EQ(built.segment, scalar.segment) << simd_build_name(b) << ", " << segments << " segments, query " << q;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(built.t), std::bit_cast<std::uint64_t>(scalar.t));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(built.distance), std::bit_cast<std::uint64_t>(scalar.distance));
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(built.point[k]), std::bit_cast<std::uint64_t>(scalar.point[k]));
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(built.tangent[k]), std::bit_cast<std::uint64_t>(scalar.tangent[k]));
+      }
+      ASSERT_EQ(work_built.boxes, work_scalar.boxes);
+      ASSERT_EQ(work_built.segments, work_scalar.segments);
+      ++queries;
+    }
+  }
+  EXPECT_EQ(queries, 2000);
+}
+
+INSTANTIATE_TEST_SUITE_P(SimdBuilds, CentrelineBuild, test::kWiderSimdBuilds, test::SimdBuildParamName{});
 
 }  // namespace
 }  // namespace sh

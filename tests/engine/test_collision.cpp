@@ -14,6 +14,8 @@
 #include <steadyhand/engine/collision.hpp>
 #include <steadyhand/engine/ring_geometry.hpp>
 
+#include "support/simd_builds.hpp"
+
 namespace {
 
 using sh::Vec3;
@@ -460,5 +462,62 @@ TEST(RingWireCollider, UnevenSegmentsAreNotSkipped) {
   EXPECT_NEAR(r.separation, 1.0, 0.05);
   EXPECT_GT(r.segment, 200);
 }
+
+}  // namespace
+
+namespace {
+
+// Each build of the chord bounds beside Scalar (support/simd_builds.hpp), compared with it through
+// the collider's answers and its work (the bounds decide which chords' exact distances are
+// computed): random poses in contact, near and far from a deforming helix, chord counts of both
+// parities.
+class RingWireColliderBuild : public testing::TestWithParam<sh::SimdBuild> {};
+
+TEST_P(RingWireColliderBuild, AnswersHaveTheScalarBuildsBits) {
+  const sh::SimdBuild b = GetParam();
+  SH_SKIP_UNLESS_CPU_HAS(b);
+  int in_contact = 0, core_distances = 0;
+  for (const int chords : {15, 16, 31, 64}) {
+    sh::CollisionSettings s;
+    s.chord_count = chords;
+    auto wire = helix_wire(400);
+    sh::RingWireCollider scalar(s, wire), built(s, wire);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(chords));
+    for (int n = 0; n < 500; ++n) {
+      deform_helix(wire, 0.01 * n);
+      const sh::Pose pose = random_pose_near_helix(rng, 12.0);
+      sh::ContactResult a, r;
+      {
+        const sh::SimdBuildOverride use(sh::SimdBuild::Scalar);
+        a = scalar.step(wire, pose);
+      }
+      {
+        const sh::SimdBuildOverride use(b);
+        r = built.step(wire, pose);
+      }
+      ASSERT_EQ(a.contact, r.contact) << sh::simd_build_name(b) << ", " << chords << " chords, pose " << n;
+      ASSERT_EQ(a.beyond_range, r.beyond_range);
+      ASSERT_EQ(a.segment, r.segment);
+      ASSERT_EQ(a.chord, r.chord);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.separation), std::bit_cast<std::uint64_t>(r.separation));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.penetration), std::bit_cast<std::uint64_t>(r.penetration));
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(a.point_on_wire[k]), std::bit_cast<std::uint64_t>(r.point_on_wire[k]));
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(a.point_on_ring[k]), std::bit_cast<std::uint64_t>(r.point_on_ring[k]));
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(a.normal[k]), std::bit_cast<std::uint64_t>(r.normal[k]));
+      }
+      ASSERT_EQ(scalar.last_query_stats().narrowphase_pairs, built.last_query_stats().narrowphase_pairs);
+      ASSERT_EQ(scalar.last_query_stats().tested_segments, built.last_query_stats().tested_segments);
+      // The bounds' own outcome: which chords they spare the exact distance.
+      ASSERT_EQ(scalar.last_query_stats().core_distances, built.last_query_stats().core_distances);
+      in_contact += a.contact ? 1 : 0;
+      core_distances += a.contact ? 0 : scalar.last_query_stats().core_distances;
+    }
+  }
+  EXPECT_GT(in_contact, 100);
+  EXPECT_GT(core_distances, 1000);
+}
+
+INSTANTIATE_TEST_SUITE_P(SimdBuilds, RingWireColliderBuild, sh::test::kWiderSimdBuilds, sh::test::SimdBuildParamName{});
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "steadyhand/engine/rng.hpp"
 
+#include "support/simd_builds.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -12,8 +14,18 @@
 namespace sh {
 namespace {
 
-// Every build of the batched functions; a test runs those this CPU has.
-constexpr std::array kBuilds{Rng::Build::Baseline, Rng::Build::Avx2, Rng::Build::Avx512};
+// Every build of the batched functions.
+constexpr std::array kBuilds{Rng::Build::Scalar, Rng::Build::Baseline, Rng::Build::Avx2, Rng::Build::Avx512};
+
+// A batch finished while this file's statics are initialised, in no known order with the engine's
+// own: the build is chosen on the spot (base/simd_build.hpp), not read from a load-time constant.
+double finish_at_load() {
+  const double u = 0.3, s = 0.25;
+  double out = 0.0;
+  Rng::polar_normals(&u, &s, &out, 1);
+  return out;
+}
+const double kFinishedAtLoad = finish_at_load();
 
 // Pinned against an independent Python implementation of SplitMix64 + xoshiro256**: any change
 // to the generator (and so to every replay) fails here.
@@ -105,11 +117,16 @@ TEST(Rng, DeriveGivesDistinctChildren) {
   EXPECT_NE(Rng(Rng::derive(1, 0)).next_u64(), Rng(Rng::derive(1, 1)).next_u64());
 }
 
-TEST(Rng, BatchedFinishesHaveTheBitsOfOneAtATime) {
-  // Draws as the walk makes them, then values that leave the batch's plain path, each at a
-  // different place in a batch; every batch size up to two batches and more.
-  Rng r(99);
+// Draws as the walk makes them, then values that leave the batch's plain path, each at a different
+// place in a batch; and the batch sizes to try, every one up to two batches and more.
+struct FinishInputs {
   std::vector<double> u, s;
+  std::vector<int> sizes;
+};
+FinishInputs finish_inputs() {
+  FinishInputs in;
+  auto& [u, s, sizes] = in;
+  Rng r(99);
   for (int i = 0; i < 4000; ++i) {
     double a = 0.0, b = 0.0;
     r.polar_draw(&a, &b);
@@ -128,33 +145,61 @@ TEST(Rng, BatchedFinishesHaveTheBitsOfOneAtATime) {
     u.push_back(0.25), s.push_back(odd[k]);
     for (std::size_t j = 0; j < k % 7; ++j) u.push_back(u[j]), s.push_back(s[j]);
   }
-  std::vector<int> sizes{static_cast<int>(u.size())};
+  sizes.push_back(static_cast<int>(u.size()));
   for (int n = 0; n <= 2 * Rng::kLanes + 1; ++n) sizes.push_back(n);
+  return in;
+}
+
+TEST(Rng, BatchedFinishesHaveTheBitsOfOneAtATime) {
+  const auto [u, s, sizes] = finish_inputs();
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(kFinishedAtLoad), std::bit_cast<std::uint64_t>(Rng::polar_normal(0.3, 0.25)));
   for (const int n : sizes) {
-    // The build this CPU takes and every build it can run, against one by one.
-    std::vector<double> batch(static_cast<std::size_t>(n));
-    Rng::polar_normals(u.data(), s.data(), batch.data(), n);
-    for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(batch[k]), std::bit_cast<std::uint64_t>(Rng::polar_normal(u[k], s[k])))
-          << "n " << n << ", i " << i << ", s " << s[k] << " (" << Rng::build_name(Rng::chosen_build()) << ")";
-    }
-    for (const Rng::Build b : kBuilds) {
-      if (!Rng::has_build(b)) continue;
-      std::vector<double> built(static_cast<std::size_t>(n));
-      Rng::polar_normals(b, u.data(), s.data(), built.data(), n);
+    // The build this CPU takes, and the scalar build, against one by one.
+    for (const bool scalar : {false, true}) {
+      std::vector<double> batch(static_cast<std::size_t>(n));
+      if (scalar)
+        Rng::polar_normals(Rng::Build::Scalar, u.data(), s.data(), batch.data(), n);
+      else
+        Rng::polar_normals(u.data(), s.data(), batch.data(), n);
       for (int i = 0; i < n; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(built[k]), std::bit_cast<std::uint64_t>(Rng::polar_normal(u[k], s[k])))
-            << Rng::build_name(b) << ", n " << n << ", i " << i << ", s " << s[k];
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(batch[k]), std::bit_cast<std::uint64_t>(Rng::polar_normal(u[k], s[k])))
+            << "n " << n << ", i " << i << ", s " << s[k] << " ("
+            << Rng::build_name(scalar ? Rng::Build::Scalar : Rng::chosen_build()) << ")";
       }
     }
   }
 }
 
-TEST(Rng, TheWidestBuildIsChosenAndTheBaselineAlwaysRuns) {
-  EXPECT_TRUE(Rng::has_build(Rng::Build::Baseline));
+// Each build beside Scalar (support/simd_builds.hpp), compared with it.
+class RngBuild : public testing::TestWithParam<Rng::Build> {};
+
+TEST_P(RngBuild, FinishesHaveTheScalarBuildsBits) {
+  const Rng::Build b = GetParam();
+  SH_SKIP_UNLESS_CPU_HAS(b);
+  const auto [u, s, sizes] = finish_inputs();
+  for (const int n : sizes) {
+    std::vector<double> built(static_cast<std::size_t>(n)), scalar(static_cast<std::size_t>(n));
+    Rng::polar_normals(b, u.data(), s.data(), built.data(), n);
+    Rng::polar_normals(Rng::Build::Scalar, u.data(), s.data(), scalar.data(), n);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(built[k]), std::bit_cast<std::uint64_t>(scalar[k]))
+          << Rng::build_name(b) << ", n " << n << ", i " << i << ", s " << s[k];
+    }
+  }
+  // The build chosen for every kernel, as the walk calls it.
+  const SimdBuildOverride chosen(b);
+  std::vector<double> batch(u.size());
+  Rng::polar_normals(u.data(), s.data(), batch.data(), static_cast<int>(u.size()));
+  for (std::size_t k = 0; k < u.size(); ++k)
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(batch[k]), std::bit_cast<std::uint64_t>(Rng::polar_normal(u[k], s[k])));
+}
+
+TEST(Rng, TheWidestBuildIsChosenAndTheScalarAlwaysRuns) {
+  EXPECT_TRUE(Rng::has_build(Rng::Build::Scalar));
   EXPECT_TRUE(Rng::has_build(Rng::chosen_build()));
+  EXPECT_EQ(Rng::chosen_build(), widest_simd_build());
   for (const Rng::Build b : kBuilds) {
     if (Rng::has_build(b)) {
       EXPECT_LE(static_cast<int>(b), static_cast<int>(Rng::chosen_build())) << Rng::build_name(b);
@@ -163,39 +208,41 @@ TEST(Rng, TheWidestBuildIsChosenAndTheBaselineAlwaysRuns) {
   EXPECT_STREQ(Rng::build_name(Rng::Build::Avx512), "avx512");
 }
 
-TEST(Rng, DrawsSideBySideAreEachStreamsOwnDrawsInOrder) {
+TEST_P(RngBuild, DrawsSideBySideAreEachStreamsOwnDrawsInOrder) {
   // Every generator count across and around the vector widths, and draws per generator from none
-  // to several: the values, their places, and each generator's state after, against polar_draw.
-  for (const Rng::Build b : kBuilds) {
-    if (!Rng::has_build(b)) continue;
-    for (int n = 0; n <= 19; ++n) {
-      for (const int per : {0, 1, 3, 5}) {
-        std::vector<Rng> side, alone;
-        for (int i = 0; i < n; ++i) side.emplace_back(Rng::derive(7, static_cast<std::uint64_t>(i)));
-        alone = side;
-        const auto m = static_cast<std::size_t>(n * per);
-        // Sentinels past the end: a draw written out of place would change them.
-        std::vector<double> u(m + 8, -7.0), s(m + 8, -7.0);
-        for (int round = 0; round < 3; ++round) {
-          Rng::polar_draws(b, side.data(), n, per, u.data(), s.data());
-          for (int i = 0; i < n; ++i)
-            for (int c = 0; c < per; ++c) {
-              double eu = 0.0, es = 0.0;
-              alone[static_cast<std::size_t>(i)].polar_draw(&eu, &es);
-              const auto k = static_cast<std::size_t>(c * n + i);
-              ASSERT_EQ(std::bit_cast<std::uint64_t>(u[k]), std::bit_cast<std::uint64_t>(eu))
-                  << Rng::build_name(b) << " n " << n << " per " << per << " i " << i << " c " << c;
-              ASSERT_EQ(std::bit_cast<std::uint64_t>(s[k]), std::bit_cast<std::uint64_t>(es));
-            }
-          for (int i = 0; i < n; ++i)
-            ASSERT_EQ(side[static_cast<std::size_t>(i)].state(), alone[static_cast<std::size_t>(i)].state())
-                << Rng::build_name(b) << " n " << n << " per " << per << " i " << i;
-          for (std::size_t k = m; k < u.size(); ++k) ASSERT_EQ(u[k], -7.0) << Rng::build_name(b) << " n " << n;
-        }
+  // to several: the values, their places, and each generator's state after, against polar_draw
+  // (the scalar build's draws).
+  const Rng::Build b = GetParam();
+  SH_SKIP_UNLESS_CPU_HAS(b);
+  for (int n = 0; n <= 19; ++n) {
+    for (const int per : {0, 1, 3, 5}) {
+      std::vector<Rng> side, alone;
+      for (int i = 0; i < n; ++i) side.emplace_back(Rng::derive(7, static_cast<std::uint64_t>(i)));
+      alone = side;
+      const auto m = static_cast<std::size_t>(n * per);
+      // Sentinels past the end: a draw written out of place would change them.
+      std::vector<double> u(m + 8, -7.0), s(m + 8, -7.0);
+      for (int round = 0; round < 3; ++round) {
+        Rng::polar_draws(b, side.data(), n, per, u.data(), s.data());
+        for (int i = 0; i < n; ++i)
+          for (int c = 0; c < per; ++c) {
+            double eu = 0.0, es = 0.0;
+            alone[static_cast<std::size_t>(i)].polar_draw(&eu, &es);
+            const auto k = static_cast<std::size_t>(c * n + i);
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(u[k]), std::bit_cast<std::uint64_t>(eu))
+                << Rng::build_name(b) << " n " << n << " per " << per << " i " << i << " c " << c;
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(s[k]), std::bit_cast<std::uint64_t>(es));
+          }
+        for (int i = 0; i < n; ++i)
+          ASSERT_EQ(side[static_cast<std::size_t>(i)].state(), alone[static_cast<std::size_t>(i)].state())
+              << Rng::build_name(b) << " n " << n << " per " << per << " i " << i;
+        for (std::size_t k = m; k < u.size(); ++k) ASSERT_EQ(u[k], -7.0) << Rng::build_name(b) << " n " << n;
       }
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(SimdBuilds, RngBuild, test::kWiderSimdBuilds, test::SimdBuildParamName{});
 
 TEST(DeterministicLog, MatchesStdLogClosely) {
   for (double x : {1e-300, 2.2e-16, 1e-5, 0.1, 0.5, 0.7071, 0.9999, 1.0, 1.5, 2.0, 10.0, 1e10, 1e300}) {

@@ -1,11 +1,12 @@
 // The chunk encoder's column search has a build per instruction set (base/simd_build.hpp): every
-// build this CPU has writes the baseline's bytes, chunk for chunk, over columns of every kind the
+// build this CPU has writes the scalar build's bytes, chunk for chunk, over columns of every kind the
 // search tells apart (doubles, float32, grid multiples, constants, signed zeros, values whose
 // predictions leave float32's range or overflow, faults), at lengths around the search's
 // boundaries (the first 9 ticks, the 64-tick checks). The chunks also cover every decision
 // (grid, float32, double, the unit norm of qw), so that no build is compared on one kind alone.
 #include "replay_test_support.hpp"
 #include "steadyhand/base/simd_build.hpp"
+#include "support/simd_builds.hpp"
 
 #include <gtest/gtest.h>
 
@@ -56,6 +57,9 @@ double value(Kind kind, std::uint64_t k, double phase, double scale, Rng& noise)
   return 0.0;
 }
 
+// The chunks' lengths, around the search's boundaries (the first 9 ticks, the 64-tick checks).
+constexpr std::size_t kLengths[] = {1, 2, 8, 9, 10, 63, 64, 65, 128, 129, 1000, 4096};
+
 // One scenario's chunk: every column a kind of its own (the quaternion now and then a real
 // rotation's, which the unit norm predicts), and a fault now and then.
 std::vector<TickRecord> scenario(std::uint64_t seed, std::size_t n) {
@@ -102,16 +106,15 @@ std::vector<unsigned> column_codes(const std::string& raw, std::size_t n) {
   return codes;
 }
 
-TEST(ReplayBuilds, EveryBuildWritesTheBaselinesBytes) {
-  const std::size_t lengths[] = {1, 2, 8, 9, 10, 63, 64, 65, 128, 129, 1000, 4096};
+// The scenarios' chunks in the scalar build, the reference: they cover every decision.
+TEST(ReplayBuilds, TheScenariosCoverEveryDecision) {
   std::set<std::string> decisions;
-  int compared = 0;
   for (std::uint64_t seed = 0; seed < 240; ++seed) {
-    const std::size_t n = lengths[seed % std::size(lengths)];
+    const std::size_t n = kLengths[seed % std::size(kLengths)];
     const std::vector<TickRecord> recs = scenario(seed, n);
     for (const std::uint16_t version : {std::uint16_t{3}, std::uint16_t{4}}) {
-      const std::string baseline = encode_chunk(0, recs, 100, 1, version, SimdBuild::Baseline);
-      const std::vector<unsigned> codes = column_codes(test::chunk_raw_payload(baseline), n);
+      const std::string scalar = encode_chunk(0, recs, 100, 1, version, SimdBuild::Scalar);
+      const std::vector<unsigned> codes = column_codes(test::chunk_raw_payload(scalar), n);
       ASSERT_EQ(codes.size(), 7U);
       for (std::size_t i = 0; i < codes.size(); ++i) {
         const unsigned code = codes[i];
@@ -120,17 +123,32 @@ TEST(ReplayBuilds, EveryBuildWritesTheBaselinesBytes) {
                          : (code & 0x10) != 0  ? "float32"
                                                : "double");
       }
-      for (const SimdBuild b : {SimdBuild::Avx2, SimdBuild::Avx512}) {
-        if (!has_simd_build(b)) continue;
-        ASSERT_EQ(encode_chunk(0, recs, 100, 1, version, b), baseline)
-            << simd_build_name(b) << ", scenario " << seed << ", " << n << " ticks, version " << version;
-        ++compared;
-      }
     }
   }
   EXPECT_EQ(decisions, (std::set<std::string>{"double", "float32", "grid", "unit norm"}));
-  if (compared == 0) GTEST_SKIP() << "this CPU has only the baseline build";
 }
+
+// Each build beside Scalar (support/simd_builds.hpp), compared with it.
+class ReplayBuild : public testing::TestWithParam<SimdBuild> {};
+
+TEST_P(ReplayBuild, WritesTheScalarBuildsBytes) {
+  const SimdBuild b = GetParam();
+  SH_SKIP_UNLESS_CPU_HAS(b);
+  for (std::uint64_t seed = 0; seed < 240; ++seed) {
+    const std::size_t n = kLengths[seed % std::size(kLengths)];
+    const std::vector<TickRecord> recs = scenario(seed, n);
+    for (const std::uint16_t version : {std::uint16_t{3}, std::uint16_t{4}}) {
+      const std::string scalar = encode_chunk(0, recs, 100, 1, version, SimdBuild::Scalar);
+      ASSERT_EQ(encode_chunk(0, recs, 100, 1, version, b), scalar)
+          << simd_build_name(b) << ", scenario " << seed << ", " << n << " ticks, version " << version;
+      // The build chosen for every kernel, as a recording's writer calls it.
+      const SimdBuildOverride chosen(b);
+      ASSERT_EQ(encode_chunk(0, recs, 100, 1, version), scalar) << simd_build_name(b) << ", scenario " << seed;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SimdBuilds, ReplayBuild, test::kWiderSimdBuilds, test::SimdBuildParamName{});
 
 }  // namespace
 }  // namespace sh

@@ -1,12 +1,29 @@
 #pragma once
-// Whether this compiler builds the AVX2 and AVX-512 variants beside the baseline one (x86-64, GCC
-// or Clang: the target attribute, the intrinsics and __builtin_cpu_supports). For the libraries'
-// sources that hold such variants (simd_build.hpp names them), never for a public header.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// Which builds of the kernels (simd_build.hpp) this compiler builds, for the libraries' sources
+// that hold them, never for a public header:
+// - SH_HAVE_SIMD_BUILDS: the AVX2 and AVX-512 builds beside the others (x86-64, GCC or Clang: the
+//   target attribute, the intrinsics and __builtin_cpu_supports);
+// - SH_HAVE_SSE2: the Baseline builds' SSE2 (every x86-64 CPU has it);
+// - SH_SCALAR_ONLY: neither, only the Scalar builds (the STEADYHAND_SCALAR_ONLY CMake option), so
+//   that the scalar code compiles and the tests run it.
+#if defined(STEADYHAND_SCALAR_ONLY)
+#define SH_SCALAR_ONLY 1
+#else
+#define SH_SCALAR_ONLY 0
+#endif
+
+#if !SH_SCALAR_ONLY && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define SH_HAVE_SIMD_BUILDS 1
 #include <immintrin.h>
 #else
 #define SH_HAVE_SIMD_BUILDS 0
+#endif
+
+#if !SH_SCALAR_ONLY && defined(__SSE2__)
+#define SH_HAVE_SSE2 1
+#include <emmintrin.h>
+#else
+#define SH_HAVE_SSE2 0
 #endif
 
 // GCC 12's AVX-512 intrinsics start their results from _mm512_undefined_*, which -O2 reports as

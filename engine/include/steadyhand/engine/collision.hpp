@@ -59,6 +59,9 @@ struct CollisionQueryStats {
   int tested_segments = 0;
   /// Chord–segment capsule pairs handed to Bullet's narrowphase: ≤ chord_count per tested segment.
   int narrowphase_pairs = 0;
+  /// Exact chord–segment core distances the narrowphase computed to spare Bullet a pair (with the
+  /// exact prefilter); the chords' lower bounds spare the others.
+  int core_distances = 0;
   /// The query stopped at kMaxTestedSegments with segments left to test.
   bool truncated = false;
 };

@@ -40,9 +40,9 @@ class Rng {
   static double polar_normal(double u, double s) noexcept;
 
   /// The instruction sets the batched functions below are built for (simd_build.hpp): every build
-  /// gives the same bits, which tests compare.
+  /// gives the same bits, which tests compare with the Scalar build's (polar_normal, polar_draw).
   using Build = SimdBuild;
-  /// The build the batched functions take on this CPU (the widest it has), chosen at load time.
+  /// The build the batched functions take: chosen_simd_build() (the widest this CPU has).
   static Build chosen_build() noexcept;
   /// Whether this CPU can run build `b`.
   static bool has_build(Build b) noexcept;
@@ -51,7 +51,7 @@ class Rng {
 
   /// polar_normal over a batch, out[i] from u[i] and s[i] (independent, so they overlap in time).
   static void polar_normals(const double* u, const double* s, double* out, int n) noexcept;
-  /// polar_normals in build `b`; a build this CPU lacks (has_build) computes as Baseline does.
+  /// polar_normals in build `b`; a build this CPU lacks (has_build) computes as Scalar does.
   static void polar_normals(Build b, const double* u, const double* s, double* out, int n) noexcept;
   /// How many finishes polar_normals computes side by side (in vector registers).
   static constexpr int kLanes = 16;
@@ -61,8 +61,8 @@ class Rng {
   /// `per` calls of polar_draw would leave it. The generators are independent, so their draws
   /// (and their rejections, a coin toss each) can advance side by side in vector lanes.
   static void polar_draws(Rng* gens, int n, int per, double* u, double* s) noexcept;
-  /// polar_draws in build `b` (Avx2 draws as Baseline does); a build this CPU lacks draws as
-  /// Baseline does.
+  /// polar_draws in build `b` (only Avx512 has draws of its own: the others draw one by one, as
+  /// Scalar does); a build this CPU lacks draws as Scalar does.
   static void polar_draws(Build b, Rng* gens, int n, int per, double* u, double* s) noexcept;
 
   /// The four state words, e.g. for hashing a simulation state.

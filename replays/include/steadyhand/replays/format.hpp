@@ -108,9 +108,10 @@ struct Keyframe {
 /// other than kReplayFormatVersion is for tests (a version-1 file).
 std::string encode_file_header(std::string_view program_version, std::uint32_t config_length, std::uint32_t config_crc,
                                std::uint16_t format_version = kReplayFormatVersion);
-/// The same chunk, its columns' coding searched in `build` (the other takes the widest this CPU
-/// has): every build gives the same bytes, which tests compare. Avx2 searches as the baseline
-/// does. Throws InputError also when the CPU lacks `build`.
+/// The same chunk, its columns' coding searched in `build` (the other takes chosen_simd_build(),
+/// the widest this CPU has): every build gives the same bytes, which tests compare with Scalar's.
+/// Only Avx512 has a search of its own; the others search as Scalar does. Throws InputError also
+/// when the CPU lacks `build`.
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level, std::uint16_t format_version,
                          SimdBuild build);
