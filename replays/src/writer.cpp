@@ -164,6 +164,7 @@ void RecordingWriter::run() noexcept {
         cv_.wait_for(lk, poll, [this] { return stop_; });
         stopping = stop_;
       }
+      if (opt_.on_writer_wake) opt_.on_writer_wake();
       drain_and_write(stopping);
       if (stopping) return;
     }

@@ -1,9 +1,12 @@
 #pragma once
-/// Recording a session to a replay file. The 1 kHz thread calls push() once per stepped tick:
-/// lock-free, allocation-free, never blocking. A background thread takes the records from an SPSC
-/// ring, compresses a chunk at most every `ticks_per_chunk` ticks or `max_chunk_age_s` seconds,
-/// and appends it (fsync'ed) to "<path>.partial"; close() adds the footer and renames the file to
-/// path. A crash keeps every complete chunk in the .partial file (at most ~1 s of input lost).
+/// Recording a session to a replay file. One producer thread calls push() once per stepped tick:
+/// wait-free (a fixed number of steps, no lock, no allocation, no system call), so the game's
+/// 1 kHz haptic thread calls it directly from its tick sink (PlayRecorder::on_tick, app/game);
+/// a headless producer that may outrun the writer calls push_waiting(). A background thread takes
+/// the records from the SPSC ring, compresses a chunk at most every `ticks_per_chunk` ticks or
+/// `max_chunk_age_s` seconds, and appends it (fsync'ed) to "<path>.partial"; close() adds the
+/// footer and renames the file to path. A crash keeps every complete chunk in the .partial file
+/// (at most ~1 s of input lost).
 #include "steadyhand/base/spsc_queue.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
@@ -14,6 +17,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -47,6 +51,10 @@ struct RecordingOptions {
   /// the producer computed. A producer saves a hash a tick (the study and the game do: Session::
   /// set_hash_interval(keyframe_interval)). Needs ticks_per_chunk a multiple of the keyframe interval.
   bool keyframe_hashes_only = false;
+  /// Test hook: the writer thread calls it every time it wakes, before it takes the records from
+  /// the ring (never on the producer's thread). A test blocks in it to stall the writer as a slow
+  /// disk would. Empty: nothing is called.
+  std::function<void()> on_writer_wake;
 };
 
 class RecordingWriter {
@@ -62,7 +70,8 @@ class RecordingWriter {
   /// Hands one tick over. Ticks must come in order from 0; false when the ring is full or the
   /// tick is not the next one. After a false, pushing the same tick again may succeed (a
   /// headless producer can wait); any later tick is refused, so that a recording never has a
-  /// gap: it ends before the first lost tick. noexcept, lock-free, no allocation, no system call.
+  /// gap: it ends before the first lost tick. One producer thread (the one that pushes every
+  /// tick). noexcept, wait-free, no allocation, no system call: the 1 kHz thread may call it.
   bool push(const TickRecord& r) noexcept;
   /// push() for a headless producer, which runs faster than the writer may: waits (1 ms sleeps)
   /// while the ring is full instead of losing the tick. False when the tick is refused for good
