@@ -2,7 +2,6 @@
 // samples and commands it records the same ticks, zeroes the same wrenches and sends the device the
 // same forces as the 1 kHz thread.
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
-#include "steadyhand/devices/haptic/record_queue_sink.hpp"
 #include "steadyhand/game/play_stepped.hpp"
 
 #include "devices/haptic/haptic_test_support.hpp"
@@ -51,7 +50,7 @@ ThreadRun run_thread() {
   ThreadRun r;
   r.device = std::make_unique<TestDevice>(*session);
   inject_faults(*r.device);
-  auto sink = std::make_unique<RecordQueueSink>();
+  auto sink = std::make_unique<test::RecordCollector>();
   HapticSettings hs;
   hs.sink = sink.get();
   hs.period_ns = 2'000'000;  // room for a loaded test machine: fewer ticks lost to missed deadlines
@@ -63,8 +62,7 @@ ThreadRun run_thread() {
   while (r.device->calls() < kTicks + 1 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   thread.stop();
-  HapticTickRecord rec;
-  while (sink->pop(rec)) r.records.push_back(rec);
+  r.records = sink->records();
   return r;
 }
 

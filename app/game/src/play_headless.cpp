@@ -47,7 +47,7 @@ int play_headless(const PlayOptions& opt) {
   });
   if (!have_frame) frame = render::scene_from(session, session.last(), {}, g.width, g.height);
   RecordingSummary rec;
-  if (recorder) rec = recorder->close(nullptr, run_summary(run), run.state_hash);
+  if (recorder) rec = recorder->close(run_summary(run), run.state_hash);
   write_snapshot_png(frame, opt.snapshot, g.samples > 0 ? g.samples : 4);
   const Metrics& m = session.metrics();
   std::printf("play: pathway '%s', %s, scripted participant %llu, seed %llu: %s after %.3f s\n",

@@ -4,8 +4,8 @@
 // Each run builds its session, its device (make_device: any device of the device layer) and a
 // HapticThread that owns the session and steps it at 1 kHz against the device (RunController,
 // shared with the experiment's window); the main loop only feeds the interactive devices (mouse,
-// gamepad, 3-D mouse) from SDL events, reads the thread's latest snapshot to draw it, posts
-// pause/resume as haptic commands, and drains the thread's tick records into the run's recording.
+// gamepad, 3-D mouse) from SDL events, reads the thread's latest snapshot to draw it and posts
+// pause/resume as haptic commands; the thread hands its tick records to the run's recording itself.
 //
 // With --ticks-per-frame N > 0 there is no haptic thread: the main thread runs the thread's own
 // tick (HapticTick, untimed) N times a frame, so frames are reproducible (tests).

@@ -3,11 +3,8 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/utc_time.hpp"
 
-#include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <system_error>
-#include <thread>
 
 namespace sh {
 
@@ -58,7 +55,7 @@ LoopTimingSummary loop_timing_summary(const LoopTiming& t, bool device_lost) {
 
 std::string RecordingSummary::describe() const {
   if (complete) return "recording " + path + " (" + std::to_string(ticks) + " ticks)";
-  return "recording INCOMPLETE: " + std::to_string(dropped) + " ticks lost (the record queue was full); " + path +
+  return "recording INCOMPLETE: " + std::to_string(dropped) + " ticks lost (the recording's queue was full); " + path +
          " holds the first " + std::to_string(ticks) + " ticks only";
 }
 
@@ -90,7 +87,8 @@ PlayRecorder::PlayRecorder(const SessionConfig& config, const std::string& metho
                    std::move(device_settings), play_run_info(now)) {}
 
 PlayRecorder::PlayRecorder(const SessionConfig& config, std::string path, const std::string& device,
-                           std::vector<std::pair<std::string, double>> device_settings, RunInfo run)
+                           std::vector<std::pair<std::string, double>> device_settings, RunInfo run,
+                           std::function<void()> on_writer_wake)
     : path_(std::move(path)) {
   // Never over another run's file, finished or cut off.
   std::error_code ec;
@@ -102,74 +100,49 @@ PlayRecorder::PlayRecorder(const SessionConfig& config, std::string path, const 
   ro.header.device_settings = std::move(device_settings);
   ro.header.program_version = STEADYHAND_VERSION;
   ro.header.run = std::move(run);
-  // 16384 records: as much slack as the haptic thread's queue, so a slow disk never drops first.
-  ro.ring_capacity = 1u << 14;
+  // The only queue between the haptic thread and the disk.
+  ro.ring_capacity = kRingCapacity;
   // The session hashes its state at the keyframe ticks only; close() is given the last tick's.
   ro.keyframe_hashes_only = true;
+  ro.on_writer_wake = std::move(on_writer_wake);
   writer_ = std::make_unique<RecordingWriter>(config, ro);
 }
 
 PlayRecorder::~PlayRecorder() = default;  // without close(): the .partial file stays (cut off)
 
-bool PlayRecorder::accept(const TickRecord& r) noexcept {
-  if (gap_) {
-    ++lost_;
-    return true;
+void PlayRecorder::on_tick(const HapticTickRecord& h) noexcept {
+  const TickRecord& r = h.replay;
+  if (!gap_ && r.tick == next_tick_ && writer_->push(r)) {
+    ++next_tick_;
+    return;
   }
-  if (r.tick != next_tick_) {
-    // A record is missing: the file ends before it; everything from here on is lost.
-    gap_ = true;
-    lost_ += r.tick - next_tick_ + 1;
-    return true;
-  }
-  if (!writer_->push(r)) return false;
-  ++next_tick_;
-  return true;
+  lose(r.tick);
 }
 
-void PlayRecorder::drain(RecordQueueSink& sink) noexcept {
-  if (held_) {
-    if (!accept(*held_)) return;
-    held_.reset();
-  }
-  HapticTickRecord h;
-  while (sink.pop(h)) {
-    if (!accept(h.replay)) {
-      held_ = h.replay;
-      return;
-    }
-  }
+void PlayRecorder::lose(std::uint64_t tick) noexcept {
+  // The first lost tick ends the file before it, with the ticks missing before it (the haptic
+  // thread hands every tick over, so none); every later tick is lost too.
+  const std::uint64_t n = !gap_ && tick > next_tick_ ? tick - next_tick_ + 1 : 1;
+  gap_ = true;
+  lost_.store(lost_.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
 }
 
 void PlayRecorder::push_waiting(const TickRecord& r) {
-  while (!accept(r)) {
-    if (writer_->failed()) return;  // close() reports the error
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  if (gap_ || r.tick != next_tick_) return lose(r.tick);
+  if (writer_->push_waiting(r)) ++next_tick_;  // false: the writer failed, and close() says why
 }
 
-RecordingSummary PlayRecorder::close(RecordQueueSink* sink, std::optional<RunSummary> summary,
-                                     std::optional<std::uint64_t> final_state_hash) {
+RecordingSummary PlayRecorder::close(std::optional<RunSummary> summary, std::optional<std::uint64_t> final_state_hash) {
   RecordingSummary s;
   if (closed_) return s;
   closed_ = true;
-  // Whatever is still queued: wait for room, the producer has stopped.
-  if (held_) {
-    push_waiting(*held_);
-    held_.reset();
-  }
-  if (sink) {
-    HapticTickRecord h;
-    while (sink->pop(h)) push_waiting(h.replay);
-  }
   if (summary && summary->utc_end.empty()) summary->utc_end = utc_now_iso8601();
-  // Ticks the sink dropped at the very end leave no later record to reveal the gap: count them.
-  const std::uint64_t sink_dropped = sink ? sink->dropped() : 0;
+  // Counted by the producer, which has stopped.
+  const std::uint64_t lost = ticks_lost();
   // The session's last hash is the last pushed tick's only when no tick was lost.
-  const bool whole = lost_ == 0 && sink_dropped == 0;
-  writer_->close(summary, whole ? final_state_hash : std::nullopt);
+  writer_->close(summary, lost == 0 ? final_state_hash : std::nullopt);
   s.ticks = writer_->ticks_written();
-  s.dropped = std::max(lost_, sink_dropped) + (writer_->ticks_pushed() - s.ticks);
+  s.dropped = lost + (writer_->ticks_pushed() - s.ticks);
   s.complete = s.dropped == 0;
   s.path = path_;
   if (!s.complete) {

@@ -18,7 +18,7 @@ ViewFrame view_of(const render::Camera& c) {
 }
 
 /// One run. The members are declared so that destruction stops the haptic thread first, before
-/// the recorder, the sink and the device it uses go.
+/// the recorder (its tick sink) and the device it uses go.
 struct RunController::Run {
   SessionConfig cfg;
   std::string device_name;
@@ -29,7 +29,6 @@ struct RunController::Run {
   InteractiveDevice* interactive = nullptr;
   DeviceCapabilities caps;
   std::unique_ptr<HapticTick> stepped;  // stepped mode: the tick the main thread runs
-  std::unique_ptr<RecordQueueSink> sink;
   std::unique_ptr<PlayRecorder> recorder;
   std::unique_ptr<HapticThread> haptic;
   bool ended = false;  // end() has stopped it and taken its outcome
@@ -116,10 +115,8 @@ void RunController::start_haptic_thread(render::Scene& scene, int width, int hei
   hs.fifo = g_.haptic_fifo;
   hs.fifo_priority = g_.haptic_priority;
   hs.lock_memory = g_.haptic_lock_memory;
-  if (run_->recorder) {
-    run_->sink = std::make_unique<RecordQueueSink>();
-    hs.sink = run_->sink.get();
-  }
+  // Every tick's record goes from the thread straight into the recording's writer.
+  hs.sink = run_->recorder.get();
   // The frame until the thread's first snapshot: the session as it starts.
   scene = render::scene_from(*run_->session, run_->session->last(), {}, width, height);
   rate_t_ = RunClock::now();
@@ -162,8 +159,7 @@ ClosedRecording RunController::close_recording() {
   ClosedRecording closed;
   closed.closed = true;
   try {
-    closed.summary =
-        run_->recorder->close(run_->sink.get(), run_summary(run_->outcome.run), run_->session_view().state_hash());
+    closed.summary = run_->recorder->close(run_summary(run_->outcome.run), run_->session_view().state_hash());
     std::printf("%s: %s\n", prefix_.c_str(), closed.summary.describe().c_str());
   } catch (const InputError& e) {
     closed.error = e.what();
@@ -182,7 +178,6 @@ Touch RunController::thread_frame(render::Scene& scene, render::HudContext hc, R
     rate_t_ = now;
     rate_tick_ = snap.tick;
   }
-  if (run_->recorder) run_->recorder->drain(*run_->sink);
   Touch touch;
   *finished = false;
   if (snap.valid) {

@@ -1,6 +1,8 @@
 #pragma once
-// Test helpers for the haptic thread: a session configuration and a scriptable test device.
+// Test helpers for the haptic thread: a session configuration, a scriptable test device and a
+// sink that keeps the records.
 #include "steadyhand/devices/device.hpp"
+#include "steadyhand/devices/haptic/haptic_tick_record.hpp"
 #include "steadyhand/devices/haptic/monotonic_clock.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
@@ -84,6 +86,29 @@ class TestDevice : public Device {
   PathFollower follower_;
   std::vector<Wrench> received_;
   std::atomic<std::uint64_t> calls_{0};
+};
+
+/// A TickSink that keeps every record in slots allocated up front (nothing allocates on the haptic
+/// thread). Read records() after the thread has stopped; the records past the slots are counted.
+class RecordCollector final : public TickSink {
+ public:
+  explicit RecordCollector(std::size_t slots = 1u << 14) : slots_(slots) {}
+  void on_tick(const HapticTickRecord& r) noexcept override {
+    if (n_ < slots_.size())
+      slots_[n_++] = r;
+    else
+      ++dropped_;
+  }
+  /// The records kept, in order (after the thread has stopped).
+  std::vector<HapticTickRecord> records() const {
+    return {slots_.begin(), slots_.begin() + static_cast<std::ptrdiff_t>(n_)};
+  }
+  std::uint64_t dropped() const noexcept { return dropped_; }
+
+ private:
+  std::vector<HapticTickRecord> slots_;
+  std::size_t n_ = 0;
+  std::uint64_t dropped_ = 0;
 };
 
 inline bool is_zero(const Wrench& w) { return w.force.isZero(0.0) && w.torque.isZero(0.0); }

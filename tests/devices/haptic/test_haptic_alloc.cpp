@@ -2,7 +2,6 @@
 // over every thread while the test's own thread only sleeps).
 #include "steadyhand/devices/follower_device.hpp"
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
-#include "steadyhand/devices/haptic/record_queue_sink.hpp"
 
 #include "haptic_test_support.hpp"
 #include "support/alloc_counter.hpp"
@@ -22,7 +21,7 @@ void expect_no_allocation(InputKind kind) {
     d = std::make_unique<HandleFollowerDevice>(*s, FollowerSettings{}, 3);
   else
     d = std::make_unique<test::TestDevice>(*s);
-  auto sink = std::make_unique<RecordQueueSink>();
+  auto sink = std::make_unique<test::RecordCollector>();
   HapticSettings hs;
   hs.sink = sink.get();
   HapticThread h(std::move(s), *d, hs);

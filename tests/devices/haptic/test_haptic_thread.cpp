@@ -4,7 +4,6 @@
 // `steadyhand bench-loop`.
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
-#include "steadyhand/devices/haptic/record_queue_sink.hpp"
 
 #include "haptic_test_support.hpp"
 
@@ -28,7 +27,7 @@ struct Rig {
     auto s = std::make_unique<Session>(cfg);
     session = s.get();
     device = std::make_unique<TestDevice>(*session);
-    sink = std::make_unique<RecordQueueSink>();
+    sink = std::make_unique<test::RecordCollector>();
     HapticSettings hs;
     hs.sink = sink.get();
     haptic = std::make_unique<HapticThread>(std::move(s), *device, hs);
@@ -42,13 +41,10 @@ struct Rig {
     haptic->stop();
     drain();
   }
-  void drain() {
-    HapticTickRecord r;
-    while (sink->pop(r)) records.push_back(r);
-  }
+  void drain() { records = sink->records(); }
   const Session* session = nullptr;
   std::unique_ptr<TestDevice> device;
-  std::unique_ptr<RecordQueueSink> sink;
+  std::unique_ptr<test::RecordCollector> sink;
   std::unique_ptr<HapticThread> haptic;
   std::vector<HapticTickRecord> records;
 };

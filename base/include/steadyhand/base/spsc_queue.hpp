@@ -1,8 +1,8 @@
 #pragma once
 /// A bounded single-producer single-consumer queue: wait-free push and pop (each a fixed number of
 /// steps, no locks, no allocation after construction). Exactly one thread may push and exactly one
-/// (other) thread may pop. Used for the game loop → haptic thread commands, the haptic thread →
-/// recorder tick records, and the session → replay writer hand-over.
+/// (other) thread may pop. Used for the game loop → haptic thread commands and the session (the
+/// haptic thread, or a headless producer) → replay writer tick records.
 ///
 /// The capacity is a power of two ≥ 2, fixed either at compile time (`SpscQueue<T, 64>`: the slots
 /// live inside the object) or at construction (`SpscQueue<T>` with `SpscQueue<T>(capacity)`: the

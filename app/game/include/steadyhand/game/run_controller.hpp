@@ -7,7 +7,6 @@
 /// time, pause/resume, end. It needs no window itself.
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
-#include "steadyhand/devices/haptic/record_queue_sink.hpp"
 #include "steadyhand/devices/interactive_device.hpp"
 #include "steadyhand/game/game_settings.hpp"
 #include "steadyhand/game/play_recording.hpp"
@@ -101,8 +100,8 @@ class RunController {
   /// The run is stepped by the haptic thread.
   bool threaded() const noexcept;
   /// The haptic thread's frame: `scene` from its latest snapshot (kept as it is until the first),
-  /// the haptic rate measured, the records drained into the recording. `*finished` is set when the
-  /// session finished or the thread stopped.
+  /// the haptic rate measured (the thread hands its records to the recording itself). `*finished`
+  /// is set when the session finished or the thread stopped.
   Touch thread_frame(render::Scene& scene, render::HudContext hc, RunClock::time_point now, int width, int height,
                      bool* finished);
   /// Stepped mode: this frame's ticks, on this thread, each recorded as the haptic thread's would
