@@ -1,11 +1,22 @@
 #pragma once
-/// The project's two error idioms. At the edges (a file, an option, a setting the user gave us):
-/// InputError, thrown, one line naming the file, line or byte offset and the problem. Helpers that
-/// find a problem without throwing (decoders, validators) return a std::optional<Problem>, which
-/// the edge turns into an InputError. On the 1 kHz path: noexcept fault enums (devices/haptic),
-/// never these.
+/// The project's three tiers of checks (as Drake has them: input errors, DRAKE_DEMAND, and
+/// nothing at all on the hot path):
+/// - User input (a file, an option, a setting, a protocol, a recording, a Python argument):
+///   InputError, thrown at the edge, one line naming the file, line or byte offset and the
+///   problem. Helpers that find a problem without throwing (decoders, validators) return a
+///   std::optional<Problem>, which the edge turns into an InputError. The command line prints it
+///   as "steadyhand: error: …" with exit code 2; Python raises ValueError.
+/// - A broken precondition of the program (a caller's mistake in code that no input can cause):
+///   SH_DEMAND(condition, message), which throws ProgramError "FUNCTION: message". It is never
+///   reported as the user's mistake: the command line prints "steadyhand: internal error: …" with
+///   exit code 70 (EX_SOFTWARE); Python raises RuntimeError.
+/// - Invariants on the 1 kHz path: noexcept fault enums (DeviceFault, the watchdog's reasons in
+///   devices/haptic) and a zero wrench, never a throw.
+/// What the system refuses (no display, no OpenGL context, a library failing) stays a
+/// std::runtime_error: "steadyhand: error: …", exit code 1.
 #include <cstdint>
 #include <optional>
+#include <source_location>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -80,4 +91,50 @@ class InputError : public std::runtime_error {
   std::string problem_;
 };
 
+/// A broken precondition of the program: a caller's mistake in code, never the user's (no file,
+/// option or setting can cause it). what() is "FUNCTION: message", FUNCTION the failing check's
+/// function as function_name_of spells it ("HapticThread::HapticThread", "run_in_lockstep").
+/// Thrown by SH_DEMAND.
+class ProgramError : public std::logic_error {
+ public:
+  ProgramError(std::string function, const std::string& message, std::string file = {}, std::uint_least32_t line = 0)
+      : std::logic_error(one_line(function + ": " + message)),
+        function_(std::move(function)),
+        file_(std::move(file)),
+        line_(line) {}
+
+  /// The function whose precondition broke.
+  const std::string& function() const noexcept { return function_; }
+  /// The source file and line of the check ("" and 0 when not known).
+  const std::string& file() const noexcept { return file_; }
+  std::uint_least32_t line() const noexcept { return line_; }
+
+ private:
+  std::string function_;
+  std::string file_;
+  std::uint_least32_t line_;
+};
+
+/// The short name of a function from the compiler's full one (std::source_location's
+/// function_name()): without the return type, the parameters, the template arguments and the
+/// namespaces, so "sh::RealtimeStatus sh::HapticThread::start()" is "HapticThread::start" and
+/// "const sh::SharedWire* sh::{anonymous}::checked_wire(const sh::SessionConfig&)" is
+/// "checked_wire". A lambda is named after the function around it.
+std::string function_name_of(std::string_view full);
+
+namespace detail {
+/// Throws ProgramError naming the function at `where`.
+[[noreturn]] void demand_failed(const std::string& message, const std::source_location& where);
+}  // namespace detail
+
 }  // namespace sh
+
+/// Checks a precondition of the program (Drake's DRAKE_DEMAND): when `condition` is false, throws
+/// sh::ProgramError "FUNCTION: message". `message` (a std::string or a string literal) is
+/// evaluated only then. For a caller's mistake in code only: what a user can give is an
+/// InputError, and the 1 kHz path reports a fault enum instead.
+#define SH_DEMAND(condition, message)                                          \
+  do {                                                                         \
+    if (!(condition)) [[unlikely]]                                             \
+      ::sh::detail::demand_failed((message), std::source_location::current()); \
+  } while (false)
