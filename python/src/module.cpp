@@ -3,6 +3,8 @@
 
 #include "steadyhand/base/errors.hpp"
 
+#include <string>
+
 namespace sh::python {
 
 namespace {
@@ -21,7 +23,11 @@ void bind_errors(pybind11::module_& m) {
       err.attr("offset") = e.offset();
       PyErr_SetObject(recording_error.ptr(), err.ptr());
     } catch (const InputError& e) {
+      // A bad argument, file or recording: the caller's input.
       PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const ProgramError& e) {
+      // A broken precondition of the program (SH_DEMAND): a bug in steadyhand, never the caller's input.
+      PyErr_SetString(PyExc_RuntimeError, (std::string("internal error: ") + e.what()).c_str());
     }
   });
 }

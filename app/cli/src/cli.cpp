@@ -4,6 +4,7 @@
 #include "steadyhand/cli/commands.hpp"
 
 #include <cstdio>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -152,14 +153,31 @@ int run_cli(int argc, char** argv) {
   try {
     for (const auto& [sub, run_command] : commands)
       if (sub->parsed()) return run_command();
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "steadyhand: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "steadyhand: internal error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception(), stderr);
   }
   return 0;
+}
+
+int report_failure(const std::exception_ptr& e, std::FILE* err) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const InputError& x) {
+    // The user's mistake: the line names the file, line or option.
+    std::fprintf(err, "steadyhand: error: %s\n", x.what());
+    return 2;
+  } catch (const std::logic_error& x) {
+    // A broken precondition (SH_DEMAND's ProgramError, or the standard library's): a bug.
+    std::fprintf(err, "steadyhand: internal error: %s (a bug in steadyhand, not in its input)\n", x.what());
+    return kExitInternalError;
+  } catch (const std::exception& x) {
+    // What the system refused: no display, no OpenGL context, a library, memory.
+    std::fprintf(err, "steadyhand: error: %s\n", x.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(err, "steadyhand: internal error: an unknown exception (a bug in steadyhand, not in its input)\n");
+    return kExitInternalError;
+  }
 }
 
 }  // namespace sh
