@@ -40,12 +40,11 @@ namespace {
 // The shared wire, checked against the session's configuration before anything is built on it.
 const SharedWire* checked_wire(const SessionConfig& config, const SharedWire* wire) {
   if (wire == nullptr) return nullptr;
-  if (!(wire->pathway().spec() == session_pathway_spec(config)))
-    throw InputError("shared wire: the session's pathway '" + config.pathway.name + "' or seed " +
-                     std::to_string(config.seed) + " is not the wire's ('" + wire->pathway().spec().name + "')");
-  if (wire->ticks() != 0)
-    throw InputError("shared wire: a session joins it before its first tick (it has walked " +
-                     std::to_string(wire->ticks()) + ")");
+  SH_DEMAND(wire->pathway().spec() == session_pathway_spec(config),
+            "the session's pathway '" + config.pathway.name + "' or seed " + std::to_string(config.seed) +
+                " is not the shared wire's ('" + wire->pathway().spec().name + "')");
+  SH_DEMAND(wire->ticks() == 0, "a session joins the shared wire before its first tick (it has walked " +
+                                    std::to_string(wire->ticks()) + ")");
   return wire;
 }
 }  // namespace

@@ -28,10 +28,10 @@ Vec3 random_unit(Rng& r) noexcept {
 
 BoundedWalk::BoundedWalk(std::span<const Vec3> rest, const WalkParams& params)
     : params_(params), rest_(rest.begin(), rest.end()) {
-  if (rest_.empty()) throw InputError("BoundedWalk: no control points");
+  // Pathway checks its spec (pathway_spec_error) before it builds the walk.
+  SH_DEMAND(!rest_.empty(), "no control points");
   for (const double v : {params.speed_mm_s, params.bound_mm, params.turn_rate})
-    if (!std::isfinite(v) || v < 0.0)
-      throw InputError("BoundedWalk: speed_mm_s, bound_mm and turn_rate must be finite and >= 0");
+    SH_DEMAND(std::isfinite(v) && v >= 0.0, "speed_mm_s, bound_mm and turn_rate must be finite and >= 0");
   const std::size_t k = rest_.size();
   state_.offset.assign(k, Vec3::Zero());
   state_.points = rest_;

@@ -33,7 +33,7 @@ StreamingFile::~StreamingFile() {
 }
 
 void StreamingFile::append(std::string_view bytes) {
-  if (fd_ < 0) throw InputError(partial_ + ": write after commit");
+  SH_DEMAND(fd_ >= 0, partial_ + ": write after commit");
   const char* p = bytes.data();
   std::size_t left = bytes.size();
   while (left > 0) {
@@ -66,7 +66,7 @@ void StreamingFile::discard() noexcept {
 }
 
 void StreamingFile::commit() {
-  if (fd_ < 0) throw InputError(partial_ + ": already committed");
+  SH_DEMAND(fd_ >= 0, partial_ + ": already committed");
   if (::fsync(fd_) != 0) throw InputError(partial_ + ": sync failed: " + std::strerror(errno));
   const int rc = ::close(fd_);
   fd_ = -1;

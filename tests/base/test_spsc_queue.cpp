@@ -3,6 +3,7 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/spsc_queue.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -47,9 +48,11 @@ TEST(SpscQueue, ARunTimeCapacityBehavesAsTheSameCompileTimeOne) {
 }
 
 TEST(SpscQueue, ARunTimeCapacityThatIsNotAPowerOfTwoIsRefused) {
-  EXPECT_THROW(SpscQueue<int>(3), InputError);
-  EXPECT_THROW(SpscQueue<int>(1), InputError);
-  EXPECT_THROW(SpscQueue<int>(0), InputError);
+  // The capacities are the program's: a broken precondition, never the user's mistake.
+  EXPECT_THAT([] { SpscQueue<int>(3); }, ::testing::ThrowsMessage<ProgramError>(::testing::StrEq(
+                                             "SpscSlots::checked: capacity 3: must be a power of two >= 2")));
+  EXPECT_THROW(SpscQueue<int>(1), ProgramError);
+  EXPECT_THROW(SpscQueue<int>(0), ProgramError);
 }
 
 // Each item carries its sequence number and a payload derived from it.

@@ -97,12 +97,12 @@ TEST(SharedWire, RefusesASessionOfAnotherPathwayOrSeed) {
   const SessionConfig c = config(1, Method::DFC6, 3);
   SharedWire wire(c);
   EXPECT_THAT([&] { Session s(config(2, Method::DFC6, 3), wire); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("is not the wire's ('S-curve')")));
+              testing::ThrowsMessage<ProgramError>(testing::HasSubstr("is not the shared wire's ('S-curve')")));
   EXPECT_THAT([&] { Session s(config(1, Method::DFC6, 4), wire); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("seed 4 is not the wire's")));
+              testing::ThrowsMessage<ProgramError>(testing::HasSubstr("seed 4 is not the shared wire's")));
   SessionConfig other_walk = c;
   other_walk.pathway.walk.speed_mm_s = 40.0;
-  EXPECT_THROW(Session s(other_walk, wire), InputError);
+  EXPECT_THROW(Session s(other_walk, wire), ProgramError);
   // Another method on the same wire is what it is for.
   EXPECT_NO_THROW(Session s(config(1, Method::UC, 3), wire));
 }
@@ -112,7 +112,7 @@ TEST(SharedWire, RefusesASessionOnceTheWireHasWalked) {
   SharedWire wire(c);
   wire.step(0.001);
   EXPECT_THAT([&] { Session s(c, wire); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("before its first tick (it has walked 1)")));
+              testing::ThrowsMessage<ProgramError>(testing::HasSubstr("before its first tick (it has walked 1)")));
 }
 
 }  // namespace

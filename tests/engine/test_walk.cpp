@@ -84,11 +84,12 @@ TEST(BoundedWalk, ZeroBoundStaysAtRest) {
 TEST(BoundedWalk, RejectsBadParameters) {
   WalkParams p;
   p.bound_mm = -1;
-  EXPECT_THROW(BoundedWalk(rest_line(4), p), InputError);
+  // Pathway checks the spec first (pathway_spec_error): here a broken precondition.
+  EXPECT_THROW(BoundedWalk(rest_line(4), p), ProgramError);
   p = {};
   p.speed_mm_s = std::nan("");
-  EXPECT_THROW(BoundedWalk(rest_line(4), p), InputError);
-  EXPECT_THROW(BoundedWalk(std::vector<Vec3>{}, WalkParams{}), InputError);
+  EXPECT_THROW(BoundedWalk(rest_line(4), p), ProgramError);
+  EXPECT_THROW(BoundedWalk(std::vector<Vec3>{}, WalkParams{}), ProgramError);
 }
 
 }  // namespace

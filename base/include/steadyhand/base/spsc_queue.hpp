@@ -43,8 +43,8 @@ struct SpscSlots<T, kRuntimeCapacity> {
   T* data() noexcept { return slots.get(); }
 
   static std::size_t checked(std::size_t capacity) {
-    if (capacity < 2 || (capacity & (capacity - 1)) != 0)
-      throw InputError("SPSC queue capacity " + std::to_string(capacity) + ": must be a power of two >= 2");
+    SH_DEMAND(capacity >= 2 && (capacity & (capacity - 1)) == 0,
+              "capacity " + std::to_string(capacity) + ": must be a power of two >= 2");
     return capacity;
   }
   std::size_t cap;
@@ -62,7 +62,7 @@ class SpscQueue {
  public:
   /// A queue of the compile-time Capacity.
   SpscQueue() noexcept requires(Capacity != kRuntimeCapacity) = default;
-  /// A queue of `capacity` elements (a power of two ≥ 2; InputError otherwise), allocated here.
+  /// A queue of `capacity` elements (a power of two ≥ 2; ProgramError otherwise), allocated here.
   explicit SpscQueue(std::size_t capacity) requires(Capacity == kRuntimeCapacity) : slots_(capacity) {}
 
   /// Appends `v`; false (and nothing changes) when the queue is full. Producer thread only.

@@ -28,7 +28,7 @@ class Session {
 
   /// A session on a wire it shares with others (shared_wire.hpp), which must outlive it: its
   /// step() does not walk the wire, whose owner steps it once a tick before the sessions on it.
-  /// InputError unless the wire is that of config (session_pathway_spec) and has not walked yet.
+  /// ProgramError unless the wire is that of config (session_pathway_spec) and has not walked yet.
   Session(SessionConfig config, const SharedWire& wire);
 
   /// Advances exactly one 1 ms tick: wire walk → target pose → constraint wrench → collision →

@@ -43,8 +43,8 @@ struct WalkState {
 /// a box of half-width bound_mm around its rest position by specular reflection off the walls.
 class BoundedWalk {
  public:
-  /// Starts every point at rest with a direction uniform on the sphere. Throws
-  /// InputError for a negative or non-finite parameter or no points.
+  /// Starts every point at rest with a direction uniform on the sphere. Throws ProgramError for
+  /// a negative or non-finite parameter or no points (Pathway checks its spec first).
   BoundedWalk(std::span<const Vec3> rest, const WalkParams& params);
 
   /// Advances every point by dt seconds (dt ≥ 0; ≤ bound_mm/speed_mm_s keeps a reflection within

@@ -20,11 +20,13 @@ class StreamingFile {
   StreamingFile& operator=(const StreamingFile&) = delete;
 
   /// Appends and syncs the bytes to disk. Throws InputError on a write error (a full disk: ENOSPC),
-  /// after cutting the file back to its earlier appends: it never ends in part of an append.
+  /// after cutting the file back to its earlier appends: it never ends in part of an append;
+  /// ProgramError after commit().
   void append(std::string_view bytes);
   /// Closes and removes the partial file (nothing in it is worth keeping).
   void discard() noexcept;
-  /// Syncs, closes, renames over path and syncs the directory. Throws InputError on failure.
+  /// Syncs, closes, renames over path and syncs the directory. Throws InputError on failure,
+  /// ProgramError when already committed.
   void commit();
 
   const std::string& path() const noexcept { return path_; }
