@@ -20,7 +20,7 @@ namespace sh {
 namespace {
 
 const Session& need_session(const DeviceOptions& o, const char* name) {
-  if (!o.session) throw InputError(std::string("--device ") + name + ": needs a session to follow");
+  SH_DEMAND(o.session != nullptr, std::string("--device ") + name + " needs DeviceOptions::session");
   return *o.session;
 }
 

@@ -91,8 +91,9 @@ void validate(const ParticipantParams& p) {
 }
 
 ParamRange& ParticipantPopulation::operator[](std::string_view key) {
+  // A population file's keys are checked where it is read (load_participant_population names the line).
   const int i = participant_param_index(key);
-  if (i < 0) throw InputError("unknown participant parameter '" + std::string(key) + "'");
+  SH_DEMAND(i >= 0, "unknown participant parameter '" + std::string(key) + "'");
   return range[static_cast<std::size_t>(i)];
 }
 
@@ -127,7 +128,7 @@ ScriptedParticipant::ScriptedParticipant(const ParticipantParams& params, std::u
                                          const HandleSettings& handle)
     : p_(params), handle_(handle), dt_(dt), delay_ticks_(0), haptic_ticks_(0), rng_(seed) {
   validate(p_);
-  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("participant: dt must be > 0");
+  SH_DEMAND(dt > 0 && std::isfinite(dt), "dt must be > 0");  // the session's, checked with its parameters
   delay_ticks_ = static_cast<int>(std::llround(p_.visual_delay_s / dt));
   haptic_ticks_ = static_cast<int>(std::llround(p_.haptic_delay_s / dt));
   delay_line_.resize(static_cast<std::size_t>(delay_ticks_) + 1);

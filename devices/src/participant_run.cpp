@@ -100,12 +100,10 @@ void run_in_lockstep(SharedWire& wire, std::span<ParticipantRun* const> runs,
   const double dt = runs[0]->session().model().params.dt;
   for (const ParticipantRun* r : runs) {
     const Session& s = r->session();
-    if (!s.shares_wire() || &s.pathway() != &wire.pathway())
-      throw InputError("run_in_lockstep: a run's session is not on the shared wire");
-    if (s.ticks() != wire.ticks())
-      throw InputError("run_in_lockstep: a run's session is at tick " + std::to_string(s.ticks()) + ", the wire at " +
-                       std::to_string(wire.ticks()));
-    if (s.model().params.dt != dt) throw InputError("run_in_lockstep: the runs' sessions have different dt");
+    SH_DEMAND(s.shares_wire() && &s.pathway() == &wire.pathway(), "a run's session is not on the shared wire");
+    SH_DEMAND(s.ticks() == wire.ticks(), "a run's session is at tick " + std::to_string(s.ticks()) + ", the wire at " +
+                                             std::to_string(wire.ticks()));
+    SH_DEMAND(s.model().params.dt == dt, "the runs' sessions have different dt");
   }
   std::vector<std::size_t> active;
   for (std::size_t i = 0; i < runs.size(); ++i)

@@ -37,8 +37,8 @@ HandTwist spnav_twist(const SpnavMapping& m, const ViewFrame& view, const SpnavM
 
 SpacenavDevice::SpacenavDevice(const SpnavMapping& m, const ViewFrame& view, const Pose& home)
     : InteractiveDevice(home), m_((validate(m), m)), view_(view) {
-  if (g_spnav_open.exchange(true))
-    throw InputError("spacenav: already open (libspnav allows one connection per process)");
+  // The caller closes one before it opens the next (RunController::prepare resets the run first).
+  SH_DEMAND(!g_spnav_open.exchange(true), "already open (libspnav allows one connection per process)");
   if (spnav_open() == -1) {
     g_spnav_open.store(false);
     throw InputError(kNoSpacenavd);

@@ -25,7 +25,7 @@ TEST(DeviceFactory, AnUnknownNameListsTheKnownOnes) {
   }
 }
 
-TEST(DeviceFactory, TheFollowerNeedsASession) { EXPECT_THROW(make_device("follower", DeviceOptions{}), InputError); }
+TEST(DeviceFactory, TheFollowerNeedsASession) { EXPECT_THROW(make_device("follower", DeviceOptions{}), ProgramError); }
 
 TEST(DeviceFactory, BuildsEveryDeviceWithItsDeclaredInputKind) {
   Session s(test::haptic_config());

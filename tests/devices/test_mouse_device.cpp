@@ -190,7 +190,7 @@ TEST(MouseDevice, TheFactoryStartsItThreadedAtTheStartOfThePathway) {
   const ClosestPoint cp = s.pathway().closest_point(h.pose.p);
   EXPECT_LT(cp.distance, 1e-6);
   EXPECT_GT(std::abs((h.pose.q * Vec3::UnitZ()).dot(cp.tangent)), 0.999);
-  EXPECT_THROW(make_device("mouse", DeviceOptions{}), InputError);
+  EXPECT_THROW(make_device("mouse", DeviceOptions{}), ProgramError);
 }
 
 // The game loop (this thread) feeds the mouse while the haptic thread steps the session at 1 kHz:

@@ -80,13 +80,14 @@ TEST(ParticipantLockstep, RefusesARunWhoseSessionIsNotOnTheWire) {
   ParticipantRun run(alone, p, 21);
   std::array<ParticipantRun*, 1> ptrs = {&run};
   EXPECT_THAT([&] { run_in_lockstep(wire, ptrs, [](std::size_t, const TickOutput&) {}); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("a run's session is not on the shared wire")));
+              testing::ThrowsMessage<ProgramError>(
+                  testing::StrEq("run_in_lockstep: a run's session is not on the shared wire")));
   Session on(c, wire);
   ParticipantRun late(on, p, 21);
   wire.step(0.001);
   ptrs[0] = &late;
   EXPECT_THAT([&] { run_in_lockstep(wire, ptrs, [](std::size_t, const TickOutput&) {}); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("a run's session is at tick 0, the wire at 1")));
+              testing::ThrowsMessage<ProgramError>(testing::HasSubstr("a run's session is at tick 0, the wire at 1")));
 }
 
 }  // namespace

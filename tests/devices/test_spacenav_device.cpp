@@ -112,7 +112,7 @@ TEST(SpacenavDevice, MotionFromSpacenavdMovesTheHandAtTheMappedVelocity) {
   ASSERT_GE(daemon.client, 0);
   EXPECT_STREQ(d.capabilities().name, "spacenav");
   EXPECT_EQ(d.capabilities().input, InputKind::HandTarget);
-  EXPECT_THROW(SpacenavDevice(m, v, home), InputError);  // one at a time
+  EXPECT_THROW(SpacenavDevice(m, v, home), ProgramError);  // one at a time
 
   daemon.send(0 /*UEV_MOTION*/, {200, 0, -100, 0, 0, 0, 16});
   usleep(20'000);

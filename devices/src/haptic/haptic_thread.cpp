@@ -1,6 +1,7 @@
 #include "steadyhand/devices/haptic/haptic_thread.hpp"
 #include "steadyhand/base/errors.hpp"
 
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/devices/haptic/monotonic_clock.hpp"
 
 #include <pthread.h>
@@ -10,7 +11,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <stdexcept>
 #include <string>
 
 namespace sh {
@@ -27,17 +27,24 @@ namespace {
 
 HapticThread::HapticThread(std::unique_ptr<Session> session, Device& device, HapticSettings settings)
     : session_(std::move(session)), device_(device), caps_(device.capabilities()), s_(settings), period_ns_(0) {
-  if (!session_) throw InputError("HapticThread: no session");
-  if (caps_.input != session_->config().input)
-    throw InputError(std::string("HapticThread: device '") + caps_.name + "' gives " + input_kind_name(caps_.input) +
-                     " input but the session expects " + input_kind_name(session_->config().input));
+  // The caller's to get right: the session's input kind comes from the device's registry entry,
+  // the priority is checked where it is given (--priority, haptic.priority).
+  SH_DEMAND(session_ != nullptr, "no session");
+  SH_DEMAND(caps_.input == session_->config().input,
+            std::string("device '") + caps_.name + "' gives " + input_kind_name(caps_.input) +
+                " input but the session expects " + input_kind_name(session_->config().input));
   period_ns_ = s_.period_ns > 0 ? s_.period_ns : std::llround(session_->model().params.dt * 1e9);
-  if (period_ns_ <= 0) throw InputError("HapticThread: the period must be > 0");
-  if (s_.spin_ns < 0 || s_.spin_ns >= period_ns_) throw InputError("HapticThread: spin_ns must be in [0, period)");
-  if (s_.compute_budget_ns <= 0) throw InputError("HapticThread: compute_budget_ns must be > 0");
-  if (s_.recovery_ticks < 0) throw InputError("HapticThread: recovery_ticks must be >= 0");
-  if (s_.fifo && (s_.fifo_priority < 1 || s_.fifo_priority > 99))
-    throw InputError("HapticThread: fifo_priority must be in 1..99");
+  SH_DEMAND(period_ns_ > 0, "the period must be > 0");
+  SH_DEMAND(s_.spin_ns >= 0, "spin_ns must be >= 0");
+  SH_DEMAND(s_.compute_budget_ns > 0, "compute_budget_ns must be > 0");
+  SH_DEMAND(s_.recovery_ticks >= 0, "recovery_ticks must be >= 0");
+  SH_DEMAND(!s_.fifo || (s_.fifo_priority >= 1 && s_.fifo_priority <= 99), "fifo_priority must be in 1..99");
+  // The user's: a spin (--spin-us, haptic.spin_us, each up to 1000 us) against the period of the
+  // time step (dt, from --params, down to 10 us).
+  if (s_.spin_ns >= period_ns_)
+    throw InputError("the haptic thread's spin (--spin-us, haptic.spin_us) of " +
+                     format_double(static_cast<double>(s_.spin_ns) / 1e3) + " us must be shorter than its period, " +
+                     format_double(static_cast<double>(period_ns_) / 1e3) + " us (the time step dt)");
   tick_ = std::make_unique<HapticTick>(*session_, device_, s_.compute_budget_ns, s_.recovery_ticks);
   timing_ = std::make_unique<LoopTiming>();
   snap_ = std::make_unique<TripleBuffer<HapticSnapshot>>();
@@ -46,7 +53,7 @@ HapticThread::HapticThread(std::unique_ptr<Session> session, Device& device, Hap
 HapticThread::~HapticThread() { stop(); }
 
 RealtimeStatus HapticThread::start() {
-  if (started_) throw std::logic_error("HapticThread::start: already started");
+  SH_DEMAND(!started_, "already started");
   started_ = true;
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] {

@@ -7,7 +7,7 @@
 namespace sh {
 
 TimingHistogram::TimingHistogram(std::int64_t bin_ns, int bins) : bin_ns_(bin_ns) {
-  if (bin_ns <= 0 || bins <= 0) throw InputError("TimingHistogram: bin width and count must be > 0");
+  SH_DEMAND(bin_ns > 0 && bins > 0, "bin width and count must be > 0");
   bins_.assign(static_cast<std::size_t>(bins) + 1, 0);  // + the overflow bin
 }
 

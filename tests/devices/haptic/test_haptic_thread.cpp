@@ -8,6 +8,7 @@
 
 #include "haptic_test_support.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -261,7 +262,22 @@ TEST(HapticThread, TheSnapshotIsConsistentWhileTheLoopRuns) {
 TEST(HapticThread, RefusesADeviceWhoseInputKindDiffersFromTheSession) {
   auto s = std::make_unique<Session>(haptic_config(Method::DFC6, InputKind::HandTarget));
   TestDevice d(*s);  // declares ToolPose
-  EXPECT_THROW(HapticThread(std::move(s), d), InputError);
+  // The session's input kind comes from the device's registry entry: the caller's mistake.
+  EXPECT_THROW(HapticThread(std::move(s), d), ProgramError);
+}
+
+TEST(HapticThread, ASpinNotShorterThanThePeriodIsTheUsersMistakeNamingTheOptions) {
+  // --params can make the period 10 us, --spin-us (haptic.spin_us) up to 1000 us.
+  SessionConfig c = haptic_config();
+  c.params.dt = 1e-4;
+  auto s = std::make_unique<Session>(c);
+  TestDevice d(*s);
+  HapticSettings hs;
+  hs.spin_ns = 100'000;
+  EXPECT_THAT([&] { HapticThread(std::move(s), d, hs); },
+              testing::ThrowsMessage<InputError>(testing::StrEq(
+                  "the haptic thread's spin (--spin-us, haptic.spin_us) of 100 us must be shorter than its "
+                  "period, 100 us (the time step dt)")));
 }
 
 TEST(HapticThread, ReportsTheSchedulingItGot) {

@@ -66,7 +66,8 @@ const DeviceEntry& find_device(const std::string& name);
 /// The entry of `kind`.
 const DeviceEntry& device_entry(DeviceKind kind) noexcept;
 
-/// Builds device `name`; InputError for an unknown name or a missing/invalid option.
+/// Builds device `name`; InputError for an unknown name or an invalid option, ProgramError when
+/// a device that needs options.session is given none.
 std::unique_ptr<Device> make_device(const std::string& name, const DeviceOptions& options);
 
 }  // namespace sh

@@ -139,7 +139,8 @@ struct ParticipantPopulation {
   /// The default population.
   ParticipantPopulation();
 
-  /// The range of parameter `key`; throws InputError for an unknown key.
+  /// The range of parameter `key`; throws ProgramError for an unknown key (a file's keys are
+  /// checked where it is read).
   ParamRange& operator[](std::string_view key);
   const ParamRange& operator[](std::string_view key) const;
 
@@ -213,9 +214,9 @@ class ScriptedParticipant {
   static constexpr int kMaxSubMovements = 4;
 
   /// Validates `params` (InputError) and preallocates the delay lines for a tick of `dt`
-  /// seconds. `seed` drives tremor phases, depth noise and attention switches. `handle` is the
-  /// coupling the felt wrench is computed with (the Session overload of next() takes the session's
-  /// on its first call).
+  /// seconds (> 0, the session's: ProgramError otherwise). `seed` drives tremor phases, depth noise and attention
+  /// switches. `handle` is the coupling the felt wrench is computed with (the Session overload of next() takes the
+  /// session's on its first call).
   ScriptedParticipant(const ParticipantParams& params, std::uint64_t seed, double dt = 0.001,
                       const HandleSettings& handle = HandleSettings{});
 

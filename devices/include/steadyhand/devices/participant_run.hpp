@@ -114,7 +114,7 @@ class ParticipantRun {
 /// unfinished run's apply_input() followed by `after(i, output)` (i: the run's index in `runs`).
 /// Each run, and each output `after` sees, is bit for bit what the run gives alone, and `after`
 /// sees a run's last output before the wire walks on (the time to take its state hash). Throws
-/// InputError unless every run's session is on `wire` and at its first tick, with one dt.
+/// ProgramError unless every run's session is on `wire` and at its first tick, with one dt.
 void run_in_lockstep(SharedWire& wire, std::span<ParticipantRun* const> runs,
                      const std::function<void(std::size_t, const TickOutput&)>& after);
 

@@ -50,8 +50,8 @@ inline constexpr const char* kNoSpacenavd = "no spacenavd: install and start spa
 /// name "spacenav", InputKind::HandTarget, 6 sensed and 0 actuated DOF.
 class SpacenavDevice final : public InteractiveDevice {
  public:
-  /// Connects to spacenavd (spnav_open). Throws InputError with kNoSpacenavd when it
-  /// is not running, or when another SpacenavDevice is open; or for an invalid mapping.
+  /// Connects to spacenavd (spnav_open). Throws InputError with kNoSpacenavd when it is not
+  /// running, or for an invalid mapping; ProgramError when another SpacenavDevice is open.
   SpacenavDevice(const SpnavMapping& m, const ViewFrame& view, const Pose& home);
   ~SpacenavDevice() override;
   SpacenavDevice(const SpacenavDevice&) = delete;

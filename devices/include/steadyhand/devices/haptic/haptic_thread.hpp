@@ -62,8 +62,9 @@ struct HapticSettings {
 class HapticThread {
  public:
   /// Takes the session and drives `device` (which must outlive this object). Throws
-  /// InputError when the device's input kind differs from the session's or a setting
-  /// is out of range. Allocates everything the loop needs.
+  /// InputError when the spin (--spin-us, haptic.spin_us) is not shorter than the period;
+  /// ProgramError when the device's input kind differs from the session's or another setting is
+  /// out of range (their callers check them). Allocates everything the loop needs.
   HapticThread(std::unique_ptr<Session> session, Device& device, HapticSettings settings = {});
   ~HapticThread();  ///< stops the thread
   HapticThread(const HapticThread&) = delete;

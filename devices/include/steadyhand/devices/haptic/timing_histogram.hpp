@@ -9,7 +9,7 @@ namespace sh {
 
 class TimingHistogram {
  public:
-  /// `bins` bins of `bin_ns` each (default 5000 × 1 µs = 5 ms).
+  /// `bins` bins of `bin_ns` each (default 5000 × 1 µs = 5 ms); both > 0 (ProgramError).
   explicit TimingHistogram(std::int64_t bin_ns = 1000, int bins = 5000);
 
   /// Adds one duration, ns (negative values count as 0). noexcept, no allocation.
