@@ -248,17 +248,18 @@ TEST(BuzzSynth, RejectsOutOfRangeSettingsNamingTheFieldAndValue) {
   auto message = [](double rate, double f, double volume) {
     try {
       BuzzSynth s(rate, f, volume);
-    } catch (const InputError& e) {
+    } catch (const ProgramError& e) {
       return std::string(e.what());
     }
     return std::string("(no exception)");
   };
-  EXPECT_EQ(message(kRate, 110.0, 1.5), "buzz volume 1.5 is outside [0, 1]");
-  EXPECT_EQ(message(kRate, 110.0, -0.1), "buzz volume -0.1 is outside [0, 1]");
-  EXPECT_EQ(message(kRate, 5.0, 0.5), "buzz frequency_hz 5 is outside [20, 2000] Hz");
+  EXPECT_EQ(message(kRate, 110.0, 1.5), "BuzzSynth::BuzzSynth: volume 1.5 is outside [0, 1]");
+  EXPECT_EQ(message(kRate, 110.0, -0.1), "BuzzSynth::BuzzSynth: volume -0.1 is outside [0, 1]");
+  EXPECT_EQ(message(kRate, 5.0, 0.5), "BuzzSynth::BuzzSynth: frequency_hz 5 is outside [20, 2000] Hz");
   EXPECT_NE(message(kRate, std::nan(""), 0.5).find("frequency_hz nan"), std::string::npos);
   EXPECT_NE(message(0.0, 110.0, 0.5).find("sample_rate_hz 0"), std::string::npos);
-  EXPECT_EQ(message(3000.0, 1600.0, 0.5), "buzz frequency_hz 1600 is not below the Nyquist frequency 1500 Hz");
+  EXPECT_EQ(message(3000.0, 1600.0, 0.5),
+            "BuzzSynth::BuzzSynth: frequency_hz 1600 is not below the Nyquist frequency 1500 Hz");
 }
 
 }  // namespace

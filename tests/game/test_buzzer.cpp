@@ -54,7 +54,7 @@ class ScopedEnv {
 std::string open_error(const BuzzerSettings& s) {
   try {
     Buzzer::open(s);
-  } catch (const InputError& e) {
+  } catch (const ProgramError& e) {
     return e.what();
   }
   return "(no exception)";
@@ -87,13 +87,14 @@ struct DiskAudio {
 };
 
 TEST(Buzzer, RejectsOutOfRangeSettingsNamingTheFieldAndValue) {
-  EXPECT_EQ(open_error({.enabled = true, .volume = 1.5, .frequency_hz = 110.0}), "buzzer volume 1.5 is outside [0, 1]");
+  EXPECT_EQ(open_error({.enabled = true, .volume = 1.5, .frequency_hz = 110.0}),
+            "BuzzerSettings::validate: volume 1.5 is outside [0, 1]");
   EXPECT_EQ(open_error({.enabled = false, .volume = -0.5, .frequency_hz = 110.0}),
-            "buzzer volume -0.5 is outside [0, 1]");
+            "BuzzerSettings::validate: volume -0.5 is outside [0, 1]");
   EXPECT_EQ(open_error({.enabled = true, .volume = 0.5, .frequency_hz = 10.0}),
-            "buzzer frequency_hz 10 is outside [20, 2000] Hz");
+            "BuzzerSettings::validate: frequency_hz 10 is outside [20, 2000] Hz");
   EXPECT_EQ(open_error({.enabled = true, .volume = 0.5, .frequency_hz = 2500.0}),
-            "buzzer frequency_hz 2500 is outside [20, 2000] Hz");
+            "BuzzerSettings::validate: frequency_hz 2500 is outside [20, 2000] Hz");
   EXPECT_NO_THROW(BuzzerSettings{}.validate());
 }
 

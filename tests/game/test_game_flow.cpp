@@ -139,9 +139,10 @@ TEST(GameFlow, HelpTogglesAnywhereAndQuitEndsFromAnyState) {
 }
 
 TEST(GameFlow, BadSettingsAreRejected) {
-  EXPECT_THROW(GameFlow(GameFlowSettings{-1.0, 6, 1}), InputError);
-  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 0, 1}), InputError);
-  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 6, 1, 0}), InputError);
+  // The countdown is checked where it is given (game.countdown_s), the counts are the program's.
+  EXPECT_THROW(GameFlow(GameFlowSettings{-1.0, 6, 1}), ProgramError);
+  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 0, 1}), ProgramError);
+  EXPECT_THROW(GameFlow(GameFlowSettings{1.0, 6, 1, 0}), ProgramError);
 }
 
 TEST(GameFlow, MenuCyclesDevicesBothWaysAndKeepsThemForTheRun) {

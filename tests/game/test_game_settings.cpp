@@ -170,7 +170,7 @@ TEST(GameSettings, AnOverrideInRangeIsStoredLikeTheFilesValue) {
   EXPECT_EQ(g.participant, 1000000);
   EXPECT_EQ(g.samples, 16);
   EXPECT_EQ(g.device, "scripted");
-  EXPECT_THROW(set_game_setting(g, "game.no_such_key", true), std::logic_error);
+  EXPECT_THROW(set_game_setting(g, "game.no_such_key", true), ProgramError);
 }
 
 TEST(GameSettings, AMissingFileIsAnErrorNamingIt) {

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 
 namespace sh {
@@ -40,8 +39,10 @@ double clamp_intensity(double i) noexcept {
   return i < 1.0 ? i : 1.0;
 }
 
+// The program's: the rate and frequency are constants, the volume is checked where it is given
+// (audio.volume).
 [[noreturn]] void invalid(const char* field, double value, const std::string& problem) {
-  throw InputError(std::string("buzz ") + field + " " + format_double(value) + " " + problem);
+  throw ProgramError("BuzzSynth::BuzzSynth", std::string(field) + " " + format_double(value) + " " + problem);
 }
 
 }  // namespace

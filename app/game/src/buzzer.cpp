@@ -7,7 +7,6 @@
 
 #include <unistd.h>
 
-#include <stdexcept>
 #include <string_view>
 
 namespace sh {
@@ -20,8 +19,10 @@ std::string sdl_error() {
 }  // namespace
 
 void BuzzerSettings::validate() const {
+  // The volume is checked where it is given (audio.volume), the frequency is the program's.
   auto fail = [](const char* field, double v, const char* range) {
-    throw InputError(std::string("buzzer ") + field + " " + format_double(v) + " is outside " + range);
+    throw ProgramError("BuzzerSettings::validate",
+                       std::string(field) + " " + format_double(v) + " is outside " + range);
   };
   if (!(volume >= 0.0 && volume <= 1.0)) fail("volume", volume, "[0, 1]");
   if (!(frequency_hz >= kBuzzMinFrequency_hz && frequency_hz <= kBuzzMaxFrequency_hz)) {

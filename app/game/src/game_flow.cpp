@@ -4,7 +4,6 @@
 #include "steadyhand/engine/rng.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
 namespace sh {
 
@@ -25,9 +24,10 @@ const char* game_state_name(GameState s) noexcept {
 }
 
 GameFlow::GameFlow(const GameFlowSettings& s, const GameSelection& initial) : s_(s), sel_(initial) {
-  if (!(s.countdown_s >= 0) || !std::isfinite(s.countdown_s)) throw InputError("countdown: must be >= 0 s");
-  if (s.pathway_count < 1) throw InputError("pathway_count: must be >= 1");
-  if (s.device_count < 1) throw InputError("device_count: must be >= 1");
+  // The countdown is checked where it is given (game.countdown_s); the counts are the program's.
+  SH_DEMAND(s.countdown_s >= 0 && std::isfinite(s.countdown_s), "countdown: must be >= 0 s");
+  SH_DEMAND(s.pathway_count >= 1, "pathway_count: must be >= 1");
+  SH_DEMAND(s.device_count >= 1, "device_count: must be >= 1");
   if (sel_.pathway < 1 || sel_.pathway > s.pathway_count) sel_.pathway = 1;
   if (sel_.device < 0 || sel_.device >= s.device_count) sel_.device = 0;
   run_method_ = sel_.method;

@@ -213,7 +213,7 @@ GameSettings parse_game_settings(const std::string& text, const std::string& nam
 void set_game_setting(GameSettings& g, std::string_view key, const SettingValue& v) {
   const std::size_t dot = key.find('.');
   const Field* f = dot == std::string_view::npos ? nullptr : find_field(key.substr(0, dot), key.substr(dot + 1));
-  if (!f) throw std::logic_error("set_game_setting: no setting " + std::string(key));
+  SH_DEMAND(f != nullptr, "no setting " + std::string(key));  // the keys are the program's
   f->set(g, v);
 }
 

@@ -8,12 +8,14 @@
 //
 // OSMesa was removed from Mesa 25.1; an EGL surfaceless context (EGL_MESA_platform_surfaceless)
 // is the replacement back-end to add beside this one in create_offscreen_context().
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/render/gl_context.hpp"
 
 #include <dlfcn.h>
 
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace sh::render {
@@ -85,7 +87,9 @@ class OsMesaContext final : public OffscreenContext {
     load_gl(&osmesa_get_proc);
   }
   void resize(int w, int h) override {
-    if (w < 1 || h < 1 || w > 16384 || h > 16384) throw std::runtime_error("off-screen size out of range");
+    // The sizes are checked where they are given (--size: 16..8192).
+    SH_DEMAND(w >= 1 && h >= 1 && w <= 16384 && h <= 16384,
+              "off-screen size " + std::to_string(w) + "x" + std::to_string(h) + " out of range");
     w_ = w;
     h_ = h;
     buffer_.assign(static_cast<std::size_t>(w) * h, 0);

@@ -37,7 +37,8 @@ double buzz_intensity_from_penetration(double penetration_mm) noexcept;
 class BuzzSynth {
  public:
   /// sample_rate_hz > 0; frequency_hz in [kBuzzMinFrequency_hz, kBuzzMaxFrequency_hz] and below
-  /// the Nyquist frequency; volume in [0, 1]. Otherwise InputError naming the value.
+  /// the Nyquist frequency; volume in [0, 1]. Otherwise ProgramError naming the value (the
+  /// volume is checked where it is given, audio.volume).
   BuzzSynth(double sample_rate_hz, double frequency_hz, double volume);
 
   /// Contact on/off and its intensity 0..1; takes effect from the next rendered sample.

@@ -16,7 +16,8 @@ struct BuzzerSettings {
   double volume = 0.5;          ///< output gain, [0, 1]
   double frequency_hz = 110.0;  ///< fundamental, [kBuzzMinFrequency_hz, kBuzzMaxFrequency_hz]
 
-  /// InputError naming the field and the value when one is out of range.
+  /// ProgramError naming the field and the value when one is out of range (the volume is
+  /// checked where it is given, audio.volume).
   void validate() const;
 };
 
@@ -27,7 +28,7 @@ inline constexpr double kBuzzerCloseWait_s = 0.2;
 
 class Buzzer {
  public:
-  /// Validates the settings (InputError, see BuzzerSettings::validate) and, when
+  /// Validates the settings (ProgramError, see BuzzerSettings::validate) and, when
   /// enabled, initialises SDL's audio subsystem (SDL_InitSubSystem, balanced in the destructor;
   /// the video subsystem of the window is unaffected) and opens the default output device.
   /// Never throws for a missing or failing device: available() is then false and why() says why.

@@ -69,7 +69,7 @@ class GameFlow {
   /// action without a row do nothing (Effect::None).
   static std::span<const Transition> transitions() noexcept;
 
-  /// Throws InputError for a negative countdown or no pathways.
+  /// Throws ProgramError for a negative countdown or no pathways or devices.
   explicit GameFlow(const GameFlowSettings& s, const GameSelection& initial = {});
 
   /// Runs the transition of (state(), a) from the table.

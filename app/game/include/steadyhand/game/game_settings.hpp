@@ -63,7 +63,7 @@ using SettingValue = std::variant<std::monostate, bool, std::int64_t, double, st
 /// Sets `key` ("table.key", e.g. "game.countdown_s") of `g` to `v` through the settings table:
 /// the one type and range check of that setting. Throws InputError with the problem alone (e.g.
 /// "must be in [0, 3600] (s), not 4000"); the caller says where the value came from. A key that is
-/// not in the table is a programming error (std::logic_error).
+/// not in the table is a programming error (ProgramError).
 void set_game_setting(GameSettings& g, std::string_view key, const SettingValue& v);
 
 /// Parses settings TOML `text` (named `name` in messages) over `base`. Throws InputError
