@@ -278,7 +278,7 @@ TEST(Protocol, TheRandomOrderDependsOnTheSeedAndTheEnrolmentNumberAlone) {
   Protocol other = p;
   other.seed = 2;
   EXPECT_NE(methods_of(draw_test_order(p, 3)), methods_of(draw_test_order(other, 3)));
-  EXPECT_THROW(draw_test_order(p, -1), InputError);
+  EXPECT_THROW(draw_test_order(p, -1), ProgramError);  // --enrolment is checked where it is given
 }
 
 }  // namespace

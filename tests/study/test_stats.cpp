@@ -83,9 +83,10 @@ TEST(Stats, TukeyHsdOfTheKnownExample) {
 }
 
 TEST(Stats, AnovaRejectsDegenerateInput) {
-  EXPECT_THROW(one_way_anova({{1, 2, 3}}), InputError);
-  EXPECT_THROW(one_way_anova({{1}, {2}}), InputError);
-  EXPECT_THROW(one_way_anova({{1, 2}, {}}), InputError);
+  // The report checks its groups first: here a broken precondition.
+  EXPECT_THROW(one_way_anova({{1, 2, 3}}), ProgramError);
+  EXPECT_THROW(one_way_anova({{1}, {2}}), ProgramError);
+  EXPECT_THROW(one_way_anova({{1, 2}, {}}), ProgramError);
 }
 
 TEST(BoxStats, TukeyBoxQuartilesWhiskersAndOutliers) {

@@ -2,9 +2,11 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/study/stats.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace sh::stats {
@@ -99,13 +101,34 @@ TEST(TwoWayAnova, NoErrorVarianceGivesAnInfiniteF) {
   EXPECT_EQ(t.a.p, 0.0);
 }
 
-TEST(TwoWayAnova, RefusesUnbalancedOrTooSmallLayouts) {
-  EXPECT_THROW(two_way_anova({}), InputError);
-  EXPECT_THROW(two_way_anova({{{1, 2}, {3, 4}}}), InputError);                 // one level of A
-  EXPECT_THROW(two_way_anova({{{1, 2}}, {{3, 4}}}), InputError);               // one level of B
-  EXPECT_THROW(two_way_anova({{{1, 2}, {3, 4}}, {{5, 6}, {7}}}), InputError);  // a cell short
-  EXPECT_THROW(two_way_anova({{{1}, {3}}, {{5}, {7}, {8}}}), InputError);      // a row long
-  EXPECT_THROW(two_way_anova({{{}, {}}, {{}, {}}}), InputError);               // empty cells
+TEST(TwoWayAnova, SaysWhyAnUnbalancedOrTooSmallLayoutCannotBeAnalysed) {
+  // The design comes from the runs a user gave: the report asks first and says why.
+  const auto why = [](const std::vector<std::vector<std::vector<double>>>& cells) {
+    const MaybeProblem p = two_way_anova_problem(cells);
+    return p ? p->message : std::string("(none)");
+  };
+  EXPECT_EQ(why({}), "needs >= 2 levels of each factor");
+  EXPECT_EQ(why({{{1, 2}, {3, 4}}}), "needs >= 2 levels of each factor");    // one level of A
+  EXPECT_EQ(why({{{1, 2}}, {{3, 4}}}), "needs >= 2 levels of each factor");  // one level of B
+  EXPECT_EQ(why({{{1, 2}, {3, 4}}, {{5, 6}, {7}}}),
+            "unbalanced (cells with different numbers of values)");                         // a cell short
+  EXPECT_EQ(why({{{1}, {3}}, {{5}, {7}, {8}}}), "unbalanced (rows of different lengths)");  // a row long
+  EXPECT_EQ(why({{{}, {}}, {{}, {}}}), "an empty cell");                                    // empty cells
+  EXPECT_EQ(why({{{1}, {2}}, {{3}, {4}}}), "(none)");
+}
+
+TEST(TwoWayAnova, AnUnbalancedOrTooSmallLayoutIsABrokenPrecondition) {
+  EXPECT_THROW(two_way_anova({}), ProgramError);
+  EXPECT_THROW(two_way_anova({{{1, 2}, {3, 4}}}), ProgramError);
+  EXPECT_THROW(two_way_anova({{{1, 2}}, {{3, 4}}}), ProgramError);
+  EXPECT_THAT(
+      [] {
+        two_way_anova({{{1, 2}, {3, 4}}, {{5, 6}, {7}}});
+      },
+      ::testing::ThrowsMessage<ProgramError>(
+          ::testing::StrEq("two_way_anova: unbalanced (cells with different numbers of values)")));
+  EXPECT_THROW(two_way_anova({{{1}, {3}}, {{5}, {7}, {8}}}), ProgramError);
+  EXPECT_THROW(two_way_anova({{{}, {}}, {{}, {}}}), ProgramError);
 }
 
 }  // namespace

@@ -66,7 +66,7 @@ TEST(Williams, TheTextbookSquares) {
   EXPECT_EQ(williams_design(4), (Design{{0, 1, 3, 2}, {1, 2, 0, 3}, {2, 3, 1, 0}, {3, 0, 2, 1}}));
   EXPECT_EQ(williams_design(3), (Design{{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}, {0, 2, 1}, {1, 0, 2}}));
   EXPECT_EQ(williams_design(6)[0], (std::vector<int>{0, 1, 5, 2, 4, 3}));
-  EXPECT_THROW(williams_design(0), InputError);
+  EXPECT_THROW(williams_design(0), ProgramError);
 }
 
 Protocol williams_protocol() {

@@ -365,12 +365,11 @@ std::optional<stats::TwoWayAnova> two_way(const std::vector<ReportRun>& runs, co
     *why = "fewer than two methods or two participants";
     return std::nullopt;
   }
-  try {
-    return stats::two_way_anova(cells);
-  } catch (const InputError& e) {
-    *why = e.what();
+  if (MaybeProblem e = stats::two_way_anova_problem(cells)) {
+    *why = "two_way_anova: " + e->message;
     return std::nullopt;
   }
+  return stats::two_way_anova(cells);
 }
 
 void two_way_row(std::ostringstream& s, const char* metric, const char* effect, const stats::Anova& a) {

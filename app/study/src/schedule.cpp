@@ -54,7 +54,8 @@ std::vector<ScheduledRun> williams_order(const Protocol& p, int enrolment, Rng& 
 }  // namespace
 
 std::vector<ScheduledRun> draw_test_order(const Protocol& p, int enrolment) {
-  if (enrolment < 0) throw InputError("enrolment number " + std::to_string(enrolment) + ": must be >= 0");
+  // Checked where it is given (--enrolment).
+  SH_DEMAND(enrolment >= 0, "enrolment number " + std::to_string(enrolment) + ": must be >= 0");
   if (p.test.pathways.empty() || p.test.methods.empty()) return {};
   Rng rng(Rng::derive(p.seed, static_cast<std::uint64_t>(enrolment)));
   return p.order == OrderMode::Williams ? williams_order(p, enrolment, rng) : random_order(p, rng);

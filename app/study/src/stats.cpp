@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <stdexcept>
 
 namespace sh::stats {
 
@@ -176,12 +175,12 @@ Anova one_way_anova(const std::vector<std::vector<double>>& groups) {
   std::size_t n = 0;
   double grand = 0.0;
   for (const auto& g : groups) {
-    if (g.empty()) throw InputError("one_way_anova: an empty group");
+    SH_DEMAND(!g.empty(), "an empty group");
     n += g.size();
     for (double v : g) grand += v;
   }
   const std::size_t k = groups.size();
-  if (k < 2 || n <= k) throw InputError("one_way_anova: needs >= 2 groups and more values than groups");
+  SH_DEMAND(k >= 2 && n > k, "needs >= 2 groups and more values than groups");
   grand /= static_cast<double>(n);
   double ssb = 0.0, ssw = 0.0;
   for (const auto& g : groups) {
@@ -213,23 +212,24 @@ Anova effect_row(double ss, double df, double df_error, double ms_error) {
   return a;
 }
 
-// The number of replicates per cell, the same in every cell; InputError otherwise.
-std::size_t replicates(const std::vector<std::vector<std::vector<double>>>& cells) {
-  if (cells.size() < 2 || cells[0].size() < 2) throw InputError("two_way_anova: needs >= 2 levels of each factor");
-  const std::size_t r = cells[0][0].size();
-  if (r == 0) throw InputError("two_way_anova: an empty cell");
-  for (const auto& row : cells) {
-    if (row.size() != cells[0].size()) throw InputError("two_way_anova: unbalanced (rows of different lengths)");
-    for (const auto& cell : row)
-      if (cell.size() != r) throw InputError("two_way_anova: unbalanced (cells with different numbers of values)");
-  }
-  return r;
-}
-
 }  // namespace
 
+MaybeProblem two_way_anova_problem(const std::vector<std::vector<std::vector<double>>>& cells) {
+  const auto problem = [](const char* m) { return Problem{m, std::nullopt}; };
+  if (cells.size() < 2 || cells[0].size() < 2) return problem("needs >= 2 levels of each factor");
+  const std::size_t r = cells[0][0].size();
+  if (r == 0) return problem("an empty cell");
+  for (const auto& row : cells) {
+    if (row.size() != cells[0].size()) return problem("unbalanced (rows of different lengths)");
+    for (const auto& cell : row)
+      if (cell.size() != r) return problem("unbalanced (cells with different numbers of values)");
+  }
+  return std::nullopt;
+}
+
 TwoWayAnova two_way_anova(const std::vector<std::vector<std::vector<double>>>& cells) {
-  const std::size_t r = replicates(cells), na = cells.size(), nb = cells[0].size();
+  if (MaybeProblem e = two_way_anova_problem(cells)) throw ProgramError("two_way_anova", e->message);
+  const std::size_t r = cells[0][0].size(), na = cells.size(), nb = cells[0].size();
   // The cell means, the marginal means and the grand mean of the balanced layout.
   std::vector<double> ma(na, 0.0), mb(nb, 0.0);
   std::vector<std::vector<double>> mc(na, std::vector<double>(nb));

@@ -1,5 +1,6 @@
 #include "steadyhand/study/study.hpp"
 
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/engine/rng.hpp"
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
-#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -156,9 +156,8 @@ std::vector<StudyRow> run_study_groups(
         const auto [first, count] = groups[order[item]];
         const std::span<const StudyJob> group(jobs.data() + first, count);
         const std::vector<StudyResult> results = run_group(group);
-        if (results.size() != count)
-          throw std::logic_error("run_study_groups: a group of " + std::to_string(count) + " jobs gave " +
-                                 std::to_string(results.size()) + " results");
+        SH_DEMAND(results.size() == count,
+                  "a group of " + std::to_string(count) + " jobs gave " + std::to_string(results.size()) + " results");
         for (std::size_t k = 0; k < count; ++k) rows[first + k] = {group[k], results[k]};
         done.fetch_add(count);
       },

@@ -48,7 +48,7 @@ StudyRunSetup study_run_setup(const StudyOptions& o, const ParticipantPopulation
 }
 
 StudyWireGroup::StudyWireGroup(const std::vector<StudyRunSetup>& setups) {
-  if (setups.empty()) throw InputError("StudyWireGroup: no runs");
+  SH_DEMAND(!setups.empty(), "no runs");
   wire_ = std::make_unique<SharedWire>(setups.front().config);
   for (const StudyRunSetup& setup : setups) runs_.push_back(std::make_unique<Run>(setup, *wire_));
 }

@@ -7,7 +7,7 @@
 namespace sh {
 
 std::vector<std::vector<int>> williams_design(int n) {
-  if (n < 1) throw InputError("williams_design: needs at least 1 treatment, not " + std::to_string(n));
+  SH_DEMAND(n >= 1, "needs at least 1 treatment, not " + std::to_string(n));
   // The first row takes from both ends in turn: 0, 1, n−1, 2, n−2, … Its successive differences
   // (mod n) are 1, −2, 3, −4, …, all distinct for even n, which is what balances the cyclic square.
   std::vector<int> first;

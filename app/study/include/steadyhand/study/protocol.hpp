@@ -94,7 +94,7 @@ struct ScheduledRun {
 
 /// The training runs (by count: that many; by time: one, the runner repeats it) then the test
 /// block: every pathway × every method once, in the order of the protocol's mode for this
-/// enrolment number (≥ 0; InputError otherwise).
+/// enrolment number (≥ 0, checked where it is given; ProgramError otherwise).
 std::vector<ScheduledRun> draw_schedule(const Protocol& p, int enrolment);
 /// The test block alone.
 std::vector<ScheduledRun> draw_test_order(const Protocol& p, int enrolment);

@@ -3,6 +3,7 @@
 /// honest significant difference (Tukey–Kramer for unequal group sizes), with the F and
 /// studentised-range distributions computed in the project.
 #include "steadyhand/base/box_stats.hpp"
+#include "steadyhand/base/errors.hpp"
 
 #include <string>
 #include <vector>
@@ -41,21 +42,24 @@ struct Anova {
 };
 
 /// One-way ANOVA over groups (each with ≥ 1 value; ≥ 2 groups; more values than groups).
-/// Throws InputError otherwise.
+/// Throws ProgramError otherwise (the caller's to check).
 Anova one_way_anova(const std::vector<std::vector<double>>& groups);
 
 /// Two-way ANOVA with factors A (e.g. method) and B (e.g. participant). cells[a][b] holds the
 /// replicates of cell (a, b); every cell has the same number r of them (≥ 2 levels of each factor).
 /// Balanced with r ≥ 2 replicates per cell: main effects and interaction against the within-cell error.
 /// r = 1 per cell: the additive model (no interaction row; interaction is the error). Throws
-/// InputError when unbalanced or too small. Each row is an Anova whose df_between/ms_between are
-/// the effect's and df_within/ms_within the error's.
+/// ProgramError when unbalanced or too small (two_way_anova_problem says so first). Each row is an
+/// Anova whose df_between/ms_between are the effect's and df_within/ms_within the error's.
 struct TwoWayAnova {
   Anova a, b, interaction;
   bool has_interaction = false;
   double df_error = 0, ms_error = 0;
 };
 TwoWayAnova two_way_anova(const std::vector<std::vector<std::vector<double>>>& cells);
+/// Why two_way_anova cannot analyse `cells` ("unbalanced (…)", "an empty cell", …), or nullopt
+/// when it can: the design comes from the runs a user gave.
+MaybeProblem two_way_anova_problem(const std::vector<std::vector<std::vector<double>>>& cells);
 
 struct TukeyPair {
   int a = 0, b = 0;   ///< group indices, a < b

@@ -37,8 +37,8 @@ StudyRunSetup study_run_setup(const StudyOptions& o, const ParticipantPopulation
                               const std::vector<PathwaySpec>& specs);
 
 /// The runs of one wire group (wire_groups: one participant and pathway, so one wire), each a
-/// session on one SharedWire with its participant. InputError for an empty group or runs that do
-/// not share their wire (Session's shared-wire constructor).
+/// session on one SharedWire with its participant. ProgramError for an empty group or runs that
+/// do not share their wire (Session's shared-wire constructor).
 class StudyWireGroup {
  public:
   explicit StudyWireGroup(const std::vector<StudyRunSetup>& setups);

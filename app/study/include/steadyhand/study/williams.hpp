@@ -5,7 +5,7 @@
 
 namespace sh {
 
-/// A Williams design for n treatments (n ≥ 1; InputError otherwise): n rows for even n, 2n for
+/// A Williams design for n treatments (n ≥ 1; ProgramError otherwise): n rows for even n, 2n for
 /// odd n; each row a permutation of 0..n-1; each treatment once in each position per n rows
 /// (even) / 2n rows (odd: rows 0..n-1 and rows n..2n-1 are each a Latin square), and every
 /// ordered pair of distinct treatments adjacent equally often over all rows (once for even n,
