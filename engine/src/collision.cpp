@@ -268,7 +268,7 @@ struct RingWireCollider::Impl {
     btCollisionObjectWrapper w0(nullptr, chord_shapes.front().get(), &ring_object, identity, -1, 0);
     btCollisionObjectWrapper w1(nullptr, wire_shapes.front().get(), &wire_object, identity, -1, 0);
     algorithm = dispatcher.findAlgorithm(&w0, &w1, manifold.get(), BT_CLOSEST_POINT_ALGORITHMS);
-    if (algorithm == nullptr) throw std::runtime_error("Bullet has no capsule-capsule closest-point algorithm");
+    SH_DEMAND(algorithm != nullptr, "Bullet has no capsule-capsule closest-point algorithm");
   }
 
   ~Impl() {

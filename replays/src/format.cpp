@@ -155,14 +155,13 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level, std::uint16_t format_version,
                          SimdBuild build) {
-  if (!has_simd_build(build))
-    throw InputError(std::string("encode_chunk: this CPU has no ") + simd_build_name(build) + " build");
-  if (records.empty() || records.size() > kReplayMaxTicksPerChunk)
-    throw InputError("encode_chunk: 1.." + std::to_string(kReplayMaxTicksPerChunk) + " records per chunk");
-  if (keyframe_interval == 0) throw InputError("encode_chunk: keyframe interval must be >= 1");
+  // The writer's preconditions: what reaches here was checked at the edge (RecordingOptions).
+  SH_DEMAND(has_simd_build(build), std::string("this CPU has no ") + simd_build_name(build) + " build");
+  SH_DEMAND(!records.empty() && records.size() <= kReplayMaxTicksPerChunk,
+            "1.." + std::to_string(kReplayMaxTicksPerChunk) + " records per chunk");
+  SH_DEMAND(keyframe_interval != 0, "keyframe interval must be >= 1");
   const std::uint64_t first = records.front().tick;
-  for (std::size_t i = 0; i < records.size(); ++i)
-    if (records[i].tick != first + i) throw InputError("encode_chunk: ticks are not consecutive");
+  for (std::size_t i = 0; i < records.size(); ++i) SH_DEMAND(records[i].tick == first + i, "ticks are not consecutive");
 
   // Columns, one field of every tick after another, so that zstd sees similar bytes together
   // (the pose columns as described in pose_codec.hpp).
@@ -209,11 +208,11 @@ std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> 
     put_f64(raw, r.separation_mm);
     put_u8(raw, static_cast<std::uint8_t>(r.phase));
   }
-  if (raw.size() > kReplayMaxRawChunkBytes) throw InputError("encode_chunk: payload too large");
+  SH_DEMAND(raw.size() <= kReplayMaxRawChunkBytes, "payload too large");
 
   std::string payload(ZSTD_compressBound(raw.size()), '\0');
   const std::size_t z = ZSTD_compress(payload.data(), payload.size(), raw.data(), raw.size(), zstd_level);
-  if (ZSTD_isError(z)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(z));
+  SH_DEMAND(!ZSTD_isError(z), std::string("zstd: ") + ZSTD_getErrorName(z));
   payload.resize(z);
 
   std::string s(kChunkMagic, sizeof kChunkMagic);
@@ -242,9 +241,8 @@ std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, s
 }
 
 std::string encode_summary_record(std::uint32_t chunk_count, std::uint64_t tick_count, std::string_view json) {
-  if (json.empty() || json.size() > kReplayMaxSummaryBytes)
-    throw InputError("encode_summary_record: the summary JSON must be 1.." + std::to_string(kReplayMaxSummaryBytes) +
-                     " bytes");
+  SH_DEMAND(!json.empty() && json.size() <= kReplayMaxSummaryBytes,
+            "the summary JSON must be 1.." + std::to_string(kReplayMaxSummaryBytes) + " bytes");
   std::string s(kSummaryMagic, sizeof kSummaryMagic);
   put_u32(s, static_cast<std::uint32_t>(json.size()));
   put_u32(s, crc32c(json));

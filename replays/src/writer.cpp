@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <span>
+#include <system_error>
 #include <thread>
 
 namespace sh {
@@ -22,13 +23,13 @@ RecordingOptions checked(const SessionConfig& config, RecordingOptions o) {
                      std::to_string(kReplayMaxConfigBytes) + " bytes a reader accepts");
   if (MaybeProblem e = run_info_error(h.run)) throw InputError("recording: " + e->message);
   if (h.ticks_per_chunk == 0 || h.ticks_per_chunk > kReplayMaxTicksPerChunk)
-    throw InputError("recording: ticks per chunk must be in 1.." + std::to_string(kReplayMaxTicksPerChunk));
-  if (h.keyframe_interval == 0) throw InputError("recording: the keyframe interval must be >= 1");
+    throw InputError("recording: ticks per chunk (--chunk-ticks) must be in 1.." +
+                     std::to_string(kReplayMaxTicksPerChunk));
+  if (h.keyframe_interval == 0) throw InputError("recording: the keyframe interval (--keyframe-interval) must be >= 1");
   if (o.keyframe_hashes_only && h.ticks_per_chunk % h.keyframe_interval != 0)
     throw InputError("recording: with hashes at keyframes only, ticks per chunk (" + std::to_string(h.ticks_per_chunk) +
                      ") must be a multiple of the keyframe interval (" + std::to_string(h.keyframe_interval) + ")");
-  if (!(o.max_chunk_age_s > 0) || !(o.poll_interval_s > 0))
-    throw InputError("recording: the chunk age and poll interval must be > 0");
+  SH_DEMAND(o.max_chunk_age_s > 0 && o.poll_interval_s > 0, "the chunk age and poll interval must be > 0");
   return o;
 }
 
@@ -95,7 +96,17 @@ void RecordingWriter::close(const std::optional<RunSummary>& summary, std::optio
   // Read by the writer thread's final flush, which stop_thread()'s lock orders after this.
   final_hash_ = final_state_hash;
   stop_thread();
-  if (!error_.empty()) throw InputError(error_ + kept());
+  // The writer thread's error: a user's (a full disk, a file that cannot be written) is said with
+  // what was kept; the program's own (a broken precondition) stays the program's.
+  if (error_) {
+    try {
+      std::rethrow_exception(error_);
+    } catch (const InputError& e) {
+      throw InputError(e.what() + kept());
+    } catch (const std::system_error& e) {
+      throw InputError(e.what() + kept());
+    }
+  }
   const std::uint64_t ticks = ticks_written_.load();
   // The summary record and the footer in one append: a crash leaves both or neither.
   std::string tail;
@@ -168,9 +179,9 @@ void RecordingWriter::run() noexcept {
       drain_and_write(stopping);
       if (stopping) return;
     }
-  } catch (const std::exception& e) {
+  } catch (const std::exception&) {
     // Writing stops; close() reports it. The .partial file keeps every chunk written before.
-    error_ = e.what();
+    error_ = std::current_exception();
     failed_.store(true, std::memory_order_release);
   }
 }

@@ -21,9 +21,9 @@ constexpr int kMaxCatchUpTicks = 50;         // after a stall, skip ahead instea
 W5dEmulator::W5dEmulator(W5dEmulatorConfig config) : cfg_(std::move(config)), rng_(cfg_.seed) {
   validate(cfg_.handle);
   if (!(cfg_.faults.drop_probability >= 0.0 && cfg_.faults.drop_probability <= 1.0))
-    throw InputError("w5d emulator: drop probability must be in [0, 1]");
+    throw InputError("w5d emulator: the drop probability (--drop-probability) must be in [0, 1]");
   if (!(cfg_.faults.late_us >= 0.0 && cfg_.faults.late_us <= 10e6))
-    throw InputError("w5d emulator: late must be 0..10 s");
+    throw InputError("w5d emulator: the lateness (--late-us) must be 0..10 s");
   const Ipv4Endpoint at = parse_ipv4_endpoint(cfg_.bind_address, cfg_.port, "w5d emulator bind address");
   sock_.bind(at);
   local_ = sock_.local();

@@ -110,7 +110,7 @@ std::string encode_file_header(std::string_view program_version, std::uint32_t c
                                std::uint16_t format_version = kReplayFormatVersion);
 /// The same chunk, its columns' coding searched in `build` (the other takes chosen_simd_build(),
 /// the widest this CPU has): every build gives the same bytes, which tests compare with Scalar's.
-/// Only Avx512 has a search of its own; the others search as Scalar does. Throws InputError also
+/// Only Avx512 has a search of its own; the others search as Scalar does. Throws ProgramError also
 /// when the CPU lacks `build`.
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level, std::uint16_t format_version,
@@ -124,7 +124,7 @@ MaybeProblem decode_file_header(std::string_view bytes, ReplayFileHeader& h);
 /// records[0].tick), with a keyframe at every keyframe tick (is_keyframe_tick) and at the last
 /// one. `zstd_level` as for ZSTD_compress. `format_version` other than
 /// kReplayFormatVersion is for tests and benchmarks (version 1 and 2 share one chunk encoding).
-/// Throws InputError on bad input.
+/// Throws ProgramError when a precondition is broken (no records, too many, a gap, interval 0).
 std::string encode_chunk(std::uint32_t chunk_index, std::span<const TickRecord> records,
                          std::uint32_t keyframe_interval, int zstd_level,
                          std::uint16_t format_version = kReplayFormatVersion);
@@ -134,7 +134,7 @@ std::string encode_footer(std::uint32_t chunk_count, std::uint64_t tick_count, s
                           std::uint64_t summary_size = 0);
 
 /// Version 2: the summary record (40-byte header + `json`) for a file of the given chunks and
-/// ticks. Throws InputError when the JSON is empty or longer than kReplayMaxSummaryBytes.
+/// ticks. Throws ProgramError when the JSON is empty or longer than kReplayMaxSummaryBytes.
 std::string encode_summary_record(std::uint32_t chunk_count, std::uint64_t tick_count, std::string_view json);
 /// Parses and checks a 40-byte summary record header (magic, CRC, length cap, reserved fields).
 /// nullopt when valid, else the problem.

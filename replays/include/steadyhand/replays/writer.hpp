@@ -17,6 +17,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -123,7 +124,7 @@ class RecordingWriter {
   std::uint32_t chunk_index_ = 0;
   std::uint64_t last_hash_ = 0;
   std::chrono::steady_clock::time_point pending_since_;
-  std::string error_;
+  std::exception_ptr error_;  // what stopped the writer thread
   // Set by close() before the writer thread's final flush.
   std::optional<std::uint64_t> final_hash_;
   // Shared.
