@@ -99,17 +99,7 @@ pybind11::dict tick_dict(const Session& s, const TickInput& in, const TickOutput
 
 pybind11::dict metrics_dict(const Metrics& m) {
   pybind11::dict d;
-  d["traversal_ticks"] = m.traversal_ticks;
-  d["contact_ticks"] = m.contact_ticks;
-  d["fault_ticks"] = m.fault_ticks;
-  d["mean_separation_mm"] = m.mean_separation_mm();
-  d["contact_percent"] = m.contact_percent();
-  d["mean_power_mW"] = m.mean_power_mW();
-  d["energy_absorbed_mJ"] = m.energy_absorbed_mJ;
-  d["path_length_mm"] = m.path_length_mm;
-  d["peak_force_N"] = m.peak_force_N;
-  d["peak_torque_Nmm"] = m.peak_torque_Nmm;
-  d["completion_s"] = m.completion_s;
+  for (const MetricField& f : kMetricFields) visit_metric(f, m, [&](auto v) { d[f.key] = v; });
   return d;
 }
 

@@ -102,11 +102,8 @@ pybind11::dict runs_dict(const std::vector<ReportRun>& runs) {
   d["theta"] = column<double>(runs, [](const ReportRun& r) { return r.theta; });
   d["study_seed"] = column<double>(runs, [](const ReportRun& r) { return r.study_seed.value_or(std::nan("")); });
   d["completed"] = column<bool>(runs, [](const ReportRun& r) { return r.result.completed; });
-  d["mean_separation_mm"] = column<double>(runs, [](const ReportRun& r) { return r.result.mean_separation_mm; });
-  d["contact_percent"] = column<double>(runs, [](const ReportRun& r) { return r.result.contact_percent; });
-  d["mean_power_mW"] = column<double>(runs, [](const ReportRun& r) { return r.result.mean_power_mW; });
-  d["energy_absorbed_mJ"] = column<double>(runs, [](const ReportRun& r) { return r.result.energy_absorbed_mJ; });
-  d["completion_s"] = column<double>(runs, [](const ReportRun& r) { return r.result.completion_s; });
+  for (const MetricField& f : kMetricFields)
+    if (f.summary) d[f.key] = column<double>(runs, [&](const ReportRun& r) { return r.result.*f.summary; });
   d["state_hash"] = column<std::uint64_t>(runs, [](const ReportRun& r) { return r.result.state_hash; });
   d["recording"] = text_column(runs, [](const ReportRun& r) { return r.result.replay; });
   return d;

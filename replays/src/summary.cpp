@@ -42,16 +42,11 @@ bool is_phase_name(const std::string& s) {
 }  // namespace
 
 RunSummary run_summary(const RunResult& run) {
-  const Metrics& m = run.metrics;
   RunSummary r;
+  static_cast<MetricSummary&>(r) = metric_summary(run.metrics);
   r.timing = run.timing;
   r.phase = phase_name(run.phase);
   r.ticks = run.ticks;
-  r.mean_separation_mm = m.mean_separation_mm();
-  r.contact_percent = m.contact_percent();
-  r.mean_power_mW = m.mean_power_mW();
-  r.energy_absorbed_mJ = m.energy_absorbed_mJ;
-  r.completion_s = m.completion_s;
   return r;
 }
 
@@ -59,11 +54,8 @@ std::string run_summary_json(const RunSummary& s) {
   Json j;
   j["phase"] = s.phase;
   j["ticks"] = s.ticks;
-  j["mean_separation_mm"] = s.mean_separation_mm;
-  j["contact_percent"] = s.contact_percent;
-  j["mean_power_mW"] = s.mean_power_mW;
-  j["energy_absorbed_mJ"] = s.energy_absorbed_mJ;
-  j["completion_s"] = s.completion_s;
+  for (const MetricField& f : kMetricFields)
+    if (f.summary) j[f.key] = s.*f.summary;
   j["timing"] = timing_json(s.timing);
   j["utc_end"] = s.utc_end;
   j["recomputed"] = s.recomputed;
@@ -79,11 +71,8 @@ MaybeProblem parse_run_summary_json(std::string_view text, RunSummary& out) {
     s.phase = o.str("phase");
     if (!is_phase_name(s.phase)) throw Bad{"phase: unknown phase '" + s.phase + "'"};
     s.ticks = o.u64("ticks");
-    s.mean_separation_mm = o.num("mean_separation_mm");
-    s.contact_percent = o.num("contact_percent");
-    s.mean_power_mW = o.num("mean_power_mW");
-    s.energy_absorbed_mJ = o.num("energy_absorbed_mJ");
-    s.completion_s = o.num("completion_s");
+    for (const MetricField& f : kMetricFields)
+      if (f.summary) s.*f.summary = o.num(f.key);
     s.timing = parse_timing(o.at("timing"));
     s.utc_end = o.str("utc_end");
     if (!s.utc_end.empty() && !is_utc_iso8601(s.utc_end))

@@ -133,11 +133,7 @@ ReportRun report_run(const fs::path& p, const RecordingMeta& meta, const Measure
     r.reason = mr.reason;
   }
   r.result.completed = m.summary.phase == "completed";
-  r.result.mean_separation_mm = m.summary.mean_separation_mm;
-  r.result.contact_percent = m.summary.contact_percent;
-  r.result.mean_power_mW = m.summary.mean_power_mW;
-  r.result.energy_absorbed_mJ = m.summary.energy_absorbed_mJ;
-  r.result.completion_s = m.summary.completion_s;
+  static_cast<MetricSummary&>(r.result) = m.summary;
   r.result.state_hash = m.hash;
   r.result.replay = fs::relative(fs::absolute(p), fs::absolute(out)).string();
   return r;

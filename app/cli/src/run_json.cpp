@@ -14,17 +14,10 @@ std::string run_result_json(const RunOptions& opt, const RunResult& r) {
   j["ticks"] = r.ticks;
   j["phase"] = phase_name(r.phase);
   j["completed"] = r.phase == Phase::Completed;
-  const Metrics& m = r.metrics;
-  j["completion_s"] = m.completion_s >= 0 ? nlohmann::ordered_json(m.completion_s) : nlohmann::ordered_json(nullptr);
-  j["traversal_ticks"] = m.traversal_ticks;
-  j["mean_separation_mm"] = m.mean_separation_mm();
-  j["contact_percent"] = m.contact_percent();
-  j["mean_power_mW"] = m.mean_power_mW();
-  j["energy_absorbed_mJ"] = m.energy_absorbed_mJ;
-  j["path_length_mm"] = m.path_length_mm;
-  j["peak_force_N"] = m.peak_force_N;
-  j["peak_torque_Nmm"] = m.peak_torque_Nmm;
-  j["fault_ticks"] = m.fault_ticks;
+  for (const MetricField* f : run_json_metric_fields())
+    visit_metric(*f, r.metrics, [&](auto v) {
+      j[f->key] = f->negative_is_none && v < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v);
+    });
   j["final_state_hash"] = hex64(r.state_hash);
   return j.dump(2);
 }

@@ -17,17 +17,43 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <tuple>
 
 namespace sh {
 
 namespace {
 
-constexpr const char* kRunsHeader =
+// runs.csv's columns: the run's, the summary measures (kMetricFields), the hash and the recording.
+constexpr std::string_view kRunsBefore =
     "source,participant,protocol,block,run,pathway,method,blind,status,reason,speed_mm_s,theta,study_seed,"
-    "completed,mean_separation_mm,contact_percent,mean_power_mW,energy_absorbed_mJ,completion_s,state_hash,"
-    "recording";
+    "completed,";
+constexpr std::string_view kRunsAfter = "state_hash,recording";
+constexpr std::size_t kRunsFirstMetric = 14;  // the columns of kRunsBefore
+
+constexpr std::size_t runs_header_size() {
+  std::size_t n = kRunsBefore.size() + kRunsAfter.size();
+  for (const MetricField& f : kMetricFields)
+    if (f.summary) n += std::char_traits<char>::length(f.key) + 1;
+  return n;
+}
+
+constexpr std::array<char, runs_header_size() + 1> kRunsHeaderText = [] {
+  std::array<char, runs_header_size() + 1> a{};
+  std::size_t n = 0;
+  const auto put = [&](std::string_view t) {
+    for (char c : t) a[n++] = c;
+  };
+  put(kRunsBefore);
+  for (const MetricField& f : kMetricFields)
+    if (f.summary) put(f.key), put(",");
+  put(kRunsAfter);
+  return a;
+}();
+constexpr const char* kRunsHeader = kRunsHeaderText.data();
 constexpr std::size_t kRunsColumns = 21;
+static_assert(std::count(kRunsHeaderText.begin(), kRunsHeaderText.end(), ',') + 1 == kRunsColumns,
+              "parse_report_runs_csv reads the state hash and the recording at columns 20 and 21");
 
 const char* kStudyCalibration =
     "The simulated participants come from a ParticipantPopulation (devices/include/steadyhand/devices/"
@@ -462,10 +488,10 @@ std::string report_runs_csv(const std::vector<ReportRun>& runs) {
     s += ',';
     if (r.study_seed) append_double(s, *r.study_seed);
     s += std::string(",") + (r.result.completed ? "1" : "0");
-    for (double v : {r.result.mean_separation_mm, r.result.contact_percent, r.result.mean_power_mW,
-                     r.result.energy_absorbed_mJ, r.result.completion_s}) {
+    for (const MetricField& f : kMetricFields) {
+      if (!f.summary) continue;
       s += ',';
-      append_double(s, v);
+      append_double(s, r.result.*f.summary);
     }
     s += "," + hex64(r.result.state_hash) + "," + csv_field(r.result.replay) + "\n";
   }
@@ -513,11 +539,9 @@ std::vector<ReportRun> parse_report_runs_csv(const std::string& text, const std:
     r.theta = num(11);
     if (!f[12].empty()) r.study_seed = num(12);
     r.result.completed = num(13) != 0.0;
-    r.result.mean_separation_mm = num(14);
-    r.result.contact_percent = num(15);
-    r.result.mean_power_mW = num(16);
-    r.result.energy_absorbed_mJ = num(17);
-    r.result.completion_s = num(18);
+    std::size_t c = kRunsFirstMetric;
+    for (const MetricField& f : kMetricFields)
+      if (f.summary) r.result.*f.summary = num(c++);
     char* end = nullptr;
     r.result.state_hash = std::strtoull(f[19].c_str(), &end, 16);
     if (f[19].size() != 16 || *end != '\0')

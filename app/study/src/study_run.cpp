@@ -60,14 +60,9 @@ void StudyWireGroup::run(const std::function<void(std::size_t, const TickOutput&
 }
 
 StudyResult study_result(const Session& session) {
-  const Metrics& m = session.metrics();
   StudyResult res;
+  static_cast<MetricSummary&>(res) = metric_summary(session.metrics());
   res.completed = session.phase() == Phase::Completed;
-  res.mean_separation_mm = m.mean_separation_mm();
-  res.contact_percent = m.contact_percent();
-  res.mean_power_mW = m.mean_power_mW();
-  res.energy_absorbed_mJ = m.energy_absorbed_mJ;
-  res.completion_s = m.completion_s;
   res.state_hash = session.state_hash();
   return res;
 }

@@ -11,18 +11,14 @@
 
 namespace sh {
 
-/// What a run measured (the paper's section IV metrics), written in the footer at the close.
-struct RunSummary {
+/// What a run measured (the paper's section IV metrics: MetricSummary, kMetricFields' names),
+/// written in the footer at the close.
+struct RunSummary : MetricSummary {
   std::optional<LoopTimingSummary> timing;
   std::string phase;  ///< "completed", "timed-out", "running", "waiting" (engine Phase names)
   std::uint64_t ticks = 0;
-  double mean_separation_mm = 0.0;  ///< mean ring–pathway separation over the traversal, mm
-  double contact_percent = 0.0;     ///< traversal ticks in contact, %
-  double mean_power_mW = 0.0;       ///< mean power delivered to the tool, mW (negative: absorbed)
-  double energy_absorbed_mJ = 0.0;  ///< energy the constraint took from the user, mJ
-  double completion_s = -1.0;       ///< time to completion, s; −1 if not completed
-  std::string utc_end;              ///< "YYYY-MM-DDTHH:MM:SSZ"; "" = no wall clock
-  bool recomputed = false;          ///< true when `repair` re-simulated the run to get these (a cut-off run)
+  std::string utc_end;      ///< "YYYY-MM-DDTHH:MM:SSZ"; "" = no wall clock
+  bool recomputed = false;  ///< true when `repair` re-simulated the run to get these (a cut-off run)
 
   bool operator==(const RunSummary&) const = default;
 };

@@ -2,6 +2,7 @@
 /// The paper's experiment (section III-B) re-run headless: participants × pathways × methods, in a
 /// randomised order per participant, in parallel. Its report: report.hpp.
 #include "steadyhand/constraints/method.hpp"
+#include "steadyhand/engine/metrics.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -41,14 +42,9 @@ struct StudyJob {
   std::size_t index = 0;  ///< position in the canonical job list (participant, pathway, method)
 };
 
-/// What one run measured.
-struct StudyResult {
+/// What one run measured: the summary measures (MetricSummary, named by kMetricFields) and more.
+struct StudyResult : MetricSummary {
   bool completed = false;
-  double mean_separation_mm = 0.0;
-  double contact_percent = 0.0;
-  double mean_power_mW = 0.0;
-  double energy_absorbed_mJ = 0.0;
-  double completion_s = -1.0;
   std::string replay;  ///< recorded file, relative to the study folder ("" when not recorded)
   std::uint64_t state_hash = 0;
 };
