@@ -4,7 +4,7 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/base/toml_text.hpp"
+#include "steadyhand/base/toml_parse.hpp"
 #include "steadyhand/devices/participant.hpp"
 
 #include <toml++/toml.h>
@@ -154,13 +154,7 @@ ParticipantPopulation::ParticipantPopulation() {
 }
 
 ParticipantPopulation parse_participant_population(const std::string& text, const std::string& name) {
-  check_toml_text(text, name);  // before toml++: see toml_text.hpp
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    throw at(name, e.source(), toml_error_text(e.description()));
-  }
+  const toml::table root = parse_toml(text, name);
   ParticipantPopulation pop;
   for (auto&& [key, node] : root) {
     const std::string k(key.str());

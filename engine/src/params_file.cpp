@@ -2,7 +2,7 @@
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
-#include "steadyhand/base/toml_text.hpp"
+#include "steadyhand/base/toml_parse.hpp"
 
 #include <toml++/toml.h>
 
@@ -16,13 +16,7 @@ InputError at(const std::string& name, const toml::source_region& r, std::string
 }  // namespace
 
 DfcParams parse_dfc_params(const std::string& text, const std::string& name, DfcParams p) {
-  check_toml_text(text, name);  // before toml++: see toml_text.hpp
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    throw at(name, e.source(), toml_error_text(e.description()));
-  }
+  const toml::table root = parse_toml(text, name);
   // Table I's keys, then DFC6C's coupling keys: one list for lookup and for the message.
   std::size_t n_table = 0, n_coupling = 0;
   const DfcParamField* table = dfc_param_fields(&n_table);

@@ -2,7 +2,7 @@
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
-#include "steadyhand/base/toml_text.hpp"
+#include "steadyhand/base/toml_parse.hpp"
 
 #include <toml++/toml.h>
 
@@ -119,13 +119,7 @@ MaybeProblem pathway_spec_error(const PathwaySpec& s) {
 }
 
 PathwaySpec parse_pathway_spec(const std::string& text, const std::string& file) {
-  check_toml_text(text, file);  // before toml++: see toml_text.hpp
-  toml::table root;
-  try {
-    root = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    fail(file, e.source(), "syntax", toml_error_text(e.description()));
-  }
+  const toml::table root = parse_toml(text, file, "syntax: ");
   PathwaySpec s;
   bool have_name = false, have_points = false;
   for (auto&& [k, v] : root) {

@@ -3,7 +3,7 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/base/toml_text.hpp"
+#include "steadyhand/base/toml_parse.hpp"
 #include "steadyhand/devices/device_factory.hpp"
 #include "steadyhand/engine/assets.hpp"
 
@@ -180,13 +180,7 @@ std::string known_keys(const std::string& table) {
 }  // namespace
 
 GameSettings parse_game_settings(const std::string& text, const std::string& name, GameSettings g) {
-  check_toml_text(text, name);  // before toml++: see toml_text.hpp
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    throw InputError(name + ":" + std::to_string(e.source().begin.line) + ": " + toml_error_text(e.description()));
-  }
+  const toml::table root = parse_toml(text, name);
   for (auto&& [tkey, tnode] : root) {
     const std::string table(tkey.str());
     if (known_keys(table).empty())

@@ -3,7 +3,7 @@
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/base/toml_text.hpp"
+#include "steadyhand/base/toml_parse.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 
 #include <toml++/toml.h>
@@ -164,13 +164,7 @@ class ProtocolParser {
   explicit ProtocolParser(const std::string& file) : file_(file), folder_(fs::path(file).parent_path()) {}
 
   Protocol parse(std::string_view text) {
-    check_toml_text(text, file_);  // before toml++: see toml_text.hpp
-    toml::table root;
-    try {
-      root = toml::parse(text, file_);
-    } catch (const toml::parse_error& e) {
-      throw InputError::at_line(file_, line_of(e.source()), "TOML syntax: " + toml_error_text(e.description()));
-    }
+    const toml::table root = parse_toml(text, file_, "TOML syntax: ");
     for (auto&& [k, v] : root) {
       const std::string key(k.str());
       if (key == "training" || key == "test" || key == "breaks")
