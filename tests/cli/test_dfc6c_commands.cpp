@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "support/run_binary.hpp"
+#include "support/slurp.hpp"
 #include "support/temp_dir.hpp"
 
 #include <fstream>
@@ -19,12 +20,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using Dir = sh::test::TempDir;
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using sh::test::slurp;
 
 const std::string kTraj = std::string(STEADYHAND_SOURCE_DIR) + "/assets/trajectories/";
 

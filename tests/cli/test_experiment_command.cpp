@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_binary.hpp"
+#include "support/slurp.hpp"
 #include "support/temp_dir.hpp"
 
 #include <sys/wait.h>
@@ -27,12 +28,7 @@ using sh::test::Output;
 using sh::test::run;
 using sh::test::shell;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using sh::test::slurp;
 
 void spit(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);

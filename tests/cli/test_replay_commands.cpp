@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "support/run_binary.hpp"
+#include "support/slurp.hpp"
 #include "support/temp_dir.hpp"
 
 #include <sys/wait.h>
@@ -24,12 +25,7 @@ namespace fs = std::filesystem;
 using sh::test::Output;
 using sh::test::run;
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using sh::test::slurp;
 
 using Dir = sh::test::TempDir;
 

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/slurp.hpp"
+
 #include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
@@ -18,12 +20,7 @@ int sh(const std::string& args) {
   return WEXITSTATUS(st);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using sh::test::slurp;
 
 TEST(StudyCommand, SameSeedSameFilesWhateverTheJobsAndShards) {
   const fs::path dir = fs::temp_directory_path() / ("sh_study_" + std::to_string(::getpid()));

@@ -7,6 +7,8 @@
 
 #include "steadyhand/engine/pathway_spec.hpp"
 
+#include "support/session_config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,10 +21,7 @@ namespace sh {
 namespace {
 
 SessionConfig config_for(int pathway, Method m, std::uint64_t seed) {
-  SessionConfig c;
-  c.pathway = load_pathway_spec(builtin_pathway_path(pathway, std::string(STEADYHAND_SOURCE_DIR) + "/assets"));
-  c.seed = seed;
-  c.method = m;
+  SessionConfig c = test::session_config(pathway, m, seed);
   c.input = InputKind::HandTarget;
   return c;
 }

@@ -6,6 +6,7 @@
 #include "steadyhand/engine/rng.hpp"
 
 #include "support/alloc_counter.hpp"
+#include "support/session_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,13 +17,7 @@
 namespace sh {
 namespace {
 
-SessionConfig config(int pathway, Method m, std::uint64_t seed = 1) {
-  SessionConfig c;
-  c.pathway = load_pathway_spec(builtin_pathway_path(pathway, std::string(STEADYHAND_SOURCE_DIR) + "/assets"));
-  c.method = m;
-  c.seed = seed;
-  return c;
-}
+SessionConfig config(int pathway, Method m, std::uint64_t seed = 1) { return test::session_config(pathway, m, seed); }
 
 // Drives a session with the follower for n ticks, returning every tick's hash.
 std::vector<std::uint64_t> hashes(const SessionConfig& c, int n, int perturb_tick = -1) {

@@ -7,6 +7,7 @@
 #include "steadyhand/engine/session.hpp"
 
 #include "support/alloc_counter.hpp"
+#include "support/session_config.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,13 +19,7 @@
 namespace sh {
 namespace {
 
-SessionConfig config(int pathway, Method m, std::uint64_t seed = 3) {
-  SessionConfig c;
-  c.pathway = load_pathway_spec(builtin_pathway_path(pathway, std::string(STEADYHAND_SOURCE_DIR) + "/assets"));
-  c.method = m;
-  c.seed = seed;
-  return c;
-}
+SessionConfig config(int pathway, Method m, std::uint64_t seed = 3) { return test::session_config(pathway, m, seed); }
 
 constexpr std::array<Method, 3> kMethods = {Method::UC, Method::FC6, Method::DFC6};
 

@@ -64,6 +64,15 @@ struct FakeFrontEnd : ExperimentFrontEnd {
     std::fclose(f);
     return ending(r);
   }
+  /// Test run `index` ends as `e` (no summary); every other as before.
+  void end_test_run(int index, RunEnd e) {
+    ending = [normal = ending, index, e](const ExperimentRun& r) {
+      if (r.info.block != "test" || r.info.run_index != index) return normal(r);
+      ExperimentRunResult x;
+      x.ending = e;
+      return x;
+    };
+  }
 };
 
 ExperimentOptions options(const TempDir& d) {
@@ -108,15 +117,7 @@ TEST(Experiment, AnAbortedRunIsKeptMarkedAndRunAgainAtTheEndOfItsBlock) {
   TempDir d;
   ExperimentSession s(protocol(), options(d), clock_now);
   FakeFrontEnd fe;
-  const auto normal = fe.ending;
-  fe.ending = [&](const ExperimentRun& r) {
-    if (r.info.block == "test" && r.info.run_index == 2) {
-      ExperimentRunResult a;
-      a.ending = RunEnd::Aborted;
-      return a;
-    }
-    return normal(r);
-  };
+  fe.end_test_run(2, RunEnd::Aborted);
   EXPECT_TRUE(s.run(fe, nullptr));
   const auto& runs = s.manifest().runs;
   ASSERT_EQ(runs.size(), 6u);
@@ -163,15 +164,7 @@ TEST(Experiment, AQuitStopsTheSessionAndResumeFinishesIt) {
   {
     ExperimentSession s(protocol(), options(d), clock_now);
     FakeFrontEnd fe;
-    const auto normal = fe.ending;
-    fe.ending = [&](const ExperimentRun& r) {
-      if (r.info.block == "test" && r.info.run_index == 3) {
-        ExperimentRunResult q;
-        q.ending = RunEnd::Quit;
-        return q;
-      }
-      return normal(r);
-    };
+    fe.end_test_run(3, RunEnd::Quit);
     EXPECT_FALSE(s.run(fe, nullptr));
     EXPECT_EQ(fe.runs.size(), 4u);
   }

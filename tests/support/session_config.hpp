@@ -1,0 +1,25 @@
+#pragma once
+// A session on one of the built-in pathways (assets/pathways), for the tests that step sessions.
+#include "steadyhand/engine/pathway_spec.hpp"
+#include "steadyhand/engine/session_types.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace sh::test {
+
+/// Built-in pathway `n` (1..6) read from the source tree's assets.
+inline PathwaySpec builtin_pathway(int n) {
+  return load_pathway_spec(builtin_pathway_path(n, std::string(STEADYHAND_SOURCE_DIR) + "/assets"));
+}
+
+/// A session on built-in pathway `pathway` with method `m` and `seed`, the rest the defaults.
+inline SessionConfig session_config(int pathway, Method m, std::uint64_t seed) {
+  SessionConfig c;
+  c.pathway = builtin_pathway(pathway);
+  c.method = m;
+  c.seed = seed;
+  return c;
+}
+
+}  // namespace sh::test
