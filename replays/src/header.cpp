@@ -110,42 +110,63 @@ DfcParams parse_params(const Json& j) {
   return c;
 }
 
+// The settings that are plain numbers, each key once for the writer and the reader, in the order
+// they are written.
+template <class T>
+struct NumberField {
+  const char* key;
+  double T::*member;
+};
+
+constexpr NumberField<CollisionSettings> kCollisionNumbers[] = {
+    {"ring_inner_radius", &CollisionSettings::ring_inner_radius},
+    {"ring_tube_radius", &CollisionSettings::ring_tube_radius},
+    {"wire_radius", &CollisionSettings::wire_radius},
+    {"max_separation", &CollisionSettings::max_separation}};
+
+constexpr NumberField<RulesSettings> kRulesNumbers[] = {{"start_zone_mm", &RulesSettings::start_zone_mm},
+                                                        {"finish_zone_mm", &RulesSettings::finish_zone_mm},
+                                                        {"thread_max_tilt_rad", &RulesSettings::thread_max_tilt_rad},
+                                                        {"timeout_s", &RulesSettings::timeout_s}};
+
+constexpr NumberField<HandleSettings> kHandleNumbers[] = {
+    {"mass_kg", &HandleSettings::mass_kg},
+    {"inertia_kgmm2", &HandleSettings::inertia_kgmm2},
+    {"damping_Ns_mm", &HandleSettings::damping_Ns_mm},
+    {"rot_damping_Nmm_s", &HandleSettings::rot_damping_Nmm_s},
+    {"coupling_N_mm", &HandleSettings::coupling_N_mm},
+    {"coupling_damping_Ns_mm", &HandleSettings::coupling_damping_Ns_mm},
+    {"rot_coupling_Nmm_rad", &HandleSettings::rot_coupling_Nmm_rad},
+    {"rot_coupling_damping", &HandleSettings::rot_coupling_damping}};
+
+template <class T, std::size_t N>
+Json numbers_json(const T& x, const NumberField<T> (&fields)[N]) {
+  Json j = Json::object();
+  for (const NumberField<T>& f : fields) j[f.key] = x.*f.member;
+  return j;
+}
+
+template <class T, std::size_t N>
+void read_numbers(Obj& o, T& x, const NumberField<T> (&fields)[N]) {
+  for (const NumberField<T>& f : fields) x.*f.member = o.num(f.key);
+}
+
 CollisionSettings parse_collision(const Json& j) {
   CollisionSettings c;
   Obj k(j, "session.collision");
-  c.ring_inner_radius = k.num("ring_inner_radius");
-  c.ring_tube_radius = k.num("ring_tube_radius");
-  c.wire_radius = k.num("wire_radius");
-  c.max_separation = k.num("max_separation");
+  read_numbers(k, c, kCollisionNumbers);
   c.chord_count = k.int_in("chord_count", 3, kMaxChordCount);
   c.max_segments = k.int_in("max_segments", 1, 100000);
   k.done();
   return c;
 }
 
-RulesSettings parse_rules(const Json& j) {
-  RulesSettings c;
-  Obj r(j, "session.rules");
-  c.start_zone_mm = r.num("start_zone_mm");
-  c.finish_zone_mm = r.num("finish_zone_mm");
-  c.thread_max_tilt_rad = r.num("thread_max_tilt_rad");
-  c.timeout_s = r.num("timeout_s");
-  r.done();
-  return c;
-}
-
-HandleSettings parse_handle(const Json& j) {
-  Obj hs(j, "session.handle");
-  HandleSettings x;
-  x.mass_kg = hs.num("mass_kg");
-  x.inertia_kgmm2 = hs.num("inertia_kgmm2");
-  x.damping_Ns_mm = hs.num("damping_Ns_mm");
-  x.rot_damping_Nmm_s = hs.num("rot_damping_Nmm_s");
-  x.coupling_N_mm = hs.num("coupling_N_mm");
-  x.coupling_damping_Ns_mm = hs.num("coupling_damping_Ns_mm");
-  x.rot_coupling_Nmm_rad = hs.num("rot_coupling_Nmm_rad");
-  x.rot_coupling_damping = hs.num("rot_coupling_damping");
-  hs.done();
+template <class T, std::size_t N>
+T parse_numbers(const Json& j, const char* path, const NumberField<T> (&fields)[N]) {
+  T x;
+  Obj o(j, path);
+  read_numbers(o, x, fields);
+  o.done();
   return x;
 }
 
@@ -168,8 +189,8 @@ SessionConfig parse_session(const Json& j) {
   c.pathway = parse_pathway(s.at("pathway"));
   c.params = parse_params(s.at("params"));
   c.collision = parse_collision(s.at("collision"));
-  c.rules = parse_rules(s.at("rules"));
-  c.handle = parse_handle(s.at("handle"));
+  c.rules = parse_numbers(s.at("rules"), "session.rules", kRulesNumbers);
+  c.handle = parse_numbers(s.at("handle"), "session.handle", kHandleNumbers);
   s.done();
   return c;
 }
@@ -245,26 +266,11 @@ std::string replay_header_json(const ReplayHeader& h) {
   for (std::size_t i = 0; coupling && i < n; ++i) params[std::string(f[i].key)] = c.params.*(f[i].member);
   s["params"] = params;
   const CollisionSettings& k = c.collision;
-  s["collision"] = Json{{"ring_inner_radius", k.ring_inner_radius},
-                        {"ring_tube_radius", k.ring_tube_radius},
-                        {"wire_radius", k.wire_radius},
-                        {"max_separation", k.max_separation},
-                        {"chord_count", k.chord_count},
-                        {"max_segments", k.max_segments}};
-  const RulesSettings& r = c.rules;
-  s["rules"] = Json{{"start_zone_mm", r.start_zone_mm},
-                    {"finish_zone_mm", r.finish_zone_mm},
-                    {"thread_max_tilt_rad", r.thread_max_tilt_rad},
-                    {"timeout_s", r.timeout_s}};
-  const HandleSettings& hs = c.handle;
-  s["handle"] = Json{{"mass_kg", hs.mass_kg},
-                     {"inertia_kgmm2", hs.inertia_kgmm2},
-                     {"damping_Ns_mm", hs.damping_Ns_mm},
-                     {"rot_damping_Nmm_s", hs.rot_damping_Nmm_s},
-                     {"coupling_N_mm", hs.coupling_N_mm},
-                     {"coupling_damping_Ns_mm", hs.coupling_damping_Ns_mm},
-                     {"rot_coupling_Nmm_rad", hs.rot_coupling_Nmm_rad},
-                     {"rot_coupling_damping", hs.rot_coupling_damping}};
+  s["collision"] = numbers_json(k, kCollisionNumbers);
+  s["collision"]["chord_count"] = k.chord_count;
+  s["collision"]["max_segments"] = k.max_segments;
+  s["rules"] = numbers_json(c.rules, kRulesNumbers);
+  s["handle"] = numbers_json(c.handle, kHandleNumbers);
   j["session"] = s;
   return j.dump();
 }
