@@ -6,4 +6,4 @@ steadyhand_library(devices
   PUBLIC steadyhand::engine Threads::Threads PkgConfig::SDL2
   PRIVATE PkgConfig::SPNAV PkgConfig::TOMLPP)
 # toml++ (population files): as in app/game, only this file needs the shared library's definitions.
-set_source_files_properties(src/participant_population.cpp PROPERTIES COMPILE_DEFINITIONS "${STEADYHAND_TOML_DEFINITIONS}")
+set_source_files_properties(src/participant/population.cpp PROPERTIES COMPILE_DEFINITIONS "${STEADYHAND_TOML_DEFINITIONS}")

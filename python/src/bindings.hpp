@@ -1,6 +1,6 @@
 #pragma once
 // The classes behind the Python module (python/steadyhand/__init__.py re-exports them).
-#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant/population.hpp"
 #include "steadyhand/engine/session.hpp"
 
 #include <pybind11/numpy.h>

@@ -1,7 +1,7 @@
 // steadyhand.Participant: one member of the simulated-participant population.
 #include "bindings.hpp"
 
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 
 #include <cstdio>
 

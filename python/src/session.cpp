@@ -3,7 +3,7 @@
 #include "columns.hpp"
 
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 #include "steadyhand/engine/session_options.hpp"
 #include "steadyhand/replays/header.hpp"
 

@@ -3,7 +3,7 @@
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 #include "steadyhand/engine/assets.hpp"
 #include "steadyhand/study/report.hpp"
 #include "steadyhand/study/study_run.hpp"

@@ -1,7 +1,7 @@
 // libFuzzer target: the simulated participants' population TOML (devices/participant_population).
 // An accepted population can be written back and parsed again to the same ranges.
 #include "fuzz_text.hpp"
-#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant/population.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return sh::fuzz::parse_text(data, size, [](const std::string& t) {

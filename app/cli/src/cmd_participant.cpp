@@ -3,7 +3,7 @@
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/cli/run_json.hpp"
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 #include "steadyhand/engine/headless_run.hpp"
 
 #include <cstdio>

@@ -1,7 +1,7 @@
 #include "steadyhand/study/study_run.hpp"
 
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 #include "steadyhand/engine/rng.hpp"
 
 #include <algorithm>

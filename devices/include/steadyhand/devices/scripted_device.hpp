@@ -2,7 +2,7 @@
 /// The scripted participant as a Device, for the haptic thread: each exchange() asks the
 /// participant for the next hand target from the session as it is now.
 #include "steadyhand/devices/device.hpp"
-#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant/model.hpp"
 
 namespace sh {
 

@@ -1,7 +1,7 @@
 #pragma once
 /// The option groups that several commands share, and the range checks of option values (CLI11
 /// validators): what the commands' add_options() use (app/cli/src/option_groups.cpp).
-#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant/population.hpp"
 #include "steadyhand/engine/follower.hpp"
 #include "steadyhand/engine/session_options.hpp"
 

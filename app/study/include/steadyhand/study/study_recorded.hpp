@@ -1,7 +1,7 @@
 #pragma once
 /// `steadyhand study`'s runs: every run of the study (or of its shard) recorded to a replay file
 /// beside runs.csv, the wire groups run in lockstep, the longest first.
-#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant/population.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/replays/writer.hpp"
 #include "steadyhand/study/study.hpp"

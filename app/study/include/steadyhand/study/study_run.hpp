@@ -1,8 +1,8 @@
 #pragma once
 /// One run of a simulated study: its session configuration, its participant and what it measured.
 /// `steadyhand study` (which also records each run) and the Python module's study() share it.
-#include "steadyhand/devices/participant.hpp"
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/population.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/session.hpp"
 #include "steadyhand/engine/shared_wire.hpp"

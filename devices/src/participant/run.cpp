@@ -1,4 +1,4 @@
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 
 #include "steadyhand/engine/rng.hpp"
 

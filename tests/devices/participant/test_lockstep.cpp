@@ -1,7 +1,7 @@
 // Participant runs in lockstep on one shared wire: each run, tick for tick, what it is alone.
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/devices/participant.hpp"
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/population.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
 #include "steadyhand/engine/shared_wire.hpp"
 

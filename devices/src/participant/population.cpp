@@ -1,13 +1,17 @@
 // The default participant population and population files. The ranges and their sources are
 // the same as assets/participants/default.toml (tests/devices/test_participant_population.cpp
 // keeps them equal); docs/participant-model.md cites each one.
+#include "steadyhand/devices/participant/population.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/base/toml_parse.hpp"
-#include "steadyhand/devices/participant.hpp"
+
+#include "steadyhand/engine/rng.hpp"
 
 #include <toml++/toml.h>
+
+#include <algorithm>
 
 namespace sh {
 
@@ -177,6 +181,42 @@ ParticipantPopulation parse_participant_population(const std::string& text, cons
 
 ParticipantPopulation load_participant_population(const std::string& path) {
   return parse_participant_population(read_text_file(path, kMaxSettingsFileBytes, "the population file"), path);
+}
+
+ParamRange& ParticipantPopulation::operator[](std::string_view key) {
+  // A population file's keys are checked where it is read (load_participant_population names the line).
+  const int i = participant_param_index(key);
+  SH_DEMAND(i >= 0, "unknown participant parameter '" + std::string(key) + "'");
+  return range[static_cast<std::size_t>(i)];
+}
+
+const ParamRange& ParticipantPopulation::operator[](std::string_view key) const {
+  return const_cast<ParticipantPopulation&>(*this)[key];
+}
+
+void ParticipantPopulation::validate() const {
+  const auto& kFields = participant_param_fields();
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    const ParamRange& r = range[i];
+    if (!(r.lo <= r.hi) || !in_range(kFields[i], r.lo) || !in_range(kFields[i], r.hi))
+      throw InputError(std::string("invalid population range ") + kFields[i].key + " = [" + format_double(r.lo) + ", " +
+                       format_double(r.hi) + "]: must be ordered and inside " + range_text(kFields[i]));
+  }
+  check_view_axis(view_axis, "population");
+}
+
+ParticipantParams ParticipantPopulation::sample(std::uint64_t seed, std::uint64_t index) const noexcept {
+  const auto& kFields = participant_param_fields();
+  ParticipantParams p;
+  // One generator per participant, one draw per parameter in a fixed order.
+  Rng rng(Rng::derive(seed, index));
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    const double u = rng.uniform();
+    const ParamRange& r = range[i];
+    p.*(kFields[i].member) = r.lo == r.hi ? r.lo : std::min(r.hi, r.lo + (r.hi - r.lo) * u);
+  }
+  p.view_axis = view_axis;
+  return p;
 }
 
 }  // namespace sh

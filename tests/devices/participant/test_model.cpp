@@ -1,8 +1,9 @@
 // Scripted participants: determinism, population sampling, completion, the reaction delay, the
 // attention suppression, and the behavioural direction of DFC6 against UC.
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/devices/participant.hpp"
-#include "steadyhand/devices/participant_run.hpp"
+#include "steadyhand/devices/participant/model.hpp"
+#include "steadyhand/devices/participant/population.hpp"
+#include "steadyhand/devices/participant/run.hpp"
 #include "steadyhand/devices/scripted_device.hpp"
 
 #include "steadyhand/engine/pathway_spec.hpp"

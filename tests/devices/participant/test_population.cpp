@@ -2,7 +2,7 @@
 // file round-trips, and a bad file gets a one-line error naming its line.
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
-#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant/population.hpp"
 
 #include <gtest/gtest.h>
 

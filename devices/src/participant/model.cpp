@@ -1,4 +1,4 @@
-#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant/model.hpp"
 #include "steadyhand/base/errors.hpp"
 
 #include "steadyhand/base/number_format.hpp"
@@ -15,48 +15,6 @@
 namespace sh {
 
 namespace {
-using P = ParticipantParams;
-// The documented ranges of ParticipantParams, in declaration order.
-constexpr std::array<ParticipantParamField, kParticipantParamCount> kFields = {{
-    {"visual_delay_s", &P::visual_delay_s, 0.0, false, 0.5, "s"},
-    {"haptic_delay_s", &P::haptic_delay_s, 0.0, false, 0.3, "s"},
-    {"prediction_s", &P::prediction_s, 0.0, false, 0.5, "s"},
-    {"depth_gain", &P::depth_gain, 0.1, false, 1.5, ""},
-    {"depth_bias_mm", &P::depth_bias_mm, -5.0, false, 5.0, "mm"},
-    {"depth_noise_mm", &P::depth_noise_mm, 0.0, false, 5.0, "mm"},
-    {"depth_noise_tau_s", &P::depth_noise_tau_s, 0.01, false, 5.0, "s"},
-    {"submove_duration_s", &P::submove_duration_s, 0.05, false, 1.0, "s"},
-    {"refractory_s", &P::refractory_s, 0.05, false, 2.0, "s"},
-    {"submove_gain", &P::submove_gain, 0.0, false, 1.5, ""},
-    {"position_threshold_mm", &P::position_threshold_mm, 0.0, false, 5.0, "mm"},
-    {"orientation_threshold_rad", &P::orientation_threshold_rad, 0.0, false, 0.5, "rad"},
-    {"progress_speed_mm_s", &P::progress_speed_mm_s, 0.0, true, 50.0, "mm/s"},
-    {"lead_mm", &P::lead_mm, 0.0, true, 50.0, "mm"},
-    {"start_arc_mm", &P::start_arc_mm, 0.0, false, 15.0, "mm"},
-    {"give_way_rate_per_s", &P::give_way_rate_per_s, 0.0, false, 50.0, "1/s"},
-    {"rot_give_way_rate_per_s", &P::rot_give_way_rate_per_s, 0.0, false, 50.0, "1/s"},
-    {"felt_force_threshold_N", &P::felt_force_threshold_N, 0.0, false, 5.0, "N"},
-    {"felt_torque_threshold_Nmm", &P::felt_torque_threshold_Nmm, 0.0, false, 100.0, "N·mm"},
-    {"tremor_mm", &P::tremor_mm, 0.0, false, 2.0, "mm"},
-    {"tremor_rad", &P::tremor_rad, 0.0, false, 0.1, "rad"},
-    {"tremor_hz", &P::tremor_hz, 8.0, false, 12.0, "Hz"},
-    {"position_dwell_s", &P::position_dwell_s, 0.1, false, 20.0, "s"},
-    {"orientation_dwell_s", &P::orientation_dwell_s, 0.1, false, 20.0, "s"},
-    {"attention_suppression", &P::attention_suppression, 0.0, false, 1.0, ""},
-}};
-
-bool in_range(const ParticipantParamField& c, double v) {
-  return std::isfinite(v) && (c.lo_open ? v > c.lo : v >= c.lo) && v <= c.hi;
-}
-
-std::string range_text(const ParticipantParamField& c) {
-  return std::string(c.lo_open ? "(" : "[") + format_double(c.lo) + ", " + format_double(c.hi) + "]";
-}
-
-void check_view_axis(const Vec3& v, const char* what) {
-  if (!v.allFinite() || v.norm() < 1e-9)
-    throw InputError(std::string("invalid ") + what + " view_axis: must be a finite non-zero vector");
-}
 
 // Position of the minimum-jerk profile (Flash & Hogan 1985) at s ∈ [0, 1]: 10s³ − 15s⁴ + 6s⁵.
 double min_jerk(double s) noexcept {
@@ -72,57 +30,8 @@ Vec3 tilt_of(const Quat& q, const Vec3& tangent) noexcept {
   const double sn = c.norm();
   return sn > 1e-12 ? Vec3(c * (std::atan2(sn, axis.dot(tan)) / sn)) : Vec3::Zero();
 }
+
 }  // namespace
-
-const std::array<ParticipantParamField, kParticipantParamCount>& participant_param_fields() noexcept { return kFields; }
-
-int participant_param_index(std::string_view key) noexcept {
-  for (std::size_t i = 0; i < kFields.size(); ++i)
-    if (key == kFields[i].key) return static_cast<int>(i);
-  return -1;
-}
-
-void validate(const ParticipantParams& p) {
-  for (const ParticipantParamField& f : kFields)
-    if (!in_range(f, p.*(f.member)))
-      throw InputError(std::string("invalid participant parameter ") + f.key + " = " + format_double(p.*(f.member)) +
-                       ": must be in " + range_text(f));
-  check_view_axis(p.view_axis, "participant");
-}
-
-ParamRange& ParticipantPopulation::operator[](std::string_view key) {
-  // A population file's keys are checked where it is read (load_participant_population names the line).
-  const int i = participant_param_index(key);
-  SH_DEMAND(i >= 0, "unknown participant parameter '" + std::string(key) + "'");
-  return range[static_cast<std::size_t>(i)];
-}
-
-const ParamRange& ParticipantPopulation::operator[](std::string_view key) const {
-  return const_cast<ParticipantPopulation&>(*this)[key];
-}
-
-void ParticipantPopulation::validate() const {
-  for (std::size_t i = 0; i < kFields.size(); ++i) {
-    const ParamRange& r = range[i];
-    if (!(r.lo <= r.hi) || !in_range(kFields[i], r.lo) || !in_range(kFields[i], r.hi))
-      throw InputError(std::string("invalid population range ") + kFields[i].key + " = [" + format_double(r.lo) + ", " +
-                       format_double(r.hi) + "]: must be ordered and inside " + range_text(kFields[i]));
-  }
-  check_view_axis(view_axis, "population");
-}
-
-ParticipantParams ParticipantPopulation::sample(std::uint64_t seed, std::uint64_t index) const noexcept {
-  ParticipantParams p;
-  // One generator per participant, one draw per parameter in a fixed order.
-  Rng rng(Rng::derive(seed, index));
-  for (std::size_t i = 0; i < kFields.size(); ++i) {
-    const double u = rng.uniform();
-    const ParamRange& r = range[i];
-    p.*(kFields[i].member) = r.lo == r.hi ? r.lo : std::min(r.hi, r.lo + (r.hi - r.lo) * u);
-  }
-  p.view_axis = view_axis;
-  return p;
-}
 
 ScriptedParticipant::ScriptedParticipant(const ParticipantParams& params, std::uint64_t seed, double dt,
                                          const HandleSettings& handle)

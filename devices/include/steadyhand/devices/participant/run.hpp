@@ -1,7 +1,7 @@
 #pragma once
 /// One headless session driven by a scripted participant: what `steadyhand participant` and the
 /// study run, and the measures of `steadyhand participant --explain`.
-#include "steadyhand/devices/participant.hpp"
+#include "steadyhand/devices/participant/model.hpp"
 #include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/engine/session.hpp"
 

@@ -1,0 +1,74 @@
+#pragma once
+/// A scripted participant's parameters: one participant's values (ParticipantParams), the table of
+/// its scalar parameters with their documented ranges and units, and their checks. The model that
+/// uses them is model.hpp; the population they are drawn from, population.hpp. Units: mm, rad, s, Hz.
+#include "steadyhand/constraints/types.hpp"
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace sh {
+
+/// One participant. Each field's documented range is what validate() accepts.
+struct ParticipantParams {
+  double visual_delay_s = 0.15;             ///< visual feedback delay, s, [0, 0.5]
+  double haptic_delay_s = 0.08;             ///< delay of the felt wrench, s, [0, 0.3]
+  double prediction_s = 0.15;               ///< extrapolation of the seen error's rate, s, [0, 0.5]
+  double depth_gain = 0.8;                  ///< scale of the seen error along the view axis, [0.1, 1.5]
+  double depth_bias_mm = 0.0;               ///< bias of the seen error along the view axis, mm, [−5, 5]
+  double depth_noise_mm = 1.0;              ///< std of the seen depth-error noise, mm, [0, 5]
+  double depth_noise_tau_s = 0.3;           ///< correlation time of that noise, s, [0.01, 5]
+  double submove_duration_s = 0.3;          ///< duration of one sub-movement, s, [0.05, 1]
+  double refractory_s = 0.3;                ///< least time between sub-movement starts, s, [0.05, 2]
+  double submove_gain = 0.8;                ///< share of the predicted error one sub-movement removes, [0, 1.5]
+  double position_threshold_mm = 0.2;       ///< smallest lateral error corrected, mm, [0, 5]
+  double orientation_threshold_rad = 0.02;  ///< smallest tilt corrected, rad, [0, 0.5]
+  double progress_speed_mm_s = 10.0;        ///< speed of the aim along the wire, mm/s, (0, 50]
+  double lead_mm = 8.0;                     ///< the aim stays at most this far ahead of the tool, mm, (0, 50]
+  double start_arc_mm = 4.0;                ///< where along the wire it starts (threaded), mm, [0, 15]
+  double give_way_rate_per_s = 4.0;         ///< yielding rate along the felt force, 1/s, [0, 50]
+  double rot_give_way_rate_per_s = 4.0;     ///< yielding rate along the felt torque, 1/s, [0, 50]
+  double felt_force_threshold_N = 0.1;      ///< smallest felt force that stops a push into it, N, [0, 5]
+  double felt_torque_threshold_Nmm = 5.0;   ///< smallest felt torque that stops a turn into it, N·mm, [0, 100]
+  double tremor_mm = 0.05;                  ///< tremor amplitude per axis in position, mm, [0, 2]
+  double tremor_rad = 0.002;                ///< tremor amplitude per axis in orientation, rad, [0, 0.1]
+  double tremor_hz = 10.0;                  ///< tremor frequency, Hz, [8, 12]
+  double position_dwell_s = 2.0;            ///< mean time focused on position, s, [0.1, 20]
+  double orientation_dwell_s = 1.0;         ///< mean time focused on orientation, s, [0.1, 20]
+  double attention_suppression = 0.7;       ///< share of the unattended channel's correction lost, [0, 1]
+  Vec3 view_axis = Vec3::UnitY();           ///< the virtual camera's viewing direction (world), normalised on use
+};
+
+/// One scalar parameter of ParticipantParams: its key (as in population files), its member, its
+/// documented range and its unit.
+struct ParticipantParamField {
+  const char* key;
+  double ParticipantParams::*member;
+  double lo;
+  bool lo_open;  ///< the range is (lo, hi] rather than [lo, hi]
+  double hi;
+  const char* unit;
+};
+
+/// Number of scalar parameters.
+inline constexpr std::size_t kParticipantParamCount = 25;
+
+/// The scalar parameters in declaration order (the order a population draws them in).
+const std::array<ParticipantParamField, kParticipantParamCount>& participant_param_fields() noexcept;
+
+/// Index of `key` in participant_param_fields(), or −1.
+int participant_param_index(std::string_view key) noexcept;
+
+/// Throws InputError naming the first parameter outside its documented range.
+void validate(const ParticipantParams& p);
+
+/// Whether `v` is inside field `f`'s documented range (finite; open or closed at lo).
+bool in_range(const ParticipantParamField& f, double v) noexcept;
+/// Field `f`'s documented range as text: "[lo, hi]" or "(lo, hi]".
+std::string range_text(const ParticipantParamField& f);
+/// Throws InputError "invalid WHAT view_axis: …" unless `v` is a finite non-zero vector.
+void check_view_axis(const Vec3& v, const char* what);
+
+}  // namespace sh
