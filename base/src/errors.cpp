@@ -99,8 +99,8 @@ std::string function_name_of(std::string_view full) {
 
 namespace detail {
 
-void demand_failed(const std::string& message, const std::source_location& where) {
-  throw ProgramError(function_name_of(where.function_name()), message, where.file_name(), where.line());
+void demand_failed(const std::string& message, const CheckSite& where) {
+  throw ProgramError(function_name_of(where.function), message, where.file, where.line);
 }
 
 }  // namespace detail

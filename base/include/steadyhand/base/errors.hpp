@@ -16,7 +16,6 @@
 /// std::runtime_error: "steadyhand: error: …", exit code 1.
 #include <cstdint>
 #include <optional>
-#include <source_location>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -115,16 +114,22 @@ class ProgramError : public std::logic_error {
   std::uint_least32_t line_;
 };
 
-/// The short name of a function from the compiler's full one (std::source_location's
-/// function_name()): without the return type, the parameters, the template arguments and the
-/// namespaces, so "sh::RealtimeStatus sh::HapticThread::start()" is "HapticThread::start" and
-/// "const sh::SharedWire* sh::{anonymous}::checked_wire(const sh::SessionConfig&)" is
+/// The short name of a function from the compiler's full one (__PRETTY_FUNCTION__): without the return type, the
+/// parameters, the template arguments and the namespaces, so "sh::RealtimeStatus sh::HapticThread::start()" is
+/// "HapticThread::start" and "const sh::SharedWire* sh::{anonymous}::checked_wire(const sh::SessionConfig&)" is
 /// "checked_wire". A lambda is named after the function around it.
 std::string function_name_of(std::string_view full);
 
 namespace detail {
+/// Where a check stands: its function as the compiler spells it (__PRETTY_FUNCTION__), its file
+/// and line. (std::source_location would do, but Clang 14 cannot compile libstdc++ 12's.)
+struct CheckSite {
+  const char* function;
+  const char* file;
+  std::uint_least32_t line;
+};
 /// Throws ProgramError naming the function at `where`.
-[[noreturn]] void demand_failed(const std::string& message, const std::source_location& where);
+[[noreturn]] void demand_failed(const std::string& message, const CheckSite& where);
 }  // namespace detail
 
 }  // namespace sh
@@ -133,8 +138,8 @@ namespace detail {
 /// sh::ProgramError "FUNCTION: message". `message` (a std::string or a string literal) is
 /// evaluated only then. For a caller's mistake in code only: what a user can give is an
 /// InputError, and the 1 kHz path reports a fault enum instead.
-#define SH_DEMAND(condition, message)                                          \
-  do {                                                                         \
-    if (!(condition)) [[unlikely]]                                             \
-      ::sh::detail::demand_failed((message), std::source_location::current()); \
+#define SH_DEMAND(condition, message)                                                                           \
+  do {                                                                                                          \
+    if (!(condition)) [[unlikely]]                                                                              \
+      ::sh::detail::demand_failed((message), ::sh::detail::CheckSite{__PRETTY_FUNCTION__, __FILE__, __LINE__}); \
   } while (false)
