@@ -103,6 +103,16 @@ const DeviceEntry& find_device(const std::string& name) {
   throw InputError("--device '" + name + "': unknown device (expected one of " + device_names() + ")");
 }
 
+DeviceOptions simulated_device_options(const Session& session, std::uint64_t seed, int participant,
+                                       const FollowerSettings& follower) {
+  DeviceOptions d;
+  d.session = &session;
+  d.seed = seed;
+  d.follower = follower;
+  d.participant = participant;
+  return d;
+}
+
 const DeviceEntry& device_entry(DeviceKind kind) noexcept {
   for (const DeviceEntry& e : kDevices)
     if (e.kind == kind) return e;

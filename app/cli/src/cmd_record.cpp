@@ -42,12 +42,8 @@ int run(const RecordArgs& a) {
   SessionConfig cfg = a.session.build();
   cfg.input = entry.input;
   Session session(cfg);
-  DeviceOptions d;
-  d.session = &session;
-  d.seed = cfg.seed;
-  d.follower = a.follow;
-  d.participant = static_cast<int>(a.participant);
-  const std::unique_ptr<Device> device = entry.make(d);
+  const std::unique_ptr<Device> device =
+      entry.make(simulated_device_options(session, cfg.seed, static_cast<int>(a.participant), a.follow));
 
   RecordingOptions ro;
   ro.path = a.out;

@@ -21,11 +21,7 @@ int play_headless(const PlayOptions& opt) {
   const DeviceEntry& entry = device_entry(DeviceKind::Scripted);
   cfg.input = entry.input;
   Session session(cfg);
-  DeviceOptions d;
-  d.session = &session;
-  d.seed = cfg.seed;
-  d.participant = g.participant;
-  const std::unique_ptr<Device> device = entry.make(d);
+  const std::unique_ptr<Device> device = entry.make(simulated_device_options(session, cfg.seed, g.participant, {}));
   std::unique_ptr<PlayRecorder> recorder;
   if (g.record)
     recorder = std::make_unique<PlayRecorder>(cfg, std::string(method_name(cfg.method)), g.record_dir, entry.name,

@@ -40,6 +40,11 @@ struct DeviceOptions {
   SpnavMapping spnav;
 };
 
+/// The options of a simulated device (a follower, the scripted participant) driven against
+/// `session`: its seed, the participant's index and the follower's settings; the rest default.
+DeviceOptions simulated_device_options(const Session& session, std::uint64_t seed, int participant,
+                                       const FollowerSettings& follower);
+
 /// Which device an entry is, for the code that treats one device apart (a recording's settings,
 /// the mouse's relative mode): compared as a value, never by name.
 enum class DeviceKind : std::uint8_t { Follower, HandleFollower, Scripted, W5d, Mouse, Gamepad, Spacenav };
