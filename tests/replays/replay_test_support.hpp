@@ -82,4 +82,31 @@ inline bool same_input(const TickInput& a, const TickInput& b) {
          (a.command.kind != CommandKind::SetMethod || a.command.method == b.command.method);
 }
 
+/// Encodes and decodes `recs` as one chunk of format `version` and expects every input back bit
+/// for bit, and the last keyframe's tool position.
+inline void expect_round_trip(const std::vector<TickRecord>& recs, std::uint16_t version) {
+  const std::string bytes = encode_chunk(0, recs, 100, 3, version);
+  ReplayChunkHeader h{};
+  ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
+  DecodedChunk d;
+  ASSERT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d, version)),
+            "");
+  ASSERT_EQ(d.inputs.size(), recs.size());
+  for (std::size_t i = 0; i < recs.size(); ++i)
+    EXPECT_TRUE(same_input(d.inputs[i], recs[i].input)) << "tick " << recs[i].tick;
+  EXPECT_EQ(d.keyframes.back().tool_p, recs.back().tool_p);
+}
+
+/// 300 records made by `make` (tick 0 to 299) with one odd value in the middle of two columns:
+/// `v` at tick 150's position coordinate `p_axis` (0 = x) and `-v` at tick 151's quaternion
+/// coefficient `q_axis` (Eigen's order: 0 = x, 1 = y, 2 = z, 3 = w).
+template <class Make>
+std::vector<TickRecord> records_with_odd_value(Make make, double v, int p_axis, int q_axis) {
+  std::vector<TickRecord> recs;
+  for (std::uint64_t k = 0; k < 300; ++k) recs.push_back(make(k));
+  recs[150].input.pose.p(p_axis) = v;
+  recs[151].input.pose.q.coeffs()(q_axis) = -v;
+  return recs;
+}
+
 }  // namespace sh::test

@@ -55,17 +55,7 @@ std::string file_of(const std::vector<TickRecord>& recs, std::uint16_t version) 
 }
 
 // Encodes and decodes `recs` as one version-3 chunk and expects every input back bit for bit.
-void expect_round_trip(const std::vector<TickRecord>& recs) {
-  const std::string bytes = encode_chunk(0, recs, 100, 3, 3);
-  ReplayChunkHeader h{};
-  ASSERT_EQ(message_of(decode_chunk_header(bytes, h)), "");
-  DecodedChunk d;
-  ASSERT_EQ(message_of(decode_chunk_payload(h, std::string_view(bytes).substr(kReplayRecordHeaderSize), d, 3)), "");
-  ASSERT_EQ(d.inputs.size(), recs.size());
-  for (std::size_t i = 0; i < recs.size(); ++i)
-    EXPECT_TRUE(test::same_input(d.inputs[i], recs[i].input)) << "tick " << recs[i].tick;
-  EXPECT_EQ(d.keyframes.back().tool_p, recs.back().tool_p);
-}
+void expect_round_trip(const std::vector<TickRecord>& recs) { test::expect_round_trip(recs, 3); }
 
 TEST(ReplayFormatV3, Float32ColumnsRoundTripBitForBitOddValuesIncluded) {
   std::vector<TickRecord> recs;
@@ -100,11 +90,7 @@ TEST(ReplayFormatV3, DoublesThatAreAlmostFloat32RoundTripAsDoubles) {
       std::ldexp(1.0 + std::ldexp(1.0, -30), -127)};  // a float subnormal's range, one bit too many
   for (const double a : almost) {
     SCOPED_TRACE(a);
-    std::vector<TickRecord> recs;
-    for (std::uint64_t k = 0; k < 300; ++k) recs.push_back(float32_record(k));
-    recs[150].input.pose.p.y() = a;
-    recs[151].input.pose.q.x() = -a;
-    expect_round_trip(recs);
+    expect_round_trip(test::records_with_odd_value(float32_record, a, 1, 0));
   }
 }
 

@@ -40,12 +40,8 @@ DecodedChunk decoded(const std::string& bytes, std::uint16_t version, std::strin
   return d;
 }
 
-void expect_round_trip(const std::vector<TickRecord>& recs) {
-  const DecodedChunk d = decoded(encode_chunk(0, recs, 100, 3, 4), 4);
-  ASSERT_EQ(d.inputs.size(), recs.size());
-  for (std::size_t i = 0; i < recs.size(); ++i)
-    EXPECT_TRUE(test::same_input(d.inputs[i], recs[i].input)) << "tick " << recs[i].tick;
-}
+// Encodes and decodes `recs` as one version-4 chunk and expects every input back bit for bit.
+void expect_round_trip(const std::vector<TickRecord>& recs) { test::expect_round_trip(recs, 4); }
 
 TEST(ReplayFormatV4, GridColumnsRoundTripBitForBitInFewerBytes) {
   std::vector<TickRecord> recs;
@@ -70,10 +66,7 @@ TEST(ReplayFormatV4, AValueOffTheGridKeepsItsColumnInVersion3sCodes) {
                         std::numeric_limits<double>::denorm_min()};
   for (const double v : off) {
     SCOPED_TRACE(v);
-    std::vector<TickRecord> recs;
-    for (std::uint64_t k = 0; k < 300; ++k) recs.push_back(grid_record(k));
-    recs[150].input.pose.p.x() = v;
-    recs[151].input.pose.q.y() = -v;
+    const std::vector<TickRecord> recs = test::records_with_odd_value(grid_record, v, 0, 1);
     expect_round_trip(recs);
     EXPECT_EQ(static_cast<unsigned char>(test::chunk_raw_payload(encode_chunk(0, recs, 100, 3, 4))[0]) & 0x20, 0)
         << "x is not a grid";
