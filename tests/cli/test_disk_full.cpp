@@ -4,6 +4,7 @@
 // chunks that `repair` turns into a recording that replays.
 #include <gtest/gtest.h>
 
+#include "support/repair_commands.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 
@@ -54,8 +55,7 @@ TEST(DiskFull, RecordOnAFullDiskStopsWithOneLineAndKeepsWholeChunksThatRepairRec
   const Output info = run("info " + partial);
   EXPECT_NE(info.text.find(ticks + " ticks"), std::string::npos) << info.text;
   const std::string fixed = d / "fixed.shreplay";
-  const Output rep = run("repair " + partial + " --out " + fixed);
-  EXPECT_EQ(rep.code, 0) << rep.text;
+  test::repair_to(partial, fixed);
   const Output replay = run("replay " + fixed);
   EXPECT_EQ(replay.code, 0) << replay.text;
   EXPECT_NE(replay.text.find(ticks + " ticks"), std::string::npos) << replay.text;

@@ -19,23 +19,19 @@
 #include <string>
 #include <vector>
 
+// In the namespace of the test support (run, shell, slurp, one_line_error, TempDir).
+namespace sh::test {
 namespace {
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
-using sh::test::one_line_error;
-using sh::test::Output;
-using sh::test::run;
-using sh::test::shell;
-
-using sh::test::slurp;
 
 void spit(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
 }
 
-using Dir = sh::test::TempDir;
+using Dir = TempDir;
 
 // The shipped paper protocol with short time-outs (2 s practice, 3 s test runs), so that the 33
 // runs of a dry run take seconds. Everything else is the paper's.
@@ -255,3 +251,4 @@ timeout_s = 1.0
 }
 
 }  // namespace
+}  // namespace sh::test

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "steadyhand/replays/reader.hpp"
+#include "support/repair_commands.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 
@@ -19,14 +20,11 @@ namespace {
 using test::one_line_error;
 using test::Output;
 using test::run;
+using test::write_bytes;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 using Dir = sh::test::TempDir;
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
 
 unsigned mode_of(const std::string& path) {
   struct stat st {};

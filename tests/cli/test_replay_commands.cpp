@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/repair_commands.hpp"
 #include "support/run_binary.hpp"
 #include "support/slurp.hpp"
 #include "support/temp_dir.hpp"
@@ -17,17 +18,14 @@
 #include <sstream>
 #include <string>
 
+// In the namespace of the test support (run, slurp, TempDir, the repair steps).
+namespace sh::test {
 namespace {
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-using sh::test::Output;
-using sh::test::run;
-
-using sh::test::slurp;
-
-using Dir = sh::test::TempDir;
+using Dir = TempDir;
 
 TEST(RecordCommand, AFollowerRecordingReplaysToTheMetricsOfRun) {
   Dir d;
@@ -107,20 +105,16 @@ TEST(ReplayCommand, ACutOffFileIsReplayedAsFarAsItGoesThenRepaired) {
   ASSERT_EQ(run("record --pathway 3 --duration 2.5 --out " + (d / "a.shr")).code, 0);
   std::string bytes = slurp(d / "a.shr");
   const std::string cut = d / "cut.shr";
-  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 1000);
+  write_bytes(cut, bytes.substr(0, bytes.size() - 1000));
   const Output o = run("replay " + cut);
   EXPECT_EQ(o.code, 2);
   EXPECT_THAT(o.text, HasSubstr("2000 of 2000 ticks"));
   EXPECT_THAT(o.text, HasSubstr("all 20 recorded state hashes match"));
   EXPECT_THAT(o.text, HasSubstr("steadyhand: error: " + cut + ": truncated at offset "));
   EXPECT_THAT(o.text, HasSubstr("(chunk 2): truncated: the chunk's payload has"));
-  const Output info = run("info " + cut);
-  EXPECT_EQ(info.code, 2);
-  EXPECT_THAT(info.text, HasSubstr("status:      damaged tail"));
+  expect_info_of_damaged(cut, "status:      damaged tail");
 
-  const Output rep = run("repair " + cut + " --out " + (d / "fixed.shr"));
-  EXPECT_EQ(rep.code, 0) << rep.text;
-  EXPECT_THAT(rep.text, HasSubstr("kept 2 chunks (2000 ticks)"));
+  EXPECT_THAT(repair_to(cut, d / "fixed.shr"), HasSubstr("kept 2 chunks (2000 ticks)"));
   EXPECT_EQ(slurp(cut), bytes.substr(0, bytes.size() - 1000));  // the original is untouched
   const Output ok = run("replay " + (d / "fixed.shr"));
   EXPECT_EQ(ok.code, 0) << ok.text;
@@ -174,8 +168,6 @@ TEST(ExportCommand, WritesOneRowPerTickAtomically) {
   EXPECT_FALSE(fs::exists(d / "b.csv"));
 }
 
-}  // namespace
-
 TEST(ReplayCommand, RendersTheReplayOffScreenToPngFrames) {
   Dir d;
   const std::string golden = std::string(STEADYHAND_SOURCE_DIR) + "/replays/golden/follower-p1-UC.shreplay";
@@ -189,3 +181,6 @@ TEST(ReplayCommand, RendersTheReplayOffScreenToPngFrames) {
   }
   EXPECT_EQ(run("replay " + golden + " --render " + (d / "f2") + " --size 10x10").code, 2);
 }
+
+}  // namespace
+}  // namespace sh::test

@@ -7,6 +7,7 @@
 #include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/replays/reader.hpp"
 #include "steadyhand/replays/writer.hpp"
+#include "support/repair_commands.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 
@@ -89,15 +90,12 @@ TEST(RepairCommand, ACutOffRunGetsItsMetricsByReSimulation) {
   ASSERT_TRUE(whole.summary.has_value());
   // Cut off after the last chunk: the summary record and the footer never reached the disk.
   const std::string cut = d / "cut.shr";
-  std::ofstream(cut, std::ios::binary) << bytes.substr(0, whole.tail.chunks_end);
-  const Output info = run("info " + cut);
-  EXPECT_EQ(info.code, 2);
-  EXPECT_THAT(info.text, HasSubstr("summary:     none (no footer: the run was cut off"));
+  test::write_bytes(cut, bytes.substr(0, whole.tail.chunks_end));
+  test::expect_info_of_damaged(cut, "summary:     none (no footer: the run was cut off");
 
-  const Output rep = run("repair " + cut + " --out " + (d / "fixed.shr"));
-  EXPECT_EQ(rep.code, 0) << rep.text;
-  EXPECT_THAT(rep.text, HasSubstr("no footer: the run was cut off; metrics recomputed by re-simulation"));
-  EXPECT_THAT(rep.text, HasSubstr("kept 3 chunks (2500 ticks)"));
+  const std::string rep = test::repair_to(cut, d / "fixed.shr");
+  EXPECT_THAT(rep, HasSubstr("no footer: the run was cut off; metrics recomputed by re-simulation"));
+  EXPECT_THAT(rep, HasSubstr("kept 3 chunks (2500 ticks)"));
   const RecordingMeta m = read_recording_meta(d / "fixed.shr");
   ASSERT_TRUE(m.has_footer);
   ASSERT_TRUE(m.summary.has_value());
@@ -119,7 +117,7 @@ TEST(RepairCommand, AVersion1FileStaysVersion1) {
   Dir d;
   const std::string golden = read_file_bytes(STEADYHAND_SOURCE_DIR "/replays/golden/scripted-p2-FC6.shreplay");
   const std::string cut = d / "cut.shr";
-  std::ofstream(cut, std::ios::binary) << golden.substr(0, golden.size() - kReplayRecordHeaderSize);
+  test::write_bytes(cut, golden.substr(0, golden.size() - kReplayRecordHeaderSize));
   const Output rep = run("repair " + cut);
   EXPECT_EQ(rep.code, 0) << rep.text;
   EXPECT_THAT(rep.text, Not(HasSubstr("recomputed")));
