@@ -87,11 +87,15 @@ Protocol protocol(const std::string& text = kProtocol) { return parse_protocol(t
 
 std::string clock_now() { return "2026-12-16T17:00:00Z"; }
 
-TEST(Experiment, RunsTheInstructionsTrainingAndTestBlockWithABreakEveryTwoRuns) {
+// A session of the small protocol in a fresh folder, and the fake front end it is run with.
+struct SmallExperiment : ::testing::Test {
   TempDir d;
-  ExperimentSession s(protocol(), options(d), clock_now);
+  ExperimentSession session{protocol(), options(d), clock_now};
   FakeFrontEnd fe;
-  EXPECT_TRUE(s.run(fe, nullptr));
+};
+
+TEST_F(SmallExperiment, RunsTheInstructionsTrainingAndTestBlockWithABreakEveryTwoRuns) {
+  EXPECT_TRUE(session.run(fe, nullptr));
   ASSERT_EQ(fe.runs.size(), 5u);
   EXPECT_EQ(fe.runs[0].info.block, "training");
   EXPECT_FALSE(fe.runs[0].info.blind);
@@ -104,7 +108,7 @@ TEST(Experiment, RunsTheInstructionsTrainingAndTestBlockWithABreakEveryTwoRuns) 
   EXPECT_EQ(fe.screens.front().lines.front(), "Avoid contact between the ring and the wire.");
   // One break, after the second test run (after the fourth the session is over).
   EXPECT_EQ(std::count(fe.countdowns.begin(), fe.countdowns.end(), 30.0), 1);
-  for (const ManifestRun& r : s.manifest().runs) EXPECT_EQ(r.status, RunStatus::Finished);
+  for (const ManifestRun& r : session.manifest().runs) EXPECT_EQ(r.status, RunStatus::Finished);
   // Blind: the screens before test runs never name the method.
   for (const ExperimentScreen& sc : fe.screens)
     for (const std::string& line : sc.lines)
@@ -113,17 +117,14 @@ TEST(Experiment, RunsTheInstructionsTrainingAndTestBlockWithABreakEveryTwoRuns) 
       }
 }
 
-TEST(Experiment, AnAbortedRunIsKeptMarkedAndRunAgainAtTheEndOfItsBlock) {
-  TempDir d;
-  ExperimentSession s(protocol(), options(d), clock_now);
-  FakeFrontEnd fe;
+TEST_F(SmallExperiment, AnAbortedRunIsKeptMarkedAndRunAgainAtTheEndOfItsBlock) {
   fe.end_test_run(2, RunEnd::Aborted);
-  EXPECT_TRUE(s.run(fe, nullptr));
-  const auto& runs = s.manifest().runs;
+  EXPECT_TRUE(session.run(fe, nullptr));
+  const auto& runs = session.manifest().runs;
   ASSERT_EQ(runs.size(), 6u);
   EXPECT_EQ(runs[2].status, RunStatus::Aborted);
   EXPECT_EQ(runs[2].reason, "aborted by the operator");
-  EXPECT_TRUE(fs::exists(fs::path(s.folder()) / runs[2].recording));
+  EXPECT_TRUE(fs::exists(fs::path(session.folder()) / runs[2].recording));
   EXPECT_EQ(runs.back().rerun_of, 2);
   EXPECT_EQ(runs.back().index, 5);
   EXPECT_EQ(runs.back().pathway, runs[2].pathway);
@@ -131,7 +132,7 @@ TEST(Experiment, AnAbortedRunIsKeptMarkedAndRunAgainAtTheEndOfItsBlock) {
   EXPECT_EQ(runs.back().status, RunStatus::Finished);
 }
 
-TEST(Experiment, ALostDeviceOrMissedDeadlinesMakeARunInvalid) {
+TEST_F(SmallExperiment, ALostDeviceOrMissedDeadlinesMakeARunInvalid) {
   RunSummary s;
   EXPECT_EQ(invalid_reason(s), std::nullopt);  // no haptic loop: nothing to hold against it
   s.timing = LoopTimingSummary{};
@@ -144,9 +145,6 @@ TEST(Experiment, ALostDeviceOrMissedDeadlinesMakeARunInvalid) {
   s.timing->device_lost = true;
   EXPECT_EQ(invalid_reason(s), "the device was lost");
 
-  TempDir d;
-  ExperimentSession session(protocol(), options(d), clock_now);
-  FakeFrontEnd fe;
   const auto normal = fe.ending;
   fe.ending = [&](const ExperimentRun& r) {
     ExperimentRunResult x = normal(r);
