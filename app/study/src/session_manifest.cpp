@@ -5,6 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <iterator>
+#include <span>
+#include <variant>
 
 namespace sh {
 
@@ -14,26 +17,48 @@ constexpr std::array<const char*, 6> kStatusNames = {"pending", "running", "fini
 constexpr const char* kFormat = "steadyhand-session";
 constexpr int kManifestVersion = 1;
 
+// A run's fields in the order written, each key once: the writer and the key check go through
+// this table (the reader checks each field as it reads it). Method and status are written by name.
+using RunMember = std::variant<std::string ManifestRun::*, int ManifestRun::*, double ManifestRun::*,
+                               Method ManifestRun::*, RunStatus ManifestRun::*>;
+struct RunField {
+  const char* key;
+  RunMember member;
+};
+
+constexpr RunField kRunFields[] = {{"block", &ManifestRun::block},         {"index", &ManifestRun::index},
+                                   {"rerun_of", &ManifestRun::rerun_of},   {"pathway", &ManifestRun::pathway},
+                                   {"method", &ManifestRun::method},       {"timeout_s", &ManifestRun::timeout_s},
+                                   {"status", &ManifestRun::status},       {"reason", &ManifestRun::reason},
+                                   {"recording", &ManifestRun::recording}, {"utc_start", &ManifestRun::utc_start},
+                                   {"utc_end", &ManifestRun::utc_end},     {"duration_s", &ManifestRun::duration_s}};
+
+constexpr auto kRunKeys = [] {
+  std::array<const char*, std::size(kRunFields)> keys{};
+  for (std::size_t i = 0; i < keys.size(); ++i) keys[i] = kRunFields[i].key;
+  return keys;
+}();
+
+constexpr const char* kManifestKeys[] = {
+    "format",    "version", "program_version", "protocol", "protocol_path", "protocol_hash", "participant_id",
+    "enrolment", "order",   "dry_run",         "device",   "created_utc",   "runs"};
+
+template <class T>
+nlohmann::ordered_json value_json(const T& v) {
+  return v;
+}
+nlohmann::ordered_json value_json(Method m) { return std::string(method_name(m)); }
+nlohmann::ordered_json value_json(RunStatus s) { return run_status_name(s); }
+
 nlohmann::ordered_json run_json(const ManifestRun& r) {
   nlohmann::ordered_json j;
-  j["block"] = r.block;
-  j["index"] = r.index;
-  j["rerun_of"] = r.rerun_of;
-  j["pathway"] = r.pathway;
-  j["method"] = std::string(method_name(r.method));
-  j["timeout_s"] = r.timeout_s;
-  j["status"] = run_status_name(r.status);
-  j["reason"] = r.reason;
-  j["recording"] = r.recording;
-  j["utc_start"] = r.utc_start;
-  j["utc_end"] = r.utc_end;
-  j["duration_s"] = r.duration_s;
+  for (const RunField& f : kRunFields) j[f.key] = std::visit([&](auto m) { return value_json(r.*m); }, f.member);
   return j;
 }
 
 // Every key required, no other: a manifest is written by this program, so anything else means
 // it was edited or damaged, and resuming from it could overwrite a finished run.
-void check_keys(const nlohmann::json& j, std::initializer_list<const char*> keys, const std::string& where) {
+void check_keys(const nlohmann::json& j, std::span<const char* const> keys, const std::string& where) {
   if (!j.is_object()) throw InputError(where + ": not an object");
   for (const char* k : keys)
     if (!j.contains(k)) throw InputError(where + ": key '" + k + "' is missing");
@@ -45,10 +70,7 @@ void check_keys(const nlohmann::json& j, std::initializer_list<const char*> keys
 }
 
 ManifestRun parse_run(const nlohmann::json& j, const std::string& where) {
-  check_keys(j,
-             {"block", "index", "rerun_of", "pathway", "method", "timeout_s", "status", "reason", "recording",
-              "utc_start", "utc_end", "duration_s"},
-             where);
+  check_keys(j, kRunKeys, where);
   ManifestRun r;
   r.block = j.at("block").get<std::string>();
   if (r.block != "training" && r.block != "test")
@@ -109,10 +131,7 @@ Manifest parse_manifest(std::string_view text, const std::string& name) {
   Manifest m;
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
-    check_keys(j,
-               {"format", "version", "program_version", "protocol", "protocol_path", "protocol_hash", "participant_id",
-                "enrolment", "order", "dry_run", "device", "created_utc", "runs"},
-               name);
+    check_keys(j, kManifestKeys, name);
     if (j.at("format") != kFormat) throw InputError(name + ": not a steadyhand session manifest");
     if (j.at("version") != kManifestVersion)
       throw InputError(name + ": manifest version " + j.at("version").dump() + ", this program reads version " +
