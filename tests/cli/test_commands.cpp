@@ -181,7 +181,7 @@ TEST(PlayCommand, AnOverrideAndTheSettingsFileGiveTheSameRangeAndMessage) {
   EXPECT_EQ(o.code, 0) << o.text;
 }
 
-bool have_xvfb() { return run_shell("command -v xvfb-run").code == 0; }
+bool have_xvfb() { return shell("command -v xvfb-run").code == 0; }
 
 // The game under Xvfb for a few seconds: it opens the window, runs, exits cleanly, and its last
 // frame (read back from the back buffer) matches the reference like the off-screen images.
@@ -190,10 +190,10 @@ TEST(WindowUnderXvfb, GameRunsAndExitsCleanlyAndItsScreenshotMatches) {
   const std::string shot = out_dir() + "/window.png";
   std::filesystem::remove(shot);
   // Deterministic frames: 50 ticks a frame, 40 frames: the last frame shows tick 2000.
-  const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
-                             " play --device follower --autostart --countdown 0 --frames 40 --seconds 20"
-                             " --ticks-per-frame 50 --size 480x270 --samples 4 --no-record --screenshot " +
-                             shot);
+  const Output o = shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
+                         " play --device follower --autostart --countdown 0 --frames 40 --seconds 20"
+                         " --ticks-per-frame 50 --size 480x270 --samples 4 --no-record --screenshot " +
+                         shot);
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("play: SDL x11: OpenGL"));
   EXPECT_THAT(o.text, HasSubstr("play: 40 frames"));
@@ -205,8 +205,8 @@ TEST(WindowUnderXvfb, GameRunsAndExitsCleanlyAndItsScreenshotMatches) {
 
 TEST(WindowUnderXvfb, SecondsOptionEndsTheGameOnItsOwn) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
-  const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
-                             " play --seconds 2 --size 320x180");
+  const Output o = shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
+                         " play --seconds 2 --size 320x180");
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("state menu"));
 }
@@ -217,10 +217,10 @@ TEST(WindowUnderXvfb, AHapticThreadRunIsRecordedAndReplaysWithEveryHashMatching)
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
   const std::string rec = out_dir() + "/play-window-recordings";
   std::filesystem::remove_all(rec);
-  const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
-                             " play --device scripted --autostart --countdown 0 --seconds 3 --size 320x180"
-                             " --record-dir " +
-                             rec);
+  const Output o = shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
+                         " play --device scripted --autostart --countdown 0 --seconds 3 --size 320x180"
+                         " --record-dir " +
+                         rec);
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("play: haptic thread: "));
   EXPECT_THAT(o.text, HasSubstr("haptic ticks, missed deadlines"));
@@ -241,10 +241,10 @@ TEST(WindowUnderXvfb, ABlindRunIsNamedBlindAndOnlyItsFileHoldsTheMethod) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
   const std::string rec = out_dir() + "/play-blind-recordings";
   std::filesystem::remove_all(rec);
-  const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
-                             " play --blind --device follower --autostart --countdown 0 --seconds 1 --size 320x180"
-                             " --record-dir " +
-                             rec);
+  const Output o = shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
+                         " play --blind --device follower --autostart --countdown 0 --seconds 1 --size 320x180"
+                         " --record-dir " +
+                         rec);
   ASSERT_EQ(o.code, 0) << o.text;
   const std::string file = recording_path(o.text);
   EXPECT_NE(file.find("-blind.shreplay"), std::string::npos) << o.text;
@@ -260,8 +260,8 @@ TEST(WindowUnderXvfb, ABlindRunIsNamedBlindAndOnlyItsFileHoldsTheMethod) {
 // A device that cannot be built (no gamepad under Xvfb) is one line, and the game stays in the menu.
 TEST(WindowUnderXvfb, ADeviceThatCannotBeBuiltLeavesTheGameInTheMenu) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
-  const Output o = run_shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
-                             " play --device gamepad --autostart --countdown 0 --seconds 1 --size 320x180 --no-record");
+  const Output o = shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(STEADYHAND_BINARY) +
+                         " play --device gamepad --autostart --countdown 0 --seconds 1 --size 320x180 --no-record");
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("play: gamepad: "));
   EXPECT_THAT(o.text, HasSubstr("state menu"));
@@ -270,7 +270,7 @@ TEST(WindowUnderXvfb, ADeviceThatCannotBeBuiltLeavesTheGameInTheMenu) {
 // libGL and libOSMesa both export gl*: the binary must link neither (both are loaded at run time,
 // by SDL and by the off-screen context), or the direct GL calls may bind to a no-op dispatch.
 TEST(GlLinking, BinaryLinksNeitherLibGLNorLibOSMesa) {
-  const Output o = run_shell("ldd " + std::string(STEADYHAND_BINARY));
+  const Output o = shell("ldd " + std::string(STEADYHAND_BINARY));
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, ::testing::Not(HasSubstr("libGL.so")));
   EXPECT_THAT(o.text, ::testing::Not(HasSubstr("libOSMesa")));

@@ -4,6 +4,7 @@
 #include "steadyhand/render/image.hpp"
 #include "steadyhand/render/renderer.hpp"
 #include "steadyhand/render/scene.hpp"
+#include "support/run_binary.hpp"
 
 #include <sys/wait.h>
 #include <array>
@@ -94,20 +95,11 @@ inline std::string check_reference(const std::string& name, const Image& actual)
   return msg;
 }
 
-struct Output {
-  int code;
-  std::string text;
-};
-inline Output run_shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string s;
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) s.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s};
-}
+using Output = sh::test::Output;
+using sh::test::shell;
+
 inline Output run_binary(const std::string& args, const std::string& env = "") {
-  return run_shell(env + " " + std::string(STEADYHAND_BINARY) + " " + args);
+  return shell(env + " " + std::string(STEADYHAND_BINARY) + " " + args);
 }
 
 }  // namespace sh::render::test

@@ -17,14 +17,15 @@ struct Output {
   std::string text;  // stdout and stderr together
 };
 
-/// A shell command line (not only the binary's arguments), stdout and stderr together.
+/// A shell command line (not only the binary's arguments), stdout and stderr together; code -1
+/// when the shell did not exit (it was killed by a signal).
 inline Output shell(const std::string& cmd) {
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   std::string s;
   std::array<char, 4096> buf;
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) s.append(buf.data(), n);
   const int status = pclose(p);
-  return {WEXITSTATUS(status), s};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s};
 }
 
 inline Output run(const std::string& args) { return shell(std::string(STEADYHAND_BINARY) + " " + args); }
