@@ -578,16 +578,19 @@ struct RingWireCollider::Impl {
       skip_above = cut > 0.0 ? exceeding_sq(cut) : 0.0;
     };
     cut_at_best();
+    // Counted in a register, not in the stats each chord.
+    int core_distances = 0;
     for (int h = 0; h < count; ++h) {
       const int k = chords[h];
       const auto ku = static_cast<std::size_t>(k);
       if (prefilter && cut > 0.0) {
         if (bound_sq[ku] > skip_above) continue;
-        ++stats.core_distances;
+        ++core_distances;
         if (segment_distance_sq(chord_core[ku], wire) >= cut * cut) continue;
       }
       if (bullet_pair(capsule, k, r)) cut_at_best();
     }
+    stats.core_distances += core_distances;
   }
 
   // The chords whose tree leaves' boxes come within `best` of the capsule's (posed now), into
