@@ -13,12 +13,10 @@
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/writer.hpp"
 #include "steadyhand/study/report.hpp"
-#include "steadyhand/study/stats.hpp"
 #include "steadyhand/study/study.hpp"
+#include "steadyhand/study/study_files.hpp"
 #include "steadyhand/study/study_recorded.hpp"
 #include "steadyhand/study/study_run.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 #include <algorithm>
@@ -29,7 +27,6 @@
 #include <fstream>
 #include <memory>
 #include <span>
-#include <sstream>
 
 namespace sh {
 
@@ -43,38 +40,6 @@ void write_text(const fs::path& p, const std::string& text) {
   AtomicFile f(p.string());
   f.write(text);
   f.commit();
-}
-
-// The study's own description, kept beside the results so that shards can be merged and checked.
-std::string options_json(const StudyOptions& o) {
-  nlohmann::ordered_json j;
-  j["participants"] = o.participants;
-  j["pathways"] = o.pathways;
-  j["seed"] = o.seed;
-  j["deformation_speed_mm_s"] = o.deformation_speed_mm_s;
-  j["theta"] = o.theta ? nlohmann::ordered_json(*o.theta) : nlohmann::ordered_json(nullptr);
-  if (o.arm_stiffness_N_mm) j["arm_stiffness_N_mm"] = *o.arm_stiffness_N_mm;
-  j["shard_index"] = o.shard_index;
-  j["shard_count"] = o.shard_count;
-  return j.dump(2) + "\n";
-}
-
-StudyOptions parse_options_json(const std::string& text, const std::string& name) {
-  StudyOptions o;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(text);
-    o.participants = j.at("participants").get<int>();
-    o.pathways = j.at("pathways").get<int>();
-    o.seed = j.at("seed").get<std::uint64_t>();
-    o.deformation_speed_mm_s = j.at("deformation_speed_mm_s").get<double>();
-    if (!j.at("theta").is_null()) o.theta = j.at("theta").get<double>();
-    if (j.contains("arm_stiffness_N_mm")) o.arm_stiffness_N_mm = j.at("arm_stiffness_N_mm").get<double>();
-    o.shard_index = j.at("shard_index").get<int>();
-    o.shard_count = j.at("shard_count").get<int>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(name + ": not a study.json (" + e.what() + ")");
-  }
-  return o;
 }
 
 void print_progress(std::size_t done, std::size_t total, std::chrono::steady_clock::time_point t0) {
@@ -98,7 +63,7 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<StudyRow> rows = run_recorded_study(
       s, population, specs, out_dir.string(), [&](std::size_t d, std::size_t n) { print_progress(d, n, t0); });
-  write_text(out_dir / "study.json", options_json(s));
+  write_text(out_dir / "study.json", study_json(s));
   // The population beside the results, so that the study can be re-run as it was.
   write_text(out_dir / "population.toml", participant_population_toml(population));
   write_report_files(report_runs_of_study(s, rows, names), out_dir.string());
@@ -106,38 +71,6 @@ std::vector<StudyRow> execute(const StudyOptions& s, const ParticipantPopulation
   std::printf("study: %zu runs in %.1f s -> %s/{runs.csv,summary.json,report.md,separation.png,contact.png}\n",
               rows.size(), el, out_dir.string().c_str());
   return rows;
-}
-
-// The comparison of a sweep: one row per value, one column pair per method.
-std::string sweep_md(const StudyOptions& base,
-                     const std::vector<std::pair<std::string, std::vector<StudyRow>>>& results, bool theta) {
-  std::ostringstream md;
-  md << "# steadyhand study sweep: " << (theta ? "apex angle theta (DFC6)" : "deformation speed") << "\n\n";
-  md << base.participants << " participants x " << base.pathways
-     << " pathways per study; each study's full report is in its folder.\n\n";
-  md << "| " << (theta ? "theta" : "speed") << " |";
-  for (Method m : base.methods)
-    md << " " << method_name(m) << " separation (mm) | " << method_name(m) << " contact (%) |";
-  md << "\n|---|";
-  for (std::size_t i = 0; i < base.methods.size(); ++i) md << "---|---|";
-  md << "\n";
-  for (const auto& [label, rows] : results) {
-    md << "| " << label.substr(label.find('-') + 1) << " |";
-    for (Method m : base.methods) {
-      std::vector<double> sep, con;
-      for (const StudyRow& r : rows)
-        if (r.job.method == m) sep.push_back(r.result.mean_separation_mm), con.push_back(r.result.contact_percent);
-      char b[96];
-      std::snprintf(b, sizeof b, " %.2f ± %.2f | %.1f ± %.1f |", stats::mean(sep), stats::stdev(sep), stats::mean(con),
-                    stats::stdev(con));
-      md << b;
-    }
-    md << "\n";
-  }
-  if (!theta)
-    md << "\nThe paper predicts that faster deformation widens the gap between FC6 and the methods with redirection "
-          "(DFC3T, DFC6).\n";
-  return md.str();
 }
 
 // --theta and --shard over the parsed options.
@@ -199,7 +132,7 @@ void run_sweep(const StudyArgs& a, const StudyOptions& s, const ParticipantPopul
     }
     results.emplace_back(label, execute(one, population, assets, fs::path(a.out) / label));
   }
-  write_text(fs::path(a.out) / "sweep.md", sweep_md(base, results, a.speeds.empty()));
+  write_text(fs::path(a.out) / "sweep.md", sweep_markdown(base, results, a.speeds.empty()));
   std::printf("study: sweep of %zu studies -> %s/sweep.md\n", results.size(), a.out.c_str());
 }
 
@@ -270,7 +203,7 @@ int run(const StudyMergeArgs& a) {
   std::vector<ReportRun> runs;
   std::vector<bool> seen;
   for (const std::string& d : a.dirs) {
-    StudyOptions so = parse_options_json(slurp(fs::path(d) / "study.json"), d + "/study.json");
+    StudyOptions so = parse_study_json(slurp(fs::path(d) / "study.json"), d + "/study.json");
     if (!base) {
       base = so;
       seen.assign(static_cast<std::size_t>(so.shard_count), false);
@@ -290,7 +223,7 @@ int run(const StudyMergeArgs& a) {
   StudyOptions whole = *base;
   whole.shard_index = 0;
   whole.shard_count = 1;
-  write_text(fs::path(a.out) / "study.json", options_json(whole));
+  write_text(fs::path(a.out) / "study.json", study_json(whole));
   const std::size_t count = runs.size();
   write_report_files(canonical_runs(std::move(runs)), a.out);
   std::printf("study-merge: %zu runs from %zu shards -> %s\n", count, a.dirs.size(), a.out.c_str());
