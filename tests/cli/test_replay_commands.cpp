@@ -96,7 +96,14 @@ TEST(RecordCommand, UnknownAndPersonDrivenDevicesAreOneLineErrors) {
   EXPECT_FALSE(fs::exists(d / "s.shr"));
   o = run("record --device trackball --duration 1 --out " + (d / "s.shr"));
   EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.text, HasSubstr("steadyhand: error: --device 'trackball': unknown device (expected one of follower, "));
+  EXPECT_EQ(o.text,
+            "steadyhand: error: --device 'trackball': unknown device (expected one of follower, handle-follower, "
+            "scripted)\n");
+  EXPECT_FALSE(fs::exists(d / "s.shr"));
+  // A participant index that an int cannot hold is refused, not wrapped to another participant.
+  o = run("record --device scripted --participant 4294967296 --duration 1 --out " + (d / "s.shr"));
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("--participant"));
   EXPECT_FALSE(fs::exists(d / "s.shr"));
 }
 

@@ -9,6 +9,7 @@
 #include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/replays/writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace sh {
@@ -21,7 +22,8 @@ void RecordArgs::add_options(CLI::App& c) {
                "participant)")
       ->capture_default_str();
   c.add_option("--participant", participant, "--device scripted: participant index in the default population")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(int_range(0, 1000000));
   add_duration_option(c, duration);
   c.add_option("--out,-o", out, "The replay file to write")->required()->check(output_file());
   c.add_option("--chunk-ticks", chunk_ticks, "Ticks per chunk, 1..4096 (1000 = 1 s: the most a crash loses)")
@@ -35,7 +37,12 @@ void RecordArgs::add_options(CLI::App& c) {
 
 int run(const RecordArgs& a) {
   validate(a.follow);
-  const DeviceEntry& entry = find_device(a.device);
+  // Only the simulated devices are named: record drives no other.
+  const auto known = device_registry();
+  const auto it = std::find_if(known.begin(), known.end(), [&](const DeviceEntry& e) { return a.device == e.name; });
+  if (it == known.end())
+    throw InputError("--device '" + a.device + "': unknown device (expected one of " + device_names(true) + ")");
+  const DeviceEntry& entry = *it;
   if (!entry.simulated)
     throw InputError("--device '" + a.device + "': record drives a simulated device (one of " + device_names(true) +
                      "); a device with a person at it is played with `steadyhand play`");
