@@ -8,6 +8,7 @@
 #include "support/slurp.hpp"
 #include "support/temp_dir.hpp"
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <algorithm>
 #include <array>
@@ -84,6 +85,19 @@ TEST(RecordCommand, AScriptedParticipantRecordingReplaysWithEveryHashMatching) {
   EXPECT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("\"diverged\": false"));
   EXPECT_THAT(o.text, HasSubstr("\"ticks\": 2000"));
+}
+
+TEST(RecordCommand, ANodeThatIsNotARegularFileIsNeverTakenForTheOutput) {
+  // As root, writing beside /dev/null and renaming over it replaced the node with a regular file.
+  // A pipe stands in for the device here, so that a failure cannot harm the machine.
+  Dir d;
+  const std::string pipe = d / "pipe";
+  ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
+  const Output o = run("record --duration 0.1 --out " + pipe);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.text, HasSubstr("'" + pipe + "' is not a regular file"));
+  EXPECT_TRUE(fs::is_fifo(pipe));
+  EXPECT_FALSE(fs::exists(pipe + ".partial"));
 }
 
 TEST(RecordCommand, UnknownAndPersonDrivenDevicesAreOneLineErrors) {

@@ -99,6 +99,11 @@ CLI::Validator output_file() {
         const fs::path p(path);
         std::error_code ec;
         if (!p.has_filename() || fs::is_directory(p, ec)) return "'" + path + "' is a folder, not a file";
+        // Written beside and renamed over: a device, a pipe or a socket would be replaced (as root,
+        // /dev/null by a regular file), so only a regular file, or none yet, is taken.
+        const fs::file_status st = fs::symlink_status(p, ec);
+        if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st))
+          return "'" + path + "' is not a regular file (a device, a pipe or a socket): it would be replaced";
         const fs::path folder = p.parent_path();
         if (!folder.empty() && !fs::is_directory(folder, ec))
           return "'" + path + "': the folder '" + folder.string() + "' does not exist";
