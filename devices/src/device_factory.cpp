@@ -97,9 +97,14 @@ std::string device_names(bool simulated_only) {
   return s;
 }
 
-const DeviceEntry& find_device(const std::string& name) {
+const DeviceEntry* device_named(std::string_view name) noexcept {
   for (const DeviceEntry& e : kDevices)
-    if (name == e.name) return e;
+    if (name == e.name) return &e;
+  return nullptr;
+}
+
+const DeviceEntry& find_device(const std::string& name) {
+  if (const DeviceEntry* e = device_named(name)) return *e;
   throw InputError("--device '" + name + "': unknown device (expected one of " + device_names() + ")");
 }
 

@@ -9,7 +9,6 @@
 #include "steadyhand/engine/run_loop.hpp"
 #include "steadyhand/replays/writer.hpp"
 
-#include <algorithm>
 #include <cstdio>
 
 namespace sh {
@@ -37,12 +36,11 @@ void RecordArgs::add_options(CLI::App& c) {
 
 int run(const RecordArgs& a) {
   validate(a.follow);
-  // Only the simulated devices are named: record drives no other.
-  const auto known = device_registry();
-  const auto it = std::find_if(known.begin(), known.end(), [&](const DeviceEntry& e) { return a.device == e.name; });
-  if (it == known.end())
+  // An unknown name is told the simulated devices only: record drives no other.
+  const DeviceEntry* named = device_named(a.device);
+  if (!named)
     throw InputError("--device '" + a.device + "': unknown device (expected one of " + device_names(true) + ")");
-  const DeviceEntry& entry = *it;
+  const DeviceEntry& entry = *named;
   if (!entry.simulated)
     throw InputError("--device '" + a.device + "': record drives a simulated device (one of " + device_names(true) +
                      "); a device with a person at it is played with `steadyhand play`");

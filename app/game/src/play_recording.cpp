@@ -47,8 +47,8 @@ LoopTimingSummary loop_timing_summary(const LoopTiming& t, bool device_lost) {
   LoopTimingSummary s;
   s.ticks = t.counters.ticks;
   s.missed_deadlines = t.counters.missed_deadlines;
-  s.lateness_p99_us = t.lateness.quantile_ns(0.99) / 1e3;
-  s.lateness_max_us = static_cast<double>(t.lateness.max_ns()) / 1e3;
+  s.lateness_p99_us = t.lateness.quantile_ns(0.99) * 1e-3;
+  s.lateness_max_us = static_cast<double>(t.counters.max_lateness_ns) * 1e-3;
   s.device_lost = device_lost;
   return s;
 }

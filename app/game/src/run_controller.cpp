@@ -227,13 +227,7 @@ void RunController::take_outcome() {
   if (run_->haptic) {
     const LoopTiming& t = run_->haptic->timing();
     o.counters = t.counters;
-    LoopTimingSummary timing;
-    timing.ticks = t.counters.ticks;
-    timing.missed_deadlines = t.counters.missed_deadlines;
-    timing.lateness_p99_us = t.lateness.quantile_ns(0.99) * 1e-3;
-    timing.lateness_max_us = static_cast<double>(t.counters.max_lateness_ns) * 1e-3;
-    timing.device_lost = device_lost(o);
-    o.run.timing = timing;
+    o.run.timing = loop_timing_summary(t, device_lost(o));
   }
 }
 

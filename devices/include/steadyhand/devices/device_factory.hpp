@@ -14,6 +14,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 
 namespace sh {
 
@@ -66,6 +67,8 @@ std::span<const DeviceEntry> device_registry() noexcept;
 /// "follower, handle-follower, …"; with `simulated_only`, only the simulated devices.
 std::string device_names(bool simulated_only = false);
 
+/// The entry for `name`, or nullptr.
+const DeviceEntry* device_named(std::string_view name) noexcept;
 /// The entry for `name`; InputError "--device 'x': unknown device (expected one of …)" otherwise.
 const DeviceEntry& find_device(const std::string& name);
 /// The entry of `kind`.
