@@ -39,7 +39,9 @@ RecordingOptions checked(const SessionConfig& config, RecordingOptions o) {
 }  // namespace
 
 RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions options)
-    : opt_(checked(config, std::move(options))), file_(opt_.path, opt_.sync_chunks), ring_(opt_.ring_capacity) {
+    : opt_(checked(config, std::move(options))),
+      file_(opt_.path, opt_.sync_chunks),
+      ring_(opt_.writer_thread ? opt_.ring_capacity : 2) {
   ReplayHeader& h = opt_.header;
   h.config = config;
   h.format_version = kReplayFormatVersion;
@@ -52,13 +54,20 @@ RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions o
   }
   bytes_written_ = file_.size();
   pending_.reserve(h.ticks_per_chunk);
-  thread_ = std::thread([this] { run(); });
+  if (opt_.writer_thread) thread_ = std::thread([this] { run(); });
 }
 
-RecordingWriter::~RecordingWriter() { stop_thread(); }
+RecordingWriter::~RecordingWriter() {
+  if (!opt_.writer_thread && !closed_) {
+    // As the thread would on a destruction without close(): keep what was pushed.
+    drain_inline(true);
+    return;
+  }
+  stop_thread();
+}
 
 bool RecordingWriter::push(const TickRecord& r) noexcept {
-  if (gap_) return false;
+  if (gap_ || !opt_.writer_thread) return false;
   if (r.tick != next_tick_) {
     // A tick was lost before this one: end the recording here rather than leave a gap.
     gap_ = true;
@@ -70,6 +79,17 @@ bool RecordingWriter::push(const TickRecord& r) noexcept {
 }
 
 bool RecordingWriter::push_waiting(const TickRecord& r) {
+  if (!opt_.writer_thread) {
+    if (gap_ || failed()) return false;
+    if (r.tick != next_tick_) {
+      gap_ = true;
+      return false;
+    }
+    pending_.push_back(r);
+    ++next_tick_;
+    if (pending_.size() == opt_.header.ticks_per_chunk) drain_inline(false);
+    return !failed();
+  }
   while (!push(r)) {
     if (gap_ || failed()) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -98,7 +118,10 @@ void RecordingWriter::close(const std::optional<RunSummary>& summary, std::optio
   closed_ = true;
   // Read by the writer thread's final flush, which stop_thread()'s lock orders after this.
   final_hash_ = final_state_hash;
-  stop_thread();
+  if (opt_.writer_thread)
+    stop_thread();
+  else if (!failed())
+    drain_inline(true);
   // The writer thread's error: a user's (a full disk, a file that cannot be written) is said with
   // what was kept; the program's own (a broken precondition) stays the program's.
   if (error_) {
@@ -168,6 +191,20 @@ void RecordingWriter::drain_and_write(bool final_flush) {
   }
   const auto age = std::chrono::duration<double>(std::chrono::steady_clock::now() - pending_since_).count();
   if (!pending_.empty() && age >= opt_.max_chunk_age_s) write_chunk(closable());
+}
+
+void RecordingWriter::drain_inline(bool final_flush) noexcept {
+  try {
+    // The ring stays empty (push() refuses every tick without the thread): pending_ holds them
+    // all, and a chunk is cut when it is full, never by its age.
+    if (final_flush)
+      drain_and_write(true);
+    else
+      write_chunk(pending_.size());
+  } catch (const std::exception&) {
+    error_ = std::current_exception();
+    failed_.store(true, std::memory_order_release);
+  }
 }
 
 void RecordingWriter::run() noexcept {

@@ -148,6 +148,52 @@ TEST(RecordingWriter, HashesAtKeyframesOnlyNeedChunksOfWholeIntervals) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("bad.shr.partial")));
 }
 
+// Without the writer thread (the study's batch runs) the producer compresses each full chunk
+// itself: the file is the one the thread writes (its chunks cut by ticks), with keyframe hashes.
+TEST(RecordingWriter, WithoutAThreadTheProducerWritesTheSameFile) {
+  test::TempDir dir;
+  std::string bytes[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string path = dir.file(k ? "inline.shr" : "thread.shr");
+    RecordingOptions o = options(path, 500);
+    o.keyframe_hashes_only = true;
+    o.writer_thread = k == 0;
+    RecordingWriter w(any_config(), o);
+    for (std::uint64_t t = 0; t < 1730; ++t) {
+      ASSERT_TRUE(w.push_waiting(keyframe_hashed(t, 100))) << t;
+      // The thread's chunks are on disk only when it has woken; the producer's at once.
+      if (k == 1 && t == 999) {
+        EXPECT_EQ(w.chunks_written(), 2U);
+      }
+    }
+    EXPECT_FALSE(w.push_waiting(keyframe_hashed(1731, 100)));  // a gap: refused
+    w.close(std::nullopt, test::synthetic_record(1729).state_hash);
+    bytes[k] = read_file_bytes(path);
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
+  const ReplayContents c = read_replay(bytes[1], "inline.shr");
+  ASSERT_TRUE(c.complete) << c.tail_message;
+  EXPECT_EQ(c.inputs.size(), 1730U);
+  EXPECT_EQ(c.chunks.size(), 4U);
+}
+
+TEST(RecordingWriter, WithoutAThreadPushRefusesAndADestructionKeepsTheWholeIntervals) {
+  test::TempDir dir;
+  const std::string path = dir.file("cut.shr");
+  {
+    RecordingOptions o = options(path, 500);
+    o.keyframe_hashes_only = true;
+    o.writer_thread = false;
+    RecordingWriter w(any_config(), o);
+    EXPECT_FALSE(w.push(keyframe_hashed(0, 100)));  // push() is the 1 kHz thread's, with a writer thread
+    for (std::uint64_t t = 0; t < 1250; ++t) ASSERT_TRUE(w.push_waiting(keyframe_hashed(t, 100)));
+  }  // no close(): what a cut-off recording keeps
+  EXPECT_FALSE(std::filesystem::exists(path));
+  const ReplayContents c = read_replay(read_file_bytes(path + ".partial"), path + ".partial");
+  EXPECT_FALSE(c.complete);
+  EXPECT_EQ(c.inputs.size(), 1200U);  // up to the last keyframe tick (1199) whose hash is known
+}
+
 TEST(RecordingWriter, PushWaitingLosesNoTickThroughAFullRingAndRefusesAGap) {
   test::TempDir dir;
   const std::string path = dir.file("w.shr");

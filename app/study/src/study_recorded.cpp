@@ -27,11 +27,11 @@ RecordingOptions study_recording_options(const StudyOptions& s, const StudyJob& 
   ro.header.run.run_count = s.pathways * static_cast<int>(s.methods.size());
   ro.zstd_level = 3;  // many files at once: fast compression
   // A batch run is re-run, not recovered, after a crash: sync once at close, not every chunk.
-  // The writer drains its ring every poll (20 ms), in which a session ~60x faster than real time
-  // makes ~1.2 s of ticks: an 8 s ring rarely fills, and costs far less to allocate and touch
-  // than a larger one (210 of them a study).
   ro.sync_chunks = false;
-  ro.ring_capacity = 1u << 13;
+  // Compressed on the run's own thread: a study runs many recordings on every core it is given,
+  // and a writer thread each would take a share of a core beside them (1.11 cores for --jobs 1).
+  // Chunks are then cut by ticks alone, so a run's file no longer depends on the writer's timing.
+  ro.writer_thread = false;
   // The state is hashed only where the file keeps a hash: at the keyframes and after the last tick.
   ro.keyframe_hashes_only = true;
   return ro;

@@ -52,6 +52,12 @@ struct RecordingOptions {
   /// the producer computed. A producer saves a hash a tick (the study and the game do: Session::
   /// set_hash_interval(keyframe_interval)). Needs ticks_per_chunk a multiple of the keyframe interval.
   bool keyframe_hashes_only = false;
+  /// False for a batch producer that runs many recordings at once (the study): no writer thread;
+  /// push_waiting() keeps the ticks and compresses each full chunk on the producer's thread, and
+  /// close() writes the rest. Chunks are then cut by ticks only (max_chunk_age_s and the poll are
+  /// unused), and the producer pays for compression instead of a thread per recording competing
+  /// with the other producers for the cores. push() must not be used (it refuses every tick).
+  bool writer_thread = true;
   /// Test hook: the writer thread calls it every time it wakes, before it takes the records from
   /// the ring (never on the producer's thread). A test blocks in it to stall the writer as a slow
   /// disk would. Empty: nothing is called.
@@ -76,7 +82,8 @@ class RecordingWriter {
   bool push(const TickRecord& r) noexcept;
   /// push() for a headless producer, which runs faster than the writer may: waits (1 ms sleeps)
   /// while the ring is full instead of losing the tick. False when the tick is refused for good
-  /// (a gap) or the writer failed (close() then says why). Never on the 1 kHz thread.
+  /// (a gap) or the writer failed (close() then says why). Never on the 1 kHz thread. Without
+  /// writer_thread, it writes a full chunk itself.
   bool push_waiting(const TickRecord& r);
 
   /// Writes the remaining ticks, then (with a summary) the summary record, then the footer, syncs
@@ -110,6 +117,8 @@ class RecordingWriter {
   // Ticks of pending_ up to and including its last keyframe tick (all of them without the option).
   std::size_t closable() const noexcept;
   void stop_thread();
+  // Without writer_thread: what the thread would do, on the caller's thread, its error kept.
+  void drain_inline(bool final_flush) noexcept;
   // "; the recording stopped there, and its first N ticks (K chunks) are kept in PATH.partial ...".
   std::string kept() const;
 
