@@ -628,6 +628,11 @@ TEST(ExperimentCommand, TheReportHasTheAnswersPerMethodAndTheFriedmanTest) {
                          (d.path / "sessions").string() + " --enrolment " + std::string(who + 2) + " --dry-run");
     ASSERT_EQ(o.code, 0) << o.text;
   }
+  // A fourth declined: their folder holds the declined record alone, and the report counts it.
+  fs::create_directories(d.path / "sessions" / "forms" / "P04");
+  spit(d.path / "sessions" / "forms" / "P04" / "answers.jsonl",
+       "{\"form\":\"consent\",\"after\":\"\",\"utc\":\"2026-12-24T15:18:10Z\",\"answers\":{\"consent\":"
+       "\"declined\"}}\n");
   const Output rep = run("study-report " + (d.path / "sessions").string() + " --out " + (d.path / "report").string());
   ASSERT_EQ(rep.code, 0) << rep.text;
   const std::string csv = slurp(d.path / "report" / "answers.csv");
@@ -639,10 +644,11 @@ TEST(ExperimentCommand, TheReportHasTheAnswersPerMethodAndTheFriedmanTest) {
       << csv;
   EXPECT_THAT(csv, HasSubstr(",tlx_weighted,"));
   // 3 participants: 3 lines of consent, 3 of handedness, 4 TLX of 6 + 15 + 2 derived each.
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * (2 + 4 * 23));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * (2 + 4 * 23) + 1);
+  EXPECT_THAT(csv, HasSubstr("experiment,P04,forms,consent,,,,,,,consent,declined\n"));
   const std::string md = slurp(d.path / "report" / "report.md");
   EXPECT_THAT(md, HasSubstr("## Questionnaires"));
-  EXPECT_THAT(md, HasSubstr("Consent: 3 accepted, 0 declined; the information step answered by 3"));
+  EXPECT_THAT(md, HasSubstr("Consent: 3 accepted, 1 declined; the information step answered by 3"));
   EXPECT_THAT(md, HasSubstr("### tlx: mental\n\n| method | n | median | Q1 | Q3 |"));
   EXPECT_THAT(md, HasSubstr("| UC | 6 | "));
   EXPECT_TRUE(

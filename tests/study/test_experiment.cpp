@@ -823,16 +823,61 @@ TEST(ExperimentForms, ADeclinedConsentIsRecordedAndNothingMoreIsWritten) {
   const std::vector<std::string> lines = answer_lines(folder);
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_THAT(lines[0], HasSubstr(R"("consent":"declined")"));
-  for (const auto& e : fs::directory_iterator(folder))
-    EXPECT_EQ(e.path().extension().string().find(".shreplay"), std::string::npos) << e.path();
-  // A resume is refused, before anything is touched: the participant said no.
-  const std::string manifest_before = test::slurp(folder / "manifest.json");
+  // Nothing but the declined record (and the lock the session held): no manifest, no recording.
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(folder)) files.insert(e.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"answers.jsonl", ".session.lock"}));
+  // A resume, or a new session, is refused before anything is touched: the participant said no.
   ExperimentOptions o = options(d);
   o.resume = true;
   EXPECT_THAT([&] { ExperimentSession(forms_protocol(), o, clock_now); },
               ThrowsMessage<InputError>(HasSubstr("declined consent")));
-  EXPECT_EQ(test::slurp(folder / "manifest.json"), manifest_before);
+  EXPECT_THAT([&] { ExperimentSession(forms_protocol(), options(d), clock_now); },
+              ThrowsMessage<InputError>(HasSubstr("declined consent")));
+  EXPECT_FALSE(fs::exists(folder / "manifest.json"));
   EXPECT_EQ(answer_lines(folder), lines);
+}
+
+// A kill after the declined record, before the session's files went: they are there again (the
+// manifest as the session began), and the next command removes them as it refuses.
+TEST(ExperimentForms, ASessionLeftByAKillAfterADeclineIsRemovedAsItIsRefused) {
+  TempDir d;
+  const fs::path folder = d.path / "small" / "P01";
+  std::string manifest;
+  {
+    ExperimentSession s(forms_protocol(), options(d), clock_now);
+    manifest = test::slurp(folder / "manifest.json");
+    FormsFrontEnd fe;
+    fe.decline = true;
+    EXPECT_FALSE(s.run(fe, nullptr));
+  }
+  std::ofstream(folder / "manifest.json") << manifest;
+  ExperimentOptions o = options(d);
+  o.resume = true;
+  EXPECT_THAT([&] { ExperimentSession(forms_protocol(), o, clock_now); },
+              ThrowsMessage<InputError>(HasSubstr("declined consent")));
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(folder)) files.insert(e.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"answers.jsonl", ".session.lock"}));
+}
+
+// A quit (or a kill) before the consent is answered leaves a session to resume, which asks it.
+TEST(ExperimentForms, ASessionStoppedBeforeItsConsentResumesAndAsksIt) {
+  TempDir d;
+  {
+    ExperimentSession s(forms_protocol(), options(d), clock_now);
+    FormsFrontEnd fe;
+    fe.quit_at = 0;
+    EXPECT_FALSE(s.run(fe, nullptr));
+  }
+  EXPECT_TRUE(answer_lines(d.path / "small" / "P01").empty());
+  ExperimentOptions o = options(d);
+  o.resume = true;
+  ExperimentSession s(forms_protocol(), o, clock_now);
+  FormsFrontEnd fe;
+  EXPECT_TRUE(s.run(fe, nullptr));
+  ASSERT_FALSE(fe.asked.empty());
+  EXPECT_EQ(fe.asked.front().form, "consent");
 }
 
 // Quit in the middle of the second TLX: nothing of it is written; on resume it is asked again

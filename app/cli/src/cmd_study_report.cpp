@@ -91,7 +91,7 @@ void read_manifests(const std::vector<fs::path>& files, Found& f) {
 
 Found find_inputs(const std::vector<std::string>& inputs) {
   Found f;
-  std::vector<fs::path> manifests;
+  std::vector<fs::path> manifests, answer_files;
   for (const std::string& in : inputs) {
     const fs::path p(in);
     std::error_code ec;
@@ -116,6 +116,7 @@ Found find_inputs(const std::vector<std::string>& inputs) {
         if (!regular) continue;
         if (is_recording(it->path())) f.recordings.push_back(it->path());
         if (it->path().filename() == "manifest.json") manifests.push_back(it->path());
+        if (it->path().filename() == kAnswersFileName) answer_files.push_back(it->path());
       }
       if (ec) throw InputError(in + ": cannot read the folder: " + ec.message());
     } else if (ec && ec != std::errc::no_such_file_or_directory) {
@@ -128,6 +129,18 @@ Found find_inputs(const std::vector<std::string>& inputs) {
   f.recordings.erase(std::unique(f.recordings.begin(), f.recordings.end()), f.recordings.end());
   std::sort(manifests.begin(), manifests.end());
   read_manifests(manifests, f);
+  // A participant who declined consent has a folder with the declined record and no manifest:
+  // counted among the consents (the folder names the participant, its parent the protocol).
+  std::sort(answer_files.begin(), answer_files.end());
+  for (const fs::path& a : answer_files) {
+    if (fs::exists(a.parent_path() / "manifest.json")) continue;
+    Manifest m;
+    m.participant_id = a.parent_path().filename().string();
+    m.protocol = a.parent_path().parent_path().filename().string();
+    for (const ReportAnswer& r : report_answers_of_session(
+             m, parse_answers(read_text_file(a.string(), kMaxAnswersFileBytes, "the answers file"), a.string())))
+      if (r.form == "consent") f.answers.push_back(r);
+  }
   if (f.recordings.empty() && f.excluded.empty())
     throw InputError("study-report: no recordings (.shreplay) under the inputs given");
   if (f.recordings.empty()) throw InputError(f.excluded.front().file + ": " + f.excluded.front().reason);

@@ -214,15 +214,23 @@ ExperimentSession::ExperimentSession(Protocol protocol, const ExperimentOptions&
   check_protocol_files(protocol_, assets_dir(options_.assets));
   const fs::path dir = fs::path(options_.out) / protocol_.name / options_.participant_id;
   folder_ = dir.string();
-  open_folder(folder_);
   const fs::path file = dir / kManifestName;
-  // A participant who declined: refused before anything is touched (read only, a torn line kept).
+  // A participant who declined is refused whatever the options, before the folder's own checks (a
+  // declined session has no manifest). The record is read only, a torn line kept.
   const fs::path answers = dir / kAnswersFileName;
   if (fs::exists(answers))
     for (const AnswerRecord& a :
          parse_answers(read_text_file(answers.string(), kMaxAnswersFileBytes, "the answers file"), answers.string()))
-      if (a.form == "consent" && a.answer("consent") == AnswerValue{"declined", false})
+      if (a.form == "consent" && a.answer("consent") == AnswerValue{"declined", false}) {
+        // A kill between the record and the session's removal left the session: removed now,
+        // under the folder's lock, as the decline would have.
+        if (fs::exists(file)) {
+          lock_.emplace((dir / kLockName).string(), folder_);
+          forget_declined_session();
+        }
         throw InputError(answers.string() + ": the participant declined consent: nothing more is recorded for them");
+      }
+  open_folder(folder_);
   if (fs::exists(file))
     resume_session(file.string());
   else
@@ -280,6 +288,29 @@ void ExperimentSession::begin_session(const std::string& dir) {
   manifest_ = new_manifest(protocol_, options_, utc_or_empty(utc_));
   save();
   write_dry_run_marker();
+}
+
+// A declined consent leaves nothing but its record: the session's files go (no run has begun,
+// the consent being the first thing asked), the manifest last, so that until it goes the folder
+// is still a session its record refuses.
+void ExperimentSession::forget_declined_session() {
+  const fs::path dir(folder_);
+  if (fs::exists(dir / kManifestName)) {
+    const Manifest m =
+        parse_manifest(read_text_file((dir / kManifestName).string(), kMaxSettingsFileBytes, "the manifest"),
+                       (dir / kManifestName).string());
+    // Never on a session of ours; a folder made otherwise is left as it is.
+    for (const ManifestRun& r : m.runs)
+      if (r.status != RunStatus::Pending)
+        throw InputError(folder_ + ": a declined consent, yet run " + r.block + "-" + fmt("%02.0f", r.index) +
+                         " has begun: left as it is");
+  }
+  remove_manifest_temporaries(dir);
+  std::error_code ec;
+  fs::remove(dir / "DRY-RUN", ec);
+  if (ec) throw InputError((dir / "DRY-RUN").string() + ": cannot remove: " + ec.message());
+  fs::remove(dir / kManifestName, ec);
+  if (ec) throw InputError((dir / kManifestName).string() + ": cannot remove: " + ec.message());
 }
 
 // A dry run's folder says so to whoever opens it, not only in its manifest (written again on
@@ -483,6 +514,7 @@ bool ExperimentSession::ask_form(ExperimentFrontEnd& fe, const std::vector<FormQ
                  after.c_str(), rec.answers.size(), kAnswersFileName);
   if (form == "consent" && rec.answer("consent") == AnswerValue{"declined", false}) {
     declined_ = true;
+    forget_declined_session();
     if (log) std::fprintf(log, "experiment: the participant declined consent: no run is recorded\n");
     return false;
   }

@@ -193,6 +193,7 @@ class ExperimentSession {
   void reconcile_with_disk();
   void reconcile_run(std::size_t i);
   void write_dry_run_marker() const;
+  void forget_declined_session();
   void fail_run(std::size_t i, const std::string& why);
   /// How a run ended, by the protocol's validity rule.
   struct Ended {
