@@ -1,13 +1,13 @@
 #!/usr/bin/python3
 """Calibrates the simulated participants' `calibrated` parameters on the paper's UC row only.
 
-It runs UC-only studies (`steadyhand study --methods UC`) over a grid of the calibrated
-parameters, reads each study's UC row (and nothing else: no constrained run is made), and picks
-the grid point nearest the paper's UC means, each error measured in units of the paper's 95 %
+It runs UC-only studies over a grid of the calibrated parameters (one sweep plan of them,
+`steadyhand sweep`: scripts/sweep_points.py), reads each study's UC row (and nothing else: no
+constrained run is made), and picks the grid point nearest the paper's UC means, each error measured in units of the paper's 95 %
 interval of the mean (n = 42 runs). The chosen population is written as a population file.
 
     scripts/calibrate-participant.py --bin build/release/bin/steadyhand \\
-        --base assets/participants/default.toml --write /tmp/calibrated.toml
+        --base assets/participants/default.toml --write /tmp/calibrated.toml [--work DIR]
 
 Grid: --grid KEY=V1,V2,... (repeatable; default prediction_s and progress_speed_mm_s). Each value
 is the centre of the parameter's range, kept at the base file's width (a fixed value stays fixed).
@@ -16,13 +16,14 @@ can be added: they make the script run those methods too, and it says so.
 """
 import argparse
 import itertools
-import json
 import math
 import os
 import re
-import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sweep_points  # noqa: E402
 
 # The paper's Table II (mean, stdev over 42 runs per method).
 PAPER = {
@@ -66,17 +67,39 @@ def population_text(base_text, values):
     return "\n".join(out) + "\n"
 
 
-def run_study(args, pop_text, methods, tmp):
-    pop = os.path.join(tmp, "population.toml")
-    with open(pop, "w") as f:
-        f.write(pop_text)
-    out = os.path.join(tmp, "study")
-    cmd = [args.bin, "study", "--force", "--methods", ",".join(methods), "--population", pop, "--out", out,
-           "--participants", str(args.participants), "--pathways", str(args.pathways), "--seed", str(args.seed),
-           "-j", str(args.jobs)] + [a for x in getattr(args, "study_arg", []) for a in x.split()]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)["methods"]
+def study_keys(args, methods):
+    """The sweep plan's [study] table: the script's design, then --study KEY=VALUE (TOML values)."""
+    keys = {"participants": args.participants, "pathways": args.pathways, "seed": args.seed, "methods": list(methods)}
+    for kv in getattr(args, "study", []):
+        k, v = kv.split("=", 1)
+        keys[k] = plain_value(v)
+    return keys
+
+
+def plain_value(v):
+    """A --study value: a number, true or false, or else a string."""
+    for parse in (int, float):
+        try:
+            return parse(v)
+        except ValueError:
+            pass
+    return {"true": True, "false": False}.get(v, v)
+
+
+def point_label(keys, point, index):
+    """The point's cell label: its keys and values, or its index when that is over a label's 64
+    characters or not plain (A-Z a-z 0-9 . _ + -)."""
+    label = "_".join(f"{k}{v:g}" for k, v in zip(keys, point))
+    return label if len(label) <= 64 and re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9._+-]*", label) else f"point{index:03d}"
+
+
+def run_points(args, base, keys, points, methods, name):
+    """One study per grid point, as one sweep plan (scripts/sweep_points.py); {point: rows}."""
+    labelled = [(point_label(keys, p, i), population_text(base, dict(zip(keys, p)))) for i, p in enumerate(points)]
+    with tempfile.TemporaryDirectory() as tmp:
+        work = args.work or tmp
+        rows = sweep_points.run_points(args.bin, work, name, labelled, study_keys(args, methods), args.jobs)
+    return {p: rows[label] for p, (label, _) in zip(points, labelled)}
 
 
 def error(rows, targets):
@@ -109,7 +132,9 @@ def main():
     ap.add_argument("--pathways", type=int, default=6)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--study-arg", action="append", default=[], help="passed to `steadyhand study`, e.g. '--arm-stiffness 0.135'")
+    ap.add_argument("--study", action="append", default=[],
+                    help="a sweep plan [study] key as KEY=TOML_VALUE, e.g. 'arm_stiffness=0.135'")
+    ap.add_argument("--work", help="keep the sweep here (resumed when run again); default a temporary folder")
     args = ap.parse_args()
     targets = args.target or ["UC"]
     if targets != ["UC"]:
@@ -118,19 +143,19 @@ def main():
     keys, values = parse_grid(grid)
     with open(args.base) as f:
         base = f.read()
+    points = list(itertools.product(*values))
+    results = run_points(args, base, keys, points, targets, "calibrate")
     best = None
     print(" ".join(f"{k:>20}" for k in keys) + " " + " ".join(f"{m + ' sep':>10} {m + ' con':>10}" for m in targets) +
           "      error")
-    with tempfile.TemporaryDirectory() as tmp:
-        for point in itertools.product(*values):
-            text = population_text(base, dict(zip(keys, point)))
-            rows = run_study(args, text, targets, tmp)
-            e = error(rows, targets)
-            print(" ".join(f"{v:20.4g}" for v in point) + " " +
-                  " ".join(f"{rows[m]['separation_mean_mm']:10.3f} {rows[m]['contact_mean_percent']:10.1f}"
-                           for m in targets) + f" {e:10.2f}", flush=True)
-            if best is None or e < best[0]:
-                best = (e, point, text)
+    for point in points:
+        rows = results[point]
+        e = error(rows, targets)
+        print(" ".join(f"{v:20.4g}" for v in point) + " " +
+              " ".join(f"{rows[m]['separation_mean_mm']:10.3f} {rows[m]['contact_mean_percent']:10.1f}"
+                       for m in targets) + f" {e:10.2f}", flush=True)
+        if best is None or e < best[0]:
+            best = (e, point, population_text(base, dict(zip(keys, point))))
     print("best: " + ", ".join(f"{k} = {v:g}" for k, v in zip(keys, best[1])) + f" (error {best[0]:.2f})")
     if args.write:
         with open(args.write, "w") as f:

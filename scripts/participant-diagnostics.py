@@ -1,6 +1,9 @@
 #!/usr/bin/python3
 """Diagnostics of the simulated participant's model; they never set a parameter of the kept model.
 
+Each mode runs its studies as one sweep plan (`steadyhand sweep`, scripts/sweep_points.py; --work
+DIR keeps it, and a second run resumes it).
+
   loo          Leave-one-row-out: runs the full five-method study at each point of a grid of the
                calibrated parameters, then, for each constrained row R, picks the point that best
                fits UC + R and reports how far the other three constrained rows are from the
@@ -43,12 +46,13 @@ def effect_ratios(rows, m):
 
 def loo(args, base):
     keys, values = cal.parse_grid(args.grid)
+    grid = list(itertools.product(*values))
+    results = cal.run_points(args, base, keys, grid, METHODS, "diagnostics-loo")
     points = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for point in itertools.product(*values):
-            rows = cal.run_study(args, cal.population_text(base, dict(zip(keys, point))), METHODS, tmp)
-            points.append((point, rows))
-            print("grid " + ", ".join(f"{k} = {v:g}" for k, v in zip(keys, point)) + ": " + cells(rows), flush=True)
+    for point in grid:
+        rows = results[point]
+        points.append((point, rows))
+        print("grid " + ", ".join(f"{k} = {v:g}" for k, v in zip(keys, point)) + ": " + cells(rows), flush=True)
     print("\n| held-in row | chosen point | predicted row | separation effect ratio | contact effect ratio |")
     print("|---|---|---|---|---|")
     for held in CONSTRAINED:
@@ -80,13 +84,20 @@ def sensitivity(args, base):
           "separation mm / contact % per method\n")
     print("| parameter | at | " + " | ".join(METHODS) + " |")
     print("|---|---|" + "---|" * len(METHODS))
+    # The base population, then each literature parameter at both ends: one sweep plan.
+    points = [("base", None, None, base)]
+    for key, lo, hi in literature_ranges(base):
+        for end, v in (("lo", lo), ("hi", hi)):
+            points.append((f"{key}-{end}", key, v, fixed_at(base, key, v)))
     with tempfile.TemporaryDirectory() as tmp:
-        rows = cal.run_study(args, base, METHODS, tmp)
-        print(f"| (base population) | | {cells(rows)} |", flush=True)
-        for key, lo, hi in literature_ranges(base):
-            for v in (lo, hi):
-                rows = cal.run_study(args, fixed_at(base, key, v), METHODS, tmp)
-                print(f"| {key} | {v:g} | {cells(rows)} |", flush=True)
+        rows = cal.sweep_points.run_points(args.bin, args.work or tmp, "diagnostics-sensitivity",
+                                           [(label, text) for label, _, _, text in points],
+                                           cal.study_keys(args, METHODS), args.jobs)
+    for label, key, v, _ in points:
+        if key is None:
+            print(f"| (base population) | | {cells(rows[label])} |")
+        else:
+            print(f"| {key} | {v:g} | {cells(rows[label])} |")
 
 
 def main():
@@ -99,6 +110,9 @@ def main():
     ap.add_argument("--pathways", type=int, default=6)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--study", action="append", default=[],
+                    help="a sweep plan [study] key as KEY=TOML_VALUE, e.g. 'arm_stiffness=0.135'")
+    ap.add_argument("--work", help="keep the sweep here (resumed when run again); default a temporary folder")
     args = ap.parse_args()
     with open(args.base) as f:
         base = f.read()
