@@ -1,0 +1,50 @@
+"""The calibration and diagnostics scripts run their grids as sweep plans (scripts/sweep_points.py):
+their rows are the ones `steadyhand study` gives each point alone, and a kept --work resumes."""
+
+import json
+import subprocess
+import sys
+
+from conftest import SOURCE
+
+SCRIPTS = SOURCE / "scripts"
+DESIGN = ["--participants", "2", "--pathways", "1", "--jobs", "2"]  # UC: 2 runs a point
+
+
+def run_script(name, *args):
+    return subprocess.run([sys.executable, str(SCRIPTS / name), *args], check=True, capture_output=True, text=True)
+
+
+def test_calibration_rows_are_the_studies_of_each_point_and_a_kept_work_resumes(binary, tmp_path):
+    args = ["--bin", binary, "--base", str(SOURCE / "assets/participants/default.toml"), *DESIGN,
+            "--grid", "prediction_s=0.2,0.3", "--work", str(tmp_path / "work"), "--write", str(tmp_path / "best.toml")]
+    first = run_script("calibrate-participant.py", *args)
+    lines = first.stdout.splitlines()
+    assert lines[-1].startswith("best: prediction_s = ")
+    rows = {float(line.split()[0]): line.split()[1:3] for line in lines[1:-1]}
+    assert sorted(rows) == [0.2, 0.3]
+    # The chosen point's row against `steadyhand study` of the population the script wrote.
+    chosen = float(lines[-1].split("=")[1].split()[0])
+    subprocess.run([binary, "study", "--methods", "UC", "--population", str(tmp_path / "best.toml"), "--out",
+                    str(tmp_path / "study"), "--participants", "2", "--pathways", "1", "--seed", "1"],
+                   check=True, capture_output=True)
+    uc = json.loads((tmp_path / "study" / "summary.json").read_text())["methods"]["UC"]
+    assert rows[chosen] == [f"{uc['separation_mean_mm']:.3f}", f"{uc['contact_mean_percent']:.1f}"]
+    # Again on the kept folder: nothing is run (each cell's ran.json, naming the process that ran
+    # it, is untouched), the same table comes out.
+    ran = {p: p.read_text() for p in (tmp_path / "work").glob("sweep-*/cells/*/ran.json")}
+    assert len(ran) == 2
+    again = run_script("calibrate-participant.py", *args)
+    assert again.stdout == first.stdout
+    assert {p: p.read_text() for p in (tmp_path / "work").glob("sweep-*/cells/*/ran.json")} == ran
+
+
+def test_leave_one_row_out_prints_every_grid_point_and_every_held_in_row(binary, tmp_path):
+    out = run_script("participant-diagnostics.py", "loo", "--bin", binary, "--base",
+                     str(SOURCE / "assets/participants/default.toml"), "--participants", "1", "--pathways", "1",
+                     "--grid", "prediction_s=0.2,0.3", "--work", str(tmp_path / "w")).stdout
+    grid = [line for line in out.splitlines() if line.startswith("grid ")]
+    assert [g.split(":")[0] for g in grid] == ["grid prediction_s = 0.2", "grid prediction_s = 0.3"]
+    assert all(len(g.split(": ", 1)[1].split(" | ")) == 5 for g in grid)  # the five methods' rows
+    table = [line for line in out.splitlines() if line.startswith("| DFC") or line.startswith("| FC6")]
+    assert len(table) == 4 * 3  # each constrained row held in, the three others predicted
