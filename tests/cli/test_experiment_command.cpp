@@ -94,7 +94,7 @@ TEST(ExperimentCommand, ThePaperProtocolRunsAsADryRunAndItsReportHasSixRunsPerMe
     EXPECT_EQ(info.code, 0) << info.text;
     EXPECT_THAT(info.text, HasSubstr("P03")) << rec;
     // What the manifest says of it, and the protocol's rule (a dry run has no loop timing to judge).
-    EXPECT_THAT(info.text, HasSubstr("session:     finished; rule (max missed 0.5 %, lateness p99 500 us, 2 re-runs a "
+    EXPECT_THAT(info.text, HasSubstr("session:     finished; rule (max missed 0.02 %, lateness p99 500 us, 2 re-runs a "
                                      "cell, then degraded): not judged"))
         << rec;
   }

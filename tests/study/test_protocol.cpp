@@ -203,7 +203,7 @@ TEST(Protocol, TheValidityRuleIsTheProtocolsWithDefaults) {
                 ::testing::ThrowsMessage<InputError>(HasSubstr(b.message)))
         << b.line;
   const Protocol paper = load_protocol(kPaper);
-  EXPECT_EQ(paper.validity, (ValidityRule{0.5, 500.0, 2, PastMaxReruns::Degraded}));
+  EXPECT_EQ(paper.validity, (ValidityRule{0.02, 500.0, 2, PastMaxReruns::Degraded}));
 }
 
 TEST(Protocol, TrainingByTimeIsOneRunTheRunnerRepeats) {
