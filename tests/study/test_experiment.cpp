@@ -377,6 +377,20 @@ TEST(Experiment, TheLatenessLimitBreaksTheRuleToo) {
   EXPECT_EQ(check_validity(s, rule).summary, "");
 }
 
+// 7 of 30,000 is 0.0233 %: beside a 0.02 % limit it is said with the digit that tells them apart.
+TEST(Experiment, AMissedShareJustOverTheLimitIsNotPrintedAsTheLimit) {
+  RunSummary s;
+  s.timing = LoopTimingSummary{};
+  s.timing->ticks = 30000;
+  s.timing->missed_deadlines = 7;
+  const ValidityRule rule{0.02, 500.0, 2, PastMaxReruns::Degraded};
+  const ValidityCheck c = check_validity(s, rule);
+  EXPECT_EQ(c.summary, "broke: missed 0.023 % > 0.02 %, lateness p99 0 us <= 500 us");
+  EXPECT_EQ(c.reason, "the haptic loop missed 7 of 30000 deadlines (0.023 %, more than 0.02 %)");
+  s.timing->missed_deadlines = 6;  // 0.02 % exactly: met, and said so
+  EXPECT_EQ(check_validity(s, rule).summary, "met: missed 0.02 % <= 0.02 %, lateness p99 0 us <= 500 us");
+}
+
 TEST_F(SmallExperiment, AnAbortedRunIsKeptMarkedAndRunAgainAtTheEndOfItsBlock) {
   fe.end_test_run(2, RunEnd::Aborted);
   EXPECT_TRUE(session.run(fe, nullptr));

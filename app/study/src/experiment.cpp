@@ -165,6 +165,19 @@ OnDisk inspect(const fs::path& folder, const Manifest& m, const ManifestRun& r) 
 
 }  // namespace
 
+namespace {
+
+// A missed share beside its limit, to two decimals, or more where two would print the limit
+// itself ("0.02 % > 0.02 %" for 0.0233 % against 0.02 % reads as a false refusal).
+std::string percent_beside(double value, double limit) {
+  std::string v = fmt("%.2f", value);
+  for (int digits = 3; digits <= 4 && value != limit && std::strtod(v.c_str(), nullptr) == limit; ++digits)
+    v = fmt(("%." + std::to_string(digits) + "f").c_str(), value);
+  return v;
+}
+
+}  // namespace
+
 ValidityCheck check_validity(const RunSummary& s, const ValidityRule& rule) {
   ValidityCheck c;
   if (!s.timing) return c;
@@ -180,16 +193,17 @@ ValidityCheck check_validity(const RunSummary& s, const ValidityRule& rule) {
   if (c.device_lost) why.emplace_back("the device was lost");
   if (!miss_ok)
     why.push_back("the haptic loop missed " + std::to_string(t.missed_deadlines) + " of " + std::to_string(t.ticks) +
-                  " deadlines (" + fmt("%.2f", missed) + " %, more than " + format_double(rule.max_missed_percent) +
-                  " %)");
+                  " deadlines (" + percent_beside(missed, rule.max_missed_percent) + " %, more than " +
+                  format_double(rule.max_missed_percent) + " %)");
   if (!late_ok)
     why.push_back("the haptic loop's lateness p99 was " + fmt("%.0f", t.lateness_p99_us) + " us (more than " +
                   format_double(rule.max_lateness_p99_us) + " us)");
   for (const std::string& w : why) c.reason += (c.reason.empty() ? "" : "; ") + w;
-  c.summary = std::string(c.reason.empty() ? "met: " : "broke: ") + "missed " + fmt("%.2f", missed) + " % " +
-              (miss_ok ? "<= " : "> ") + format_double(rule.max_missed_percent) + " %, lateness p99 " +
-              fmt("%.0f", t.lateness_p99_us) + " us " + (late_ok ? "<= " : "> ") +
-              format_double(rule.max_lateness_p99_us) + " us" + (c.device_lost ? ", the device was lost" : "");
+  c.summary = std::string(c.reason.empty() ? "met: " : "broke: ") + "missed " +
+              percent_beside(missed, rule.max_missed_percent) + " % " + (miss_ok ? "<= " : "> ") +
+              format_double(rule.max_missed_percent) + " %, lateness p99 " + fmt("%.0f", t.lateness_p99_us) + " us " +
+              (late_ok ? "<= " : "> ") + format_double(rule.max_lateness_p99_us) + " us" +
+              (c.device_lost ? ", the device was lost" : "");
   return c;
 }
 
@@ -654,8 +668,8 @@ RunEndRecord ExperimentSession::record_of(std::size_t i, const RunSummary& s, st
     std::vector<std::string> broke;
     if (s.timing->device_lost) broke.emplace_back("the device was lost");
     if (rec.missed_percent > rule.max_missed_percent)
-      broke.push_back("missed " + fmt("%.2f", rec.missed_percent) + " % > " + format_double(rule.max_missed_percent) +
-                      " %");
+      broke.push_back("missed " + percent_beside(rec.missed_percent, rule.max_missed_percent) + " % > " +
+                      format_double(rule.max_missed_percent) + " %");
     if (rec.lateness_p99_us > rule.max_lateness_p99_us)
       broke.push_back("p99 " + fmt("%.1f", rec.lateness_p99_us) + " us > " + format_double(rule.max_lateness_p99_us) +
                       " us");
