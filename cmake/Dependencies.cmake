@@ -45,6 +45,9 @@ steadyhand_require_pkg(SDL2 sdl2 libsdl2-dev)
 steadyhand_require_pkg(SDL2_TTF SDL2_ttf libsdl2-ttf-dev)
 steadyhand_require_pkg(SPNAV spnav libspnav-dev)
 steadyhand_require_pkg(PNG libpng libpng-dev)
+# HDF5's C library (`export --hdf5`): Debian's serial one, by its pkg-config module (CMake's
+# FindHDF5 would need the C language enabled for its test compile).
+steadyhand_require_pkg(HDF5 hdf5 libhdf5-dev)
 
 if(STEADYHAND_BUILD_TESTS)
   steadyhand_require_cmake(GTest libgtest-dev)

@@ -14,6 +14,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest python3-mypy python3-pandas
   python3-scipy python3-statsmodels
   slurmd slurmctld slurm-client munge python3-distributed
+  libhdf5-dev python3-h5py
 )
 
 missing=()

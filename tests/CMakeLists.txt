@@ -111,6 +111,11 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${stats_python} ${PROJECT_SOURCE_DIR}/tests/study/check_report_statistics.py
             --run $<TARGET_FILE:steadyhand>)
   set_tests_properties(study.report_statistics_match_scipy PROPERTIES LABELS study SKIP_RETURN_CODE 77)
+  # `info --json` against `info`'s text form: every field printed, the same values, exit code and error.
+  add_test(NAME cli.info_json_matches_the_text
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_info_json.py $<TARGET_FILE:steadyhand>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/info_json)
+  set_tests_properties(cli.info_json_matches_the_text PROPERTIES LABELS cli)
   if(STEADYHAND_PYTHON)
     # With the module built, its statistics must also be the report's, bit for bit.
     set_tests_properties(study.report_statistics_match_scipy PROPERTIES

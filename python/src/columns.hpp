@@ -13,31 +13,24 @@
 
 namespace sh::python {
 
-/// The columns after the export ones: the elastic displacements, the energy ledger and progress.
-inline constexpr std::array<const char*, 10> kExtraColumns = {
-    "ztx", "zty", "ztz", "zrx", "zry", "zrz", "work_mJ", "stored_mJ", "dissipated_mJ", "progress"};
-/// The hand target columns (sessions driven by a hand target: the simulated handle's input).
-inline constexpr std::array<const char*, 7> kHandColumns = {"hx", "hy", "hz", "hqw", "hqx", "hqy", "hqz"};
-
 class TickColumns {
  public:
-  TickColumns(double dt, bool hand, std::size_t reserve);
+  /// The columns of kExportColumns (replays/export_columns.hpp), the hand target's only when `hand`.
+  TickColumns(bool hand, std::size_t reserve);
   /// Appends the tick `out` the session just stepped from `in`.
   void append(const Session& s, const TickInput& in, const TickOutput& out);
   std::size_t size() const noexcept { return tick_.size(); }
-  /// The arrays by name (needs the GIL): the export columns (tick int64, contact bool, the rest
-  /// float64), then kExtraColumns, phase (uint8, the Phase code), state_hash (uint64) and, for a
-  /// hand-target session, kHandColumns. Each array takes over its column's memory (no copy), and
-  /// the columns are left empty.
+  /// The arrays by name, in kExportColumns order (needs the GIL): tick int64, contact bool, phase
+  /// uint8 (the Phase code), state_hash uint64, the rest float64. Each array takes over its
+  /// column's memory (no copy), and the columns are left empty.
   pybind11::dict take_dict();
 
  private:
-  double dt_;
-  bool hand_;
+  std::size_t columns_;
   std::vector<std::int64_t> tick_;
   std::vector<std::uint8_t> contact_, phase_;
   std::vector<std::uint64_t> hash_;
-  std::vector<std::vector<double>> real_;  // export Real columns, extras, hand columns
+  std::vector<std::vector<double>> real_;  // the Real columns, in their order
 };
 
 /// One tick's values by name, as Python numbers (Session.step).

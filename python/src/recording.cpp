@@ -155,7 +155,7 @@ py::dict Recording::replay(const std::optional<std::string>& method, std::option
   ReplayOptions opt;
   if (method) opt.method = method_option(*method);
   opt.until = b;
-  TickColumns cols(dt_, hand_, b - a);
+  TickColumns cols(hand_, b - a);
   const TickInput* last_in = nullptr;
   opt.on_tick = [&last_in](const TickInput& in, const TickOutput&) { last_in = &in; };
   opt.on_step = [&, a = a](const Session& s, const TickOutput& out) {

@@ -106,7 +106,7 @@ class PySession {
       throw pybind11::value_error("buttons: expected shape (N,) matching the inputs");
     const double* v = a.data();
     const std::uint32_t* b = buttons ? buttons->data() : nullptr;
-    TickColumns cols(s_->config().params.dt, s_->config().input == InputKind::HandTarget, n);
+    TickColumns cols(s_->config().input == InputKind::HandTarget, n);
     {
       pybind11::gil_scoped_release release;
       // Every input is stepped, past the run's end too. Check for Ctrl-C every 4096 ticks (4 s of
@@ -142,7 +142,7 @@ class PySession {
       s_ = std::make_unique<Session>(std::move(c));
     }
     ParticipantRun run(*s_, p.params, participant_seed(p.seed, p.index), explain);
-    TickColumns cols(s_->config().params.dt, true, 0);
+    TickColumns cols(true, 0);
     {
       pybind11::gil_scoped_release release;
       // Check for Ctrl-C every 4096 ticks, as run() does.

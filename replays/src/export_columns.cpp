@@ -4,47 +4,55 @@
 
 namespace sh {
 
-std::array<double, kExportColumnCount> export_values(const TickOutput& t, double dt) noexcept {
-  std::array<double, kExportColumnCount> v{};
-  std::size_t k = 0;
-  v[k++] = static_cast<double>(t.tick);
-  v[k++] = static_cast<double>(t.tick) * dt;
-  for (const Pose* p : {&t.tool, &t.target}) {
-    v[k++] = p->p.x(), v[k++] = p->p.y(), v[k++] = p->p.z();
-    v[k++] = p->q.w(), v[k++] = p->q.x(), v[k++] = p->q.y(), v[k++] = p->q.z();
-  }
-  for (int i = 0; i < 3; ++i) v[k++] = t.wrench.force[i];
-  for (int i = 0; i < 3; ++i) v[k++] = t.wrench.torque[i];
-  v[k++] = t.contact.separation;
-  v[k++] = t.contact.contact ? 1.0 : 0.0;
-  v[k++] = t.power_mW;
-  return v;
+std::size_t export_column_count(const SessionConfig& config) noexcept {
+  return config.input == InputKind::HandTarget ? kExportColumnCount : kExportColumnCount - kExportHandColumnCount;
 }
 
-std::string export_csv_header() {
+ExportRow export_row(const Session& s, const TickInput& in, const TickOutput& t) noexcept {
+  ExportRow row;
+  std::size_t k = 0;
+  const auto real = [&row, &k](double v) { row.real[k++] = v; };
+  const auto integer = [&row, &k](std::uint64_t v) { row.integer[k++] = v; };
+  const auto pose = [&real](const Pose& p) {
+    real(p.p.x()), real(p.p.y()), real(p.p.z());
+    real(p.q.w()), real(p.q.x()), real(p.q.y()), real(p.q.z());
+  };
+  integer(t.tick);
+  real(static_cast<double>(t.tick) * s.config().params.dt);
+  pose(t.tool);
+  pose(t.target);
+  for (int i = 0; i < 3; ++i) real(t.wrench.force[i]);
+  for (int i = 0; i < 3; ++i) real(t.wrench.torque[i]);
+  real(t.contact.separation);
+  integer(t.contact.contact ? 1 : 0);
+  real(t.power_mW);
+  const DfcState& d = s.constraint_state();
+  for (int i = 0; i < 3; ++i) real(d.z_t[i]);
+  for (int i = 0; i < 3; ++i) real(d.z_r[i]);
+  real(d.energy.work_mJ), real(d.energy.stored_mJ), real(d.energy.dissipated_mJ);
+  real(s.progress());
+  integer(static_cast<std::uint64_t>(t.phase));
+  integer(t.state_hash);
+  if (s.config().input == InputKind::HandTarget) pose(in.pose);
+  return row;
+}
+
+std::string export_csv_header(std::size_t columns) {
   std::string h;
-  for (const ExportColumn& c : kExportColumns) {
-    if (!h.empty()) h += ',';
-    h += c.name;
+  for (std::size_t k = 0; k < columns && k < kExportColumnCount; ++k) {
+    if (k > 0) h += ',';
+    h += kExportColumns[k].name;
   }
   return h;
 }
 
-void append_export_row(std::string& out, const TickOutput& t, double dt) {
-  const std::array<double, kExportColumnCount> v = export_values(t, dt);
-  for (std::size_t k = 0; k < kExportColumnCount; ++k) {
+void append_export_row(std::string& out, const ExportRow& row, std::size_t columns) {
+  for (std::size_t k = 0; k < columns && k < kExportColumnCount; ++k) {
     if (k > 0) out += ',';
-    switch (kExportColumns[k].kind) {
-      case ExportKind::Tick:
-        out += std::to_string(t.tick);
-        break;
-      case ExportKind::Flag:
-        out += v[k] != 0.0 ? '1' : '0';
-        break;
-      case ExportKind::Real:
-        append_double(out, v[k]);
-        break;
-    }
+    if (kExportColumns[k].kind == ExportKind::Real)
+      append_double(out, row.real[k]);
+    else
+      out += std::to_string(row.integer[k]);
   }
   out += '\n';
 }

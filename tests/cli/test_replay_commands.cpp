@@ -260,9 +260,9 @@ TEST(ExportCommand, WritesOneRowPerTickAtomically) {
   ASSERT_EQ(o.code, 0) << o.text;
   const std::string csv = slurp(d / "a.csv");
   EXPECT_EQ(
-      csv.rfind(
-          "tick,t_s,x,y,z,qw,qx,qy,qz,tx,ty,tz,tqw,tqx,tqy,tqz,fx,fy,fz,mx,my,mz,separation_mm,contact,power_mW\n0,0,",
-          0),
+      csv.rfind("tick,t_s,x,y,z,qw,qx,qy,qz,tx,ty,tz,tqw,tqx,tqy,tqz,fx,fy,fz,mx,my,mz,separation_mm,contact,power_mW,"
+                "ztx,zty,ztz,zrx,zry,zrz,work_mJ,stored_mJ,dissipated_mJ,progress,phase,state_hash\n0,0,",
+                0),
       0U);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 501);
   EXPECT_THAT(csv, HasSubstr("\n499,0.499,"));

@@ -87,7 +87,7 @@ TEST(Workspace, AbsurdHandTargetsExportAndReplayWithZeroForcesThere) {
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);
-  ASSERT_EQ(line, export_csv_header());
+  ASSERT_EQ(line, export_csv_header(kExportColumnCount));  // a hand-target session: every column
   std::size_t rows = 0;
   for (; std::getline(in, line); ++rows) {
     std::stringstream cells(line);

@@ -29,8 +29,12 @@ def test_replay_equals_export_csv_bit_for_bit(path, binary, tmp_path):
         elif name == "contact":
             assert got.dtype == numpy.bool_
             assert numpy.array_equal(got, numpy.array([v == "1" for v in text]))
+        elif got.dtype.kind == "u":  # phase (uint8), state_hash (uint64)
+            assert numpy.array_equal(got, numpy.array([int(v) for v in text], dtype=got.dtype)), name
         else:
             assert same_bits(got, numpy.array([float(v) for v in text])), name
+    # Every per-tick array of replay() is a column of the export, and the other way round.
+    assert sorted(expected) == sorted(k for k, v in r.items() if isinstance(v, numpy.ndarray))
     assert r["mismatches"] == 0 and r["hash_checks"] > 0 and not r["diverged"]
 
 

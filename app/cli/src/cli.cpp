@@ -106,9 +106,11 @@ const Subcommand kCommands[] = {
      "what is valid).",
      add<InfoArgs>},
     {"export",
-     "Re-simulate a recording and write one CSV row per tick: time (s), tool pose and target pose (mm, unit "
-     "quaternion w,x,y,z), wrench (N, N*mm), separation (mm), contact (0/1), power (mW). Written atomically; a "
-     "cut-off file exports its valid part and exits 2.",
+     "Re-simulate a recording and write its per-tick columns (those of Python's Recording.replay()) as CSV (one "
+     "row a tick) and/or HDF5 (one dataset a column): time (s), tool and target pose (mm, unit quaternion "
+     "w,x,y,z), wrench (N, N*mm), separation (mm), contact (0/1), power (mW), the elastic displacements z "
+     "(mm, rad), the energy ledger (mJ), progress, phase, state hash and, for a hand-target session, the hand "
+     "target. Written atomically; a cut-off file exports its valid part and exits 2.",
      add<ExportArgs>},
     {"repair",
      "Write a cut-off or damaged replay file (e.g. a FILE.partial left by a crash) as a valid file: its header, "

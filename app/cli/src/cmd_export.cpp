@@ -1,5 +1,7 @@
-// `steadyhand export`: a recording re-simulated into a per-tick CSV for other tools.
+// `steadyhand export`: a recording re-simulated into per-tick columns for other tools, as CSV
+// and/or HDF5 (the columns of replays/export_columns.hpp, those of Python's Recording.replay()).
 #include "steadyhand/cli/cmd_export.hpp"
+#include "hdf5_export.hpp"
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/cli/option_groups.hpp"
@@ -7,37 +9,60 @@
 #include "steadyhand/replays/export_columns.hpp"
 
 #include <cstdio>
+#include <memory>
 #include <utility>
 
 namespace sh {
 
 void ExportArgs::add_options(CLI::App& c) {
   c.add_option("file", file, "The replay file")->required();
-  c.add_option("--csv", csv, "The CSV file to write")->required()->check(output_file());
+  c.add_option("--csv", csv, "The CSV file to write (one row a tick)")->check(output_file());
+  c.add_option("--hdf5", hdf5,
+               "The HDF5 file to write: one dataset a column, units and the header and summary as attributes")
+      ->check(output_file());
 }
 
 int run(const ExportArgs& a) {
-  refuse_writing_over_inputs("--csv", a.csv, {a.file});
-  refuse_replacing_recording("--csv", a.csv);
-  // dt comes from the recorded configuration: read the header first.
+  if (a.csv.empty() && a.hdf5.empty()) throw InputError("export: give --csv FILE, --hdf5 FILE or both");
+  if (!a.csv.empty() && !a.hdf5.empty() && folder_holds(a.csv, a.hdf5))
+    throw InputError("--hdf5: '" + a.hdf5 + "' is also the --csv file: give each its own name");
+  for (const auto& [option, out] : {std::pair{"--csv", a.csv}, std::pair{"--hdf5", a.hdf5}}) {
+    if (out.empty()) continue;
+    refuse_writing_over_inputs(option, out, {a.file});
+    refuse_replacing_recording(option, out);
+  }
+  // The columns come from the recorded configuration: read the header first.
   ReplayHeader header;
   ReplaySource source = ReplaySource::open(a.file);
   read_replay_header(source, a.file, header);
-  const double dt = header.config.params.dt;
-  AtomicFile f(a.csv);
-  std::string buf = export_csv_header() + "\n";
+  const std::size_t columns = export_column_count(header.config);
+  std::unique_ptr<AtomicFile> csv;
+  std::unique_ptr<Hdf5Export> hdf5;
+  if (!a.csv.empty()) csv = std::make_unique<AtomicFile>(a.csv);
+  if (!a.hdf5.empty()) hdf5 = std::make_unique<Hdf5Export>(a.hdf5, header);
+  std::string buf = export_csv_header(columns) + "\n";
   ReplayOptions opt;
-  opt.on_tick = [&](const TickInput&, const TickOutput& t) {
-    append_export_row(buf, t, dt);
+  const TickInput* last_in = nullptr;
+  opt.on_tick = [&last_in](const TickInput& in, const TickOutput&) { last_in = &in; };
+  opt.on_step = [&](const Session& s, const TickOutput& out) {
+    const ExportRow row = export_row(s, *last_in, out);
+    if (hdf5) hdf5->append(row);
+    if (!csv) return;
+    append_export_row(buf, row, columns);
     if (buf.size() > (1U << 20)) {
-      f.write(buf);
+      csv->write(buf);
       buf.clear();
     }
   };
   const ReplayOutcome r = replay_session(std::move(source), a.file, opt);
-  f.write(buf);
-  f.commit();
-  std::printf("export: %llu ticks -> %s\n", static_cast<unsigned long long>(r.run.ticks), a.csv.c_str());
+  if (csv) {
+    csv->write(buf);
+    csv->commit();
+  }
+  if (hdf5) hdf5->commit(r.summary, r.run.ticks, r.complete);
+  const std::string to = a.csv + (!a.csv.empty() && !a.hdf5.empty() ? " and " : "") + a.hdf5;
+  std::printf("export: %llu ticks, %zu columns -> %s\n", static_cast<unsigned long long>(r.run.ticks), columns,
+              to.c_str());
   if (!r.complete) {
     std::fflush(stdout);
     std::fprintf(stderr, "steadyhand: error: %s; exported the %llu ticks before it\n", r.tail_message.c_str(),

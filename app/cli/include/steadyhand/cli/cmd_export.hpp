@@ -9,10 +9,11 @@ class App;
 
 namespace sh {
 
-/// `steadyhand export`: a recording as a per-tick CSV.
+/// `steadyhand export`: a recording as per-tick columns, CSV and/or HDF5.
 struct ExportArgs {
   std::string file;
   std::string csv;
+  std::string hdf5;
   void add_options(CLI::App& c);
 };
 int run(const ExportArgs& a);

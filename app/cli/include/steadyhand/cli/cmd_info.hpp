@@ -12,6 +12,7 @@ namespace sh {
 /// `steadyhand info`: what a replay file holds.
 struct InfoArgs {
   std::string file;
+  bool json = false;  ///< --json: one JSON object instead of the text
   void add_options(CLI::App& c);
 };
 int run(const InfoArgs& a);
