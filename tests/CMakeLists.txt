@@ -43,14 +43,15 @@ steadyhand_test_folder(engine steadyhand::engine)
 steadyhand_test_folder(replays steadyhand::replays)
 steadyhand_test_folder(devices steadyhand::devices)
 steadyhand_test_folder(render steadyhand::render)
-set(STEADYHAND_TEST_FILTER_game "-ExperimentWindowUnderXvfb.*")
+set(STEADYHAND_TEST_FILTER_game "-ExperimentWindowUnderXvfb.*:ReplayViewerUnderXvfb.*")
 steadyhand_test_folder(game steadyhand::game)
-# The experiment's window needs a display: its tests in the game binary under xvfb-run (skipped,
-# exit 77, where xvfb-run is not installed); they are left out of the folder's discovered tests.
+# The experiment's window and the replay viewer need a display: their tests in the game binary
+# under xvfb-run (skipped, exit 77, where xvfb-run is not installed); they are left out of the
+# folder's discovered tests.
 # -noreset: the tests open one window after another, and a window opened while Xvfb resets
 # (its last client gone) falls back to SDL's offscreen driver.
 add_test(NAME game.experiment_window_xvfb
-  COMMAND sh -c "command -v xvfb-run >/dev/null || exit 77; exec xvfb-run -a -s '-screen 0 1280x720x24 -noreset' \"$0\" --gtest_filter='ExperimentWindowUnderXvfb.*'"
+  COMMAND sh -c "command -v xvfb-run >/dev/null || exit 77; exec xvfb-run -a -s '-screen 0 1280x720x24 -noreset' \"$0\" --gtest_filter='ExperimentWindowUnderXvfb.*:ReplayViewerUnderXvfb.*'"
           $<TARGET_FILE:steadyhand_tests_game>)
 set_tests_properties(game.experiment_window_xvfb PROPERTIES
   LABELS game SKIP_RETURN_CODE 77 ENVIRONMENT STEADYHAND_REQUIRE_DISPLAY=1)

@@ -6,8 +6,10 @@
 #include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/cli/run_json.hpp"
 #include "steadyhand/engine/headless_run.hpp"
+#include "steadyhand/game/replay_viewer.hpp"
 #include "steadyhand/game/scene_from.hpp"
 #include "steadyhand/render/render_frames.hpp"
+#include "steadyhand/render/window.hpp"
 #include "steadyhand/replays/driver.hpp"
 
 #include <nlohmann/json.hpp>
@@ -66,8 +68,9 @@ struct ReplayFrames {
   void keep_scenes(const ReplayArgs& a, ReplayOptions& opt) {
     render::parse_size("--size", a.size, &width, &height);
     const auto every = static_cast<std::uint64_t>(std::max(1.0, std::round(1000.0 / a.fps)));
-    opt.on_step = [this, every](const Session& s, const TickOutput& out) {
-      if (out.tick % every == 0) scenes.push_back(render::scene_from(s, out, {}, width, height));
+    opt.on_step = [this, every, from = a.from](const Session& s, const TickOutput& out) {
+      if (out.tick >= from && (out.tick - from) % every == 0)
+        scenes.push_back(render::scene_from(s, out, {}, width, height));
     };
   }
   void render(const ReplayArgs& a) const {
@@ -138,10 +141,74 @@ void ReplayArgs::add_options(CLI::App& c) {
   c.add_option("--fps", fps, "--render: frames per second of simulated time")
       ->capture_default_str()
       ->check(real_range(0.0, 1000.0, true, false, ""));
-  c.add_option("--size", size, "--render: frame size WIDTHxHEIGHT")->capture_default_str();
+  c.add_option("--size", size, "--render: frame size WIDTHxHEIGHT; --window: the window's size")->capture_default_str();
+  c.add_option("--from", from, "--render: the first tick rendered; --window: the first tick shown");
+  c.add_flag("--window", window,
+             "Play the recording in a window: Space pauses, Left/Right seek 1 s, [ ] halve/double the speed, "
+             "the timeline seeks by click or drag, H lists the keys");
+  c.add_flag("--paused", paused, "--window: start paused");
+  c.add_option("--speed", speed, "--window: the speed, 1/16 to 16 times real time")
+      ->capture_default_str()
+      ->check(real_range(ReplayTransport::kMinSpeed, ReplayTransport::kMaxSpeed, false, false, ""));
+  c.add_option("--ticks-per-frame", ticks_per_frame,
+               "--window: each frame plays speed x N ticks and a seek completes in its frame (reproducible "
+               "frames, for tests); 0: wall time")
+      ->check(CLI::Range(0, 100000));
+  c.add_option("--samples", samples, "--window: MSAA samples (0: auto)")->check(CLI::Range(0, 16));
+  c.add_option("--frames", frames, "--window: quit after this many frames")->check(CLI::NonNegativeNumber);
+  c.add_option("--seconds", seconds, "--window: quit after this much wall time, s")->check(CLI::NonNegativeNumber);
+  c.add_option("--screenshot", screenshot, "--window: write the last frame to this PNG")->check(output_file());
+  c.add_option("--keys", keys,
+               "--window: keys pressed at given frames, FRAME:KEY,... (SDL key names: Space, Left, Right, [, ], "
+               "Home, End, ...; click@F clicks the timeline at the fraction F)");
 }
 
+namespace {
+
+// --window: the viewer, until it is closed.
+int run_window(const ReplayArgs& a) {
+  for (const auto& [set, name] :
+       {std::pair{a.json, "--json"}, std::pair{!a.method.empty(), "--method"},
+        std::pair{!a.render_dir.empty(), "--render"}, std::pair{a.until.has_value(), "--until"}})
+    if (set) throw InputError(std::string("--window: plays the recording as recorded; ") + name + " is not for it");
+  ReplayViewerOptions vo;
+  vo.file = a.file;
+  vo.from = a.from;
+  vo.paused = a.paused;
+  vo.speed = a.speed;
+  render::parse_size("--size", a.size, &vo.settings.width, &vo.settings.height);
+  vo.settings.samples = a.samples;
+  vo.ticks_per_frame = a.ticks_per_frame;
+  vo.frames = a.frames;
+  vo.seconds = a.seconds;
+  vo.screenshot = a.screenshot;
+  vo.keys = a.keys;
+  check_viewer_keys(a.keys);
+  std::string why;
+  if (!render::display_available(&why)) throw InputError("--window: no display (" + why + ")");
+  ReplayViewer viewer(vo);
+  const ReplayViewerResult r = viewer.run();
+  std::printf(
+      "replay: %ld frames; at tick %llu, %s at %s; %llu re-simulations from the start; %llu hash checks, "
+      "%llu differ\n",
+      r.frames, static_cast<unsigned long long>(r.tick), r.paused ? "paused" : "playing", speed_text(r.speed).c_str(),
+      static_cast<unsigned long long>(r.restarts), static_cast<unsigned long long>(r.hash_checks),
+      static_cast<unsigned long long>(r.mismatches));
+  if (!a.screenshot.empty()) std::printf("replay: screenshot %s\n", a.screenshot.c_str());
+  return r.mismatches == 0 ? 0 : 1;
+}
+
+}  // namespace
+
 int run(const ReplayArgs& a) {
+  if (a.window) return run_window(a);
+  for (const auto& [set, name] :
+       {std::pair{a.paused, "--paused"}, std::pair{a.speed != 1.0, "--speed"},
+        std::pair{a.ticks_per_frame > 0, "--ticks-per-frame"}, std::pair{a.frames > 0, "--frames"},
+        std::pair{a.seconds > 0, "--seconds"}, std::pair{!a.screenshot.empty(), "--screenshot"},
+        std::pair{!a.keys.empty(), "--keys"}, std::pair{a.samples > 0, "--samples"}})
+    if (set) throw InputError(std::string(name) + ": needs --window");
+  if (a.from > 0 && a.render_dir.empty()) throw InputError("--from: needs --render or --window");
   ReplaySource source = ReplaySource::open(a.file);
   ReplayOptions opt;
   ReplayFrames frames;

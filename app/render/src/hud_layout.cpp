@@ -148,6 +148,16 @@ std::vector<HudItem> hud_layout(const Scene& s, TextMeasure& measure) {
     h.font_px = m.f_small;
     out.push_back(h);
   }
+  if (s.timeline.show) {
+    // Across the bottom, above the hint: a track as wide as the view less its margins.
+    const float x = 16 * k, w = float(vw) - 32 * k, y = float(vh) - 40 * k - 22 * k;
+    HudItem t = item(Kind::Timeline, x, y, w, 10 * k);
+    t.value = s.timeline.text;
+    t.font_px = m.f_small;
+    t.fraction = std::clamp(s.timeline.fraction, 0.0, 1.0);
+    t.target = s.timeline.target < 0 ? -1.0 : std::clamp(s.timeline.target, 0.0, 1.0);
+    out.push_back(t);
+  }
   if (!s.overlay.empty() || !s.overlay_title.empty()) overlay(s, m, vw, vh, measure, out);
   if (!s.banner.empty()) {
     const int f_b = int(std::lround(140 * k));
@@ -183,6 +193,8 @@ const char* hud_item_kind_name(HudItem::Kind k) noexcept {
       return "OverlayLine";
     case Kind::Banner:
       return "Banner";
+    case Kind::Timeline:
+      return "Timeline";
   }
   return "?";
 }

@@ -798,6 +798,19 @@ struct Renderer::Impl {
       case HudItem::Kind::Overlay:
         quad(i.x, i.y, i.w, i.h, {0.05f, 0.06f, 0.08f, 0.86f}, 14 * k);
         break;
+      case HudItem::Kind::Timeline: {
+        // The text above the track on a panel of its own, the track, its fill to the position, a
+        // knob there, and a thin mark at a seek's target.
+        const float tw = text_width(i.value, st, i.font_px);
+        quad(i.x - 8 * k, i.y - 30 * k, std::max(tw + 16 * k, 120 * k), 24 * k, kPanel, 6 * k);
+        label(i.value, st, i.font_px, i.x, i.y - 27 * k, kTextMain);
+        quad(i.x, i.y, i.w, i.h, {0.06f, 0.07f, 0.09f, 0.80f}, i.h / 2);
+        const float fx = float(i.fraction) * i.w;
+        if (fx > 0) quad(i.x, i.y, std::max(fx, i.h), i.h, kGaugeFill, i.h / 2);
+        if (i.target >= 0) quad(i.x + float(i.target) * i.w - 1.5f * k, i.y - 5 * k, 3 * k, i.h + 10 * k, kGaugeWarn);
+        quad(i.x + fx - 8 * k, i.y + i.h / 2 - 8 * k, 16 * k, 16 * k, kTextMain, 8 * k);
+        break;
+      }
       case HudItem::Kind::Banner:
         // Over its own shadow.
         label(i.value, st, i.font_px, i.x + 4 * k, i.y + 4 * k, {0, 0, 0, 0.45f});

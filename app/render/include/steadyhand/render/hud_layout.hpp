@@ -27,6 +27,7 @@ struct HudItem {
     OverlayTitle,  ///< its title, centred
     OverlayLine,   ///< one of its lines
     Banner,        ///< the large centred text (the countdown)
+    Timeline,      ///< the seek bar: its box is the bar's track, the value the text above it
   };
   Kind kind = Kind::Panel;
   /// What stays put: a row's or gauge's label, the title's text as drawn, an overlay line, the hint.
@@ -36,7 +37,8 @@ struct HudItem {
   float x = 0, y = 0, w = 0, h = 0;  ///< the element's box, px (a row: the whole row)
   HudFont font = HudFont::Regular;
   int font_px = 0;        ///< the text's size, px (0: no text)
-  double fraction = 0.0;  ///< a gauge's fill, [0, 1]
+  double fraction = 0.0;  ///< a gauge's fill or the timeline's position, [0, 1]
+  double target = -1.0;   ///< the timeline's seek target, [0, 1]; < 0: none
   double warn_at = 2.0;   ///< a gauge's warning threshold (HudGauge::warn_at)
 };
 

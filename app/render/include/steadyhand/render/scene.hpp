@@ -35,6 +35,15 @@ struct HudGauge {
   double warn_at = 2.0;   ///< fraction above which the gauge turns red (> 1: never)
 };
 
+/// A seek bar along the bottom of the view (the replay viewer): where the replay stands, and the
+/// line of text above it.
+struct HudTimeline {
+  bool show = false;
+  double fraction = 0.0;  ///< the position shown, [0, 1]
+  double target = -1.0;   ///< a seek under way: where it goes, [0, 1]; < 0: none
+  std::string text;       ///< e.g. "12.35 s / 60.00 s  ·  tick 12350 / 60000  ·  1x"
+};
+
 struct Scene {
   int width = 1280;  ///< pixels
   int height = 720;  ///< pixels
@@ -76,6 +85,8 @@ struct Scene {
   std::string banner;
   /// Bottom-right hint line, e.g. "H: help".
   std::string hint;
+  /// The seek bar (drawn only when timeline.show).
+  HudTimeline timeline;
 };
 
 }  // namespace sh::render

@@ -1,0 +1,79 @@
+// `steadyhand replay --window` and `--from` through the real binary: the viewer under Xvfb with a
+// scripted key sequence (it pauses, seeks and says where it stands), and the options that belong
+// to the window or to --render refused elsewhere, in one line.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include "support/paths.hpp"
+
+#include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+namespace sh::test {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const std::string kGolden = std::string(sh::test::source_dir()) + "/replays/golden/handle-p4-DFC6.shreplay";
+
+bool have_xvfb() { return shell("command -v xvfb-run").code == 0; }
+
+Output xvfb(const std::string& args) {
+  return shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(sh::test::binary_path()) + " " + args);
+}
+
+// From tick 3000, paused at frame 1, 10 s back (the first tick), then Right twice: tick 2000.
+TEST(ReplayWindowUnderXvfb, ScriptedKeysPauseAndSeekAndTheLastLineSaysWhere) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
+  TempDir d;
+  const std::string shot = d / "paused.png";
+  const Output o = xvfb("replay " + kGolden + " --window --from 3000 --ticks-per-frame 40 --frames 6 --size 480x270" +
+                        " --keys 1:Space,2:Down,3:Right,4:Right --screenshot " + shot);
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("replay: SDL x11: OpenGL"));
+  EXPECT_THAT(o.text, HasSubstr("replay: 6 frames; at tick 2000, paused at 1x; 1 re-simulations from the start;"));
+  EXPECT_THAT(o.text, HasSubstr(", 0 differ\n"));
+  EXPECT_TRUE(fs::exists(shot));
+}
+
+// Checked before the window opens: the same line with a display or without one.
+TEST(ReplayCommand, ABadKeyListIsOneLineAndExit2) {
+  for (const auto& [keys, message] :
+       {std::pair{"3:NoSuchKey", "'3:NoSuchKey': not an SDL key name"}, std::pair{"x:Space", "'x:Space': the frame"},
+        std::pair{"Space", "'Space': expected FRAME:KEY"},
+        std::pair{"2:click@1.5", "'2:click@1.5': a click's place must be a fraction in [0, 1]"}}) {
+    const Output o = run("replay " + kGolden + " --window --frames 1 --keys " + keys);
+    EXPECT_EQ(o.code, 2) << o.text;
+    EXPECT_THAT(o.text, HasSubstr(std::string("steadyhand: error: --keys: ") + message)) << o.text;
+    EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << o.text;
+  }
+}
+
+TEST(ReplayCommand, WindowOptionsNeedTheWindowAndFromNeedsAView) {
+  for (const auto& [args, message] :
+       {std::pair{" --speed 2", "--speed: needs --window"}, std::pair{" --keys 1:Space", "--keys: needs --window"},
+        std::pair{" --paused", "--paused: needs --window"},
+        std::pair{" --from 10", "--from: needs --render or --window"},
+        std::pair{" --window --json", "--window: plays the recording as recorded; --json is not for it"},
+        std::pair{" --window --method UC", "--window: plays the recording as recorded; --method is not for it"}}) {
+    const Output o = run("replay " + kGolden + args);
+    EXPECT_EQ(o.code, 2) << args << "\n" << o.text;
+    EXPECT_EQ(o.text, std::string("steadyhand: error: ") + message + "\n") << args;
+  }
+}
+
+TEST(ReplayCommand, RenderFromAStartTickRendersOnlyFromThere) {
+  TempDir d;
+  const Output o =
+      run("replay " + kGolden + " --render " + (d / "frames") + " --fps 2 --size 160x90 --from 1000 --until 3000");
+  ASSERT_EQ(o.code, 0) << o.text;
+  // Ticks 1000, 1500, 2000, 2500 (every 500 ticks from the first, up to --until).
+  EXPECT_THAT(o.text, HasSubstr("rendered 4 frames"));
+}
+
+}  // namespace
+}  // namespace sh::test
