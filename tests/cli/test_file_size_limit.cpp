@@ -59,6 +59,17 @@ TEST(FileSizeLimit, ExportPastTheLimitIsOneLineAndLeavesNoTemporary) {
   EXPECT_EQ(temporaries_under(d.path), "");
 }
 
+// The HDF5 writer's failed write: one line naming the file and the limit, no temporary, and no
+// crash after it (HDF5 1.10's exit handler once crashed closing the file it could not close).
+TEST(FileSizeLimit, AnHdf5ExportPastTheLimitIsOneLineAndLeavesNoTemporary) {
+  test::TempDir d;
+  ASSERT_EQ(test::run("record --pathway 1 --duration 3 --out " + (d / "r.shreplay")).code, 0);
+  const Output o = under_file_size_limit(d.path, 100, "export r.shreplay --hdf5 x.h5");
+  EXPECT_TRUE(one_line_error(o, "x.h5: HDF5 cannot write the file: " + std::string(kTooLarge)));
+  EXPECT_FALSE(fs::exists(d / "x.h5"));
+  EXPECT_EQ(temporaries_under(d.path), "");
+}
+
 TEST(FileSizeLimit, AnExperimentDryRunPastTheLimitIsOneLineAndResumesWithoutIt) {
   test::TempDir d;
   std::ofstream(d / "small.toml") << "name = \"small\"\ncountdown_s = 0\n[test]\npathways = [\"1\"]\n"

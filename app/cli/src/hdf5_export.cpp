@@ -4,12 +4,12 @@
 #include "hdf5_export.hpp"
 
 #include "steadyhand/base/errors.hpp"
-#include "steadyhand/base/number_format.hpp"
+#include "steadyhand/base/file_io.hpp"
 
 #include <hdf5.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
+#include <cerrno>
 #include <utility>
 
 namespace sh {
@@ -86,6 +86,12 @@ struct Hdf5Export::Impl {
 
   void check(bool ok, const std::string& what) const {
     if (!ok) throw InputError(path, "HDF5 cannot " + what);
+  }
+  // A write's check: errno, cleared before the call, holds what the system call said (the file
+  // size limit, a full disk).
+  void check_write(bool ok, const std::string& what) const {
+    const int err = errno;
+    if (!ok) throw InputError(path, "HDF5 cannot " + what + (err != 0 ? ": " + write_error_text(err) : std::string()));
   }
   Id make(hid_t id, herr_t (*close)(hid_t), const std::string& what) const {
     check(id >= 0, what);
@@ -179,6 +185,10 @@ struct Hdf5Export::Impl {
 
 Hdf5Export::Hdf5Export(const std::string& path, const ReplayHeader& header) : impl_(std::make_unique<Impl>(path)) {
   Impl& m = *impl_;
+  // No clean-up of the library at exit: after a failed write the file cannot be closed, and
+  // HDF5 1.10's exit handler then crashes closing it again (its temporary is removed anyway).
+  // Only a call before the library starts takes effect; later ones fail harmlessly.
+  H5dont_atexit();
   // Errors are reported by the return values, as one line; HDF5's own stack trace stays quiet.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Id fapl = m.make(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "make the file access list");
@@ -250,9 +260,10 @@ void Hdf5Export::flush() {
     m.check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) >= 0,
             "select the rows to write");
     Id mem_space = m.make(H5Screate_simple(1, &count, nullptr), H5Sclose, "make a space");
-    m.check(H5Dwrite(ds, types_of(kExportColumns[k].kind).second, mem_space.get(), file_space.get(), H5P_DEFAULT,
-                     m.buffers[k].data()) >= 0,
-            std::string("write the dataset ") + name + " (disk full?)");
+    errno = 0;
+    m.check_write(H5Dwrite(ds, types_of(kExportColumns[k].kind).second, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                           m.buffers[k].data()) >= 0,
+                  std::string("write the dataset ") + name);
     m.buffers[k].clear();
   }
   m.written = size;
@@ -276,10 +287,12 @@ void Hdf5Export::commit(const std::optional<RunSummary>& summary, std::uint64_t 
     m.string_attribute(root, "summary_json", s);
     m.flatten(root, "summary", json::parse(s));
   }
-  m.check(H5Fflush(root, H5F_SCOPE_GLOBAL) >= 0, "flush the file (disk full?)");
+  errno = 0;
+  m.check_write(H5Fflush(root, H5F_SCOPE_GLOBAL) >= 0, "write the file");
   m.datasets.clear();
+  errno = 0;
   const herr_t closed = H5Fclose(m.file.release());
-  m.check(closed >= 0, "close the file (disk full?)");
+  m.check_write(closed >= 0, "close the file");
   m.tmp.commit();
 }
 
