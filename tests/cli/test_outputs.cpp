@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <utility>
 
 namespace sh {
 namespace {
@@ -69,20 +70,24 @@ TEST(OutputPath, SigtermDuringExportLeavesNoTemporaryFile) {
   Dir d;
   const std::string rec = d / "long.shr";
   ASSERT_EQ(run("record --device scripted --duration 60 --out " + rec).code, 0);
-  const std::string csv = d / "long.csv";
-  const pid_t pid = test::start({"export", rec, "--csv", csv});
-  ASSERT_GE(pid, 0);
-  // Wait for the temporary file to appear, then stop the export while it is being written.
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!has_temp_file(d.path) && std::chrono::steady_clock::now() < give_up)
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  ASSERT_TRUE(has_temp_file(d.path)) << "the export never created its temporary file";
-  ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
-  EXPECT_FALSE(has_temp_file(d.path));
-  EXPECT_FALSE(fs::exists(csv));
+  // The CSV and the HDF5 file (whose temporary HDF5 itself writes) alike.
+  for (const auto& [option, name] : {std::pair{"--csv", "long.csv"}, std::pair{"--hdf5", "long.h5"}}) {
+    SCOPED_TRACE(option);
+    const std::string out = d / name;
+    const pid_t pid = test::start({"export", rec, option, out});
+    ASSERT_GE(pid, 0);
+    // Wait for the temporary file to appear, then stop the export while it is being written.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!has_temp_file(d.path) && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    ASSERT_TRUE(has_temp_file(d.path)) << "the export never created its temporary file";
+    ASSERT_EQ(::kill(pid, SIGTERM), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+    EXPECT_FALSE(has_temp_file(d.path));
+    EXPECT_FALSE(fs::exists(out));
+  }
 }
 
 TEST(OutputPath, WrittenFilesFollowTheUmask) {

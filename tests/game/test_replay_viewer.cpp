@@ -12,6 +12,7 @@
 #include <SDL.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -184,6 +185,45 @@ TEST(ReplayViewerUnderXvfb, AScreenshotShowsTheTimelineAndSpeedKeysChangeThePlay
   int near_knob = 0;
   for (int x = kx - 4; x <= kx + 4; ++x) near_knob += bright(x, ky) ? 1 : 0;
   EXPECT_GE(near_knob, 5) << "at " << kx << ", " << ky;
+}
+
+// A drag along the timeline: pressed at a fifth of the track, moved to three fifths, released; the
+// replay follows the mouse and stays where it was let go.
+TEST(ReplayViewerUnderXvfb, ADragAlongTheTimelineSeeksWhereTheMouseIsLetGo) {
+  if (no_display()) GTEST_SKIP() << "no display";
+  ReplayViewerOptions o = small_viewer();
+  o.paused = true;
+  o.frames = 5;
+  ReplayViewer v(o);
+  // The track at 640 x 360 (the layout's scale 0.6): from x = 9.6 over 620.8 px, its middle at y = 324.6.
+  const auto at = [](double f) { return static_cast<int>(std::lround(9.6 + f * 620.8)); };
+  const int y = 325;
+  v.set_frame_hook([&](long frame) {
+    SDL_Event ev{};
+    if (frame == 1) {
+      ev.type = SDL_MOUSEBUTTONDOWN;
+      ev.button.button = SDL_BUTTON_LEFT;
+      ev.button.x = at(0.2), ev.button.y = y;
+    } else if (frame == 2) {
+      ev.type = SDL_MOUSEMOTION;
+      ev.motion.x = at(0.6), ev.motion.y = y - 40;  // off the track: a drag keeps following
+    } else if (frame == 3) {
+      ev.type = SDL_MOUSEBUTTONUP;
+      ev.button.button = SDL_BUTTON_LEFT;
+      ev.button.x = at(0.6), ev.button.y = y - 40;
+    } else if (frame == 4) {
+      ev.type = SDL_MOUSEMOTION;  // released: moving on does not seek
+      ev.motion.x = at(0.9), ev.motion.y = y;
+    } else {
+      return;
+    }
+    SDL_PushEvent(&ev);
+  });
+  const ReplayViewerResult r = v.run();
+  const ReplayPlayer p(kGolden);
+  EXPECT_NEAR(static_cast<double>(r.tick), 0.6 * static_cast<double>(p.ticks() - 1), 0.01 * p.ticks());
+  EXPECT_TRUE(r.paused);
+  EXPECT_EQ(r.restarts, 0U);
 }
 
 }  // namespace

@@ -274,23 +274,33 @@ struct ReplayViewer::Impl {
     for (auto it = a; it != b; ++it) {
       if (it->second.rfind("click@", 0) == 0) {
         const double f = *parse_double(it->second.substr(6));
-        push_click(static_cast<int>(std::lround(timeline.x + f * timeline.w)),
-                   static_cast<int>(std::lround(timeline.y + timeline.h / 2)));
+        const double ppp = pixels_per_point();
+        push_click(static_cast<int>(std::lround((timeline.x + f * timeline.w) / ppp)),
+                   static_cast<int>(std::lround((timeline.y + timeline.h / 2) / ppp)));
       } else {
         push_key(SDL_GetKeyFromName(it->second.c_str()));
       }
     }
   }
 
+  // The drawable's pixels over the window's points (2 on a HiDPI display, else 1): the mouse
+  // comes in points, the layout is in pixels.
+  double pixels_per_point() const {
+    int ww = 0, wh = 0;
+    if (SDL_Window* sw = SDL_GetWindowFromID(win.id())) SDL_GetWindowSize(sw, &ww, &wh);
+    return ww > 0 && w > 0 ? double(w) / double(ww) : 1.0;
+  }
+
   // Over the timeline's track, with a margin a finger's width above and below.
-  bool on_timeline(int x, int y) const {
+  bool on_timeline(double x, double y) const {
     const float m = 14.0f * std::clamp(float(h) / 720.0f, 0.6f, 2.5f);
     return timeline.w > 0 && x >= timeline.x - m && x <= timeline.x + timeline.w + m && y >= timeline.y - m &&
            y <= timeline.y + timeline.h + m;
   }
-  void seek_to_x(int x) { transport.seek_fraction((double(x) - timeline.x) / timeline.w); }
+  void seek_to_x(double x) { transport.seek_fraction((x - timeline.x) / timeline.w); }
 
   void handle_events() {
+    const double ppp = pixels_per_point();
     SDL_Event ev;
     while (SDL_PollEvent(&ev)) {
       if (ev.type == SDL_QUIT) quit = true;
@@ -301,11 +311,11 @@ struct ReplayViewer::Impl {
         transport.apply(a);
       }
       if (ev.type == SDL_MOUSEBUTTONDOWN && ev.button.button == SDL_BUTTON_LEFT &&
-          on_timeline(ev.button.x, ev.button.y)) {
+          on_timeline(ev.button.x * ppp, ev.button.y * ppp)) {
         dragging = true;
-        seek_to_x(ev.button.x);
+        seek_to_x(ev.button.x * ppp);
       }
-      if (ev.type == SDL_MOUSEMOTION && dragging) seek_to_x(ev.motion.x);
+      if (ev.type == SDL_MOUSEMOTION && dragging) seek_to_x(ev.motion.x * ppp);
       if (ev.type == SDL_MOUSEBUTTONUP && ev.button.button == SDL_BUTTON_LEFT) dragging = false;
     }
   }
