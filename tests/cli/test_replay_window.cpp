@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 namespace sh::test {
@@ -38,6 +40,23 @@ TEST(ReplayWindowUnderXvfb, ScriptedKeysPauseAndSeekAndTheLastLineSaysWhere) {
   EXPECT_THAT(o.text, HasSubstr("replay: 6 frames; at tick 2000, paused at 1x; 1 re-simulations from the start;"));
   EXPECT_THAT(o.text, HasSubstr(", 0 differ\n"));
   EXPECT_TRUE(fs::exists(shot));
+}
+
+// A cut-off file: its valid part plays, then the error line and exit 2, as `replay` gives.
+TEST(ReplayWindowUnderXvfb, ACutOffFilePlaysItsValidPartThenExits2) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
+  TempDir d;
+  const std::string cut = d / "cut.shreplay";
+  {
+    std::ifstream in(kGolden, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  const Output o = xvfb("replay " + cut + " --window --from 999999 --ticks-per-frame 10 --frames 2 --size 320x180");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_THAT(o.text, HasSubstr("the valid part of a cut-off or damaged file"));
+  EXPECT_THAT(o.text, HasSubstr("steadyhand: error: " + cut + ": "));
+  EXPECT_THAT(o.text, HasSubstr("; played the 1000 ticks before it\n"));
 }
 
 // Checked before the window opens: the same line with a display or without one.

@@ -195,6 +195,13 @@ int run_window(const ReplayArgs& a) {
       static_cast<unsigned long long>(r.restarts), static_cast<unsigned long long>(r.hash_checks),
       static_cast<unsigned long long>(r.mismatches));
   if (!a.screenshot.empty()) std::printf("replay: screenshot %s\n", a.screenshot.c_str());
+  // As `replay` without a window: a cut-off or damaged file is played up to its damage, then said.
+  if (!r.tail_message.empty()) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "steadyhand: error: %s; played the %llu ticks before it\n", r.tail_message.c_str(),
+                 static_cast<unsigned long long>(r.ticks));
+    return 2;
+  }
   return r.mismatches == 0 ? 0 : 1;
 }
 

@@ -415,6 +415,8 @@ struct ReplayViewer::Impl {
     r.restarts = player.restarts();
     r.hash_checks = player.hash_checks();
     r.mismatches = player.mismatches();
+    r.ticks = player.ticks();
+    r.tail_message = player.tail_message();
     return r;
   }
 };

@@ -115,6 +115,8 @@ struct ReplayViewerResult {
   double speed = 1.0;
   std::uint64_t restarts = 0;  ///< re-simulations from the first tick (seeks back)
   std::uint64_t hash_checks = 0, mismatches = 0;
+  std::uint64_t ticks = 0;   ///< the ticks the file holds (its valid part)
+  std::string tail_message;  ///< "" for a complete file, else the reader's line (replays/reader.hpp)
 };
 
 class ReplayViewer {
