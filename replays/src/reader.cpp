@@ -14,6 +14,11 @@
 
 namespace sh {
 
+namespace {
+// A read that found fewer bytes than the file had when opened: cut, not corrupt.
+constexpr const char* kShrankProblem = "the file shrank while it was read";
+}  // namespace
+
 ReplaySource ReplaySource::open(const std::string& path) {
   ReplaySource s;
   s.name_ = path;
@@ -129,8 +134,7 @@ bool ReplayReader::advance(DecodedChunk* out, ReplayChunkInfo* info) {
     return false;
   }
   const std::string_view head = source_.read(at, kReplayRecordHeaderSize);
-  if (head.size() < kReplayRecordHeaderSize)
-    return stop(at, {"the file shrank while it was read", std::nullopt}), false;
+  if (head.size() < kReplayRecordHeaderSize) return stop(at, {kShrankProblem, std::nullopt}), false;
   if (std::memcmp(head.data(), kFooterMagic, 4) == 0) return read_footer(at, head);
   if (pending_summary_) return stop(at, {"expected the footer after the summary record", std::nullopt}), false;
   if (header_.format_version >= 2 && std::memcmp(head.data(), kSummaryMagic, 4) == 0) return read_summary(at, head);
@@ -247,9 +251,12 @@ bool ReplayReader::read_summary(std::uint64_t at, std::string_view head) {
 std::string ReplayReader::tail_message() const {
   if (!ended_ || complete()) return "";
   const std::string chunk = "chunk " + std::to_string(tail_.chunks);
+  // The file ends too soon (cut while written or read) or its bytes do not check out: a checksum,
+  // a sequence, a payload that does not decode, a footer that does not match are corruption.
+  const bool cut = tail_.problem.rfind("truncated", 0) == 0 || tail_.problem == kShrankProblem;
   if (!tail_.problem.empty())
-    return name_ + ": truncated at offset " + std::to_string(tail_.problem_offset) + " (" + chunk +
-           "): " + tail_.problem;
+    return name_ + (cut ? ": truncated at offset " : ": corrupt at offset ") + std::to_string(tail_.problem_offset) +
+           " (" + chunk + "): " + tail_.problem;
   return name_ + ": no footer after " + std::to_string(tail_.chunks) + " chunks (offset " +
          std::to_string(tail_.valid_end) + "): the recording was cut off";
 }

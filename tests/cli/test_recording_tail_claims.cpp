@@ -47,7 +47,7 @@ TEST(RecordingTailCommands, InfoReplayAndExportRefuseEveryLyingTail) {
     EXPECT_LT(longest_line(info.text), 400U) << name;
     const Output replay = run("replay " + bad);
     EXPECT_EQ(replay.code, 2) << name << "\n" << replay.text;
-    EXPECT_THAT(replay.text, HasSubstr("truncated at offset")) << name;
+    EXPECT_THAT(replay.text, HasSubstr("corrupt at offset")) << name;
     const Output exported = run("export " + bad + " --csv " + (d / "bad.csv"));
     EXPECT_EQ(exported.code, 2) << name << "\n" << exported.text;
   }

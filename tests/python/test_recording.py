@@ -94,6 +94,28 @@ def test_a_truncated_file_raises_naming_the_offset(tmp_path):
     assert str(e.value.offset) in str(e.value)
 
 
+def test_a_corrupted_byte_is_reported_as_corrupt_not_truncated(tmp_path):
+    data = GOLDEN[0].read_bytes()
+    cut = tmp_path / "cut.shreplay"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(steadyhand.RecordingError, match=r": truncated at offset \d+ \(chunk \d+\): truncated: "):
+        steadyhand.Recording(cut)
+    # A byte changed in a chunk's payload, in a chunk's header, in the footer: the file is whole,
+    # its bytes do not check out.
+    first = steadyhand.Recording(GOLDEN[0], allow_partial=True).valid_end
+    for where in (len(data) // 3, len(data) // 2, len(data) - 10):
+        bad = bytearray(data)
+        bad[where] ^= 0x55
+        path = tmp_path / f"bad-{where}.shreplay"
+        path.write_bytes(bytes(bad))
+        with pytest.raises(steadyhand.RecordingError, match=r": corrupt at offset \d+ \(chunk \d+\): ") as e:
+            steadyhand.Recording(path)
+        assert "truncated" not in str(e.value)
+        rec = steadyhand.Recording(path, allow_partial=True)
+        assert not rec.complete and "corrupt at offset" in rec.tail_message
+    assert first == len(data)
+
+
 def test_the_valid_prefix_reads_when_asked(tmp_path):
     data = GOLDEN[0].read_bytes()
     cut = tmp_path / "cut.shreplay"

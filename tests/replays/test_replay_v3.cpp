@@ -181,7 +181,7 @@ TEST(ReplayFormatV3, AnUnknownColumnCodeIsAOneLineErrorWithTheOffset) {
   const ReplayContents c = read_replay(with_payload(file, chunk, raw), "v3.shreplay");
   EXPECT_FALSE(c.complete);
   EXPECT_EQ(c.inputs.size(), 1000U);  // chunk 0 is kept
-  EXPECT_EQ(c.tail_message, "v3.shreplay: truncated at offset " + std::to_string(chunk.offset) +
+  EXPECT_EQ(c.tail_message, "v3.shreplay: corrupt at offset " + std::to_string(chunk.offset) +
                                 " (chunk 1): payload ends inside the poses or names an unknown predictor");
   EXPECT_EQ(c.tail_message.find('\n'), std::string::npos);
 }

@@ -121,8 +121,10 @@ class ReplayReader {
   /// The file ends with a footer that matches the chunks, and nothing after it.
   bool complete() const noexcept { return ended_ && tail_.has_footer && tail_.problem.empty(); }
   /// One line for a file that is not complete (after the end): "NAME: truncated at offset X
-  /// (chunk K): problem", or "NAME: no footer after chunk K (offset X): the recording was cut off".
-  /// "" for a complete file.
+  /// (chunk K): problem" when the file ends too soon, "NAME: corrupt at offset X (chunk K):
+  /// problem" when its bytes there do not check out (a checksum, a sequence, a payload that does
+  /// not decode, a footer that does not match), or "NAME: no footer after chunk K (offset X): the
+  /// recording was cut off". "" for a complete file.
   std::string tail_message() const;
 
  private:
