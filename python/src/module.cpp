@@ -3,11 +3,25 @@
 
 #include "steadyhand/base/errors.hpp"
 
+#include <regex>
 #include <string>
 
 namespace sh::python {
 
 namespace {
+
+// A message the C++ words for the command line ("--method 'DFC7': unknown method …", "--pathway
+// 9: …", "--theta: …") in the words of the Python argument it came from ("method='DFC7': …").
+// Only the flags that are the same-named arguments of the module's functions are rewritten.
+std::string worded_for_python(const std::string& what) {
+  static const std::regex quoted("^--(method|pathway|tangent|params|theta) '([^']*)'");
+  static const std::regex bare("^--(method|pathway|tangent|params|theta) ([^ ':]+):");
+  static const std::regex plain("^--(method|pathway|tangent|params|theta):");
+  if (what.rfind("--", 0) != 0) return what;
+  std::string s = std::regex_replace(what, quoted, "$1='$2'", std::regex_constants::format_first_only);
+  s = std::regex_replace(s, bare, "$1='$2':", std::regex_constants::format_first_only);
+  return std::regex_replace(s, plain, "$1:", std::regex_constants::format_first_only);
+}
 
 void bind_errors(pybind11::module_& m) {
   static pybind11::exception<RecordingError> recording_error(m, "RecordingError", PyExc_ValueError);
@@ -24,7 +38,7 @@ void bind_errors(pybind11::module_& m) {
       PyErr_SetObject(recording_error.ptr(), err.ptr());
     } catch (const InputError& e) {
       // A bad argument, file or recording: the caller's input.
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, worded_for_python(e.what()).c_str());
     } catch (const ProgramError& e) {
       // A broken precondition of the program (SH_DEMAND): a bug in steadyhand, never the caller's input.
       PyErr_SetString(PyExc_RuntimeError, (std::string("internal error: ") + e.what()).c_str());

@@ -229,3 +229,19 @@ def test_integer_counts_out_of_64_bits_raise_value_error_naming_them():
             steadyhand.study(**{key: 2**64})
         with pytest.raises(ValueError, match=rf"^{key}: expected"):
             steadyhand.study(**{key: -(2**40)})
+
+
+# Errors in the words of the Python call, not of the command line: method='DFC7', not --method 'DFC7'.
+@pytest.mark.parametrize("call, words", [
+    (lambda: steadyhand.Session(method="DFC7"), "method='DFC7': unknown method (expected one of UC,"),
+    (lambda: steadyhand.Recording(GOLDEN[0]).replay(method="DFC7"), "method='DFC7': unknown method"),
+    (lambda: steadyhand.dfc_trace("DFC7", numpy.zeros((1, 7)), numpy.zeros((1, 7))), "method='DFC7': unknown"),
+    (lambda: steadyhand.Session(pathway="9"), "pathway='9': no such built-in pathway"),
+    (lambda: steadyhand.Session(method="FC6", theta=0.2), "theta: FC6 is the frictional constraint"),
+    (lambda: steadyhand.Session(tangent="bent"), "tangent='bent': unknown tangent mode"),
+], ids=["session", "replay", "trace", "pathway", "theta", "tangent"])
+def test_errors_are_worded_for_python(call, words):
+    with pytest.raises(ValueError) as e:
+        call()
+    assert str(e.value).startswith(words), str(e.value)
+    assert "--" not in str(e.value)
