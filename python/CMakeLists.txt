@@ -16,7 +16,7 @@ set_target_properties(steadyhand_python PROPERTIES OUTPUT_NAME _steadyhand
 target_link_libraries(steadyhand_python PRIVATE steadyhand::replays steadyhand::devices steadyhand::study steadyhand::sweep steadyhand_flags)
 
 # The pure-Python part, copied beside the extension whenever it changes.
-set(py_files __init__.py _steadyhand.pyi py.typed sweeps.py)
+set(py_files __init__.py _steadyhand.pyi analysis.py py.typed results.py sweeps.py)
 set(py_outputs "")
 foreach(f ${py_files})
   add_custom_command(OUTPUT ${STEADYHAND_PYTHON_DIR}/steadyhand/${f}

@@ -96,5 +96,6 @@ void bind_session(pybind11::module_& m);
 void bind_trace(pybind11::module_& m);
 void bind_sweep(pybind11::module_& m);
 void bind_stats(pybind11::module_& m);
+void bind_experiment(pybind11::module_& m);
 
 }  // namespace sh::python

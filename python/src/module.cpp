@@ -75,4 +75,5 @@ PYBIND11_MODULE(_steadyhand, m) {
   sh::python::bind_study(m);
   sh::python::bind_sweep(m);
   sh::python::bind_stats(m);
+  sh::python::bind_experiment(m);
 }

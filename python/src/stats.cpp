@@ -28,6 +28,19 @@ void check_confidence(double confidence) {
     throw pybind11::value_error("confidence: expected a value in (0, 1), got " + std::to_string(confidence));
 }
 
+// The groups checked as the report's one-way ANOVA and Tukey's HSD need them, worded for Python.
+void check_groups(const Rows& groups) {
+  std::size_t n = 0;
+  for (const auto& g : groups) {
+    if (g.empty()) throw pybind11::value_error("groups: an empty group");
+    for (double v : g)
+      if (!std::isfinite(v)) throw pybind11::value_error("groups: a value that is not finite");
+    n += g.size();
+  }
+  if (groups.size() < 2 || n <= groups.size())
+    throw pybind11::value_error("groups: expected at least 2 groups and more values than groups");
+}
+
 pybind11::dict repeated_measures_anova(const Rows& rows) {
   check_rows(rows);
   const stats::RepeatedMeasuresAnova r = stats::repeated_measures_anova(rows);
@@ -82,15 +95,7 @@ pybind11::list paired_comparisons(const Rows& rows, double confidence) {
 
 pybind11::list tukey_hsd(const Rows& groups, double confidence) {
   check_confidence(confidence);
-  std::size_t n = 0;
-  for (const auto& g : groups) {
-    if (g.empty()) throw pybind11::value_error("groups: an empty group");
-    for (double v : g)
-      if (!std::isfinite(v)) throw pybind11::value_error("groups: a value that is not finite");
-    n += g.size();
-  }
-  if (groups.size() < 2 || n <= groups.size())
-    throw pybind11::value_error("groups: expected at least 2 groups and more values than groups");
+  check_groups(groups);
   pybind11::list out;
   for (const stats::TukeyPair& t : stats::tukey_hsd(groups, confidence)) {
     pybind11::dict d;
@@ -104,6 +109,19 @@ pybind11::list tukey_hsd(const Rows& groups, double confidence) {
     out.append(d);
   }
   return out;
+}
+
+pybind11::dict one_way_anova(const Rows& groups) {
+  check_groups(groups);
+  const stats::Anova a = stats::one_way_anova(groups);
+  pybind11::dict d;
+  d["F"] = a.f;
+  d["df"] = pybind11::make_tuple(a.df_between, a.df_within);
+  d["p"] = a.p;
+  d["ms_between"] = a.ms_between;
+  d["ms_within"] = a.ms_within;
+  d["partial_eta2"] = stats::partial_eta_squared(a);
+  return d;
 }
 
 std::vector<double> holm(const std::vector<double>& p) {
@@ -132,6 +150,11 @@ void bind_stats(pybind11::module_& m) {
         "The report's Tukey HSD (Tukey-Kramer) of every two groups (a < b): one dict a pair with a, b, diff "
         "(mean of b minus mean of a), lo and hi (the `confidence` simultaneous interval), q (the studentised "
         "range) and p (adjusted). ValueError for fewer than 2 groups, an empty group or no more values than groups.");
+  m.def("one_way_anova", &one_way_anova, "groups"_a,
+        "The report's one-way ANOVA of the groups (each a list of values; the paper's: the counted runs of each "
+        "method, as independent): a dict with F, df (k-1, N-k), p, ms_between, ms_within (the values' unit, "
+        "squared) and partial_eta2 (eta squared). ValueError for fewer than 2 groups, an empty group or no more "
+        "values than groups.");
   m.def("holm", &holm, "p"_a,
         "Holm's step-down adjustment of the p-values, in their order (as statsmodels' "
         "multipletests(method='holm')).");
