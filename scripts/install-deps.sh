@@ -12,7 +12,7 @@ packages=(
   clang libfuzzer-14-dev libclang-rt-14-dev clang-format ccache
   xvfb xauth
   pybind11-dev python3-dev python3-numpy python3-pytest python3-mypy python3-pandas
-  python3-scipy python3-statsmodels
+  python3-scipy python3-statsmodels python3-matplotlib
   slurmd slurmctld slurm-client munge python3-distributed
 )
 
