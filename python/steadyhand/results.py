@@ -7,7 +7,7 @@ TypedDict, key for key and type for type.
 Units: mm, rad, s, N, N*mm, mW, mJ; arrays are numpy arrays of one value a tick (float64 unless said).
 """
 
-from typing import Any, Dict, List, Optional, Tuple, TypedDict, Union
+from typing import Dict, List, Optional, Tuple, TypedDict, Union
 
 import numpy
 

@@ -3,7 +3,6 @@ steadyhand.results names, each value of the type it says; mypy passes the exampl
 them, and fails a copy of it with a key misspelt."""
 
 import os
-import subprocess
 import sys
 import typing
 
