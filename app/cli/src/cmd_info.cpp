@@ -244,7 +244,8 @@ void InfoArgs::add_options(CLI::App& c) {
 int run(const InfoArgs& a) {
   const json j = info_json(a.file);
   if (a.json)
-    std::printf("%s\n", j.dump(2).c_str());
+    // A file name that is not UTF-8 is shown with U+FFFD, not refused by the JSON writer.
+    std::printf("%s\n", j.dump(2, ' ', false, json::error_handler_t::replace).c_str());
   else
     print_text(j);
   if (j["status"] == "complete") return 0;

@@ -142,7 +142,10 @@ void ReplayArgs::add_options(CLI::App& c) {
       ->capture_default_str()
       ->check(real_range(0.0, 1000.0, true, false, ""));
   c.add_option("--size", size, "--render: frame size WIDTHxHEIGHT; --window: the window's size")->capture_default_str();
-  c.add_option("--from", from, "--render: the first tick rendered; --window: the first tick shown");
+  c.add_option("--from", from, "--render: the first tick rendered; --window: the first tick shown")
+      ->check(CLI::Validator(
+          [](std::string& v) { return v.rfind('-', 0) == 0 ? "'" + v + "': a tick is a whole number >= 0" : ""; },
+          "TICK"));
   c.add_flag("--window", window,
              "Play the recording in a window: Space pauses, Left/Right seek 1 s, [ ] halve/double the speed, "
              "the timeline seeks by click or drag, H lists the keys");
@@ -226,6 +229,10 @@ int run(const ReplayArgs& a) {
   opt.progress = [&progress](std::uint64_t d, std::uint64_t t) { progress(d, t); };
   const ReplayOutcome r = replay_session(std::move(source), a.file, opt);
   progress.finish();
+  // A first tick past the ticks replayed would render nothing: said, not an empty folder.
+  if (!a.render_dir.empty() && a.from > 0 && frames.scenes.empty())
+    throw InputError("--from " + std::to_string(a.from) + ": past the last tick replayed (" +
+                     std::to_string(r.run.ticks == 0 ? 0 : r.run.ticks - 1) + ") of " + a.file);
   if (!a.render_dir.empty()) frames.render(a);
   if (a.json)
     std::printf("%s\n", replay_json(r).c_str());
