@@ -31,10 +31,12 @@ def run_points(binary, work, name, points, study, jobs=2):
     labels = [label for label, _ in points]
     if len(set(labels)) != len(labels):
         raise ValueError(f"{name}: two points share a label")
-    os.makedirs(os.path.join(work, "points"), exist_ok=True)
+    # The inputs' tag covers the study and every population's text, so that another base or grid
+    # never writes over the files of a sweep kept in the same folder.
+    inputs = hashlib.sha1(json.dumps([name, {k: str(v) for k, v in study.items()}, points]).encode()).hexdigest()[:12]
     axis = []
     for label, text in points:
-        pop = os.path.abspath(os.path.join(work, "points", label, "population.toml"))
+        pop = os.path.abspath(os.path.join(work, f"points-{inputs}", label, "population.toml"))
         os.makedirs(os.path.dirname(pop), exist_ok=True)
         with open(pop, "w") as f:
             f.write(text)

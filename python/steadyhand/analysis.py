@@ -278,6 +278,10 @@ def analyse(table: Table, metric: str = "mean_separation_mm", confidence: float 
         mixed = mixed_model(c, metric, reference=reference, pathway=pathway, confidence=confidence)
     except ImportError as e:
         error = str(e)
+    except numpy.linalg.LinAlgError as e:
+        # A table the mixed model cannot fit (too few runs: a singular design) keeps the other two
+        # analyses; mixed_error says why.
+        error = f"the mixed model could not be fitted: {e}"
     return Analysis(metric=metric, runs=len(c["method"]), counted=int(counted(c).sum()),
                     one_way=one_way(c, metric, confidence), within_subjects=within_subjects(c, metric, confidence),
                     mixed=mixed, mixed_error=error)

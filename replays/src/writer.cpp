@@ -59,8 +59,9 @@ RecordingWriter::RecordingWriter(const SessionConfig& config, RecordingOptions o
 
 RecordingWriter::~RecordingWriter() {
   if (!opt_.writer_thread && !closed_) {
-    // As the thread would on a destruction without close(): keep what was pushed.
-    drain_inline(true);
+    // As the thread would on a destruction without close(): keep what was pushed (not after a
+    // failed write, which the file was cut back from: nothing more is written).
+    if (!failed()) drain_inline(true);
     return;
   }
   stop_thread();

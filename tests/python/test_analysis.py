@@ -111,6 +111,17 @@ def test_without_statsmodels_the_rest_works_and_says_what_to_install(study, monk
         analysis.mixed_model(table)
 
 
+def test_a_mixed_model_that_cannot_be_fitted_leaves_the_other_analyses(study, monkeypatch):
+    table = steadyhand.load_experiment(study[0])
+
+    def singular(*args, **kwargs):
+        raise numpy.linalg.LinAlgError("Singular matrix")
+    monkeypatch.setattr(analysis, "mixed_model", singular)
+    a = analysis.analyse(table)
+    assert a["mixed"] is None and "could not be fitted: Singular matrix" in a["mixed_error"]
+    assert a["within_subjects"]["rm_anova"] is not None and len(a["one_way"]["tukey"]) == 3
+
+
 def test_bad_arguments(study):
     table = steadyhand.load_experiment(study[0])
     with pytest.raises(ValueError, match="metric='mean_seperation_mm'"):

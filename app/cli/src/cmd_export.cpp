@@ -55,11 +55,13 @@ int run(const ExportArgs& a) {
     }
   };
   const ReplayOutcome r = replay_session(std::move(source), a.file, opt);
+  // The HDF5 file first: its commit can fail (a full disk at the close), and then no output is in
+  // place; the CSV's is a rename.
+  if (hdf5) hdf5->commit(r.summary, r.run.ticks, r.complete);
   if (csv) {
     csv->write(buf);
     csv->commit();
   }
-  if (hdf5) hdf5->commit(r.summary, r.run.ticks, r.complete);
   const std::string to = a.csv + (!a.csv.empty() && !a.hdf5.empty() ? " and " : "") + a.hdf5;
   std::printf("export: %llu ticks, %zu columns -> %s\n", static_cast<unsigned long long>(r.run.ticks), columns,
               to.c_str());
