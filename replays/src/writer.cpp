@@ -67,13 +67,18 @@ RecordingWriter::~RecordingWriter() {
   stop_thread();
 }
 
-bool RecordingWriter::push(const TickRecord& r) noexcept {
-  if (gap_ || !opt_.writer_thread) return false;
+bool RecordingWriter::in_order(const TickRecord& r) noexcept {
+  if (gap_) return false;
   if (r.tick != next_tick_) {
     // A tick was lost before this one: end the recording here rather than leave a gap.
     gap_ = true;
     return false;
   }
+  return true;
+}
+
+bool RecordingWriter::push(const TickRecord& r) noexcept {
+  if (!opt_.writer_thread || !in_order(r)) return false;
   if (!ring_.push(r)) return false;
   ++next_tick_;
   return true;
@@ -81,11 +86,7 @@ bool RecordingWriter::push(const TickRecord& r) noexcept {
 
 bool RecordingWriter::push_waiting(const TickRecord& r) {
   if (!opt_.writer_thread) {
-    if (gap_ || failed()) return false;
-    if (r.tick != next_tick_) {
-      gap_ = true;
-      return false;
-    }
+    if (failed() || !in_order(r)) return false;
     pending_.push_back(r);
     ++next_tick_;
     if (pending_.size() == opt_.header.ticks_per_chunk) drain_inline(false);

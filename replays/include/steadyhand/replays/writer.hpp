@@ -112,6 +112,8 @@ class RecordingWriter {
 
  private:
   void run() noexcept;
+  // The tick is the next one and no tick was lost before it (else the recording ends: gap_).
+  bool in_order(const TickRecord& r) noexcept;
   void drain_and_write(bool final_flush);
   void write_chunk(std::size_t n);
   // Ticks of pending_ up to and including its last keyframe tick (all of them without the option).
