@@ -3,12 +3,15 @@
 # (issue 33's must-show; docs/commands.md, "experiment"): a copy of assets/protocols/paper.toml
 # whose time-outs are 30 s, the mouse device, the operator's window beside the participant's, and
 # screenshots of each kind of screen. Takes 20-40 minutes (re-runs included).
-#   scripts/rehearsal/session.sh BIN OUT [DISPLAY]
+#   scripts/rehearsal/session.sh BIN OUT [DISPLAY [EXPERIMENT-OPTION ...]]
+# e.g. `session.sh build/release/bin/steadyhand /tmp/s :93 --spin-us 999` (extra options go to
+# `steadyhand experiment` as they are).
 # OUT gets paper30.toml, sessions/, the operator's records (operator.log), the driver's log, the
 # load average every 20 s, screenshots shot-*.png, and report/ (study-report of the session).
 # Needs xvfb, xdotool and imagemagick (`import`).
 set -eu
 bin=$(realpath "$1"); out=$2; disp=${3:-:91}
+shift 2; [ $# -gt 0 ] && shift
 here=$(dirname "$(realpath "$0")")
 src=$(dirname "$(dirname "$here")")
 [ -e "$out" ] && { echo "session.sh: $out: already exists" >&2; exit 2; }
@@ -26,6 +29,6 @@ load=$!
 cd "$out"
 /usr/bin/python3 "$here/drive.py" "$disp" "$out/shot-" "$out/operator.log" -- \
   "$bin" experiment --protocol "$out/paper30.toml" --participant-id P07 --out "$out/sessions" \
-  --enrolment 7 --device mouse --operator-window --no-sound --size 1280x720 > "$out/drive.log" 2>&1 || true
+  --enrolment 7 --device mouse --operator-window --no-sound --size 1280x720 "$@" > "$out/drive.log" 2>&1 || true
 "$bin" study-report "$out/sessions/paper/P07" --out "$out/report" > "$out/report.log" 2>&1 || true
 grep -E "^drive: exit|^drive: ended" "$out/drive.log" | tail -3
