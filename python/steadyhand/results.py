@@ -249,6 +249,7 @@ class ParticipantParams(TypedDict):
     chase_overshoot: float  #: no unit
     translation_tilt_rad_per_mm: float  #: rad/mm
     depth_delay_s: float  #: s
+    slant_gain: float  #: no unit
     view_axis: Tuple[float, float, float]
 
 

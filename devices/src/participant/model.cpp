@@ -228,11 +228,11 @@ void ScriptedParticipant::plan(const Percept& o, const Felt& felt, const Vec3& f
     const Vec3 u = felt_across / fn;
     d -= std::min(0.0, d.dot(u)) * u;
   }
-  // Orientation: the seen tilt (tilts in depth, about axes across the view, scaled by depth_gain)
-  // less own rotation since the percept and what is committed.
+  // Orientation: the seen tilt (tilts in depth, about axes across the view, scaled by depth_gain
+  // and by slant_gain) less own rotation since the percept and what is committed.
   Vec3 r = tilt_of(o.tool.q, o.tangent);
   const double rf = r.dot(view_);
-  r = rf * view_ + p_.depth_gain * (r - rf * view_);
+  r = rf * view_ + (p_.depth_gain * p_.slant_gain) * (r - rf * view_);
   Vec3 r_rem = r - log_map(efference().q * o.hand.q.conjugate()) -
                (felt.torque - o.felt_torque) / handle_.rot_coupling_Nmm_rad - committed_r;
   r_rem = r_rem.norm() >= p_.orientation_threshold_rad ? Vec3(p_.submove_gain * a_ori * r_rem) : Vec3::Zero();

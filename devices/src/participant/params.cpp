@@ -44,6 +44,7 @@ constexpr std::array<ParticipantParamField, kParticipantParamCount> kFields = {{
     {"chase_overshoot", &P::chase_overshoot, 0.0, false, 1.0, ""},
     {"translation_tilt_rad_per_mm", &P::translation_tilt_rad_per_mm, 0.0, false, 0.01, "rad/mm"},
     {"depth_delay_s", &P::depth_delay_s, 0.0, false, 0.2, "s"},
+    {"slant_gain", &P::slant_gain, 0.1, false, 1.5, ""},
 }};
 
 }  // namespace

@@ -73,6 +73,8 @@ constexpr DefaultRange kDefaults[kParticipantParamCount] = {
      "off; 0.0001-0.0015 (derived from arm geometry with 5-50 % left after the wrist compensates)"},
     {"depth_delay_s", 0.0, 0.0, kLit,
      "off; 0.07-0.12: gaze lags a target by 95 ms in depth, leads it by 28 ms sideways (Tramper & Gielen 2011)"},
+    {"slant_gain", 1.0, 1.0, kLit,
+     "off (1); the stereo slant of an isolated outline is strongly underestimated (Wardle & Gillam 2016)"},
 };
 
 InputError at(const std::string& name, const toml::source_region& r, std::string problem) {

@@ -256,3 +256,58 @@ TEST(OwnErrors, TheDepthChannelSeesLaterThanTheScreensPlane) {
 
 }  // namespace
 }  // namespace sh
+
+namespace sh {
+namespace {
+
+// A straight wire through the origin along x turned by `angle` about `axis`.
+struct TurnedWire {
+  std::vector<Vec3> pts;
+  std::vector<double> arc;
+  TurnedWire(double angle, const Vec3& axis) {
+    const Quat q = exp_map(angle * axis.normalized());
+    for (int i = 0; i <= 100; ++i) pts.push_back(q * Vec3(2.5 * i, 0.0, 0.0));
+    arc.resize(pts.size());
+    cumulative_arc_length(pts, arc);
+  }
+};
+
+// The hand's rotation after the wire turns by `angle` about `axis` at tick 1 and one sub-movement
+// (at refractory_s) has corrected what the participant saw of it.
+Vec3 turn_after_one_correction(const ParticipantParams& prm, double angle, const Vec3& axis) {
+  ScriptedParticipant p(prm, 5);
+  const TurnedWire rest(0.0, axis), turned(angle, axis);
+  Pose tool;
+  const Quat start = [&] {
+    ScriptedParticipant q(prm, 5);
+    q.next(rest.pts, rest.arc, Pose{}, 1e-3);
+    return q.hand().q;
+  }();
+  for (int k = 0; k < 900; ++k)
+    tool = p.next(k == 0 ? rest.pts : turned.pts, k == 0 ? rest.arc : turned.arc, tool, 1e-3);
+  return log_map(p.hand().q * start.conjugate());
+}
+
+// A tilt in depth (about z, across the view along y) is seen at slant_gain of itself and so
+// corrected by that share; a tilt in the screen's plane (about y, the view axis) is seen whole.
+TEST(OwnErrors, AnUnderestimatedSlantCorrectsOnlyItsShareOfATiltInDepth) {
+  ParticipantParams prm = test::one_at_a_time();
+  prm.orientation_threshold_rad = 0.0;
+  const double a = 0.2;
+  const Vec3 depth_full = turn_after_one_correction(prm, a, Vec3::UnitZ());
+  const Vec3 plane_full = turn_after_one_correction(prm, a, Vec3::UnitY());
+  EXPECT_NEAR(depth_full.z(), a, 0.02);
+  EXPECT_NEAR(plane_full.y(), a, 0.02);
+  prm.slant_gain = 0.4;
+  const Vec3 depth_under = turn_after_one_correction(prm, a, Vec3::UnitZ());
+  const Vec3 plane_under = turn_after_one_correction(prm, a, Vec3::UnitY());
+  EXPECT_NEAR(depth_under.z(), 0.4 * a, 0.02) << depth_under.transpose();
+  EXPECT_NEAR(plane_under.y(), plane_full.y(), 1e-9);
+  // With a dead zone the uncorrected tilt in depth is up to threshold / slant_gain.
+  prm.orientation_threshold_rad = 0.1;
+  const Vec3 depth_dead = turn_after_one_correction(prm, a, Vec3::UnitZ());
+  EXPECT_NEAR(depth_dead.z(), 0.0, 1e-3) << "0.4 × 0.2 rad is seen as 0.08, under the 0.1 threshold";
+}
+
+}  // namespace
+}  // namespace sh

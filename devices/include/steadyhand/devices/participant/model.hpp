@@ -45,7 +45,9 @@
 ///     the wire's seen motion by `chase_overshoot` of itself; a tilt of the ring with the hand's
 ///     lateral translation, `translation_tilt_rad_per_mm`; the depth channel `depth_delay_s` later
 ///     than the screen's plane (the seen error's part along the view axis is read that much further
-///     back in the delay line). They draw from a stream of their own.
+///     back in the delay line); a seen tilt in depth scaled by `slant_gain` (1: off) on top of
+///     `depth_gain`, so that a tilt under orientation_threshold_rad / slant_gain goes uncorrected.
+///     They draw from a stream of their own.
 /// The source and range of every population parameter: assets/participants/default.toml and
 /// docs/participant-model.md.
 ///

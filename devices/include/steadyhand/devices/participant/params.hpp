@@ -57,6 +57,9 @@ struct ParticipantParams {
   /// The depth channel's extra delay: the seen error's part along the view axis is this much older
   /// than the rest, s, [0, 0.2]
   double depth_delay_s = 0.0;
+  /// Scale of a seen tilt in depth (about the axes across the view), on top of depth_gain: the
+  /// stereo slant of an isolated outline is underestimated, [0.1, 1.5] (1: off)
+  double slant_gain = 1.0;
   Vec3 view_axis = Vec3::UnitY();  ///< the virtual camera's viewing direction (world), normalised on use
 };
 
@@ -72,7 +75,7 @@ struct ParticipantParamField {
 };
 
 /// Number of scalar parameters.
-inline constexpr std::size_t kParticipantParamCount = 32;
+inline constexpr std::size_t kParticipantParamCount = 33;
 
 /// The scalar parameters in declaration order (the order a population draws them in).
 const std::array<ParticipantParamField, kParticipantParamCount>& participant_param_fields() noexcept;
