@@ -250,6 +250,7 @@ class ParticipantParams(TypedDict):
     translation_tilt_rad_per_mm: float  #: rad/mm
     depth_delay_s: float  #: s
     slant_gain: float  #: no unit
+    tilt_drift_rad: float  #: rad
     view_axis: Tuple[float, float, float]
 
 

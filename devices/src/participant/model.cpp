@@ -41,6 +41,8 @@ void across_of(const Vec3& u, Vec3* e1, Vec3* e2) noexcept {
 // The stream of the person's own errors (issue 31), apart from the one the rest of the model
 // draws from, so that a participant without them draws exactly as before they existed.
 constexpr std::uint64_t kOwnErrorStream = 0xe220f;
+// The hand's tilt drift draws from a stream of its own, so that it leaves every other draw alone.
+constexpr std::uint64_t kTiltDriftStream = 0x7117d;
 
 }  // namespace
 
@@ -52,7 +54,8 @@ ScriptedParticipant::ScriptedParticipant(const ParticipantParams& params, std::u
       delay_ticks_(0),
       haptic_ticks_(0),
       rng_(seed),
-      err_rng_(Rng::derive(seed, kOwnErrorStream)) {
+      err_rng_(Rng::derive(seed, kOwnErrorStream)),
+      tilt_rng_(Rng::derive(seed, kTiltDriftStream)) {
   validate(p_);
   SH_DEMAND(dt > 0 && std::isfinite(dt), "dt must be > 0");  // the session's, checked with its parameters
   delay_ticks_ = static_cast<int>(std::llround(p_.visual_delay_s / dt));
@@ -77,7 +80,8 @@ ScriptedParticipant::ScriptedParticipant(const ParticipantParams& params, std::u
   focus_left_s_ =
       (focus_ == Attention::Position ? p_.position_dwell_s : p_.orientation_dwell_s) * (0.5 + rng_.uniform());
   depth_noise_ = p_.depth_noise_mm * rng_.normal();
-  own_errors_ = p_.execution_noise_cv > 0.0 || p_.chase_overshoot > 0.0 || p_.translation_tilt_rad_per_mm > 0.0;
+  own_errors_ = p_.execution_noise_cv > 0.0 || p_.chase_overshoot > 0.0 || p_.translation_tilt_rad_per_mm > 0.0 ||
+                p_.tilt_drift_rad > 0.0;
   // The slow drift starts from its stationary spread.
   depth_drift_ = p_.depth_drift_mm * err_rng_.normal();
   // The first sub-movement may start as soon as the participant sees anything.
@@ -364,6 +368,19 @@ void ScriptedParticipant::switch_attention(double dt) noexcept {
   }
 }
 
+// The wrist's posture drifts: an Ornstein–Uhlenbeck rotation vector whose increments turn the hand
+// (not its efference copy) about the axes across the ring's axis; a spin of the symmetric ring
+// would change nothing the person sees and only load the rotation constraints.
+void ScriptedParticipant::drift_tilt(double dt) noexcept {
+  if (p_.tilt_drift_rad <= 0.0) return;
+  const double kd = dt / p_.depth_drift_tau_s;
+  const double n0 = tilt_rng_.normal(), n1 = tilt_rng_.normal(), n2 = tilt_rng_.normal();
+  const Vec3 inc = -kd * tilt_drift_ + p_.tilt_drift_rad * std::sqrt(2.0 * kd) * Vec3(n0, n1, n2);
+  tilt_drift_ += inc;
+  const Vec3 axis = hand_.q * Vec3::UnitZ();
+  hand_.q = (exp_map(inc - inc.dot(axis) * axis) * hand_.q).normalized();
+}
+
 Pose ScriptedParticipant::step(std::span<const double> arc, const Pose& tool, const ClosestPoint& cp,
                                double dt) noexcept {
   tick_ = ParticipantTick{};
@@ -390,6 +407,7 @@ Pose ScriptedParticipant::step(std::span<const double> arc, const Pose& tool, co
   const Vec3 w_give = (p_.rot_give_way_rate_per_s / handle_.rot_coupling_Nmm_rad) * felt.torque;
   hand_.p += dt * (v + v_give);
   hand_.q = (exp_map(dt * (w + w_give)) * hand_.q).normalized();
+  drift_tilt(dt);
   if (own_errors_) {
     copy_.p += dt * (v - v_err + v_give);
     copy_.q = (exp_map(dt * (w - w_err + w_give)) * copy_.q).normalized();

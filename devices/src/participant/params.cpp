@@ -45,6 +45,7 @@ constexpr std::array<ParticipantParamField, kParticipantParamCount> kFields = {{
     {"translation_tilt_rad_per_mm", &P::translation_tilt_rad_per_mm, 0.0, false, 0.01, "rad/mm"},
     {"depth_delay_s", &P::depth_delay_s, 0.0, false, 0.2, "s"},
     {"slant_gain", &P::slant_gain, 0.1, false, 1.5, ""},
+    {"tilt_drift_rad", &P::tilt_drift_rad, 0.0, false, 0.5, "rad"},
 }};
 
 }  // namespace

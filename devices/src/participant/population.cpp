@@ -75,6 +75,7 @@ constexpr DefaultRange kDefaults[kParticipantParamCount] = {
      "off; 0.07-0.12: gaze lags a target by 95 ms in depth, leads it by 28 ms sideways (Tramper & Gielen 2011)"},
     {"slant_gain", 1.0, 1.0, kLit,
      "off (1); the stereo slant of an isolated outline is strongly underestimated (Wardle & Gillam 2016)"},
+    {"tilt_drift_rad", 0.0, 0.0, kAsm, "off; no measured drift of the wrist's posture with the ring in view"},
 };
 
 InputError at(const std::string& name, const toml::source_region& r, std::string problem) {

@@ -4,6 +4,7 @@
 #include "steadyhand/constraints/so3.hpp"
 #include "steadyhand/devices/participant/model.hpp"
 #include "steadyhand/engine/centreline.hpp"
+#include "steadyhand/engine/target_pose.hpp"
 
 #include "quiet_params.hpp"
 #include "support/session_config.hpp"
@@ -307,6 +308,45 @@ TEST(OwnErrors, AnUnderestimatedSlantCorrectsOnlyItsShareOfATiltInDepth) {
   prm.orientation_threshold_rad = 0.1;
   const Vec3 depth_dead = turn_after_one_correction(prm, a, Vec3::UnitZ());
   EXPECT_NEAR(depth_dead.z(), 0.0, 1e-3) << "0.4 × 0.2 rad is seen as 0.08, under the 0.1 threshold";
+}
+
+}  // namespace
+}  // namespace sh
+
+namespace sh {
+namespace {
+
+// The hand's tilt drift, uncorrected (a dead zone wider than it): an Ornstein–Uhlenbeck process
+// from 0, so after many correlation times its tilt across the ring's axis has variance
+// tilt_drift_rad² on each of the two axes across it, and none about the ring's own axis.
+TEST(OwnErrors, TheHandsTiltDriftsWithItsStatedSpreadAndNoSpin) {
+  ParticipantParams prm = test::one_at_a_time();
+  prm.orientation_threshold_rad = 0.5;
+  prm.depth_drift_tau_s = 1.0;
+  prm.tilt_drift_rad = 0.1;
+  const Wire w(0.0, 0.0);
+  const int seeds = 150, ticks = 5000;  // 5 correlation times
+  double across2 = 0.0, spin2 = 0.0;
+  for (int s = 0; s < seeds; ++s) {
+    ScriptedParticipant p(prm, 1000 + s);
+    Pose tool;
+    for (int k = 0; k < ticks; ++k) tool = p.next(w.pts, w.arc, tool, 1e-3);
+    // The ring's axis starts along the wire (x); the hand's rotation from there.
+    const Vec3 r = log_map(p.hand().q * shortest_arc(Vec3::UnitZ(), Vec3::UnitX()).conjugate());
+    across2 += r.y() * r.y() + r.z() * r.z();
+    spin2 += r.x() * r.x();
+  }
+  across2 /= seeds;
+  spin2 /= seeds;
+  // 2 σ² (1 − e^(−2 t / τ)) = 0.02; the sampling error of a mean of 150 squares is ~12 %.
+  EXPECT_NEAR(across2, 0.02, 0.006) << across2;
+  EXPECT_LT(spin2, 0.1 * across2) << spin2;
+  // Off, the hand holds its start (tremor and the device's grid aside).
+  prm.tilt_drift_rad = 0.0;
+  ScriptedParticipant q(prm, 1000);
+  Pose tool;
+  for (int k = 0; k < ticks; ++k) tool = q.next(w.pts, w.arc, tool, 1e-3);
+  EXPECT_LT(log_map(q.hand().q * shortest_arc(Vec3::UnitZ(), Vec3::UnitX()).conjugate()).norm(), 0.01);
 }
 
 }  // namespace

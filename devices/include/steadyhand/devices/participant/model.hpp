@@ -46,7 +46,8 @@
 ///     lateral translation, `translation_tilt_rad_per_mm`; the depth channel `depth_delay_s` later
 ///     than the screen's plane (the seen error's part along the view axis is read that much further
 ///     back in the delay line); a seen tilt in depth scaled by `slant_gain` (1: off) on top of
-///     `depth_gain`, so that a tilt under orientation_threshold_rad / slant_gain goes uncorrected.
+///     `depth_gain`, so that a tilt under orientation_threshold_rad / slant_gain goes uncorrected;
+///     a slow drift of the hand's tilt, SD `tilt_drift_rad`, that the efference copy lacks.
 ///     They draw from a stream of their own.
 /// The source and range of every population parameter: assets/participants/default.toml and
 /// docs/participant-model.md.
@@ -172,6 +173,7 @@ class ScriptedParticipant {
   const Pose& efference() const noexcept { return own_errors_ ? copy_ : hand_; }
   Pose add_tremor() noexcept;
   void switch_attention(double dt) noexcept;
+  void drift_tilt(double dt) noexcept;
 
   ParticipantParams p_;
   HandleSettings handle_;
@@ -180,7 +182,8 @@ class ScriptedParticipant {
   int haptic_ticks_;
   int depth_ticks_ = 0;  // depth_delay_s in ticks
   Rng rng_;
-  Rng err_rng_;  // the person's own errors: execution noise and the depth drift
+  Rng err_rng_;   // the person's own errors: execution noise and the depth drift
+  Rng tilt_rng_;  // the hand's tilt drift
   Vec3 view_;
   std::vector<Percept> delay_line_;  // size delay_ticks_ + 1, written once per tick
   int head_ = 0;
@@ -198,7 +201,8 @@ class ScriptedParticipant {
   Vec3 de_f_ = Vec3::Zero();       // the wire's seen motion across itself, filtered, mm/s
   double rate_alpha_ = 0.0;        // low-pass coefficient of that rate per tick
   double depth_noise_ = 0.0;
-  double depth_drift_ = 0.0;  // mm, slow
+  double depth_drift_ = 0.0;        // mm, slow
+  Vec3 tilt_drift_ = Vec3::Zero();  // rad (rotation vector), slow; the hand turns by its increments
   Attention focus_ = Attention::Position;
   double focus_left_s_ = 0.0;
   double since_plan_s_ = 0.0;

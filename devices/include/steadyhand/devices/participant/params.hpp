@@ -60,6 +60,9 @@ struct ParticipantParams {
   /// Scale of a seen tilt in depth (about the axes across the view), on top of depth_gain: the
   /// stereo slant of an isolated outline is underestimated, [0.1, 1.5] (1: off)
   double slant_gain = 1.0;
+  /// SD of a slow drift of the hand's tilt (about the axes across the ring's axis) that the person
+  /// does not feel and meets only when it sees it; correlation time depth_drift_tau_s, rad, [0, 0.5]
+  double tilt_drift_rad = 0.0;
   Vec3 view_axis = Vec3::UnitY();  ///< the virtual camera's viewing direction (world), normalised on use
 };
 
@@ -75,7 +78,7 @@ struct ParticipantParamField {
 };
 
 /// Number of scalar parameters.
-inline constexpr std::size_t kParticipantParamCount = 33;
+inline constexpr std::size_t kParticipantParamCount = 34;
 
 /// The scalar parameters in declaration order (the order a population draws them in).
 const std::array<ParticipantParamField, kParticipantParamCount>& participant_param_fields() noexcept;
