@@ -45,6 +45,7 @@ class OneWay(TypedDict):
     means: List[float]          #: each group's mean (the metric's unit)
     anova: OneWayAnova          #: steadyhand.one_way_anova of the groups
     tukey: List[TukeyPair]      #: steadyhand.tukey_hsd of the groups (a, b index `methods`)
+    confidence: float           #: of Tukey's simultaneous intervals (0.95: 95 %)
 
 
 class WithinSubjects(TypedDict):
@@ -56,6 +57,7 @@ class WithinSubjects(TypedDict):
     means: numpy.ndarray        #: (participants, methods): each one's mean over their counted runs
     rm_anova: Optional[RepeatedMeasuresAnova]  #: None when not computed
     paired: List[PairedComparison]             #: empty when not computed
+    confidence: float           #: of the paired intervals (0.95: 95 %)
     not_computed: str           #: why not ("" when computed)
 
 
@@ -85,6 +87,7 @@ class MixedModel(TypedDict):
     residual_variance: float
     converged: bool
     warnings: List[str]         #: statsmodels' warnings during the fit
+    confidence: float           #: of the effects' Wald intervals (0.95: 95 %)
 
 
 class Analysis(TypedDict):
@@ -172,7 +175,8 @@ def one_way(table: Table, metric: str = "mean_separation_mm", confidence: float 
     methods = _methods(c["method"])
     groups = [[float(v) for v, m in zip(c[metric], c["method"]) if m == name] for name in methods]
     return OneWay(metric=metric, methods=methods, n=[len(g) for g in groups], means=[_mean(g) for g in groups],
-                  anova=_steadyhand.one_way_anova(groups), tukey=_steadyhand.tukey_hsd(groups, confidence))
+                  anova=_steadyhand.one_way_anova(groups), tukey=_steadyhand.tukey_hsd(groups, confidence),
+                  confidence=float(confidence))
 
 
 def within_subjects(table: Table, metric: str = "mean_separation_mm", confidence: float = 0.95) -> WithinSubjects:
@@ -203,7 +207,8 @@ def within_subjects(table: Table, metric: str = "mean_separation_mm", confidence
     means = numpy.array(rows, dtype=float).reshape(len(rows), len(methods))
     return WithinSubjects(metric=metric, methods=methods, participants=participants, excluded=excluded, means=means,
                           rm_anova=None if why else _steadyhand.repeated_measures_anova(rows),
-                          paired=[] if why else _steadyhand.paired_comparisons(rows, confidence), not_computed=why)
+                          paired=[] if why else _steadyhand.paired_comparisons(rows, confidence), not_computed=why,
+                          confidence=float(confidence))
 
 
 def mixed_model(table: Table, metric: str = "mean_separation_mm", reference: str = "UC",
@@ -264,7 +269,8 @@ def mixed_model(table: Table, metric: str = "mean_separation_mm", reference: str
                       pathway=pathway, n_runs=len(df), n_participants=int(df["participant"].nunique()),
                       intercept=float(fit.fe_params["Intercept"]), effects=effects,
                       participant_variance=float(participant_var), pathway_variance=float(pathway_var),
-                      residual_variance=float(fit.scale), converged=bool(fit.converged), warnings=caught)
+                      residual_variance=float(fit.scale), converged=bool(fit.converged), warnings=caught,
+                      confidence=float(confidence))
 
 
 def analyse(table: Table, metric: str = "mean_separation_mm", confidence: float = 0.95, reference: str = "UC",
@@ -291,6 +297,11 @@ def _p(p: float) -> str:
     return f"{p:.3g}" if p >= 1e-4 else f"{p:.1e}"
 
 
+def _percent(confidence: float) -> str:
+    # The level the intervals were computed at (0.95 -> "95 %", 0.975 -> "97.5 %").
+    return f"{100.0 * confidence:.10g} %"
+
+
 def format_analysis(a: Analysis) -> str:
     """The analysis as text: one section per analysis, every number with its unit's precision."""
     ow, ws, mm = a["one_way"], a["within_subjects"], a["mixed"]
@@ -301,7 +312,7 @@ def format_analysis(a: Analysis) -> str:
                f"eta2 = {an['partial_eta2']:.3f}")
     for m, n, mean in zip(ow["methods"], ow["n"], ow["means"]):
         out.append(f"  {m:6s} n = {n:3d}  mean = {mean:.4g}")
-    out.append("  Tukey HSD (b - a, 95 % simultaneous interval, adjusted p):")
+    out.append(f"  Tukey HSD (b - a, {_percent(ow['confidence'])} simultaneous interval, adjusted p):")
     for t in ow["tukey"]:
         out.append(f"    {ow['methods'][t['b']]:>6s} - {ow['methods'][t['a']]:<6s} {t['diff']:+.4g} "
                    f"[{t['lo']:+.4g}, {t['hi']:+.4g}]  p = {_p(t['p'])}")
@@ -317,7 +328,7 @@ def format_analysis(a: Analysis) -> str:
                    f"p = {_p(rm['p'])}, partial eta2 = {rm['partial_eta2']:.3f}")
         out.append(f"  Mauchly W = {mau['W']:.3g} (p = {_p(mau['p'])}), GG eps = {gg['epsilon']:.3f} "
                    f"(p = {_p(gg['p'])}), HF eps = {hf['epsilon']:.3f} (p = {_p(hf['p'])})")
-        out.append("  paired (b - a, 95 % interval, Holm p, d_z):")
+        out.append(f"  paired (b - a, {_percent(ws['confidence'])} interval, Holm p, d_z):")
         for c in ws["paired"]:
             out.append(f"    {ws['methods'][c['b']]:>6s} - {ws['methods'][c['a']]:<6s} {c['diff']:+.4g} "
                        f"[{c['lo']:+.4g}, {c['hi']:+.4g}]  p_holm = {_p(c['p_holm'])}  d_z = {c['d_z']:+.2f}")
@@ -329,6 +340,7 @@ def format_analysis(a: Analysis) -> str:
                    + ("" if mm["converged"] else " (did not converge)"))
         out.append(f"  intercept ({mm['reference']}) = {mm['intercept']:.4g}; participant variance "
                    f"{mm['participant_variance']:.4g}, residual {mm['residual_variance']:.4g}")
+        out.append(f"  effects ({mm['reference']} as reference, {_percent(mm['confidence'])} Wald interval):")
         for e in mm["effects"]:
             out.append(f"    {e['method']:>6s} - {mm['reference']:<6s} {e['estimate']:+.4g} "
                        f"[{e['lo']:+.4g}, {e['hi']:+.4g}]  p = {_p(e['p'])}")

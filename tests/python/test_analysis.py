@@ -101,6 +101,22 @@ def test_runs_removed_at_random_leave_an_unbalanced_table_the_mixed_model_takes(
     assert "Mixed model" in text and "Repeated-measures ANOVA" in text and "Tukey" in text
 
 
+def test_the_text_names_the_confidence_level_the_intervals_were_computed_at(study):
+    table = steadyhand.load_experiment(study[0])
+    at95, at99 = analysis.analyse(table, confidence=0.95), analysis.analyse(table, confidence=0.99)
+    # The 99 % intervals are the wider ones: the level asked for is the level used ...
+    t95, t99 = at95["one_way"]["tukey"][0], at99["one_way"]["tukey"][0]
+    assert t99["hi"] - t99["lo"] > t95["hi"] - t95["lo"]
+    # ... and the text says which, in every section with intervals.
+    text = analysis.format_analysis(at99)
+    assert "99 % simultaneous interval" in text and "b - a, 99 % interval, Holm p" in text
+    assert "95 %" not in text
+    if at99["mixed"] is not None:
+        assert "99 % Wald interval" in text
+    assert "97.5 % simultaneous interval" in analysis.format_analysis(analysis.analyse(table, confidence=0.975))
+    assert "95 % simultaneous interval" in analysis.format_analysis(at95)
+
+
 def test_without_statsmodels_the_rest_works_and_says_what_to_install(study, monkeypatch):
     table = steadyhand.load_experiment(study[0])
     monkeypatch.setitem(sys.modules, "statsmodels", None)
