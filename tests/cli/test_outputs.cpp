@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 namespace sh {
 namespace {
@@ -87,6 +88,75 @@ TEST(OutputPath, SigtermDuringExportLeavesNoTemporaryFile) {
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
     EXPECT_FALSE(has_temp_file(d.path));
     EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+std::vector<std::string> temp_files(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) found.push_back(e.path().string());
+  return found;
+}
+
+// An export that starts writing `out` and is left running: its pid, once its temporary exists.
+pid_t start_export(const std::string& rec, const char* option, const std::string& out, const fs::path& dir) {
+  const std::size_t before = temp_files(dir).size();
+  const pid_t pid = test::start({"export", rec, option, out});
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (temp_files(dir).size() == before && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  return pid;
+}
+
+// kill -9 runs no handler: the temporary stays. The next export to the same file removes it (its
+// process is gone), but never the temporary of an export still running.
+TEST(OutputPath, TheNextExportRemovesTheTemporaryOfAnExportKilledOutrightNotOfOneRunning) {
+  Dir d;
+  const std::string rec = d / "long.shr", tiny = d / "tiny.shr";
+  ASSERT_EQ(run("record --device scripted --duration 60 --out " + rec).code, 0);
+  ASSERT_EQ(run("record --duration 0.1 --out " + tiny).code, 0);
+  for (const auto& [option, name] : {std::pair{"--csv", "long.csv"}, std::pair{"--hdf5", "long.h5"}}) {
+    SCOPED_TRACE(option);
+    const std::string out = d / name;
+    // An export to the file still running (stopped, so that it does not finish first) ...
+    const pid_t live = start_export(rec, option, out, d.path);
+    ASSERT_GT(live, 0);
+    // Should an assertion end the test early, the stopped export does not outlive it.
+    struct Reap {
+      pid_t pid;
+      bool done = false;
+      ~Reap() {
+        if (done) return;
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, nullptr, 0);
+      }
+    } reap{live};
+    ASSERT_EQ(::kill(live, SIGSTOP), 0);
+    const std::vector<std::string> running = temp_files(d.path);
+    ASSERT_EQ(running.size(), 1U);
+    // ... and one killed outright.
+    const pid_t killed = start_export(rec, option, out, d.path);
+    ASSERT_GT(killed, 0);
+    ASSERT_EQ(::kill(killed, SIGKILL), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(killed, &status, 0), killed);
+    const std::vector<std::string> both = temp_files(d.path);
+    ASSERT_EQ(both.size(), 2U) << "kill -9 left no temporary: the test shows nothing";
+    const std::string alive = running[0], left = both[0] == alive ? both[1] : both[0];
+
+    const auto o = run("export " + tiny + " " + option + " " + out);
+    EXPECT_EQ(o.code, 0) << o.text;
+    EXPECT_FALSE(fs::exists(left)) << "the killed export's temporary is still there";
+    EXPECT_TRUE(fs::exists(alive)) << "the running export's temporary was removed";
+    EXPECT_TRUE(fs::exists(out));
+
+    ASSERT_EQ(::kill(live, SIGTERM), 0);
+    ASSERT_EQ(::kill(live, SIGCONT), 0);
+    ASSERT_EQ(::waitpid(live, &status, 0), live);
+    reap.done = true;
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+    EXPECT_FALSE(has_temp_file(d.path));
+    fs::remove(out);
   }
 }
 

@@ -30,6 +30,9 @@ int run(const ExportArgs& a) {
     if (out.empty()) continue;
     refuse_writing_over_inputs(option, out, {a.file});
     refuse_replacing_recording(option, out);
+    // The temporaries an export killed outright (kill -9) left beside this file: those whose
+    // process is gone (never a live export's).
+    remove_stale_temps(out);
   }
   // The columns come from the recorded configuration: read the header first.
   ReplayHeader header;
