@@ -95,7 +95,8 @@ ReplayOutcome replay_session(ReplaySource source, const std::string& name, const
       }
       ++r.mismatches;
       if (!r.divergence)
-        r.divergence = ReplayDivergence{out.tick, last_match, kf.state_hash, hash, differences(kf, out)};
+        r.divergence =
+            ReplayDivergence{out.tick, last_match, kf.state_hash, hash, differences(kf, out), info.offset, info.index};
     }
     return true;
   };

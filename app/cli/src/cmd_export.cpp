@@ -4,6 +4,7 @@
 #include "hdf5_export.hpp"
 #include "steadyhand/base/atomic_file.hpp"
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/number_format.hpp"
 #include "steadyhand/cli/option_groups.hpp"
 #include "steadyhand/replays/driver.hpp"
 #include "steadyhand/replays/export_columns.hpp"
@@ -58,6 +59,22 @@ int run(const ExportArgs& a) {
     }
   };
   const ReplayOutcome r = replay_session(std::move(source), a.file, opt);
+  // Columns that are not what was recorded are not exported: a keyframe whose state hash the
+  // re-simulation does not give, or a summary record the run does not give (what `replay` checks;
+  // the same re-simulation, no extra cost). The temporaries go with the exception: nothing written.
+  if (r.divergence) {
+    const ReplayDivergence& d = *r.divergence;
+    throw InputError(a.file, "corrupt at offset " + std::to_string(d.chunk_offset) + " (chunk " +
+                                 std::to_string(d.chunk_index) + "): the state hash recorded at tick " +
+                                 std::to_string(d.tick) + " is not the re-simulation's (recorded " +
+                                 hex64(d.recorded_hash) + ", replayed " + hex64(d.replayed_hash) + "; " +
+                                 std::to_string(r.mismatches) + " of " + std::to_string(r.hash_checks) +
+                                 " keyframes differ): " + d.what + "; nothing exported");
+  }
+  if (!r.summary_difference.empty())
+    throw InputError(a.file, "corrupt at offset " + std::to_string(r.tail.chunks_end) +
+                                 ": the summary record differs from the re-simulation: " + r.summary_difference +
+                                 "; nothing exported");
   // The HDF5 file first: its commit can fail (a full disk at the close), and then no output is in
   // place; the CSV's is a rename.
   if (hdf5) hdf5->commit(r.summary, r.run.ticks, r.complete);

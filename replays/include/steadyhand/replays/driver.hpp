@@ -30,7 +30,9 @@ struct ReplayDivergence {
   std::optional<std::uint64_t> last_match;  ///< the last keyframe tick that matched
   std::uint64_t recorded_hash = 0;
   std::uint64_t replayed_hash = 0;
-  std::string what;  ///< which readable parts differ, with both values
+  std::string what;                ///< which readable parts differ, with both values
+  std::uint64_t chunk_offset = 0;  ///< of the 40-byte header of the chunk holding the keyframe
+  std::uint32_t chunk_index = 0;   ///< that chunk's index (0-based)
 };
 
 struct ReplayOutcome {
