@@ -875,6 +875,38 @@ TEST(ExperimentForms, ASessionLeftByAKillAfterADeclineIsRemovedAsItIsRefused) {
   EXPECT_EQ(files, (std::set<std::string>{"answers.jsonl", ".session.lock"}));
 }
 
+// The session found beside a declined record is another participant's (a folder copied or
+// renamed): refused, and nothing of theirs is removed.
+TEST(ExperimentForms, ADeclineNeverRemovesAnotherParticipantsSession) {
+  TempDir d;
+  const fs::path folder = d.path / "small" / "P01";
+  {
+    ExperimentSession s(forms_protocol(), options(d), clock_now);
+    FormsFrontEnd fe;
+    fe.decline = true;
+    EXPECT_FALSE(s.run(fe, nullptr));
+  }
+  // P02's session, begun in a folder of its own, its manifest then put in P01's.
+  TempDir other;
+  ExperimentOptions o2 = options(other);
+  o2.participant_id = "P02";
+  { ExperimentSession s(forms_protocol(), o2, clock_now); }
+  const std::string theirs = test::slurp(other.path / "small" / "P02" / "manifest.json");
+  ASSERT_THAT(theirs, HasSubstr(R"("P02")"));
+  std::ofstream(folder / "manifest.json") << theirs;
+  std::ofstream(folder / "DRY-RUN") << "P02's marker\n";
+  for (const bool resume : {false, true}) {
+    ExperimentOptions o = options(d);
+    o.resume = resume;
+    EXPECT_THAT([&] { ExperimentSession(forms_protocol(), o, clock_now); },
+                ThrowsMessage<InputError>(
+                    HasSubstr("manifest.json: holds participant P02's session, not P01's, who declined consent: "
+                              "left as it is")));
+    EXPECT_EQ(test::slurp(folder / "manifest.json"), theirs);
+    EXPECT_TRUE(fs::exists(folder / "DRY-RUN"));
+  }
+}
+
 // A quit (or a kill) before the consent is answered leaves a session to resume, which asks it.
 TEST(ExperimentForms, ASessionStoppedBeforeItsConsentResumesAndAsksIt) {
   TempDir d;

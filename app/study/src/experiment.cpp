@@ -313,6 +313,11 @@ void ExperimentSession::forget_declined_session() {
     const Manifest m =
         parse_manifest(read_text_file((dir / kManifestName).string(), kMaxSettingsFileBytes, "the manifest"),
                        (dir / kManifestName).string());
+    // Never another participant's data (a folder copied or renamed): only the session of the
+    // participant who declined is removed.
+    if (m.participant_id != options_.participant_id)
+      throw InputError((dir / kManifestName).string() + ": holds participant " + m.participant_id + "'s session, not " +
+                       options_.participant_id + "'s, who declined consent: left as it is");
     // Never on a session of ours; a folder made otherwise is left as it is.
     for (const ManifestRun& r : m.runs)
       if (r.status != RunStatus::Pending)
