@@ -28,12 +28,12 @@ Output xvfb(const std::string& args) {
   return shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(sh::test::binary_path()) + " " + args);
 }
 
-// From tick 3000, paused at frame 1, 10 s back (the first tick), then Right twice: tick 2000.
+// From tick 2999 (the last), paused at frame 1, 10 s back (the first tick), then Right twice: tick 2000.
 TEST(ReplayWindowUnderXvfb, ScriptedKeysPauseAndSeekAndTheLastLineSaysWhere) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
   TempDir d;
   const std::string shot = d / "paused.png";
-  const Output o = xvfb("replay " + kGolden + " --window --from 3000 --ticks-per-frame 40 --frames 6 --size 480x270" +
+  const Output o = xvfb("replay " + kGolden + " --window --from 2999 --ticks-per-frame 40 --frames 6 --size 480x270" +
                         " --keys 1:Space,2:Down,3:Right,4:Right --screenshot " + shot);
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_THAT(o.text, HasSubstr("replay: SDL x11: OpenGL"));
@@ -52,11 +52,36 @@ TEST(ReplayWindowUnderXvfb, ACutOffFilePlaysItsValidPartThenExits2) {
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   }
-  const Output o = xvfb("replay " + cut + " --window --from 999999 --ticks-per-frame 10 --frames 2 --size 320x180");
+  const Output o = xvfb("replay " + cut + " --window --from 990 --ticks-per-frame 10 --frames 2 --size 320x180");
   EXPECT_EQ(o.code, 2) << o.text;
   EXPECT_THAT(o.text, HasSubstr("the valid part of a cut-off or damaged file"));
   EXPECT_THAT(o.text, HasSubstr("steadyhand: error: " + cut + ": "));
   EXPECT_THAT(o.text, HasSubstr("; played the 1000 ticks before it\n"));
+}
+
+// A first tick past the end showed the last one as if it had been asked for: refused, in one line
+// naming how long the recording (or a cut-off file's valid part) lasts, before a window opens.
+TEST(ReplayWindowUnderXvfb, AFirstTickPastTheEndIsOneLineNamingTheDurationAndExit2) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
+  TempDir d;
+  const std::string cut = d / "cut.shreplay";
+  {
+    std::ifstream in(kGolden, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  // The golden file: 3000 ticks of 1 ms.
+  for (const auto& [args, message] :
+       {std::pair{kGolden + " --from 3000",
+                  "--from 3000: past the last tick (2999) of " + kGolden + ", which lasts 3 s (3000 ticks)"},
+        std::pair{kGolden + " --from 999999",
+                  "--from 999999: past the last tick (2999) of " + kGolden + ", which lasts 3 s (3000 ticks)"},
+        std::pair{cut + " --from 1000",
+                  "--from 1000: past the last tick (999) of " + cut + ", whose valid part lasts 1 s (1000 ticks)"}}) {
+    const Output o = xvfb("replay " + args + " --window --ticks-per-frame 10 --frames 2 --size 320x180");
+    EXPECT_EQ(o.code, 2) << args << "\n" << o.text;
+    EXPECT_EQ(o.text, "steadyhand: error: " + message + "\n") << args;
+  }
 }
 
 // Checked before the window opens: the same line with a display or without one.

@@ -236,6 +236,21 @@ void push_click(int x, int y) {
 
 void check_viewer_keys(const std::string& keys) { parse_keys(keys); }
 
+namespace {
+
+// --from past the last tick would show the last one as if asked for: refused before any window
+// opens, naming how long the recording (or its valid part) lasts, as `replay --render` refuses.
+std::uint64_t checked_from(const ReplayViewerOptions& o, const ReplayPlayer& player) {
+  const std::uint64_t ticks = player.ticks();
+  if (ticks == 0 || o.from <= ticks - 1) return o.from;
+  throw InputError("--from " + std::to_string(o.from) + ": past the last tick (" + std::to_string(ticks - 1) + ") of " +
+                   o.file + (player.complete() ? ", which lasts " : ", whose valid part lasts ") +
+                   format_double(static_cast<double>(ticks) * player.header().config.params.dt) + " s (" +
+                   std::to_string(ticks) + " ticks)");
+}
+
+}  // namespace
+
 struct ReplayViewer::Impl {
   using Clock = std::chrono::steady_clock;
 
@@ -257,7 +272,7 @@ struct ReplayViewer::Impl {
   explicit Impl(const ReplayViewerOptions& o)
       : opt(o),
         player(o.file),
-        transport(player.ticks() - 1, o.from, 1.0 / player.header().config.params.dt, o.paused),
+        transport(player.ticks() - 1, checked_from(o, player), 1.0 / player.header().config.params.dt, o.paused),
         dt(player.header().config.params.dt),
         win("steadyhand replay", o.settings.width, o.settings.height),
         renderer(renderer_options(o.settings, win)),
