@@ -11,10 +11,10 @@ from typing import Dict, List, Optional, Tuple, TypedDict, Union
 
 import numpy
 
-try:
-    from typing import NotRequired
-except ImportError:  # Python < 3.11
-    from typing_extensions import NotRequired  # type: ignore
+# The keys not every result has (a hand-target session's hx ... hqz, the explanation) are those of a
+# `total=False` class over a class of the required ones: what NotRequired says, without it (it is
+# typing's from Python 3.11 only, and typing_extensions' before), so that the module imports and
+# mypy checks it alike on every Python from 3.8.
 
 __all__ = ["AnswerRecord", "Explanation", "Inputs", "Metrics", "OneWayAnova", "PairedComparison",
            "ParticipantParams", "ParticipantRun", "ReadRuns", "RepeatedMeasuresAnova", "Replay", "ReportAnswer",
@@ -36,12 +36,8 @@ class Metrics(TypedDict):
     peak_torque_Nmm: float      #: N*mm
 
 
-class Columns(TypedDict):
-    """The per-tick arrays of a re-simulated or stepped run: the columns of ``export --csv`` (tick int64,
-    t_s s, the tool x y z mm and qw qx qy qz, the target tx ... tqz, the wrench fx fy fz N and mx my mz
-    N*mm, separation_mm, contact bool, power_mW), the elastic displacements ztx zty ztz (mm) and zrx zry
-    zrz (rad), the energy ledger work_mJ, stored_mJ, dissipated_mJ, progress (0..1), phase (uint8 codes,
-    steadyhand.PHASES), state_hash (uint64) and, for a hand-target session, the hand target hx ... hqz."""
+class _Columns(TypedDict):
+    """The keys of Columns that every run has."""
     tick: numpy.ndarray
     t_s: numpy.ndarray
     x: numpy.ndarray
@@ -79,13 +75,21 @@ class Columns(TypedDict):
     progress: numpy.ndarray
     phase: numpy.ndarray
     state_hash: numpy.ndarray
-    hx: NotRequired[numpy.ndarray]
-    hy: NotRequired[numpy.ndarray]
-    hz: NotRequired[numpy.ndarray]
-    hqw: NotRequired[numpy.ndarray]
-    hqx: NotRequired[numpy.ndarray]
-    hqy: NotRequired[numpy.ndarray]
-    hqz: NotRequired[numpy.ndarray]
+
+
+class Columns(_Columns, total=False):
+    """The per-tick arrays of a re-simulated or stepped run: the columns of ``export --csv`` (tick int64,
+    t_s s, the tool x y z mm and qw qx qy qz, the target tx ... tqz, the wrench fx fy fz N and mx my mz
+    N*mm, separation_mm, contact bool, power_mW), the elastic displacements ztx zty ztz (mm) and zrx zry
+    zrz (rad), the energy ledger work_mJ, stored_mJ, dissipated_mJ, progress (0..1), phase (uint8 codes,
+    steadyhand.PHASES), state_hash (uint64) and, for a hand-target session, the hand target hx ... hqz."""
+    hx: numpy.ndarray
+    hy: numpy.ndarray
+    hz: numpy.ndarray
+    hqw: numpy.ndarray
+    hqx: numpy.ndarray
+    hqy: numpy.ndarray
+    hqz: numpy.ndarray
 
 
 class Replay(Columns):
@@ -117,17 +121,22 @@ Explanation = TypedDict("Explanation", {
     "wire_lateral_mm_s": float})
 
 
-class ParticipantRun(Columns):
-    """Session.run_participant(): the columns (with the hand target), then the run's end."""
+class _ParticipantRun(Columns):
+    """The keys of ParticipantRun that every run has."""
     ticks: int
     final_state_hash: int
     final_phase: str
     metrics: Metrics
-    explanation: NotRequired[Explanation]
 
 
-class Tick(TypedDict):
-    """Session.step(): one tick's values as Python numbers (the columns' names; phase a name)."""
+class ParticipantRun(_ParticipantRun, total=False):
+    """Session.run_participant(): the columns (with the hand target), then the run's end (and, with
+    explain=True, the explanation)."""
+    explanation: Explanation
+
+
+class _Tick(TypedDict):
+    """The keys of Tick that every tick has."""
     tick: int
     t_s: float
     x: float
@@ -163,16 +172,21 @@ class Tick(TypedDict):
     stored_mJ: float
     dissipated_mJ: float
     progress: float
-    hx: NotRequired[float]
-    hy: NotRequired[float]
-    hz: NotRequired[float]
-    hqw: NotRequired[float]
-    hqx: NotRequired[float]
-    hqy: NotRequired[float]
-    hqz: NotRequired[float]
     phase: str
     state_hash: int
     fault: bool
+
+
+class Tick(_Tick, total=False):
+    """Session.step(): one tick's values as Python numbers (the columns' names; phase a name; the hand
+    target hx ... hqz for a hand-target session)."""
+    hx: float
+    hy: float
+    hz: float
+    hqw: float
+    hqx: float
+    hqy: float
+    hqz: float
 
 
 class Inputs(TypedDict):

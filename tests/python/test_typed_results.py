@@ -3,6 +3,7 @@ steadyhand.results names, each value of the type it says; mypy passes the exampl
 them, and fails a copy of it with a key misspelt."""
 
 import os
+import subprocess
 import sys
 import typing
 
@@ -143,3 +144,35 @@ def test_mypy_passes_the_example_and_fails_a_misspelt_key(tmp_path):
         errors = [line for line in lines if line.startswith(str(bad)) and ": error:" in line]
         assert len(errors) == 1 and f'TypedDict "{typed}" has no key "{key}"' in errors[0], out
     assert code == 1 and "Found 2 errors in 2 files" in out, out
+
+
+HAND = {"hx", "hy", "hz", "hqw", "hqx", "hqy", "hqz"}
+
+
+def test_the_keys_not_every_result_has_are_optional_and_the_rest_required():
+    assert results.Columns.__optional_keys__ == HAND and results.Tick.__optional_keys__ == HAND
+    assert results.Replay.__optional_keys__ == HAND and results.Run.__optional_keys__ == HAND
+    assert results.ParticipantRun.__optional_keys__ == HAND | {"explanation"}
+    assert {"tick", "state_hash", "phase"} <= results.Columns.__required_keys__
+    assert {"fault", "phase"} <= results.Tick.__required_keys__
+    assert {"ticks", "metrics", "tick"} <= results.ParticipantRun.__required_keys__
+
+
+def test_the_results_module_imports_without_typing_extensions_and_without_typing_notrequired():
+    # What a Python before 3.11 without typing_extensions has: no NotRequired anywhere (typing seen
+    # through a module without it; typing's own TypedDict still uses its own). The module imports
+    # there too, with the same optional keys.
+    code = ("import importlib.util, sys, types, typing\n"
+            "sys.modules['typing_extensions'] = None\n"
+            "class Before311(types.ModuleType):\n"
+            "    def __getattr__(self, name):\n"
+            "        if name in ('NotRequired', 'Required'): raise AttributeError(name)\n"
+            "        return getattr(typing, name)\n"
+            "sys.modules['typing'] = Before311('typing')\n"
+            f"spec = importlib.util.spec_from_file_location('results_alone', {results.__file__!r})\n"
+            "m = importlib.util.module_from_spec(spec)\n"
+            "spec.loader.exec_module(m)\n"
+            "print(sorted(m.Columns.__optional_keys__), sorted(m.ParticipantRun.__optional_keys__))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == f"{sorted(HAND)} {sorted(HAND | {'explanation'})}"
