@@ -180,7 +180,8 @@ def main():
         grid = json.load(f)
     walks = grid.pop("walk")
     keys = sorted(grid)
-    if len(keys) > 3:
+    # A parameter with one value in the grid is fixed there, not fitted.
+    if len([k for k in keys if len(grid[k]) > 1]) > 3:
         sys.exit("identify: at most three free parameters besides the walk")
     seeds = [int(s) for s in args.seeds.split(",")]
     os.makedirs(args.out, exist_ok=True)
