@@ -49,6 +49,9 @@ pybind11::dict explanation_dict(const ParticipantExplanation& e) {
   d["mean_give_way_mm_s"] = e.mean_give_way_mm_s;
   d["mean_submove_mm_s"] = e.mean_submove_mm_s;
   d["target_jumps_over_5deg"] = e.target_jumps_over_5deg;
+  d["clear_share"] = e.clear_share;
+  d["clear_separation_mm"] = e.clear_separation_mm;
+  d["clear_tilt_deg"] = e.clear_tilt_deg;
   // The wire at the ring (wire_motion.hpp): NaN for a window longer than the traversal.
   const WireMotion& w = e.wire_at_ring;
   d["wire_net_lateral_0.1s_mm_s"] = w.net_lateral_mm_s[0];

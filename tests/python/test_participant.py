@@ -61,6 +61,10 @@ def test_explain_gives_the_measures_steadyhand_participant_prints(binary):
     assert f"hand - tool mean {e['mean_hand_tool_mm']:.2f} mm" in out.stdout
     assert f"sub-movements {e['submovement_rate_hz']:.2f} per s" in out.stdout
     assert f"over {e['force_ticks']} ticks" in out.stdout
+    assert (f"out of contact {100 * e['clear_share']:.1f} % of the traversal: {e['clear_separation_mm']:.2f} mm clear, "
+            f"tilt {e['clear_tilt_deg']:.1f} deg") in out.stdout
+    # Out of contact the ring is clear, at most the 3 mm between a centred ring and the wire.
+    assert 0 < e["clear_share"] < 1 and 0 < e["clear_separation_mm"] <= 3.0
     w = [e[f"wire_net_lateral_{t}s_mm_s"] for t in ("0.1", "0.3", "1")]
     assert (f"the wire at the ring: net lateral speed {w[0]:.1f} mm/s over 0.1 s, {w[1]:.1f} over 0.3 s, "
             f"{w[2]:.1f} over 1 s; instantaneous {e['wire_lateral_mm_s']:.1f} mm/s") in out.stdout

@@ -28,6 +28,8 @@ void print_explanation(const ParticipantExplanation& e) {
   std::printf("explain: hand - tool mean %.2f mm\n", e.mean_hand_tool_mm);
   std::printf("explain: torque mean %.2f N.mm, peak %.2f N.mm; tilt from the tangent mean %.1f deg\n",
               e.mean_torque_Nmm, e.peak_torque_Nmm, e.mean_tilt_deg);
+  std::printf("explain: out of contact %.1f %% of the traversal: %.2f mm clear, tilt %.1f deg, on average\n",
+              100.0 * e.clear_share, e.clear_separation_mm, e.clear_tilt_deg);
   std::printf(
       "explain: sub-movements %.2f per s; intent speed from sub-movements %.1f mm/s, from giving way %.1f "
       "mm/s\n",
@@ -53,7 +55,7 @@ void ParticipantArgs::add_options(CLI::App& c) {
   c.add_flag("--json", json, "Print one JSON object (the same keys as `steadyhand run --json`)");
   c.add_flag("--explain", explain,
              "Also print why: where the penetration came from, the force against (hand - tool), torque, tilt, "
-             "sub-movement rate, the wire's net lateral speed at the ring");
+             "sub-movement rate, where the ring sits out of contact, the wire's net lateral speed at the ring");
 }
 
 int run(const ParticipantArgs& a) {

@@ -51,7 +51,14 @@ void ParticipantProbe::observe(const TickOutput& o, const ScriptedParticipant& p
   s.mean_torque_Nmm += o.wrench.torque.norm();
   s.peak_torque_Nmm = std::max(s.peak_torque_Nmm, o.wrench.torque.norm());
   const double c = std::fabs((o.tool.q * Vec3::UnitZ()).dot(o.closest.tangent));
-  s.mean_tilt_deg += std::acos(std::min(1.0, c)) * 180.0 / std::numbers::pi;
+  const double tilt_deg = std::acos(std::min(1.0, c)) * 180.0 / std::numbers::pi;
+  s.mean_tilt_deg += tilt_deg;
+  // Out of contact: where the ring sits when it is clear (issue 31's diagnosis of UC's separation).
+  if (!o.contact.contact && !o.off_wire) {
+    ++clear_ticks_;
+    s.clear_separation_mm += o.contact.separation;
+    s.clear_tilt_deg += tilt_deg;
+  }
   s.mean_hand_tool_mm += off.norm();
   s.mean_give_way_mm_s += p.last_tick().give_way_velocity.norm();
   s.mean_submove_mm_s += p.last_tick().submove_velocity.norm();
@@ -72,6 +79,10 @@ ParticipantExplanation ParticipantProbe::result(double dt) const noexcept {
   r.mean_hand_tool_mm /= n;
   r.mean_give_way_mm_s /= n;
   r.mean_submove_mm_s /= n;
+  const double clear = clear_ticks_ ? static_cast<double>(clear_ticks_) : 1.0;
+  r.clear_share = static_cast<double>(clear_ticks_) / n;
+  r.clear_separation_mm /= clear;
+  r.clear_tilt_deg /= clear;
   r.submovement_rate_hz = r.traversal_s > 0 ? static_cast<double>(submoves_) / r.traversal_s : 0.0;
   r.wire_at_ring = wire_.result();
   return r;

@@ -50,5 +50,23 @@ TEST(ParticipantExplanation, AStillWireDoesNotMoveWhereverTheRingGoes) {
   for (double s : w.net_lateral_mm_s) EXPECT_EQ(s, 0.0);
 }
 
+// The ring's place when clear of the wire: the traversal's mean separation is the clear share
+// times the clear separation (contact and off-wire ticks count 0), and clear means inside the 3 mm.
+TEST(ParticipantExplanation, TheClearSeparationTimesTheClearShareIsTheRunsMeanSeparation) {
+  SessionConfig c = test::session_config(1, Method::UC, 3);
+  c.rules.timeout_s = 12.0;
+  ParticipantExplanation e;
+  const RunResult r = run_participant(c, ParticipantPopulation{}.sample(3, 0), participant_seed(3, 0), &e);
+  ASSERT_GT(e.clear_share, 0.0);
+  ASSERT_LT(e.clear_share, 1.0);
+  // (The probe's traversal and the metrics' may differ by the tick that ends it: 1 in 12,000 here.)
+  EXPECT_NEAR(e.clear_share * e.clear_separation_mm, r.metrics.mean_separation_mm(),
+              1e-3 * r.metrics.mean_separation_mm());
+  EXPECT_GT(e.clear_separation_mm, 0.0);
+  EXPECT_LE(e.clear_separation_mm, 3.0);
+  EXPECT_GE(e.clear_tilt_deg, 0.0);
+  EXPECT_LT(e.clear_tilt_deg, 90.0);
+}
+
 }  // namespace
 }  // namespace sh

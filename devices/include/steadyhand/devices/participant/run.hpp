@@ -38,6 +38,12 @@ struct ParticipantExplanation {
   double mean_give_way_mm_s = 0.0;           ///< |velocity of giving way|
   double mean_submove_mm_s = 0.0;            ///< |velocity of the sub-movements|
   std::uint64_t target_jumps_over_5deg = 0;  ///< ticks where the target's ring axis turned > 5°
+  /// Out of contact (neither touching nor off the wire): its share of the traversal, and the mean
+  /// separation and ring tilt from the (nearer) tangent over those ticks, mm and deg (0 with none).
+  /// The mean separation over the traversal is the first times the second.
+  double clear_share = 0.0;
+  double clear_separation_mm = 0.0;
+  double clear_tilt_deg = 0.0;
   /// The wire as the person meets it: its net lateral speed at the ring (the centreline point
   /// closest to it) over 0.1, 0.3 and 1 s and its instantaneous lateral speed, mm/s
   /// (wire_motion.hpp), over the traversal.
@@ -60,6 +66,7 @@ class ParticipantProbe {
   std::uint64_t ticks_ = 0;
   std::uint64_t submoves_at_start_ = 0;
   std::uint64_t submoves_ = 0;
+  std::uint64_t clear_ticks_ = 0;
   bool have_prev_ = false;
   Vec3 prev_tool_ = Vec3::Zero();
   double prev_distance_ = 0.0;
