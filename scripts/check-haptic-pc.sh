@@ -8,14 +8,19 @@
 # rt-tests`. Run it with nothing else running, as a session would.
 #   scripts/check-haptic-pc.sh BIN [ROUNDS (3)] [LIMIT % (0.02, paper.toml's)]
 set -eu
+[ $# -ge 1 ] || { echo "usage: check-haptic-pc.sh BIN [ROUNDS (3)] [LIMIT % (0.02)]" >&2; exit 2; }
 bin=$1; rounds=${2:-3}; limit=${3:-0.02}
+case $rounds in '' | *[!0-9]* | 0) echo "check-haptic-pc.sh: ROUNDS '$rounds': must be a whole number >= 1" >&2; exit 2 ;; esac
+awk -v l="$limit" 'BEGIN { exit !(l ~ /^[0-9]*\.?[0-9]+$/) }' || { echo "check-haptic-pc.sh: LIMIT '$limit': must be a percentage such as 0.02" >&2; exit 2; }
+[ -x "$bin" ] || { echo "check-haptic-pc.sh: $bin: not an executable" >&2; exit 2; }
 command -v cyclictest >/dev/null || { echo "check-haptic-pc.sh: cyclictest not found (apt-get install rt-tests)" >&2; exit 2; }
 hist=$(mktemp); trap 'rm -f "$hist"' EXIT
 over=0; i=1
 while [ "$i" -le "$rounds" ]; do
   b=$("$bin" bench-loop --seconds 30 2>&1 | sed -n 's/^bench-loop: missed deadlines [0-9]* (\([0-9.]*\) %).*/\1/p')
   [ -n "$b" ] || { echo "check-haptic-pc.sh: $bin bench-loop printed no missed-deadline line" >&2; exit 2; }
-  cyclictest -m -p80 -i1000 -D30 -q -t1 -h2000 > "$hist"
+  cyclictest -m -p80 -i1000 -D30 -q -t1 -h2000 > "$hist" 2>&1 ||
+    { echo "check-haptic-pc.sh: cyclictest failed: $(tail -n 1 "$hist")" >&2; exit 2; }
   c=$(awk '!/^#/ && NF >= 2 { n += $2; if ($1 >= 500) late += $2 }
            /^# Histogram Overflows:/ { late += $4 + 0; n += $4 + 0 }
            END { printf "%.4f", n ? 100 * late / n : 0 }' "$hist")
