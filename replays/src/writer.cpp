@@ -108,11 +108,17 @@ void RecordingWriter::stop_thread() {
   if (thread_.joinable()) thread_.join();
 }
 
-std::string RecordingWriter::kept() const {
-  const std::uint64_t ticks = ticks_written_.load();
-  return "; the recording stopped there, and its first " + std::to_string(ticks) + " ticks (" +
-         std::to_string(chunks_written_.load()) + " chunks) are kept in " + file_.partial_path() +
-         " (`steadyhand repair` makes a recording of them)";
+RecordingCutOff::RecordingCutOff(std::string cause, std::string partial_path, std::uint64_t ticks, std::uint64_t chunks)
+    : InputError(cause + "; the recording stopped there, and its first " + std::to_string(ticks) + " ticks (" +
+                 std::to_string(chunks) + " chunks) are kept in " + partial_path +
+                 " (`steadyhand repair` makes a recording of them)"),
+      cause_(one_line(cause)),
+      partial_path_(std::move(partial_path)),
+      ticks_(ticks),
+      chunks_(chunks) {}
+
+RecordingCutOff RecordingWriter::cut_off(const std::string& cause) const {
+  return RecordingCutOff(cause, file_.partial_path(), ticks_written_.load(), chunks_written_.load());
 }
 
 void RecordingWriter::close(const std::optional<RunSummary>& summary, std::optional<std::uint64_t> final_state_hash) {
@@ -130,9 +136,9 @@ void RecordingWriter::close(const std::optional<RunSummary>& summary, std::optio
     try {
       std::rethrow_exception(error_);
     } catch (const InputError& e) {
-      throw InputError(e.what() + kept());
+      throw cut_off(e.what());
     } catch (const std::system_error& e) {
-      throw InputError(e.what() + kept());
+      throw cut_off(e.what());
     }
   }
   const std::uint64_t ticks = ticks_written_.load();
@@ -143,14 +149,14 @@ void RecordingWriter::close(const std::optional<RunSummary>& summary, std::optio
     if (RunSummary back; parse_run_summary_json(json, back))
       throw InputError(file_.partial_path() + ": the run summary cannot be stored (a field out of range)");
     if (MaybeProblem e = run_summary_error(*summary, opt_.header.config, ticks))
-      throw InputError(file_.partial_path() + ": the run summary cannot be stored (" + e->message + ")" + kept());
+      throw cut_off(file_.partial_path() + ": the run summary cannot be stored (" + e->message + ")");
     tail = encode_summary_record(chunk_index_, ticks, json);
   }
   tail += encode_footer(chunk_index_, ticks, last_hash_, tail.size());
   try {
     file_.append(tail);
   } catch (const InputError& e) {
-    throw InputError(e.what() + kept());
+    throw cut_off(e.what());
   }
   bytes_written_ = file_.size();
   file_.commit();

@@ -1,7 +1,8 @@
 // A full disk while recording (issue 14, failure 9): a real ENOSPC, from a 256 KiB tmpfs mounted
 // in a private user and mount namespace (`unshare -rm`; the test is skipped where that is not
 // allowed). The recording ends with one line that says what was kept, and what was kept is whole
-// chunks that `repair` turns into a recording that replays.
+// chunks that `repair` turns into a recording that replays; a study, which keeps nothing of a
+// failed folder, says so instead.
 #include <gtest/gtest.h>
 #include "support/paths.hpp"
 
@@ -9,9 +10,12 @@
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <string>
+#include <vector>
 
 namespace sh {
 namespace {
@@ -73,6 +77,47 @@ TEST(DiskFull, ADiskTooFullForTheHeaderLeavesNoFile) {
   EXPECT_NE(o.text.find("No space left on device"), std::string::npos) << o.text;
   EXPECT_FALSE(fs::exists(keep + "/r.shreplay"));
   EXPECT_FALSE(fs::exists(keep + "/r.shreplay.partial"));
+}
+
+// A study builds its folder under OUT.partial and removes it on an error: the recording writer's
+// "are kept in" would name a file that is gone. The one line says what remains instead: nothing of
+// the study, the earlier folder at --out as it was.
+TEST(DiskFull, AStudyOnAFullDiskSaysItKeptNothingAndLeavesTheEarlierFolder) {
+  test::TempDir d;
+  const std::string keep = d / "kept";
+  const Output o =
+      on_a_small_disk(d, "mkdir FULL/s && echo earlier > FULL/s/note.txt;",
+                      "study --participants 2 --pathways 6 --methods UC,DFC6 --jobs 1 --force --out FULL/s", keep);
+  if (o.code == 77 || o.text.find("unshare") != std::string::npos) GTEST_SKIP() << "no private mount here: " << o.text;
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << o.text;
+  EXPECT_NE(o.text.find("No space left on device"), std::string::npos) << o.text;
+  EXPECT_EQ(o.text.find("are kept in"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("the study stopped there and kept nothing"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("s' is as it was"), std::string::npos) << o.text;
+  // What the line says, on the disk: no partial folder, the earlier folder alone as it was.
+  EXPECT_FALSE(fs::exists(keep + "/s.partial"));
+  std::vector<std::string> left;
+  for (const auto& e : fs::recursive_directory_iterator(keep)) left.push_back(fs::relative(e.path(), keep).string());
+  EXPECT_EQ(left, (std::vector<std::string>{"s", "s/note.txt"}));
+  std::ifstream note(keep + "/s/note.txt");
+  std::string word;
+  note >> word;
+  EXPECT_EQ(word, "earlier");
+}
+
+// Without an earlier folder, the line says that none was made, and none is.
+TEST(DiskFull, AStudyOnAFullDiskWithoutAnEarlierFolderSaysNoneWasMade) {
+  test::TempDir d;
+  const std::string keep = d / "kept";
+  const Output o =
+      on_a_small_disk(d, "", "study --participants 2 --pathways 6 --methods UC,DFC6 --jobs 1 --out FULL/s", keep);
+  if (o.code == 77 || o.text.find("unshare") != std::string::npos) GTEST_SKIP() << "no private mount here: " << o.text;
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_EQ(o.text.find("are kept in"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("kept nothing"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("s' was made"), std::string::npos) << o.text;
+  EXPECT_TRUE(fs::is_empty(keep));
 }
 
 }  // namespace

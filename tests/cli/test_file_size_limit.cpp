@@ -1,7 +1,7 @@
 // A file-size limit (`ulimit -f`, issue 32 item 9): without SIGXFSZ ignored, a write past the limit
 // killed `record`, `export` and `experiment` with no word, and `export` left its temporary. Each is
 // now one line (exit 2) naming the file; a temporary is removed, and a recording's .partial stays
-// as a cut-off recording that `repair` recovers.
+// as a cut-off recording that `repair` recovers (a sweep cell's, removed with its cell, is said so).
 #include <gtest/gtest.h>
 #include "support/paths.hpp"
 
@@ -86,6 +86,26 @@ TEST(FileSizeLimit, AnExperimentDryRunPastTheLimitIsOneLineAndResumesWithoutIt) 
       test::shell("cd '" + d.path.string() + "' && " + sh::test::binary_path() + " " + args + " --resume");
   EXPECT_EQ(resumed.code, 0) << resumed.text;
   EXPECT_NE(resumed.text.find("session complete"), std::string::npos) << resumed.text;
+}
+
+// A sweep cell is whole or absent: its attempt folder, with the cut-off recording in it, is
+// removed. The one line says so (not the writer's "are kept in"), and --resume runs the cell again.
+TEST(FileSizeLimit, ASweepCellPastTheLimitSaysItKeptNothingAndResumes) {
+  test::TempDir d;
+  const std::string args = "sweep " + std::string(sh::test::source_dir()) + "/assets/sweeps/ci-small.toml --out w";
+  const Output o = under_file_size_limit(d.path, 100, args + " --jobs 1");
+  EXPECT_TRUE(one_line_error(o, ".shreplay.partial: write failed: " + std::string(kTooLarge)));
+  EXPECT_EQ(o.text.find("are kept in"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("stopped there and kept nothing: its attempt folder"), std::string::npos) << o.text;
+  // What the line says, on the disk: no attempt folder, no recording anywhere, no cell.
+  ASSERT_TRUE(fs::is_directory(d.path / "w" / ".partial"));
+  EXPECT_TRUE(fs::is_empty(d.path / "w" / ".partial"));
+  EXPECT_TRUE(fs::is_empty(d.path / "w" / "cells"));
+  for (const auto& e : fs::recursive_directory_iterator(d.path / "w"))
+    EXPECT_EQ(e.path().string().find(".shreplay"), std::string::npos) << e.path();
+  const Output resumed =
+      test::shell("cd '" + d.path.string() + "' && " + sh::test::binary_path() + " " + args + " --resume >/dev/null");
+  EXPECT_EQ(resumed.code, 0) << resumed.text;
 }
 
 }  // namespace

@@ -289,10 +289,19 @@ int run(const StudyArgs& a) {
   OutputFolder out(a.out, a.force);
   if (a.diagnostics && (!a.speeds.empty() || !a.theta_sweep.empty()))
     throw InputError("--diagnostics: for one study, not a sweep (--speeds, --theta-sweep)");
-  if (a.speeds.empty() && a.theta_sweep.empty()) {
-    execute(s, population, assets, out.build_path(), a.out, a.diagnostics);
-  } else {
-    run_sweep(a, s, population, assets, out.build_path());
+  try {
+    if (a.speeds.empty() && a.theta_sweep.empty()) {
+      execute(s, population, assets, out.build_path(), a.out, a.diagnostics);
+    } else {
+      run_sweep(a, s, population, assets, out.build_path());
+    }
+  } catch (const RecordingCutOff& e) {
+    // The writer says its cut-off recording is kept, but the partial folder it is in goes with
+    // `out` (nothing half-written): say what remains instead.
+    std::error_code ec;
+    const bool there = fs::exists(out.path(), ec);
+    throw InputError(e.cause() + "; the study stopped there and kept nothing: its partial folder " + out.build_path() +
+                     " is removed, and " + (there ? "'" + a.out + "' is as it was" : "no '" + a.out + "' was made"));
   }
   out.commit();
   return 0;

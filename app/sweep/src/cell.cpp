@@ -7,6 +7,7 @@
 #include "steadyhand/base/utc_time.hpp"
 #include "steadyhand/devices/participant/population.hpp"
 #include "steadyhand/engine/assets.hpp"
+#include "steadyhand/replays/writer.hpp"
 #include "steadyhand/study/report.hpp"
 #include "steadyhand/study/study_files.hpp"
 #include "steadyhand/study/study_recorded.hpp"
@@ -201,6 +202,13 @@ bool run_sweep_cell(const SweepPlan& plan, const SweepCell& cell, const std::str
     }
     sync_folder(to.parent_path());
     return true;
+  } catch (const RecordingCutOff& e) {
+    // The writer says its cut-off recording is kept, but the attempt's folder it is in is removed
+    // (a cell is whole or absent): say what remains instead.
+    std::error_code ec;
+    fs::remove_all(partial, ec);
+    throw InputError(e.cause() + "; the cell " + cell.name + " stopped there and kept nothing: its attempt folder " +
+                     partial.string() + " is removed (sweep --resume runs the cell again)");
   } catch (...) {
     std::error_code ec;
     fs::remove_all(partial, ec);

@@ -7,6 +7,7 @@
 /// `max_chunk_age_s` seconds, and appends it (fsync'ed) to "<path>.partial"; close() adds the
 /// footer and renames the file to path. A crash keeps every complete chunk in the .partial file
 /// (at most ~1 s of input lost).
+#include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/spsc_queue.hpp"
 #include "steadyhand/replays/format.hpp"
 #include "steadyhand/replays/header.hpp"
@@ -26,6 +27,30 @@
 #include <vector>
 
 namespace sh {
+
+/// The writer's error for a recording cut off part way (a full disk, a file that cannot be
+/// written): what() is one line, the cause and what was kept, "CAUSE; the recording stopped there,
+/// and its first N ticks (K chunks) are kept in PATH.partial (`steadyhand repair` makes a recording
+/// of them)". The facts are kept apart too, for a caller that removes the .partial file (a study
+/// that keeps nothing of a failed output folder) and so has to say what remains itself.
+class RecordingCutOff : public InputError {
+ public:
+  RecordingCutOff(std::string cause, std::string partial_path, std::uint64_t ticks, std::uint64_t chunks);
+  /// The error alone, e.g. "PATH.partial: write failed: No space left on device".
+  const std::string& cause() const noexcept { return cause_; }
+  /// The cut-off recording left on disk by the writer: "<path>.partial".
+  const std::string& partial_path() const noexcept { return partial_path_; }
+  /// Ticks in it (whole chunks only).
+  std::uint64_t ticks() const noexcept { return ticks_; }
+  /// Chunks in it.
+  std::uint64_t chunks() const noexcept { return chunks_; }
+
+ private:
+  std::string cause_;
+  std::string partial_path_;
+  std::uint64_t ticks_ = 0;
+  std::uint64_t chunks_ = 0;
+};
 
 struct RecordingOptions {
   /// The finished file; "<path>.partial" while recording.
@@ -121,8 +146,8 @@ class RecordingWriter {
   void stop_thread();
   // Without writer_thread: what the thread would do, on the caller's thread, its error kept.
   void drain_inline(bool final_flush) noexcept;
-  // "; the recording stopped there, and its first N ticks (K chunks) are kept in PATH.partial ...".
-  std::string kept() const;
+  // `cause` with what is on disk: the RecordingCutOff to throw.
+  RecordingCutOff cut_off(const std::string& cause) const;
 
   RecordingOptions opt_;
   StreamingFile file_;
