@@ -122,6 +122,15 @@ def _answer_columns(runs: Dict[str, numpy.ndarray], answers: List[results.Report
     return out
 
 
+def _holds_a_recording(folder: str) -> bool:
+    """Whether a file under `folder` (links to folders not followed) has a recording's name, as the
+    C++ reader looks for them."""
+    for _, _, files in os.walk(folder):
+        if any(f.endswith((".shreplay", ".shreplay.partial")) for f in files):
+            return True
+    return False
+
+
 @overload
 def load_experiment(path: Union[PathLike, Sequence[PathLike]], as_frame: Literal[False] = ..., verify: bool = ...,
                     jobs: int = ...) -> Dict[str, numpy.ndarray]: ...
@@ -152,15 +161,23 @@ def load_experiment(path: Union[PathLike, Sequence[PathLike]], as_frame: bool = 
     A file that gives no run is left out with a LeftOutWarning saying why. `verify` re-simulates every
     run and checks its hashes (ValueError naming each recording that differs); `jobs`: threads for the
     re-simulations (0 = all cores). ValueError for a path that is neither a folder nor a recording, no
-    recording under the paths, a malformed answers file or two valid runs of one cell.
+    recording under the paths (the message names the folders), a malformed answers file or two valid
+    runs of one cell.
     """
     paths: List[object] = [path] if isinstance(path, (str, os.PathLike)) else list(path)
     for p in paths:
         if not os.path.exists(os.fspath(cast(PathLike, p))):
             raise FileNotFoundError(f"{os.fspath(cast(PathLike, p))}: no such file or folder")
+    folders = [os.fspath(cast(PathLike, p)) for p in paths]
+    if folders and all(os.path.isdir(f) for f in folders) and not any(_holds_a_recording(f) for f in folders):
+        where = folders[0] if len(folders) == 1 else ", ".join(folders[:-1]) + " and " + folders[-1]
+        raise ValueError(f"{where}: no recordings (files named *.shreplay or *.shreplay.partial) in "
+                         f"{'this folder' if len(folders) == 1 else 'these folders'} or below")
     r = _steadyhand._read_runs(paths, verify, jobs)
     for e in r["excluded"]:
-        warnings.warn(f"left out {e['file']}: {e['reason']}", LeftOutWarning, stacklevel=2)
+        # A reason that names its place in the file ("FILE:LINE: ...") is said as it is.
+        reason = e["reason"] if e["reason"].startswith(e["file"] + ":") else f"{e['file']}: {e['reason']}"
+        warnings.warn(f"left out {reason}", LeftOutWarning, stacklevel=2)
     table = cast(Dict[str, numpy.ndarray], dict(r["runs"]))
     table.update(_answer_columns(table, r["answers"]))
     if not as_frame:

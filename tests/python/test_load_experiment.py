@@ -1,6 +1,7 @@
 """steadyhand.load_experiment: experiment sessions and a study as one table of runs, the rows of
 `steadyhand study-report`'s runs.csv (the same C++ reads them), with the questionnaire answers."""
 
+import random
 import re
 import shutil
 import warnings
@@ -126,6 +127,39 @@ def test_a_file_that_gives_no_run_is_left_out_with_a_warning(experiment, tmp_pat
     assert len(table["run"]) == 5
 
 
+def test_a_garbage_recording_is_left_out_with_the_loaders_one_line_error(experiment, tmp_path):
+    folder = tmp_path / "garbage"
+    folder.mkdir()
+    junk = folder / "x.shreplay"
+    junk.write_bytes(random.Random(7).randbytes(4096))
+    with pytest.raises(steadyhand.RecordingError) as opened:
+        steadyhand.Recording(str(junk))
+    loader_says = str(opened.value)
+    assert loader_says.startswith(str(junk) + ": ") and "\n" not in loader_says
+    for path in (folder, junk):
+        with pytest.warns(steadyhand.LeftOutWarning) as caught:
+            table = steadyhand.load_experiment(path)
+        assert [str(w.message) for w in caught] == [f"left out {loader_says}"]
+        assert len(table["run"]) == 0
+
+
+def test_a_manifest_that_is_not_json_is_named_with_its_line_and_column(experiment, tmp_path):
+    session = tmp_path / "P03"
+    shutil.copytree(experiment / "sessions" / "paper" / "P03", session)
+    bad_line = '  "format": "steadyhand-session",,'
+    (session / "manifest.json").write_text("{\n" + bad_line + "\n}\n")
+    column = bad_line.index(",,") + 2  # the second comma, 1-based
+    with pytest.warns(steadyhand.LeftOutWarning) as caught:
+        table = steadyhand.load_experiment(session)
+    said = [str(w.message) for w in caught]
+    assert len(said) == 1, said
+    assert said[0].startswith(f"left out {session / 'manifest.json'}:2: column {column}: not a valid manifest: "
+                              "not valid JSON ("), said
+    assert "json.exception" not in said[0] and "\n" not in said[0]
+    # Its recordings report their own status.
+    assert len(table["run"]) == 5
+
+
 def test_bad_paths(experiment, tmp_path):
     with pytest.raises(FileNotFoundError, match="nowhere"):
         steadyhand.load_experiment(tmp_path / "nowhere")
@@ -133,8 +167,17 @@ def test_bad_paths(experiment, tmp_path):
     with pytest.raises(ValueError, match="not a recording"):
         steadyhand.load_experiment(tmp_path / "notes.txt")
     (tmp_path / "empty").mkdir()
-    with pytest.raises(ValueError, match="no recordings"):
+    (tmp_path / "empty" / "notes.txt").write_text("x")
+    # Worded for the caller: the folder, and the files looked for (no command or its options).
+    with pytest.raises(ValueError) as empty:
         steadyhand.load_experiment(tmp_path / "empty")
+    said = str(empty.value)
+    assert said.startswith(f"{tmp_path / 'empty'}: no recordings (files named *.shreplay or *.shreplay.partial) "
+                           "in this folder or below"), said
+    assert "study-report" not in said and "inputs given" not in said
+    (tmp_path / "empty2").mkdir()
+    with pytest.raises(ValueError, match=re.escape(f"{tmp_path / 'empty'} and {tmp_path / 'empty2'}: no recordings")):
+        steadyhand.load_experiment([tmp_path / "empty", tmp_path / "empty2"])
     with pytest.raises(ValueError, match="at least one"):
         steadyhand.load_experiment([])
     with warnings.catch_warnings():

@@ -13,6 +13,8 @@ namespace sh {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
 using ::testing::ThrowsMessage;
 
 Manifest two_blocks() {
@@ -89,8 +91,12 @@ TEST(SessionManifest, RefusesUnknownKeysStatusesAndPathsOutsideTheFolder) {
   path.replace(path.find("\"recording\": \"\""), 15, "\"recording\": \"../x\"");
   EXPECT_THAT([&] { parse_manifest(path, "m.json"); },
               ThrowsMessage<InputError>(HasSubstr("is not a file name in the session folder")));
+  // Not JSON: the file, line and column, in this program's words (not nlohmann's tag).
   EXPECT_THAT([&] { parse_manifest("{", "m.json"); },
-              ThrowsMessage<InputError>(HasSubstr("m.json: not a valid manifest")));
+              ThrowsMessage<InputError>(StartsWith("m.json:1: column 2: not a valid manifest: not valid JSON (")));
+  EXPECT_THAT([&] { parse_manifest("{\n  \"format\": 1,\n}\n", "m.json"); },
+              ThrowsMessage<InputError>(StartsWith("m.json:3: column 1: not a valid manifest: not valid JSON (")));
+  EXPECT_THAT([&] { parse_manifest("{", "m.json"); }, ThrowsMessage<InputError>(Not(HasSubstr("json.exception"))));
 }
 
 TEST(SessionManifest, ParticipantIdsAreShortAndPlain) {

@@ -104,7 +104,8 @@ TEST(StudyJson, EveryFieldIsRangeCheckedInOneLineNamingTheFileAndKey) {
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
   EXPECT_THAT(error_of("[1, 2]"), HasSubstr("s0/study.json: not a study.json (not a JSON object)"));
-  EXPECT_THAT(error_of("{\"participants\": "), HasSubstr("s0/study.json: not a study.json ("));
+  EXPECT_THAT(error_of("{\"participants\": "),
+              StartsWith("s0/study.json:1: column 18: not a study.json: not valid JSON ("));
   // A file written by an older steadyhand records neither the methods nor the population.
   EXPECT_THAT(error_of(edited("\"population_hash\"", "\"population_hash_\"")), HasSubstr("missing"));
 }

@@ -1,5 +1,6 @@
 #include "steadyhand/study/session_manifest.hpp"
 
+#include "json_problem.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
 
@@ -265,7 +266,7 @@ Manifest parse_manifest(std::string_view text_in, const std::string& name) {
     for (std::size_t i = 0; i < runs.size(); ++i)
       m.runs.push_back(parse_run(runs[i], name + ": runs[" + std::to_string(i) + "]", m.version));
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(name + ": not a valid manifest (" + e.what() + ")");
+    throw json_file_error(name, e, "not a valid manifest");
   }
   if (!valid_participant_id(m.participant_id))
     throw InputError(name + ": participant_id '" + m.participant_id.substr(0, 40) +

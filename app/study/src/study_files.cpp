@@ -1,5 +1,6 @@
 #include "steadyhand/study/study_files.hpp"
 
+#include "json_problem.hpp"
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/pathway_spec.hpp"
@@ -153,7 +154,7 @@ StudyDescription parse_study_json(const std::string& text, const std::string& na
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(name, std::string("not a study.json (") + e.what() + ")");
+    throw json_file_error(name, e, "not a study.json");
   }
   if (!j.is_object()) throw InputError(name, "not a study.json (not a JSON object)");
   StudyJsonReader r(j, name);
