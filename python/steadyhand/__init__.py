@@ -175,9 +175,7 @@ def load_experiment(path: Union[PathLike, Sequence[PathLike]], as_frame: bool = 
                          f"{'this folder' if len(folders) == 1 else 'these folders'} or below")
     r = _steadyhand._read_runs(paths, verify, jobs)
     for e in r["excluded"]:
-        # A reason that names its place in the file ("FILE:LINE: ...") is said as it is.
-        reason = e["reason"] if e["reason"].startswith(e["file"] + ":") else f"{e['file']}: {e['reason']}"
-        warnings.warn(f"left out {reason}", LeftOutWarning, stacklevel=2)
+        warnings.warn(f"left out {e['file']}: {e['reason']}", LeftOutWarning, stacklevel=2)
     table = cast(Dict[str, numpy.ndarray], dict(r["runs"]))
     table.update(_answer_columns(table, r["answers"]))
     if not as_frame:

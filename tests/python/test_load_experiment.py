@@ -153,7 +153,7 @@ def test_a_manifest_that_is_not_json_is_named_with_its_line_and_column(experimen
         table = steadyhand.load_experiment(session)
     said = [str(w.message) for w in caught]
     assert len(said) == 1, said
-    assert said[0].startswith(f"left out {session / 'manifest.json'}:2: column {column}: not a valid manifest: "
+    assert said[0].startswith(f"left out {session / 'manifest.json'}: line 2: column {column}: not a valid manifest: "
                               "not valid JSON ("), said
     assert "json.exception" not in said[0] and "\n" not in said[0]
     # Its recordings report their own status.

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <exception>
 #include <filesystem>
 #include <mutex>
@@ -42,8 +43,14 @@ struct Found {
 };
 
 // A message about `file` without the "FILE: " it begins with, for a list that names the file apart.
+// The reason a message gives, without the file it names first: "FILE: why" is "why", and
+// "FILE:LINE: why" (a place in the file) is "line LINE: why", as the report's table names the file.
 std::string about(const std::string& message, const std::string& file) {
-  return message.rfind(file + ": ", 0) == 0 ? message.substr(file.size() + 2) : message;
+  if (message.rfind(file + ": ", 0) == 0) return message.substr(file.size() + 2);
+  const std::size_t n = file.size() + 1;
+  if (message.rfind(file + ":", 0) == 0 && n < message.size() && std::isdigit(static_cast<unsigned char>(message[n])))
+    return "line " + message.substr(n);
+  return message;
 }
 
 std::string absolute_of(const fs::path& p) {
