@@ -2,6 +2,7 @@
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
+#include "steadyhand/base/fnv1a.hpp"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -72,8 +73,7 @@ const std::string& host_tag() {
   static const std::string tag = [] {
     char name[256] = {};
     if (::gethostname(name, sizeof name - 1) != 0) name[0] = '\0';
-    std::uint32_t h = 2166136261U;
-    for (const char* c = name; *c != '\0'; ++c) h = (h ^ static_cast<unsigned char>(*c)) * 16777619U;
+    const std::uint32_t h = fnv1a32(name);
     static constexpr char kHex[] = "0123456789abcdef";
     std::string t(8, '0');
     for (int i = 0; i < 8; ++i) t[static_cast<std::size_t>(i)] = kHex[(h >> (28 - 4 * i)) & 0xFU];

@@ -1,5 +1,6 @@
 #include "steadyhand/study/forms.hpp"
 
+#include "steadyhand/base/fnv1a.hpp"
 #include "steadyhand/engine/rng.hpp"
 
 namespace sh {
@@ -42,16 +43,6 @@ void number_positions(std::vector<FormQuestion>& qs) {
     qs[i].position = static_cast<int>(i) + 1;
     qs[i].count = static_cast<int>(qs.size());
   }
-}
-
-// FNV-1a 64 of a string: the item's stream of the scripted answers.
-std::uint64_t fnv(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : s) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
 }
 
 }  // namespace
@@ -154,7 +145,7 @@ int scripted_answer(std::uint64_t seed, int enrolment, const FormQuestion& q, co
   if (q.form == "consent") return 0;
   if (q.options.empty()) return 0;
   const std::uint64_t who = Rng::derive(seed, static_cast<std::uint64_t>(enrolment) + 0x464f524dULL);
-  Rng rng(Rng::derive(who, fnv(q.form + "|" + after + "|" + q.item)));
+  Rng rng(Rng::derive(who, fnv1a64(q.form + "|" + after + "|" + q.item)));
   const auto n = static_cast<std::uint64_t>(q.options.size());
   return static_cast<int>(rng.next_u64() % n);
 }

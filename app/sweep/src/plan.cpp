@@ -2,6 +2,7 @@
 
 #include "steadyhand/base/errors.hpp"
 #include "steadyhand/base/file_io.hpp"
+#include "steadyhand/base/fnv1a.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/base/toml_parse.hpp"
 #include "steadyhand/constraints/params.hpp"
@@ -290,14 +291,6 @@ void overlay(Settings& to, const Settings& from) {
   if (from.walk) to.walk = from.walk;
 }
 
-std::uint64_t fnv1a(std::uint64_t h, std::string_view bytes) {
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 std::vector<int> power_sizes(Reader& r, const toml::node& n) {
   std::vector<int> sizes;
   const std::string key = "power.participants";
@@ -480,9 +473,9 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& file) {
     r.fail(*power, "power", "only a plan of kind \"power\" has a [power] table");
   }
 
-  std::uint64_t h = fnv1a(0xcbf29ce484222325ULL, text);
+  std::uint64_t h = fnv1a64(text);
   // The populations' texts, not their paths: a clone elsewhere resumes the same sweep.
-  for (const auto& [path, toml] : r.populations()) h = fnv1a(h, toml);
+  for (const auto& [path, toml] : r.populations()) h = fnv1a64(toml, h);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   plan.hash = hex;

@@ -1,6 +1,7 @@
 #include "steadyhand/sweep/power.hpp"
 
 #include "steadyhand/base/errors.hpp"
+#include "steadyhand/base/fnv1a.hpp"
 #include "steadyhand/base/number_format.hpp"
 #include "steadyhand/engine/rng.hpp"
 #include "steadyhand/study/stats.hpp"
@@ -14,15 +15,6 @@
 namespace sh {
 
 namespace {
-
-std::uint64_t fnv1a(std::string_view s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 // Wilson's score interval at 95 % for `k` of `n`.
 void wilson(int k, int n, double& lo, double& hi) {
@@ -122,7 +114,7 @@ std::vector<PowerEstimate> sweep_power(const SweepTable& t) {
         comparisons.size(), std::vector<std::vector<int>>(2, std::vector<int>(ps.participants.size())));
     for (std::size_t ni = 0; ni < ps.participants.size(); ++ni) {
       const int n = ps.participants[ni];
-      Rng rng(ps.seed ^ fnv1a(c.name) ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(n)));
+      Rng rng(ps.seed ^ fnv1a64(c.name) ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(n)));
       std::vector<std::size_t> ids(pool.by.size());
       for (int rep = 0; rep < ps.replications; ++rep) {
         for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
