@@ -24,6 +24,15 @@ const std::string kGolden = std::string(sh::test::source_dir()) + "/replays/gold
 
 bool have_xvfb() { return shell("command -v xvfb-run").code == 0; }
 
+// The golden recording's first half, as d/cut.shreplay: a cut-off file (its first 1000 ticks valid).
+std::string cut_golden_in_half(const TempDir& d) {
+  const std::string cut = d / "cut.shreplay";
+  std::ifstream in(kGolden, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  return cut;
+}
+
 Output xvfb(const std::string& args) {
   return shell("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(sh::test::binary_path()) + " " + args);
 }
@@ -46,12 +55,7 @@ TEST(ReplayWindowUnderXvfb, ScriptedKeysPauseAndSeekAndTheLastLineSaysWhere) {
 TEST(ReplayWindowUnderXvfb, ACutOffFilePlaysItsValidPartThenExits2) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
   TempDir d;
-  const std::string cut = d / "cut.shreplay";
-  {
-    std::ifstream in(kGolden, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  }
+  const std::string cut = cut_golden_in_half(d);
   const Output o = xvfb("replay " + cut + " --window --from 990 --ticks-per-frame 10 --frames 2 --size 320x180");
   EXPECT_EQ(o.code, 2) << o.text;
   EXPECT_THAT(o.text, HasSubstr("the valid part of a cut-off or damaged file"));
@@ -64,12 +68,7 @@ TEST(ReplayWindowUnderXvfb, ACutOffFilePlaysItsValidPartThenExits2) {
 TEST(ReplayWindowUnderXvfb, AFirstTickPastTheEndIsOneLineNamingTheDurationAndExit2) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed (Debian package xvfb)";
   TempDir d;
-  const std::string cut = d / "cut.shreplay";
-  {
-    std::ifstream in(kGolden, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  }
+  const std::string cut = cut_golden_in_half(d);
   // The golden file: 3000 ticks of 1 ms.
   for (const auto& [args, message] :
        {std::pair{kGolden + " --from 3000",

@@ -20,13 +20,13 @@
 namespace sh {
 namespace {
 
-// A straight wire along x, offset (0, dy, dz); the camera looks along y (the default view axis),
-// so y is depth.
+// A straight wire along x, offset (0, dy, dz), then turned by `turn` about the origin; the camera
+// looks along y (the default view axis), so y is depth.
 struct Wire {
   std::vector<Vec3> pts;
   std::vector<double> arc;
-  Wire(double dy, double dz) {
-    for (int i = 0; i <= 100; ++i) pts.emplace_back(2.5 * i, dy, dz);
+  Wire(double dy, double dz, const Quat& turn = Quat::Identity()) {
+    for (int i = 0; i <= 100; ++i) pts.push_back(turn * Vec3(2.5 * i, dy, dz));
     arc.resize(pts.size());
     cumulative_arc_length(pts, arc);
   }
@@ -261,23 +261,11 @@ TEST(OwnErrors, TheDepthChannelSeesLaterThanTheScreensPlane) {
 namespace sh {
 namespace {
 
-// A straight wire through the origin along x turned by `angle` about `axis`.
-struct TurnedWire {
-  std::vector<Vec3> pts;
-  std::vector<double> arc;
-  TurnedWire(double angle, const Vec3& axis) {
-    const Quat q = exp_map(angle * axis.normalized());
-    for (int i = 0; i <= 100; ++i) pts.push_back(q * Vec3(2.5 * i, 0.0, 0.0));
-    arc.resize(pts.size());
-    cumulative_arc_length(pts, arc);
-  }
-};
-
 // The hand's rotation after the wire turns by `angle` about `axis` at tick 1 and one sub-movement
 // (at refractory_s) has corrected what the participant saw of it.
 Vec3 turn_after_one_correction(const ParticipantParams& prm, double angle, const Vec3& axis) {
   ScriptedParticipant p(prm, 5);
-  const TurnedWire rest(0.0, axis), turned(angle, axis);
+  const Wire rest(0.0, 0.0), turned(0.0, 0.0, exp_map(angle * axis.normalized()));
   Pose tool;
   const Quat start = [&] {
     ScriptedParticipant q(prm, 5);
