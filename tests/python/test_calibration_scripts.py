@@ -48,3 +48,46 @@ def test_leave_one_row_out_prints_every_grid_point_and_every_held_in_row(binary,
     assert all(len(g.split(": ", 1)[1].split(" | ")) == 5 for g in grid)  # the five methods' rows
     table = [line for line in out.splitlines() if line.startswith("| DFC") or line.startswith("| FC6")]
     assert len(table) == 4 * 3  # each constrained row held in, the three others predicted
+
+
+def test_remeasuring_a_study_gives_its_rows_then_a_margin_only_lowers_separation(binary, tmp_path):
+    study = tmp_path / "study"
+    subprocess.run([binary, "study", "--methods", "UC", "FC6", "--participants", "1", "--pathways", "2", "--out",
+                    str(study), "--jobs", "2"], check=True, capture_output=True)
+    out = run_script("remeasure-study.py", str(study), "--chords", "24,8", "--margins", "0,0.5").stdout
+    rows = {tuple(line.split(" | ")[0:2]): line.split(" | ")[2:4] for line in out.splitlines() if line.startswith("| ")
+            and line[2].isdigit()}
+    cells = {k: [[float(x.split()[0]) for x in cell.split(" / ")] for cell in v] for k, v in rows.items()}
+    summary = json.loads((study / "summary.json").read_text())["methods"]
+    # The recorded ring, no margin: the study's own rows.
+    for i, method in enumerate(["UC", "FC6"]):
+        assert cells[("| 24", "0")][i][0] == round(summary[method]["separation_mean_mm"], 3)
+        assert cells[("| 24", "0")][i][1] == round(summary[method]["contact_mean_percent"], 1)
+        for n in ("| 24", "| 8"):
+            # A margin counts more as contact and leaves less separation; never the other way.
+            assert cells[(n, "0.5")][i][0] < cells[(n, "0")][i][0]
+            assert cells[(n, "0.5")][i][1] > cells[(n, "0")][i][1]
+    # Eight chords measure the same motion differently.
+    assert cells[("| 8", "0")] != cells[("| 24", "0")]
+
+
+def test_remeasuring_refuses_a_study_whose_rows_are_not_its_recordings(binary, tmp_path):
+    study = tmp_path / "study"
+    subprocess.run([binary, "study", "--methods", "UC", "--participants", "1", "--pathways", "1", "--out",
+                    str(study)], check=True, capture_output=True)
+    runs = (study / "runs.csv").read_text().splitlines()
+    cols = runs[0].split(",")
+    fields = runs[1].split(",")
+    fields[cols.index("mean_separation_mm")] = "0.5"
+    (study / "runs.csv").write_text("\n".join([runs[0], ",".join(fields)]) + "\n")
+    bad = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study)], capture_output=True,
+                         text=True)
+    assert bad.returncode == 2
+    assert len(bad.stderr.splitlines()) == 1
+    assert "p1-w1-UC.shreplay" in bad.stderr and "line 2" in bad.stderr
+    missing = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(tmp_path / "nothing")],
+                             capture_output=True, text=True)
+    assert missing.returncode == 2 and "runs.csv" in missing.stderr
+    chords = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study), "--chords", "2"],
+                            capture_output=True, text=True)
+    assert chords.returncode == 2 and "--chords" in chords.stderr
