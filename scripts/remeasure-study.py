@@ -99,7 +99,8 @@ def main():
         try:
             rec = steadyhand.Recording(rec_path)
         except (OSError, ValueError) as e:
-            fail(f"{rec_path}: {e}")
+            # The module's errors name the file already; an OSError's does not always.
+            fail(str(e) if str(e).startswith(rec_path) else f"{rec_path}: {getattr(e, 'strerror', None) or e}")
         header, inputs = rec.header, rec.inputs
         inner = header["session"]["collision"]["ring_inner_radius"]
         for n in chords:
