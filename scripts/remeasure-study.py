@@ -49,17 +49,20 @@ def number_list(text, name, kind, lo):
     return values
 
 
-def valid_runs(study):
+def counted_runs(study):
     path = os.path.join(study, "runs.csv")
     try:
         with open(path, newline="") as f:
             rows = list(csv.DictReader(f))
     except OSError as e:
         fail(f"{path}: {e.strerror}")
-    need = {"method", "status", "completed", "mean_separation_mm", "contact_percent", "recording"}
+    need = {"block", "method", "status", "mean_separation_mm", "contact_percent", "recording"}
     if not rows or not need <= set(rows[0]):
         fail(f"{path}: not a study's runs.csv (needs the columns {', '.join(sorted(need))})")
-    return path, [r for r in rows if r["status"] == "valid" and r["completed"] == "1"]
+    # The runs the report's statistics count (report.cpp, counts_in_statistics): test runs, valid or
+    # degraded, timed-out ones included, so that the recorded ring gives summary.json's rows.
+    return path, [(line, r) for line, r in enumerate(rows, start=2)
+                  if r["block"] == "test" and r["status"] in ("valid", "degraded")]
 
 
 def measure(columns, phase_running, inner_radius, margin):
@@ -76,7 +79,7 @@ def measure(columns, phase_running, inner_radius, margin):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("study", help="a `steadyhand study --out` folder (runs.csv and runs/)")
+    ap.add_argument("study", help="a `steadyhand study` or `study-report` --out folder (its runs.csv names the recordings)")
     ap.add_argument("--chords", default="24", help="chord counts of the ring, e.g. 24,12,8 (each in [3, 64])")
     ap.add_argument("--margins", default="0", help="measurement offsets, mm, e.g. 0,0.3,0.6")
     args = ap.parse_args()
@@ -88,13 +91,13 @@ def main():
         import steadyhand
     except ImportError as e:
         fail(f"the steadyhand module is not importable ({e}); set PYTHONPATH=build/release/python")
-    path, runs = valid_runs(args.study)
+    path, runs = counted_runs(args.study)
     if not runs:
-        fail(f"{path}: no valid, completed run")
+        fail(f"{path}: no run the statistics count (a test run, valid or degraded)")
     phase_running = steadyhand.PHASES.index("running")
     # (chords, margin) -> method -> [(separation, contact)] per run
     table = {}
-    for line, row in enumerate(runs, start=2):
+    for line, row in runs:
         rec_path = os.path.join(args.study, row["recording"])
         try:
             rec = steadyhand.Recording(rec_path)
@@ -119,7 +122,7 @@ def main():
                 value = (m["mean_separation_mm"], m["contact_percent"]) if margin == 0 else \
                     measure(columns, phase_running, inner, margin)
                 table.setdefault((n, margin), {}).setdefault(row["method"], []).append(value)
-    methods = sorted({r["method"] for r in runs}, key=lambda k: ("UC", "DFC3T", "DFC3R", "FC6", "DFC6", k).index(k))
+    methods = sorted({r["method"] for _, r in runs}, key=lambda k: ("UC", "DFC3T", "DFC3R", "FC6", "DFC6", k).index(k))
     print(f"{len(runs)} runs of {args.study}, re-measured; separation mm (SD) / contact % (SD) / clear mm\n")
     print("| chords | margin mm | " + " | ".join(methods) + " | UC clear / FC6 clear |")
     print("|---|---|" + "---|" * len(methods) + "---|")

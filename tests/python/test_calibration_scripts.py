@@ -91,3 +91,21 @@ def test_remeasuring_refuses_a_study_whose_rows_are_not_its_recordings(binary, t
     chords = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study), "--chords", "2"],
                             capture_output=True, text=True)
     assert chords.returncode == 2 and "--chords" in chords.stderr
+
+
+def test_remeasuring_reads_only_the_runs_the_statistics_count(binary, tmp_path):
+    study = tmp_path / "study"
+    subprocess.run([binary, "study", "--methods", "UC", "--participants", "1", "--pathways", "2", "--out",
+                    str(study)], check=True, capture_output=True)
+    runs = (study / "runs.csv").read_text().splitlines()
+    cols = runs[0].split(",")
+    # A training run and an invalid one that lie about their rows: neither is re-measured.
+    lies = []
+    for block, status in (("training", "valid"), ("test", "invalid")):
+        fields = runs[1].split(",")
+        fields[cols.index("block")], fields[cols.index("status")] = block, status
+        fields[cols.index("mean_separation_mm")] = "9.5"
+        lies.append(",".join(fields))
+    (study / "runs.csv").write_text("\n".join(runs + lies) + "\n")
+    out = run_script("remeasure-study.py", str(study)).stdout
+    assert out.startswith("2 runs of ")
