@@ -21,8 +21,8 @@ import argparse
 import copy
 import csv
 import importlib.machinery
-import math
 import os
+import re
 import statistics
 import sys
 
@@ -38,55 +38,87 @@ def fail(message):
     sys.exit(2)
 
 
-def number_list(text, name, kind, lo):
-    try:
-        values = [kind(v) for v in text.split(",")]
-    except ValueError:
-        fail(f"--{name} {text!r}: not a comma-separated list of numbers")
-    bad = [v for v in values if not (math.isfinite(v) and v >= lo)]
+# Plain decimals only: Python's int() and float() also take "1_0", "inf" and other spellings.
+NUMBER = {int: re.compile(r"[0-9]+"), float: re.compile(r"[0-9]+(\.[0-9]*)?|\.[0-9]+")}
+
+
+def number_list(text, name, kind, lo, hi):
+    parts = text.split(",")
+    if not all(NUMBER[kind].fullmatch(p.strip()) for p in parts):
+        fail(f"--{name} {text!r}: not a comma-separated list of plain {'integers' if kind is int else 'numbers'}")
+    values = [kind(p) + 0 for p in parts]
+    bad = [v for v in values if not lo <= v <= hi]
     if bad:
-        fail(f"--{name} {text!r}: {bad[0]} is below {lo} or not finite")
+        fail(f"--{name} {text!r}: {bad[0]} is outside [{lo}, {hi}]")
+    if len(set(values)) != len(values):
+        fail(f"--{name} {text!r}: a value is listed twice")
     return values
 
 
+NEED = ("block", "method", "status", "mean_separation_mm", "contact_percent", "recording")
+
+
 def counted_runs(study):
+    """(line, row) of the runs the report's statistics count, each row checked for shape."""
     path = os.path.join(study, "runs.csv")
+    out, seen = [], {}
     try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
+        with open(path, newline="", encoding="utf-8-sig") as f:
+            reader = csv.reader(f)
+            names = next(reader, None)
+            if names is None or not set(NEED) <= set(names):
+                fail(f"{path}: not a study's runs.csv (needs the columns {', '.join(sorted(NEED))})")
+            for fields in reader:
+                line = reader.line_num
+                if not fields:
+                    continue
+                if len(fields) != len(names):
+                    fail(f"{path}: line {line}: {len(fields)} fields, the header has {len(names)}")
+                row = dict(zip(names, fields))
+                # The runs report.cpp's counts_in_statistics counts: test runs, valid or degraded,
+                # timed-out ones included, so that the recorded ring gives summary.json's rows.
+                if row["block"] != "test" or row["status"] not in ("valid", "degraded"):
+                    continue
+                for key in ("mean_separation_mm", "contact_percent"):
+                    try:
+                        float(row[key])
+                    except ValueError:
+                        fail(f"{path}: line {line}: {key} {row[key]!r} is not a number")
+                if row["recording"] in seen:
+                    fail(f"{path}: line {line}: {row['recording']} is named again (line {seen[row['recording']]})")
+                seen[row["recording"]] = line
+                out.append((line, row))
     except OSError as e:
         fail(f"{path}: {e.strerror}")
-    need = {"block", "method", "status", "mean_separation_mm", "contact_percent", "recording"}
-    if not rows or not need <= set(rows[0]):
-        fail(f"{path}: not a study's runs.csv (needs the columns {', '.join(sorted(need))})")
-    # The runs the report's statistics count (report.cpp, counts_in_statistics): test runs, valid or
-    # degraded, timed-out ones included, so that the recorded ring gives summary.json's rows.
-    return path, [(line, r) for line, r in enumerate(rows, start=2)
-                  if r["block"] == "test" and r["status"] in ("valid", "degraded")]
+    except (UnicodeDecodeError, csv.Error) as e:
+        fail(f"{path}: not a CSV file of text ({e})")
+    return path, out
 
 
-def measure(columns, phase_running, inner_radius, margin):
-    """Mean separation (mm) and contact (%) over the traversal, as the session counts them, with margin M."""
-    running = columns["phase"] == phase_running
-    sep = numpy.asarray(columns["separation_mm"])[running]
-    contact = numpy.asarray(columns["contact"], dtype=bool)[running]
-    d = numpy.sqrt(sum((numpy.asarray(columns[a])[running] - numpy.asarray(columns["t" + a])[running]) ** 2
-                       for a in "xyz"))
+def traversal_mask(columns, phases):
+    """The ticks the session's metrics count: from the start of the run to its end, both included."""
+    return numpy.asarray(columns["phase"]) != phases.index("waiting")
+
+
+def measure(columns, phases, inner_radius, margin):
+    """Separation sum (mm), contact ticks and traversal ticks as the session counts them, with margin M."""
+    run = traversal_mask(columns, phases)
+    sep = numpy.asarray(columns["separation_mm"])[run]
+    contact = numpy.asarray(columns["contact"], dtype=bool)[run]
+    d = numpy.sqrt(sum((numpy.asarray(columns[a])[run] - numpy.asarray(columns["t" + a])[run]) ** 2 for a in "xyz"))
     # Off the wire (the centreline outside the ring's hole) counts as contact, separation 0.
     touching = contact | (d >= inner_radius) | (sep <= margin)
-    return float(numpy.where(touching, 0.0, sep - margin).mean()), 100.0 * float(touching.mean())
+    return float(numpy.where(touching, 0.0, sep - margin).sum()), int(touching.sum()), int(run.sum())
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("study", help="a `steadyhand study` or `study-report` --out folder (its runs.csv names the recordings)")
     ap.add_argument("--chords", default="24", help="chord counts of the ring, e.g. 24,12,8 (each in [3, 64])")
-    ap.add_argument("--margins", default="0", help="measurement offsets, mm, e.g. 0,0.3,0.6")
+    ap.add_argument("--margins", default="0", help="measurement offsets, mm, e.g. 0,0.3,0.6 (each below the ring's clearance)")
     args = ap.parse_args()
-    chords = number_list(args.chords, "chords", int, 3)
-    if max(chords) > 64:
-        fail(f"--chords {args.chords!r}: {max(chords)} is above 64")
-    margins = number_list(args.margins, "margins", float, 0.0)
+    chords = number_list(args.chords, "chords", int, 3, 64)
+    margins = number_list(args.margins, "margins", float, 0.0, 100.0)
     try:
         import steadyhand
     except ImportError as e:
@@ -94,35 +126,55 @@ def main():
     path, runs = counted_runs(args.study)
     if not runs:
         fail(f"{path}: no run the statistics count (a test run, valid or degraded)")
-    phase_running = steadyhand.PHASES.index("running")
+    phases = steadyhand.PHASES
     # (chords, margin) -> method -> [(separation, contact)] per run
     table = {}
     for line, row in runs:
         rec_path = os.path.join(args.study, row["recording"])
         try:
             rec = steadyhand.Recording(rec_path)
+            header, inputs = rec.header, rec.inputs
         except (OSError, ValueError) as e:
             # The module's errors name the file already; an OSError's does not always.
             fail(str(e) if str(e).startswith(rec_path) else f"{rec_path}: {getattr(e, 'strerror', None) or e}")
-        header, inputs = rec.header, rec.inputs
-        inner = header["session"]["collision"]["ring_inner_radius"]
-        for n in chords:
+        recorded = header["session"]
+        at = f"runs.csv line {line}"
+        if recorded["method"] != row["method"] or header.get("run", {}).get("block", "test") != row["block"]:
+            fail(f"{rec_path}: the recording is a {recorded['method']} {header.get('run', {}).get('block', 'test')} "
+                 f"run, {at} says {row['method']} {row['block']}")
+        collision = recorded["collision"]
+        clearance = collision["ring_inner_radius"] - collision["wire_radius"]
+        if max(margins) >= clearance:
+            fail(f"--margins {args.margins!r}: {max(margins)} mm is not below the ring's clearance of "
+                 f"{clearance:g} mm ({rec_path})")
+        for n in [collision["chord_count"]] + [c for c in chords if c != collision["chord_count"]]:
             h = copy.deepcopy(header)
             h["session"]["collision"]["chord_count"] = n
             session = steadyhand.Session(config=h)
             columns = session.run(inputs["pose"], inputs["buttons"])
             m = session.metrics
-            if n == header["session"]["collision"]["chord_count"]:
+            if n == collision["chord_count"]:
                 # The recorded ring must give the recorded row, bit for bit, or nothing here is a re-measure.
                 if (repr(m["mean_separation_mm"]), repr(m["contact_percent"])) != (
                         repr(float(row["mean_separation_mm"])), repr(float(row["contact_percent"]))):
                     fail(f"{rec_path}: re-simulated {m['mean_separation_mm']!r} mm / {m['contact_percent']!r} % "
-                         f"against runs.csv line {line}'s {row['mean_separation_mm']} / {row['contact_percent']}")
+                         f"against {at}'s {row['mean_separation_mm']} / {row['contact_percent']}")
+            # The margin's measure, at M = 0, must count what the session counted.
+            _, contact0, ticks0 = measure(columns, phases, collision["ring_inner_radius"], 0.0)
+            if (contact0, ticks0) != (m["contact_ticks"], m["traversal_ticks"]):
+                fail(f"{rec_path}: the re-measure counts {contact0} of {ticks0} ticks in contact, the session "
+                     f"{m['contact_ticks']} of {m['traversal_ticks']}")
+            if n not in chords:
+                continue
             for margin in margins:
-                value = (m["mean_separation_mm"], m["contact_percent"]) if margin == 0 else \
-                    measure(columns, phase_running, inner, margin)
+                if margin == 0:
+                    value = (m["mean_separation_mm"], m["contact_percent"])
+                else:
+                    total, contact, ticks = measure(columns, phases, collision["ring_inner_radius"], margin)
+                    value = (total / ticks, 100.0 * contact / ticks)
                 table.setdefault((n, margin), {}).setdefault(row["method"], []).append(value)
-    methods = sorted({r["method"] for _, r in runs}, key=lambda k: ("UC", "DFC3T", "DFC3R", "FC6", "DFC6", k).index(k))
+    order = ("UC", "DFC3T", "DFC3R", "FC6", "DFC6")
+    methods = sorted({r["method"] for _, r in runs}, key=lambda k: (order.index(k) if k in order else len(order), k))
     print(f"{len(runs)} runs of {args.study}, re-measured; separation mm (SD) / contact % (SD) / clear mm\n")
     print("| chords | margin mm | " + " | ".join(methods) + " | UC clear / FC6 clear |")
     print("|---|---|" + "---|" * len(methods) + "---|")

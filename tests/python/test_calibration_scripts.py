@@ -80,11 +80,24 @@ def test_remeasuring_refuses_a_study_whose_rows_are_not_its_recordings(binary, t
     fields = runs[1].split(",")
     fields[cols.index("mean_separation_mm")] = "0.5"
     (study / "runs.csv").write_text("\n".join([runs[0], ",".join(fields)]) + "\n")
-    bad = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study)], capture_output=True,
-                         text=True)
-    assert bad.returncode == 2
-    assert len(bad.stderr.splitlines()) == 1
-    assert "p1-w1-UC.shreplay" in bad.stderr and "line 2" in bad.stderr
+    # The recorded ring is checked whether or not --chords asks for it.
+    for chords in ("24", "8"):
+        bad = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study), "--chords", chords],
+                             capture_output=True, text=True)
+        assert bad.returncode == 2
+        assert len(bad.stderr.splitlines()) == 1
+        assert "p1-w1-UC.shreplay" in bad.stderr and "line 2" in bad.stderr
+    # A row that names another method than its recording's.
+    fields = runs[1].split(",")
+    fields[cols.index("method")] = "FC6"
+    (study / "runs.csv").write_text("\n".join([runs[0], ",".join(fields)]) + "\n")
+    other = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study)], capture_output=True,
+                           text=True)
+    assert other.returncode == 2 and "a UC test run" in other.stderr and "says FC6" in other.stderr
+    (study / "runs.csv").write_text("\n".join(runs) + "\n")
+    twice = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study), "--margins", "0,0"],
+                           capture_output=True, text=True)
+    assert twice.returncode == 2 and "twice" in twice.stderr
     missing = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(tmp_path / "nothing")],
                              capture_output=True, text=True)
     assert missing.returncode == 2 and "runs.csv" in missing.stderr
