@@ -153,6 +153,13 @@ def main():
             session = steadyhand.Session(config=h)
             columns = session.run(inputs["pose"], inputs["buttons"])
             m = session.metrics
+            # The premise: the motion does not depend on the ring's shape, only its measure does.
+            motion = tuple(m[k] for k in ("traversal_ticks", "path_length_mm", "mean_power_mW", "energy_absorbed_mJ"))
+            if n == collision["chord_count"]:
+                recorded_motion = motion
+            elif motion != recorded_motion:
+                fail(f"{rec_path}: with {n} chords the run moves differently (ticks, path mm, power mW, "
+                     f"energy mJ {motion} against {recorded_motion}): the collision model acts on the motion")
             if n == collision["chord_count"]:
                 # The recorded ring must give the recorded row, bit for bit, or nothing here is a re-measure.
                 if (repr(m["mean_separation_mm"]), repr(m["contact_percent"])) != (

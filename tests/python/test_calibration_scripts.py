@@ -98,12 +98,23 @@ def test_remeasuring_refuses_a_study_whose_rows_are_not_its_recordings(binary, t
     twice = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study), "--margins", "0,0"],
                            capture_output=True, text=True)
     assert twice.returncode == 2 and "twice" in twice.stderr
-    missing = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(tmp_path / "nothing")],
-                             capture_output=True, text=True)
-    assert missing.returncode == 2 and "runs.csv" in missing.stderr
-    chords = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study), "--chords", "2"],
-                            capture_output=True, text=True)
-    assert chords.returncode == 2 and "--chords" in chords.stderr
+    # Each refusal is one line and exit 2: a missing folder, a list out of range, a short row, a
+    # value that is no number, a margin as wide as the ring's clearance.
+    (study / "runs.csv").write_text("\n".join(runs) + "\n")
+    fields = runs[1].split(",")
+    short = ",".join(fields[:-1])
+    fields[cols.index("contact_percent")] = "abc"
+    cases = [([str(tmp_path / "nothing")], None, "runs.csv"),
+             ([str(study), "--chords", "2"], None, "--chords"),
+             ([str(study)], "\n".join([runs[0], short]), "line 2"),
+             ([str(study)], "\n".join([runs[0], ",".join(fields)]), "'abc' is not a number"),
+             ([str(study), "--margins", "3"], "\n".join(runs), "clearance")]
+    for argv, text, said in cases:
+        if text is not None:
+            (study / "runs.csv").write_text(text + "\n")
+        r = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), *argv], capture_output=True,
+                           text=True)
+        assert r.returncode == 2 and len(r.stderr.splitlines()) == 1 and said in r.stderr, (argv, r.stderr)
 
 
 def test_remeasuring_reads_only_the_runs_the_statistics_count(binary, tmp_path):
