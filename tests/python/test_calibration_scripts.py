@@ -50,6 +50,19 @@ def test_leave_one_row_out_prints_every_grid_point_and_every_held_in_row(binary,
     assert len(table) == 4 * 3  # each constrained row held in, the three others predicted
 
 
+def uc_study(binary, tmp_path, pathways):
+    """A UC study of one participant on `pathways` pathways: its folder, runs.csv's lines and columns."""
+    study = tmp_path / "study"
+    subprocess.run([binary, "study", "--methods", "UC", "--participants", "1", "--pathways", str(pathways), "--out",
+                    str(study)], check=True, capture_output=True)
+    runs = (study / "runs.csv").read_text().splitlines()
+    return study, runs, runs[0].split(",")
+
+
+def remeasure(*args):
+    return subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), *args], capture_output=True, text=True)
+
+
 def test_remeasuring_a_study_gives_its_rows_then_a_margin_only_lowers_separation(binary, tmp_path):
     study = tmp_path / "study"
     subprocess.run([binary, "study", "--methods", "UC", "FC6", "--participants", "1", "--pathways", "2", "--out",
@@ -72,57 +85,37 @@ def test_remeasuring_a_study_gives_its_rows_then_a_margin_only_lowers_separation
 
 
 def test_remeasuring_refuses_a_study_whose_rows_are_not_its_recordings(binary, tmp_path):
-    study = tmp_path / "study"
-    subprocess.run([binary, "study", "--methods", "UC", "--participants", "1", "--pathways", "1", "--out",
-                    str(study)], check=True, capture_output=True)
-    runs = (study / "runs.csv").read_text().splitlines()
-    cols = runs[0].split(",")
-    fields = runs[1].split(",")
-    fields[cols.index("mean_separation_mm")] = "0.5"
-    (study / "runs.csv").write_text("\n".join([runs[0], ",".join(fields)]) + "\n")
-    # The recorded ring is checked whether or not --chords asks for it.
-    for chords in ("24", "8"):
-        bad = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study), "--chords", chords],
-                             capture_output=True, text=True)
-        assert bad.returncode == 2
-        assert len(bad.stderr.splitlines()) == 1
-        assert "p1-w1-UC.shreplay" in bad.stderr and "line 2" in bad.stderr
-    # A row that names another method than its recording's.
-    fields = runs[1].split(",")
-    fields[cols.index("method")] = "FC6"
-    (study / "runs.csv").write_text("\n".join([runs[0], ",".join(fields)]) + "\n")
-    other = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study)], capture_output=True,
-                           text=True)
-    assert other.returncode == 2 and "a UC test run" in other.stderr and "says FC6" in other.stderr
-    (study / "runs.csv").write_text("\n".join(runs) + "\n")
-    twice = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), str(study), "--margins", "0,0"],
-                           capture_output=True, text=True)
-    assert twice.returncode == 2 and "twice" in twice.stderr
-    # Each refusal is one line and exit 2: a missing folder, a list out of range, a short row, a
-    # value that is no number, a margin as wide as the ring's clearance.
-    (study / "runs.csv").write_text("\n".join(runs) + "\n")
-    fields = runs[1].split(",")
-    short = ",".join(fields[:-1])
-    fields[cols.index("contact_percent")] = "abc"
-    cases = [([str(tmp_path / "nothing")], None, "runs.csv"),
-             ([str(study), "--chords", "2"], None, "--chords"),
-             ([str(study)], "\n".join([runs[0], short]), "line 2"),
-             ([str(study)], "\n".join([runs[0], ",".join(fields)]), "'abc' is not a number"),
-             ([str(study), "--margins", "3"], "\n".join(runs), "clearance")]
-    for argv, text, said in cases:
-        if text is not None:
-            (study / "runs.csv").write_text(text + "\n")
-        r = subprocess.run([sys.executable, str(SCRIPTS / "remeasure-study.py"), *argv], capture_output=True,
-                           text=True)
+    study, runs, cols = uc_study(binary, tmp_path, 1)
+
+    def row_with(key, value):
+        fields = runs[1].split(",")
+        fields[cols.index(key)] = value
+        return "\n".join([runs[0], ",".join(fields)])
+
+    lying = row_with("mean_separation_mm", "0.5")
+    # Each refusal is one line and exit 2: (runs.csv's text or None for the study's own, the
+    # arguments after the folder, what the line says).
+    cases = [
+        # The recorded ring is checked whether or not --chords asks for it.
+        (lying, [], "p1-w1-UC.shreplay: re-simulated"),
+        (lying, ["--chords", "8"], "runs.csv line 2"),
+        (row_with("method", "FC6"), [], "is a UC test run, runs.csv line 2 says FC6"),
+        ("\n".join([runs[0], runs[1].rsplit(",", 1)[0]]), [], "line 2: 20 fields"),
+        (row_with("contact_percent", "abc"), [], "'abc' is not a number"),
+        (None, ["--margins", "0,0"], "twice"),
+        (None, ["--margins", "3"], "clearance"),
+        (None, ["--chords", "2"], "--chords"),
+    ]
+    for text, argv, said in cases:
+        (study / "runs.csv").write_text((text if text is not None else "\n".join(runs)) + "\n")
+        r = remeasure(str(study), *argv)
         assert r.returncode == 2 and len(r.stderr.splitlines()) == 1 and said in r.stderr, (argv, r.stderr)
+    missing = remeasure(str(tmp_path / "nothing"))
+    assert missing.returncode == 2 and len(missing.stderr.splitlines()) == 1 and "runs.csv" in missing.stderr
 
 
 def test_remeasuring_reads_only_the_runs_the_statistics_count(binary, tmp_path):
-    study = tmp_path / "study"
-    subprocess.run([binary, "study", "--methods", "UC", "--participants", "1", "--pathways", "2", "--out",
-                    str(study)], check=True, capture_output=True)
-    runs = (study / "runs.csv").read_text().splitlines()
-    cols = runs[0].split(",")
+    study, runs, cols = uc_study(binary, tmp_path, 2)
     # A training run and an invalid one that lie about their rows: neither is re-measured.
     lies = []
     for block, status in (("training", "valid"), ("test", "invalid")):
