@@ -58,10 +58,10 @@ def number_list(text, name, kind, lo, hi):
 NEED = ("block", "method", "status", "mean_separation_mm", "contact_percent", "recording")
 
 
-def counted_runs(study):
+def counted_runs(study, analysis):
     """(line, row) of the runs the report's statistics count, each row checked for shape."""
     path = os.path.join(study, "runs.csv")
-    out, seen = [], {}
+    rows = []
     try:
         with open(path, newline="", encoding="utf-8-sig") as f:
             reader = csv.reader(f)
@@ -69,29 +69,31 @@ def counted_runs(study):
             if names is None or not set(NEED) <= set(names):
                 fail(f"{path}: not a study's runs.csv (needs the columns {', '.join(sorted(NEED))})")
             for fields in reader:
-                line = reader.line_num
                 if not fields:
                     continue
                 if len(fields) != len(names):
-                    fail(f"{path}: line {line}: {len(fields)} fields, the header has {len(names)}")
-                row = dict(zip(names, fields))
-                # The runs report.cpp's counts_in_statistics counts: test runs, valid or degraded,
-                # timed-out ones included, so that the recorded ring gives summary.json's rows.
-                if row["block"] != "test" or row["status"] not in ("valid", "degraded"):
-                    continue
-                for key in ("mean_separation_mm", "contact_percent"):
-                    try:
-                        float(row[key])
-                    except ValueError:
-                        fail(f"{path}: line {line}: {key} {row[key]!r} is not a number")
-                if row["recording"] in seen:
-                    fail(f"{path}: line {line}: {row['recording']} is named again (line {seen[row['recording']]})")
-                seen[row["recording"]] = line
-                out.append((line, row))
+                    fail(f"{path}: line {reader.line_num}: {len(fields)} fields, the header has {len(names)}")
+                rows.append((reader.line_num, dict(zip(names, fields))))
     except OSError as e:
         fail(f"{path}: {e.strerror}")
     except (UnicodeDecodeError, csv.Error) as e:
         fail(f"{path}: not a CSV file of text ({e})")
+    # The runs the report's statistics count (timed-out ones included), so that the recorded ring
+    # gives summary.json's rows: the module's own rule.
+    mask = analysis.counted({k: numpy.array([r[k] for _, r in rows], dtype=str) for k in ("block", "status")})
+    out, seen = [], {}
+    for (line, row), counts in zip(rows, mask):
+        if not counts:
+            continue
+        for key in ("mean_separation_mm", "contact_percent"):
+            try:
+                float(row[key])
+            except ValueError:
+                fail(f"{path}: line {line}: {key} {row[key]!r} is not a number")
+        if row["recording"] in seen:
+            fail(f"{path}: line {line}: {row['recording']} is named again (line {seen[row['recording']]})")
+        seen[row["recording"]] = line
+        out.append((line, row))
     return path, out
 
 
@@ -100,15 +102,24 @@ def traversal_mask(columns, phases):
     return numpy.asarray(columns["phase"]) != phases.index("waiting")
 
 
-def measure(columns, phases, inner_radius, margin):
-    """Separation sum (mm), contact ticks and traversal ticks as the session counts them, with margin M."""
+def traversal(columns, phases, inner_radius):
+    """The separation (mm) and whether the session counted contact, per tick of the traversal."""
     run = traversal_mask(columns, phases)
     sep = numpy.asarray(columns["separation_mm"])[run]
     contact = numpy.asarray(columns["contact"], dtype=bool)[run]
     d = numpy.sqrt(sum((numpy.asarray(columns[a])[run] - numpy.asarray(columns["t" + a])[run]) ** 2 for a in "xyz"))
     # Off the wire (the centreline outside the ring's hole) counts as contact, separation 0.
-    touching = contact | (d >= inner_radius) | (sep <= margin)
-    return float(numpy.where(touching, 0.0, sep - margin).sum()), int(touching.sum()), int(run.sum())
+    return sep, contact | (d >= inner_radius)
+
+
+def with_margin(sep, touching, margin):
+    """Separation sum (mm) and contact ticks with margin M: a separation up to M is contact, a larger one loses M."""
+    touching = touching | (sep <= margin)
+    return float(numpy.where(touching, 0.0, sep - margin).sum()), int(touching.sum())
+
+
+def sd(x):
+    return statistics.stdev(x) if len(x) > 1 else float("nan")
 
 
 def main():
@@ -123,7 +134,8 @@ def main():
         import steadyhand
     except ImportError as e:
         fail(f"the steadyhand module is not importable ({e}); set PYTHONPATH=build/release/python")
-    path, runs = counted_runs(args.study)
+    import steadyhand.analysis
+    path, runs = counted_runs(args.study, steadyhand.analysis)
     if not runs:
         fail(f"{path}: no run the statistics count (a test run, valid or degraded)")
     phases = steadyhand.PHASES
@@ -138,10 +150,11 @@ def main():
             # The module's errors name the file already; an OSError's does not always.
             fail(str(e) if str(e).startswith(rec_path) else f"{rec_path}: {getattr(e, 'strerror', None) or e}")
         recorded = header["session"]
+        block = header.get("run", {}).get("block", "test")
         at = f"runs.csv line {line}"
-        if recorded["method"] != row["method"] or header.get("run", {}).get("block", "test") != row["block"]:
-            fail(f"{rec_path}: the recording is a {recorded['method']} {header.get('run', {}).get('block', 'test')} "
-                 f"run, {at} says {row['method']} {row['block']}")
+        if recorded["method"] != row["method"] or block != row["block"]:
+            fail(f"{rec_path}: the recording is a {recorded['method']} {block} run, {at} says {row['method']} "
+                 f"{row['block']}")
         collision = recorded["collision"]
         clearance = collision["ring_inner_radius"] - collision["wire_radius"]
         if max(margins) >= clearance:
@@ -157,19 +170,19 @@ def main():
             motion = tuple(m[k] for k in ("traversal_ticks", "path_length_mm", "mean_power_mW", "energy_absorbed_mJ"))
             if n == collision["chord_count"]:
                 recorded_motion = motion
-            elif motion != recorded_motion:
-                fail(f"{rec_path}: with {n} chords the run moves differently (ticks, path mm, power mW, "
-                     f"energy mJ {motion} against {recorded_motion}): the collision model acts on the motion")
-            if n == collision["chord_count"]:
                 # The recorded ring must give the recorded row, bit for bit, or nothing here is a re-measure.
                 if (repr(m["mean_separation_mm"]), repr(m["contact_percent"])) != (
                         repr(float(row["mean_separation_mm"])), repr(float(row["contact_percent"]))):
                     fail(f"{rec_path}: re-simulated {m['mean_separation_mm']!r} mm / {m['contact_percent']!r} % "
                          f"against {at}'s {row['mean_separation_mm']} / {row['contact_percent']}")
+            elif motion != recorded_motion:
+                fail(f"{rec_path}: with {n} chords the run moves differently (ticks, path mm, power mW, "
+                     f"energy mJ {motion} against {recorded_motion}): the collision model acts on the motion")
+            sep, touching = traversal(columns, phases, collision["ring_inner_radius"])
             # The margin's measure, at M = 0, must count what the session counted.
-            _, contact0, ticks0 = measure(columns, phases, collision["ring_inner_radius"], 0.0)
-            if (contact0, ticks0) != (m["contact_ticks"], m["traversal_ticks"]):
-                fail(f"{rec_path}: the re-measure counts {contact0} of {ticks0} ticks in contact, the session "
+            contact0 = with_margin(sep, touching, 0.0)[1]
+            if (contact0, len(sep)) != (m["contact_ticks"], m["traversal_ticks"]):
+                fail(f"{rec_path}: the re-measure counts {contact0} of {len(sep)} ticks in contact, the session "
                      f"{m['contact_ticks']} of {m['traversal_ticks']}")
             if n not in chords:
                 continue
@@ -177,11 +190,12 @@ def main():
                 if margin == 0:
                     value = (m["mean_separation_mm"], m["contact_percent"])
                 else:
-                    total, contact, ticks = measure(columns, phases, collision["ring_inner_radius"], margin)
-                    value = (total / ticks, 100.0 * contact / ticks)
+                    total, contact = with_margin(sep, touching, margin)
+                    value = (total / len(sep), 100.0 * contact / len(sep))
                 table.setdefault((n, margin), {}).setdefault(row["method"], []).append(value)
-    order = ("UC", "DFC3T", "DFC3R", "FC6", "DFC6")
-    methods = sorted({r["method"] for _, r in runs}, key=lambda k: (order.index(k) if k in order else len(order), k))
+    order = steadyhand.analysis.METHOD_ORDER
+    present = {r["method"] for _, r in runs}
+    methods = [k for k in order if k in present] + sorted(present - set(order))
     print(f"{len(runs)} runs of {args.study}, re-measured; separation mm (SD) / contact % (SD) / clear mm\n")
     print("| chords | margin mm | " + " | ".join(methods) + " | UC clear / FC6 clear |")
     print("|---|---|" + "---|" * len(methods) + "---|")
@@ -193,7 +207,6 @@ def main():
                 vals = table[(n, margin)][method]
                 s = [v[0] for v in vals]
                 c = [v[1] for v in vals]
-                sd = (lambda x: statistics.stdev(x) if len(x) > 1 else float("nan"))
                 out = 1 - statistics.mean(c) / 100
                 clear[method] = statistics.mean(s) / out if out > 0 else float("nan")
                 cells.append(f"{statistics.mean(s):.3f} ({sd(s):.3f}) / {statistics.mean(c):.1f} ({sd(c):.1f}) / "
